@@ -1,0 +1,85 @@
+/* dilato/dilato.h — the public API of the dilato library.
+ *
+ * A struct dl_sim is an opaque simulation of a thermally cycled granular column
+ * (Percier, Divoux, Taberlet). Create it from a validated scene, advance it step by
+ * step or through the protocol driver, read its state in grain-id order, and save or
+ * restore it through restart files (dilato/checkpoint.h). */
+#ifndef DILATO_DILATO_H
+#define DILATO_DILATO_H
+
+#include <stdint.h>
+#include "dilato/status.h"
+#include "dilato/scene.h"
+
+#define DILATO_VERSION "0.1.0"
+const char *dl_version(void);  /* "0.1.0" */
+const char *dl_git_hash(void); /* commit the library was built from, or "unknown" */
+
+struct dl_sim;
+
+/* Create a simulation: explicit grains are placed as given; otherwise the deposition
+ * protocol will rain grains in as the run advances. */
+enum dl_status dl_sim_create(const struct dl_scene *sc, struct dl_sim **out,
+                             struct dl_error *err);
+void dl_sim_free(struct dl_sim *s);
+
+/* Threads of the force pass (results are bit-identical for every count). */
+void dl_sim_set_threads(struct dl_sim *s, int nthreads);
+
+/* Advance exactly nsteps steps through the protocol (deposition → relax → cycles).
+ * Stops early (with DL_OK) when the protocol is done. Returns DL_ERR_UNSTABLE with a
+ * message naming step, cycle, grain id and quantity when the state goes bad. */
+enum dl_status dl_sim_advance(struct dl_sim *s, int64_t nsteps, struct dl_error *err);
+
+/* Protocol position. */
+int64_t dl_sim_step(const struct dl_sim *s);
+double dl_sim_time(const struct dl_sim *s);
+int dl_sim_stage(const struct dl_sim *s);      /* 0 deposit, 1 relax, 2 cycle, 3 done */
+const char *dl_sim_stage_name(int stage);
+long dl_sim_cycle(const struct dl_sim *s);     /* completed cycles                       */
+double dl_sim_phase(const struct dl_sim *s);   /* θ in [0,1) (0 outside cycling)         */
+/* Steps until the current stage can change (deposit/relax) or to the next phase 0. */
+int64_t dl_sim_steps_to_cycle_end(const struct dl_sim *s);
+long dl_sim_ngrains(const struct dl_sim *s);   /* grains present now                     */
+const struct dl_scene *dl_sim_scene(const struct dl_sim *s);
+
+/* State in grain-id order (arrays of ngrains, or [ngrains][2] for vectors). */
+void dl_sim_get_positions(const struct dl_sim *s, double *xy);
+void dl_sim_get_velocities(const struct dl_sim *s, double *vxy);
+void dl_sim_get_omegas(const struct dl_sim *s, double *w);
+void dl_sim_get_radii(const struct dl_sim *s, double *r);      /* current radii */
+void dl_sim_get_rest_radii(const struct dl_sim *s, double *r0);
+void dl_sim_get_forces(const struct dl_sim *s, double *fxy);
+void dl_sim_get_torques(const struct dl_sim *s, double *t);
+
+/* Observables computed from the current state. */
+struct dl_sim_stats {
+  double ke;            /* total kinetic energy (translation + rotation)          */
+  double pe_grav;       /* gravitational potential energy Σ m g y                 */
+  double pe_elastic;    /* elastic energy in normal springs (+ tangential)         */
+  double max_overlap;   /* largest δ / d_mean over all contacts (walls included)  */
+  long ncontact;        /* grain–grain contacts                                   */
+  long nwall;           /* grain–wall contacts                                    */
+  double coordination;  /* mean contacts per grain (2·ncontact+nwall)/n           */
+  double phi;           /* bulk packing fraction (dl_sim_bulk_phi)                */
+  double height;        /* column height: mean top of the 1-diameter top layer    */
+  double ymax;          /* highest grain top                                      */
+};
+void dl_sim_stats(const struct dl_sim *s, struct dl_sim_stats *st);
+
+/* Bulk packing fraction: disk area (current radii) within the band
+ * 5 d <= y <= H - 5 d over L·(band height), disks cut exactly by the band edges. */
+double dl_sim_bulk_phi(const struct dl_sim *s);
+
+/* Stress profile (Love–Weber) per horizontal slice of height dh from y = 0:
+ * σ_ab(slice) = -(1/A_slice) Σ_contacts f_a l_b (branch vector split between the
+ * slices it crosses is NOT done: each contact is assigned at its contact point). out
+ * arrays of nslices; walls included. Sign: compressive σ_yy is positive. */
+void dl_sim_stress_profile(const struct dl_sim *s, double dh, long nslices, double *sxx,
+                           double *syy, double *sxy);
+
+/* A state hash (FNV-1a over every STATE array in id order); equal hashes ⇔ equal bits
+ * in practice. Used by fixtures and tests. */
+uint64_t dl_sim_state_hash(const struct dl_sim *s);
+
+#endif

@@ -1,0 +1,103 @@
+/* dilato/series.h — the snapshot series: one self-describing HDF5 file per run (H5MD 1.1).
+ *
+ * The writer is used by `dilato run`; the read-only API is all that the analysis
+ * tools link against, so a series can be post-processed on another machine long
+ * after the run. Layout (see docs/series.md):
+ *   /h5md                                   H5MD 1.1 version, author, creator
+ *   /particles/grains/position/{step,time,value}   value [frame][N][2], by grain id
+ *   /particles/grains/velocity/{step,time,value}   optional
+ *   /particles/grains/radius                 rest radii [N] (time-independent)
+ *   /particles/grains/box                    dimension 2, boundary none, edges [L, H]
+ *   /observables/<name>/{step,time,value}    per frame scalars or profiles
+ *   /parameters                              attributes (dt, width, kn, …) and scene text
+ * Frames are indexed 0..nframes-1; every frame holds every grain in id order. */
+#ifndef DILATO_SERIES_H
+#define DILATO_SERIES_H
+
+#include <stdint.h>
+#include "dilato/status.h"
+
+/* ---- run parameters stored with the series (what the analysis needs) ---- */
+struct dl_series_params {
+  long n;               /* number of grains                               */
+  double width;         /* container width L [d]                          */
+  double dt;            /* time step                                      */
+  long steps_per_cycle; /* S                                              */
+  double amplitude;     /* ΔT                                             */
+  double kn, kt, mu, eta, gravity, density, diameter, wall_friction;
+  double slice_height;  /* height of one stress/profile slice [d] (1)     */
+  long nslices;         /* number of slices in stress profiles            */
+  const char *scene_text; /* full scene file text (writer: borrowed)      */
+};
+
+/* ---- per-frame observables written by the simulation ---- */
+struct dl_series_obs {
+  long cycle;           /* cycle index of this frame (frames at phase 0: cycles done) */
+  double phase;         /* cycle phase θ in [0,1)                          */
+  double phi;           /* bulk packing fraction (docs/series.md)          */
+  double ke;            /* total kinetic energy                            */
+  double coordination;  /* mean contacts per grain                         */
+  double height;        /* column height H (bulk top) [d]                  */
+  /* stress profile averaged over the cycle that ends at this frame:
+   * arrays [nslices] or NULL when the scene asked for no stress profile   */
+  const double *sxx, *syy, *sxy;
+};
+
+struct dl_series_writer;
+
+/* Create a new series at path (fails if it exists unless overwrite). radius: rest
+ * radii [n] by id. */
+enum dl_status dl_series_create(const char *path, const struct dl_series_params *p,
+                                const double *radius, int with_velocity,
+                                struct dl_series_writer **out, struct dl_error *err);
+
+/* Open an existing series for appending after a resume: frames beyond keep_frames
+ * (written after the checkpoint being resumed) are discarded, so the series has no
+ * gap and no duplicate frame. */
+enum dl_status dl_series_reopen(const char *path, long keep_frames,
+                                struct dl_series_writer **out, struct dl_error *err);
+
+/* Append one frame. pos: [n][2] by grain id; vel: [n][2] or NULL. */
+enum dl_status dl_series_append(struct dl_series_writer *w, long step, double time,
+                                const double *pos, const double *vel,
+                                const struct dl_series_obs *obs, struct dl_error *err);
+
+long dl_series_writer_frames(const struct dl_series_writer *w);
+/* Flush to disk (H5Fflush); called before each checkpoint. */
+enum dl_status dl_series_flush(struct dl_series_writer *w, struct dl_error *err);
+enum dl_status dl_series_close(struct dl_series_writer *w, struct dl_error *err);
+
+/* ---- read-only API ---- */
+struct dl_series;
+
+enum dl_status dl_series_open(const char *path, struct dl_series **out, struct dl_error *err);
+void dl_series_free(struct dl_series *s);
+
+long dl_series_nframes(const struct dl_series *s);
+long dl_series_ngrains(const struct dl_series *s);
+/* Parameters (scene_text points into s, valid until dl_series_free). */
+const struct dl_series_params *dl_series_get_params(const struct dl_series *s);
+/* Rest radii [n] by id (owned by s). */
+const double *dl_series_radii(const struct dl_series *s);
+
+/* Frame index -> step / time. */
+long dl_series_frame_step(const struct dl_series *s, long frame);
+double dl_series_frame_time(const struct dl_series *s, long frame);
+
+/* Read positions of one frame into out [n][2]. */
+enum dl_status dl_series_read_positions(const struct dl_series *s, long frame, double *out,
+                                        struct dl_error *err);
+/* Velocities, if stored (DL_ERR_NOTFOUND otherwise). */
+enum dl_status dl_series_read_velocities(const struct dl_series *s, long frame, double *out,
+                                         struct dl_error *err);
+
+/* Scalar observable ("phi", "ke", "coordination", "height", "cycle", "phase") for all
+ * frames into out [nframes]. */
+enum dl_status dl_series_read_scalar(const struct dl_series *s, const char *name, double *out,
+                                     struct dl_error *err);
+/* Profile observable ("stress_xx", "stress_yy", "stress_xy") of one frame into out
+ * [nslices]; DL_ERR_NOTFOUND when not stored. */
+enum dl_status dl_series_read_profile(const struct dl_series *s, const char *name, long frame,
+                                      double *out, struct dl_error *err);
+
+#endif

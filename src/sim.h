@@ -1,0 +1,106 @@
+/* sim.h — internal layout of struct dl_sim: the complete simulation state.
+ *
+ * Everything the next step reads lives here (DESIGN.md §3 rule 1), so a checkpoint
+ * that saves every field marked STATE below resumes bit-identically. Arrays are SoA
+ * in *memory order* (grains sorted by cell at each neighbour rebuild); `id[k]` maps a
+ * memory slot to the stable grain id, `slot[id]` the reverse. Checkpoints and series
+ * are written in id order; the memory order itself is saved (it fixes the order of
+ * force summation) so that a resumed run sums in exactly the same order.
+ *
+ * Fields marked DERIVED are recomputed from STATE + scene by dl__sim_derive(). */
+#ifndef DILATO_SIM_H
+#define DILATO_SIM_H
+
+#include <stdint.h>
+#include "dilato/dilato.h"
+
+enum dl_stage {
+  DL_STAGE_DEPOSIT = 0, /* raining grains in, with drag                       */
+  DL_STAGE_RELAX = 1,   /* drag off, relaxing before the cycles              */
+  DL_STAGE_CYCLE = 2,   /* thermal cycling                                   */
+  DL_STAGE_DONE = 3     /* all requested cycles done                         */
+};
+
+/* Number of fixed force blocks: the memory range is cut into DL_NBLOCK blocks whatever
+ * the thread count, which fixes the summation order (DESIGN notes: docs/DESIGN-notes.md). */
+#define DL_NBLOCK 16
+
+struct dl_sim;
+typedef void (*dl__force_fn)(struct dl_sim *s, int b0, int b1);
+
+struct dl_sim {
+  struct dl_scene scene; /* owned copy of the validated scene                      */
+
+  /* ---- sizes ---- */
+  long n;        /* grains present now (deposition inserts; <= n_total)       STATE */
+  long n_total;  /* grains of the scene                                          */
+  long cap;      /* allocated slots                                              */
+
+  /* ---- per-grain SoA, memory order ---- */
+  int64_t *id;    /* stable grain id                                          STATE */
+  double *x, *y;  /* position [d]                                             STATE */
+  double *vx, *vy;/* velocity                                                 STATE */
+  double *w;      /* angular velocity                                         STATE */
+  double *fx, *fy;/* last force (Verlet needs it)                             STATE */
+  double *tq;     /* last torque                                              STATE */
+  double *r0;     /* rest radius                                              STATE */
+  double *m;      /* mass ρ π r0² (constant under dilation)                   STATE */
+  double *r;      /* current radius r0 · s(step)                             DERIVED */
+  double *inv_m, *inv_I; /* 1/m, 1/I with I = m r0²/2                        DERIVED */
+  double *zw;     /* wall tangential springs [3n]: floor, left, right (friction)  STATE */
+  double *xref, *yref; /* positions at the last neighbour build               STATE */
+  int64_t *slot;  /* id -> memory slot [n_total] (-1 if not inserted yet)    DERIVED */
+
+  /* ---- Verlet pair list (i < j in memory order), CSR by i ---- */
+  long npair;      /* pairs in the list                                       STATE */
+  long pair_cap;
+  int32_t *pi, *pj;/* pair ends (memory slots)                                STATE */
+  double *zeta;    /* tangential spring per pair, 0 when not in contact (friction) STATE */
+  int32_t *pstart; /* [n+1]: pairs of i are pstart[i]..pstart[i+1]-1        DERIVED */
+  double s_build;  /* dilation factor at the last build                       STATE */
+  long last_build; /* step of the last build                                  STATE */
+  /* cross-block pairs (j in a later block than i): their force on j is applied after
+   * the block pass, in pair order                                            DERIVED */
+  long ncross, cross_cap;
+  int32_t *cross;  /* pair indices                                                  */
+  double *cfx, *cfy, *ctq; /* force / torque on j of each cross pair (scratch)       */
+  long bstart[DL_NBLOCK + 1]; /* block b = memory slots bstart[b]..bstart[b+1]-1 DERIVED */
+
+  /* ---- cell grid (rebuilt from positions; DERIVED scratch) ---- */
+  double cell;     /* cell size                                                   */
+  long ncx, ncy, ncell_cap;
+  int32_t *cell_start, *cell_count, *order; /* counting sort scratch                */
+  void *sort_scratch; long sort_scratch_size;
+
+  /* ---- time and protocol ---- */
+  int64_t step;     /* global step counter; time = step · dt                  STATE */
+  int stage;        /* enum dl_stage                                          STATE */
+  int64_t stage_step; /* step at which the current stage began               STATE */
+  int64_t cycle_step0;/* step at which cycle 0 began (phase θ = (step-cycle_step0) mod S / S) STATE */
+  long inserted;    /* grains inserted so far (deposition)                    STATE */
+  int64_t batch_step; /* step of the last batch insertion                     STATE */
+  double s;         /* dilation factor now                                   DERIVED */
+  double sdot;      /* ds/dt now                                              DERIVED */
+  double rmax0;     /* largest rest radius present                           DERIVED */
+
+  /* ---- random numbers: GSL mt19937, state saved as bytes ---- */
+  void *rng;        /* gsl_rng *                                              STATE */
+
+  /* ---- composition chosen at set-up from scene.effects (DERIVED) ---- */
+  dl__force_fn pair_force;   /* pair kernel variant                                 */
+  double kn2R, etaR2, kt, mu, muw, dt, hdt, g, drag, spin_drag;
+
+  int nthreads;
+  /* diagnostics of the last force pass (not state) */
+  long ncontact;
+  double max_overlap;
+};
+
+/* Recompute every DERIVED field from STATE + scene (after create or checkpoint load). */
+enum dl_status dl__sim_derive(struct dl_sim *s, struct dl_error *err);
+/* Allocate arrays for cap grains and pair_cap pairs (keeps contents). */
+enum dl_status dl__sim_reserve(struct dl_sim *s, long cap, long pair_cap);
+/* Allocate an empty sim for a scene (no grains inserted), used by create and load. */
+enum dl_status dl__sim_alloc(const struct dl_scene *sc, struct dl_sim **out, struct dl_error *err);
+
+#endif

@@ -1,0 +1,27 @@
+# Tests: every area registers its own tests in tests/<area>.cmake (one owner each).
+# Helper: dl_add_c_test(NAME SOURCES... [LIBS ...]) builds tests/NAME and registers it.
+function(dl_add_c_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;ARGS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/restart
+    ${CMAKE_SOURCE_DIR}/tests)
+  if(T_LIBS)
+    target_link_libraries(${name} PRIVATE ${T_LIBS})
+  else()
+    target_link_libraries(${name} PRIVATE dilato)
+  endif()
+  add_test(NAME ${name} COMMAND ${name} ${T_ARGS} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT}
+    ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR};DILATO_BIN=$<TARGET_FILE:dilato_cli>")
+  if(T_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
+  endif()
+endfunction()
+
+file(GLOB DL_TEST_AREAS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(area ${DL_TEST_AREAS})
+  include(${area})
+endforeach()
