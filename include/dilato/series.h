@@ -8,9 +8,14 @@
  *   /particles/grains/velocity/{step,time,value}   optional
  *   /particles/grains/radius                 rest radii [N] (time-independent)
  *   /particles/grains/box                    dimension 2, boundary none, edges [L, H]
+ *                                            (H: bound on every grain top so far)
+ *   /particles/grains/id                     ids [N] = 0..N-1 (for the XDMF sidecar)
  *   /observables/<name>/{step,time,value}    per frame scalars or profiles
+ *   /observables/slice_edges                 [nslices+1] when profiles are stored
  *   /parameters                              attributes (dt, width, kn, …) and scene text
- * Frames are indexed 0..nframes-1; every frame holds every grain in id order. */
+ * Frames are indexed 0..nframes-1; every frame holds every grain in id order.
+ * A sidecar <series>.xdmf (".h5" replaced, else appended) lets ParaView open the
+ * series; it is rewritten at create, reopen, flush and close. */
 #ifndef DILATO_SERIES_H
 #define DILATO_SERIES_H
 
@@ -45,7 +50,7 @@ struct dl_series_obs {
 
 struct dl_series_writer;
 
-/* Create a new series at path (fails if it exists unless overwrite). radius: rest
+/* Create a new series at path; refuses (DL_ERR_IO) if the file exists. radius: rest
  * radii [n] by id. */
 enum dl_status dl_series_create(const char *path, const struct dl_series_params *p,
                                 const double *radius, int with_velocity,
@@ -53,11 +58,15 @@ enum dl_status dl_series_create(const char *path, const struct dl_series_params 
 
 /* Open an existing series for appending after a resume: frames beyond keep_frames
  * (written after the checkpoint being resumed) are discarded, so the series has no
- * gap and no duplicate frame. */
+ * gap and no duplicate frame. Refused (DL_ERR_SERIES) when the file holds fewer than
+ * keep_frames complete frames. */
 enum dl_status dl_series_reopen(const char *path, long keep_frames,
                                 struct dl_series_writer **out, struct dl_error *err);
 
-/* Append one frame. pos: [n][2] by grain id; vel: [n][2] or NULL. */
+/* Append one frame. pos: [n][2] by grain id; vel: [n][2] (required when the series
+ * stores velocities, ignored otherwise). step must exceed the last frame's step. obs is
+ * required; its stress arrays are given at every frame or at none (decided by the
+ * first frame). */
 enum dl_status dl_series_append(struct dl_series_writer *w, long step, double time,
                                 const double *pos, const double *vel,
                                 const struct dl_series_obs *obs, struct dl_error *err);
@@ -80,7 +89,7 @@ const struct dl_series_params *dl_series_get_params(const struct dl_series *s);
 /* Rest radii [n] by id (owned by s). */
 const double *dl_series_radii(const struct dl_series *s);
 
-/* Frame index -> step / time. */
+/* Frame index -> step / time (-1 / NaN when frame is out of range). */
 long dl_series_frame_step(const struct dl_series *s, long frame);
 double dl_series_frame_time(const struct dl_series *s, long frame);
 
@@ -91,8 +100,8 @@ enum dl_status dl_series_read_positions(const struct dl_series *s, long frame, d
 enum dl_status dl_series_read_velocities(const struct dl_series *s, long frame, double *out,
                                          struct dl_error *err);
 
-/* Scalar observable ("phi", "ke", "coordination", "height", "cycle", "phase") for all
- * frames into out [nframes]. */
+/* Scalar observable ("phi", "ke", "coordination", "height", "cycle", "phase", or
+ * "top_bound" written by the series itself) for all frames into out [nframes]. */
 enum dl_status dl_series_read_scalar(const struct dl_series *s, const char *name, double *out,
                                      struct dl_error *err);
 /* Profile observable ("stress_xx", "stress_yy", "stress_xy") of one frame into out

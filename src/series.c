@@ -1,0 +1,1354 @@
+/* series.c — the snapshot series: writer, reader and XDMF sidecar (H5MD 1.1 layout).
+ *
+ * This file owns every HDF5 call of the series. A series is one HDF5 file per run
+ * holding, per frame, the positions (and optionally velocities) of all grains in id
+ * order and a few observables; docs/series.md documents every object. The writer
+ * appends one frame at a time to datasets that grow along an unlimited frame axis
+ * (position/velocity chunked one frame per chunk, shuffle + deflate); a resumed run
+ * reopens the file and cuts every per-frame dataset back to the frames the checkpoint
+ * knew about, so the series has no gap and no duplicate. The reader validates the
+ * layout once at open and then reads frames by index.
+ *
+ * Conventions: every HDF5 id and status is checked; each function has one cleanup
+ * path (`goto fail`); the HDF5 error stack is silenced inside the public functions
+ * (and restored after) and its innermost message is copied into struct dl_error, so
+ * the library never prints. The per-frame elements come from one table (el_defs)
+ * that drives create, append, reopen and read; the stored run parameters come from
+ * another (param_fields) that drives write and read. */
+#include "dilato/series.h"
+
+#include "dilato/dilato.h" /* DILATO_VERSION (macro only, no link dependency) */
+
+#include <hdf5.h>
+
+#include <errno.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* ------------------------------------------------------------------------------------
+ * HDF5 helpers: quiet error stack, error detail, small checked building blocks.
+ * Helpers return a negative value on failure and leave the HDF5 error stack for the
+ * caller, which turns it into a dl_error naming the file and the object.
+ * ---------------------------------------------------------------------------------- */
+
+struct h5quiet {
+  H5E_auto2_t func;
+  void *data;
+};
+
+static void quiet_begin(struct h5quiet *q) {
+  q->func = NULL;
+  q->data = NULL;
+  if (H5Eget_auto2(H5E_DEFAULT, &q->func, &q->data) < 0) q->func = NULL;
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+}
+
+static void quiet_end(const struct h5quiet *q) { H5Eset_auto2(H5E_DEFAULT, q->func, q->data); }
+
+#define DETAIL_MAX 320
+
+static herr_t detail_cb(unsigned n, const H5E_error2_t *e, void *data) {
+  char *buf = data;
+  if (n == 0) {
+    char minor[160] = "";
+    if (H5Eget_msg(e->min_num, NULL, minor, sizeof minor) < 0) minor[0] = '\0';
+    snprintf(buf, DETAIL_MAX, "%s%s%s", e->desc ? e->desc : "", minor[0] ? ": " : "", minor);
+  }
+  return 0;
+}
+
+/* Innermost message of the HDF5 error stack (then clears the stack). */
+static const char *h5_detail(char *buf) {
+  buf[0] = '\0';
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, detail_cb, buf);
+  H5Eclear2(H5E_DEFAULT);
+  if (!buf[0]) snprintf(buf, DETAIL_MAX, "no detail from HDF5");
+  return buf;
+}
+
+/* "file: object: what failed (HDF5 detail)". */
+static enum dl_status h5_fail(struct dl_error *err, const char *file, const char *obj,
+                              const char *what) {
+  char d[DETAIL_MAX];
+  return dl_error_set(err, DL_ERR_HDF5, "%s: %s: %s (HDF5: %s)", file, obj, what, h5_detail(d));
+}
+
+static void close_id(hid_t *id) {
+  if (*id < 0) return;
+  switch (H5Iget_type(*id)) {
+  case H5I_FILE: H5Fclose(*id); break;
+  case H5I_GROUP: H5Gclose(*id); break;
+  case H5I_DATASET: H5Dclose(*id); break;
+  case H5I_DATASPACE: H5Sclose(*id); break;
+  case H5I_DATATYPE: H5Tclose(*id); break;
+  case H5I_ATTR: H5Aclose(*id); break;
+  case H5I_GENPROP_LST: H5Pclose(*id); break;
+  default: break;
+  }
+  *id = H5I_INVALID_HID;
+}
+
+/* Fixed-length, NUL-terminated ASCII string type of size len+1. */
+static hid_t str_type(size_t len) {
+  hid_t t = H5Tcopy(H5T_C_S1);
+  if (t < 0) return t;
+  if (H5Tset_size(t, len + 1) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0 ||
+      H5Tset_cset(t, H5T_CSET_ASCII) < 0) {
+    H5Tclose(t);
+    return H5I_INVALID_HID;
+  }
+  return t;
+}
+
+/* Attribute holding count values (count 0 = scalar). */
+static herr_t attr_write(hid_t obj, const char *name, hid_t ftype, hid_t mtype, hsize_t count,
+                         const void *buf) {
+  herr_t rc = -1;
+  hid_t sp = H5I_INVALID_HID, a = H5I_INVALID_HID;
+  if ((sp = count ? H5Screate_simple(1, &count, NULL) : H5Screate(H5S_SCALAR)) < 0) goto done;
+  if ((a = H5Acreate2(obj, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT)) < 0) goto done;
+  if (H5Awrite(a, mtype, buf) < 0) goto done;
+  rc = 0;
+done:
+  close_id(&a);
+  close_id(&sp);
+  return rc;
+}
+
+/* String attribute (count 0: scalar string; else an array of count strings). */
+static herr_t attr_strings(hid_t obj, const char *name, const char *const *s, size_t count) {
+  herr_t rc = -1;
+  size_t len = 0, nstr = count ? count : 1;
+  char *buf = NULL;
+  hid_t t = H5I_INVALID_HID;
+  for (size_t i = 0; i < nstr; i++)
+    if (strlen(s[i]) > len) len = strlen(s[i]);
+  if (!(buf = calloc(nstr, len + 1))) goto done;
+  for (size_t i = 0; i < nstr; i++) memcpy(buf + i * (len + 1), s[i], strlen(s[i]));
+  if ((t = str_type(len)) < 0) goto done;
+  rc = attr_write(obj, name, t, t, count, buf);
+done:
+  close_id(&t);
+  free(buf);
+  return rc;
+}
+
+/* Read a numeric attribute of exactly count values (count 0: scalar). -2: wrong shape. */
+static herr_t attr_read(hid_t obj, const char *name, hid_t mtype, hsize_t count, void *buf) {
+  herr_t rc = -1;
+  hid_t a = H5I_INVALID_HID, sp = H5I_INVALID_HID;
+  if ((a = H5Aopen(obj, name, H5P_DEFAULT)) < 0) goto done;
+  if ((sp = H5Aget_space(a)) < 0) goto done;
+  hssize_t np = H5Sget_simple_extent_npoints(sp);
+  if (np < 0) goto done;
+  if ((hsize_t)np != (count ? count : 1)) {
+    rc = -2;
+    goto done;
+  }
+  if (H5Aread(a, mtype, buf) < 0) goto done;
+  rc = 0;
+done:
+  close_id(&sp);
+  close_id(&a);
+  return rc;
+}
+
+/* Dataset creation property list: chunked along the frame axis, shuffle + deflate. */
+static hid_t chunked_dcpl(int rank, const hsize_t *chunk) {
+  hid_t p = H5Pcreate(H5P_DATASET_CREATE);
+  if (p < 0) return p;
+  if (H5Pset_chunk(p, rank, chunk) < 0 || H5Pset_shuffle(p) < 0 || H5Pset_deflate(p, 4) < 0) {
+    H5Pclose(p);
+    return H5I_INVALID_HID;
+  }
+  return p;
+}
+
+/* A dataset of rank dims, written whole from buf (contiguous, time-independent). */
+static herr_t write_fixed(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int rank,
+                          const hsize_t *dims, const void *buf) {
+  herr_t rc = -1;
+  hid_t sp = H5I_INVALID_HID, d = H5I_INVALID_HID;
+  if ((sp = rank ? H5Screate_simple(rank, dims, NULL) : H5Screate(H5S_SCALAR)) < 0) goto done;
+  if ((d = H5Dcreate2(loc, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) < 0) goto done;
+  if (H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) goto done;
+  rc = 0;
+done:
+  close_id(&d);
+  close_id(&sp);
+  return rc;
+}
+
+/* Size of a dataset's axis 0 (frames) and, optionally, its full shape. */
+static herr_t dset_shape(hid_t d, int *rank, hsize_t *dims /* [4] */) {
+  hid_t sp = H5Dget_space(d);
+  if (sp < 0) return -1;
+  int r = H5Sget_simple_extent_ndims(sp);
+  herr_t rc = -1;
+  if (r < 0 || r > 4) goto done;
+  if (r > 0 && H5Sget_simple_extent_dims(sp, dims, NULL) < 0) goto done;
+  *rank = r;
+  rc = 0;
+done:
+  H5Sclose(sp);
+  return rc;
+}
+
+/* Write row f (shape rowdims, rank rrank) of a dataset growing along axis 0. */
+static herr_t append_row(hid_t d, hid_t mtype, int rrank, const hsize_t *rowdims, hsize_t f,
+                         const void *buf) {
+  herr_t rc = -1;
+  hid_t fs = H5I_INVALID_HID, ms = H5I_INVALID_HID;
+  hsize_t ext[4], start[4] = {0}, count[4];
+  ext[0] = f + 1;
+  count[0] = 1;
+  start[0] = f;
+  for (int k = 0; k < rrank; k++) ext[k + 1] = count[k + 1] = rowdims[k];
+  if (H5Dset_extent(d, ext) < 0) goto done;
+  if ((fs = H5Dget_space(d)) < 0) goto done;
+  if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0) goto done;
+  if ((ms = H5Screate_simple(rrank + 1, count, NULL)) < 0) goto done;
+  if (H5Dwrite(d, mtype, ms, fs, H5P_DEFAULT, buf) < 0) goto done;
+  rc = 0;
+done:
+  close_id(&ms);
+  close_id(&fs);
+  return rc;
+}
+
+/* Read rows f0 .. f0+nf-1 of a dataset (row shape rowdims). */
+static herr_t read_rows(hid_t d, hid_t mtype, int rrank, const hsize_t *rowdims, hsize_t f0,
+                        hsize_t nf, void *buf) {
+  herr_t rc = -1;
+  hid_t fs = H5I_INVALID_HID, ms = H5I_INVALID_HID;
+  hsize_t start[4] = {0}, count[4];
+  start[0] = f0;
+  count[0] = nf;
+  for (int k = 0; k < rrank; k++) count[k + 1] = rowdims[k];
+  if (nf == 0) return 0;
+  if ((fs = H5Dget_space(d)) < 0) goto done;
+  if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0) goto done;
+  if ((ms = H5Screate_simple(rrank + 1, count, NULL)) < 0) goto done;
+  if (H5Dread(d, mtype, ms, fs, H5P_DEFAULT, buf) < 0) goto done;
+  rc = 0;
+done:
+  close_id(&ms);
+  close_id(&fs);
+  return rc;
+}
+
+/* 1: every component of the absolute path p exists; 0: one is missing (its prefix
+ * copied to missing); <0: error. */
+static htri_t path_exists(hid_t file, const char *p, char *missing, size_t cap) {
+  char buf[256];
+  size_t len = strlen(p);
+  if (len >= sizeof buf) return -1;
+  for (size_t i = 1; i <= len; i++) {
+    if (p[i] != '/' && p[i] != '\0') continue;
+    memcpy(buf, p, i);
+    buf[i] = '\0';
+    htri_t r = H5Lexists(file, buf, H5P_DEFAULT);
+    if (r <= 0) {
+      if (r == 0 && missing) snprintf(missing, cap, "%s", buf);
+      return r;
+    }
+  }
+  return 1;
+}
+
+/* ------------------------------------------------------------------------------------
+ * The tables: per-frame elements and stored parameters.
+ * ---------------------------------------------------------------------------------- */
+
+enum el_kind { K_VEC, K_SCALAR_D, K_SCALAR_I, K_PROFILE };
+
+enum {
+  EL_POS,
+  EL_VEL,
+  EL_PHI,
+  EL_KE,
+  EL_COORD,
+  EL_HEIGHT,
+  EL_CYCLE,
+  EL_PHASE,
+  EL_TOP,
+  EL_SXX,
+  EL_SYY,
+  EL_SXY,
+  EL_COUNT
+};
+
+struct el_def {
+  const char *path;  /* H5MD element group                                  */
+  const char *name;  /* name in the read API ("phi", "stress_xx", …)        */
+  enum el_kind kind;
+};
+
+static const struct el_def el_defs[EL_COUNT] = {
+    [EL_POS] = {"/particles/grains/position", "position", K_VEC},
+    [EL_VEL] = {"/particles/grains/velocity", "velocity", K_VEC},
+    [EL_PHI] = {"/observables/phi", "phi", K_SCALAR_D},
+    [EL_KE] = {"/observables/ke", "ke", K_SCALAR_D},
+    [EL_COORD] = {"/observables/coordination", "coordination", K_SCALAR_D},
+    [EL_HEIGHT] = {"/observables/height", "height", K_SCALAR_D},
+    [EL_CYCLE] = {"/observables/cycle", "cycle", K_SCALAR_I},
+    [EL_PHASE] = {"/observables/phase", "phase", K_SCALAR_D},
+    [EL_TOP] = {"/observables/top_bound", "top_bound", K_SCALAR_D},
+    [EL_SXX] = {"/observables/stress_xx", "stress_xx", K_PROFILE},
+    [EL_SYY] = {"/observables/stress_yy", "stress_yy", K_PROFILE},
+    [EL_SXY] = {"/observables/stress_xy", "stress_xy", K_PROFILE},
+};
+
+/* Scalars readable through dl_series_read_scalar (a subset of the table). */
+static int is_scalar_el(int e) { return e >= EL_PHI && e <= EL_TOP; }
+static int is_profile_el(int e) { return e >= EL_SXX && e <= EL_SXY; }
+
+/* Row shape of an element's value dataset (rank returned). */
+static int el_row(int e, long n, long nslices, hsize_t *row) {
+  switch (el_defs[e].kind) {
+  case K_VEC: row[0] = (hsize_t)n; row[1] = 2; return 2;
+  case K_PROFILE: row[0] = (hsize_t)nslices; return 1;
+  default: return 0;
+  }
+}
+
+static hid_t el_ftype(int e) {
+  return el_defs[e].kind == K_SCALAR_I ? H5T_STD_I64LE : H5T_IEEE_F64LE;
+}
+static hid_t el_mtype(int e) {
+  return el_defs[e].kind == K_SCALAR_I ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
+}
+
+/* Frames per chunk: position/velocity one frame per chunk; small rows batched so a
+ * chunk is about 64 KiB (at most 1024 frames) instead of a few bytes. */
+static hsize_t el_chunk_frames(int e, long nslices) {
+  if (el_defs[e].kind == K_VEC) return 1;
+  if (el_defs[e].kind == K_PROFILE) {
+    hsize_t f = 65536 / ((hsize_t)(nslices > 0 ? nslices : 1) * 8);
+    return f < 1 ? 1 : f > 1024 ? 1024 : f;
+  }
+  return 1024;
+}
+
+/* Open handles of one element (-1 when absent). */
+struct el_ids {
+  hid_t step, time, value;
+};
+
+#define PF_L(f) {#f, 1, offsetof(struct dl_series_params, f)}
+#define PF_D(f) {#f, 0, offsetof(struct dl_series_params, f)}
+static const struct param_field {
+  const char *name;
+  int is_long;
+  size_t off;
+} param_fields[] = {
+    PF_L(n),        PF_D(width),   PF_D(dt),      PF_L(steps_per_cycle), PF_D(amplitude),
+    PF_D(kn),       PF_D(kt),      PF_D(mu),      PF_D(eta),             PF_D(gravity),
+    PF_D(density),  PF_D(diameter), PF_D(wall_friction), PF_D(slice_height), PF_L(nslices),
+};
+#define NPARAM (sizeof param_fields / sizeof param_fields[0])
+
+/* ------------------------------------------------------------------------------------
+ * Shared: open + validate a series file.
+ * ---------------------------------------------------------------------------------- */
+
+/* Objects every series has; the first missing one is named in the error. */
+static const char *const required_objects[] = {
+    "/h5md",
+    "/h5md/creator",
+    "/particles/grains/position/step",
+    "/particles/grains/position/time",
+    "/particles/grains/position/value",
+    "/particles/grains/radius",
+    "/particles/grains/box/edges",
+    "/parameters",
+    "/parameters/scene",
+};
+
+static enum dl_status open_series_file(const char *path, unsigned flags, hid_t *out,
+                                       struct dl_error *err) {
+  struct stat sb;
+  *out = H5I_INVALID_HID;
+  if (stat(path, &sb) != 0)
+    return dl_error_set(err, DL_ERR_IO, "%s: cannot open snapshot series: %s", path,
+                        strerror(errno));
+  if (!S_ISREG(sb.st_mode))
+    return dl_error_set(err, DL_ERR_IO, "%s: cannot open snapshot series: not a regular file",
+                        path);
+  htri_t is = H5Fis_hdf5(path);
+  if (is == 0)
+    return dl_error_set(err, DL_ERR_SERIES,
+                        "%s: not an HDF5 file (no HDF5 signature), so not a snapshot series",
+                        path);
+  if (is < 0) return h5_fail(err, path, "file", "cannot check the HDF5 signature");
+  hid_t f = H5Fopen(path, flags, H5P_DEFAULT);
+  if (f < 0)
+    return h5_fail(err, path, "file",
+                   flags == H5F_ACC_RDWR ? "cannot open for appending" : "cannot open");
+  hid_t g = H5I_INVALID_HID;
+  enum dl_status st = DL_OK;
+  for (size_t i = 0; i < sizeof required_objects / sizeof required_objects[0]; i++) {
+    char missing[256] = "";
+    htri_t r = path_exists(f, required_objects[i], missing, sizeof missing);
+    if (r < 0) {
+      st = h5_fail(err, path, required_objects[i], "cannot check for object");
+      goto fail;
+    }
+    if (r == 0) {
+      st = dl_error_set(err, DL_ERR_SERIES,
+                        "%s: not a dilato snapshot series (H5MD 1.1): missing %s", path, missing);
+      goto fail;
+    }
+  }
+  int version[2];
+  if ((g = H5Gopen2(f, "/h5md", H5P_DEFAULT)) < 0) {
+    st = h5_fail(err, path, "/h5md", "cannot open group");
+    goto fail;
+  }
+  herr_t rc = attr_read(g, "version", H5T_NATIVE_INT, 2, version);
+  if (rc < 0 || version[0] != 1) {
+    if (rc == -1) H5Eclear2(H5E_DEFAULT);
+    st = dl_error_set(err, DL_ERR_SERIES,
+                      "%s: /h5md: attribute version is missing or not H5MD 1.x (expected [1,1])",
+                      path);
+    goto fail;
+  }
+  close_id(&g);
+  *out = f;
+  return DL_OK;
+fail:
+  close_id(&g);
+  H5Fclose(f);
+  return st;
+}
+
+/* Read the /parameters attributes into p (scene_text not touched). */
+static enum dl_status read_params(hid_t file, const char *path, struct dl_series_params *p,
+                                  struct dl_error *err) {
+  hid_t g = H5Gopen2(file, "/parameters", H5P_DEFAULT);
+  enum dl_status st = DL_OK;
+  if (g < 0) return h5_fail(err, path, "/parameters", "cannot open group");
+  for (size_t i = 0; i < NPARAM; i++) {
+    const struct param_field *pf = &param_fields[i];
+    herr_t rc;
+    if (pf->is_long) {
+      int64_t v;
+      rc = attr_read(g, pf->name, H5T_NATIVE_INT64, 0, &v);
+      if (rc == 0) *(long *)((char *)p + pf->off) = (long)v;
+    } else {
+      rc = attr_read(g, pf->name, H5T_NATIVE_DOUBLE, 0, (char *)p + pf->off);
+    }
+    if (rc < 0) {
+      char d[DETAIL_MAX];
+      st = dl_error_set(err, DL_ERR_SERIES, "%s: /parameters: attribute %s missing or unreadable (%s)",
+                        path, pf->name, rc == -2 ? "not a scalar" : h5_detail(d));
+      goto fail;
+    }
+  }
+fail:
+  H5Gclose(g);
+  return st;
+}
+
+/* Read a fixed-length string dataset (malloc'd, NUL-terminated). */
+static enum dl_status read_string_dataset(hid_t file, const char *path, const char *name,
+                                          char **out, struct dl_error *err) {
+  enum dl_status st = DL_OK;
+  hid_t d = H5I_INVALID_HID, t = H5I_INVALID_HID, mt = H5I_INVALID_HID;
+  char *buf = NULL;
+  *out = NULL;
+  if ((d = H5Dopen2(file, name, H5P_DEFAULT)) < 0) {
+    st = h5_fail(err, path, name, "cannot open dataset");
+    goto fail;
+  }
+  if ((t = H5Dget_type(d)) < 0) {
+    st = h5_fail(err, path, name, "cannot get type");
+    goto fail;
+  }
+  if (H5Tget_class(t) != H5T_STRING || H5Tis_variable_str(t) != 0) {
+    st = dl_error_set(err, DL_ERR_SERIES, "%s: %s: not a fixed-length string", path, name);
+    goto fail;
+  }
+  size_t sz = H5Tget_size(t);
+  if (sz == 0 || !(buf = calloc(sz + 1, 1))) {
+    st = dl_error_set(err, DL_ERR_NOMEM, "%s: %s: cannot allocate %zu bytes", path, name, sz + 1);
+    goto fail;
+  }
+  if ((mt = str_type(sz - 1)) < 0 || H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) {
+    st = h5_fail(err, path, name, "cannot read");
+    goto fail;
+  }
+  *out = buf;
+  buf = NULL;
+fail:
+  free(buf);
+  close_id(&mt);
+  close_id(&t);
+  close_id(&d);
+  return st;
+}
+
+/* Open the step/time/value datasets of an element and report its frame count (the
+ * smallest of the three). present: 0 if the element group does not exist. */
+static enum dl_status open_element(hid_t file, const char *path, int e, long n, long nslices,
+                                   struct el_ids *ids, int *present, long *frames,
+                                   struct dl_error *err) {
+  char name[300];
+  enum dl_status st = DL_ERR_SERIES;
+  const char *sub[3] = {"step", "time", "value"};
+  hid_t *slot[3] = {&ids->step, &ids->time, &ids->value};
+  ids->step = ids->time = ids->value = H5I_INVALID_HID;
+  *present = 0;
+  *frames = 0;
+  htri_t r = path_exists(file, el_defs[e].path, NULL, 0);
+  if (r < 0) return h5_fail(err, path, el_defs[e].path, "cannot check for group");
+  if (r == 0) return DL_OK;
+  long fmin = -1;
+  for (int k = 0; k < 3; k++) {
+    snprintf(name, sizeof name, "%s/%s", el_defs[e].path, sub[k]);
+    if ((*slot[k] = H5Dopen2(file, name, H5P_DEFAULT)) < 0) {
+      char d[DETAIL_MAX];
+      st = dl_error_set(err, DL_ERR_SERIES, "%s: %s: missing or unreadable dataset (%s)", path, name,
+                   h5_detail(d));
+      goto fail;
+    }
+    int rank;
+    hsize_t dims[4], row[2];
+    int rrank = k == 2 ? el_row(e, n, nslices, row) : 0;
+    if (dset_shape(*slot[k], &rank, dims) < 0) {
+      st = h5_fail(err, path, name, "cannot read the shape");
+      goto fail;
+    }
+    int ok = rank == rrank + 1;
+    for (int j = 0; ok && j < rrank; j++) ok = dims[j + 1] == row[j];
+    if (!ok) {
+      st = dl_error_set(err, DL_ERR_SERIES, "%s: %s: wrong shape (rank %d; expected [frames]%s)", path,
+                   name, rank,
+                   rrank == 2 ? "[N][2]" : rrank == 1 ? "[nslices]" : "");
+      goto fail;
+    }
+    if (fmin < 0 || (long)dims[0] < fmin) fmin = (long)dims[0];
+  }
+  *present = 1;
+  *frames = fmin;
+  return DL_OK;
+fail:
+  for (int k = 0; k < 3; k++) close_id(slot[k]);
+  return st;
+}
+
+static void close_element(struct el_ids *ids) {
+  close_id(&ids->step);
+  close_id(&ids->time);
+  close_id(&ids->value);
+}
+
+/* Rest radii [n]; checks the shape. */
+static enum dl_status read_radii(hid_t file, const char *path, long n, double **out,
+                                 struct dl_error *err) {
+  enum dl_status st = DL_OK;
+  hid_t d = H5I_INVALID_HID;
+  double *r = NULL;
+  int rank;
+  hsize_t dims[4];
+  *out = NULL;
+  if ((d = H5Dopen2(file, "/particles/grains/radius", H5P_DEFAULT)) < 0 ||
+      dset_shape(d, &rank, dims) < 0) {
+    st = h5_fail(err, path, "/particles/grains/radius", "cannot open");
+    goto fail;
+  }
+  if (rank != 1 || (long)dims[0] != n) {
+    st = dl_error_set(err, DL_ERR_SERIES,
+                      "%s: /particles/grains/radius: shape does not match /parameters n = %ld", path,
+                      n);
+    goto fail;
+  }
+  if (!(r = malloc(sizeof *r * (size_t)n))) {
+    st = dl_error_set(err, DL_ERR_NOMEM, "%s: radii of %ld grains", path, n);
+    goto fail;
+  }
+  if (H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, r) < 0) {
+    st = h5_fail(err, path, "/particles/grains/radius", "cannot read");
+    goto fail;
+  }
+  *out = r;
+  r = NULL;
+fail:
+  free(r);
+  close_id(&d);
+  return st;
+}
+
+/* ------------------------------------------------------------------------------------
+ * Writer.
+ * ---------------------------------------------------------------------------------- */
+
+struct dl_series_writer {
+  char *path;             /* the .h5 file                                        */
+  char *xdmf;             /* sidecar path                                        */
+  hid_t file, edges;      /* open file; /particles/grains/box/edges              */
+  long n, nslices;        /* grains; slices of the stress profiles               */
+  long frames, cap;       /* frames written; capacity of times                   */
+  double width, amplitude, slice_height;
+  double top;             /* running max of top_bound (box edges[1])             */
+  int64_t last_step;      /* step of the last frame                              */
+  int with_velocity;
+  int stress;             /* -1 not decided yet (no frame), 0 off, 1 on          */
+  int broken;             /* a failed append left datasets of unequal length     */
+  double *radius;         /* rest radii [n]                                      */
+  double *times;          /* time of every frame (for the XDMF sidecar)          */
+  struct el_ids el[EL_COUNT];
+};
+
+static char *dup_str(const char *s) {
+  size_t n = strlen(s) + 1;
+  char *d = malloc(n);
+  if (d) memcpy(d, s, n);
+  return d;
+}
+
+/* "<path minus .h5/.hdf5>.xdmf" */
+static char *xdmf_path_of(const char *path) {
+  size_t len = strlen(path), cut = len;
+  if (len > 3 && strcmp(path + len - 3, ".h5") == 0) cut = len - 3;
+  else if (len > 5 && strcmp(path + len - 5, ".hdf5") == 0) cut = len - 5;
+  char *x = malloc(cut + 6);
+  if (!x) return NULL;
+  memcpy(x, path, cut);
+  memcpy(x + cut, ".xdmf", 6);
+  return x;
+}
+
+static void writer_free(struct dl_series_writer *w) {
+  if (!w) return;
+  for (int e = 0; e < EL_COUNT; e++) close_element(&w->el[e]);
+  close_id(&w->edges);
+  close_id(&w->file);
+  free(w->path);
+  free(w->xdmf);
+  free(w->radius);
+  free(w->times);
+  free(w);
+}
+
+static struct dl_series_writer *writer_new(const char *path) {
+  struct dl_series_writer *w = calloc(1, sizeof *w);
+  if (!w) return NULL;
+  w->file = w->edges = H5I_INVALID_HID;
+  for (int e = 0; e < EL_COUNT; e++)
+    w->el[e].step = w->el[e].time = w->el[e].value = H5I_INVALID_HID;
+  w->path = dup_str(path);
+  w->xdmf = xdmf_path_of(path);
+  if (!w->path || !w->xdmf) {
+    writer_free(w);
+    return NULL;
+  }
+  return w;
+}
+
+static void xml_escaped(FILE *f, const char *s) {
+  for (; *s; s++) {
+    switch (*s) {
+    case '&': fputs("&amp;", f); break;
+    case '<': fputs("&lt;", f); break;
+    case '>': fputs("&gt;", f); break;
+    case '"': fputs("&quot;", f); break;
+    case '\'': fputs("&apos;", f); break;
+    default: fputc(*s, f);
+    }
+  }
+}
+
+/* Rewrite the whole XDMF sidecar (tmp file + rename, so a reader never sees half). */
+static enum dl_status write_xdmf(const struct dl_series_writer *w, struct dl_error *err) {
+  size_t len = strlen(w->xdmf);
+  char *tmp = malloc(len + 5);
+  if (!tmp) return dl_error_set(err, DL_ERR_NOMEM, "%s: XDMF sidecar path", w->xdmf);
+  memcpy(tmp, w->xdmf, len);
+  memcpy(tmp + len, ".tmp", 5);
+  const char *base = strrchr(w->path, '/');
+  base = base ? base + 1 : w->path;
+  FILE *f = fopen(tmp, "w");
+  if (!f) {
+    enum dl_status st = dl_error_set(err, DL_ERR_IO, "%s: cannot write XDMF sidecar: %s", tmp,
+                                     strerror(errno));
+    free(tmp);
+    return st;
+  }
+  long n = w->n, nf = w->frames;
+  fputs("<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+        "<!-- Written by dilato next to the snapshot series; rewritten at each flush. -->\n"
+        "<Xdmf Version=\"3.0\">\n <Domain>\n"
+        "  <Grid Name=\"grains\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
+        f);
+  for (long k = 0; k < nf; k++) {
+    fprintf(f, "   <Grid Name=\"frame_%ld\" GridType=\"Uniform\">\n", k);
+    fprintf(f, "    <Time Value=\"%.17g\"/>\n", w->times[k]);
+    fprintf(f, "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%ld\" "
+               "NodesPerElement=\"1\"/>\n", n);
+    fprintf(f, "    <Geometry GeometryType=\"XY\">\n"
+               "     <DataItem ItemType=\"HyperSlab\" Dimensions=\"1 %ld 2\" Type=\"HyperSlab\">\n"
+               "      <DataItem Dimensions=\"3 3\" NumberType=\"Int\" Format=\"XML\">%ld 0 0 1 1 1 "
+               "1 %ld 2</DataItem>\n"
+               "      <DataItem Dimensions=\"%ld %ld 2\" NumberType=\"Float\" Precision=\"8\" "
+               "Format=\"HDF\">", n, k, n, nf, n);
+    xml_escaped(f, base);
+    fputs(":/particles/grains/position/value</DataItem>\n     </DataItem>\n    </Geometry>\n", f);
+    fprintf(f, "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+               "     <DataItem Dimensions=\"%ld\" NumberType=\"Float\" Precision=\"8\" "
+               "Format=\"HDF\">", n);
+    xml_escaped(f, base);
+    fputs(":/particles/grains/radius</DataItem>\n    </Attribute>\n", f);
+    fprintf(f, "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+               "     <DataItem Dimensions=\"%ld\" NumberType=\"Int\" Precision=\"8\" "
+               "Format=\"HDF\">", n);
+    xml_escaped(f, base);
+    fputs(":/particles/grains/id</DataItem>\n    </Attribute>\n   </Grid>\n", f);
+  }
+  fputs("  </Grid>\n </Domain>\n</Xdmf>\n", f);
+  int bad = ferror(f) || fflush(f) != 0 || fsync(fileno(f)) != 0;
+  int e1 = errno;
+  if (fclose(f) != 0 && !bad) {
+    bad = 1;
+    e1 = errno;
+  }
+  if (!bad && rename(tmp, w->xdmf) != 0) {
+    bad = 1;
+    e1 = errno;
+  }
+  enum dl_status st = DL_OK;
+  if (bad) {
+    st = dl_error_set(err, DL_ERR_IO, "%s: cannot write XDMF sidecar: %s", w->xdmf, strerror(e1));
+    remove(tmp);
+  }
+  free(tmp);
+  return st;
+}
+
+/* Create the group and the three empty, extendible datasets of element e. */
+static enum dl_status create_element(struct dl_series_writer *w, int e, struct dl_error *err) {
+  enum dl_status st = DL_OK;
+  const char *path = w->path;
+  hid_t g = H5I_INVALID_HID, lcpl = H5I_INVALID_HID, sp = H5I_INVALID_HID, dcpl = H5I_INVALID_HID;
+  char name[300];
+  if ((lcpl = H5Pcreate(H5P_LINK_CREATE)) < 0 || H5Pset_create_intermediate_group(lcpl, 1) < 0 ||
+      (g = H5Gcreate2(w->file, el_defs[e].path, lcpl, H5P_DEFAULT, H5P_DEFAULT)) < 0) {
+    st = h5_fail(err, path, el_defs[e].path, "cannot create group");
+    goto fail;
+  }
+  for (int k = 0; k < 3; k++) {
+    hsize_t dims[3] = {0, 0, 0}, maxd[3], chunk[3], row[2];
+    int rrank = k == 2 ? el_row(e, w->n, w->nslices, row) : 0;
+    maxd[0] = H5S_UNLIMITED;
+    chunk[0] = k == 2 ? el_chunk_frames(e, w->nslices) : 1024;
+    for (int j = 0; j < rrank; j++) dims[j + 1] = maxd[j + 1] = chunk[j + 1] = row[j];
+    hid_t ftype = k == 0 ? H5T_STD_I64LE : k == 1 ? H5T_IEEE_F64LE : el_ftype(e);
+    snprintf(name, sizeof name, "%s/%s", el_defs[e].path, k == 0 ? "step" : k == 1 ? "time" : "value");
+    hid_t *slot = k == 0 ? &w->el[e].step : k == 1 ? &w->el[e].time : &w->el[e].value;
+    if ((sp = H5Screate_simple(rrank + 1, dims, maxd)) < 0 ||
+        (dcpl = chunked_dcpl(rrank + 1, chunk)) < 0 ||
+        (*slot = H5Dcreate2(w->file, name, ftype, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT)) < 0) {
+      st = h5_fail(err, path, name, "cannot create dataset");
+      goto fail;
+    }
+    close_id(&sp);
+    close_id(&dcpl);
+  }
+fail:
+  close_id(&dcpl);
+  close_id(&sp);
+  close_id(&g);
+  close_id(&lcpl);
+  return st;
+}
+
+/* /observables/slice_edges [nslices+1] = k · slice_height. */
+static enum dl_status write_slice_edges(struct dl_series_writer *w, struct dl_error *err) {
+  double *edges = malloc(sizeof *edges * (size_t)(w->nslices + 1));
+  if (!edges) return dl_error_set(err, DL_ERR_NOMEM, "%s: slice edges", w->path);
+  for (long k = 0; k <= w->nslices; k++) edges[k] = (double)k * w->slice_height;
+  hsize_t dims = (hsize_t)(w->nslices + 1);
+  enum dl_status st = DL_OK;
+  if (write_fixed(w->file, "/observables/slice_edges", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dims,
+                  edges) < 0)
+    st = h5_fail(err, w->path, "/observables/slice_edges", "cannot write");
+  free(edges);
+  return st;
+}
+
+/* Box edges [L, top bound]. */
+static enum dl_status write_edges(struct dl_series_writer *w, struct dl_error *err) {
+  double e[2] = {w->width, w->top};
+  if (H5Dwrite(w->edges, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, e) < 0)
+    return h5_fail(err, w->path, "/particles/grains/box/edges", "cannot write");
+  return DL_OK;
+}
+
+/* The time-independent part of a new file: /h5md, box, radius, id, /parameters. */
+static enum dl_status write_header(struct dl_series_writer *w, const struct dl_series_params *p,
+                                   const double *radius, struct dl_error *err) {
+  enum dl_status st = DL_OK;
+  const char *path = w->path, *obj = "/h5md";
+  hid_t g = H5I_INVALID_HID, g2 = H5I_INVALID_HID, lcpl = H5I_INVALID_HID, sp = H5I_INVALID_HID;
+  int64_t *ids = NULL;
+  int version[2] = {1, 1}, dim = 2;
+  const char *author = getenv("USER");
+  if (!author || !*author) author = "unknown";
+  const char *creator_name = "dilato", *creator_version = DILATO_VERSION;
+  const char *boundary[2] = {"none", "none"};
+#define CHK(expr, o)                                       \
+  do {                                                     \
+    obj = (o);                                             \
+    if ((expr) < 0) {                                      \
+      st = h5_fail(err, path, obj, "cannot write");        \
+      goto fail;                                           \
+    }                                                      \
+  } while (0)
+  CHK(g = H5Gcreate2(w->file, "/h5md", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "/h5md");
+  CHK(attr_write(g, "version", H5T_STD_I32LE, H5T_NATIVE_INT, 2, version), "/h5md version");
+  CHK(g2 = H5Gcreate2(g, "author", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "/h5md/author");
+  CHK(attr_strings(g2, "name", &author, 0), "/h5md/author name");
+  close_id(&g2);
+  CHK(g2 = H5Gcreate2(g, "creator", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "/h5md/creator");
+  CHK(attr_strings(g2, "name", &creator_name, 0), "/h5md/creator name");
+  CHK(attr_strings(g2, "version", &creator_version, 0), "/h5md/creator version");
+  close_id(&g2);
+  close_id(&g);
+
+  CHK(lcpl = H5Pcreate(H5P_LINK_CREATE), "link property list");
+  CHK(H5Pset_create_intermediate_group(lcpl, 1), "link property list");
+  CHK(g = H5Gcreate2(w->file, "/particles/grains/box", lcpl, H5P_DEFAULT, H5P_DEFAULT),
+      "/particles/grains/box");
+  CHK(attr_write(g, "dimension", H5T_STD_I32LE, H5T_NATIVE_INT, 0, &dim),
+      "/particles/grains/box dimension");
+  CHK(attr_strings(g, "boundary", boundary, 2), "/particles/grains/box boundary");
+  hsize_t two = 2;
+  CHK(sp = H5Screate_simple(1, &two, NULL), "/particles/grains/box/edges");
+  CHK(w->edges = H5Dcreate2(g, "edges", H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+      "/particles/grains/box/edges");
+  close_id(&sp);
+  close_id(&g);
+  if ((st = write_edges(w, err)) != DL_OK) goto fail;
+
+  hsize_t n = (hsize_t)p->n;
+  CHK(write_fixed(w->file, "/particles/grains/radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &n,
+                  radius), "/particles/grains/radius");
+  if (!(ids = malloc(sizeof *ids * (size_t)p->n))) {
+    st = dl_error_set(err, DL_ERR_NOMEM, "%s: grain ids", path);
+    goto fail;
+  }
+  for (long i = 0; i < p->n; i++) ids[i] = i;
+  CHK(write_fixed(w->file, "/particles/grains/id", H5T_STD_I64LE, H5T_NATIVE_INT64, 1, &n, ids),
+      "/particles/grains/id");
+
+  CHK(g = H5Gcreate2(w->file, "/parameters", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "/parameters");
+  for (size_t i = 0; i < NPARAM; i++) {
+    const struct param_field *pf = &param_fields[i];
+    char o[80];
+    snprintf(o, sizeof o, "/parameters %s", pf->name);
+    if (pf->is_long) {
+      int64_t v = *(const long *)((const char *)p + pf->off);
+      CHK(attr_write(g, pf->name, H5T_STD_I64LE, H5T_NATIVE_INT64, 0, &v), o);
+    } else {
+      CHK(attr_write(g, pf->name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 0,
+                     (const char *)p + pf->off), o);
+    }
+  }
+  const char *scene = p->scene_text ? p->scene_text : "";
+  hid_t st_type = H5I_INVALID_HID;
+  CHK(st_type = str_type(strlen(scene)), "/parameters/scene");
+  herr_t rc = write_fixed(g, "scene", st_type, st_type, 0, NULL, scene);
+  close_id(&st_type);
+  CHK(rc, "/parameters/scene");
+  close_id(&g);
+#undef CHK
+fail:
+  free(ids);
+  close_id(&sp);
+  close_id(&g2);
+  close_id(&g);
+  close_id(&lcpl);
+  return st;
+}
+
+enum dl_status dl_series_create(const char *path, const struct dl_series_params *p,
+                                const double *radius, int with_velocity,
+                                struct dl_series_writer **out, struct dl_error *err) {
+  if (out) *out = NULL;
+  if (!path || !p || !radius || !out)
+    return dl_error_set(err, DL_ERR_ARG, "dl_series_create: path, params, radius and out must "
+                                         "not be NULL");
+  if (p->n < 1)
+    return dl_error_set(err, DL_ERR_ARG, "%s: cannot create series: n = %ld grains (must be >= 1)",
+                        path, p->n);
+  if (p->nslices < 0)
+    return dl_error_set(err, DL_ERR_ARG, "%s: cannot create series: nslices = %ld (must be >= 0)",
+                        path, p->nslices);
+  struct stat sb;
+  if (stat(path, &sb) == 0)
+    return dl_error_set(err, DL_ERR_IO,
+                        "%s: snapshot series already exists; refusing to overwrite it (resume "
+                        "appends with dl_series_reopen, or remove the file)", path);
+  struct h5quiet q;
+  quiet_begin(&q);
+  enum dl_status st = DL_OK;
+  struct dl_series_writer *w = writer_new(path);
+  if (!w) {
+    st = dl_error_set(err, DL_ERR_NOMEM, "%s: series writer", path);
+    goto fail;
+  }
+  w->n = p->n;
+  w->nslices = p->nslices;
+  w->width = p->width;
+  w->amplitude = p->amplitude;
+  w->slice_height = p->slice_height;
+  w->with_velocity = with_velocity != 0;
+  w->stress = -1;
+  if (!(w->radius = malloc(sizeof *w->radius * (size_t)p->n))) {
+    st = dl_error_set(err, DL_ERR_NOMEM, "%s: radii", path);
+    goto fail;
+  }
+  memcpy(w->radius, radius, sizeof *w->radius * (size_t)p->n);
+  /* H5F_ACC_EXCL also refuses a file created between the stat() and here. */
+  if ((w->file = H5Fcreate(path, H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT)) < 0) {
+    st = h5_fail(err, path, "file", "cannot create snapshot series");
+    goto fail;
+  }
+  if ((st = write_header(w, p, radius, err)) != DL_OK) goto fail;
+  for (int e = 0; e < EL_COUNT; e++) {
+    if (is_profile_el(e) || (e == EL_VEL && !w->with_velocity)) continue;
+    if ((st = create_element(w, e, err)) != DL_OK) goto fail;
+  }
+  if (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0) {
+    st = h5_fail(err, path, "file", "cannot flush");
+    goto fail;
+  }
+  if ((st = write_xdmf(w, err)) != DL_OK) goto fail;
+  quiet_end(&q);
+  *out = w;
+  return DL_OK;
+fail:
+  writer_free(w);
+  quiet_end(&q);
+  return st;
+}
+
+enum dl_status dl_series_reopen(const char *path, long keep_frames, struct dl_series_writer **out,
+                                struct dl_error *err) {
+  if (out) *out = NULL;
+  if (!path || !out)
+    return dl_error_set(err, DL_ERR_ARG, "dl_series_reopen: path and out must not be NULL");
+  if (keep_frames < 0)
+    return dl_error_set(err, DL_ERR_ARG, "%s: keep_frames = %ld (must be >= 0)", path,
+                        keep_frames);
+  struct h5quiet q;
+  quiet_begin(&q);
+  enum dl_status st = DL_OK;
+  struct dl_series_params p;
+  struct dl_series_writer *w = writer_new(path);
+  double *tops = NULL;
+  int64_t last = 0;
+  memset(&p, 0, sizeof p);
+  if (!w) {
+    st = dl_error_set(err, DL_ERR_NOMEM, "%s: series writer", path);
+    goto fail;
+  }
+  if ((st = open_series_file(path, H5F_ACC_RDWR, &w->file, err)) != DL_OK) goto fail;
+  if ((st = read_params(w->file, path, &p, err)) != DL_OK) goto fail;
+  w->n = p.n;
+  w->nslices = p.nslices;
+  w->width = p.width;
+  w->amplitude = p.amplitude;
+  w->slice_height = p.slice_height;
+  if ((st = read_radii(w->file, path, p.n, &w->radius, err)) != DL_OK) goto fail;
+  if ((w->edges = H5Dopen2(w->file, "/particles/grains/box/edges", H5P_DEFAULT)) < 0) {
+    st = h5_fail(err, path, "/particles/grains/box/edges", "cannot open");
+    goto fail;
+  }
+  /* Every element present must hold at least keep_frames frames; then cut to it. */
+  for (int e = 0; e < EL_COUNT; e++) {
+    int present;
+    long nf;
+    if ((st = open_element(w->file, path, e, w->n, w->nslices, &w->el[e], &present, &nf, err)) !=
+        DL_OK)
+      goto fail;
+    if (!present) {
+      if (e == EL_VEL || is_profile_el(e)) continue;
+      st = dl_error_set(err, DL_ERR_SERIES, "%s: not a dilato snapshot series: missing %s", path,
+                        el_defs[e].path);
+      goto fail;
+    }
+    if (e == EL_VEL) w->with_velocity = 1;
+    if (is_profile_el(e)) w->stress = 1;
+    if (nf < keep_frames) {
+      st = dl_error_set(err, DL_ERR_SERIES,
+                        "%s: cannot resume at frame %ld: the series holds only %ld complete "
+                        "frames (%s); frames are missing, so appending would leave a gap — "
+                        "resume from an earlier checkpoint or start a new series",
+                        path, keep_frames, nf, el_defs[e].path);
+      goto fail;
+    }
+  }
+  if (w->stress != 1) w->stress = keep_frames > 0 ? 0 : -1;
+  for (int e = 0; e < EL_COUNT; e++) {
+    if (w->el[e].value < 0) continue;
+    hid_t *ds[3] = {&w->el[e].step, &w->el[e].time, &w->el[e].value};
+    for (int k = 0; k < 3; k++) {
+      hsize_t ext[3], row[2];
+      int rrank = k == 2 ? el_row(e, w->n, w->nslices, row) : 0;
+      ext[0] = (hsize_t)keep_frames;
+      for (int j = 0; j < rrank; j++) ext[j + 1] = row[j];
+      if (H5Dset_extent(*ds[k], ext) < 0) {
+        st = h5_fail(err, path, el_defs[e].path, "cannot cut the series back to keep_frames");
+        goto fail;
+      }
+    }
+  }
+  w->frames = w->cap = keep_frames;
+  if (!(w->times = malloc(sizeof *w->times * (size_t)(keep_frames + 1))) ||
+      !(tops = malloc(sizeof *tops * (size_t)(keep_frames + 1)))) {
+    st = dl_error_set(err, DL_ERR_NOMEM, "%s: %ld frame times", path, keep_frames);
+    goto fail;
+  }
+  if (read_rows(w->el[EL_POS].time, H5T_NATIVE_DOUBLE, 0, NULL, 0, (hsize_t)keep_frames,
+                w->times) < 0 ||
+      (keep_frames > 0 && read_rows(w->el[EL_POS].step, H5T_NATIVE_INT64, 0, NULL,
+                                    (hsize_t)keep_frames - 1, 1, &last) < 0) ||
+      read_rows(w->el[EL_TOP].value, H5T_NATIVE_DOUBLE, 0, NULL, 0, (hsize_t)keep_frames, tops) <
+          0) {
+    st = h5_fail(err, path, "/particles/grains/position", "cannot read the kept frames");
+    goto fail;
+  }
+  w->last_step = last;
+  w->top = 0;
+  for (long k = 0; k < keep_frames; k++) w->top = fmax(w->top, tops[k]);
+  if ((st = write_edges(w, err)) != DL_OK) goto fail;
+  if (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0) {
+    st = h5_fail(err, path, "file", "cannot flush");
+    goto fail;
+  }
+  if ((st = write_xdmf(w, err)) != DL_OK) goto fail;
+  free(tops);
+  free((char *)p.scene_text);
+  quiet_end(&q);
+  *out = w;
+  return DL_OK;
+fail:
+  free(tops);
+  writer_free(w);
+  quiet_end(&q);
+  return st;
+}
+
+enum dl_status dl_series_append(struct dl_series_writer *w, long step, double time,
+                                const double *pos, const double *vel,
+                                const struct dl_series_obs *obs, struct dl_error *err) {
+  if (!w || !pos || !obs)
+    return dl_error_set(err, DL_ERR_ARG, "dl_series_append: writer, pos and obs must not be NULL");
+  if (w->broken)
+    return dl_error_set(err, DL_ERR_IO,
+                        "%s: an earlier append failed and left the frame incomplete; reopen the "
+                        "series with dl_series_reopen", w->path);
+  if (w->with_velocity && !vel)
+    return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: series stores velocities but vel is NULL",
+                        w->path, w->frames);
+  if (w->frames > 0 && (int64_t)step <= w->last_step)
+    return dl_error_set(err, DL_ERR_ARG,
+                        "%s: frame %ld: step %ld is not after the last frame's step %lld "
+                        "(steps must increase strictly)",
+                        w->path, w->frames, step, (long long)w->last_step);
+  int has = obs->sxx != NULL, all = obs->sxx && obs->syy && obs->sxy;
+  if ((obs->sxx || obs->syy || obs->sxy) && !all)
+    return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: stress profiles sxx, syy, sxy must be all "
+                                         "given or all NULL", w->path, w->frames);
+  if (has && w->nslices < 1)
+    return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: stress profiles given but nslices = %ld",
+                        w->path, w->frames, w->nslices);
+  if (w->stress == 1 && !has)
+    return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: the series stores stress profiles, so "
+                                         "every frame needs them (sxx is NULL)", w->path, w->frames);
+  if (w->stress == 0 && has)
+    return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: stress profiles given, but the series "
+                                         "has none from its first frame", w->path, w->frames);
+  struct h5quiet q;
+  quiet_begin(&q);
+  enum dl_status st = DL_OK;
+  if (w->frames == w->cap) {
+    long cap = w->cap ? 2 * w->cap : 64;
+    double *t = realloc(w->times, sizeof *t * (size_t)cap);
+    if (!t) {
+      st = dl_error_set(err, DL_ERR_NOMEM, "%s: frame times", w->path);
+      goto out;
+    }
+    w->times = t;
+    w->cap = cap;
+  }
+  if (w->stress == -1) {
+    if (has) {
+      if (path_exists(w->file, "/observables/slice_edges", NULL, 0) == 0 &&
+          (st = write_slice_edges(w, err)) != DL_OK)
+        goto out;
+      for (int e = EL_SXX; e <= EL_SXY; e++)
+        if (w->el[e].value < 0 && (st = create_element(w, e, err)) != DL_OK) goto out;
+    }
+    w->stress = has;
+  }
+  /* Highest possible grain top in this frame (NaN positions are skipped by fmax). */
+  double top = 0, grow = 1 + fabs(w->amplitude);
+  for (long i = 0; i < w->n; i++) top = fmax(top, pos[2 * i + 1] + w->radius[i] * grow);
+  int64_t step64 = step, cycle = obs->cycle;
+  const void *vals[EL_COUNT] = {
+      [EL_POS] = pos,           [EL_VEL] = vel,          [EL_PHI] = &obs->phi,
+      [EL_KE] = &obs->ke,       [EL_COORD] = &obs->coordination,
+      [EL_HEIGHT] = &obs->height, [EL_CYCLE] = &cycle,   [EL_PHASE] = &obs->phase,
+      [EL_TOP] = &top,          [EL_SXX] = obs->sxx,     [EL_SYY] = obs->syy,
+      [EL_SXY] = obs->sxy,
+  };
+  hsize_t f = (hsize_t)w->frames;
+  for (int e = 0; e < EL_COUNT; e++) {
+    if (w->el[e].value < 0) continue;
+    hsize_t row[2];
+    int rrank = el_row(e, w->n, w->nslices, row);
+    if (append_row(w->el[e].value, el_mtype(e), rrank, row, f, vals[e]) < 0 ||
+        append_row(w->el[e].step, H5T_NATIVE_INT64, 0, NULL, f, &step64) < 0 ||
+        append_row(w->el[e].time, H5T_NATIVE_DOUBLE, 0, NULL, f, &time) < 0) {
+      char what[80];
+      snprintf(what, sizeof what, "cannot append frame %ld", w->frames);
+      st = h5_fail(err, w->path, el_defs[e].path, what);
+      w->broken = 1;
+      goto out;
+    }
+  }
+  if (top > w->top) {
+    w->top = top;
+    if ((st = write_edges(w, err)) != DL_OK) goto out;
+  }
+  w->times[w->frames++] = time;
+  w->last_step = step64;
+out:
+  quiet_end(&q);
+  return st;
+}
+
+long dl_series_writer_frames(const struct dl_series_writer *w) { return w ? w->frames : 0; }
+
+enum dl_status dl_series_flush(struct dl_series_writer *w, struct dl_error *err) {
+  if (!w) return dl_error_set(err, DL_ERR_ARG, "dl_series_flush: writer is NULL");
+  struct h5quiet q;
+  quiet_begin(&q);
+  enum dl_status st = DL_OK;
+  if (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0) st = h5_fail(err, w->path, "file", "cannot flush");
+  else st = write_xdmf(w, err);
+  quiet_end(&q);
+  return st;
+}
+
+enum dl_status dl_series_close(struct dl_series_writer *w, struct dl_error *err) {
+  if (!w) return DL_OK;
+  struct h5quiet q;
+  quiet_begin(&q);
+  enum dl_status st = write_xdmf(w, err);
+  for (int e = 0; e < EL_COUNT; e++) close_element(&w->el[e]);
+  close_id(&w->edges);
+  if (H5Fclose(w->file) < 0 && st == DL_OK) st = h5_fail(err, w->path, "file", "cannot close");
+  w->file = H5I_INVALID_HID;
+  writer_free(w);
+  quiet_end(&q);
+  return st;
+}
+
+/* ------------------------------------------------------------------------------------
+ * Reader.
+ * ---------------------------------------------------------------------------------- */
+
+struct dl_series {
+  char *path;
+  hid_t file;
+  struct dl_series_params p;  /* scene_text points to scene          */
+  char *scene;
+  double *radius;             /* [n]                                  */
+  int64_t *steps;             /* [nframes]                            */
+  double *times;              /* [nframes]                            */
+  long n, nframes, nslices;
+  struct el_ids el[EL_COUNT]; /* value datasets kept open for reading */
+};
+
+void dl_series_free(struct dl_series *s) {
+  if (!s) return;
+  struct h5quiet q;
+  quiet_begin(&q);
+  for (int e = 0; e < EL_COUNT; e++) close_element(&s->el[e]);
+  close_id(&s->file);
+  quiet_end(&q);
+  free(s->path);
+  free(s->scene);
+  free(s->radius);
+  free(s->steps);
+  free(s->times);
+  free(s);
+}
+
+enum dl_status dl_series_open(const char *path, struct dl_series **out, struct dl_error *err) {
+  if (out) *out = NULL;
+  if (!path || !out) return dl_error_set(err, DL_ERR_ARG, "dl_series_open: path and out must not be NULL");
+  struct h5quiet q;
+  quiet_begin(&q);
+  enum dl_status st = DL_OK;
+  struct dl_series *s = calloc(1, sizeof *s);
+  if (!s || !(s->path = dup_str(path))) {
+    st = dl_error_set(err, DL_ERR_NOMEM, "%s: series reader", path);
+    if (s) s->file = H5I_INVALID_HID;
+    goto fail;
+  }
+  s->file = H5I_INVALID_HID;
+  for (int e = 0; e < EL_COUNT; e++) s->el[e].step = s->el[e].time = s->el[e].value = H5I_INVALID_HID;
+  if ((st = open_series_file(path, H5F_ACC_RDONLY, &s->file, err)) != DL_OK) goto fail;
+  if ((st = read_params(s->file, path, &s->p, err)) != DL_OK) goto fail;
+  if (s->p.n < 1 || s->p.nslices < 0) {
+    st = dl_error_set(err, DL_ERR_SERIES, "%s: /parameters: n = %ld, nslices = %ld out of range",
+                      path, s->p.n, s->p.nslices);
+    goto fail;
+  }
+  s->n = s->p.n;
+  s->nslices = s->p.nslices;
+  if ((st = read_string_dataset(s->file, path, "/parameters/scene", &s->scene, err)) != DL_OK)
+    goto fail;
+  s->p.scene_text = s->scene;
+  if ((st = read_radii(s->file, path, s->n, &s->radius, err)) != DL_OK) goto fail;
+  /* Complete frames: the smallest frame count over every per-frame dataset. */
+  long nframes = -1;
+  for (int e = 0; e < EL_COUNT; e++) {
+    int present;
+    long nf;
+    if ((st = open_element(s->file, path, e, s->n, s->nslices, &s->el[e], &present, &nf, err)) !=
+        DL_OK)
+      goto fail;
+    if (present && (nframes < 0 || nf < nframes)) nframes = nf;
+  }
+  s->nframes = nframes < 0 ? 0 : nframes;
+  s->steps = malloc(sizeof *s->steps * (size_t)(s->nframes + 1));
+  s->times = malloc(sizeof *s->times * (size_t)(s->nframes + 1));
+  if (!s->steps || !s->times) {
+    st = dl_error_set(err, DL_ERR_NOMEM, "%s: steps and times of %ld frames", path, s->nframes);
+    goto fail;
+  }
+  if (read_rows(s->el[EL_POS].step, H5T_NATIVE_INT64, 0, NULL, 0, (hsize_t)s->nframes, s->steps) <
+          0 ||
+      read_rows(s->el[EL_POS].time, H5T_NATIVE_DOUBLE, 0, NULL, 0, (hsize_t)s->nframes, s->times) <
+          0) {
+    st = h5_fail(err, path, "/particles/grains/position/{step,time}", "cannot read");
+    goto fail;
+  }
+  quiet_end(&q);
+  *out = s;
+  return DL_OK;
+fail:
+  dl_series_free(s);
+  quiet_end(&q);
+  return st;
+}
+
+long dl_series_nframes(const struct dl_series *s) { return s ? s->nframes : 0; }
+long dl_series_ngrains(const struct dl_series *s) { return s ? s->n : 0; }
+const struct dl_series_params *dl_series_get_params(const struct dl_series *s) {
+  return s ? &s->p : NULL;
+}
+const double *dl_series_radii(const struct dl_series *s) { return s ? s->radius : NULL; }
+
+long dl_series_frame_step(const struct dl_series *s, long frame) {
+  if (!s || frame < 0 || frame >= s->nframes) return -1;
+  return (long)s->steps[frame];
+}
+
+double dl_series_frame_time(const struct dl_series *s, long frame) {
+  if (!s || frame < 0 || frame >= s->nframes) return NAN;
+  return s->times[frame];
+}
+
+static enum dl_status check_frame(const struct dl_series *s, long frame, const void *out,
+                                  const char *what, struct dl_error *err) {
+  if (!s || !out) return dl_error_set(err, DL_ERR_ARG, "%s: series and out must not be NULL", what);
+  if (frame < 0 || frame >= s->nframes)
+    return dl_error_set(err, DL_ERR_ARG, "%s: %s: frame %ld out of range (the series has %ld "
+                                         "frames: 0..%ld)", s->path, what, frame, s->nframes,
+                        s->nframes - 1);
+  return DL_OK;
+}
+
+static enum dl_status read_frame(const struct dl_series *s, int e, long frame, double *out,
+                                 struct dl_error *err) {
+  hsize_t row[2];
+  int rrank = el_row(e, s->n, s->nslices, row);
+  struct h5quiet q;
+  quiet_begin(&q);
+  enum dl_status st = DL_OK;
+  if (read_rows(s->el[e].value, H5T_NATIVE_DOUBLE, rrank, row, (hsize_t)frame, 1, out) < 0) {
+    char what[64];
+    snprintf(what, sizeof what, "cannot read frame %ld", frame);
+    st = h5_fail(err, s->path, el_defs[e].path, what);
+  }
+  quiet_end(&q);
+  return st;
+}
+
+enum dl_status dl_series_read_positions(const struct dl_series *s, long frame, double *out,
+                                        struct dl_error *err) {
+  enum dl_status st = check_frame(s, frame, out, "positions", err);
+  return st != DL_OK ? st : read_frame(s, EL_POS, frame, out, err);
+}
+
+enum dl_status dl_series_read_velocities(const struct dl_series *s, long frame, double *out,
+                                         struct dl_error *err) {
+  enum dl_status st = check_frame(s, frame, out, "velocities", err);
+  if (st != DL_OK) return st;
+  if (s->el[EL_VEL].value < 0)
+    return dl_error_set(err, DL_ERR_NOTFOUND, "%s: the series stores no velocities", s->path);
+  return read_frame(s, EL_VEL, frame, out, err);
+}
+
+static int find_el(const char *name, int (*pred)(int)) {
+  for (int e = 0; e < EL_COUNT; e++)
+    if (pred(e) && strcmp(el_defs[e].name, name) == 0) return e;
+  return -1;
+}
+
+enum dl_status dl_series_read_scalar(const struct dl_series *s, const char *name, double *out,
+                                     struct dl_error *err) {
+  if (!s || !name || !out)
+    return dl_error_set(err, DL_ERR_ARG, "dl_series_read_scalar: series, name and out must not be NULL");
+  int e = find_el(name, is_scalar_el);
+  if (e < 0)
+    return dl_error_set(err, DL_ERR_ARG, "%s: unknown scalar observable '%s' (known: phi, ke, "
+                                         "coordination, height, cycle, phase, top_bound)",
+                        s->path, name);
+  if (s->el[e].value < 0)
+    return dl_error_set(err, DL_ERR_NOTFOUND, "%s: %s not stored", s->path, el_defs[e].path);
+  struct h5quiet q;
+  quiet_begin(&q);
+  enum dl_status st = DL_OK;
+  if (read_rows(s->el[e].value, H5T_NATIVE_DOUBLE, 0, NULL, 0, (hsize_t)s->nframes, out) < 0)
+    st = h5_fail(err, s->path, el_defs[e].path, "cannot read");
+  quiet_end(&q);
+  return st;
+}
+
+enum dl_status dl_series_read_profile(const struct dl_series *s, const char *name, long frame,
+                                      double *out, struct dl_error *err) {
+  if (!s || !name || !out)
+    return dl_error_set(err, DL_ERR_ARG, "dl_series_read_profile: series, name and out must not be NULL");
+  int e = find_el(name, is_profile_el);
+  if (e < 0)
+    return dl_error_set(err, DL_ERR_ARG, "%s: unknown profile observable '%s' (known: stress_xx, "
+                                         "stress_yy, stress_xy)", s->path, name);
+  enum dl_status st = check_frame(s, frame, out, name, err);
+  if (st != DL_OK) return st;
+  if (s->el[e].value < 0)
+    return dl_error_set(err, DL_ERR_NOTFOUND, "%s: %s not stored (the run asked for no stress "
+                                              "profile)", s->path, el_defs[e].path);
+  return read_frame(s, e, frame, out, err);
+}
