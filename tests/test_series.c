@@ -242,6 +242,16 @@ static void test_reopen(void) {
   DL_CHECK(no_open_ids());
   DL_CHECK(dl_series_reopen(path, -1, &w, &err) == DL_ERR_ARG);
 
+  /* Reopen and close without appending: exactly keep_frames frames remain. */
+  DL_CHECK_MSG(dl_series_reopen(path, 6, &w, &err) == DL_OK, "%s", err.msg);
+  DL_CHECK(dl_series_close(w, &err) == DL_OK);
+  struct dl_series *s6 = NULL;
+  DL_CHECK(dl_series_open(path, &s6, &err) == DL_OK);
+  DL_CHECK_MSG(dl_series_nframes(s6) == 6, "%ld frames after reopen(6)", dl_series_nframes(s6));
+  for (long f = 0; f < 6; f++) check_frame(s6, f, 0, 1, 1);
+  dl_series_free(s6);
+  w = NULL;
+
   /* Resume after frame 3 (keep 4), append 3 frames of the second run. */
   DL_CHECK_MSG(dl_series_reopen(path, 4, &w, &err) == DL_OK, "%s", err.msg);
   if (!w) return;
