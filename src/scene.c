@@ -1111,7 +1111,10 @@ enum dl_status dl_scene_parse(const char *text, const char *name, const char *ba
       if (st == DL_ERR_IO) {
         char w[512], msg[DL_ERROR_MSG_MAX];
         where(w, sizeof w, name, line_of(&c, "grains.file"));
-        snprintf(msg, sizeof msg, "%s", err->msg);
+        size_t lf = strlen(full); /* drop read_file's "PATH: ": the path is quoted already */
+        const char *m = err->msg;
+        if (strncmp(m, full, lf) == 0 && m[lf] == ':' && m[lf + 1] == ' ') m += lf + 2;
+        snprintf(msg, sizeof msg, "%s", m);
         dl_error_set(err, DL_ERR_IO, "%sgrains.file = \"%.200s\": %s", w, full, msg);
       }
       goto fail;

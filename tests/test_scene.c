@@ -523,8 +523,8 @@ static void t_csv(void) {
   char text[4096];
   snprintf(text, sizeof text, "%snope.csv\"; };\n", pre);
   snprintf(want, sizeof want,
-           "q.cfg:4: grains.file = \"%s/nope.csv\": %s/nope.csv: cannot open grains file: No such "
-           "file or directory", dir, dir);
+           "q.cfg:4: grains.file = \"%s/nope.csv\": cannot open grains file: No such file or "
+           "directory", dir);
   expect_parse(text, "q.cfg", dir, DL_ERR_IO, want);
 }
 
