@@ -49,6 +49,7 @@ struct dl_sim {
   double *inv_m, *inv_I; /* 1/m, 1/I with I = m r0²/2                        DERIVED */
   double *zw;     /* wall tangential springs [3n]: floor, left, right (friction)  STATE */
   double *xref, *yref; /* positions at the last neighbour build               STATE */
+  double *pending_r0; /* rest radii of grains to rain in, by id [n_total] DERIVED */
   int64_t *slot;  /* id -> memory slot [n_total] (-1 if not inserted yet)    DERIVED */
 
   /* ---- Verlet pair list (i < j in memory order), CSR by i ---- */
@@ -65,12 +66,21 @@ struct dl_sim {
   int32_t *cross;  /* pair indices                                                  */
   double *cfx, *cfy, *ctq; /* force / torque on j of each cross pair (scratch)       */
   long bstart[DL_NBLOCK + 1]; /* block b = memory slots bstart[b]..bstart[b+1]-1 DERIVED */
+  long cross_first[DL_NBLOCK + 1]; /* first cross slot of block b                DERIVED */
+  long bcontact[DL_NBLOCK];   /* contacts counted by block b in the last pass (scratch) */
+  double bmaxd[DL_NBLOCK];    /* largest grain–grain overlap of block b (scratch)       */
 
-  /* ---- cell grid (rebuilt from positions; DERIVED scratch) ---- */
-  double cell;     /* cell size                                                   */
+  /* ---- cell grid and sort scratch (DERIVED; rebuilt from positions) ---- */
+  double cell;     /* cell size = 2 r0_max (1 + ΔT) + skin                         */
   long ncx, ncy, ncell_cap;
-  int32_t *cell_start, *cell_count, *order; /* counting sort scratch                */
-  void *sort_scratch; long sort_scratch_size;
+  int32_t *cell_start;        /* [ncell+1] first slot of each cell after the sort */
+  int32_t *gcell; long gscratch_cap;   /* cell of each (old) slot                  */
+  int32_t *order; long order_cap;      /* order[new] = old slot                    */
+  int32_t *newslot; long newslot_cap;  /* newslot[old] = new slot                  */
+  double *dtmp; long dtmp_cap;         /* permutation buffer [3n]                  */
+  int32_t *bk_start; long bk_start_cap;/* contact buckets by first slot [n+1]      */
+  int32_t *bk_b; double *bk_z; long bk_cap; /* bucket partner and ζ               */
+  long pstart_cap, cf_cap;
 
   /* ---- time and protocol ---- */
   int64_t step;     /* global step counter; time = step · dt                  STATE */
@@ -82,6 +92,12 @@ struct dl_sim {
   double s;         /* dilation factor now                                   DERIVED */
   double sdot;      /* ds/dt now                                              DERIVED */
   double rmax0;     /* largest rest radius present                           DERIVED */
+
+  /* ---- stress profile accumulated over the current cycle (observable, STATE so that a
+   *      resumed run writes the same series frames) ---- */
+  long acc_nslices;   /* slices of one diameter from y = 0 (0 until cycling starts) STATE */
+  long acc_samples;   /* samples summed since the last frame                     STATE */
+  double *acc_sxx, *acc_syy, *acc_sxy; /* sums [acc_nslices]                    STATE */
 
   /* ---- random numbers: GSL mt19937, state saved as bytes ---- */
   void *rng;        /* gsl_rng *                                              STATE */

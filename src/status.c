@@ -34,5 +34,5 @@ void dl_error_prefix(struct dl_error *err, const char *fmt, ...) {
   vsnprintf(pre, sizeof pre, fmt, ap);
   va_end(ap);
   memcpy(old, err->msg, sizeof old);
-  snprintf(err->msg, sizeof err->msg, "%s: %s", pre, old);
+  snprintf(err->msg, sizeof err->msg, "%.1000s: %.1000s", pre, old);
 }

@@ -78,6 +78,15 @@ double dl_sim_bulk_phi(const struct dl_sim *s);
 void dl_sim_stress_profile(const struct dl_sim *s, double dh, long nslices, double *sxx,
                            double *syy, double *sxy);
 
+/* Cycle-averaged stress profile (slices of one mean diameter from y = 0). The driver
+ * calls accumulate at fixed phases; take returns the mean of the samples since the
+ * last take and resets. nslices is fixed at the first call (set_slices) and saved in
+ * checkpoints. */
+enum dl_status dl_sim_stress_set_slices(struct dl_sim *s, long nslices);
+long dl_sim_stress_nslices(const struct dl_sim *s);
+void dl_sim_stress_accumulate(struct dl_sim *s);
+long dl_sim_stress_take(struct dl_sim *s, double *sxx, double *syy, double *sxy);
+
 /* A state hash (FNV-1a over every STATE array in id order); equal hashes ⇔ equal bits
  * in practice. Used by fixtures and tests. */
 uint64_t dl_sim_state_hash(const struct dl_sim *s);

@@ -1,0 +1,207 @@
+/* force.c — the force pass: walls, body forces and grain–grain contacts.
+ *
+ * The pass is contact-centric and deterministic at any thread count. Memory slots are
+ * cut into DL_NBLOCK fixed blocks. For each block, one thread (a) initialises the force
+ * of the block's grains with the body forces (gravity, drag) and the wall contacts,
+ * then (b) walks the block's pairs (i in the block, i < j) in list order, adding each
+ * contact force to i and, when j is in the same block, to j; a pair whose j lies in a
+ * later block stores its force on j in a cross-pair slot instead. After all blocks,
+ * (c) the cross-pair forces are added in pair order. Every grain's force is therefore
+ * summed in an order fixed by the pair list alone, whichever thread ran which block.
+ *
+ * The scene's effects choose one of the kernel variants below once, at set-up
+ * (dl__force_select): an effect that is absent is compiled out, not tested per contact. */
+#include <math.h>
+#include <string.h>
+
+#include "contact_law.h"
+#include "force.h"
+#include "sim.h"
+
+/* Effect flags of a kernel variant. */
+enum {
+  F_GRAV = 1, F_DAMP = 2, F_FRIC = 4, F_WFRIC = 8, F_DRAG = 16, F_DIL = 32, F_CLAMP = 64
+};
+
+/* Wall contacts and body forces of one grain k; writes the initial force and torque. */
+static inline __attribute__((always_inline)) void dl__init_grain(struct dl_sim *restrict s,
+                                                                 long k, const int fl) {
+  const double x = s->x[k], y = s->y[k], r = s->r[k];
+  const double m = s->m[k];
+  const double rdot = (fl & F_DIL) ? s->r0[k] * s->sdot : 0.0;
+  double fx = 0.0, fy = (fl & F_GRAV) ? -m * s->g : 0.0, tq = 0.0;
+  if (fl & F_DRAG) {
+    fx -= s->drag * m * s->vx[k];
+    fy -= s->drag * m * s->vy[k];
+    tq -= s->spin_drag * (0.5 * m * s->r0[k] * s->r0[k]) * s->w[k];
+  }
+  double *zw = (fl & F_WFRIC) ? s->zw + 3 * k : NULL;
+  /* floor y = 0: normal +y, tangent +x, contact point (0, -r) */
+  double d = r - y;
+  if (d > 0.0) {
+    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vy[k], fl & F_DAMP, fl & F_CLAMP);
+    fy += fn;
+    if (fl & F_WFRIC) {
+      double ft = dl_law_tangential(s->kt, s->muw, fn, &zw[0], s->vx[k] + s->w[k] * r, s->dt);
+      fx += ft;
+      tq += r * ft;
+    }
+  } else if (fl & F_WFRIC) {
+    zw[0] = 0.0;
+  }
+  /* left wall x = 0: normal +x, tangent +y, contact point (-r, 0) */
+  d = r - x;
+  if (d > 0.0) {
+    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vx[k], fl & F_DAMP, fl & F_CLAMP);
+    fx += fn;
+    if (fl & F_WFRIC) {
+      double ft = dl_law_tangential(s->kt, s->muw, fn, &zw[1], s->vy[k] - s->w[k] * r, s->dt);
+      fy += ft;
+      tq -= r * ft;
+    }
+  } else if (fl & F_WFRIC) {
+    zw[1] = 0.0;
+  }
+  /* right wall x = L: normal -x, tangent +y, contact point (+r, 0) */
+  d = r - (s->scene.width - x);
+  if (d > 0.0) {
+    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot + s->vx[k], fl & F_DAMP, fl & F_CLAMP);
+    fx -= fn;
+    if (fl & F_WFRIC) {
+      double ft = dl_law_tangential(s->kt, s->muw, fn, &zw[2], s->vy[k] + s->w[k] * r, s->dt);
+      fy += ft;
+      tq += r * ft;
+    }
+  } else if (fl & F_WFRIC) {
+    zw[2] = 0.0;
+  }
+  s->fx[k] = fx;
+  s->fy[k] = fy;
+  s->tq[k] = tq;
+}
+
+/* One block: grains bstart[b]..bstart[b+1]-1 and their pairs. */
+static inline __attribute__((always_inline)) void dl__block(struct dl_sim *restrict s, int b,
+                                                            const int fl) {
+  const long k0 = s->bstart[b], k1 = s->bstart[b + 1];
+  for (long k = k0; k < k1; k++) dl__init_grain(s, k, fl);
+
+  const double *restrict x = s->x, *restrict y = s->y, *restrict r = s->r;
+  const double *restrict vx = s->vx, *restrict vy = s->vy, *restrict w = s->w;
+  const double *restrict r0 = s->r0;
+  double *restrict fx = s->fx, *restrict fy = s->fy, *restrict tq = s->tq;
+  double *restrict zeta = s->zeta;
+  const int32_t *restrict pj = s->pj;
+  const double kn2R = s->kn2R, etaR2 = s->etaR2, kt = s->kt, mu = s->mu, dt = s->dt;
+  const double sdot = s->sdot;
+  long c = s->cross_first[b];
+  long ncontact = 0;
+  double maxd = 0.0;
+
+  for (long i = k0; i < k1; i++) {
+    const long p0 = s->pstart[i], p1 = s->pstart[i + 1];
+    const double xi = x[i], yi = y[i], ri = r[i];
+    double fxi = 0.0, fyi = 0.0, tqi = 0.0;
+    for (long p = p0; p < p1; p++) {
+      const long j = pj[p];
+      const double dx = x[j] - xi, dy = y[j] - yi;
+      const double rs = ri + r[j];
+      const double d2 = dx * dx + dy * dy;
+      if (d2 >= rs * rs) {
+        if (fl & F_FRIC) zeta[p] = 0.0;
+        if (j >= k1) {
+          s->cfx[c] = 0.0;
+          s->cfy[c] = 0.0;
+          s->ctq[c] = 0.0;
+          c++;
+        }
+        continue;
+      }
+      const double dist = sqrt(d2);
+      const double inv = 1.0 / dist;
+      const double nx = dx * inv, ny = dy * inv;
+      const double delta = rs - dist;
+      const double reff = ri * r[j] / rs;
+      const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
+      double ddelta = -(dvx * nx + dvy * ny);
+      if (fl & F_DIL) ddelta += (r0[i] + r0[j]) * sdot;
+      const double fn = dl_law_normal(kn2R, etaR2, reff, delta, ddelta, fl & F_DAMP, fl & F_CLAMP);
+      /* force on j: fn n + ft t, with t = (-ny, nx); on i the opposite */
+      double fjx = fn * nx, fjy = fn * ny, tqi_c = 0.0, tqj_c = 0.0;
+      if (fl & F_FRIC) {
+        const double vt = -dvx * ny + dvy * nx - (w[i] * ri + w[j] * r[j]);
+        const double ft = dl_law_tangential(kt, mu, fn, &zeta[p], vt, dt);
+        fjx -= ft * ny;
+        fjy += ft * nx;
+        tqi_c = -ri * ft;
+        tqj_c = -r[j] * ft;
+      }
+      ncontact++;
+      if (delta > maxd) maxd = delta;
+      fxi -= fjx;
+      fyi -= fjy;
+      tqi += tqi_c;
+      if (j < k1) {
+        fx[j] += fjx;
+        fy[j] += fjy;
+        if (fl & F_FRIC) tq[j] += tqj_c;
+      } else {
+        s->cfx[c] = fjx;
+        s->cfy[c] = fjy;
+        s->ctq[c] = tqj_c;
+        c++;
+      }
+    }
+    /* i's own pairs are summed apart and added once: the order stays fixed. */
+    fx[i] += fxi;
+    fy[i] += fyi;
+    tq[i] += tqi;
+  }
+  s->bcontact[b] = ncontact;
+  s->bmaxd[b] = maxd;
+}
+
+#define DL__VARIANT(FL)                                                        \
+  static void dl__force_##FL(struct dl_sim *s, int b0, int b1) {              \
+    for (int b = b0; b < b1; b++) dl__block(s, b, FL);                        \
+  }
+#define DL__V8(base)                                                           \
+  DL__VARIANT(base##0) DL__VARIANT(base##1) DL__VARIANT(base##2) DL__VARIANT(base##3) \
+  DL__VARIANT(base##4) DL__VARIANT(base##5) DL__VARIANT(base##6) DL__VARIANT(base##7)
+/* All 128 combinations of the seven flags, named by octal value (0..0177). */
+DL__V8(00) DL__V8(01) DL__V8(02) DL__V8(03) DL__V8(04) DL__V8(05) DL__V8(06) DL__V8(07)
+DL__V8(010) DL__V8(011) DL__V8(012) DL__V8(013) DL__V8(014) DL__V8(015) DL__V8(016) DL__V8(017)
+
+#define DL__E(FL) dl__force_##FL,
+#define DL__E8(base) DL__E(base##0) DL__E(base##1) DL__E(base##2) DL__E(base##3) \
+  DL__E(base##4) DL__E(base##5) DL__E(base##6) DL__E(base##7)
+static const dl__force_fn dl__variants[128] = {
+  DL__E8(00) DL__E8(01) DL__E8(02) DL__E8(03) DL__E8(04) DL__E8(05) DL__E8(06) DL__E8(07)
+  DL__E8(010) DL__E8(011) DL__E8(012) DL__E8(013) DL__E8(014) DL__E8(015) DL__E8(016) DL__E8(017)
+};
+
+unsigned dl__force_flags(const struct dl_sim *s, int depositing) {
+  unsigned e = s->scene.effects, fl = 0;
+  if (e & DL_EFFECT_GRAVITY) fl |= F_GRAV;
+  if ((e & DL_EFFECT_NORMAL_DAMPING) && s->scene.eta > 0.0) fl |= F_DAMP;
+  if (e & DL_EFFECT_FRICTION) fl |= F_FRIC;
+  if (e & DL_EFFECT_WALL_FRICTION) fl |= F_WFRIC;
+  if ((e & DL_EFFECT_DRAG) && depositing) fl |= F_DRAG;
+  if (e & DL_EFFECT_DILATION) fl |= F_DIL;
+  if (e & DL_EFFECT_CLAMP) fl |= F_CLAMP;
+  return fl;
+}
+
+dl__force_fn dl__force_select(unsigned flags) { return dl__variants[flags & 127u]; }
+
+/* Add the cross-block forces, in pair order (the summation order is part of the
+ * numerical definition; see the file comment). */
+void dl__force_cross(struct dl_sim *s) {
+  const int32_t *pj = s->pj;
+  for (long c = 0; c < s->ncross; c++) {
+    long j = pj[s->cross[c]];
+    s->fx[j] += s->cfx[c];
+    s->fy[j] += s->cfy[c];
+    s->tq[j] += s->ctq[c];
+  }
+}

@@ -1,0 +1,22 @@
+/* force.h — internal interface of the force pass (force.c) and neighbour list (neighbor.c). */
+#ifndef DILATO_FORCE_H
+#define DILATO_FORCE_H
+
+#include "sim.h"
+
+/* Kernel flags for the scene's effects; drag only while depositing. */
+unsigned dl__force_flags(const struct dl_sim *s, int depositing);
+/* The kernel variant compiled for exactly those flags. */
+dl__force_fn dl__force_select(unsigned flags);
+/* Add the cross-block pair forces in pair order (after every block ran). */
+void dl__force_cross(struct dl_sim *s);
+
+/* Rebuild the neighbour structure: sort grains by cell, rebuild the Verlet pair list
+ * carrying the tangential springs over, reset the reference positions. */
+enum dl_status dl__neighbor_build(struct dl_sim *s, struct dl_error *err);
+/* Recompute pstart / cross list / blocks from (pi, pj) after a checkpoint load. */
+enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err);
+/* True when some pair not in the list could touch before the next check. */
+int dl__neighbor_stale(const struct dl_sim *s, double maxdisp2);
+
+#endif

@@ -1,0 +1,573 @@
+/* sim.c — the simulation object: creation, the protocol, the time step, state access.
+ *
+ * One step is velocity Verlet in kick–drift–kick form (DESIGN.md §1):
+ *   v ← v + (dt/2) F/m,  ω ← ω + (dt/2) τ/I,  x ← x + dt v          (first half)
+ *   step ← step + 1; radii ← r0 · s(step); neighbour list rebuilt if stale
+ *   F, τ ← forces at the new positions with the half-step velocities
+ *   v ← v + (dt/2) F/m,  ω ← ω + (dt/2) τ/I                          (second half)
+ * so the state between steps (x, v, ω, F, τ) is everything the next step reads.
+ * The protocol (deposition → relaxation → cycles) is a small state machine advanced
+ * between steps; its decisions depend only on saved state, so a resumed run takes the
+ * same decisions at the same steps. Time is always step · dt. */
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dilation.h"
+#include "force.h"
+#include "sim.h"
+
+#ifndef DILATO_GIT_HASH
+#define DILATO_GIT_HASH "unknown"
+#endif
+
+const char *dl_version(void) { return DILATO_VERSION; }
+const char *dl_git_hash(void) { return DILATO_GIT_HASH; }
+
+/* Deposition checks run every this many steps (a fixed schedule: deterministic). */
+#define DL_DEPOSIT_CHECK 200
+/* A run stops as unstable when an overlap exceeds this fraction of the mean diameter. */
+#define DL_OVERLAP_LIMIT 0.25
+
+/* ---------------------------------------------------------------- scene copy ---- */
+static char *dl__strdup(const char *s) {
+  if (!s) return NULL;
+  size_t n = strlen(s) + 1;
+  char *d = malloc(n);
+  if (d) memcpy(d, s, n);
+  return d;
+}
+
+static void *dl__dup(const void *p, size_t n) {
+  if (!p || n == 0) return NULL;
+  void *d = malloc(n);
+  if (d) memcpy(d, p, n);
+  return d;
+}
+
+static int dl__scene_copy(struct dl_scene *dst, const struct dl_scene *src) {
+  *dst = *src;
+  dst->path = dl__strdup(src->path);
+  dst->text = dl__strdup(src->text);
+  dst->grains_file = dl__strdup(src->grains_file);
+  const struct dl_grains_init *a = &src->init;
+  struct dl_grains_init *b = &dst->init;
+  size_t nd = (size_t)a->n * sizeof(double);
+  b->id = dl__dup(a->id, (size_t)a->n * sizeof(int64_t));
+  b->x = dl__dup(a->x, nd);
+  b->y = dl__dup(a->y, nd);
+  b->r = dl__dup(a->r, nd);
+  b->vx = dl__dup(a->vx, nd);
+  b->vy = dl__dup(a->vy, nd);
+  b->omega = dl__dup(a->omega, nd);
+  if ((src->path && !dst->path) || (src->text && !dst->text) ||
+      (a->n > 0 && !(b->id && b->x && b->y && b->r && b->vx && b->vy && b->omega)))
+    return -1;
+  return 0;
+}
+
+/* ---------------------------------------------------------------- allocation ---- */
+static int dl__draw_radii(struct dl_sim *s);
+
+enum dl_status dl__sim_reserve(struct dl_sim *s, long cap, long pair_cap) {
+  if (cap > s->cap) {
+    double **d[] = {&s->x, &s->y, &s->vx, &s->vy, &s->w, &s->fx, &s->fy, &s->tq, &s->r0,
+                    &s->m, &s->r, &s->inv_m, &s->inv_I, &s->xref, &s->yref};
+    for (size_t a = 0; a < sizeof d / sizeof d[0]; a++) {
+      double *q = realloc(*d[a], (size_t)cap * sizeof(double));
+      if (!q) return DL_ERR_NOMEM;
+      memset(q + s->cap, 0, (size_t)(cap - s->cap) * sizeof(double));
+      *d[a] = q;
+    }
+    int64_t *q = realloc(s->id, (size_t)cap * sizeof *q);
+    if (!q) return DL_ERR_NOMEM;
+    s->id = q;
+    double *z = realloc(s->zw, (size_t)(3 * cap) * sizeof *z);
+    if (!z) return DL_ERR_NOMEM;
+    memset(z + 3 * s->cap, 0, (size_t)(3 * (cap - s->cap)) * sizeof *z);
+    s->zw = z;
+    s->cap = cap;
+  }
+  if (pair_cap > s->pair_cap) {
+    int32_t *a = realloc(s->pi, (size_t)pair_cap * sizeof *a);
+    if (!a) return DL_ERR_NOMEM;
+    s->pi = a;
+    a = realloc(s->pj, (size_t)pair_cap * sizeof *a);
+    if (!a) return DL_ERR_NOMEM;
+    s->pj = a;
+    if (s->scene.effects & DL_EFFECT_FRICTION) {
+      double *z = realloc(s->zeta, (size_t)pair_cap * sizeof *z);
+      if (!z) return DL_ERR_NOMEM;
+      s->zeta = z;
+    }
+    s->pair_cap = pair_cap;
+  }
+  return DL_OK;
+}
+
+enum dl_status dl__sim_alloc(const struct dl_scene *sc, struct dl_sim **out,
+                             struct dl_error *err) {
+  *out = NULL;
+  struct dl_sim *s = calloc(1, sizeof *s);
+  if (!s) return dl_error_set(err, DL_ERR_NOMEM, "out of memory");
+  if (dl__scene_copy(&s->scene, sc)) {
+    dl_sim_free(s);
+    return dl_error_set(err, DL_ERR_NOMEM, "out of memory");
+  }
+  s->n_total = sc->grains_file ? sc->init.n : sc->n_grains;
+  s->nthreads = 1;
+  s->s = s->s_build = 1.0;
+  s->rng = gsl_rng_alloc(gsl_rng_mt19937);
+  s->slot = malloc((size_t)(s->n_total > 0 ? s->n_total : 1) * sizeof *s->slot);
+  if (!s->rng || !s->slot || dl__sim_reserve(s, s->n_total > 0 ? s->n_total : 1, 0) != DL_OK) {
+    dl_sim_free(s);
+    return dl_error_set(err, DL_ERR_NOMEM, "out of memory for %ld grains", s->n_total);
+  }
+  gsl_rng_set(s->rng, (unsigned long)sc->seed + 1ul);
+  for (long k = 0; k < s->n_total; k++) s->slot[k] = -1;
+  if (dl__draw_radii(s)) {
+    dl_sim_free(s);
+    return dl_error_set(err, DL_ERR_NOMEM, "out of memory for %ld grains", s->n_total);
+  }
+  *out = s;
+  return DL_OK;
+}
+
+void dl_sim_free(struct dl_sim *s) {
+  if (!s) return;
+  void *p[] = {s->id, s->x, s->y, s->vx, s->vy, s->w, s->fx, s->fy, s->tq, s->r0, s->m,
+               s->r, s->inv_m, s->inv_I, s->zw, s->xref, s->yref, s->slot, s->pi, s->pj,
+               s->zeta, s->pstart, s->cross, s->cfx, s->cfy, s->ctq, s->cell_start,
+               s->gcell, s->order, s->newslot, s->dtmp, s->bk_start, s->bk_b, s->bk_z, s->pending_r0,
+               s->acc_sxx, s->acc_syy, s->acc_sxy};
+  for (size_t a = 0; a < sizeof p / sizeof p[0]; a++) free(p[a]);
+  if (s->rng) gsl_rng_free(s->rng);
+  dl_scene_free(&s->scene);
+  free(s);
+}
+
+/* ---------------------------------------------------------------- derived state -- */
+static void dl__update_factor(struct dl_sim *s) {
+  const struct dl_scene *sc = &s->scene;
+  if ((sc->effects & DL_EFFECT_DILATION) && s->stage == DL_STAGE_CYCLE) {
+    int64_t k = (s->step - s->cycle_step0) % sc->steps_per_cycle;
+    dl_dilation_factor(k, sc->steps_per_cycle, sc->amplitude, sc->dt, &s->s, &s->sdot);
+  } else {
+    s->s = 1.0;
+    s->sdot = 0.0;
+  }
+}
+
+static void dl__select_kernel(struct dl_sim *s) {
+  s->pair_force = dl__force_select(dl__force_flags(s, s->stage == DL_STAGE_DEPOSIT));
+}
+
+enum dl_status dl__sim_derive(struct dl_sim *s, struct dl_error *err) {
+  const struct dl_scene *sc = &s->scene;
+  const double R = 0.5 * sc->diameter;
+  s->kn2R = 2.0 * sc->kn / R;
+  s->etaR2 = sc->eta * R / 2.0;
+  s->kt = sc->kt;
+  s->mu = sc->mu;
+  s->muw = sc->wall_friction;
+  s->dt = sc->dt;
+  s->hdt = 0.5 * sc->dt;
+  s->g = sc->gravity;
+  s->drag = sc->drag;
+  s->spin_drag = sc->spin_drag;
+  dl__update_factor(s);
+  s->rmax0 = 0.0;
+  for (long k = 0; k < s->n_total; k++) s->slot[k] = -1;
+  for (long k = 0; k < s->n; k++) {
+    s->inv_m[k] = 1.0 / s->m[k];
+    s->inv_I[k] = 1.0 / (0.5 * s->m[k] * s->r0[k] * s->r0[k]);
+    s->r[k] = s->r0[k] * s->s;
+    if (s->r0[k] > s->rmax0) s->rmax0 = s->r0[k];
+    if (s->id[k] < 0 || s->id[k] >= s->n_total || s->slot[s->id[k]] != -1)
+      return dl_error_set(err, DL_ERR_CORRUPT, "grain id %lld at slot %ld is out of range or repeated",
+                          (long long)s->id[k], k);
+    s->slot[s->id[k]] = k;
+  }
+  /* the largest rest radius of grains still to be inserted counts too */
+  double rmax_all = s->rmax0;
+  if (sc->grains_file) {
+    for (long k = 0; k < sc->init.n; k++)
+      if (sc->init.r[k] > rmax_all) rmax_all = sc->init.r[k];
+  } else {
+    for (long k = 0; k < s->n_total; k++)
+      if (s->pending_r0[k] > rmax_all) rmax_all = s->pending_r0[k];
+  }
+  double amp = (sc->effects & DL_EFFECT_DILATION) ? sc->amplitude : 0.0;
+  s->cell = 2.0 * rmax_all * (1.0 + amp) + sc->skin;
+  dl__select_kernel(s);
+  return dl__neighbor_index(s, err);
+}
+
+/* ---------------------------------------------------------------- creation ------ */
+static void dl__place(struct dl_sim *s, long id, double x, double y, double r0, double vx,
+                      double vy, double w) {
+  long k = s->n++;
+  s->id[k] = id;
+  s->x[k] = x;
+  s->y[k] = y;
+  s->vx[k] = vx;
+  s->vy[k] = vy;
+  s->w[k] = w;
+  s->r0[k] = r0;
+  s->m[k] = s->scene.density * M_PI * r0 * r0;
+  s->fx[k] = 0.0;
+  s->fy[k] = (s->scene.effects & DL_EFFECT_GRAVITY) ? -s->m[k] * s->scene.gravity : 0.0;
+  s->tq[k] = 0.0;
+  s->zw[3 * k] = s->zw[3 * k + 1] = s->zw[3 * k + 2] = 0.0;
+}
+
+/* Rest radius of the rained-in grain `id` (drawn at set-up, see dl__draw_radii). */
+static double dl__pending_radius(const struct dl_sim *s, long id) { return s->pending_r0[id]; }
+
+/* The rest radii of rained-in grains are the first n draws, in id order, of their own
+ * generator (mt19937 seeded with grains.seed): a pure function of the scene, so they
+ * need no storage in checkpoints. Insertion positions come from the main generator
+ * (seed + 1), whose state is saved. */
+static int dl__draw_radii(struct dl_sim *s) {
+  const struct dl_scene *sc = &s->scene;
+  if (sc->grains_file || s->n_total <= 0) return 0;
+  s->pending_r0 = malloc((size_t)s->n_total * sizeof *s->pending_r0);
+  gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+  if (!s->pending_r0 || !g) {
+    if (g) gsl_rng_free(g);
+    return -1;
+  }
+  gsl_rng_set(g, (unsigned long)sc->seed);
+  for (long k = 0; k < s->n_total; k++)
+    s->pending_r0[k] = 0.5 * sc->diameter * (1.0 + sc->polydispersity * (2.0 * gsl_rng_uniform(g) - 1.0));
+  gsl_rng_free(g);
+  return 0;
+}
+
+enum dl_status dl_sim_create(const struct dl_scene *sc, struct dl_sim **out,
+                             struct dl_error *err) {
+  struct dl_sim *s;
+  enum dl_status st = dl__sim_alloc(sc, &s, err);
+  if (st != DL_OK) return st;
+  if (sc->grains_file) {
+    const struct dl_grains_init *g = &sc->init;
+    /* insert in id order so that slot = id before the first sort */
+    long *byid = malloc((size_t)(g->n > 0 ? g->n : 1) * sizeof *byid);
+    if (!byid) {
+      dl_sim_free(s);
+      return dl_error_set(err, DL_ERR_NOMEM, "out of memory");
+    }
+    for (long k = 0; k < g->n; k++) byid[g->id[k]] = k;
+    for (long q = 0; q < g->n; q++) {
+      long k = byid[q];
+      dl__place(s, q, g->x[k], g->y[k], g->r[k], g->vx[k], g->vy[k], g->omega[k]);
+    }
+    free(byid);
+    s->inserted = g->n;
+  }
+  if (sc->deposit) {
+    s->stage = DL_STAGE_DEPOSIT;
+  } else if (sc->relax_steps > 0) {
+    s->stage = DL_STAGE_RELAX;
+  } else {
+    s->stage = DL_STAGE_CYCLE;
+  }
+  s->stage_step = 0;
+  s->cycle_step0 = 0;
+  st = dl__sim_derive(s, err);
+  if (st == DL_OK) st = dl__neighbor_build(s, err);
+  if (st != DL_OK) {
+    dl_sim_free(s);
+    return st;
+  }
+  *out = s;
+  return DL_OK;
+}
+
+void dl_sim_set_threads(struct dl_sim *s, int nthreads) {
+  s->nthreads = nthreads < 1 ? 1 : nthreads;
+}
+
+/* ---------------------------------------------------------------- deposition ---- */
+static double dl__max_speed2(const struct dl_sim *s) {
+  double m = 0.0;
+  for (long k = 0; k < s->n; k++) {
+    double v2 = s->vx[k] * s->vx[k] + s->vy[k] * s->vy[k];
+    if (v2 > m) m = v2;
+  }
+  return m;
+}
+
+static double dl__ke(const struct dl_sim *s) {
+  double e = 0.0;
+  for (long k = 0; k < s->n; k++) {
+    double I = 0.5 * s->m[k] * s->r0[k] * s->r0[k];
+    e += 0.5 * s->m[k] * (s->vx[k] * s->vx[k] + s->vy[k] * s->vy[k]) + 0.5 * I * s->w[k] * s->w[k];
+  }
+  return e;
+}
+
+static double dl__fall_speed(const struct dl_sim *s) {
+  const struct dl_scene *sc = &s->scene;
+  double g = sc->gravity > 0 ? sc->gravity : 1.0;
+  double vt = ((sc->effects & DL_EFFECT_DRAG) && sc->drag > 0) ? g / sc->drag : sqrt(g * sc->diameter);
+  double vmax = sqrt(2.0 * g * sc->diameter);
+  return vt < vmax ? vt : vmax;
+}
+
+/* Insert the next batch on a loose lattice just above the current free surface. */
+static enum dl_status dl__insert_batch(struct dl_sim *s, struct dl_error *err) {
+  const struct dl_scene *sc = &s->scene;
+  const double L = sc->width, dmax = sc->diameter * (1.0 + sc->polydispersity);
+  double top = 0.0;
+  for (long k = 0; k < s->n; k++)
+    if (s->y[k] + s->r[k] > top) top = s->y[k] + s->r[k];
+  long ncol = (long)floor(L / (1.25 * dmax));
+  if (ncol < 1) ncol = 1;
+  const double sx = L / (double)ncol;
+  long count = sc->batch;
+  if (count > s->n_total - s->inserted) count = s->n_total - s->inserted;
+  const double v0 = dl__fall_speed(s);
+  for (long q = 0; q < count; q++) {
+    long id = s->inserted + q;
+    double r0 = dl__pending_radius(s, id);
+    long row = q / ncol, col = q % ncol;
+    double slack = 0.5 * (sx - 2.0 * r0);
+    double x = (col + 0.5) * sx + slack * (2.0 * gsl_rng_uniform(s->rng) - 1.0) * 0.8;
+    double y = top + dmax + row * 1.25 * dmax + 0.1 * dmax * gsl_rng_uniform(s->rng);
+    dl__place(s, id, x, y, r0, 0.0, -v0, 0.0);
+    s->r[s->n - 1] = r0 * s->s;
+    s->inv_m[s->n - 1] = 1.0 / s->m[s->n - 1];
+    s->inv_I[s->n - 1] = 1.0 / (0.5 * s->m[s->n - 1] * r0 * r0);
+    s->slot[id] = s->n - 1;
+    if (r0 > s->rmax0) s->rmax0 = r0;
+  }
+  s->inserted += count;
+  s->batch_step = s->step;
+  return dl__neighbor_build(s, err);
+}
+
+/* Protocol decisions between steps; only at fixed step numbers, from saved state. */
+static enum dl_status dl__protocol(struct dl_sim *s, struct dl_error *err) {
+  const struct dl_scene *sc = &s->scene;
+  if (s->stage == DL_STAGE_DEPOSIT) {
+    int64_t since = s->step - s->stage_step;
+    if (since % DL_DEPOSIT_CHECK != 0) return DL_OK;
+    if (s->inserted < s->n_total) {
+      double v0 = dl__fall_speed(s);
+      if (s->n == 0 || dl__max_speed2(s) < 0.04 * v0 * v0) return dl__insert_batch(s, err);
+    } else {
+      double mgd = sc->density * M_PI * 0.25 * sc->diameter * sc->diameter *
+                   (sc->gravity > 0 ? sc->gravity : 1.0) * sc->diameter;
+      if (dl__ke(s) < sc->settle_ke * mgd * (double)(s->n > 0 ? s->n : 1)) {
+        s->stage = sc->relax_steps > 0 ? DL_STAGE_RELAX : DL_STAGE_CYCLE;
+        s->stage_step = s->step;
+        s->cycle_step0 = s->step;
+        dl__select_kernel(s);
+        return DL_OK;
+      }
+    }
+    if (since > sc->max_steps)
+      return dl_error_set(err, DL_ERR_UNSTABLE,
+                          "deposition did not settle within deposition.max_steps = %ld steps "
+                          "(step %lld, %ld of %ld grains inserted)",
+                          sc->max_steps, (long long)s->step, s->inserted, s->n_total);
+  } else if (s->stage == DL_STAGE_RELAX) {
+    if (s->step - s->stage_step >= sc->relax_steps) {
+      s->stage = DL_STAGE_CYCLE;
+      s->stage_step = s->step;
+      s->cycle_step0 = s->step;
+      dl__select_kernel(s);
+    }
+  }
+  return DL_OK;
+}
+
+/* ---------------------------------------------------------------- the step ------ */
+static enum dl_status dl__unstable(struct dl_sim *s, struct dl_error *err) {
+  const double L = s->scene.width;
+  for (long k = 0; k < s->n; k++) {
+    double v[] = {s->x[k], s->y[k], s->vx[k], s->vy[k], s->w[k]};
+    const char *nm[] = {"x", "y", "vx", "vy", "omega"};
+    for (int a = 0; a < 5; a++)
+      if (!isfinite(v[a]))
+        return dl_error_set(err, DL_ERR_UNSTABLE, "step %lld, cycle %ld: grain %lld: %s = %g is not finite",
+                            (long long)s->step, dl_sim_cycle(s), (long long)s->id[k], nm[a], v[a]);
+    if (s->x[k] < -s->r[k] || s->x[k] > L + s->r[k] || s->y[k] < -s->r[k])
+      return dl_error_set(err, DL_ERR_UNSTABLE,
+                          "step %lld, cycle %ld: grain %lld escaped the container at (%g, %g)",
+                          (long long)s->step, dl_sim_cycle(s), (long long)s->id[k], s->x[k], s->y[k]);
+  }
+  return dl_error_set(err, DL_ERR_UNSTABLE, "step %lld: state became unstable", (long long)s->step);
+}
+
+static enum dl_status dl__overlap_error(struct dl_sim *s, double maxd, struct dl_error *err) {
+  /* find the pair for the message */
+  for (long p = 0; p < s->npair; p++) {
+    long i = s->pi[p], j = s->pj[p];
+    double dx = s->x[j] - s->x[i], dy = s->y[j] - s->y[i];
+    double d = s->r[i] + s->r[j] - sqrt(dx * dx + dy * dy);
+    if (d >= maxd)
+      return dl_error_set(err, DL_ERR_UNSTABLE,
+                          "step %lld, cycle %ld: grains %lld and %lld overlap by %.4g d (limit %.2g d)",
+                          (long long)s->step, dl_sim_cycle(s), (long long)s->id[i],
+                          (long long)s->id[j], d / s->scene.diameter, DL_OVERLAP_LIMIT);
+  }
+  return dl_error_set(err, DL_ERR_UNSTABLE, "step %lld: overlap %.4g d beyond the limit",
+                      (long long)s->step, maxd / s->scene.diameter);
+}
+
+static enum dl_status dl__step(struct dl_sim *s, struct dl_error *err) {
+  const long n = s->n;
+  const double dt = s->dt, hdt = s->hdt;
+  const int nt = s->nthreads;
+  double *restrict x = s->x, *restrict y = s->y, *restrict vx = s->vx, *restrict vy = s->vy;
+  double *restrict w = s->w;
+  const double *restrict fx = s->fx, *restrict fy = s->fy, *restrict tq = s->tq;
+  const double *restrict im = s->inv_m, *restrict iI = s->inv_I;
+  const double *restrict xr = s->xref, *restrict yr = s->yref;
+  double maxd2 = 0.0;
+  int bad = 0;
+  const double L = s->scene.width;
+#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static) reduction(max : maxd2) reduction(| : bad)
+  for (long k = 0; k < n; k++) {
+    double a = vx[k] + hdt * fx[k] * im[k];
+    double b = vy[k] + hdt * fy[k] * im[k];
+    vx[k] = a;
+    vy[k] = b;
+    w[k] += hdt * tq[k] * iI[k];
+    double xn = x[k] + dt * a, yn = y[k] + dt * b;
+    x[k] = xn;
+    y[k] = yn;
+    double ex = xn - xr[k], ey = yn - yr[k];
+    double d2 = ex * ex + ey * ey;
+    if (d2 > maxd2) maxd2 = d2;
+    bad |= !(xn > -1.0 && xn < L + 1.0 && yn > -1.0 && d2 < 1e18);
+  }
+  s->step++;
+  if (bad) return dl__unstable(s, err);
+  if (s->scene.effects & DL_EFFECT_DILATION) {
+    dl__update_factor(s);
+    const double f = s->s;
+    double *restrict r = s->r;
+    const double *restrict r0 = s->r0;
+#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
+    for (long k = 0; k < n; k++) r[k] = r0[k] * f;
+  }
+  if (dl__neighbor_stale(s, maxd2)) {
+    enum dl_status st = dl__neighbor_build(s, err);
+    if (st != DL_OK) return st;
+  }
+  dl__force_fn kern = s->pair_force;
+#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
+  for (int b = 0; b < DL_NBLOCK; b++) kern(s, b, b + 1);
+  dl__force_cross(s);
+  double maxd = 0.0;
+  long nc = 0;
+  for (int b = 0; b < DL_NBLOCK; b++) {
+    if (s->bmaxd[b] > maxd) maxd = s->bmaxd[b];
+    nc += s->bcontact[b];
+  }
+  s->ncontact = nc;
+  s->max_overlap = maxd;
+  if (maxd > DL_OVERLAP_LIMIT * s->scene.diameter) return dl__overlap_error(s, maxd, err);
+#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
+  for (long k = 0; k < n; k++) {
+    vx[k] += hdt * fx[k] * im[k];
+    vy[k] += hdt * fy[k] * im[k];
+    w[k] += hdt * tq[k] * iI[k];
+  }
+  return DL_OK;
+}
+
+int64_t dl_sim_steps_to_cycle_end(const struct dl_sim *s) {
+  if (s->stage == DL_STAGE_CYCLE) {
+    int64_t S = s->scene.steps_per_cycle;
+    return S - (s->step - s->cycle_step0) % S;
+  }
+  if (s->stage == DL_STAGE_DEPOSIT) return DL_DEPOSIT_CHECK - (s->step - s->stage_step) % DL_DEPOSIT_CHECK;
+  if (s->stage == DL_STAGE_RELAX) return s->scene.relax_steps - (s->step - s->stage_step);
+  return 0;
+}
+
+static int dl__done(const struct dl_sim *s) {
+  return s->stage == DL_STAGE_CYCLE &&
+         s->step - s->cycle_step0 >= (int64_t)s->scene.cycles * s->scene.steps_per_cycle;
+}
+
+enum dl_status dl_sim_advance(struct dl_sim *s, int64_t nsteps, struct dl_error *err) {
+  for (int64_t it = 0; it < nsteps; it++) {
+    enum dl_status st = dl__protocol(s, err);
+    if (st != DL_OK) return st;
+    if (dl__done(s)) return DL_OK;
+    st = dl__step(s, err);
+    if (st != DL_OK) return st;
+  }
+  return dl__protocol(s, err);
+}
+
+/* ---------------------------------------------------------------- accessors ----- */
+int64_t dl_sim_step(const struct dl_sim *s) { return s->step; }
+double dl_sim_time(const struct dl_sim *s) { return (double)s->step * s->scene.dt; }
+int dl_sim_stage(const struct dl_sim *s) { return dl__done(s) ? DL_STAGE_DONE : s->stage; }
+const char *dl_sim_stage_name(int stage) {
+  static const char *nm[] = {"deposit", "relax", "cycle", "done"};
+  return stage >= 0 && stage <= 3 ? nm[stage] : "?";
+}
+long dl_sim_cycle(const struct dl_sim *s) {
+  if (s->stage != DL_STAGE_CYCLE) return 0;
+  return (long)((s->step - s->cycle_step0) / s->scene.steps_per_cycle);
+}
+double dl_sim_phase(const struct dl_sim *s) {
+  if (s->stage != DL_STAGE_CYCLE) return 0.0;
+  int64_t S = s->scene.steps_per_cycle;
+  return (double)((s->step - s->cycle_step0) % S) / (double)S;
+}
+long dl_sim_ngrains(const struct dl_sim *s) { return s->n; }
+const struct dl_scene *dl_sim_scene(const struct dl_sim *s) { return &s->scene; }
+
+static void dl__get2(const struct dl_sim *s, const double *a, const double *b, double *out) {
+  for (long k = 0; k < s->n; k++) {
+    out[2 * s->id[k]] = a[k];
+    out[2 * s->id[k] + 1] = b[k];
+  }
+}
+static void dl__get1(const struct dl_sim *s, const double *a, double *out) {
+  for (long k = 0; k < s->n; k++) out[s->id[k]] = a[k];
+}
+void dl_sim_get_positions(const struct dl_sim *s, double *xy) { dl__get2(s, s->x, s->y, xy); }
+void dl_sim_get_velocities(const struct dl_sim *s, double *v) { dl__get2(s, s->vx, s->vy, v); }
+void dl_sim_get_forces(const struct dl_sim *s, double *f) { dl__get2(s, s->fx, s->fy, f); }
+void dl_sim_get_omegas(const struct dl_sim *s, double *w) { dl__get1(s, s->w, w); }
+void dl_sim_get_radii(const struct dl_sim *s, double *r) { dl__get1(s, s->r, r); }
+void dl_sim_get_rest_radii(const struct dl_sim *s, double *r) { dl__get1(s, s->r0, r); }
+void dl_sim_get_torques(const struct dl_sim *s, double *t) { dl__get1(s, s->tq, t); }
+
+/* ---------------------------------------------------------------- hash ---------- */
+static uint64_t dl__fnv(uint64_t h, const void *p, size_t n) {
+  const unsigned char *c = p;
+  for (size_t k = 0; k < n; k++) {
+    h ^= c[k];
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+uint64_t dl_sim_state_hash(const struct dl_sim *s) {
+  uint64_t h = 1469598103934665603ull;
+  const size_t nd = (size_t)s->n * sizeof(double);
+  h = dl__fnv(h, &s->step, sizeof s->step);
+  h = dl__fnv(h, &s->stage, sizeof s->stage);
+  h = dl__fnv(h, &s->n, sizeof s->n);
+  h = dl__fnv(h, s->id, (size_t)s->n * sizeof *s->id);
+  const double *a[] = {s->x, s->y, s->vx, s->vy, s->w, s->fx, s->fy, s->tq, s->r0, s->m};
+  for (size_t q = 0; q < sizeof a / sizeof a[0]; q++) h = dl__fnv(h, a[q], nd);
+  if (s->scene.effects & DL_EFFECT_WALL_FRICTION) h = dl__fnv(h, s->zw, 3 * nd);
+  h = dl__fnv(h, &s->npair, sizeof s->npair);
+  h = dl__fnv(h, s->pi, (size_t)s->npair * sizeof *s->pi);
+  h = dl__fnv(h, s->pj, (size_t)s->npair * sizeof *s->pj);
+  if (s->scene.effects & DL_EFFECT_FRICTION) h = dl__fnv(h, s->zeta, (size_t)s->npair * sizeof *s->zeta);
+  return h;
+}

@@ -1,0 +1,76 @@
+/* main.c — the `dilato` program: dispatches sub-commands and prints top-level help. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "dilato/dilato.h"
+
+static const char *dl__usage =
+    "usage: dilato <command> [options]\n"
+    "\n"
+    "Simulates a 2D granular column under thermal cycling (Percier, Divoux & Taberlet)\n"
+    "with checkpointed, bit-identically resumable long runs.\n"
+    "\n"
+    "commands:\n"
+    "  run SCENE.cfg [--out DIR] [--threads N] [--quiet] ...\n"
+    "                      run a scene; resumes from DIR/restart/ when it holds checkpoints\n"
+    "  resume CHECKPOINT.h5 [--until-cycle N] [--out DIR] ...\n"
+    "                      continue from a named checkpoint\n"
+    "  inspect FILE.h5     print a checkpoint's schema, step, cycle, scene, checksums\n"
+    "  diff A.h5 B.h5      compare two checkpoints; exit 0 only if bit-identical\n"
+    "  check SCENE.cfg...  validate scene files and print derived quantities\n"
+    "  --version           print version and git hash\n"
+    "\n"
+    "`dilato <command> --help` explains each command's options.\n"
+    "\n"
+    "exit status: 0 done, 1 error, 2 bad command line, 3 run became unstable (post-mortem\n"
+    "checkpoint kept), 4 diff: states differ, 75 stopped by SIGTERM/SIGINT/SIGUSR1 after\n"
+    "writing a checkpoint (rerun the same command to continue).\n";
+
+int dl_cli_check(int argc, char **argv) {
+  if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
+    printf("usage: dilato check SCENE.cfg [SCENE.cfg ...]\n\n"
+           "Parses and validates each scene file completely (nothing runs, nothing is\n"
+           "written) and prints t_c, the time step, its stability limit and ΔT_c.\n"
+           "Exit status 0 when every file is valid, 1 otherwise.\n");
+    return argc < 2 ? DL_EXIT_USAGE : DL_EXIT_OK;
+  }
+  int bad = 0;
+  for (int a = 1; a < argc; a++) {
+    struct dl_scene sc;
+    struct dl_error err = {0};
+    if (dl_scene_load(argv[a], &sc, &err) != DL_OK) {
+      fprintf(stderr, "dilato: %s\n", err.msg);
+      bad = 1;
+      continue;
+    }
+    printf("%s: ok: %ld grains, L = %g, t_c = %.4g, dt = %.4g (t_c/%.1f, limit %.4g), "
+           "ΔT = %g = %.3g ΔT_c\n",
+           argv[a], sc.grains_file ? sc.init.n : sc.n_grains, sc.width,
+           dl_scene_collision_time(&sc), sc.dt, dl_scene_collision_time(&sc) / sc.dt,
+           dl_scene_dt_limit(&sc), sc.amplitude,
+           sc.amplitude / dl_scene_critical_amplitude(&sc));
+    dl_scene_free(&sc);
+  }
+  return bad ? DL_EXIT_FAIL : DL_EXIT_OK;
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+    fputs(dl__usage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? DL_EXIT_USAGE : DL_EXIT_OK;
+  }
+  if (!strcmp(argv[1], "--version")) {
+    printf("dilato %s (%s)\n", dl_version(), dl_git_hash());
+    return DL_EXIT_OK;
+  }
+  struct {
+    const char *name;
+    int (*fn)(int, char **);
+  } cmds[] = {{"run", dl_cli_run},         {"resume", dl_cli_resume}, {"inspect", dl_cli_inspect},
+              {"diff", dl_cli_diff},       {"check", dl_cli_check}};
+  for (size_t k = 0; k < sizeof cmds / sizeof cmds[0]; k++)
+    if (!strcmp(argv[1], cmds[k].name)) return cmds[k].fn(argc - 1, argv + 1);
+  fprintf(stderr, "dilato: unknown command '%s'\n\n%s", argv[1], dl__usage);
+  return DL_EXIT_USAGE;
+}

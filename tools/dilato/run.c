@@ -1,0 +1,546 @@
+/* run.c — `dilato run` and `dilato resume`: the long-run driver.
+ *
+ * Owns everything around the step loop: resuming from the newest valid checkpoint,
+ * the snapshot series (a frame at phase 0 of every n-th cycle, optional sub-cycle
+ * frames, the cycle-averaged stress profile sampled at 50 fixed phases per cycle),
+ * checkpoints every K cycles / M minutes / at the end / on SIGTERM, SIGINT or SIGUSR1,
+ * a post-mortem checkpoint when the run becomes unstable, and the progress line.
+ *
+ * Every event happens at a step number fixed by the saved state (never by wall time,
+ * except *when* a checkpoint is taken, which does not change the trajectory), so a run
+ * resumed from any checkpoint writes exactly the frames and states of a run that never
+ * stopped. Output folder layout: DIR/series.h5 (+ .xdmf), DIR/restart/ckpt-*.h5,
+ * DIR/restart/postmortem-*.h5. */
+#include <errno.h>
+#include <getopt.h>
+#include <limits.h>
+#include <omp.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "dilato/checkpoint.h"
+#include "dilato/dilato.h"
+#include "dilato/series.h"
+
+#define DL_STRESS_SAMPLES 50 /* stress samples per cycle (fixed phases) */
+
+static volatile sig_atomic_t dl__stop_signal = 0;
+static void dl__on_signal(int sig) { dl__stop_signal = sig; }
+
+static double dl__now(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int dl__mkdir_p(const char *path) {
+  char tmp[PATH_MAX];
+  snprintf(tmp, sizeof tmp, "%s", path);
+  for (char *p = tmp + 1; *p; p++) {
+    if (*p != '/') continue;
+    *p = 0;
+    if (mkdir(tmp, 0777) && errno != EEXIST) return -1;
+    *p = '/';
+  }
+  if (mkdir(tmp, 0777) && errno != EEXIST) return -1;
+  return 0;
+}
+
+static int dl__exists(const char *p) {
+  struct stat st;
+  return stat(p, &st) == 0;
+}
+
+struct dl__run {
+  const char *out;
+  char restart_dir[PATH_MAX], series_path[PATH_MAX];
+  int threads, quiet;
+  long until_cycle;     /* -1: the scene's cycles */
+  struct dl_sim *sim;
+  struct dl_series_writer *series;
+  double t_start, t_last_report, t_last_ckpt;
+  int64_t step_last_report;
+  double *pos, *vel, *sxx, *syy, *sxy;
+  int64_t last_ckpt_step;
+};
+
+static void dl__free_run(struct dl__run *R) {
+  if (R->series) {
+    struct dl_error e = {0};
+    dl_series_close(R->series, &e);
+  }
+  dl_sim_free(R->sim);
+  free(R->pos);
+  free(R->vel);
+  free(R->sxx);
+  free(R->syy);
+  free(R->sxy);
+}
+
+static int dl__checkpoint(struct dl__run *R, const char *kind) {
+  struct dl_error err = {0};
+  char path[PATH_MAX];
+  if (R->series && dl_series_flush(R->series, &err) != DL_OK) {
+    fprintf(stderr, "dilato: %s\n", err.msg);
+    return -1;
+  }
+  long frames = R->series ? dl_series_writer_frames(R->series) : 0;
+  if (!strcmp(kind, "postmortem")) {
+    snprintf(path, sizeof path, "%s/postmortem-%012lld.h5", R->restart_dir,
+             (long long)dl_sim_step(R->sim));
+  } else {
+    dl_checkpoint_name(R->restart_dir, dl_sim_step(R->sim), path, sizeof path);
+  }
+  if (dl_checkpoint_write(R->sim, path, frames, &err) != DL_OK) {
+    fprintf(stderr, "dilato: writing checkpoint %s: %s\n", path, err.msg);
+    return -1;
+  }
+  R->t_last_ckpt = dl__now();
+  R->last_ckpt_step = dl_sim_step(R->sim);
+  if (!R->quiet) fprintf(stderr, "dilato: %s checkpoint %s\n", kind, path);
+  if (strcmp(kind, "postmortem")) {
+    if (dl_checkpoint_prune(R->restart_dir, dl_sim_scene(R->sim)->checkpoint_keep, &err) != DL_OK)
+      fprintf(stderr, "dilato: warning: pruning old checkpoints: %s\n", err.msg);
+  }
+  return 0;
+}
+
+static int dl__write_frame(struct dl__run *R, int with_cycle_stress) {
+  struct dl_sim *s = R->sim;
+  const struct dl_scene *sc = dl_sim_scene(s);
+  struct dl_error err = {0};
+  struct dl_sim_stats st;
+  dl_sim_stats(s, &st);
+  dl_sim_get_positions(s, R->pos);
+  if (sc->snapshot_velocities) dl_sim_get_velocities(s, R->vel);
+  struct dl_series_obs obs = {.cycle = dl_sim_cycle(s), .phase = dl_sim_phase(s), .phi = st.phi,
+                              .ke = st.ke, .coordination = st.coordination, .height = st.height};
+  if (sc->stress_profile) {
+    long ns = dl_sim_stress_nslices(s);
+    if (with_cycle_stress) {
+      dl_sim_stress_take(s, R->sxx, R->syy, R->sxy);
+    } else {
+      dl_sim_stress_profile(s, sc->diameter, ns, R->sxx, R->syy, R->sxy);
+    }
+    obs.sxx = R->sxx;
+    obs.syy = R->syy;
+    obs.sxy = R->sxy;
+  }
+  if (dl_series_append(R->series, dl_sim_step(s), dl_sim_time(s), R->pos,
+                       sc->snapshot_velocities ? R->vel : NULL, &obs, &err) != DL_OK) {
+    fprintf(stderr, "dilato: %s\n", err.msg);
+    return -1;
+  }
+  return 0;
+}
+
+/* Start the series when cycling begins (frame 0 = the settled packing). */
+static int dl__open_series(struct dl__run *R) {
+  struct dl_sim *s = R->sim;
+  const struct dl_scene *sc = dl_sim_scene(s);
+  struct dl_error err = {0};
+  long n = dl_sim_ngrains(s);
+  R->pos = malloc((size_t)(2 * n) * sizeof(double));
+  R->vel = malloc((size_t)(2 * n) * sizeof(double));
+  if (!R->pos || !R->vel) return -1;
+  if (dl_sim_stress_nslices(s) == 0) {
+    struct dl_sim_stats st;
+    dl_sim_stats(s, &st);
+    long ns = (long)(st.ymax / sc->diameter) + 3;
+    if (dl_sim_stress_set_slices(s, ns) != DL_OK) return -1;
+  }
+  long ns = dl_sim_stress_nslices(s);
+  R->sxx = calloc((size_t)ns, sizeof(double));
+  R->syy = calloc((size_t)ns, sizeof(double));
+  R->sxy = calloc((size_t)ns, sizeof(double));
+  if (!R->sxx || !R->syy || !R->sxy) return -1;
+  double *r0 = malloc((size_t)n * sizeof(double));
+  if (!r0) return -1;
+  dl_sim_get_rest_radii(s, r0);
+  struct dl_series_params p = {.n = n, .width = sc->width, .dt = sc->dt,
+                               .steps_per_cycle = sc->steps_per_cycle, .amplitude = sc->amplitude,
+                               .kn = sc->kn, .kt = sc->kt, .mu = sc->mu, .eta = sc->eta,
+                               .gravity = sc->gravity, .density = sc->density,
+                               .diameter = sc->diameter, .wall_friction = sc->wall_friction,
+                               .slice_height = sc->diameter, .nslices = ns,
+                               .scene_text = sc->text};
+  if (dl__exists(R->series_path)) {
+    /* a series without a checkpoint that covers it: keep it aside, never delete it */
+    char bak[PATH_MAX + 32];
+    snprintf(bak, sizeof bak, "%s.old-%ld", R->series_path, (long)time(NULL));
+    if (rename(R->series_path, bak)) {
+      fprintf(stderr, "dilato: cannot move old series %s aside: %s\n", R->series_path, strerror(errno));
+      free(r0);
+      return -1;
+    }
+    fprintf(stderr, "dilato: no checkpoint covers the existing %s: moved it to %s\n", R->series_path, bak);
+  }
+  enum dl_status st = dl_series_create(R->series_path, &p, r0, sc->snapshot_velocities, &R->series, &err);
+  free(r0);
+  if (st != DL_OK) {
+    fprintf(stderr, "dilato: %s\n", err.msg);
+    return -1;
+  }
+  return 0;
+}
+
+static void dl__report(struct dl__run *R, int force) {
+  double t = dl__now();
+  const struct dl_scene *sc = dl_sim_scene(R->sim);
+  if (R->quiet || (!force && t - R->t_last_report < sc->report_seconds)) return;
+  struct dl_sim *s = R->sim;
+  struct dl_sim_stats st;
+  dl_sim_stats(s, &st);
+  double psps = (double)(dl_sim_step(s) - R->step_last_report) * (double)dl_sim_ngrains(s) /
+                (t - R->t_last_report > 0 ? t - R->t_last_report : 1e-9);
+  int stage = dl_sim_stage(s);
+  long cycles = R->until_cycle >= 0 ? R->until_cycle : sc->cycles;
+  char eta[64] = "";
+  if (stage == 2 && psps > 0) {
+    double left = ((double)cycles - dl_sim_cycle(s) - dl_sim_phase(s)) * (double)sc->steps_per_cycle *
+                  (double)dl_sim_ngrains(s) / psps;
+    snprintf(eta, sizeof eta, " ETA %02d:%02d:%02d", (int)(left / 3600), (int)(left / 60) % 60,
+             (int)left % 60);
+  }
+  fprintf(stderr,
+          "%-7s step %lld cycle %ld/%ld phase %.3f grains %ld phi %.4f KE %.3e overlap/d %.4f "
+          "z %.2f %.3g p-steps/s%s\n",
+          dl_sim_stage_name(stage), (long long)dl_sim_step(s), dl_sim_cycle(s), cycles,
+          dl_sim_phase(s), dl_sim_ngrains(s), st.phi, st.ke, st.max_overlap, st.coordination,
+          psps, eta);
+  R->t_last_report = t;
+  R->step_last_report = dl_sim_step(s);
+}
+
+/* The loop: advance to the next event, handle it, repeat. */
+static int dl__loop(struct dl__run *R) {
+  struct dl_sim *s = R->sim;
+  struct dl_scene *sc = (struct dl_scene *)dl_sim_scene(s);
+  if (R->until_cycle >= 0) sc->cycles = R->until_cycle;
+  const int64_t S = sc->steps_per_cycle;
+  const int64_t samp = S / DL_STRESS_SAMPLES > 0 ? S / DL_STRESS_SAMPLES : 1;
+  const int64_t sub = sc->snapshot_subframes > 0 ? S / (sc->snapshot_subframes + 1) : 0;
+  struct dl_error err = {0};
+  for (;;) {
+    int stage = dl_sim_stage(s);
+    if (stage == 2 && !R->series && dl_sim_steps_to_cycle_end(s) == S && dl_sim_cycle(s) == 0) {
+      if (dl__open_series(R) || dl__write_frame(R, 0)) return DL_EXIT_FAIL;
+    }
+    if (stage == 3) break;
+    if (dl__stop_signal) {
+      fprintf(stderr, "dilato: caught signal %d at step %lld: writing a checkpoint\n",
+              (int)dl__stop_signal, (long long)dl_sim_step(s));
+      if (dl__checkpoint(R, "signal")) return DL_EXIT_FAIL;
+      return DL_EXIT_SIGNALLED;
+    }
+    int64_t chunk = 2000;
+    int64_t to_end = dl_sim_steps_to_cycle_end(s);
+    if (to_end > 0 && to_end < chunk) chunk = to_end;
+    if (stage == 2) {
+      int64_t ph = S - to_end; /* steps into the cycle */
+      int64_t to_samp = samp - ph % samp;
+      if (sc->stress_profile && to_samp < chunk) chunk = to_samp;
+      if (sub > 0) {
+        int64_t to_sub = sub - ph % sub;
+        if (to_sub < chunk) chunk = to_sub;
+      }
+    }
+    enum dl_status st = dl_sim_advance(s, chunk, &err);
+    if (st == DL_ERR_UNSTABLE) {
+      fprintf(stderr, "dilato: run stopped: %s\n", err.msg);
+      if (R->series) {
+        struct dl_error e2 = {0};
+        dl_series_flush(R->series, &e2);
+      }
+      dl__checkpoint(R, "postmortem");
+      return DL_EXIT_UNSTABLE;
+    }
+    if (st != DL_OK) {
+      fprintf(stderr, "dilato: %s\n", err.msg);
+      return DL_EXIT_FAIL;
+    }
+    if (dl_sim_stage(s) >= 2 && R->series) {
+      int64_t ph = (dl_sim_step(s)) ; /* events of the step just reached */
+      int64_t into = S - dl_sim_steps_to_cycle_end(s); /* 0 at a cycle boundary */
+      (void)ph;
+      if (sc->stress_profile && into % samp == 0) dl_sim_stress_accumulate(s);
+      if (into == 0) {
+        long c = dl_sim_cycle(s);
+        if (sc->snapshot_every > 0 && c % sc->snapshot_every == 0) {
+          if (dl__write_frame(R, 1)) return DL_EXIT_FAIL;
+        } else if (sc->stress_profile) {
+          dl_sim_stress_take(s, R->sxx, R->syy, R->sxy); /* the average belongs to one cycle */
+        }
+        if (sc->checkpoint_every > 0 && c % sc->checkpoint_every == 0 && dl_sim_stage(s) != 3)
+          if (dl__checkpoint(R, "periodic")) return DL_EXIT_FAIL;
+      } else if (sub > 0 && into % sub == 0 && into / sub <= sc->snapshot_subframes) {
+        if (dl__write_frame(R, 0)) return DL_EXIT_FAIL;
+      }
+    }
+    if (sc->checkpoint_minutes > 0 && dl__now() - R->t_last_ckpt > 60.0 * sc->checkpoint_minutes)
+      if (dl__checkpoint(R, "timed")) return DL_EXIT_FAIL;
+    dl__report(R, 0);
+  }
+  dl__report(R, 1);
+  if (R->last_ckpt_step != dl_sim_step(s) || !dl__exists(R->restart_dir))
+    if (dl__checkpoint(R, "final")) return DL_EXIT_FAIL;
+  if (R->series) {
+    if (dl_series_close(R->series, &err) != DL_OK) {
+      R->series = NULL;
+      fprintf(stderr, "dilato: %s\n", err.msg);
+      return DL_EXIT_FAIL;
+    }
+    R->series = NULL;
+  }
+  if (!R->quiet)
+    fprintf(stderr, "dilato: done: %ld cycles, step %lld, %.1f s wall\n", dl_sim_cycle(s),
+            (long long)dl_sim_step(s), dl__now() - R->t_start);
+  return DL_EXIT_OK;
+}
+
+static int dl__setup_and_loop(struct dl__run *R, const struct dl_scene *sc, const char *ckpt) {
+  struct dl_error err = {0};
+  snprintf(R->restart_dir, sizeof R->restart_dir, "%s/restart", R->out);
+  snprintf(R->series_path, sizeof R->series_path, "%s/series.h5", R->out);
+  if (dl__mkdir_p(R->restart_dir)) {
+    fprintf(stderr, "dilato: cannot create output folder %s: %s\n", R->restart_dir, strerror(errno));
+    return DL_EXIT_FAIL;
+  }
+  if (access(R->out, W_OK) || access(R->restart_dir, W_OK)) {
+    fprintf(stderr, "dilato: output folder %s is not writable\n", R->out);
+    return DL_EXIT_FAIL;
+  }
+  char latest[PATH_MAX];
+  long frames = 0;
+  if (!ckpt) {
+    char skipped[4096] = "";
+    enum dl_status st = dl_checkpoint_latest(R->restart_dir, latest, sizeof latest, skipped, sizeof skipped, &err);
+    if (skipped[0]) fprintf(stderr, "dilato: skipped bad checkpoint(s): %s\n", skipped);
+    if (st == DL_OK) {
+      ckpt = latest;
+    } else if (st != DL_ERR_NOTFOUND) {
+      fprintf(stderr, "dilato: %s\n", err.msg);
+      return DL_EXIT_FAIL;
+    }
+  }
+  if (ckpt) {
+    if (dl_checkpoint_load(ckpt, sc, &R->sim, &frames, &err) != DL_OK) {
+      fprintf(stderr, "dilato: %s\n", err.msg);
+      return DL_EXIT_FAIL;
+    }
+    if (!R->quiet)
+      fprintf(stderr, "dilato: resuming from %s (step %lld, cycle %ld, %ld frames)\n", ckpt,
+              (long long)dl_sim_step(R->sim), dl_sim_cycle(R->sim), frames);
+    if (frames > 0 || dl__exists(R->series_path)) {
+      if (frames > 0) {
+        if (dl_series_reopen(R->series_path, frames, &R->series, &err) != DL_OK) {
+          fprintf(stderr, "dilato: %s\n", err.msg);
+          return DL_EXIT_FAIL;
+        }
+        long n = dl_sim_ngrains(R->sim), ns = dl_sim_stress_nslices(R->sim);
+        R->pos = malloc((size_t)(2 * n) * sizeof(double));
+        R->vel = malloc((size_t)(2 * n) * sizeof(double));
+        R->sxx = calloc((size_t)(ns > 0 ? ns : 1), sizeof(double));
+        R->syy = calloc((size_t)(ns > 0 ? ns : 1), sizeof(double));
+        R->sxy = calloc((size_t)(ns > 0 ? ns : 1), sizeof(double));
+        if (!R->pos || !R->vel || !R->sxx || !R->syy || !R->sxy) return DL_EXIT_FAIL;
+      }
+    }
+    R->last_ckpt_step = dl_sim_step(R->sim);
+  } else {
+    if (dl_sim_create(sc, &R->sim, &err) != DL_OK) {
+      fprintf(stderr, "dilato: %s\n", err.msg);
+      return DL_EXIT_FAIL;
+    }
+    R->last_ckpt_step = -1;
+  }
+  dl_sim_set_threads(R->sim, R->threads);
+  R->t_start = R->t_last_report = R->t_last_ckpt = dl__now();
+  R->step_last_report = dl_sim_step(R->sim);
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = dl__on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGTERM, &sa, NULL);
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGUSR1, &sa, NULL);
+  return dl__loop(R);
+}
+
+static const char *dl__run_help =
+    "usage: dilato run SCENE.cfg [options]\n"
+    "\n"
+    "Runs a scene: deposition (rain-in with drag until settled), relaxation, then the\n"
+    "dilation cycles. Writes DIR/series.h5 (+ .xdmf) and checkpoints in DIR/restart/.\n"
+    "When DIR/restart/ holds checkpoints, the run resumes from the newest valid one\n"
+    "(the scene's physics must match it; run length and output settings may change),\n"
+    "so a killed or requeued job reruns the very same command.\n"
+    "\n"
+    "options:\n"
+    "  --out DIR              output folder (default: out/<scene name>)\n"
+    "  --threads N            threads of the force pass (default: all cores); results\n"
+    "                         are bit-identical for every N\n"
+    "  --until-cycle N        stop after cycle N instead of the scene's cycling.cycles\n"
+    "  --checkpoint-every K   checkpoint every K cycles (overrides output.checkpoint_every)\n"
+    "  --checkpoint-minutes M and every M minutes of wall time (output.checkpoint_minutes)\n"
+    "  --keep K               keep the newest K checkpoints (output.checkpoint_keep)\n"
+    "  --quiet                no progress lines on stderr\n"
+    "  --help                 this text\n"
+    "\n"
+    "Progress (stderr, every output.report_seconds): stage, step, cycle, phase, grains,\n"
+    "bulk packing fraction, kinetic energy, max overlap/d, mean contacts per grain,\n"
+    "particle-steps per second and the estimated time to finish.\n"
+    "SIGTERM, SIGINT, SIGUSR1: finish the step, write a checkpoint, exit 75.\n"
+    "Exit status: 0 done, 1 error, 2 usage, 3 unstable (post-mortem checkpoint kept in\n"
+    "DIR/restart/postmortem-STEP.h5; the last good checkpoint is untouched), 75 signalled.\n";
+
+static const char *dl__resume_help =
+    "usage: dilato resume CHECKPOINT.h5 [options]\n"
+    "\n"
+    "Continues the run stored in a checkpoint (its own scene text is used unless --scene\n"
+    "is given). The output folder defaults to the folder that holds restart/.\n"
+    "\n"
+    "options:\n"
+    "  --scene SCENE.cfg      use this scene's run length and output settings (physics\n"
+    "                         must match the checkpoint's)\n"
+    "  --out DIR              output folder (default: CHECKPOINT's DIR/restart/..)\n"
+    "  --until-cycle N        stop after cycle N\n"
+    "  --threads N, --checkpoint-every K, --checkpoint-minutes M, --keep K, --quiet\n"
+    "                         as for `dilato run`\n";
+
+static int dl__common(int argc, char **argv, int resume) {
+  struct dl__run R;
+  memset(&R, 0, sizeof R);
+  R.threads = omp_get_num_procs();
+  R.until_cycle = -1;
+  const char *out = NULL, *scene_path = NULL;
+  long ck_every = -1, keep = -1;
+  double ck_min = -1;
+  static const struct option opts[] = {
+      {"out", required_argument, 0, 'o'},        {"threads", required_argument, 0, 't'},
+      {"until-cycle", required_argument, 0, 'u'}, {"checkpoint-every", required_argument, 0, 'k'},
+      {"checkpoint-minutes", required_argument, 0, 'm'}, {"keep", required_argument, 0, 'K'},
+      {"quiet", no_argument, 0, 'q'},            {"scene", required_argument, 0, 's'},
+      {"help", no_argument, 0, 'h'},             {0, 0, 0, 0}};
+  optind = 1;
+  opterr = 0;
+  int c;
+  char *end;
+  while ((c = getopt_long(argc, argv, "+o:t:u:k:m:K:qs:h", opts, NULL)) != -1) {
+    switch (c) {
+      case 'o': out = optarg; break;
+      case 't':
+        R.threads = (int)strtol(optarg, &end, 10);
+        if (*end || R.threads < 1 || R.threads > 1024) {
+          fprintf(stderr, "dilato: --threads %s: must be an integer in [1, 1024]\n", optarg);
+          return DL_EXIT_USAGE;
+        }
+        break;
+      case 'u':
+        R.until_cycle = strtol(optarg, &end, 10);
+        if (*end || R.until_cycle < 0) {
+          fprintf(stderr, "dilato: --until-cycle %s: must be an integer >= 0\n", optarg);
+          return DL_EXIT_USAGE;
+        }
+        break;
+      case 'k':
+        ck_every = strtol(optarg, &end, 10);
+        if (*end || ck_every < 0) {
+          fprintf(stderr, "dilato: --checkpoint-every %s: must be an integer >= 0\n", optarg);
+          return DL_EXIT_USAGE;
+        }
+        break;
+      case 'm':
+        ck_min = strtod(optarg, &end);
+        if (*end || !(ck_min >= 0)) {
+          fprintf(stderr, "dilato: --checkpoint-minutes %s: must be a number >= 0\n", optarg);
+          return DL_EXIT_USAGE;
+        }
+        break;
+      case 'K':
+        keep = strtol(optarg, &end, 10);
+        if (*end || keep < 1) {
+          fprintf(stderr, "dilato: --keep %s: must be an integer >= 1\n", optarg);
+          return DL_EXIT_USAGE;
+        }
+        break;
+      case 'q': R.quiet = 1; break;
+      case 's': scene_path = optarg; break;
+      case 'h': fputs(resume ? dl__resume_help : dl__run_help, stdout); return DL_EXIT_OK;
+      default:
+        fprintf(stderr, "dilato %s: unknown or incomplete option '%s'\n%s", resume ? "resume" : "run",
+                argv[optind - 1], resume ? dl__resume_help : dl__run_help);
+        return DL_EXIT_USAGE;
+    }
+  }
+  if (optind != argc - 1) {
+    fprintf(stderr, "dilato %s: expected exactly one %s\n%s", resume ? "resume" : "run",
+            resume ? "CHECKPOINT.h5" : "SCENE.cfg", resume ? dl__resume_help : dl__run_help);
+    return DL_EXIT_USAGE;
+  }
+  const char *arg = argv[optind];
+  if (!resume && scene_path) {
+    fprintf(stderr, "dilato run: --scene is an option of `dilato resume`\n");
+    return DL_EXIT_USAGE;
+  }
+  struct dl_scene sc;
+  struct dl_error err = {0};
+  char outbuf[PATH_MAX];
+  int have_scene = 0;
+  if (!resume) scene_path = arg;
+  if (scene_path) {
+    if (dl_scene_load(scene_path, &sc, &err) != DL_OK) {
+      fprintf(stderr, "dilato: %s\n", err.msg);
+      return DL_EXIT_FAIL;
+    }
+    have_scene = 1;
+  } else {
+    struct dl_ckpt_info info;
+    if (dl_checkpoint_inspect(arg, &info, &err) != DL_OK) {
+      fprintf(stderr, "dilato: %s\n", err.msg);
+      return DL_EXIT_FAIL;
+    }
+    enum dl_status st = dl_scene_parse(info.scene_text, arg, NULL, &sc, &err);
+    dl_ckpt_info_free(&info);
+    if (st != DL_OK) {
+      fprintf(stderr, "dilato: scene stored in %s: %s\n", arg, err.msg);
+      return DL_EXIT_FAIL;
+    }
+    have_scene = 1;
+  }
+  if (ck_every >= 0) sc.checkpoint_every = ck_every;
+  if (ck_min >= 0) sc.checkpoint_minutes = ck_min;
+  if (keep >= 1) sc.checkpoint_keep = (int)keep;
+  if (!out) {
+    if (resume) {
+      /* CHECKPOINT is DIR/restart/ckpt-*.h5 */
+      snprintf(outbuf, sizeof outbuf, "%s", arg);
+      char *sl = strrchr(outbuf, '/');
+      if (sl) *sl = 0; else snprintf(outbuf, sizeof outbuf, ".");
+      size_t L = strlen(outbuf);
+      if (L >= 8 && !strcmp(outbuf + L - 8, "/restart")) outbuf[L - 8] = 0;
+      else if (!strcmp(outbuf, "restart")) snprintf(outbuf, sizeof outbuf, ".");
+    } else {
+      const char *b = strrchr(arg, '/');
+      b = b ? b + 1 : arg;
+      snprintf(outbuf, sizeof outbuf, "out/%s", b);
+      char *dot = strrchr(outbuf, '.');
+      if (dot && dot > outbuf + 4) *dot = 0;
+    }
+    out = outbuf;
+  }
+  R.out = out;
+  int rc = dl__setup_and_loop(&R, &sc, resume ? arg : NULL);
+  dl__free_run(&R);
+  if (have_scene) dl_scene_free(&sc);
+  return rc;
+}
+
+int dl_cli_run(int argc, char **argv) { return dl__common(argc, argv, 0); }
+int dl_cli_resume(int argc, char **argv) { return dl__common(argc, argv, 1); }
