@@ -1,0 +1,199 @@
+/* dilato/analysis.h — offline analysis of snapshot series: pure functions on plain arrays.
+ *
+ * Every function here works on caller-owned arrays (positions [n][2] by grain id, time
+ * series, profiles), allocates only scratch memory it frees before returning (or in a
+ * work object the caller frees), never prints and never touches HDF5: the command-line
+ * tools in tools/analysis read the series through dilato/series.h and hand the numbers
+ * to these functions. Methods, windows and criteria are documented in docs/analysis.md;
+ * the paper is Percier, Divoux & Taberlet, "Insights on the local dynamics induced by
+ * thermal cycling in granular matter" (figure numbers below refer to it). */
+#ifndef DILATO_ANALYSIS_H
+#define DILATO_ANALYSIS_H
+
+#include "dilato/status.h"
+
+/* ===================================================================== fits (fit.c) */
+
+/* A straight-line least-squares fit y = intercept + slope·x (gsl_fit_linear). The
+ * standard errors come from the scatter of the points about the line (GSL's cov
+ * estimate); they ignore correlations between points (e.g. the lags of one MSD). */
+struct dl_fit_line {
+  double slope, intercept;
+  double slope_err, intercept_err; /* standard errors (NaN when npts < 3)          */
+  double sumsq;                    /* residual sum of squares                      */
+  long npts;                       /* points used                                  */
+};
+
+/* Fit the points with xmin <= x <= xmax (and, if loglog, x > 0 and y > 0, fitting
+ * log10 y vs log10 x: then slope is the power-law exponent). Needs >= 2 points. */
+enum dl_status dl_fit_line_window(const double *x, const double *y, long n, double xmin,
+                                  double xmax, int loglog, struct dl_fit_line *out,
+                                  struct dl_error *err);
+
+/* =========================================================== compaction (compaction.c) */
+
+enum dl_compaction_regime {
+  DL_COMPACTION_NONE = 0,   /* no significant increase of φ                      */
+  DL_COMPACTION_JUMPS,      /* increase carried by a few large per-cycle jumps   */
+  DL_COMPACTION_CONTINUOUS  /* increase spread over many cycles                  */
+};
+const char *dl_compaction_regime_str(enum dl_compaction_regime r);
+
+struct dl_jump_opts {
+  double top_frac;       /* fraction of the increments counted as "largest" (0.05)  */
+  double jump_threshold; /* top share of the positive increase above which: jumps (0.5) */
+  double noise_k;        /* jump = increment > median + noise_k·noise (5)           */
+};
+/* Defaults listed above. */
+struct dl_jump_opts dl_jump_opts_default(void);
+
+struct dl_jumps {
+  double total;        /* φ[n-1] − φ[0]                                             */
+  double positive;     /* sum of the positive per-cycle increments                  */
+  double top_share;    /* (sum of the ntop largest increments) / positive           */
+  long ntop;           /* max(1, round(top_frac·(n−1)))                             */
+  double noise;        /* per-cycle noise: 1.4826·MAD of the increments             */
+  long njumps;         /* increments above median + noise_k·noise                   */
+  enum dl_compaction_regime regime;
+};
+
+/* Classify the compaction of one run from φ at consecutive cycles (n >= 3).
+ * NONE when total <= noise_k·noise·sqrt(n−1) (not above a random walk of the
+ * per-cycle noise) or positive == 0; else JUMPS when top_share >= jump_threshold,
+ * else CONTINUOUS. opts NULL: defaults. */
+enum dl_status dl_compaction_classify(const double *phi, long n, const struct dl_jump_opts *opts,
+                                      struct dl_jumps *out, struct dl_error *err);
+
+/* Critical amplitude ΔT_c = (m g / R)·sqrt(μ/(k_n k_t)) (paper, eq. in "Global
+ * dynamics") for the mean disk: m = density·π·(d/2)², R = d/2. NaN if invalid. */
+double dl_compaction_dtc(double density, double diameter, double gravity, double kn, double kt,
+                         double mu);
+
+/* Fig. 1(c): out[i] = dphi[i] / Δφ_p with Δφ_p the mean Δφ of the lowest-amplitude
+ * runs, i.e. those with x[i] <= low_factor · min(x) (x = ΔT/ΔT_c; low_factor >= 1,
+ * e.g. 1.5). Fails if Δφ_p == 0. dphi_p (may be NULL) receives Δφ_p. */
+enum dl_status dl_compaction_normalize(const double *x, const double *dphi, long nruns,
+                                       double low_factor, double *out, double *dphi_p,
+                                       long *nlow, struct dl_error *err);
+
+/* ============================================================= profiles (profile.c) */
+
+/* Slice index of height y for slices [h0 + k·dh, h0 + (k+1)·dh), or -1 if outside. */
+long dl_profile_slice(double y, double h0, double dh, long nslices);
+
+/* Fig. 2(a): add |r1 − r0| of every grain to sum[k] and 1 to count[k], k = slice of the
+ * grain's height at the start (p0). p0, p1: positions [n][2]. */
+enum dl_status dl_profile_displacement_add(const double *p0, const double *p1, long n, double h0,
+                                           double dh, long nslices, double *sum, long *count,
+                                           struct dl_error *err);
+
+/* Lower-regime shape of a two-regime profile. */
+enum dl_hinge_lower {
+  DL_HINGE_CONST = 0, /* y = a                  below h_c (σ_yy, Fig. 2b)             */
+  DL_HINGE_SQRT,      /* y = a + b·sqrt(h)      below h_c (δr, Fig. 2a)               */
+  DL_HINGE_LINEAR     /* y = a + b·h            below h_c                             */
+};
+
+struct dl_hinge_fit {
+  double hc;         /* breakpoint                                                  */
+  double a, b, c, e; /* y = a + b·u(h) + c·s + e·s², s = max(0, h − hc) (b = 0: CONST) */
+  double rss;        /* residual sum of squares at the optimum                      */
+  long npts;         /* finite points used                                          */
+};
+
+/* Characteristic height by a continuous two-segment fit: for each candidate hc (every
+ * point h[i] and every midpoint, keeping >= min_points points on each side) fit
+ * y = a + b·u(h) + c·s + e·s², s = max(0, h − hc) (the upper regime may curve: "faster
+ * than below") by linear least squares and keep the hc of least residual. Points with non-finite y are skipped. h must be increasing. */
+enum dl_status dl_profile_breakpoint(const double *h, const double *y, long n,
+                                     enum dl_hinge_lower lower, long min_points,
+                                     struct dl_hinge_fit *out, struct dl_error *err);
+
+/* Ids of grains whose height (pos[i][1]) lies in [y0, y1): ids[0..*nsel-1]. */
+void dl_select_band(const double *pos, long n, double y0, double y1, long *ids, long *nsel);
+
+/* ====================================================================== MSD (msd.c) */
+
+/* Scratch for the FFT MSD of series of length T (padded length: power of 2 >= 2T). */
+struct dl_msd_work;
+enum dl_status dl_msd_work_new(long T, struct dl_msd_work **out, struct dl_error *err);
+void dl_msd_work_free(struct dl_msd_work *w);
+
+/* Time-origin-averaged MSD of one series x[t·stride], t = 0..T-1:
+ *   msd[m] = 1/(T−m) Σ_{t=0}^{T−m−1} (x[t+m] − x[t])²,  m = 0..T-1,
+ * computed as S1(m) − 2·S2(m) with the autocorrelation S2 by Wiener–Khinchin on a
+ * zero-padded radix-2 real FFT: O(T log T). T must equal the work's T. */
+void dl_msd_fft(struct dl_msd_work *w, const double *x, long stride, double *msd);
+
+/* The same by the direct O(T²) double sum (reference for tests). */
+void dl_msd_direct(const double *x, long stride, long T, double *msd);
+
+/* MSD per horizontal slice: xs is grain-major [n][T] (xs[i·T + t]), h[i] the height that
+ * assigns grain i to slice floor((h − h0)/dh) (grains outside [h0, h0 + nslices·dh) are
+ * skipped). msd [nslices][T] receives the mean over the slice's grains of their
+ * time-origin-averaged MSD (NaN where a slice is empty); count[k] the grain count. */
+enum dl_status dl_msd_slices(const double *xs, const double *h, long n, long T, double h0,
+                             double dh, long nslices, double *msd, long *count,
+                             struct dl_error *err);
+
+/* Fit MSD = 2·D·τ + c over tmin <= τ <= tmax (unweighted least squares). */
+struct dl_diffusion {
+  double D, D_err;   /* D = slope/2 and its standard error (scatter about the line) */
+  double c, c_err;   /* intercept: the cage plateau when there is one               */
+  long npts;
+};
+enum dl_status dl_msd_diffusion(const double *tau, const double *msd, long n, double tmin,
+                                double tmax, struct dl_diffusion *out, struct dl_error *err);
+
+/* ======================================================================= P(Δx) (pdf.c) */
+
+struct dl_pdf_stats {
+  long n;            /* samples                                                    */
+  double mean, sd;   /* σ = sample standard deviation                              */
+  double kurtosis;   /* m4/σ⁴ (3 for a Gaussian, 6 for a Laplace/exponential law)  */
+  double l1_gauss;   /* ∫|σP(u) − g(u)| du over the histogram range                */
+  double l1_expo;    /* ∫|σP(u) − e(u)| du                                         */
+  long outside;      /* samples with |u| > umax (counted in n, not in a bin)       */
+};
+
+/* Reference densities of unit variance: Gaussian and two-sided exponential (Laplace). */
+double dl_pdf_gauss(double u);
+double dl_pdf_expo(double u);
+
+/* σ·P(Δx/σ): histogram of u = (dx − mean)/σ over [−umax, umax] in nbins bins (gsl_histogram),
+ * normalised as a density in u (so it is comparable with dl_pdf_gauss/expo). u, p:
+ * [nbins] bin centres and densities. n >= 4, sd > 0. */
+enum dl_status dl_pdf_scaled(const double *dx, long n, long nbins, double umax, double *u,
+                             double *p, struct dl_pdf_stats *st, struct dl_error *err);
+
+/* Kurtosis threshold between "Gaussian" (3) and "exponential" (6) used by the tools. */
+#define DL_PDF_KURTOSIS_SPLIT 4.5
+
+/* ================================================================ hot spots (hotspots.c) */
+
+/* Fig. 5: grain i is hot when |p1_i − p0_i| > factor · mean_j |p1_j − p0_j| (p0, p1 the
+ * positions at the start and end of a window of frames). hot [n] receives 0/1, disp [n]
+ * (may be NULL) the displacements. */
+enum dl_status dl_hotspots_detect(const double *p0, const double *p1, long n, double factor,
+                                  unsigned char *hot, double *disp, long *nhot,
+                                  double *mean_disp, struct dl_error *err);
+
+struct dl_cluster_stats {
+  long nhot;
+  double nn_hot;          /* mean nearest-neighbour distance among the hot grains     */
+  double nn_random;       /* same for nhot grains drawn at random among all n (mean)  */
+  double nn_random_sd;    /* its standard deviation over the random draws             */
+  double ratio;           /* nn_hot / nn_random: < 1 clustered, ≈ 1 random            */
+  double z;               /* (nn_hot − nn_random) / nn_random_sd                      */
+  long largest;           /* largest connected cluster of hot grains (link < contact) */
+  double largest_fraction;/* largest / nhot                                           */
+};
+
+/* Clustering of the hot grains (needs nhot >= 2): nearest-neighbour ratio against
+ * nsamples random draws (GSL mt19937, seed), and the largest cluster with links between
+ * hot grains closer than contact (centre distance). */
+enum dl_status dl_hotspots_cluster(const double *pos, long n, const unsigned char *hot,
+                                   double contact, long nsamples, unsigned long seed,
+                                   struct dl_cluster_stats *out, struct dl_error *err);
+
+#endif

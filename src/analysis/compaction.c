@@ -1,0 +1,128 @@
+/* compaction.c — the global dynamics of Fig. 1: φ(n), jumps vs continuous, ΔT_c.
+ *
+ * The regime criterion (docs/analysis.md): of the positive per-cycle increments of φ,
+ * the largest top_frac of them carry a share top_share of the positive increase; a
+ * staircase puts almost all of it in a few cycles (share -> 1), a smooth ramp spreads
+ * it evenly (share ≈ top_frac). A run whose increase does not beat a random walk of
+ * its own per-cycle noise is "none". */
+#include "dilato/analysis.h"
+
+#include <gsl/gsl_sort.h>
+#include <gsl/gsl_statistics_double.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+const char *dl_compaction_regime_str(enum dl_compaction_regime r) {
+  switch (r) {
+    case DL_COMPACTION_NONE: return "none";
+    case DL_COMPACTION_JUMPS: return "jumps";
+    case DL_COMPACTION_CONTINUOUS: return "continuous";
+  }
+  return "unknown";
+}
+
+struct dl_jump_opts dl_jump_opts_default(void) {
+  return (struct dl_jump_opts){.top_frac = 0.05, .jump_threshold = 0.5, .noise_k = 5.0};
+}
+
+enum dl_status dl_compaction_classify(const double *phi, long n, const struct dl_jump_opts *opts,
+                                      struct dl_jumps *out, struct dl_error *err) {
+  struct dl_jump_opts o = opts ? *opts : dl_jump_opts_default();
+  if (!phi || !out) return dl_error_set(err, DL_ERR_ARG, "dl_compaction_classify: null argument");
+  if (n < 3) return dl_error_set(err, DL_ERR_ARG, "compaction: %ld cycle(s), need >= 3", n);
+  if (!(o.top_frac > 0 && o.top_frac <= 1) || !(o.jump_threshold > 0 && o.jump_threshold <= 1) ||
+      !(o.noise_k >= 0))
+    return dl_error_set(err, DL_ERR_ARG,
+                        "compaction: top_frac = %g, jump_threshold = %g must be in (0,1], "
+                        "noise_k = %g >= 0", o.top_frac, o.jump_threshold, o.noise_k);
+  long m = n - 1;
+  double *d = malloc((size_t)m * sizeof *d), *a = malloc((size_t)m * sizeof *a);
+  if (!d || !a) {
+    free(d);
+    free(a);
+    return dl_error_set(err, DL_ERR_NOMEM, "compaction: out of memory");
+  }
+  double positive = 0;
+  for (long i = 0; i < m; i++) {
+    d[i] = phi[i + 1] - phi[i];
+    if (!isfinite(d[i])) {
+      free(d);
+      free(a);
+      return dl_error_set(err, DL_ERR_ARG, "compaction: phi[%ld] or phi[%ld] is not finite", i,
+                          i + 1);
+    }
+    if (d[i] > 0) positive += d[i];
+  }
+  gsl_sort(d, 1, (size_t)m); /* ascending */
+  double med = gsl_stats_median_from_sorted_data(d, 1, (size_t)m);
+  for (long i = 0; i < m; i++) a[i] = fabs(d[i] - med);
+  gsl_sort(a, 1, (size_t)m);
+  double noise = 1.4826 * gsl_stats_median_from_sorted_data(a, 1, (size_t)m);
+  long ntop = lround(o.top_frac * (double)m);
+  if (ntop < 1) ntop = 1;
+  double top = 0;
+  for (long i = m - 1; i >= m - ntop; i--)
+    if (d[i] > 0) top += d[i];
+  long njumps = 0;
+  for (long i = 0; i < m; i++)
+    if (d[i] > med + o.noise_k * noise && d[i] > 0) njumps++;
+  out->total = phi[n - 1] - phi[0];
+  out->positive = positive;
+  out->top_share = positive > 0 ? top / positive : 0.0;
+  out->ntop = ntop;
+  out->noise = noise;
+  out->njumps = njumps;
+  if (positive <= 0 || out->total <= o.noise_k * noise * sqrt((double)m))
+    out->regime = DL_COMPACTION_NONE;
+  else if (out->top_share >= o.jump_threshold)
+    out->regime = DL_COMPACTION_JUMPS;
+  else
+    out->regime = DL_COMPACTION_CONTINUOUS;
+  free(d);
+  free(a);
+  return DL_OK;
+}
+
+double dl_compaction_dtc(double density, double diameter, double gravity, double kn, double kt,
+                         double mu) {
+  if (!(density > 0 && diameter > 0 && gravity >= 0 && kn > 0 && kt > 0 && mu >= 0)) return NAN;
+  double R = 0.5 * diameter;
+  double m = density * M_PI * R * R;
+  return m * gravity / R * sqrt(mu / (kn * kt));
+}
+
+enum dl_status dl_compaction_normalize(const double *x, const double *dphi, long nruns,
+                                       double low_factor, double *out, double *dphi_p,
+                                       long *nlow, struct dl_error *err) {
+  if (!x || !dphi || !out || nruns < 1)
+    return dl_error_set(err, DL_ERR_ARG, "compaction normalise: no runs");
+  if (!(low_factor >= 1))
+    return dl_error_set(err, DL_ERR_ARG, "compaction normalise: low_factor = %g must be >= 1",
+                        low_factor);
+  double xmin = INFINITY;
+  for (long i = 0; i < nruns; i++)
+    if (x[i] < xmin) xmin = x[i];
+  if (!isfinite(xmin) || !(xmin > 0))
+    return dl_error_set(err, DL_ERR_ARG, "compaction normalise: smallest ΔT/ΔT_c = %g", xmin);
+  double s = 0;
+  long k = 0;
+  for (long i = 0; i < nruns; i++)
+    if (x[i] <= low_factor * xmin) {
+      s += dphi[i];
+      k++;
+    }
+  double p = s / (double)k;
+  if (!(p != 0) || !isfinite(p))
+    return dl_error_set(err, DL_ERR_ARG,
+                        "compaction normalise: Δφ_p = %g (mean over %ld lowest-amplitude run(s))"
+                        " cannot normalise", p, k);
+  for (long i = 0; i < nruns; i++) out[i] = dphi[i] / p;
+  if (dphi_p) *dphi_p = p;
+  if (nlow) *nlow = k;
+  return DL_OK;
+}

@@ -1,0 +1,134 @@
+/* profile.c — vertical profiles of Fig. 2: δr(h), slices, and the two-regime breakpoint.
+ *
+ * Heights are binned in slices [h0 + k·dh, h0 + (k+1)·dh) (dh = one diameter in the
+ * paper). The characteristic height h_c is the breakpoint of a continuous two-segment
+ * least-squares fit y = a + b·u(h) + c·s + e·s², s = max(0, h − h_c) (u = 0, sqrt h or h
+ * below h_c; the hinge terms make the upper segment continuous with the lower one), chosen among
+ * the profile's points and midpoints by least residual (gsl_multifit_linear). */
+#include "dilato/analysis.h"
+
+#include <gsl/gsl_multifit.h>
+#include <math.h>
+#include <stdlib.h>
+
+long dl_profile_slice(double y, double h0, double dh, long nslices) {
+  if (!isfinite(y) || !(dh > 0)) return -1;
+  double k = floor((y - h0) / dh);
+  if (k < 0 || k >= (double)nslices) return -1;
+  return (long)k;
+}
+
+enum dl_status dl_profile_displacement_add(const double *p0, const double *p1, long n, double h0,
+                                           double dh, long nslices, double *sum, long *count,
+                                           struct dl_error *err) {
+  if (!p0 || !p1 || !sum || !count || n < 0 || nslices < 1 || !(dh > 0))
+    return dl_error_set(err, DL_ERR_ARG, "displacement profile: bad arguments (n = %ld, "
+                        "nslices = %ld, dh = %g)", n, nslices, dh);
+  for (long i = 0; i < n; i++) {
+    long k = dl_profile_slice(p0[2 * i + 1], h0, dh, nslices);
+    if (k < 0) continue;
+    double dx = p1[2 * i] - p0[2 * i], dy = p1[2 * i + 1] - p0[2 * i + 1];
+    sum[k] += sqrt(dx * dx + dy * dy);
+    count[k]++;
+  }
+  return DL_OK;
+}
+
+static double hinge_u(enum dl_hinge_lower lower, double h) {
+  switch (lower) {
+    case DL_HINGE_SQRT: return sqrt(h > 0 ? h : 0);
+    case DL_HINGE_LINEAR: return h;
+    case DL_HINGE_CONST: break;
+  }
+  return 0;
+}
+
+enum dl_status dl_profile_breakpoint(const double *h, const double *y, long n,
+                                     enum dl_hinge_lower lower, long min_points,
+                                     struct dl_hinge_fit *out, struct dl_error *err) {
+  if (!h || !y || !out || n < 1)
+    return dl_error_set(err, DL_ERR_ARG, "breakpoint: empty profile");
+  if (lower != DL_HINGE_CONST && lower != DL_HINGE_SQRT && lower != DL_HINGE_LINEAR)
+    return dl_error_set(err, DL_ERR_ARG, "breakpoint: unknown lower regime %d", (int)lower);
+  size_t p = lower == DL_HINGE_CONST ? 3 : 4;
+  if (min_points < (long)p - 1) min_points = (long)p - 1; /* >= parameters per side */
+  double *hs = malloc((size_t)n * sizeof *hs), *ys = malloc((size_t)n * sizeof *ys);
+  if (!hs || !ys) {
+    free(hs);
+    free(ys);
+    return dl_error_set(err, DL_ERR_NOMEM, "breakpoint: out of memory");
+  }
+  long m = 0;
+  for (long i = 0; i < n; i++) {
+    if (!isfinite(y[i]) || !isfinite(h[i])) continue;
+    if (m > 0 && !(h[i] > hs[m - 1])) {
+      free(hs);
+      free(ys);
+      return dl_error_set(err, DL_ERR_ARG, "breakpoint: heights not increasing at h[%ld] = %g",
+                          i, h[i]);
+    }
+    hs[m] = h[i];
+    ys[m] = y[i];
+    m++;
+  }
+  if (m < 2 * min_points) {
+    free(hs);
+    free(ys);
+    return dl_error_set(err, DL_ERR_ARG,
+                        "breakpoint: %ld finite point(s), need >= %ld (%ld per regime)", m,
+                        2 * min_points, min_points);
+  }
+  gsl_matrix *X = gsl_matrix_alloc((size_t)m, p), *cov = gsl_matrix_alloc(p, p);
+  gsl_vector *yv = gsl_vector_alloc((size_t)m), *c = gsl_vector_alloc(p);
+  gsl_multifit_linear_workspace *ws = gsl_multifit_linear_alloc((size_t)m, p);
+  enum dl_status st = DL_OK;
+  if (!X || !cov || !yv || !c || !ws) {
+    st = dl_error_set(err, DL_ERR_NOMEM, "breakpoint: out of memory");
+    goto done;
+  }
+  for (long i = 0; i < m; i++) gsl_vector_set(yv, (size_t)i, ys[i]);
+  double best = INFINITY;
+  /* candidates: point j and the midpoint after it; lower side holds points 0..j */
+  for (long j = min_points - 1; j <= m - min_points - 1; j++) {
+    for (int half = 0; half < 2; half++) {
+      double hc = half ? 0.5 * (hs[j] + hs[j + 1]) : hs[j];
+      for (long i = 0; i < m; i++) {
+        size_t col = 0;
+        gsl_matrix_set(X, (size_t)i, col++, 1.0);
+        if (p == 4) gsl_matrix_set(X, (size_t)i, col++, hinge_u(lower, hs[i]));
+        double dh = hs[i] > hc ? hs[i] - hc : 0.0;
+        gsl_matrix_set(X, (size_t)i, col++, dh);
+        gsl_matrix_set(X, (size_t)i, col, dh * dh);
+      }
+      double chisq;
+      if (gsl_multifit_linear(X, yv, c, cov, &chisq, ws) != 0) continue;
+      if (chisq < best) {
+        best = chisq;
+        out->hc = hc;
+        out->a = gsl_vector_get(c, 0);
+        out->b = p == 4 ? gsl_vector_get(c, 1) : 0.0;
+        out->c = gsl_vector_get(c, p - 2);
+        out->e = gsl_vector_get(c, p - 1);
+        out->rss = chisq;
+        out->npts = m;
+      }
+    }
+  }
+  if (!isfinite(best)) st = dl_error_set(err, DL_ERR_ARG, "breakpoint: no candidate could be fitted");
+done:
+  gsl_multifit_linear_free(ws);
+  gsl_vector_free(c);
+  gsl_vector_free(yv);
+  gsl_matrix_free(cov);
+  gsl_matrix_free(X);
+  free(hs);
+  free(ys);
+  return st;
+}
+
+void dl_select_band(const double *pos, long n, double y0, double y1, long *ids, long *nsel) {
+  long k = 0;
+  for (long i = 0; i < n; i++)
+    if (pos[2 * i + 1] >= y0 && pos[2 * i + 1] < y1) ids[k++] = i;
+  *nsel = k;
+}

@@ -1,0 +1,195 @@
+/* tool.c — shared plumbing of the analysis command-line tools (see tool.h). */
+#include "tool.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+
+static enum dl_status mkdir_p(const char *dir, struct dl_error *err) {
+  char tmp[DL_TOOL_PATH_MAX];
+  if (snprintf(tmp, sizeof tmp, "%s", dir) >= (int)sizeof tmp)
+    return dl_error_set(err, DL_ERR_ARG, "%s: path too long", dir);
+  for (char *p = tmp + 1; *p; p++) {
+    if (*p != '/') continue;
+    *p = 0;
+    if (mkdir(tmp, 0777) != 0 && errno != EEXIST)
+      return dl_error_set(err, DL_ERR_IO, "%s: cannot create folder: %s", tmp, strerror(errno));
+    *p = '/';
+  }
+  if (mkdir(tmp, 0777) != 0 && errno != EEXIST)
+    return dl_error_set(err, DL_ERR_IO, "%s: cannot create folder: %s", tmp, strerror(errno));
+  struct stat sb;
+  if (stat(tmp, &sb) != 0 || !S_ISDIR(sb.st_mode))
+    return dl_error_set(err, DL_ERR_IO, "%s: not a folder", tmp);
+  return DL_OK;
+}
+
+enum dl_status dl_tool_outdir(const char *out, const char *series_path, char *buf, size_t size,
+                              struct dl_error *err) {
+  if (out) {
+    if (snprintf(buf, size, "%s", out) >= (int)size)
+      return dl_error_set(err, DL_ERR_ARG, "--out %s: path too long", out);
+  } else {
+    const char *slash = strrchr(series_path, '/');
+    if (!slash)
+      snprintf(buf, size, ".");
+    else if (snprintf(buf, size, "%.*s", (int)(slash - series_path), series_path) >= (int)size)
+      return dl_error_set(err, DL_ERR_ARG, "%s: path too long", series_path);
+    if (!buf[0]) snprintf(buf, size, "/");
+  }
+  return mkdir_p(buf, err);
+}
+
+void dl_tool_run_name(const char *series_path, char *buf, size_t size) {
+  const char *base = strrchr(series_path, '/');
+  base = base ? base + 1 : series_path;
+  snprintf(buf, size, "%s", base);
+  char *dot = strrchr(buf, '.');
+  if (dot && dot != buf) *dot = 0;
+}
+
+FILE *dl_tool_open(const char *dir, const char *name, struct dl_error *err) {
+  char path[DL_TOOL_PATH_MAX];
+  if (snprintf(path, sizeof path, "%s/%s", dir, name) >= (int)sizeof path) {
+    dl_error_set(err, DL_ERR_ARG, "%s/%s: path too long", dir, name);
+    return NULL;
+  }
+  FILE *f = fopen(path, "w");
+  if (!f) dl_error_set(err, DL_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
+  return f;
+}
+
+enum dl_status dl_tool_close(FILE *f, const char *dir, const char *name, struct dl_error *err) {
+  int bad = ferror(f);
+  if (fclose(f) != 0) bad = 1;
+  if (bad) return dl_error_set(err, DL_ERR_IO, "%s/%s: write failed", dir, name);
+  return DL_OK;
+}
+
+enum dl_status dl_tool_gnuplot(const char *dir, const char *name, const char *body,
+                               struct dl_error *err) {
+  if (strchr(dir, '\'') || strchr(name, '\''))
+    return dl_error_set(err, DL_ERR_ARG, "%s: folder name with a quote: plot skipped", dir);
+  char gp[512];
+  snprintf(gp, sizeof gp, "%s.gp", name);
+  FILE *f = dl_tool_open(dir, gp, err);
+  if (!f) return err ? err->status : DL_ERR_IO;
+  fprintf(f,
+          "# written by dilato analysis tools; run: gnuplot %s\n"
+          "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
+          "  set terminal pngcairo size 900,650 noenhanced\n"
+          "} else {\n"
+          "  set terminal png size 900,650 noenhanced\n"
+          "}\n"
+          "set datafile separator '\\t'\n"
+          "set key outside right\n"
+          "%s",
+          gp, body);
+  enum dl_status st = dl_tool_close(f, dir, gp, err);
+  if (st != DL_OK) return st;
+  char cmd[DL_TOOL_PATH_MAX + 600];
+  snprintf(cmd, sizeof cmd, "cd '%s' && gnuplot '%s' 2>'%s.log'", dir, gp, name);
+  int rc = system(cmd);
+  if (rc == -1 || !WIFEXITED(rc) || WEXITSTATUS(rc) != 0)
+    return dl_error_set(err, DL_ERR_IO, "%s/%s: gnuplot failed (exit %d): see %s/%s.log", dir, gp,
+                        rc == -1 ? -1 : WEXITSTATUS(rc), dir, name);
+  return DL_OK;
+}
+
+int dl_tool_parse_double(const char *s, double *out) {
+  if (!s || !*s) return -1;
+  char *end;
+  errno = 0;
+  double v = strtod(s, &end);
+  if (*end || errno || !isfinite(v)) return -1;
+  *out = v;
+  return 0;
+}
+
+int dl_tool_parse_long(const char *s, long *out) {
+  if (!s || !*s) return -1;
+  char *end;
+  errno = 0;
+  long v = strtol(s, &end, 10);
+  if (*end || errno) return -1;
+  *out = v;
+  return 0;
+}
+
+int dl_tool_parse_range(const char *s, double *a, double *b) {
+  const char *c = s ? strchr(s, ':') : NULL;
+  if (!c) return -1;
+  char left[128];
+  if ((size_t)(c - s) >= sizeof left) return -1;
+  memcpy(left, s, (size_t)(c - s));
+  left[c - s] = 0;
+  if (dl_tool_parse_double(left, a) || dl_tool_parse_double(c + 1, b) || !(*a <= *b)) return -1;
+  return 0;
+}
+
+int dl_tool_parse_list(const char *s, double *out, long max, long *n) {
+  char buf[1024];
+  if (!s || snprintf(buf, sizeof buf, "%s", s) >= (int)sizeof buf) return -1;
+  long k = 0;
+  char *save = NULL;
+  for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+    if (k >= max || dl_tool_parse_double(tok, &out[k])) return -1;
+    k++;
+  }
+  if (k == 0) return -1;
+  *n = k;
+  return 0;
+}
+
+enum dl_status dl_tool_open_series(const char *path, long min_frames, struct dl_series **out,
+                                   struct dl_error *err) {
+  enum dl_status st = dl_series_open(path, out, err);
+  if (st != DL_OK) {
+    if (err && !strstr(err->msg, path)) dl_error_prefix(err, "%s", path);
+    return st;
+  }
+  long nf = dl_series_nframes(*out);
+  if (nf < min_frames) {
+    dl_series_free(*out);
+    *out = NULL;
+    return dl_error_set(err, DL_ERR_SERIES, "%s: %ld frame(s), this analysis needs >= %ld", path,
+                        nf, min_frames);
+  }
+  if (dl_series_ngrains(*out) < 1) {
+    dl_series_free(*out);
+    *out = NULL;
+    return dl_error_set(err, DL_ERR_SERIES, "%s: no grains", path);
+  }
+  return DL_OK;
+}
+
+enum dl_status dl_tool_scalar(const struct dl_series *s, const char *name, int fallback_index,
+                              double **out, struct dl_error *err) {
+  long nf = dl_series_nframes(s);
+  double *v = malloc((size_t)(nf > 0 ? nf : 1) * sizeof *v);
+  if (!v) return dl_error_set(err, DL_ERR_NOMEM, "out of memory");
+  enum dl_status st = dl_series_read_scalar(s, name, v, err);
+  if (st == DL_ERR_NOTFOUND && fallback_index) {
+    for (long f = 0; f < nf; f++) v[f] = (double)f;
+    st = DL_OK;
+  }
+  if (st != DL_OK) {
+    free(v);
+    return st;
+  }
+  *out = v;
+  return DL_OK;
+}
+
+double dl_tool_frames_per_cycle(const struct dl_series *s) {
+  const struct dl_series_params *p = dl_series_get_params(s);
+  long nf = dl_series_nframes(s);
+  if (!p || p->steps_per_cycle <= 0 || nf < 2) return NAN;
+  long ds = dl_series_frame_step(s, nf - 1) - dl_series_frame_step(s, 0);
+  if (ds <= 0) return NAN;
+  return (double)(nf - 1) * (double)p->steps_per_cycle / (double)ds;
+}

@@ -1,0 +1,52 @@
+/* tool.h — shared plumbing of the analysis command-line tools (tools/analysis/dilato-*.c).
+ *
+ * Output folders, run names, TSV files, gnuplot scripts, number parsing and reading a
+ * series' frames into plain arrays. Nothing here prints: failures come back as
+ * enum dl_status with a message in struct dl_error that names the file and problem; the
+ * tools print it and choose the exit status (1 error, 2 usage). */
+#ifndef DILATO_ANALYSIS_TOOL_H
+#define DILATO_ANALYSIS_TOOL_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "dilato/series.h"
+#include "dilato/status.h"
+
+enum { DL_TOOL_OK = 0, DL_TOOL_FAIL = 1, DL_TOOL_USAGE = 2 };
+
+#define DL_TOOL_PATH_MAX 4096
+
+/* Output folder: out if given, else the folder of series_path. Created if missing. */
+enum dl_status dl_tool_outdir(const char *out, const char *series_path, char *buf, size_t size,
+                              struct dl_error *err);
+/* Run name: the series file name without folder and extension ("runs/a.h5" -> "a"). */
+void dl_tool_run_name(const char *series_path, char *buf, size_t size);
+/* Open dir/name for writing. */
+FILE *dl_tool_open(const char *dir, const char *name, struct dl_error *err);
+/* Close a file opened by dl_tool_open, checking for write errors. */
+enum dl_status dl_tool_close(FILE *f, const char *dir, const char *name, struct dl_error *err);
+/* Write dir/name.gp (the terminal preamble is prepended; the script must set output to a
+ * file in dir, plotting data files by their name relative to dir) and run gnuplot in dir. */
+enum dl_status dl_tool_gnuplot(const char *dir, const char *name, const char *body,
+                               struct dl_error *err);
+
+/* Numbers from the command line: whole string must parse; returns 0 on success. */
+int dl_tool_parse_double(const char *s, double *out);
+int dl_tool_parse_long(const char *s, long *out);
+/* "a:b" -> a, b (a <= b). */
+int dl_tool_parse_range(const char *s, double *a, double *b);
+/* comma-separated list of doubles, at most max; *n receives the count. */
+int dl_tool_parse_list(const char *s, double *out, long max, long *n);
+
+/* Open a series and check it has at least min_frames frames. */
+enum dl_status dl_tool_open_series(const char *path, long min_frames, struct dl_series **out,
+                                   struct dl_error *err);
+/* Scalar observable into a fresh array [nframes] (free()); if the series lacks it and
+ * fallback_index, the frame index. */
+enum dl_status dl_tool_scalar(const struct dl_series *s, const char *name, int fallback_index,
+                              double **out, struct dl_error *err);
+/* Frames per cycle implied by the stored steps (NaN when unknown). */
+double dl_tool_frames_per_cycle(const struct dl_series *s);
+
+#endif

@@ -1,0 +1,19 @@
+# Offline analysis (src/analysis, tools/analysis): pure functions against synthetic data
+# with known answers, and one end-to-end run of every tool on a tiny written series.
+if(TARGET dilato_analysis)
+  foreach(t msd compaction profile pdf hotspots)
+    dl_add_c_test(test_analysis_${t} SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_analysis_${t}.c
+      LIBS dilato_analysis LABELS analysis)
+  endforeach()
+  dl_add_c_test(test_analysis_tools SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_analysis_tools.c
+    LIBS dilato_analysis LABELS analysis
+    ARGS $<TARGET_FILE:dilato-compaction> $<TARGET_FILE:dilato-profile> $<TARGET_FILE:dilato-msd>
+         $<TARGET_FILE:dilato-pdf> $<TARGET_FILE:dilato-hotspots> $<TARGET_FILE:dilato-trajectory>)
+  add_dependencies(test_analysis_tools dilato-compaction dilato-profile dilato-msd dilato-pdf
+    dilato-hotspots dilato-trajectory)
+
+  # Not a test: MSD speed (bench/msd_speed [N FRAMES REPEATS]); prints a table.
+  add_executable(bench_msd_speed ${CMAKE_SOURCE_DIR}/bench/msd_speed.c)
+  target_compile_definitions(bench_msd_speed PRIVATE DILATO_GIT_HASH="${DILATO_GIT_HASH}")
+  target_link_libraries(bench_msd_speed PRIVATE dilato_analysis)
+endif()

@@ -1,0 +1,70 @@
+/* test_analysis_compaction.c — jump classifier (staircase vs ramp vs flat noise), ΔT_c,
+ * and the Δφ/Δφ_p normalisation of Fig. 1(c). */
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+
+#include "dilato/analysis.h"
+#include "dl_test.h"
+
+enum { N = 1001 };
+
+int main(void) {
+  gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(r, 7UL);
+  static double stair[N], ramp[N], flat[N];
+  const long at[8] = {50, 170, 240, 400, 410, 630, 777, 950};
+  for (long n = 0; n < N; n++) {
+    double s = 0.81;
+    for (int j = 0; j < 8; j++)
+      if (n >= at[j]) s += 2e-3;
+    stair[n] = s + gsl_ran_gaussian(r, 1e-6);
+    ramp[n] = 0.81 + 1.6e-5 * (double)n + gsl_ran_gaussian(r, 1e-6);
+    flat[n] = 0.81 + gsl_ran_gaussian(r, 1e-6);
+  }
+  struct dl_jumps js, jr, jf;
+  struct dl_error err = {0};
+  DL_CHECK(dl_compaction_classify(stair, N, NULL, &js, &err) == DL_OK);
+  DL_CHECK(dl_compaction_classify(ramp, N, NULL, &jr, &err) == DL_OK);
+  DL_CHECK(dl_compaction_classify(flat, N, NULL, &jf, &err) == DL_OK);
+  DL_CHECK_MSG(js.regime == DL_COMPACTION_JUMPS, "staircase: %s, share %.3f",
+               dl_compaction_regime_str(js.regime), js.top_share);
+  DL_CHECK_MSG(jr.regime == DL_COMPACTION_CONTINUOUS, "ramp: %s, share %.3f",
+               dl_compaction_regime_str(jr.regime), jr.top_share);
+  DL_CHECK_MSG(jf.regime == DL_COMPACTION_NONE, "flat: %s", dl_compaction_regime_str(jf.regime));
+  DL_CHECK(js.njumps == 8);
+  DL_CHECK(jr.njumps == 0);
+  DL_CHECK_NEAR(js.total, 8 * 2e-3, 1e-5);
+  DL_CHECK_NEAR(jr.total, 1.6e-2, 1e-5);
+  DL_CHECK_NEAR(js.noise, sqrt(2.0) * 1e-6, 0.3e-6); /* increments of N(0,1e-6) noise */
+  DL_CHECK(js.ntop == 50);
+  /* the same staircase without noise and a noise-free ramp */
+  for (long n = 0; n < N; n++) ramp[n] = 0.81 + 1e-5 * (double)n;
+  DL_CHECK(dl_compaction_classify(ramp, N, NULL, &jr, &err) == DL_OK);
+  DL_CHECK(jr.regime == DL_COMPACTION_CONTINUOUS);
+  DL_CHECK_NEAR(jr.top_share, 0.05, 1e-9);
+  struct dl_jump_opts bad = dl_jump_opts_default();
+  bad.top_frac = 0;
+  DL_CHECK(dl_compaction_classify(ramp, N, &bad, &jr, &err) == DL_ERR_ARG);
+  DL_CHECK_STR_CONTAINS(err.msg, "top_frac");
+  DL_CHECK(dl_compaction_classify(ramp, 2, NULL, &jr, &err) == DL_ERR_ARG);
+
+  /* ΔT_c for the default grains (DESIGN.md §1): m = 1, R = 0.5, g = 9.81 -> 1.87e-4 */
+  double dtc = dl_compaction_dtc(4.0 / M_PI, 1.0, 9.81, 1e5, 3.3e4, 0.3);
+  DL_CHECK_REL(dtc, 2 * 9.81 * sqrt(0.3 / (1e5 * 3.3e4)), 1e-14);
+  DL_CHECK_NEAR(dtc, 1.871e-4, 0.001e-4);
+  DL_CHECK(isnan(dl_compaction_dtc(1, 1, 9.81, -1, 1, 1)));
+
+  /* normalisation: the two lowest amplitudes (within 1.5× of the smallest) define Δφ_p */
+  const double x[5] = {0.05, 0.07, 0.5, 3, 20}, dphi[5] = {0.002, 0.004, 0.006, 0.03, 0.06};
+  double out[5], p;
+  long nlow;
+  DL_CHECK(dl_compaction_normalize(x, dphi, 5, 1.5, out, &p, &nlow, &err) == DL_OK);
+  DL_CHECK(nlow == 2);
+  DL_CHECK_REL(p, 0.003, 1e-14);
+  DL_CHECK_REL(out[4], 20.0, 1e-14);
+  const double zero[5] = {0};
+  DL_CHECK(dl_compaction_normalize(x, zero, 5, 1.5, out, &p, &nlow, &err) == DL_ERR_ARG);
+  DL_CHECK_STR_CONTAINS(err.msg, "cannot normalise");
+  gsl_rng_free(r);
+  DL_TEST_MAIN_END();
+}

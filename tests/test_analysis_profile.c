@@ -1,0 +1,73 @@
+/* test_analysis_profile.c — displacement profile binning and the two-regime breakpoint
+ * h_c on synthetic δr(h) (sqrt below, faster above) and σ_yy(h) (constant below). */
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+
+#include "dilato/analysis.h"
+#include "dl_test.h"
+
+enum { NS = 60 };
+
+int main(void) {
+  gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(r, 11UL);
+  struct dl_error err = {0};
+  double h[NS], y[NS];
+  for (int k = 0; k < NS; k++) h[k] = k + 0.5; /* slice centres, dh = 1 */
+
+  /* δr: 1e-2 sqrt(h) below hc = 37, plus a quadratic rise above (not the fit's model),
+   * with 1 % multiplicative noise */
+  const double hc = 37.0;
+  for (int k = 0; k < NS; k++) {
+    double v = 1e-2 * sqrt(h[k]);
+    if (h[k] > hc) v += 4e-4 * (h[k] - hc) * (h[k] - hc) + 2e-3 * (h[k] - hc);
+    y[k] = v * (1 + gsl_ran_gaussian(r, 0.01));
+  }
+  struct dl_hinge_fit f;
+  DL_CHECK(dl_profile_breakpoint(h, y, NS, DL_HINGE_SQRT, 4, &f, &err) == DL_OK);
+  DL_CHECK_MSG(fabs(f.hc - hc) <= 1.0, "delta_r: hc = %.2f, planted %.2f", f.hc, hc);
+  DL_CHECK(f.npts == NS);
+
+  /* σ_yy: constant −25 below hc = 22.5, then rising linearly to ≈ 0 at the top; 1 % noise;
+   * plus two empty slices (NaN) that must be skipped */
+  const double hs = 22.5;
+  for (int k = 0; k < NS; k++) {
+    double v = h[k] < hs ? -25.0 : -25.0 * (1 - (h[k] - hs) / (NS - hs));
+    y[k] = v + gsl_ran_gaussian(r, 0.25);
+  }
+  y[3] = NAN;
+  y[50] = NAN;
+  DL_CHECK(dl_profile_breakpoint(h, y, NS, DL_HINGE_CONST, 3, &f, &err) == DL_OK);
+  DL_CHECK_MSG(fabs(f.hc - hs) <= 1.0, "sigma: hc = %.2f, planted %.2f", f.hc, hs);
+  DL_CHECK(f.npts == NS - 2);
+  DL_CHECK_NEAR(f.a, -25.0, 0.3);
+
+  /* exact model, linear lower regime: recovered to the grid */
+  for (int k = 0; k < NS; k++) y[k] = 1 + 0.1 * h[k] + (h[k] > 30.5 ? 0.7 * (h[k] - 30.5) : 0);
+  DL_CHECK(dl_profile_breakpoint(h, y, NS, DL_HINGE_LINEAR, 3, &f, &err) == DL_OK);
+  DL_CHECK_NEAR(f.hc, 30.5, 1e-12);
+  DL_CHECK_NEAR(f.c, 0.7, 1e-9);
+  DL_CHECK(f.rss < 1e-18);
+
+  DL_CHECK(dl_profile_breakpoint(h, y, 5, DL_HINGE_SQRT, 3, &f, &err) == DL_ERR_ARG);
+  DL_CHECK_STR_CONTAINS(err.msg, "need >= 6");
+  double hb[4] = {0, 2, 1, 3}, yb[4] = {0};
+  DL_CHECK(dl_profile_breakpoint(hb, yb, 4, DL_HINGE_CONST, 2, &f, &err) == DL_ERR_ARG);
+  DL_CHECK_STR_CONTAINS(err.msg, "not increasing");
+
+  /* displacement binning by start height */
+  const double p0[8] = {1, 0.2, 2, 0.9, 3, 1.5, 4, 7.0}; /* last grain above the slices */
+  const double p1[8] = {1.3, 0.6, 2, 0.9, 3, 2.5, 0, 0};
+  double sum[3] = {0};
+  long cnt[3] = {0};
+  DL_CHECK(dl_profile_displacement_add(p0, p1, 4, 0.0, 1.0, 3, sum, cnt, &err) == DL_OK);
+  DL_CHECK(cnt[0] == 2 && cnt[1] == 1 && cnt[2] == 0);
+  DL_CHECK_NEAR(sum[0], 0.5, 1e-15);
+  DL_CHECK_NEAR(sum[1], 1.0, 1e-15);
+  DL_CHECK(dl_profile_slice(-0.1, 0, 1, 3) == -1 && dl_profile_slice(2.999, 0, 1, 3) == 2);
+  long ids[4], nsel;
+  dl_select_band(p0, 4, 0.5, 2.0, ids, &nsel);
+  DL_CHECK(nsel == 2 && ids[0] == 1 && ids[1] == 2);
+  gsl_rng_free(r);
+  DL_TEST_MAIN_END();
+}

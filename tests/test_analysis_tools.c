@@ -1,0 +1,166 @@
+/* test_analysis_tools.c — end to end: write a tiny synthetic series with the writer API,
+ * run every analysis tool on it with --no-plot and check exit codes, tables and a few
+ * numbers with known answers; bad arguments exit 2, a missing file exits 1 naming it.
+ *
+ * argv[1..6]: paths of dilato-compaction, -profile, -msd, -pdf, -hotspots, -trajectory.
+ * The series: 100 grains on a 10×10 lattice (spacing 1) in a column of width 10; x does a
+ * random walk with D = 1e-4 d²/frame, y stays put; φ rises by 8 jumps; σ_yy = −20 below
+ * h = 4 and rises linearly above; grain 0 moves +0.5 in x during frames 30..35. */
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "dilato/series.h"
+#include "dl_test.h"
+
+enum { NX = 10, NG = NX * NX, NF = 80, NSL = 12 };
+
+static int run(const char *fmt, const char *a, const char *b) {
+  char cmd[4096];
+  snprintf(cmd, sizeof cmd, fmt, a, b);
+  int rc = system(cmd);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+static int exists(const char *path) {
+  struct stat sb;
+  return stat(path, &sb) == 0 && sb.st_size > 0;
+}
+
+/* read the first data line's column col (0-based) of a TSV whose first column is key */
+static double tsv_value(const char *path, const char *col_name, int line) {
+  FILE *f = fopen(path, "r");
+  if (!f) return NAN;
+  char buf[8192];
+  int col = -1, k = 0;
+  if (fgets(buf, sizeof buf, f)) {
+    char *save, *tok = strtok_r(buf, "\t\n", &save);
+    for (; tok; tok = strtok_r(NULL, "\t\n", &save), k++)
+      if (!strcmp(tok, col_name)) col = k;
+  }
+  double v = NAN;
+  for (int l = 0; col >= 0 && l <= line && fgets(buf, sizeof buf, f); l++) {
+    if (l < line) continue;
+    char *save, *tok = strtok_r(buf, "\t\n", &save);
+    for (k = 0; tok && k < col; k++) tok = strtok_r(NULL, "\t\n", &save);
+    if (tok) v = strtod(tok, NULL);
+  }
+  fclose(f);
+  return v;
+}
+
+static int write_series(const char *path) {
+  struct dl_series_params p = {.n = NG, .width = NX, .dt = 1e-4, .steps_per_cycle = 100,
+                               .amplitude = 1e-3, .kn = 1e5, .kt = 3.3e4, .mu = 0.3, .eta = 100,
+                               .gravity = 9.81, .density = 4 / M_PI, .diameter = 1,
+                               .wall_friction = 0.3, .slice_height = 1, .nslices = NSL,
+                               .scene_text = "# synthetic series of test_analysis_tools\n"};
+  double radius[NG], pos[NG][2], sxx[NSL], syy[NSL], sxy[NSL];
+  for (int i = 0; i < NG; i++) {
+    radius[i] = 0.5;
+    pos[i][0] = i % NX + 0.5;
+    pos[i][1] = i / NX + 0.5;
+  }
+  for (int k = 0; k < NSL; k++) {
+    double h = k + 0.5;
+    sxx[k] = sxy[k] = 0;
+    syy[k] = h < 4 ? -20 : -20 + 3.0 * (h - 4);
+  }
+  struct dl_error err = {0};
+  struct dl_series_writer *w = NULL;
+  remove(path);
+  if (dl_series_create(path, &p, radius, 0, &w, &err) != DL_OK) {
+    fprintf(stderr, "%s\n", err.msg);
+    return -1;
+  }
+  gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(r, 99UL);
+  double phi = 0.81;
+  for (long f = 0; f < NF; f++) {
+    if (f % 10 == 5) phi += 1e-3;
+    struct dl_series_obs o = {.cycle = f, .phase = 0, .phi = phi, .ke = 0, .coordination = 4,
+                              .height = NX, .sxx = sxx, .syy = syy, .sxy = sxy};
+    if (dl_series_append(w, f * p.steps_per_cycle, (double)f * p.steps_per_cycle * p.dt,
+                         &pos[0][0], NULL, &o, &err) != DL_OK) {
+      fprintf(stderr, "%s\n", err.msg);
+      return -1;
+    }
+    for (int i = 0; i < NG; i++) pos[i][0] += gsl_ran_gaussian(r, sqrt(2e-4));
+    if (f >= 30 && f < 35) pos[0][0] += 0.1;
+  }
+  gsl_rng_free(r);
+  if (dl_series_close(w, &err) != DL_OK) {
+    fprintf(stderr, "%s\n", err.msg);
+    return -1;
+  }
+  return 0;
+}
+
+int main(int argc, char **argv) {
+  if (argc < 7) {
+    fprintf(stderr, "usage: test_analysis_tools COMPACTION PROFILE MSD PDF HOTSPOTS TRAJECTORY\n");
+    return 100;
+  }
+  const char *comp = argv[1], *prof = argv[2], *msd = argv[3], *pdf = argv[4], *hot = argv[5],
+             *traj = argv[6];
+  DL_CHECK(write_series("ana_e2e.h5") == 0);
+  mkdir("ana_out", 0777);
+
+  DL_CHECK(run("%s --no-plot --out ana_out ana_e2e.h5 %s", comp, "") == 0);
+  DL_CHECK(exists("ana_out/compaction_ana_e2e.tsv"));
+  DL_CHECK_NEAR(tsv_value("ana_out/compaction_summary.tsv", "dphi", 0), 8e-3, 1e-12);
+  DL_CHECK_REL(tsv_value("ana_out/compaction_summary.tsv", "dTc", 0), 1.87082e-4, 1e-4);
+  DL_CHECK_NEAR(tsv_value("ana_out/compaction_summary.tsv", "njumps", 0), 8, 0);
+
+  DL_CHECK(run("%s --no-plot --skip 0 --out ana_out ana_e2e.h5 %s", prof, "") == 0);
+  DL_CHECK(exists("ana_out/profile_dr_ana_e2e.tsv") && exists("ana_out/profile_sigma_ana_e2e.tsv"));
+  DL_CHECK_NEAR(tsv_value("ana_out/profile_summary.tsv", "hc_sigma_d", 0), 4.0, 1.0);
+  DL_CHECK_NEAR(tsv_value("ana_out/profile_summary.tsv", "H_d", 0), 10.0, 1e-12);
+
+  DL_CHECK(run("%s --no-plot --out ana_out ana_e2e.h5 %s", msd, "") == 0);
+  DL_CHECK(exists("ana_out/msd_ana_e2e.tsv"));
+  /* 60 frames used: lag 1 of slice 5 (10 grains) = 2D within its ~14 % statistical error */
+  DL_CHECK_NEAR(tsv_value("ana_out/msd_ana_e2e.tsv", "msd_h5.5_d2", 0), 2e-4, 0.5e-4);
+  DL_CHECK_NEAR(tsv_value("ana_out/msd_fits.tsv", "alpha1", 5), 1.0, 0.3);
+
+  DL_CHECK(run("%s --no-plot --heights 2.5,7.5 --band 5 --out ana_out ana_e2e.h5 %s", pdf, "") == 0);
+  DL_CHECK_NEAR(tsv_value("ana_out/pdf_summary.tsv", "kurtosis", 1), 3.0, 0.6);
+
+  DL_CHECK(run("%s --no-plot --out ana_out ana_e2e.h5 %s", hot, "") == 0);
+  DL_CHECK(exists("ana_out/hot_ana_e2e.tsv"));
+  DL_CHECK_NEAR(tsv_value("ana_out/hot_ana_e2e.tsv", "id", 0), 0, 0); /* grain 0, window 6 */
+  DL_CHECK_NEAR(tsv_value("ana_out/hot_ana_e2e.tsv", "window", 0), 6, 0);
+
+  DL_CHECK(run("%s --no-plot --id 0,5 --out ana_out ana_e2e.h5 %s", traj, "") == 0);
+  DL_CHECK_NEAR(tsv_value("ana_out/trajectory_ana_e2e.tsv", "y_d", 0), 0.5, 1e-12);
+  DL_CHECK(run("%s --no-plot --height 3.5 --out ana_out ana_e2e.h5 %s", traj, "") == 0);
+
+  /* --help exits 0; bad arguments exit 2; a missing series exits 1 and names the file */
+  const char *tools[6] = {comp, prof, msd, pdf, hot, traj};
+  for (int t = 0; t < 6; t++) {
+    DL_CHECK(run("%s --help >/dev/null %s", tools[t], "") == 0);
+    DL_CHECK(run("%s --no-such-option ana_e2e.h5 2>/dev/null %s", tools[t], "") == 2);
+    DL_CHECK(run("%s 2>/dev/null %s", tools[t], "") == 2);
+  }
+  DL_CHECK(run("%s --skip -3 ana_e2e.h5 2>/dev/null %s", msd, "") == 2);
+  DL_CHECK(run("%s --no-plot --out ana_out missing_series.h5 2>ana_out/err.txt %s", msd, "") == 1);
+  FILE *f = fopen("ana_out/err.txt", "r");
+  char msg[4096] = {0};
+  if (f) {
+    size_t got = fread(msg, 1, sizeof msg - 1, f);
+    msg[got] = 0;
+    fclose(f);
+  }
+  DL_CHECK_STR_CONTAINS(msg, "missing_series.h5");
+  DL_CHECK(run("%s --no-plot --skip 100 --out ana_out ana_e2e.h5 2>ana_out/err.txt %s", msd, "") == 1);
+  /* with plots: the PNGs appear (gnuplot is a dependency of the tools) */
+  if (system("gnuplot --version >/dev/null 2>&1") == 0) {
+    DL_CHECK(run("%s --out ana_out ana_e2e.h5 %s", msd, "") == 0);
+    DL_CHECK(exists("ana_out/msd_ana_e2e.png") && exists("ana_out/msd_master.png"));
+    DL_CHECK(run("%s --out ana_out ana_e2e.h5 %s", hot, "") == 0);
+    DL_CHECK(exists("ana_out/hot_ana_e2e.png"));
+  }
+  DL_TEST_MAIN_END();
+}

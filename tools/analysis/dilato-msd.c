@@ -1,0 +1,254 @@
+/* dilato-msd — horizontal mean square displacement per slice (Fig. 3a,b and Fig. 4).
+ *
+ * For every series: ⟨Δx²⟩(τ) per horizontal slice (FFT method, all time origins after
+ * --skip frames), power-law exponents α1 (short window) and α2 (long window) with
+ * standard errors, D from MSD = 2Dτ + c over the long window, and D·|σ_yy| against
+ * (hΔT/L)^4 k_n d. Methods: docs/analysis.md. */
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dilato/analysis.h"
+#include "tool.h"
+
+static void usage(FILE *f) {
+  fprintf(f,
+          "usage: dilato-msd [options] SERIES.h5 [SERIES.h5 ...]\n"
+          "Horizontal MSD <dx^2>(tau) per slice, exponents alpha1/alpha2, diffusion D.\n"
+          "  --out DIR        output folder (default: folder of the first series)\n"
+          "  --no-plot        write tables only\n"
+          "  --skip N         ignore the first N frames (default 20)\n"
+          "  --slice H        slice height [d] (default 1)\n"
+          "  --assign MODE    slice of a grain: 'mean' height over the frames used (default)\n"
+          "                   or 'first' (height at the first frame used)\n"
+          "  --short A:B      lag window [frames] of alpha1 (default 1:10)\n"
+          "  --long A:B       lag window [frames] of alpha2 and D (default T/10:T/4,\n"
+          "                   T = frames used)\n"
+          "  --min-grains N   slices with fewer grains are not fitted (default 5)\n"
+          "  --help           this text\n"
+          "Tables: msd_RUN.tsv (tau and one MSD column per slice), msd_fits.tsv.\n"
+          "Exit: 0 ok, 1 error, 2 bad arguments.\n");
+}
+
+struct opts {
+  const char *out;
+  int plot, assign_first;
+  long skip, min_grains;
+  double dh, s0, s1, l0, l1;
+  int have_long;
+};
+
+static int analyse(const char *path, const struct opts *o, const char *dir, FILE *fits,
+                   int first, char *plot_master, size_t pm_size) {
+  struct dl_error err = {0};
+  struct dl_series *s = NULL;
+  double *xs = NULL, *h = NULL, *pos = NULL, *msd = NULL, *tau = NULL, *syy = NULL, *prof = NULL;
+  long *count = NULL;
+  int rc = DL_TOOL_FAIL;
+  if (dl_tool_open_series(path, o->skip + 4, &s, &err) != DL_OK) goto fail;
+  const struct dl_series_params *p = dl_series_get_params(s);
+  const long n = dl_series_ngrains(s), F = dl_series_nframes(s), T = F - o->skip;
+  xs = malloc((size_t)n * (size_t)T * sizeof *xs);
+  h = calloc((size_t)n, sizeof *h);
+  pos = malloc((size_t)n * 2 * sizeof *pos);
+  tau = malloc((size_t)T * sizeof *tau);
+  if (!xs || !h || !pos || !tau) {
+    dl_error_set(&err, DL_ERR_NOMEM, "%s: out of memory (%ld grains x %ld frames)", path, n, T);
+    goto fail;
+  }
+  double ymax = 0;
+  for (long t = 0; t < T; t++) {
+    if (dl_series_read_positions(s, o->skip + t, pos, &err) != DL_OK) goto fail;
+    for (long i = 0; i < n; i++) {
+      xs[(size_t)i * (size_t)T + (size_t)t] = pos[2 * i];
+      if (o->assign_first ? t == 0 : 1) h[i] += pos[2 * i + 1];
+      if (pos[2 * i + 1] > ymax) ymax = pos[2 * i + 1];
+    }
+  }
+  if (!o->assign_first)
+    for (long i = 0; i < n; i++) h[i] /= (double)T;
+  long ns = (long)ceil((ymax + 1e-9) / o->dh);
+  if (ns < 1) ns = 1;
+  msd = malloc((size_t)ns * (size_t)T * sizeof *msd);
+  count = malloc((size_t)ns * sizeof *count);
+  if (!msd || !count) {
+    dl_error_set(&err, DL_ERR_NOMEM, "%s: out of memory (%ld slices)", path, ns);
+    goto fail;
+  }
+  if (dl_msd_slices(xs, h, n, T, 0.0, o->dh, ns, msd, count, &err) != DL_OK) goto fail;
+  for (long m = 0; m < T; m++) tau[m] = (double)m;
+  /* stress profile averaged over the frames used (optional) */
+  if (p->nslices > 0 && p->slice_height > 0) {
+    syy = calloc((size_t)p->nslices, sizeof *syy);
+    prof = malloc((size_t)p->nslices * sizeof *prof);
+    if (!syy || !prof) {
+      dl_error_set(&err, DL_ERR_NOMEM, "%s: out of memory", path);
+      goto fail;
+    }
+    for (long f = o->skip; f < F; f++) {
+      enum dl_status st = dl_series_read_profile(s, "stress_yy", f, prof, &err);
+      if (st == DL_ERR_NOTFOUND) {
+        free(syy);
+        syy = NULL;
+        break;
+      }
+      if (st != DL_OK) goto fail;
+      for (long k = 0; k < p->nslices; k++) syy[k] += prof[k] / (double)T;
+    }
+  }
+  char run[256], name[512];
+  dl_tool_run_name(path, run, sizeof run);
+  snprintf(name, sizeof name, "msd_%s.tsv", run);
+  FILE *f = dl_tool_open(dir, name, &err);
+  if (!f) goto fail;
+  fprintf(f, "tau_frames");
+  for (long k = 0; k < ns; k++) fprintf(f, "\tmsd_h%.3g_d2", (k + 0.5) * o->dh);
+  fputc('\n', f);
+  for (long m = 1; m < T; m++) {
+    fprintf(f, "%ld", m);
+    for (long k = 0; k < ns; k++) fprintf(f, "\t%.10g", msd[(size_t)k * (size_t)T + (size_t)m]);
+    fputc('\n', f);
+  }
+  if (dl_tool_close(f, dir, name, &err) != DL_OK) goto fail;
+
+  double s0 = o->s0, s1 = o->s1, l0 = o->l0, l1 = o->l1;
+  if (!o->have_long) {
+    l0 = floor(T / 10.0);
+    l1 = floor(T / 4.0);
+  }
+  if (first)
+    fprintf(fits, "run\tamplitude\twidth_d\tslice\th_d\tngrains\talpha1\talpha1_err\talpha2\t"
+                  "alpha2_err\tD_d2_per_frame\tD_err\tplateau_d2\tsigma_yy\tx_scaled\tD_sigma\n");
+  long fitted = 0;
+  for (long k = 0; k < ns; k++) {
+    if (count[k] < o->min_grains) continue;
+    const double *row = msd + (size_t)k * (size_t)T;
+    struct dl_fit_line a1 = {0}, a2 = {0};
+    struct dl_diffusion dif = {0};
+    struct dl_error e2 = {0};
+    int ok1 = dl_fit_line_window(tau, row, T, s0, s1, 1, &a1, &e2) == DL_OK;
+    int ok2 = dl_fit_line_window(tau, row, T, l0, l1, 1, &a2, &e2) == DL_OK;
+    int okd = dl_msd_diffusion(tau, row, T, l0, l1, &dif, &e2) == DL_OK;
+    double hk = (k + 0.5) * o->dh, sig = NAN;
+    if (syy) {
+      long j = dl_profile_slice(hk, 0.0, p->slice_height, p->nslices);
+      if (j >= 0) sig = syy[j];
+    }
+    double xsc = pow(hk * p->amplitude / p->width, 4) * p->kn * p->diameter;
+    fprintf(fits, "%s\t%g\t%g\t%ld\t%g\t%ld\t%.6g\t%.3g\t%.6g\t%.3g\t%.6g\t%.3g\t%.6g\t%.6g\t%.6g\t%.6g\n",
+            run, p->amplitude, p->width, k, hk, count[k], ok1 ? a1.slope : NAN,
+            ok1 ? a1.slope_err : NAN, ok2 ? a2.slope : NAN, ok2 ? a2.slope_err : NAN,
+            okd ? dif.D : NAN, okd ? dif.D_err : NAN, okd ? dif.c : NAN, sig, xsc,
+            okd ? dif.D * fabs(sig) : NAN);
+    fitted++;
+  }
+  if (fitted == 0)
+    fprintf(stderr, "dilato-msd: %s: no slice holds >= %ld grains; nothing fitted\n", path,
+            o->min_grains);
+  fprintf(stderr, "dilato-msd: %s: %ld grains, %ld frames used, %ld slices, windows short %g:%g "
+                  "long %g:%g frames\n", path, n, T, ns, s0, s1, l0, l1);
+  double fpc = dl_tool_frames_per_cycle(s);
+  if (isfinite(fpc) && fabs(fpc - 1) > 1e-9)
+    fprintf(stderr, "dilato-msd: %s: note: %.3g frames per cycle (tau is in frames)\n", path, fpc);
+  if (o->plot) {
+    char body[4096];
+    long stepk = ns > 10 ? ns / 10 : 1;
+    snprintf(body, sizeof body,
+             "set output 'msd_%s.png'\nset logscale xy\nset xlabel 'tau [frames]'\n"
+             "set ylabel '<dx^2> [d^2]'\nset title '%s: MSD per slice (every %ld-th)'\n"
+             "plot for [k=2:%ld:%ld] 'msd_%s.tsv' using 1:k with lines title columnhead(k)\n",
+             run, run, stepk, ns + 1, stepk, run);
+    snprintf(name, sizeof name, "msd_%s", run);
+    if (dl_tool_gnuplot(dir, name, body, &err) != DL_OK) goto fail;
+    size_t used = strlen(plot_master);
+    snprintf(plot_master + used, pm_size - used, "%s'msd_fits.tsv' using (strcol(1) eq '%s' ? $15 : 1/0):16 "
+             "with points title '%s'", used ? ", " : "", run, run);
+  }
+  rc = DL_TOOL_OK;
+fail:
+  if (rc != DL_TOOL_OK) fprintf(stderr, "dilato-msd: %s\n", err.msg);
+  free(xs), free(h), free(pos), free(msd), free(tau), free(count), free(syy), free(prof);
+  dl_series_free(s);
+  return rc;
+}
+
+int main(int argc, char **argv) {
+  struct opts o = {.plot = 1, .skip = 20, .min_grains = 5, .dh = 1, .s0 = 1, .s1 = 10};
+  static const struct option lo[] = {{"out", 1, 0, 'o'},       {"no-plot", 0, 0, 'n'},
+                                     {"skip", 1, 0, 's'},      {"slice", 1, 0, 'h'},
+                                     {"assign", 1, 0, 'a'},    {"short", 1, 0, 'S'},
+                                     {"long", 1, 0, 'L'},      {"min-grains", 1, 0, 'm'},
+                                     {"help", 0, 0, '?' + 256}, {0, 0, 0, 0}};
+  int c, li = 0;
+  while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
+    int bad = 0;
+    switch (c) {
+      case 'o': o.out = optarg; break;
+      case 'n': o.plot = 0; break;
+      case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
+      case 'h': bad = dl_tool_parse_double(optarg, &o.dh) || !(o.dh > 0); break;
+      case 'a':
+        if (!strcmp(optarg, "first")) o.assign_first = 1;
+        else if (!strcmp(optarg, "mean")) o.assign_first = 0;
+        else bad = 1;
+        break;
+      case 'S': bad = dl_tool_parse_range(optarg, &o.s0, &o.s1) || !(o.s0 > 0); break;
+      case 'L':
+        bad = dl_tool_parse_range(optarg, &o.l0, &o.l1) || !(o.l0 > 0);
+        o.have_long = 1;
+        break;
+      case 'm': bad = dl_tool_parse_long(optarg, &o.min_grains) || o.min_grains < 1; break;
+      case '?' + 256: usage(stdout); return DL_TOOL_OK;
+      default: usage(stderr); return DL_TOOL_USAGE;
+    }
+    if (bad) {
+      fprintf(stderr, "dilato-msd: bad value '%s' for --%s\n", optarg, lo[li].name);
+      usage(stderr);
+      return DL_TOOL_USAGE;
+    }
+  }
+  if (optind >= argc) {
+    fprintf(stderr, "dilato-msd: no series given\n");
+    usage(stderr);
+    return DL_TOOL_USAGE;
+  }
+  char dir[DL_TOOL_PATH_MAX];
+  struct dl_error err = {0};
+  if (dl_tool_outdir(o.out, argv[optind], dir, sizeof dir, &err) != DL_OK) {
+    fprintf(stderr, "dilato-msd: %s\n", err.msg);
+    return DL_TOOL_FAIL;
+  }
+  FILE *fits = dl_tool_open(dir, "msd_fits.tsv", &err);
+  if (!fits) {
+    fprintf(stderr, "dilato-msd: %s\n", err.msg);
+    return DL_TOOL_FAIL;
+  }
+  int rc = DL_TOOL_OK;
+  static char master[16384];
+  for (int a = optind; a < argc; a++)
+    if (analyse(argv[a], &o, dir, fits, a == optind, master, sizeof master) != DL_TOOL_OK)
+      rc = DL_TOOL_FAIL;
+  if (dl_tool_close(fits, dir, "msd_fits.tsv", &err) != DL_OK) {
+    fprintf(stderr, "dilato-msd: %s\n", err.msg);
+    return DL_TOOL_FAIL;
+  }
+  if (o.plot && master[0]) {
+    static char body[20000];
+    snprintf(body, sizeof body,
+             "set output 'msd_alpha.png'\nset xlabel 'h [d]'\nset ylabel 'exponent'\n"
+             "plot 'msd_fits.tsv' using 5:7 with points title 'alpha1', "
+             "'' using 5:9 with points title 'alpha2', 1 with lines dt 2 title ''\n"
+             "set output 'msd_D.png'\nset logscale y\nset ylabel 'D [d^2/frame]'\n"
+             "plot 'msd_fits.tsv' using 5:11 with points title 'D'\n"
+             "set output 'msd_master.png'\nset logscale xy\n"
+             "set xlabel '(h dT/L)^4 kn d'\nset ylabel 'D |sigma_yy|'\nplot %s\n",
+             master);
+    if (dl_tool_gnuplot(dir, "msd_fits", body, &err) != DL_OK) {
+      fprintf(stderr, "dilato-msd: %s\n", err.msg);
+      rc = DL_TOOL_FAIL;
+    }
+  }
+  return rc;
+}

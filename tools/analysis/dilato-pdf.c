@@ -1,0 +1,183 @@
+/* dilato-pdf — σ·P(Δx/σ) of horizontal displacements between frames, per height band
+ * (Fig. 3d), with Gaussian and exponential references and the kurtosis of each band.
+ * A grain contributes Δx = x(f+lag) − x(f) to a band when its height at frame f lies in
+ * [h − w/2, h + w/2); frames f >= --skip. */
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dilato/analysis.h"
+#include "tool.h"
+
+#define MAXB 32
+
+static void usage(FILE *f) {
+  fprintf(f,
+          "usage: dilato-pdf [options] SERIES.h5 [SERIES.h5 ...]\n"
+          "Normalised distributions sigma*P(dx/sigma) of horizontal displacements per band.\n"
+          "  --out DIR        output folder (default: folder of the first series)\n"
+          "  --no-plot        write tables only\n"
+          "  --heights LIST   band centres [d], comma-separated (default: 0.1,0.3,0.5,0.7,0.9\n"
+          "                   of the highest grain centre)\n"
+          "  --band W         band width [d] (default 1)\n"
+          "  --lag N          frames between the two positions (default 1)\n"
+          "  --skip N         ignore the first N frames (default 20)\n"
+          "  --bins N         histogram bins over [-umax, umax] (default 60)\n"
+          "  --umax U         histogram half-range in units of sigma (default 6)\n"
+          "  --help           this text\n"
+          "Tables: pdf_RUN.tsv (u, one sigmaP column per band, gauss, expo), pdf_summary.tsv\n"
+          "(kurtosis: 3 Gaussian, 6 exponential; shape split at %.1f).\n"
+          "Exit: 0 ok, 1 error, 2 bad arguments.\n", DL_PDF_KURTOSIS_SPLIT);
+}
+
+struct opts {
+  const char *out;
+  int plot;
+  double heights[MAXB], band, umax;
+  long nh, lag, skip, bins;
+};
+
+static int analyse(const char *path, const struct opts *o, const char *dir, FILE *sf, int first) {
+  struct dl_error err = {0};
+  struct dl_series *s = NULL;
+  double *p0 = NULL, *p1 = NULL, *dx[MAXB] = {0}, *u = NULL, *pb = NULL;
+  long nd[MAXB] = {0}, cap = 0;
+  int rc = DL_TOOL_FAIL;
+  if (dl_tool_open_series(path, o->skip + o->lag + 1, &s, &err) != DL_OK) goto fail;
+  const struct dl_series_params *p = dl_series_get_params(s);
+  const long n = dl_series_ngrains(s), F = dl_series_nframes(s);
+  p0 = malloc((size_t)n * 2 * sizeof *p0);
+  p1 = malloc((size_t)n * 2 * sizeof *p1);
+  if (!p0 || !p1) goto nomem;
+  double hts[MAXB];
+  long nh = o->nh;
+  memcpy(hts, o->heights, sizeof hts);
+  if (nh == 0) {
+    if (dl_series_read_positions(s, o->skip, p0, &err) != DL_OK) goto fail;
+    double ymax = 0;
+    for (long i = 0; i < n; i++) ymax = fmax(ymax, p0[2 * i + 1]);
+    nh = 5;
+    for (int k = 0; k < 5; k++) hts[k] = floor((0.1 + 0.2 * k) * ymax) + 0.5;
+  }
+  cap = (F - o->skip - o->lag) * n;
+  for (long b = 0; b < nh; b++) {
+    dx[b] = malloc((size_t)(cap > 0 ? cap : 1) * sizeof *dx[b]);
+    if (!dx[b]) goto nomem;
+  }
+  for (long f = o->skip; f + o->lag < F; f++) {
+    if (dl_series_read_positions(s, f, p0, &err) != DL_OK) goto fail;
+    if (dl_series_read_positions(s, f + o->lag, p1, &err) != DL_OK) goto fail;
+    for (long i = 0; i < n; i++)
+      for (long b = 0; b < nh; b++)
+        if (fabs(p0[2 * i + 1] - hts[b]) * 2 < o->band || p0[2 * i + 1] == hts[b] - 0.5 * o->band)
+          dx[b][nd[b]++] = p1[2 * i] - p0[2 * i];
+  }
+  u = malloc((size_t)o->bins * sizeof *u);
+  pb = malloc((size_t)o->bins * (size_t)nh * sizeof *pb);
+  if (!u || !pb) goto nomem;
+  char run[256], name[512];
+  dl_tool_run_name(path, run, sizeof run);
+  if (first)
+    fprintf(sf, "run\tamplitude\th_d\tsamples\tsigma_d\tkurtosis\tl1_gauss\tl1_expo\tshape\n");
+  for (long b = 0; b < nh; b++) {
+    struct dl_pdf_stats st;
+    struct dl_error e2 = {0};
+    if (dl_pdf_scaled(dx[b], nd[b], o->bins, o->umax, u, pb + b * o->bins, &st, &e2) != DL_OK) {
+      fprintf(stderr, "dilato-pdf: %s: band h = %g: %s\n", path, hts[b], e2.msg);
+      for (long k = 0; k < o->bins; k++) pb[b * o->bins + k] = NAN;
+      fprintf(sf, "%s\t%g\t%g\t%ld\tnan\tnan\tnan\tnan\tnone\n", run, p->amplitude, hts[b], nd[b]);
+      continue;
+    }
+    fprintf(sf, "%s\t%g\t%g\t%ld\t%.6g\t%.5g\t%.4g\t%.4g\t%s\n", run, p->amplitude, hts[b], st.n,
+            st.sd, st.kurtosis, st.l1_gauss, st.l1_expo,
+            st.kurtosis < DL_PDF_KURTOSIS_SPLIT ? "gaussian" : "exponential");
+  }
+  snprintf(name, sizeof name, "pdf_%s.tsv", run);
+  FILE *f = dl_tool_open(dir, name, &err);
+  if (!f) goto fail;
+  fprintf(f, "u_sigma");
+  for (long b = 0; b < nh; b++) fprintf(f, "\tsigmaP_h%g", hts[b]);
+  fprintf(f, "\tgauss\texpo\n");
+  for (long k = 0; k < o->bins; k++) {
+    fprintf(f, "%.6g", u[k]);
+    for (long b = 0; b < nh; b++) fprintf(f, "\t%.8g", pb[b * o->bins + k]);
+    fprintf(f, "\t%.8g\t%.8g\n", dl_pdf_gauss(u[k]), dl_pdf_expo(u[k]));
+  }
+  if (dl_tool_close(f, dir, name, &err) != DL_OK) goto fail;
+  if (o->plot) {
+    char body[4096];
+    snprintf(body, sizeof body,
+             "set output 'pdf_%s.png'\nset logscale y\nset xlabel 'dx / sigma'\n"
+             "set ylabel 'sigma P (shifted by 10^k)'\nset title '%s'\n"
+             "plot for [k=2:%ld] 'pdf_%s.tsv' using 1:(column(k)*10**(k-2)) with points title columnhead(k), \\\n"
+             "  for [k=2:%ld] '' using 1:(column(%ld)*10**(k-2)) with lines lc 'black' dt 2 notitle, \\\n"
+             "  for [k=2:%ld] '' using 1:(column(%ld)*10**(k-2)) with lines lc 'gray' notitle\n",
+             run, run, nh + 1, run, nh + 1, nh + 2, nh + 1, nh + 3);
+    snprintf(name, sizeof name, "pdf_%s", run);
+    if (dl_tool_gnuplot(dir, name, body, &err) != DL_OK) goto fail;
+  }
+  rc = DL_TOOL_OK;
+  goto fail;
+nomem:
+  dl_error_set(&err, DL_ERR_NOMEM, "%s: out of memory", path);
+fail:
+  if (rc != DL_TOOL_OK) fprintf(stderr, "dilato-pdf: %s\n", err.msg);
+  for (int b = 0; b < MAXB; b++) free(dx[b]);
+  free(p0), free(p1), free(u), free(pb);
+  dl_series_free(s);
+  return rc;
+}
+
+int main(int argc, char **argv) {
+  struct opts o = {.plot = 1, .band = 1, .umax = 6, .lag = 1, .skip = 20, .bins = 60};
+  static const struct option lo[] = {{"out", 1, 0, 'o'},  {"no-plot", 0, 0, 'n'}, {"heights", 1, 0, 'z'},
+                                     {"band", 1, 0, 'w'}, {"lag", 1, 0, 'l'},     {"skip", 1, 0, 's'},
+                                     {"bins", 1, 0, 'b'}, {"umax", 1, 0, 'u'},    {"help", 0, 0, 'H'},
+                                     {0, 0, 0, 0}};
+  int c, li = 0;
+  while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
+    int bad = 0;
+    switch (c) {
+      case 'o': o.out = optarg; break;
+      case 'n': o.plot = 0; break;
+      case 'z': bad = dl_tool_parse_list(optarg, o.heights, MAXB, &o.nh); break;
+      case 'w': bad = dl_tool_parse_double(optarg, &o.band) || !(o.band > 0); break;
+      case 'l': bad = dl_tool_parse_long(optarg, &o.lag) || o.lag < 1; break;
+      case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
+      case 'b': bad = dl_tool_parse_long(optarg, &o.bins) || o.bins < 2; break;
+      case 'u': bad = dl_tool_parse_double(optarg, &o.umax) || !(o.umax > 0); break;
+      case 'H': usage(stdout); return DL_TOOL_OK;
+      default: usage(stderr); return DL_TOOL_USAGE;
+    }
+    if (bad) {
+      fprintf(stderr, "dilato-pdf: bad value '%s' for --%s\n", optarg, lo[li].name);
+      return DL_TOOL_USAGE;
+    }
+  }
+  if (optind >= argc) {
+    fprintf(stderr, "dilato-pdf: no series given\n");
+    usage(stderr);
+    return DL_TOOL_USAGE;
+  }
+  char dir[DL_TOOL_PATH_MAX];
+  struct dl_error err = {0};
+  if (dl_tool_outdir(o.out, argv[optind], dir, sizeof dir, &err) != DL_OK) {
+    fprintf(stderr, "dilato-pdf: %s\n", err.msg);
+    return DL_TOOL_FAIL;
+  }
+  FILE *sf = dl_tool_open(dir, "pdf_summary.tsv", &err);
+  if (!sf) {
+    fprintf(stderr, "dilato-pdf: %s\n", err.msg);
+    return DL_TOOL_FAIL;
+  }
+  int rc = DL_TOOL_OK;
+  for (int a = optind; a < argc; a++)
+    if (analyse(argv[a], &o, dir, sf, a == optind) != DL_TOOL_OK) rc = DL_TOOL_FAIL;
+  if (dl_tool_close(sf, dir, "pdf_summary.tsv", &err) != DL_OK) {
+    fprintf(stderr, "dilato-pdf: %s\n", err.msg);
+    return DL_TOOL_FAIL;
+  }
+  return rc;
+}

@@ -1,0 +1,231 @@
+/* dilato-profile — vertical profiles of Fig. 2: δr(h), σ_yy(h), h_c^(ΔT), h_c^(σ), H − h_c.
+ *
+ * δr(h): mean |r(f+1) − r(f)| over consecutive frames f >= --skip, grains binned by their
+ * height at frame f. σ_yy(h): the stored stress_yy profile averaged over the same frames.
+ * h_c: breakpoint of a continuous two-segment fit (sqrt(h) below for δr, constant below
+ * for σ_yy; docs/analysis.md). H: mean of the "height" observable. */
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dilato/analysis.h"
+#include "tool.h"
+
+static void usage(FILE *f) {
+  fprintf(f,
+          "usage: dilato-profile [options] SERIES.h5 [SERIES.h5 ...]\n"
+          "Displacement and stress profiles along the column and their characteristic heights.\n"
+          "  --out DIR        output folder (default: folder of the first series)\n"
+          "  --no-plot        write tables only\n"
+          "  --skip N         ignore the first N frames (default 20)\n"
+          "  --slice H        slice height of delta_r [d] (default 1)\n"
+          "  --min-grains N   slices with fewer grain-frames are left out of the fit (default 5)\n"
+          "  --min-points N   points per regime in the breakpoint fit (default 3)\n"
+          "  --help           this text\n"
+          "Tables: profile_dr_RUN.tsv, profile_sigma_RUN.tsv, profile_summary.tsv.\n"
+          "Exit: 0 ok, 1 error, 2 bad arguments.\n");
+}
+
+struct opts {
+  const char *out;
+  int plot;
+  long skip, min_grains, min_points;
+  double dh;
+};
+
+static int analyse(const char *path, const struct opts *o, const char *dir, FILE *sum_f,
+                   int first, char *pl_dr, char *pl_sig, size_t plsz) {
+  struct dl_error err = {0};
+  struct dl_series *s = NULL;
+  double *p0 = NULL, *p1 = NULL, *sum = NULL, *hh = NULL, *dr = NULL, *syy = NULL, *prof = NULL,
+         *hs = NULL, *H = NULL;
+  long *cnt = NULL;
+  int rc = DL_TOOL_FAIL;
+  if (dl_tool_open_series(path, o->skip + 2, &s, &err) != DL_OK) goto fail;
+  const struct dl_series_params *p = dl_series_get_params(s);
+  const long n = dl_series_ngrains(s), F = dl_series_nframes(s);
+  p0 = malloc((size_t)n * 2 * sizeof *p0);
+  p1 = malloc((size_t)n * 2 * sizeof *p1);
+  if (!p0 || !p1) goto nomem;
+  /* column top over the frames used, to size the slices */
+  double ymax = 0;
+  if (dl_series_read_positions(s, o->skip, p0, &err) != DL_OK) goto fail;
+  for (long i = 0; i < n; i++) ymax = fmax(ymax, p0[2 * i + 1]);
+  long ns = (long)ceil((ymax + 1.0) / o->dh) + 1;
+  sum = calloc((size_t)ns, sizeof *sum);
+  cnt = calloc((size_t)ns, sizeof *cnt);
+  hh = malloc((size_t)ns * sizeof *hh);
+  dr = malloc((size_t)ns * sizeof *dr);
+  if (!sum || !cnt || !hh || !dr) goto nomem;
+  for (long f = o->skip; f + 1 < F; f++) {
+    if (dl_series_read_positions(s, f + 1, p1, &err) != DL_OK) goto fail;
+    if (dl_profile_displacement_add(p0, p1, n, 0.0, o->dh, ns, sum, cnt, &err) != DL_OK) goto fail;
+    double *t = p0;
+    p0 = p1;
+    p1 = t;
+  }
+  for (long k = 0; k < ns; k++) {
+    hh[k] = (k + 0.5) * o->dh;
+    dr[k] = cnt[k] >= o->min_grains ? sum[k] / (double)cnt[k] : NAN;
+  }
+  char run[256], name[512];
+  dl_tool_run_name(path, run, sizeof run);
+  snprintf(name, sizeof name, "profile_dr_%s.tsv", run);
+  FILE *f = dl_tool_open(dir, name, &err);
+  if (!f) goto fail;
+  fprintf(f, "h_d\tgrain_frames\tdelta_r_d\n");
+  for (long k = 0; k < ns; k++) fprintf(f, "%g\t%ld\t%.10g\n", hh[k], cnt[k], dr[k]);
+  if (dl_tool_close(f, dir, name, &err) != DL_OK) goto fail;
+  struct dl_hinge_fit fdr = {.hc = NAN}, fsg = {.hc = NAN};
+  struct dl_error e2 = {0};
+  if (dl_profile_breakpoint(hh, dr, ns, DL_HINGE_SQRT, o->min_points, &fdr, &e2) != DL_OK) {
+    fprintf(stderr, "dilato-profile: %s: delta_r: %s\n", path, e2.msg);
+    fdr.hc = NAN;
+  }
+  /* stress */
+  long nsl = p->nslices;
+  if (nsl > 0 && p->slice_height > 0) {
+    syy = calloc((size_t)nsl, sizeof *syy);
+    prof = malloc((size_t)nsl * sizeof *prof);
+    hs = malloc((size_t)nsl * sizeof *hs);
+    if (!syy || !prof || !hs) goto nomem;
+    long used = 0;
+    for (long fr = o->skip; fr < F; fr++) {
+      enum dl_status st = dl_series_read_profile(s, "stress_yy", fr, prof, &err);
+      if (st == DL_ERR_NOTFOUND) break;
+      if (st != DL_OK) goto fail;
+      for (long k = 0; k < nsl; k++) syy[k] += prof[k];
+      used++;
+    }
+    if (used == 0) {
+      free(syy);
+      syy = NULL;
+      fprintf(stderr, "dilato-profile: %s: no stress_yy profile stored; h_c^(sigma) skipped\n", path);
+    } else {
+      for (long k = 0; k < nsl; k++) {
+        syy[k] /= (double)used;
+        hs[k] = (k + 0.5) * p->slice_height;
+      }
+      snprintf(name, sizeof name, "profile_sigma_%s.tsv", run);
+      f = dl_tool_open(dir, name, &err);
+      if (!f) goto fail;
+      fprintf(f, "h_d\tsigma_yy\n");
+      for (long k = 0; k < nsl; k++) fprintf(f, "%g\t%.10g\n", hs[k], syy[k]);
+      if (dl_tool_close(f, dir, name, &err) != DL_OK) goto fail;
+      /* fit only inside the column: slices below the top grain */
+      long nin = 0;
+      while (nin < nsl && hs[nin] <= ymax) nin++;
+      if (dl_profile_breakpoint(hs, syy, nin, DL_HINGE_CONST, o->min_points, &fsg, &e2) != DL_OK) {
+        fprintf(stderr, "dilato-profile: %s: sigma_yy: %s\n", path, e2.msg);
+        fsg.hc = NAN;
+      }
+    }
+  }
+  double Hm = NAN;
+  if (dl_tool_scalar(s, "height", 0, &H, &e2) == DL_OK) {
+    Hm = 0;
+    for (long fr = o->skip; fr < F; fr++) Hm += H[fr] / (double)(F - o->skip);
+  } else {
+    Hm = ymax;
+    fprintf(stderr, "dilato-profile: %s: no 'height' observable; H = highest grain centre %g\n",
+            path, ymax);
+  }
+  if (first)
+    fprintf(sum_f, "run\tamplitude\twidth_d\tngrains\tH_d\thc_dr_d\thc_sigma_d\tH_minus_hc_dr_d\t"
+                   "H_minus_hc_sigma_d\n");
+  fprintf(sum_f, "%s\t%g\t%g\t%ld\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\n", run, p->amplitude, p->width, n,
+          Hm, fdr.hc, fsg.hc, Hm - fdr.hc, Hm - fsg.hc);
+  if (o->plot) {
+    size_t u = strlen(pl_dr);
+    snprintf(pl_dr + u, plsz - u, "%s'profile_dr_%s.tsv' using 3:1 with linespoints title '%s'",
+             u ? ", " : "", run, run);
+    if (syy) {
+      u = strlen(pl_sig);
+      snprintf(pl_sig + u, plsz - u, "%s'profile_sigma_%s.tsv' using 2:1 with linespoints title '%s'",
+               u ? ", " : "", run, run);
+    }
+  }
+  rc = DL_TOOL_OK;
+  goto fail;
+nomem:
+  dl_error_set(&err, DL_ERR_NOMEM, "%s: out of memory", path);
+fail:
+  if (rc != DL_TOOL_OK) fprintf(stderr, "dilato-profile: %s\n", err.msg);
+  free(p0), free(p1), free(sum), free(cnt), free(hh), free(dr), free(syy), free(prof), free(hs),
+      free(H);
+  dl_series_free(s);
+  return rc;
+}
+
+int main(int argc, char **argv) {
+  struct opts o = {.plot = 1, .skip = 20, .min_grains = 5, .min_points = 3, .dh = 1};
+  static const struct option lo[] = {{"out", 1, 0, 'o'},        {"no-plot", 0, 0, 'n'},
+                                     {"skip", 1, 0, 's'},       {"slice", 1, 0, 'h'},
+                                     {"min-grains", 1, 0, 'm'}, {"min-points", 1, 0, 'p'},
+                                     {"help", 0, 0, 'H'},       {0, 0, 0, 0}};
+  int c, li = 0;
+  while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
+    int bad = 0;
+    switch (c) {
+      case 'o': o.out = optarg; break;
+      case 'n': o.plot = 0; break;
+      case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
+      case 'h': bad = dl_tool_parse_double(optarg, &o.dh) || !(o.dh > 0); break;
+      case 'm': bad = dl_tool_parse_long(optarg, &o.min_grains) || o.min_grains < 1; break;
+      case 'p': bad = dl_tool_parse_long(optarg, &o.min_points) || o.min_points < 2; break;
+      case 'H': usage(stdout); return DL_TOOL_OK;
+      default: usage(stderr); return DL_TOOL_USAGE;
+    }
+    if (bad) {
+      fprintf(stderr, "dilato-profile: bad value '%s' for --%s\n", optarg, lo[li].name);
+      return DL_TOOL_USAGE;
+    }
+  }
+  if (optind >= argc) {
+    fprintf(stderr, "dilato-profile: no series given\n");
+    usage(stderr);
+    return DL_TOOL_USAGE;
+  }
+  char dir[DL_TOOL_PATH_MAX];
+  struct dl_error err = {0};
+  if (dl_tool_outdir(o.out, argv[optind], dir, sizeof dir, &err) != DL_OK) {
+    fprintf(stderr, "dilato-profile: %s\n", err.msg);
+    return DL_TOOL_FAIL;
+  }
+  FILE *sf = dl_tool_open(dir, "profile_summary.tsv", &err);
+  if (!sf) {
+    fprintf(stderr, "dilato-profile: %s\n", err.msg);
+    return DL_TOOL_FAIL;
+  }
+  static char pdr[16384], psg[16384];
+  int rc = DL_TOOL_OK;
+  for (int a = optind; a < argc; a++)
+    if (analyse(argv[a], &o, dir, sf, a == optind, pdr, psg, sizeof pdr) != DL_TOOL_OK) rc = DL_TOOL_FAIL;
+  if (dl_tool_close(sf, dir, "profile_summary.tsv", &err) != DL_OK) {
+    fprintf(stderr, "dilato-profile: %s\n", err.msg);
+    return DL_TOOL_FAIL;
+  }
+  if (o.plot && pdr[0]) {
+    static char body[40000];
+    int k = snprintf(body, sizeof body,
+                     "set output 'profile_dr.png'\nset logscale x\nset xlabel 'delta r [d]'\n"
+                     "set ylabel 'h [d]'\nplot %s\nunset logscale\n"
+                     "set output 'profile_hc.png'\nset xlabel 'hc^(sigma) [d]'\n"
+                     "set ylabel 'hc^(dT) [d]'\nplot 'profile_summary.tsv' using 7:6 with points "
+                     "title 'runs', x with lines title 'slope 1'\n"
+                     "set output 'profile_Hhc.png'\nset xlabel 'L [d]'\nset ylabel 'H - hc [d]'\n"
+                     "plot 'profile_summary.tsv' using 3:8 with points title 'H - hc^(dT)', "
+                     "'' using 3:9 with points title 'H - hc^(sigma)', 2.5*x with lines title '2.5 L'\n",
+                     pdr);
+    if (psg[0] && k > 0 && (size_t)k < sizeof body)
+      snprintf(body + k, sizeof body - (size_t)k,
+               "set output 'profile_sigma.png'\nset xlabel 'sigma_yy'\nset ylabel 'h [d]'\nplot %s\n", psg);
+    if (dl_tool_gnuplot(dir, "profile", body, &err) != DL_OK) {
+      fprintf(stderr, "dilato-profile: %s\n", err.msg);
+      rc = DL_TOOL_FAIL;
+    }
+  }
+  return rc;
+}

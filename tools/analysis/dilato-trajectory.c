@@ -1,0 +1,162 @@
+/* dilato-trajectory — the trajectory of chosen grains (Fig. 3c): by id, or every grain whose
+ * height at the first frame used lies in a band. */
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dilato/analysis.h"
+#include "tool.h"
+
+#define MAXID 256
+
+static void usage(FILE *f) {
+  fprintf(f,
+          "usage: dilato-trajectory [options] (--id N[,N...] | --height H) SERIES.h5 [...]\n"
+          "Positions of chosen grains frame by frame.\n"
+          "  --out DIR        output folder (default: folder of the first series)\n"
+          "  --no-plot        write tables only\n"
+          "  --id LIST        grain ids (comma-separated, at most %d)\n"
+          "  --height H       grains whose height at the first frame used is in [H-W/2, H+W/2)\n"
+          "  --band W         band width [d] (default 1)\n"
+          "  --skip N         first frame used (default 0)\n"
+          "  --help           this text\n"
+          "Table: trajectory_RUN.tsv (id, frame, cycle, x, y, x-x0, y-y0 in d).\n"
+          "Exit: 0 ok, 1 error, 2 bad arguments.\n", MAXID);
+}
+
+struct opts {
+  const char *out;
+  int plot, by_height;
+  double ids[MAXID], height, band;
+  long nid, skip;
+};
+
+static int analyse(const char *path, const struct opts *o, const char *dir) {
+  struct dl_error err = {0};
+  struct dl_series *s = NULL;
+  double *pos = NULL, *cyc = NULL, *x0 = NULL, *tr = NULL;
+  long *sel = NULL, nsel = 0;
+  int rc = DL_TOOL_FAIL;
+  FILE *f = NULL;
+  char run[256], name[512];
+  dl_tool_run_name(path, run, sizeof run);
+  snprintf(name, sizeof name, "trajectory_%s.tsv", run);
+  if (dl_tool_open_series(path, o->skip + 1, &s, &err) != DL_OK) goto fail;
+  const long n = dl_series_ngrains(s), F = dl_series_nframes(s);
+  pos = malloc((size_t)n * 2 * sizeof *pos);
+  sel = malloc((size_t)n * sizeof *sel);
+  x0 = malloc((size_t)n * 2 * sizeof *x0);
+  if (!pos || !sel || !x0) {
+    dl_error_set(&err, DL_ERR_NOMEM, "%s: out of memory", path);
+    goto fail;
+  }
+  if (dl_tool_scalar(s, "cycle", 1, &cyc, &err) != DL_OK) goto fail;
+  if (dl_series_read_positions(s, o->skip, pos, &err) != DL_OK) goto fail;
+  if (o->by_height) {
+    dl_select_band(pos, n, o->height - 0.5 * o->band, o->height + 0.5 * o->band, sel, &nsel);
+    if (nsel == 0) {
+      dl_error_set(&err, DL_ERR_ARG, "%s: no grain at height %g ± %g at frame %ld", path, o->height,
+                   0.5 * o->band, o->skip);
+      goto fail;
+    }
+  } else {
+    for (long k = 0; k < o->nid; k++) {
+      long id = (long)o->ids[k];
+      if (id < 0 || id >= n || (double)id != o->ids[k]) {
+        dl_error_set(&err, DL_ERR_ARG, "%s: grain id %g out of range 0..%ld", path, o->ids[k], n - 1);
+        goto fail;
+      }
+      sel[nsel++] = id;
+    }
+  }
+  for (long k = 0; k < nsel; k++) {
+    x0[2 * k] = pos[2 * sel[k]];
+    x0[2 * k + 1] = pos[2 * sel[k] + 1];
+  }
+  const long T = F - o->skip;
+  tr = malloc((size_t)nsel * (size_t)T * 2 * sizeof *tr);
+  if (!tr) {
+    dl_error_set(&err, DL_ERR_NOMEM, "%s: out of memory (%ld grains x %ld frames)", path, nsel, T);
+    goto fail;
+  }
+  for (long fr = o->skip; fr < F; fr++) { /* one read per frame */
+    if (dl_series_read_positions(s, fr, pos, &err) != DL_OK) goto fail;
+    for (long k = 0; k < nsel; k++) {
+      tr[2 * ((size_t)k * (size_t)T + (size_t)(fr - o->skip))] = pos[2 * sel[k]];
+      tr[2 * ((size_t)k * (size_t)T + (size_t)(fr - o->skip)) + 1] = pos[2 * sel[k] + 1];
+    }
+  }
+  if (!(f = dl_tool_open(dir, name, &err))) goto fail;
+  fprintf(f, "id\tframe\tcycle\tx_d\ty_d\tdx_d\tdy_d\n");
+  for (long k = 0; k < nsel; k++) {
+    for (long t = 0; t < T; t++) {
+      const double *q = tr + 2 * ((size_t)k * (size_t)T + (size_t)t);
+      fprintf(f, "%ld\t%ld\t%.0f\t%.10g\t%.10g\t%.6g\t%.6g\n", sel[k], t + o->skip,
+              cyc[t + o->skip], q[0], q[1], q[0] - x0[2 * k], q[1] - x0[2 * k + 1]);
+    }
+    fprintf(f, "\n\n"); /* gnuplot block separator: one index per grain */
+  }
+  enum dl_status cs = dl_tool_close(f, dir, name, &err);
+  f = NULL;
+  if (cs != DL_OK) goto fail;
+  fprintf(stderr, "dilato-trajectory: %s: %ld grain(s), frames %ld..%ld\n", path, nsel, o->skip, F - 1);
+  if (o->plot) {
+    char body[2048];
+    snprintf(body, sizeof body,
+             "set output 'trajectory_%s.png'\nset size ratio -1\nset xlabel 'x - x0 [d]'\n"
+             "set ylabel 'y - y0 [d]'\nset title '%s'\n"
+             "plot for [k=0:%ld] 'trajectory_%s.tsv' index k using 6:7 with lines notitle\n",
+             run, run, (nsel < 50 ? nsel : 50) - 1, run);
+    snprintf(name, sizeof name, "trajectory_%s", run);
+    if (dl_tool_gnuplot(dir, name, body, &err) != DL_OK) goto fail;
+  }
+  rc = DL_TOOL_OK;
+fail:
+  if (f) fclose(f);
+  if (rc != DL_TOOL_OK) fprintf(stderr, "dilato-trajectory: %s\n", err.msg);
+  free(pos), free(sel), free(x0), free(cyc), free(tr);
+  dl_series_free(s);
+  return rc;
+}
+
+int main(int argc, char **argv) {
+  struct opts o = {.plot = 1, .band = 1};
+  static const struct option lo[] = {{"out", 1, 0, 'o'}, {"no-plot", 0, 0, 'n'}, {"id", 1, 0, 'i'},
+                                     {"height", 1, 0, 'z'}, {"band", 1, 0, 'w'}, {"skip", 1, 0, 's'},
+                                     {"help", 0, 0, 'H'}, {0, 0, 0, 0}};
+  int c, li = 0, have_sel = 0;
+  while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
+    int bad = 0;
+    switch (c) {
+      case 'o': o.out = optarg; break;
+      case 'n': o.plot = 0; break;
+      case 'i': bad = dl_tool_parse_list(optarg, o.ids, MAXID, &o.nid); have_sel++; break;
+      case 'z': bad = dl_tool_parse_double(optarg, &o.height); o.by_height = 1; have_sel++; break;
+      case 'w': bad = dl_tool_parse_double(optarg, &o.band) || !(o.band > 0); break;
+      case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
+      case 'H': usage(stdout); return DL_TOOL_OK;
+      default: usage(stderr); return DL_TOOL_USAGE;
+    }
+    if (bad) {
+      fprintf(stderr, "dilato-trajectory: bad value '%s' for --%s\n", optarg, lo[li].name);
+      return DL_TOOL_USAGE;
+    }
+  }
+  if (have_sel != 1 || optind >= argc) {
+    fprintf(stderr, "dilato-trajectory: give exactly one of --id, --height and at least one series\n");
+    usage(stderr);
+    return DL_TOOL_USAGE;
+  }
+  char dir[DL_TOOL_PATH_MAX];
+  struct dl_error err = {0};
+  if (dl_tool_outdir(o.out, argv[optind], dir, sizeof dir, &err) != DL_OK) {
+    fprintf(stderr, "dilato-trajectory: %s\n", err.msg);
+    return DL_TOOL_FAIL;
+  }
+  int rc = DL_TOOL_OK;
+  for (int a = optind; a < argc; a++)
+    if (analyse(argv[a], &o, dir) != DL_TOOL_OK) rc = DL_TOOL_FAIL;
+  return rc;
+}
