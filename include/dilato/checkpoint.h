@@ -1,0 +1,73 @@
+/* dilato/checkpoint.h — restart files: versioned HDF5 checkpoints that resume
+ * bit-identically (DESIGN.md §3, §4; layout in restart/SCHEMA.md).
+ *
+ * A checkpoint holds every STATE field of the simulation (grain arrays in grain-id
+ * order plus the memory order, the Verlet pair list with tangential springs, counters,
+ * the RNG state) and the full scene text. It is written atomically (temp file, flush,
+ * fsync, rename, fsync of the folder) and every dataset carries a CRC32 and HDF5's
+ * Fletcher32; readers verify both and refuse damaged, foreign or newer files with a
+ * message naming the file, the dataset and the problem. */
+#ifndef DILATO_CHECKPOINT_H
+#define DILATO_CHECKPOINT_H
+
+#include <stdint.h>
+
+#include "dilato/dilato.h"
+
+#define DL_CHECKPOINT_SCHEMA_VERSION 1
+
+/* What `dilato inspect` shows; filled by dl_checkpoint_inspect. */
+struct dl_ckpt_info {
+  int schema_version;
+  char code_version[32]; /* dl_version() of the writer            */
+  char git_hash[64];     /* dl_git_hash() of the writer           */
+  int64_t step;
+  long cycle;            /* completed cycles (0 outside cycling)  */
+  double phase;          /* θ in [0,1)                            */
+  int stage;             /* enum dl_stage of src/sim.h            */
+  long n;                /* grains present                        */
+  long npair;            /* pairs in the Verlet list              */
+  long ncontact;         /* grain–grain contacts of the last force pass */
+  long series_frames;    /* frames of the snapshot series at the checkpoint */
+  int checksums_ok;      /* 1 iff every dataset verified (CRC32 + Fletcher32) */
+  char *scene_text;      /* owned; free with dl_ckpt_info_free    */
+  char first_bad[256];   /* first problem found ("" when ok)       */
+};
+
+/* Write the full state to `path` atomically (path.tmp, flush, fsync, rename, fsync of
+ * the folder); an existing file at path is untouched until the new one is complete. */
+enum dl_status dl_checkpoint_write(const struct dl_sim *s, const char *path, long series_frames,
+                                   struct dl_error *err);
+
+/* Load a checkpoint. expect: the scene the user runs now (NULL = the stored one). Its
+ * physics fields must match the stored scene (DL_ERR_MISMATCH names the differing
+ * fields); run-length/output fields are taken from expect. *series_frames may be NULL. */
+enum dl_status dl_checkpoint_load(const char *path, const struct dl_scene *expect,
+                                  struct dl_sim **out, long *series_frames, struct dl_error *err);
+
+/* Read the header and verify every checksum. Returns DL_OK when the file is a valid
+ * checkpoint; on a bad dataset it still fills what it could, sets checksums_ok = 0 and
+ * first_bad, and returns the error. Free info with dl_ckpt_info_free in every case. */
+enum dl_status dl_checkpoint_inspect(const char *path, struct dl_ckpt_info *info,
+                                     struct dl_error *err);
+void dl_ckpt_info_free(struct dl_ckpt_info *info);
+
+/* Compare two checkpoints field by field. *identical = 1 iff every state dataset is
+ * bit-identical; report names the first differing field and the largest difference
+ * (scene-text differences are reported but are not state). */
+enum dl_status dl_checkpoint_diff(const char *a, const char *b, int *identical, char *report,
+                                  unsigned long report_size, struct dl_error *err);
+
+/* Checkpoint files in DIR are named ckpt-<step, 12 digits>.h5. Newest valid one (each
+ * candidate is verified; bad ones are skipped and described in `skipped`, which may be
+ * NULL); DL_ERR_NOTFOUND if there is none. */
+enum dl_status dl_checkpoint_latest(const char *dir, char *path, unsigned long path_size,
+                                    char *skipped, unsigned long skipped_size,
+                                    struct dl_error *err);
+void dl_checkpoint_name(const char *dir, int64_t step, char *path, unsigned long size);
+
+/* Keep the newest `keep` valid checkpoints in dir and delete older ones (and stale
+ * *.h5.tmp files); the newest valid one is never deleted. */
+enum dl_status dl_checkpoint_prune(const char *dir, int keep, struct dl_error *err);
+
+#endif

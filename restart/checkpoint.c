@@ -1,0 +1,1013 @@
+/* checkpoint.c — restart files: the field table and the writer, reader, verifier,
+ * diff, and the checkpoint-folder helpers (latest, prune, names).
+ *
+ * One table, dl__ckfields[], lists every dataset of a checkpoint with its element
+ * type, count expression, units, doc and the struct dl_sim member it comes from; write,
+ * load, inspect (verify) and diff all walk that table and nothing else, so a field
+ * added to the table is saved, restored, verified and compared at once (STYLE.md
+ * convention 8). Per-grain arrays are stored in grain-id order (DESIGN.md §3 rule 4),
+ * and the memory order (`id` in memory order) is stored too, so a load puts every
+ * grain back into the very slot it had and the force sums run in the same order.
+ * Pair ends are stored as grain ids in list order. Layout and rules: restart/SCHEMA.md.
+ *
+ * Writing is atomic: PATH.tmp is written, the `complete` marker set last, flushed,
+ * closed, fsync'ed and renamed onto PATH, then the folder is fsync'ed. The environment
+ * variable DILATO_FAULT_CKPT=abort-after-dataset:K kills the writer (SIGKILL) after K
+ * datasets of the temp file, for tests that prove an old checkpoint survives. */
+#include "dilato/checkpoint.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <signal.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "h5.h"
+#include "sim.h"
+
+#define DL__CK_FORMAT "dilato-checkpoint"
+
+/* ---------------------------------------------------------------- the table ----- */
+enum dl__ck_kind {
+  CK_SCALAR, /* one value of a struct member                                   */
+  CK_ORDER,  /* the id array as is (memory order)                              */
+  CK_GRAIN,  /* per-grain array [n][ncomp], written in id order                */
+  CK_PAIRID, /* int32 pair end (memory slot), written as the grain id          */
+  CK_PAIR,   /* per-pair array in list order                                   */
+  CK_SLICE,  /* per-slice array of the stress accumulator [acc_nslices]          */
+  CK_RNG,    /* GSL generator state bytes                                      */
+  CK_TEXT    /* scene text bytes                                               */
+};
+enum dl__ck_ctype { C_INT, C_LONG, C_I64, C_DBL, C_I32, C_NONE };
+#define CKF_META 1u /* not simulation state: excluded from `identical` in diff */
+
+struct dl__ckfield {
+  const char *name;       /* dataset name                                  */
+  enum dl__ck_kind kind;
+  enum dl__h5_elem elem;  /* element type in the file                      */
+  enum dl__ck_ctype ctype;/* C type of the member (or of its elements)     */
+  size_t off;             /* offsetof(struct dl_sim, member)               */
+  int ncomp;              /* components per grain (CK_GRAIN)               */
+  unsigned need;          /* effects that must be on for the field to exist */
+  unsigned flags;
+  int since;              /* first schema version holding the field         */
+  const char *count;      /* count expression (documentation)               */
+  const char *units;
+  const char *doc;
+};
+
+#define OFF(m) offsetof(struct dl_sim, m)
+static const struct dl__ckfield dl__ckfields[] = {
+  /* scalars first: the counts of everything else come from them */
+  {"n", CK_SCALAR, DL__H5_I64, C_LONG, OFF(n), 1, 0, 0, 1, "1", "1", "grains present now"},
+  {"npair", CK_SCALAR, DL__H5_I64, C_LONG, OFF(npair), 1, 0, 0, 1, "1", "1", "pairs in the Verlet list"},
+  {"step", CK_SCALAR, DL__H5_I64, C_I64, OFF(step), 1, 0, 0, 1, "1", "steps", "global step counter; time = step * dt"},
+  {"stage", CK_SCALAR, DL__H5_I64, C_INT, OFF(stage), 1, 0, 0, 1, "1", "1", "protocol stage: 0 deposit, 1 relax, 2 cycle, 3 done"},
+  {"stage_step", CK_SCALAR, DL__H5_I64, C_I64, OFF(stage_step), 1, 0, 0, 1, "1", "steps", "step at which the current stage began"},
+  {"cycle_step0", CK_SCALAR, DL__H5_I64, C_I64, OFF(cycle_step0), 1, 0, 0, 1, "1", "steps", "step at which cycle 0 began"},
+  {"inserted", CK_SCALAR, DL__H5_I64, C_LONG, OFF(inserted), 1, 0, 0, 1, "1", "1", "grains inserted so far by deposition"},
+  {"batch_step", CK_SCALAR, DL__H5_I64, C_I64, OFF(batch_step), 1, 0, 0, 1, "1", "steps", "step of the last batch insertion"},
+  {"last_build", CK_SCALAR, DL__H5_I64, C_LONG, OFF(last_build), 1, 0, 0, 1, "1", "steps", "step of the last neighbour build"},
+  {"s_build", CK_SCALAR, DL__H5_F64, C_DBL, OFF(s_build), 1, 0, 0, 1, "1", "1", "dilation factor at the last neighbour build"},
+  {"ncontact", CK_SCALAR, DL__H5_I64, C_LONG, OFF(ncontact), 1, 0, 0, 1, "1", "1", "grain-grain contacts of the last force pass (diagnostic)"},
+  {"acc_nslices", CK_SCALAR, DL__H5_I64, C_LONG, OFF(acc_nslices), 1, 0, 0, 1, "1", "1", "slices of the cycle stress accumulator (0 until cycling output starts)"},
+  {"acc_samples", CK_SCALAR, DL__H5_I64, C_LONG, OFF(acc_samples), 1, 0, 0, 1, "1", "1", "stress samples summed since the last frame"},
+  {"max_overlap", CK_SCALAR, DL__H5_F64, C_DBL, OFF(max_overlap), 1, 0, 0, 1, "1", "d", "largest grain-grain overlap of the last force pass (diagnostic)"},
+  /* the memory order: slot k holds grain memory_order[k] */
+  {"memory_order", CK_ORDER, DL__H5_I64, C_I64, OFF(id), 1, 0, 0, 1, "n", "1", "grain id of each memory slot (fixes the force summation order)"},
+  /* per-grain arrays, id order */
+  {"x", CK_GRAIN, DL__H5_F64, C_DBL, OFF(x), 1, 0, 0, 1, "n", "d", "position x"},
+  {"y", CK_GRAIN, DL__H5_F64, C_DBL, OFF(y), 1, 0, 0, 1, "n", "d", "position y"},
+  {"vx", CK_GRAIN, DL__H5_F64, C_DBL, OFF(vx), 1, 0, 0, 1, "n", "d/t", "velocity x"},
+  {"vy", CK_GRAIN, DL__H5_F64, C_DBL, OFF(vy), 1, 0, 0, 1, "n", "d/t", "velocity y"},
+  {"omega", CK_GRAIN, DL__H5_F64, C_DBL, OFF(w), 1, 0, 0, 1, "n", "rad/t", "angular velocity"},
+  {"fx", CK_GRAIN, DL__H5_F64, C_DBL, OFF(fx), 1, 0, 0, 1, "n", "m d/t^2", "last force x (velocity Verlet needs it)"},
+  {"fy", CK_GRAIN, DL__H5_F64, C_DBL, OFF(fy), 1, 0, 0, 1, "n", "m d/t^2", "last force y"},
+  {"torque", CK_GRAIN, DL__H5_F64, C_DBL, OFF(tq), 1, 0, 0, 1, "n", "m d^2/t^2", "last torque"},
+  {"r0", CK_GRAIN, DL__H5_F64, C_DBL, OFF(r0), 1, 0, 0, 1, "n", "d", "rest radius"},
+  {"mass", CK_GRAIN, DL__H5_F64, C_DBL, OFF(m), 1, 0, 0, 1, "n", "m", "mass rho pi r0^2"},
+  {"xref", CK_GRAIN, DL__H5_F64, C_DBL, OFF(xref), 1, 0, 0, 1, "n", "d", "x at the last neighbour build"},
+  {"yref", CK_GRAIN, DL__H5_F64, C_DBL, OFF(yref), 1, 0, 0, 1, "n", "d", "y at the last neighbour build"},
+  {"zw", CK_GRAIN, DL__H5_F64, C_DBL, OFF(zw), 3, 0, 0, 1, "n x 3", "d", "wall tangential springs: floor, left, right"},
+  /* the Verlet pair list, list order */
+  {"pair_i", CK_PAIRID, DL__H5_I64, C_I32, OFF(pi), 1, 0, 0, 1, "npair", "1", "grain id of the first end of each pair (memory slot i < j)"},
+  {"pair_j", CK_PAIRID, DL__H5_I64, C_I32, OFF(pj), 1, 0, 0, 1, "npair", "1", "grain id of the second end of each pair"},
+  {"zeta", CK_PAIR, DL__H5_F64, C_DBL, OFF(zeta), 1, DL_EFFECT_FRICTION, 0, 1, "npair", "d", "tangential spring of each pair (0 = no contact)"},
+  /* the stress profile accumulated over the current cycle (series output) */
+  {"acc_sxx", CK_SLICE, DL__H5_F64, C_DBL, OFF(acc_sxx), 1, 0, 0, 1, "acc_nslices", "m d/t^2 / d", "sum of sigma_xx samples per slice"},
+  {"acc_syy", CK_SLICE, DL__H5_F64, C_DBL, OFF(acc_syy), 1, 0, 0, 1, "acc_nslices", "m d/t^2 / d", "sum of sigma_yy samples per slice"},
+  {"acc_sxy", CK_SLICE, DL__H5_F64, C_DBL, OFF(acc_sxy), 1, 0, 0, 1, "acc_nslices", "m d/t^2 / d", "sum of sigma_xy samples per slice"},
+  /* random numbers and the scene */
+  {"rng_state", CK_RNG, DL__H5_U8, C_NONE, OFF(rng), 1, 0, 0, 1, "gsl_rng_size", "bytes", "GSL generator state (gsl_rng_state); attribute gsl_rng_name"},
+  {"scene_text", CK_TEXT, DL__H5_U8, C_NONE, 0, 1, 0, CKF_META, 1, "strlen", "bytes", "full text of the scene file (UTF-8, no NUL)"},
+};
+#undef OFF
+#define DL__NCKFIELDS (sizeof dl__ckfields / sizeof dl__ckfields[0])
+
+/* Sizes the count expressions depend on (-1: any size accepted). */
+struct dl__ckdims {
+  long n, npair, nslices;
+  unsigned effects;
+  long rng_size, text_len;
+};
+
+static int dl__ck_present(const struct dl__ckfield *f, unsigned effects, int version) {
+  return f->since <= version && (f->need & effects) == f->need;
+}
+
+static long dl__ck_count(const struct dl__ckfield *f, const struct dl__ckdims *d) {
+  switch (f->kind) {
+  case CK_SCALAR: return 1;
+  case CK_ORDER: return d->n;
+  case CK_GRAIN: return d->n * f->ncomp;
+  case CK_PAIRID:
+  case CK_PAIR: return d->npair;
+  case CK_SLICE: return d->nslices;
+  case CK_RNG: return d->rng_size;
+  case CK_TEXT: return d->text_len;
+  }
+  return -1;
+}
+
+static void *dl__ck_member(const struct dl_sim *s, const struct dl__ckfield *f) {
+  return (char *)s + f->off;
+}
+
+/* ---------------------------------------------------------------- pack/unpack --- */
+/* File-order buffer of field f (malloc'd, >= 1 byte); count elements. */
+static enum dl_status dl__ck_pack(const struct dl_sim *s, const struct dl__ckfield *f, void **out,
+                                  long *count, struct dl_error *err) {
+  struct dl__ckdims d = {s->n, s->npair, s->acc_nslices, s->scene.effects,
+                         (long)gsl_rng_size((const gsl_rng *)s->rng),
+                         s->scene.text ? (long)strlen(s->scene.text) : 0};
+  long c = dl__ck_count(f, &d);
+  size_t es = dl__h5_elem_size(f->elem);
+  void *b = malloc((size_t)(c > 0 ? c : 1) * es);
+  if (!b) return dl_error_set(err, DL_ERR_NOMEM, "checkpoint: out of memory for '%s'", f->name);
+  void *m = dl__ck_member(s, f);
+  switch (f->kind) {
+  case CK_SCALAR:
+    if (f->elem == DL__H5_F64) {
+      *(double *)b = *(const double *)m;
+    } else {
+      int64_t v = f->ctype == C_INT ? *(const int *)m : f->ctype == C_LONG ? *(const long *)m : *(const int64_t *)m;
+      *(int64_t *)b = v;
+    }
+    break;
+  case CK_ORDER:
+    if (c > 0) memcpy(b, s->id, (size_t)c * sizeof(int64_t));
+    break;
+  case CK_GRAIN: {
+    const double *a = *(double *const *)m;
+    double *o = b;
+    const int nc = f->ncomp;
+    for (long k = 0; k < s->n; k++)
+      for (int q = 0; q < nc; q++) o[s->id[k] * nc + q] = a[k * nc + q];
+    break;
+  }
+  case CK_PAIRID: {
+    const int32_t *a = *(int32_t *const *)m;
+    int64_t *o = b;
+    for (long p = 0; p < s->npair; p++) o[p] = s->id[a[p]];
+    break;
+  }
+  case CK_PAIR:
+  case CK_SLICE:
+    if (c > 0) memcpy(b, *(double *const *)m, (size_t)c * sizeof(double));
+    break;
+  case CK_RNG:
+    memcpy(b, gsl_rng_state((const gsl_rng *)s->rng), (size_t)c);
+    break;
+  case CK_TEXT:
+    if (c > 0) memcpy(b, s->scene.text, (size_t)c);
+    break;
+  }
+  *out = b;
+  *count = c;
+  return DL_OK;
+}
+
+/* Load-time context: id -> slot map of the file's memory order. */
+struct dl__ckload {
+  const char *path;
+  int64_t *slot; /* [n] */
+};
+
+/* Put a verified file-order buffer of field f into s (s->n, s->npair already set). */
+static enum dl_status dl__ck_unpack(struct dl_sim *s, struct dl__ckload *L, const struct dl__ckfield *f,
+                                    const void *b, struct dl_error *err) {
+  void *m = dl__ck_member(s, f);
+  switch (f->kind) {
+  case CK_SCALAR:
+    if (f->elem == DL__H5_F64) {
+      *(double *)m = *(const double *)b;
+    } else {
+      int64_t v = *(const int64_t *)b;
+      if (f->ctype == C_INT) {
+        if (v < -1000000 || v > 1000000)
+          return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s' = %lld is out of range", L->path,
+                              f->name, (long long)v);
+        *(int *)m = (int)v;
+      } else if (f->ctype == C_LONG) {
+        *(long *)m = (long)v;
+      } else {
+        *(int64_t *)m = v;
+      }
+    }
+    break;
+  case CK_ORDER: {
+    const int64_t *a = b;
+    for (long k = 0; k < s->n; k++) L->slot[k] = -1;
+    for (long k = 0; k < s->n; k++) {
+      if (a[k] < 0 || a[k] >= s->n || L->slot[a[k]] != -1)
+        return dl_error_set(err, DL_ERR_CORRUPT,
+                            "%s: dataset 'memory_order': slot %ld holds grain id %lld, which is out of "
+                            "range [0, %ld) or repeated", L->path, k, (long long)a[k], s->n);
+      L->slot[a[k]] = k;
+      s->id[k] = a[k];
+    }
+    break;
+  }
+  case CK_GRAIN: {
+    double *a = *(double **)m;
+    const double *in = b;
+    const int nc = f->ncomp;
+    for (long k = 0; k < s->n; k++)
+      for (int q = 0; q < nc; q++) a[k * nc + q] = in[s->id[k] * nc + q];
+    break;
+  }
+  case CK_PAIRID: {
+    int32_t *a = *(int32_t **)m;
+    const int64_t *in = b;
+    for (long p = 0; p < s->npair; p++) {
+      if (in[p] < 0 || in[p] >= s->n)
+        return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s': pair %ld names grain %lld, not present",
+                            L->path, f->name, p, (long long)in[p]);
+      a[p] = (int32_t)L->slot[in[p]];
+    }
+    break;
+  }
+  case CK_PAIR:
+    if (s->npair > 0) memcpy(*(double **)m, b, (size_t)s->npair * sizeof(double));
+    break;
+  case CK_SLICE:
+    if (s->acc_nslices > 0) memcpy(*(double **)m, b, (size_t)s->acc_nslices * sizeof(double));
+    break;
+  case CK_RNG:
+    memcpy(gsl_rng_state((gsl_rng *)s->rng), b, gsl_rng_size((gsl_rng *)s->rng));
+    break;
+  case CK_TEXT: /* read before the sim exists (the scene comes from it) */
+    break;
+  }
+  return DL_OK;
+}
+
+/* ---------------------------------------------------------------- header -------- */
+struct dl__ckheader {
+  int64_t version, series_frames, effects, cycle;
+  double phase;
+  char code_version[32], git_hash[64], scene_path[1024];
+};
+
+static enum dl_status dl__ck_header(hid_t f, const char *path, struct dl__ckheader *h,
+                                    struct dl_error *err) {
+  char fmt[64];
+  struct dl_error e2;
+  memset(h, 0, sizeof *h);
+  if (dl__h5_attr_read_str(f, path, "/", "format", fmt, sizeof fmt, &e2) != DL_OK || strcmp(fmt, DL__CK_FORMAT))
+    return dl_error_set(err, DL_ERR_SCHEMA,
+                        "%s: not a dilato checkpoint (an HDF5 file without the root attribute "
+                        "format = \"" DL__CK_FORMAT "\")", path);
+  enum dl_status st;
+  if ((st = dl__h5_attr_read_i64(f, path, "/", "schema_version", &h->version, err)))
+    return dl_error_set(err, DL_ERR_SCHEMA, "%s: root attribute 'schema_version' is missing or unreadable", path);
+  if (h->version > DL_CHECKPOINT_SCHEMA_VERSION)
+    return dl_error_set(err, DL_ERR_SCHEMA,
+                        "%s: schema_version = %lld is newer than this dilato %s reads (1..%d): "
+                        "resume it with a newer dilato", path, (long long)h->version, dl_version(),
+                        DL_CHECKPOINT_SCHEMA_VERSION);
+  if (h->version < 1)
+    return dl_error_set(err, DL_ERR_SCHEMA, "%s: schema_version = %lld is not a valid version", path,
+                        (long long)h->version);
+  int64_t complete = 0;
+  if (dl__h5_attr_read_i64(f, path, "/", "complete", &complete, &e2) != DL_OK || complete != 1)
+    return dl_error_set(err, DL_ERR_CORRUPT,
+                        "%s: incomplete checkpoint: the completion marker (root attribute "
+                        "'complete' = 1) is missing; the writer was interrupted", path);
+  const char *need[] = {"code_version", "git_hash", "scene_path"};
+  char *dst[] = {h->code_version, h->git_hash, h->scene_path};
+  size_t sz[] = {sizeof h->code_version, sizeof h->git_hash, sizeof h->scene_path};
+  for (int k = 0; k < 3; k++)
+    if ((st = dl__h5_attr_read_str(f, path, "/", need[k], dst[k], sz[k], err))) {
+      err->status = DL_ERR_CORRUPT;
+      return DL_ERR_CORRUPT;
+    }
+  if ((st = dl__h5_attr_read_i64(f, path, "/", "series_frames", &h->series_frames, err)) ||
+      (st = dl__h5_attr_read_i64(f, path, "/", "effects", &h->effects, err)) ||
+      (st = dl__h5_attr_read_i64(f, path, "/", "cycle", &h->cycle, err)) ||
+      (st = dl__h5_attr_read_f64(f, path, "/", "phase", &h->phase, err))) {
+    err->status = DL_ERR_CORRUPT;
+    return DL_ERR_CORRUPT;
+  }
+  return DL_OK;
+}
+
+/* ---------------------------------------------------------------- write --------- */
+static long dl__ck_fault_after(void) {
+  const char *e = getenv("DILATO_FAULT_CKPT");
+  const char *pre = "abort-after-dataset:";
+  if (!e || strncmp(e, pre, strlen(pre))) return -1;
+  return strtol(e + strlen(pre), NULL, 10);
+}
+
+static enum dl_status dl__fsync_path(const char *p, int dir, struct dl_error *err) {
+  int fd = open(p, dir ? (O_RDONLY | O_DIRECTORY) : O_RDONLY);
+  if (fd < 0) return dl_error_set(err, DL_ERR_IO, "%s: cannot open for fsync: %s", p, strerror(errno));
+  int rc = fsync(fd);
+  int e = errno;
+  close(fd);
+  if (rc != 0 && !(dir && (e == EINVAL || e == EBADF)))
+    return dl_error_set(err, DL_ERR_IO, "%s: fsync failed: %s", p, strerror(e));
+  return DL_OK;
+}
+
+static void dl__dirname(const char *path, char *dir, size_t size) {
+  snprintf(dir, size, "%s", path);
+  char *sl = strrchr(dir, '/');
+  if (!sl)
+    snprintf(dir, size, ".");
+  else if (sl == dir)
+    dir[1] = '\0';
+  else
+    *sl = '\0';
+}
+
+static enum dl_status dl__ck_write_file(const struct dl_sim *s, const char *tmp, long series_frames,
+                                        struct dl_error *err) {
+  enum dl_status st = DL_OK;
+  void *buf = NULL;
+  hid_t f = dl__h5_create(tmp, err);
+  if (f < 0) return DL_ERR_IO;
+  const long fault = dl__ck_fault_after();
+  long written = 0;
+  const struct dl_scene *sc = &s->scene;
+  if ((st = dl__h5_attr_write_str(f, tmp, "/", "format", DL__CK_FORMAT, err)) ||
+      (st = dl__h5_attr_write_i64(f, tmp, "/", "schema_version", DL_CHECKPOINT_SCHEMA_VERSION, err)) ||
+      (st = dl__h5_attr_write_str(f, tmp, "/", "code_version", dl_version(), err)) ||
+      (st = dl__h5_attr_write_str(f, tmp, "/", "git_hash", dl_git_hash(), err)) ||
+      (st = dl__h5_attr_write_i64(f, tmp, "/", "series_frames", series_frames, err)) ||
+      (st = dl__h5_attr_write_i64(f, tmp, "/", "effects", (int64_t)sc->effects, err)) ||
+      (st = dl__h5_attr_write_i64(f, tmp, "/", "cycle", dl_sim_cycle(s), err)) ||
+      (st = dl__h5_attr_write_f64(f, tmp, "/", "phase", dl_sim_phase(s), err)) ||
+      (st = dl__h5_attr_write_str(f, tmp, "/", "scene_path", sc->path ? sc->path : "", err)))
+    goto fail;
+  for (size_t q = 0; q < DL__NCKFIELDS; q++) {
+    const struct dl__ckfield *fd = &dl__ckfields[q];
+    if (!dl__ck_present(fd, sc->effects, DL_CHECKPOINT_SCHEMA_VERSION)) continue;
+    long c = 0;
+    if ((st = dl__ck_pack(s, fd, &buf, &c, err))) goto fail;
+    hsize_t dims[2] = {(hsize_t)c, 1};
+    int rank = 1;
+    if (fd->kind == CK_GRAIN && fd->ncomp > 1) {
+      rank = 2;
+      dims[0] = (hsize_t)(c / fd->ncomp);
+      dims[1] = (hsize_t)fd->ncomp;
+    }
+    if ((st = dl__h5_write_array(f, tmp, fd->name, fd->elem, rank, dims, buf, fd->units, fd->doc, err)))
+      goto fail;
+    if (fd->kind == CK_RNG &&
+        (st = dl__h5_attr_write_str(f, tmp, fd->name, "gsl_rng_name", gsl_rng_name((const gsl_rng *)s->rng), err)))
+      goto fail;
+    free(buf);
+    buf = NULL;
+    if (++written == fault) {
+      raise(SIGKILL); /* fault injection: a kill in the middle of writing */
+      _exit(137);
+    }
+  }
+  /* the completion marker, after everything else */
+  if ((st = dl__h5_attr_write_i64(f, tmp, "/", "complete", 1, err))) goto fail;
+  if ((st = dl__h5_flush(f, tmp, err))) goto fail;
+  st = dl__h5_close(f, tmp, err);
+  f = H5I_INVALID_HID;
+  if (st) goto fail;
+  return dl__fsync_path(tmp, 0, err);
+fail:
+  free(buf);
+  if (f >= 0) H5Fclose(f);
+  return st;
+}
+
+enum dl_status dl_checkpoint_write(const struct dl_sim *s, const char *path, long series_frames,
+                                   struct dl_error *err) {
+  if (!s || !path) return dl_error_set(err, DL_ERR_ARG, "dl_checkpoint_write: NULL argument");
+  size_t lp = strlen(path);
+  char *tmp = malloc(lp + 5), dir[4096];
+  if (!tmp) return dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory", path);
+  memcpy(tmp, path, lp);
+  memcpy(tmp + lp, ".tmp", 5);
+  struct dl__h5_quiet q;
+  dl__h5_quiet(&q);
+  unlink(tmp);
+  enum dl_status st = dl__ck_write_file(s, tmp, series_frames, err);
+  if (st == DL_OK && rename(tmp, path) != 0)
+    st = dl_error_set(err, DL_ERR_IO, "%s: cannot rename %s onto it: %s", path, tmp, strerror(errno));
+  if (st == DL_OK) {
+    dl__dirname(path, dir, sizeof dir);
+    st = dl__fsync_path(dir, 1, err);
+  } else {
+    unlink(tmp);
+  }
+  dl__h5_loud(&q);
+  free(tmp);
+  return st;
+}
+
+/* ---------------------------------------------------------------- load ---------- */
+static enum dl_status dl__ck_read_text(hid_t f, const char *path, char **text, struct dl_error *err) {
+  const struct dl__ckfield *ft = NULL;
+  for (size_t q = 0; q < DL__NCKFIELDS; q++)
+    if (dl__ckfields[q].kind == CK_TEXT) ft = &dl__ckfields[q];
+  int rank;
+  hsize_t dims[2];
+  void *b;
+  size_t c;
+  enum dl_status st = dl__h5_read_array(f, path, ft->name, ft->elem, &rank, dims, &b, &c, err);
+  if (st) return st;
+  char *t = realloc(b, c + 1);
+  if (!t) {
+    free(b);
+    return dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory", path);
+  }
+  t[c] = '\0';
+  if (strlen(t) != c) {
+    free(t);
+    return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset 'scene_text' contains a NUL byte", path);
+  }
+  *text = t;
+  return DL_OK;
+}
+
+static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct dl_scene *expect,
+                                       struct dl_sim **out, long *series_frames, struct dl_error *err) {
+  struct dl__ckheader h;
+  struct dl_scene stored;
+  int have_stored = 0;
+  struct dl_sim *s = NULL;
+  char *text = NULL, *name = NULL;
+  void *b = NULL;
+  struct dl__ckload L = {path, NULL};
+  enum dl_status st = dl__ck_header(f, path, &h, err);
+  if (st) goto fail;
+  if ((st = dl__ck_read_text(f, path, &text, err))) goto fail;
+  /* the stored scene */
+  char basedir[1024];
+  if (h.scene_path[0])
+    dl__dirname(h.scene_path, basedir, sizeof basedir);
+  else
+    snprintf(basedir, sizeof basedir, ".");
+  size_t ln = strlen(path) + 16;
+  if (!(name = malloc(ln))) {
+    st = dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory", path);
+    goto fail;
+  }
+  snprintf(name, ln, "%s:scene_text", path);
+  if ((st = dl_scene_parse(text, name, basedir, &stored, err))) {
+    dl_error_prefix(err, "%s: the stored scene cannot be used", path);
+    st = err->status = DL_ERR_CORRUPT;
+    goto fail;
+  }
+  have_stored = 1;
+  if (expect) {
+    char diff[1024];
+    int nd = dl_scene_physics_diff(&stored, expect, diff, sizeof diff);
+    if (nd > 0) {
+      st = dl_error_set(err, DL_ERR_MISMATCH,
+                        "%s: the scene differs from the one stored in the checkpoint in %d physics "
+                        "field%s: %s (resume with the original physics, or start a new run)",
+                        path, nd, nd > 1 ? "s" : "", diff);
+      goto fail;
+    }
+  }
+  const struct dl_scene *use = expect ? expect : &stored;
+  if ((st = dl__sim_alloc(use, &s, err))) goto fail;
+  if ((int64_t)use->effects != h.effects && (int64_t)stored.effects != h.effects) {
+    st = dl_error_set(err, DL_ERR_CORRUPT, "%s: root attribute 'effects' = %lld does not match the stored scene",
+                      path, (long long)h.effects);
+    goto fail;
+  }
+  const int version = (int)h.version;
+  /* pass 1: scalars */
+  for (size_t q = 0; q < DL__NCKFIELDS; q++) {
+    const struct dl__ckfield *fd = &dl__ckfields[q];
+    if (fd->kind != CK_SCALAR || !dl__ck_present(fd, use->effects, version)) continue;
+    int rank;
+    hsize_t dims[2];
+    size_t c;
+    if ((st = dl__h5_read_array(f, path, fd->name, fd->elem, &rank, dims, &b, &c, err))) goto fail;
+    if (c != 1) {
+      st = dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s' has %zu elements, expected 1", path, fd->name, c);
+      goto fail;
+    }
+    if ((st = dl__ck_unpack(s, &L, fd, b, err))) goto fail;
+    free(b);
+    b = NULL;
+  }
+  if (s->n < 0 || s->n > s->n_total || s->inserted < s->n || s->inserted > s->n_total) {
+    st = dl_error_set(err, DL_ERR_CORRUPT, "%s: n = %ld, inserted = %ld do not fit the scene's %ld grains",
+                      path, s->n, s->inserted, s->n_total);
+    goto fail;
+  }
+  if (s->npair < 0 || (double)s->npair > 0.5 * (double)s->n * (double)s->n) {
+    st = dl_error_set(err, DL_ERR_CORRUPT, "%s: npair = %ld is impossible for n = %ld", path, s->npair, s->n);
+    goto fail;
+  }
+  if (s->stage < DL_STAGE_DEPOSIT || s->stage > DL_STAGE_DONE) {
+    st = dl_error_set(err, DL_ERR_CORRUPT, "%s: stage = %d is not a protocol stage", path, s->stage);
+    goto fail;
+  }
+  if ((st = dl__sim_reserve(s, s->cap, s->npair > 0 ? s->npair : 1)) ||
+      !(L.slot = malloc((size_t)(s->n > 0 ? s->n : 1) * sizeof *L.slot))) {
+    st = dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory for %ld pairs", path, s->npair);
+    goto fail;
+  }
+  if (s->acc_nslices < 0 || s->acc_nslices > 100000000 || s->acc_samples < 0) {
+    st = dl_error_set(err, DL_ERR_CORRUPT, "%s: acc_nslices = %ld, acc_samples = %ld are impossible", path,
+                      s->acc_nslices, s->acc_samples);
+    goto fail;
+  }
+  if (s->acc_nslices > 0) { /* allocates the sums (and zeroes the sample count) */
+    long samples = s->acc_samples;
+    if (dl_sim_stress_set_slices(s, s->acc_nslices) != DL_OK) {
+      st = dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory for %ld stress slices", path, s->acc_nslices);
+      goto fail;
+    }
+    s->acc_samples = samples;
+  }
+  struct dl__ckdims d = {s->n, s->npair, s->acc_nslices, use->effects, (long)gsl_rng_size((gsl_rng *)s->rng), -1};
+  /* pass 2: arrays, in table order (memory order before the arrays that need it) */
+  for (size_t q = 0; q < DL__NCKFIELDS; q++) {
+    const struct dl__ckfield *fd = &dl__ckfields[q];
+    if (fd->kind == CK_SCALAR || fd->kind == CK_TEXT || !dl__ck_present(fd, use->effects, version)) continue;
+    int rank;
+    hsize_t dims[2];
+    size_t c;
+    if ((st = dl__h5_read_array(f, path, fd->name, fd->elem, &rank, dims, &b, &c, err))) goto fail;
+    long want = dl__ck_count(fd, &d);
+    if ((long)c != want || (fd->kind == CK_GRAIN && fd->ncomp > 1 && (rank != 2 || (int)dims[1] != fd->ncomp))) {
+      st = dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s' has %zu elements, expected %s = %ld", path,
+                        fd->name, c, fd->count, want);
+      goto fail;
+    }
+    if (fd->kind == CK_RNG) {
+      char rn[64];
+      if ((st = dl__h5_attr_read_str(f, path, fd->name, "gsl_rng_name", rn, sizeof rn, err))) {
+        st = err->status = DL_ERR_CORRUPT;
+        goto fail;
+      }
+      if (strcmp(rn, gsl_rng_name((gsl_rng *)s->rng))) {
+        st = dl_error_set(err, DL_ERR_MISMATCH, "%s: dataset 'rng_state': generator '%s', but this dilato uses '%s'",
+                          path, rn, gsl_rng_name((gsl_rng *)s->rng));
+        goto fail;
+      }
+    }
+    if ((st = dl__ck_unpack(s, &L, fd, b, err))) goto fail;
+    free(b);
+    b = NULL;
+  }
+  /* the pair list must be what the neighbour code builds: sorted by i, i < j */
+  for (long p = 0; p < s->npair; p++) {
+    if (s->pi[p] >= s->pj[p] || (p > 0 && s->pi[p] < s->pi[p - 1])) {
+      st = dl_error_set(err, DL_ERR_CORRUPT,
+                        "%s: datasets 'pair_i'/'pair_j': pair %ld is out of list order (slots %d, %d)",
+                        path, p, (int)s->pi[p], (int)s->pj[p]);
+      goto fail;
+    }
+  }
+  if ((st = dl__sim_derive(s, err))) {
+    dl_error_prefix(err, "%s", path);
+    goto fail;
+  }
+  if (series_frames) *series_frames = (long)h.series_frames;
+  free(L.slot);
+  free(text);
+  free(name);
+  dl_scene_free(&stored);
+  *out = s;
+  return DL_OK;
+fail:
+  free(b);
+  free(L.slot);
+  free(text);
+  free(name);
+  if (have_stored) dl_scene_free(&stored);
+  dl_sim_free(s);
+  return st;
+}
+
+enum dl_status dl_checkpoint_load(const char *path, const struct dl_scene *expect,
+                                  struct dl_sim **out, long *series_frames, struct dl_error *err) {
+  if (!out) return dl_error_set(err, DL_ERR_ARG, "dl_checkpoint_load: out is NULL");
+  *out = NULL;
+  if (!path) return dl_error_set(err, DL_ERR_ARG, "dl_checkpoint_load: path is NULL");
+  struct dl_error e2;
+  if (!err) err = &e2;
+  struct dl__h5_quiet q;
+  dl__h5_quiet(&q);
+  enum dl_status st;
+  hid_t f = dl__h5_open(path, 0, err);
+  if (f < 0) {
+    st = err->status;
+  } else {
+    st = dl__ck_load_file(f, path, expect, out, series_frames, err);
+    H5Fclose(f);
+  }
+  dl__h5_loud(&q);
+  return st;
+}
+
+/* ---------------------------------------------------------------- inspect ------- */
+void dl_ckpt_info_free(struct dl_ckpt_info *info) {
+  if (!info) return;
+  free(info->scene_text);
+  info->scene_text = NULL;
+}
+
+/* Read (and verify) every dataset of file f; scalars go into *tmp (a zeroed sim used
+ * only for its scalar members). On the first bad dataset returns its error. */
+static enum dl_status dl__ck_verify(hid_t f, const char *path, const struct dl__ckheader *h,
+                                    struct dl_sim *tmp, char **text, struct dl_error *err) {
+  void *b = NULL;
+  struct dl__ckload L = {path, NULL};
+  struct dl__ckdims d = {0, 0, 0, (unsigned)h->effects, -1, -1};
+  for (size_t q = 0; q < DL__NCKFIELDS; q++) {
+    const struct dl__ckfield *fd = &dl__ckfields[q];
+    if (!dl__ck_present(fd, (unsigned)h->effects, (int)h->version)) continue;
+    if (fd->kind == CK_TEXT) {
+      enum dl_status st = dl__ck_read_text(f, path, text, err);
+      if (st) return st;
+      continue;
+    }
+    int rank;
+    hsize_t dims[2];
+    size_t c;
+    enum dl_status st = dl__h5_read_array(f, path, fd->name, fd->elem, &rank, dims, &b, &c, err);
+    if (st) return st;
+    long want = dl__ck_count(fd, &d);
+    if (want >= 0 && (long)c != want) {
+      free(b);
+      return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s' has %zu elements, expected %s = %ld", path,
+                          fd->name, c, fd->count, want);
+    }
+    if (fd->kind == CK_SCALAR) {
+      st = dl__ck_unpack(tmp, &L, fd, b, err);
+      d.n = tmp->n;
+      d.npair = tmp->npair;
+      d.nslices = tmp->acc_nslices;
+    }
+    free(b);
+    b = NULL;
+    if (st) return st;
+  }
+  return DL_OK;
+}
+
+enum dl_status dl_checkpoint_inspect(const char *path, struct dl_ckpt_info *info, struct dl_error *err) {
+  if (!info) return dl_error_set(err, DL_ERR_ARG, "dl_checkpoint_inspect: info is NULL");
+  memset(info, 0, sizeof *info);
+  if (!path) return dl_error_set(err, DL_ERR_ARG, "dl_checkpoint_inspect: path is NULL");
+  struct dl_error e2;
+  if (!err) err = &e2;
+  struct dl__h5_quiet q;
+  dl__h5_quiet(&q);
+  struct dl_sim *tmp = calloc(1, sizeof *tmp);
+  enum dl_status st = DL_OK;
+  hid_t f = H5I_INVALID_HID;
+  struct dl__ckheader h;
+  if (!tmp) {
+    st = dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory", path);
+    goto done;
+  }
+  f = dl__h5_open(path, 0, err);
+  if (f < 0) {
+    st = err->status;
+    goto done;
+  }
+  if ((st = dl__ck_header(f, path, &h, err))) goto done;
+  info->schema_version = (int)h.version;
+  snprintf(info->code_version, sizeof info->code_version, "%s", h.code_version);
+  snprintf(info->git_hash, sizeof info->git_hash, "%s", h.git_hash);
+  info->series_frames = (long)h.series_frames;
+  info->cycle = (long)h.cycle;
+  info->phase = h.phase;
+  st = dl__ck_verify(f, path, &h, tmp, &info->scene_text, err);
+  info->step = tmp->step;
+  info->stage = tmp->stage;
+  info->n = tmp->n;
+  info->npair = tmp->npair;
+  info->ncontact = tmp->ncontact;
+done:
+  info->checksums_ok = st == DL_OK;
+  if (st != DL_OK) snprintf(info->first_bad, sizeof info->first_bad, "%.255s", err->msg);
+  if (f >= 0) H5Fclose(f);
+  free(tmp);
+  dl__h5_loud(&q);
+  return st;
+}
+
+/* ---------------------------------------------------------------- diff ---------- */
+static size_t dl__append(char *buf, size_t size, size_t used, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+static size_t dl__append(char *buf, size_t size, size_t used, const char *fmt, ...) {
+  if (!buf || used >= size) return used;
+  va_list ap;
+  va_start(ap, fmt);
+  int w = vsnprintf(buf + used, size - used, fmt, ap);
+  va_end(ap);
+  if (w < 0) return used;
+  return used + (size_t)w < size ? used + (size_t)w : size;
+}
+
+static const char *dl__ck_index_name(const struct dl__ckfield *f) {
+  switch (f->kind) {
+  case CK_GRAIN: return "grain";
+  case CK_ORDER: return "slot";
+  case CK_PAIRID:
+  case CK_PAIR: return "pair";
+  case CK_SLICE: return "slice";
+  default: return "element";
+  }
+}
+
+enum dl_status dl_checkpoint_diff(const char *a, const char *b, int *identical, char *report,
+                                  unsigned long report_size, struct dl_error *err) {
+  if (!a || !b || !identical) return dl_error_set(err, DL_ERR_ARG, "dl_checkpoint_diff: NULL argument");
+  *identical = 0;
+  if (report && report_size) report[0] = '\0';
+  struct dl_error e2;
+  if (!err) err = &e2;
+  struct dl__h5_quiet q;
+  dl__h5_quiet(&q);
+  const char *paths[2] = {a, b};
+  hid_t f[2] = {H5I_INVALID_HID, H5I_INVALID_HID};
+  struct dl__ckheader h[2];
+  void *buf[2] = {NULL, NULL};
+  struct dl_sim *tmp[2] = {calloc(1, sizeof(struct dl_sim)), calloc(1, sizeof(struct dl_sim))};
+  char *text[2] = {NULL, NULL};
+  enum dl_status st = DL_OK;
+  size_t used = 0;
+  int ndiff = 0, meta_diff = 0;
+  if (!tmp[0] || !tmp[1]) {
+    st = dl_error_set(err, DL_ERR_NOMEM, "diff: out of memory");
+    goto done;
+  }
+  for (int k = 0; k < 2; k++) {
+    if ((f[k] = dl__h5_open(paths[k], 0, err)) < 0) {
+      st = err->status;
+      goto done;
+    }
+    if ((st = dl__ck_header(f[k], paths[k], &h[k], err))) goto done;
+    /* verify the whole file first: a damaged file is an error, not a difference */
+    if ((st = dl__ck_verify(f[k], paths[k], &h[k], tmp[k], &text[k], err))) goto done;
+  }
+  for (size_t qf = 0; qf < DL__NCKFIELDS; qf++) {
+    const struct dl__ckfield *fd = &dl__ckfields[qf];
+    int pa = dl__ck_present(fd, (unsigned)h[0].effects, (int)h[0].version);
+    int pb = dl__ck_present(fd, (unsigned)h[1].effects, (int)h[1].version);
+    if (!pa && !pb) continue;
+    if (pa != pb) {
+      if (!(fd->flags & CKF_META)) ndiff++;
+      used = dl__append(report, report_size, used, "%s%s: present only in %s\n",
+                        ndiff == 1 ? "first differing field: " : "", fd->name, pa ? a : b);
+      continue;
+    }
+    int rank[2];
+    hsize_t dims[2][2];
+    size_t c[2];
+    for (int k = 0; k < 2; k++)
+      if ((st = dl__h5_read_array(f[k], paths[k], fd->name, fd->elem, &rank[k], dims[k], &buf[k], &c[k], err)))
+        goto done;
+    size_t es = dl__h5_elem_size(fd->elem);
+    if (c[0] == c[1] && !memcmp(buf[0], buf[1], c[0] * es)) {
+      free(buf[0]);
+      free(buf[1]);
+      buf[0] = buf[1] = NULL;
+      continue;
+    }
+    if (fd->flags & CKF_META) {
+      meta_diff = 1;
+    } else {
+      ndiff++;
+    }
+    const char *lead = (ndiff == 1 && !(fd->flags & CKF_META)) ? "first differing field: " : "";
+    if (c[0] != c[1]) {
+      used = dl__append(report, report_size, used, "%s%s: %zu elements vs %zu\n", lead, fd->name, c[0], c[1]);
+    } else {
+      size_t first = 0, nd = 0, at = 0;
+      double big = -1.0;
+      const int nc = fd->kind == CK_GRAIN ? fd->ncomp : 1;
+      for (size_t e = 0; e < c[0]; e++) {
+        double d;
+        if (fd->elem == DL__H5_F64) {
+          double x = ((double *)buf[0])[e], y = ((double *)buf[1])[e];
+          if (!memcmp(&x, &y, sizeof x)) continue;
+          d = fabs(x - y);
+          if (!(d == d)) d = INFINITY;
+        } else if (fd->elem == DL__H5_I64) {
+          int64_t x = ((int64_t *)buf[0])[e], y = ((int64_t *)buf[1])[e];
+          if (x == y) continue;
+          d = fabs((double)x - (double)y);
+        } else {
+          unsigned char x = ((unsigned char *)buf[0])[e], y = ((unsigned char *)buf[1])[e];
+          if (x == y) continue;
+          d = fabs((double)x - (double)y);
+        }
+        if (nd++ == 0) first = e;
+        if (d > big) {
+          big = d;
+          at = e;
+        }
+      }
+      const char *ix = dl__ck_index_name(fd);
+      if (fd->elem == DL__H5_F64) {
+        used = dl__append(report, report_size, used,
+                          "%s%s: %zu of %zu values differ; first at %s %zu: %.17g vs %.17g; "
+                          "largest |difference| %.3e at %s %zu\n",
+                          lead, fd->name, nd, c[0], ix, first / nc, ((double *)buf[0])[first],
+                          ((double *)buf[1])[first], big, ix, at / nc);
+      } else if (fd->kind == CK_TEXT) {
+        used = dl__append(report, report_size, used, "%s: the scene texts differ (from byte %zu; not state)\n",
+                          fd->name, first);
+      } else if (fd->elem == DL__H5_I64) {
+        used = dl__append(report, report_size, used,
+                          "%s%s: %zu of %zu values differ; first at %s %zu: %lld vs %lld; largest "
+                          "|difference| %.0f at %s %zu\n",
+                          lead, fd->name, nd, c[0], ix, first / nc, (long long)((int64_t *)buf[0])[first],
+                          (long long)((int64_t *)buf[1])[first], big, ix, at / nc);
+      } else {
+        used = dl__append(report, report_size, used, "%s%s: %zu of %zu bytes differ (first at byte %zu)\n",
+                          lead, fd->name, nd, c[0], first);
+      }
+    }
+    free(buf[0]);
+    free(buf[1]);
+    buf[0] = buf[1] = NULL;
+  }
+  *identical = ndiff == 0;
+  if (ndiff == 0)
+    used = dl__append(report, report_size, used, "identical: every state dataset is bit-identical%s\n",
+                      meta_diff ? " (scene texts differ)" : "");
+done:
+  for (int k = 0; k < 2; k++) {
+    free(buf[k]);
+    free(tmp[k]);
+    free(text[k]);
+    if (f[k] >= 0) H5Fclose(f[k]);
+  }
+  dl__h5_loud(&q);
+  return st;
+}
+
+/* ---------------------------------------------------------------- folders ------- */
+void dl_checkpoint_name(const char *dir, int64_t step, char *path, unsigned long size) {
+  size_t ld = strlen(dir);
+  snprintf(path, size, "%s%sckpt-%012lld.h5", dir, (ld > 0 && dir[ld - 1] == '/') ? "" : "/",
+           (long long)step);
+}
+
+struct dl__ckent {
+  int64_t step;
+  char name[64];
+};
+
+static int dl__ckent_cmp(const void *pa, const void *pb) {
+  const struct dl__ckent *a = pa, *b = pb;
+  return a->step < b->step ? 1 : a->step > b->step ? -1 : 0; /* newest first */
+}
+
+/* Is `nm` "ckpt-<12 digits>.h5"? Sets *step. */
+static int dl__ck_match(const char *nm, int64_t *step) {
+  if (strlen(nm) != 5 + 12 + 3 || strncmp(nm, "ckpt-", 5) || strcmp(nm + 17, ".h5")) return 0;
+  int64_t v = 0;
+  for (int k = 5; k < 17; k++) {
+    if (nm[k] < '0' || nm[k] > '9') return 0;
+    v = v * 10 + (nm[k] - '0');
+  }
+  *step = v;
+  return 1;
+}
+
+/* Checkpoint files of dir, newest first (*out malloc'd). */
+static enum dl_status dl__ck_list(const char *dir, struct dl__ckent **out, long *count, struct dl_error *err) {
+  *out = NULL;
+  *count = 0;
+  DIR *d = opendir(dir);
+  if (!d) return dl_error_set(err, DL_ERR_NOTFOUND, "%s: no checkpoint folder (%s)", dir, strerror(errno));
+  long n = 0, cap = 16;
+  struct dl__ckent *e = malloc((size_t)cap * sizeof *e);
+  struct dirent *de;
+  while (e && (de = readdir(d))) {
+    int64_t st;
+    if (!dl__ck_match(de->d_name, &st)) continue;
+    if (n == cap) {
+      struct dl__ckent *q = realloc(e, (size_t)(cap *= 2) * sizeof *e);
+      if (!q) {
+        free(e);
+        e = NULL;
+        break;
+      }
+      e = q;
+    }
+    e[n].step = st;
+    snprintf(e[n].name, sizeof e[n].name, "%s", de->d_name);
+    n++;
+  }
+  closedir(d);
+  if (!e) return dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory listing checkpoints", dir);
+  qsort(e, (size_t)n, sizeof *e, dl__ckent_cmp);
+  *out = e;
+  *count = n;
+  return DL_OK;
+}
+
+static void dl__ck_join(const char *dir, const char *nm, char *path, size_t size) {
+  size_t ld = strlen(dir);
+  snprintf(path, size, "%s%s%s", dir, (ld > 0 && dir[ld - 1] == '/') ? "" : "/", nm);
+}
+
+enum dl_status dl_checkpoint_latest(const char *dir, char *path, unsigned long path_size,
+                                    char *skipped, unsigned long skipped_size, struct dl_error *err) {
+  if (!dir || !path) return dl_error_set(err, DL_ERR_ARG, "dl_checkpoint_latest: NULL argument");
+  if (skipped && skipped_size) skipped[0] = '\0';
+  path[0] = '\0';
+  struct dl__ckent *e;
+  long n;
+  enum dl_status st = dl__ck_list(dir, &e, &n, err);
+  if (st) return st;
+  size_t used = 0;
+  char full[4096];
+  for (long k = 0; k < n; k++) {
+    dl__ck_join(dir, e[k].name, full, sizeof full);
+    struct dl_ckpt_info info;
+    struct dl_error e2;
+    enum dl_status s2 = dl_checkpoint_inspect(full, &info, &e2);
+    dl_ckpt_info_free(&info);
+    if (s2 == DL_OK) {
+      snprintf(path, path_size, "%s", full);
+      free(e);
+      return DL_OK;
+    }
+    used = dl__append(skipped, skipped_size, used, "skipped %s: %s\n", e[k].name, e2.msg);
+  }
+  free(e);
+  return dl_error_set(err, DL_ERR_NOTFOUND, "%s: no valid checkpoint (%ld file%s named ckpt-*.h5%s)", dir, n,
+                      n == 1 ? "" : "s", n > 0 ? ", all damaged or incomplete" : "");
+}
+
+enum dl_status dl_checkpoint_prune(const char *dir, int keep, struct dl_error *err) {
+  if (!dir) return dl_error_set(err, DL_ERR_ARG, "dl_checkpoint_prune: dir is NULL");
+  if (keep < 1) keep = 1;
+  struct dl__ckent *e;
+  long n;
+  enum dl_status st = dl__ck_list(dir, &e, &n, err);
+  if (st) return st;
+  char full[4096];
+  int valid = 0;
+  for (long k = 0; k < n; k++) {
+    dl__ck_join(dir, e[k].name, full, sizeof full);
+    if (valid >= keep) { /* older than the newest `keep` valid ones */
+      if (unlink(full) != 0 && errno != ENOENT) {
+        st = dl_error_set(err, DL_ERR_IO, "%s: cannot delete: %s", full, strerror(errno));
+        break;
+      }
+      continue;
+    }
+    struct dl_ckpt_info info;
+    struct dl_error e2;
+    if (dl_checkpoint_inspect(full, &info, &e2) == DL_OK) valid++;
+    dl_ckpt_info_free(&info);
+  }
+  free(e);
+  /* stale temp files of interrupted writers */
+  DIR *d = opendir(dir);
+  struct dirent *de;
+  while (st == DL_OK && d && (de = readdir(d))) {
+    size_t l = strlen(de->d_name);
+    int64_t step;
+    char base[64];
+    if (l < 4 || l >= sizeof base || strcmp(de->d_name + l - 4, ".tmp")) continue;
+    memcpy(base, de->d_name, l - 4);
+    base[l - 4] = '\0';
+    if (!dl__ck_match(base, &step)) continue;
+    dl__ck_join(dir, de->d_name, full, sizeof full);
+    unlink(full);
+  }
+  if (d) closedir(d);
+  return st;
+}

@@ -1,0 +1,35 @@
+# Restart files (restart/, owner: restart): round trip, bit-identical resume at 1 and 2
+# threads, refusal of bad files, checkpoint folder, fault-injection kill, v1 fixture,
+# and process-level tests of `dilato run` resuming (shell scripts).
+set(DL_RESTART_GROUPS roundtrip deposit cycle1 cycle2 threads bad latest fault fixture)
+dl_add_c_test(test_restart SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_restart.c ARGS roundtrip
+  LABELS restart)
+list(REMOVE_ITEM DL_RESTART_GROUPS roundtrip)
+foreach(group ${DL_RESTART_GROUPS})
+  add_test(NAME test_restart.${group} COMMAND test_restart ${group}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(test_restart.${group} PROPERTIES TIMEOUT 300 LABELS restart
+    ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endforeach()
+
+# The program that wrote restart/fixtures/v1-cycle.h5 (kept to document and regenerate
+# the fixture's hash file; a released fixture .h5 is never regenerated).
+add_executable(restart_make_fixture ${CMAKE_SOURCE_DIR}/restart/fixtures/make_v1.c)
+target_link_libraries(restart_make_fixture PRIVATE dilato)
+
+# Cost of one checkpoint of a paper-sized state (not a test; run by hand).
+if(EXISTS ${CMAKE_SOURCE_DIR}/bench/checkpoint_cost.c)
+  add_executable(bench_checkpoint_cost ${CMAKE_SOURCE_DIR}/bench/checkpoint_cost.c)
+  target_include_directories(bench_checkpoint_cost PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/restart)
+  target_link_libraries(bench_checkpoint_cost PRIVATE dilato)
+endif()
+
+# Process-level: `dilato run` killed (SIGTERM, kill -9) and resumed gives the same state.
+file(GLOB DL_RESTART_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/restart_*.sh)
+foreach(script ${DL_RESTART_SCRIPTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME ${name} COMMAND sh ${script} $<TARGET_FILE:dilato_cli>
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS restart
+    ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endforeach()
