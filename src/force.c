@@ -80,7 +80,14 @@ static inline __attribute__((always_inline)) void dl__init_grain(struct dl_sim *
   s->tq[k] = tq;
 }
 
-/* One block: grains bstart[b]..bstart[b+1]-1 and their pairs. */
+/* One block: grains bstart[b]..bstart[b+1]-1 and their pairs, in three passes over
+ * the block's segment of the pair list:
+ *   A. find the candidate pairs in contact and compact them (with their springs) into a
+ *      contact list, clearing the spring of the others — branch-free;
+ *   B. compute every contact's force and torques — straight-line code over contiguous
+ *      arrays, which the compiler vectorises (gathers of the grain data);
+ *   C. add the forces to the grains in list order — the fixed summation order.
+ * IEEE arithmetic is exact per lane, so B gives the same bits vectorised or not. */
 static inline __attribute__((always_inline)) void dl__block(struct dl_sim *restrict s, int b,
                                                             const int fl) {
   const long k0 = s->bstart[b], k1 = s->bstart[b + 1];
@@ -89,75 +96,105 @@ static inline __attribute__((always_inline)) void dl__block(struct dl_sim *restr
   const double *restrict x = s->x, *restrict y = s->y, *restrict r = s->r;
   const double *restrict vx = s->vx, *restrict vy = s->vy, *restrict w = s->w;
   const double *restrict r0 = s->r0;
+  const double *restrict preff = s->preff0, *restrict pireff = s->pireff0;
   double *restrict fx = s->fx, *restrict fy = s->fy, *restrict tq = s->tq;
   double *restrict zeta = s->zeta;
-  const int32_t *restrict pj = s->pj;
+  const int32_t *restrict pi = s->pi, *restrict pj = s->pj;
   const double kn2R = s->kn2R, etaR2 = s->etaR2, kt = s->kt, mu = s->mu, dt = s->dt;
-  const double sdot = s->sdot;
-  long c = s->cross_first[b];
-  long ncontact = 0;
-  double maxd = 0.0;
+  const double sdot = s->sdot, sf = s->s, isf = s->inv_s;
+  const long q0 = s->pstart[k0], q1 = s->pstart[k1];
+  /* this block's segment of the contact scratch arrays */
+  int32_t *restrict cl = s->c_pair + q0, *restrict ci = s->c_i + q0, *restrict cj = s->c_j + q0;
+  double *restrict cz = s->c_z + q0, *restrict ofx = s->c_fx + q0, *restrict ofy = s->c_fy + q0;
+  double *restrict oti = s->c_ti + q0, *restrict otj = s->c_tj + q0, *restrict odel = s->c_d + q0;
 
-  for (long i = k0; i < k1; i++) {
-    const long p0 = s->pstart[i], p1 = s->pstart[i + 1];
-    const double xi = x[i], yi = y[i], ri = r[i];
-    double fxi = 0.0, fyi = 0.0, tqi = 0.0;
-    for (long p = p0; p < p1; p++) {
-      const long j = pj[p];
-      const double dx = x[j] - xi, dy = y[j] - yi;
-      const double rs = ri + r[j];
-      const double d2 = dx * dx + dy * dy;
-      if (d2 >= rs * rs) {
-        if (fl & F_FRIC) zeta[p] = 0.0;
-        if (j >= k1) {
-          s->cfx[c] = 0.0;
-          s->cfy[c] = 0.0;
-          s->ctq[c] = 0.0;
-          c++;
-        }
-        continue;
-      }
-      const double dist = sqrt(d2);
-      const double inv = 1.0 / dist;
-      const double nx = dx * inv, ny = dy * inv;
-      const double delta = rs - dist;
-      const double reff = ri * r[j] / rs;
-      const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
-      double ddelta = -(dvx * nx + dvy * ny);
-      if (fl & F_DIL) ddelta += (r0[i] + r0[j]) * sdot;
-      const double fn = dl_law_normal(kn2R, etaR2, reff, delta, ddelta, fl & F_DAMP, fl & F_CLAMP);
-      /* force on j: fn n + ft t, with t = (-ny, nx); on i the opposite */
-      double fjx = fn * nx, fjy = fn * ny, tqi_c = 0.0, tqj_c = 0.0;
-      if (fl & F_FRIC) {
-        const double vt = -dvx * ny + dvy * nx - (w[i] * ri + w[j] * r[j]);
-        const double ft = dl_law_tangential(kt, mu, fn, &zeta[p], vt, dt);
-        fjx -= ft * ny;
-        fjy += ft * nx;
-        tqi_c = -ri * ft;
-        tqj_c = -r[j] * ft;
-      }
-      ncontact++;
-      if (delta > maxd) maxd = delta;
-      fxi -= fjx;
-      fyi -= fjy;
-      tqi += tqi_c;
-      if (j < k1) {
-        fx[j] += fjx;
-        fy[j] += fjy;
-        if (fl & F_FRIC) tq[j] += tqj_c;
-      } else {
-        s->cfx[c] = fjx;
-        s->cfy[c] = fjy;
-        s->ctq[c] = tqj_c;
-        c++;
-      }
-    }
-    /* i's own pairs are summed apart and added once: the order stays fixed. */
-    fx[i] += fxi;
-    fy[i] += fyi;
-    tq[i] += tqi;
+  /* cross slots of this block start at zero: pairs out of contact leave them so */
+  for (long c = s->cross_first[b]; c < s->cross_first[b + 1]; c++) {
+    s->cfx[c] = 0.0;
+    s->cfy[c] = 0.0;
+    s->ctq[c] = 0.0;
   }
-  s->bcontact[b] = ncontact;
+
+  /* A: contacts of the block */
+  long nc = 0;
+  for (long p = q0; p < q1; p++) {
+    const long i = pi[p], j = pj[p];
+    const double dx = x[j] - x[i], dy = y[j] - y[i], rs = r[i] + r[j];
+    const int in = dx * dx + dy * dy < rs * rs;
+    cl[nc] = (int32_t)p;
+    ci[nc] = (int32_t)i;
+    cj[nc] = (int32_t)j;
+    if (fl & F_FRIC) {
+      const double z = in ? zeta[p] : 0.0;
+      cz[nc] = z;
+      zeta[p] = z;
+    }
+    nc += in;
+  }
+
+  /* B: contact forces (force on j: fn n + ft t, t = (-ny, nx); on i the opposite) */
+  for (long u = 0; u < nc; u++) {
+    const long p = cl[u], i = ci[u], j = cj[u];
+    const double dx = x[j] - x[i], dy = y[j] - y[i];
+    const double ri = r[i], rj = r[j], rs = ri + rj;
+    const double dist = sqrt(dx * dx + dy * dy);
+    const double inv = 1.0 / dist;
+    const double nx = dx * inv, ny = dy * inv;
+    const double delta = rs - dist;
+    /* r_eff = s · r0_i r0_j / (r0_i + r0_j): per pair, fixed at the list build */
+    const double reff = preff[p] * sf;
+    const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
+    double ddelta = -(dvx * nx + dvy * ny);
+    if (fl & F_DIL) ddelta += (r0[i] + r0[j]) * sdot;
+    double fn = kn2R * reff * delta;
+    if (fl & F_DAMP) fn += etaR2 * ddelta * (pireff[p] * isf);
+    if (fl & F_CLAMP) fn = fn < 0.0 ? 0.0 : fn;
+    double fjx = fn * nx, fjy = fn * ny;
+    if (fl & F_FRIC) {
+      const double vt = -dvx * ny + dvy * nx - (w[i] * ri + w[j] * rj);
+      /* Cundall–Strack (contact_law.h, written branch-free) */
+      const double z = cz[u] + vt * dt;
+      const double cap = fn > 0.0 ? mu * fn : 0.0;
+      const double az = fabs(z), f = kt * az;
+      const int slide = f > cap;
+      const double zc = slide ? cap / kt : az;
+      const double fm = slide ? cap : f;
+      const double zs = copysign(zc, z);
+      const double ft = -copysign(fm, z);
+      cz[u] = zs;
+      fjx -= ft * ny;
+      fjy += ft * nx;
+      oti[u] = -ri * ft;
+      otj[u] = -rj * ft;
+    }
+    ofx[u] = fjx;
+    ofy[u] = fjy;
+    odel[u] = delta;
+  }
+
+  /* C: accumulate in list order; springs back to the pair list */
+  double maxd = 0.0;
+  for (long u = 0; u < nc; u++) {
+    const long i = ci[u], j = cj[u];
+    fx[i] -= ofx[u];
+    fy[i] -= ofy[u];
+    if (fl & F_FRIC) {
+      tq[i] += oti[u];
+      zeta[cl[u]] = cz[u];
+    }
+    if (j < k1) {
+      fx[j] += ofx[u];
+      fy[j] += ofy[u];
+      if (fl & F_FRIC) tq[j] += otj[u];
+    } else {
+      const long c = s->cslot[cl[u]];
+      s->cfx[c] = ofx[u];
+      s->cfy[c] = ofy[u];
+      s->ctq[c] = (fl & F_FRIC) ? otj[u] : 0.0;
+    }
+    if (odel[u] > maxd) maxd = odel[u];
+  }
+  s->bcontact[b] = nc;
   s->bmaxd[b] = maxd;
 }
 

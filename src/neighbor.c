@@ -39,6 +39,7 @@ int dl__neighbor_stale(const struct dl_sim *s, double maxdisp2) {
 
 /* Permute one per-grain double array into the new order. */
 static void dl__permute_d(double *a, double *tmp, const int32_t *order, long n) {
+  if (n <= 0) return;
   for (long k = 0; k < n; k++) tmp[k] = a[order[k]];
   memcpy(a, tmp, (size_t)n * sizeof *a);
 }
@@ -66,12 +67,44 @@ enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err) {
       !(s->cfy = realloc(s->cfy, (size_t)s->cf_cap * sizeof(double))) ||
       !(s->ctq = realloc(s->ctq, (size_t)s->cf_cap * sizeof(double))))
     return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
+  if (s->npair >= s->pderiv_cap) {
+    long c2 = s->pair_cap > s->npair ? s->pair_cap : s->npair + 1;
+    int32_t *cs = realloc(s->cslot, (size_t)c2 * sizeof *cs);
+    if (cs) s->cslot = cs;
+    double *a = realloc(s->preff0, (size_t)c2 * sizeof *a);
+    if (a) s->preff0 = a;
+    double *b2 = realloc(s->pireff0, (size_t)c2 * sizeof *b2);
+    if (b2) s->pireff0 = b2;
+    if (!cs || !a || !b2) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
+    int32_t **iv[] = {&s->c_pair, &s->c_i, &s->c_j};
+    for (int q = 0; q < 3; q++) {
+      int32_t *v = realloc(*iv[q], (size_t)c2 * sizeof *v);
+      if (!v) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
+      *iv[q] = v;
+    }
+    double **dv[] = {&s->c_z, &s->c_fx, &s->c_fy, &s->c_ti, &s->c_tj, &s->c_d};
+    for (int q = 0; q < 6; q++) {
+      double *v = realloc(*dv[q], (size_t)c2 * sizeof *v);
+      if (!v) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
+      *dv[q] = v;
+    }
+    s->pderiv_cap = c2;
+  }
+  for (long q = 0; q < s->npair; q++) {
+    double a = s->r0[s->pi[q]], b2 = s->r0[s->pj[q]];
+    s->preff0[q] = a * b2 / (a + b2);
+    s->pireff0[q] = (a + b2) / (a * b2);
+    s->cslot[q] = -1;
+  }
   nc = 0;
   for (int b = 0; b < DL_NBLOCK; b++) {
     long end = s->bstart[b + 1];
     s->cross_first[b] = nc;
     for (long q = s->pstart[s->bstart[b]]; q < s->pstart[end]; q++)
-      if (s->pj[q] >= end) s->cross[nc++] = (int32_t)q;
+      if (s->pj[q] >= end) {
+        s->cslot[q] = (int32_t)nc;
+        s->cross[nc++] = (int32_t)q;
+      }
   }
   s->cross_first[DL_NBLOCK] = nc;
   s->ncross = nc;
@@ -137,13 +170,13 @@ enum dl_status dl__neighbor_build(struct dl_sim *s, struct dl_error *err) {
   {
     int64_t *it = (int64_t *)tmp;
     for (long k = 0; k < n; k++) it[k] = s->id[s->order[k]];
-    memcpy(s->id, it, (size_t)n * sizeof *s->id);
+    if (n > 0) memcpy(s->id, it, (size_t)n * sizeof *s->id);
     for (long k = 0; k < n; k++) s->slot[s->id[k]] = k;
   }
   if (s->scene.effects & DL_EFFECT_WALL_FRICTION) {
     for (long k = 0; k < n; k++)
       for (int q = 0; q < 3; q++) tmp[3 * k + q] = s->zw[3 * s->order[k] + q];
-    memcpy(s->zw, tmp, (size_t)(3 * n) * sizeof *tmp);
+    if (n > 0) memcpy(s->zw, tmp, (size_t)(3 * n) * sizeof *tmp);
   }
 
   /* ---- carry the tangential springs: bucket old contacts by new first slot ---- */
@@ -242,8 +275,10 @@ enum dl_status dl__neighbor_build(struct dl_sim *s, struct dl_error *err) {
   }
   s->npair = np;
 
-  memcpy(s->xref, s->x, (size_t)n * sizeof *s->x);
-  memcpy(s->yref, s->y, (size_t)n * sizeof *s->y);
+  if (n > 0) {
+    memcpy(s->xref, s->x, (size_t)n * sizeof *s->x);
+    memcpy(s->yref, s->y, (size_t)n * sizeof *s->y);
+  }
   s->s_build = s->s;
   s->last_build = s->step;
   return dl__neighbor_index(s, err);

@@ -64,11 +64,11 @@ static int dl__pair_force(const struct dl_sim *s, long p, double *fjx, double *f
   double d2 = dx * dx + dy * dy;
   if (d2 >= rs * rs) return 0;
   double dist = sqrt(d2), nx = dx / dist, ny = dy / dist;
-  double delta = rs - dist, reff = s->r[i] * s->r[j] / rs;
+  double delta = rs - dist, reff = s->preff0[p] * s->s;
   double dvx = s->vx[j] - s->vx[i], dvy = s->vy[j] - s->vy[i];
   double ddelta = -(dvx * nx + dvy * ny) + (s->r0[i] + s->r0[j]) * s->sdot;
   int damp = (sc->effects & DL_EFFECT_NORMAL_DAMPING) != 0;
-  double fn = s->kn2R * reff * delta + (damp ? s->etaR2 * ddelta / reff : 0.0);
+  double fn = s->kn2R * reff * delta + (damp ? s->etaR2 * ddelta * (s->pireff0[p] * s->inv_s) : 0.0);
   if ((sc->effects & DL_EFFECT_CLAMP) && fn < 0.0) fn = 0.0;
   double ft = 0.0;
   if (sc->effects & DL_EFFECT_FRICTION) {
@@ -143,8 +143,7 @@ void dl_sim_stats(const struct dl_sim *s, struct dl_sim_stats *st) {
   for (long p = 0; p < s->npair; p++) {
     double fjx, fjy, nx, ny, delta, fn, ft;
     if (!dl__pair_force(s, p, &fjx, &fjy, &nx, &ny, &delta, &fn, &ft)) continue;
-    long i = s->pi[p], j = s->pj[p];
-    double reff = s->r[i] * s->r[j] / (s->r[i] + s->r[j]);
+    double reff = s->preff0[p] * s->s;
     st->ncontact++;
     if (delta > st->max_overlap) st->max_overlap = delta;
     st->pe_elastic += 0.5 * s->kn2R * reff * delta * delta;

@@ -134,7 +134,7 @@ void dl_scene_defaults(struct dl_scene *sc) {
   sc->gravity = 9.81;
   sc->skin = 0.15;
   sc->deposit = 1;
-  sc->drag = 10.0;
+  sc->drag = 3.0;
   sc->spin_drag = sc->drag;
   sc->settle_ke = 1e-7;
   sc->batch = 0; /* derived from width and count at parse time */

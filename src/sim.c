@@ -116,7 +116,7 @@ enum dl_status dl__sim_alloc(const struct dl_scene *sc, struct dl_sim **out,
     dl_sim_free(s);
     return dl_error_set(err, DL_ERR_NOMEM, "out of memory");
   }
-  s->n_total = sc->grains_file ? sc->init.n : sc->n_grains;
+  s->n_total = sc->init.n > 0 ? sc->init.n : sc->n_grains;
   s->nthreads = 1;
   s->s = s->s_build = 1.0;
   s->rng = gsl_rng_alloc(gsl_rng_mt19937);
@@ -141,7 +141,8 @@ void dl_sim_free(struct dl_sim *s) {
                s->r, s->inv_m, s->inv_I, s->zw, s->xref, s->yref, s->slot, s->pi, s->pj,
                s->zeta, s->pstart, s->cross, s->cfx, s->cfy, s->ctq, s->cell_start,
                s->gcell, s->order, s->newslot, s->dtmp, s->bk_start, s->bk_b, s->bk_z, s->pending_r0,
-               s->acc_sxx, s->acc_syy, s->acc_sxy};
+               s->acc_sxx, s->acc_syy, s->acc_sxy, s->cslot, s->preff0, s->pireff0, s->c_pair, s->c_i, s->c_j, s->c_z,
+               s->c_fx, s->c_fy, s->c_ti, s->c_tj, s->c_d};
   for (size_t a = 0; a < sizeof p / sizeof p[0]; a++) free(p[a]);
   if (s->rng) gsl_rng_free(s->rng);
   dl_scene_free(&s->scene);
@@ -158,6 +159,7 @@ static void dl__update_factor(struct dl_sim *s) {
     s->s = 1.0;
     s->sdot = 0.0;
   }
+  s->inv_s = 1.0 / s->s;
 }
 
 static void dl__select_kernel(struct dl_sim *s) {
@@ -192,7 +194,7 @@ enum dl_status dl__sim_derive(struct dl_sim *s, struct dl_error *err) {
   }
   /* the largest rest radius of grains still to be inserted counts too */
   double rmax_all = s->rmax0;
-  if (sc->grains_file) {
+  if (sc->init.n > 0) {
     for (long k = 0; k < sc->init.n; k++)
       if (sc->init.r[k] > rmax_all) rmax_all = sc->init.r[k];
   } else {
@@ -232,7 +234,7 @@ static double dl__pending_radius(const struct dl_sim *s, long id) { return s->pe
  * (seed + 1), whose state is saved. */
 static int dl__draw_radii(struct dl_sim *s) {
   const struct dl_scene *sc = &s->scene;
-  if (sc->grains_file || s->n_total <= 0) return 0;
+  if (sc->init.n > 0 || s->n_total <= 0) return 0;
   s->pending_r0 = malloc((size_t)s->n_total * sizeof *s->pending_r0);
   gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
   if (!s->pending_r0 || !g) {
@@ -246,12 +248,26 @@ static int dl__draw_radii(struct dl_sim *s) {
   return 0;
 }
 
+/* Forces and torques of the initial state, so that the first half kick uses them: the
+ * regular force pass with k_t = 0 (every spring starts at ζ = 0, so F_t = 0), after
+ * which the springs it touched are reset to zero. */
+static void dl__initial_forces(struct dl_sim *s) {
+  const double kt = s->kt;
+  s->kt = 0.0;
+  for (int b = 0; b < DL_NBLOCK; b++) s->pair_force(s, b, b + 1);
+  dl__force_cross(s);
+  s->kt = kt;
+  if (s->zeta)
+    for (long p = 0; p < s->npair; p++) s->zeta[p] = 0.0;
+  for (long k = 0; k < 3 * s->n; k++) s->zw[k] = 0.0;
+}
+
 enum dl_status dl_sim_create(const struct dl_scene *sc, struct dl_sim **out,
                              struct dl_error *err) {
   struct dl_sim *s;
   enum dl_status st = dl__sim_alloc(sc, &s, err);
   if (st != DL_OK) return st;
-  if (sc->grains_file) {
+  if (sc->init.n > 0) {
     const struct dl_grains_init *g = &sc->init;
     /* insert in id order so that slot = id before the first sort */
     long *byid = malloc((size_t)(g->n > 0 ? g->n : 1) * sizeof *byid);
@@ -278,6 +294,7 @@ enum dl_status dl_sim_create(const struct dl_scene *sc, struct dl_sim **out,
   s->cycle_step0 = 0;
   st = dl__sim_derive(s, err);
   if (st == DL_OK) st = dl__neighbor_build(s, err);
+  if (st == DL_OK) dl__initial_forces(s);
   if (st != DL_OK) {
     dl_sim_free(s);
     return st;

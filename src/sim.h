@@ -64,6 +64,12 @@ struct dl_sim {
    * the block pass, in pair order                                            DERIVED */
   long ncross, cross_cap;
   int32_t *cross;  /* pair indices                                                  */
+  int32_t *cslot;  /* [npair] cross slot of a pair whose j is in a later block, else -1 */
+  double *preff0, *pireff0; /* [npair] r0_i r0_j/(r0_i+r0_j) and its inverse  DERIVED */
+  long pderiv_cap;
+  /* contact scratch of the force pass, [npair], each block uses its own segment */
+  int32_t *c_pair, *c_i, *c_j;
+  double *c_z, *c_fx, *c_fy, *c_ti, *c_tj, *c_d;
   double *cfx, *cfy, *ctq; /* force / torque on j of each cross pair (scratch)       */
   long bstart[DL_NBLOCK + 1]; /* block b = memory slots bstart[b]..bstart[b+1]-1 DERIVED */
   long cross_first[DL_NBLOCK + 1]; /* first cross slot of block b                DERIVED */
@@ -90,6 +96,7 @@ struct dl_sim {
   long inserted;    /* grains inserted so far (deposition)                    STATE */
   int64_t batch_step; /* step of the last batch insertion                     STATE */
   double s;         /* dilation factor now                                   DERIVED */
+  double inv_s;     /* 1/s                                                  DERIVED */
   double sdot;      /* ds/dt now                                              DERIVED */
   double rmax0;     /* largest rest radius present                           DERIVED */
 

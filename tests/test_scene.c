@@ -78,7 +78,7 @@ static void t_defaults(void) {
   DL_CHECK(sc.seed == 1);
   DL_CHECK(sc.kn == 1e5 && sc.eta == 100 && sc.kt == 3.3e4 && sc.mu == 0.3);
   DL_CHECK(sc.wall_friction == sc.mu && sc.clamp_normal == 0 && sc.gravity == 9.81);
-  DL_CHECK(sc.skin == 0.15 && sc.deposit == 1 && sc.drag == 10 && sc.spin_drag == 10);
+  DL_CHECK(sc.skin == 0.15 && sc.deposit == 1 && sc.drag == 3 && sc.spin_drag == 3);
   DL_CHECK(sc.settle_ke == 1e-7 && sc.max_steps == 50000000L && sc.relax_steps == 20000);
   DL_CHECK(sc.amplitude == 1e-3 && sc.steps_per_cycle == 75000 && sc.cycles == 10);
   DL_CHECK(sc.snapshot_every == 1 && sc.snapshot_subframes == 0 && sc.snapshot_velocities == 0);

@@ -17,7 +17,8 @@ const char *dl_git_hash(void); /* commit the library was built from, or "unknown
 
 struct dl_sim;
 
-/* Create a simulation: explicit grains are placed as given; otherwise the deposition
+/* Create a simulation: explicit grains (sc->init.n > 0, from grains.file or filled in
+ * code) are placed as given; otherwise the deposition
  * protocol will rain grains in as the run advances. */
 enum dl_status dl_sim_create(const struct dl_scene *sc, struct dl_sim **out,
                              struct dl_error *err);

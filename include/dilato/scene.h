@@ -75,7 +75,7 @@ struct dl_scene {
 
   /* deposition { } */
   int deposit;            /* rain grains in (default true; false needs grains.file)  */
-  double drag;            /* settling drag c (force -c m v); default 10; >= 0        */
+  double drag;            /* settling drag c (force -c m v); default 3; >= 0         */
   double spin_drag;       /* settling spin drag (torque -c_w I ω); default = drag    */
   double settle_ke;       /* settled when kinetic energy per grain < settle_ke·m g d;
                              default 1e-7; > 0                                        */

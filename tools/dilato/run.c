@@ -432,7 +432,7 @@ static int dl__common(int argc, char **argv, int resume) {
   opterr = 0;
   int c;
   char *end;
-  while ((c = getopt_long(argc, argv, "+o:t:u:k:m:K:qs:h", opts, NULL)) != -1) {
+  while ((c = getopt_long(argc, argv, "o:t:u:k:m:K:qs:h", opts, NULL)) != -1) {
     switch (c) {
       case 'o': out = optarg; break;
       case 't':
