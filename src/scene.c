@@ -948,6 +948,49 @@ static enum dl_status check_ranges(struct dl_error *err, const struct dl__ctx *c
   return DL_OK;
 }
 
+/* Explicit grains (sc->init, from grains.file or filled in code): finite values, r > 0,
+ * inside the container, no two at the same centre. The CSV reader checks the same with
+ * line numbers; this catches grains a program put into the struct itself. Messages name
+ * the grain ids: "(scene): grains.init = 3 grains: grains 1 and 2: same position (3, 0.5)". */
+static enum dl_status check_init(struct dl_error *err, const struct dl__ctx *c) {
+  const struct dl_scene *sc = c->sc;
+  const struct dl_grains_init *g = &sc->init;
+  char w[512];
+  where(w, sizeof w, c->name, line_of(c, "grains.file"));
+  if (g->n <= 0) return DL_OK;
+  if (!g->id || !g->x || !g->y || !g->r || !g->vx || !g->vy || !g->omega)
+    return dl_error_set(err, DL_ERR_SCENE, "%sgrains.init = %ld grains: an array is missing", w, g->n);
+  for (long i = 0; i < g->n; i++) {
+    long long id = (long long)g->id[i];
+    if (!isfinite(g->x[i]) || !isfinite(g->y[i]) || !isfinite(g->r[i]) || !isfinite(g->vx[i]) ||
+        !isfinite(g->vy[i]) || !isfinite(g->omega[i]))
+      return dl_error_set(err, DL_ERR_SCENE, "%sgrains.init = %ld grains: grain %lld: a value is not finite",
+                          w, g->n, id);
+    if (!(g->r[i] > 0))
+      return dl_error_set(err, DL_ERR_SCENE, "%sgrains.init = %ld grains: grain %lld: r = %g: must be > 0",
+                          w, g->n, id, g->r[i]);
+    if (g->x[i] - g->r[i] < 0 || g->x[i] + g->r[i] > sc->width || g->y[i] - g->r[i] < 0)
+      return dl_error_set(err, DL_ERR_SCENE,
+                          "%sgrains.init = %ld grains: grain %lld at (%g, %g) with r = %g: outside the "
+                          "container (0 <= x - r, x + r <= %g, 0 <= y - r)",
+                          w, g->n, id, g->x[i], g->y[i], g->r[i], sc->width);
+  }
+  struct pos_key *keys = malloc((size_t)g->n * sizeof *keys);
+  if (!keys) return dl_error_set(err, DL_ERR_NOMEM, "%sout of memory", w);
+  for (long i = 0; i < g->n; i++) keys[i] = (struct pos_key){g->x[i], g->y[i], i};
+  qsort(keys, (size_t)g->n, sizeof *keys, cmp_key);
+  enum dl_status st = DL_OK;
+  for (long i = 1; i < g->n && !st; i++)
+    if (keys[i].x == keys[i - 1].x && keys[i].y == keys[i - 1].y)
+      st = dl_error_set(err, DL_ERR_SCENE,
+                        "%sgrains.init = %ld grains: grains %lld and %lld: same position (%g, %g) (the "
+                        "contact normal is undefined)",
+                        w, g->n, (long long)g->id[keys[i - 1].row], (long long)g->id[keys[i].row],
+                        keys[i].x, keys[i].y);
+  free(keys);
+  return st;
+}
+
 /* Cross-field checks: combinations that cannot run or cannot mean what they say. */
 static enum dl_status check_cross(struct dl_error *err, const struct dl__ctx *c) {
   struct dl_scene *sc = c->sc;
@@ -961,7 +1004,7 @@ static enum dl_status check_cross(struct dl_error *err, const struct dl__ctx *c)
   }
   if (sc->init.n > 0 && sc->n_grains != sc->init.n)
     return err_field_at(err, c, "grains.count", "grains.file", "grains.file has %ld grains", sc->init.n);
-  if (!sc->deposit && !sc->grains_file)
+  if (!sc->deposit && !sc->grains_file && sc->init.n == 0)
     return err_field(err, c, "deposition.enabled",
                      "needs grains.file (with no rain-in, the grains must come from a file)");
   if (sc->deposit && sc->grains_file)
@@ -1002,6 +1045,7 @@ enum dl_status dl_scene_validate(struct dl_scene *sc, struct dl_error *err) {
   }
   enum dl_status st = check_ranges(err, &c);
   if (!st) st = check_cross(err, &c);
+  if (!st) st = check_init(err, &c);
   if (have_cfg) config_destroy(&cfg);
   return st;
 }
