@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -68,6 +69,7 @@ struct dl__run {
   int64_t step_last_report;
   double *pos, *vel, *sxx, *syy, *sxy;
   int64_t last_ckpt_step;
+  long long last_ckpt_bytes; /* size of the last checkpoint written (0: none yet)   */
 };
 
 static void dl__free_run(struct dl__run *R) {
@@ -97,12 +99,28 @@ static int dl__checkpoint(struct dl__run *R, const char *kind) {
   } else {
     dl_checkpoint_name(R->restart_dir, dl_sim_step(R->sim), path, sizeof path);
   }
+  /* A full disk: refuse before HDF5 meets ENOSPC half-way through the file (HDF5 1.10
+   * cannot close a file whose flush failed, and crashes at exit). The previous checkpoint
+   * and the flushed series stay as they are. */
+  struct statvfs vfs;
+  if (R->last_ckpt_bytes > 0 && statvfs(R->restart_dir, &vfs) == 0) {
+    long long avail = (long long)vfs.f_bavail * (long long)vfs.f_frsize;
+    long long need = R->last_ckpt_bytes + R->last_ckpt_bytes / 4 + 65536;
+    if (avail < need) {
+      fprintf(stderr, "dilato: no space for a checkpoint in %s: %lld bytes free, about %lld needed "
+              "(the last one took %lld); the last good checkpoint and the series are kept\n",
+              R->restart_dir, avail, need, R->last_ckpt_bytes);
+      return -1;
+    }
+  }
   if (dl_checkpoint_write(R->sim, path, frames, &err) != DL_OK) {
     fprintf(stderr, "dilato: writing checkpoint %s: %s\n", path, err.msg);
     return -1;
   }
   R->t_last_ckpt = dl__now();
   R->last_ckpt_step = dl_sim_step(R->sim);
+  struct stat cst;
+  if (stat(path, &cst) == 0) R->last_ckpt_bytes = (long long)cst.st_size;
   if (!R->quiet) fprintf(stderr, "dilato: %s checkpoint %s\n", kind, path);
   if (strcmp(kind, "postmortem")) {
     if (dl_checkpoint_prune(R->restart_dir, dl_sim_scene(R->sim)->checkpoint_keep, &err) != DL_OK)
