@@ -17,10 +17,12 @@ enum { DL_TOOL_OK = 0, DL_TOOL_FAIL = 1, DL_TOOL_USAGE = 2 };
 
 #define DL_TOOL_PATH_MAX 4096
 
-/* Output folder: out if given, else the folder of series_path. Created if missing. */
+/* Output folder: out if given, else the folder of series_path (for a sweep point
+ * DIR/points/NAME/series.h5: DIR/analysis). Created if missing. */
 enum dl_status dl_tool_outdir(const char *out, const char *series_path, char *buf, size_t size,
                               struct dl_error *err);
-/* Run name: the series file name without folder and extension ("runs/a.h5" -> "a"). */
+/* Run name: the series file name without folder and extension ("runs/a.h5" -> "a");
+ * for a sweep point "DIR/points/p003/series.h5" the point name "p003". */
 void dl_tool_run_name(const char *series_path, char *buf, size_t size);
 /* Open dir/name for writing. */
 FILE *dl_tool_open(const char *dir, const char *name, struct dl_error *err);
@@ -38,6 +40,14 @@ int dl_tool_parse_long(const char *s, long *out);
 int dl_tool_parse_range(const char *s, double *a, double *b);
 /* comma-separated list of doubles, at most max; *n receives the count. */
 int dl_tool_parse_list(const char *s, double *out, long max, long *n);
+
+/* Sweep folders (`dilato sweep expand`, docs/sweep.md) given where series are expected:
+ * every argument from argv[first] on that is a folder holding index.tsv is replaced by
+ * the series of its points (DIR/<folder>/series.h5, in index order; points without a
+ * series yet are left out, none at all is an error). argc/argv are replaced only when a
+ * sweep folder was given. The run name of a point's series is the point's name, and
+ * the default output folder is DIR/analysis. */
+enum dl_status dl_tool_expand_sweeps(int *argc, char ***argv, int first, struct dl_error *err);
 
 /* Open a series and check it has at least min_frames frames. */
 enum dl_status dl_tool_open_series(const char *path, long min_frames, struct dl_series **out,

@@ -19,5 +19,6 @@ int dl_cli_resume(int argc, char **argv);  /* run.c         */
 int dl_cli_inspect(int argc, char **argv); /* cmd_restart.c */
 int dl_cli_diff(int argc, char **argv);    /* cmd_restart.c */
 int dl_cli_check(int argc, char **argv);   /* main.c: validate scene files only */
+int dl_cli_sweep(int argc, char **argv);   /* cmd_sweep.c: parameter sweeps      */
 
 #endif

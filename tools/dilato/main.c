@@ -19,6 +19,8 @@ static const char *dl__usage =
     "  inspect FILE.h5     print a checkpoint's schema, step, cycle, scene, checksums\n"
     "  diff A.h5 B.h5      compare two checkpoints; exit 0 only if bit-identical\n"
     "  check SCENE.cfg...  validate scene files and print derived quantities\n"
+    "  sweep expand|slurm|local|status ...\n"
+    "                      parameter sweeps: one scene per point, run here or as a Slurm array\n"
     "  --version           print version and git hash\n"
     "\n"
     "`dilato <command> --help` explains each command's options.\n"
@@ -68,7 +70,8 @@ int main(int argc, char **argv) {
     const char *name;
     int (*fn)(int, char **);
   } cmds[] = {{"run", dl_cli_run},         {"resume", dl_cli_resume}, {"inspect", dl_cli_inspect},
-              {"diff", dl_cli_diff},       {"check", dl_cli_check}};
+              {"diff", dl_cli_diff},       {"check", dl_cli_check},
+              {"sweep", dl_cli_sweep}};
   for (size_t k = 0; k < sizeof cmds / sizeof cmds[0]; k++)
     if (!strcmp(argv[1], cmds[k].name)) return cmds[k].fn(argc - 1, argv + 1);
   fprintf(stderr, "dilato: unknown command '%s'\n\n%s", argv[1], dl__usage);

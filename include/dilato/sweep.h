@@ -1,0 +1,74 @@
+/* dilato/sweep.h — parameter sweeps: one base scene, several parameters to vary.
+ *
+ * A sweep file (libconfig, docs/sweep.md) names a base scene and the scene keys to
+ * vary, each with a list of values or a log- or linearly spaced range, combined as a
+ * cross product ("cross", the first key varies slowest) or element by element ("zip"):
+ *
+ *   base = "../quick/quick.cfg";          # relative to the sweep file
+ *   mode = "cross";
+ *   vary = ( { key = "cycling.amplitude"; values = [1e-4, 1e-3]; },
+ *            { key = "contact.mu"; logspace = [0.05, 1.0, 5]; } );
+ *
+ * dl_sweep_load() reads the sweep file and the base scene, builds every point's scene
+ * text (the base parsed with libconfig, the overrides set, written back with
+ * config_write) and validates each with the scene parser: an invalid point is refused
+ * with its name, its parameters and the scene message before anything is written.
+ * dl_sweep_write() lays the points out as DIR/points/<name>/scene.cfg plus
+ * DIR/index.tsv (point, folder, one column per varied key). Writing again over an
+ * existing sweep folder keeps every run: identical scenes are left alone, a changed
+ * scene is refused (or, with `update`, accepted when only run-length/output fields
+ * changed), and a point folder the new sweep does not define is refused. */
+#ifndef DILATO_SWEEP_H
+#define DILATO_SWEEP_H
+
+#include <stddef.h>
+
+#include "dilato/status.h"
+
+#define DL_SWEEP_MAX_POINTS 100000
+
+enum dl_sweep_mode { DL_SWEEP_CROSS = 0, DL_SWEEP_ZIP = 1 };
+
+struct dl_sweep_point {
+  char name[32];  /* "p000", "p001", … (zero-padded to the number of points)        */
+  char *text;     /* the point's scene text, as written to points/<name>/scene.cfg */
+  char **values;  /* [nkeys] the value of each varied key, as text ("0.001")       */
+};
+
+struct dl_sweep {
+  char *path;              /* the sweep file                                      */
+  char *base;              /* the base scene, resolved against the sweep's folder  */
+  enum dl_sweep_mode mode; /* cross (default) or zip                               */
+  int nkeys;               /* number of varied keys                                */
+  char **keys;             /* [nkeys] dotted scene keys ("contact.mu")             */
+  long npoints;
+  struct dl_sweep_point *points; /* [npoints], in index order                     */
+};
+
+/* Read and validate a sweep file and all its points. Messages name the sweep file and
+ * line ("sweep.cfg:4: vary[1].logspace: ...") or the point ("sweep.cfg: point p003
+ * (cycling.amplitude = 0.1): FILE:LINE: cycling.amplitude = 0.1: must be ..."). */
+enum dl_status dl_sweep_load(const char *path, struct dl_sweep *sw, struct dl_error *err);
+
+/* Write DIR/points/<name>/scene.cfg and DIR/index.tsv. Everything is checked before
+ * the first file is written. report (may be NULL) receives one line per point that
+ * was written or updated and a summary ("3 written, 2 unchanged"). */
+enum dl_status dl_sweep_write(const struct dl_sweep *sw, const char *dir, int update, char *report,
+                              size_t report_size, struct dl_error *err);
+
+void dl_sweep_free(struct dl_sweep *sw);
+
+/* A sweep folder's index.tsv, read back (for `dilato sweep status` and tools). */
+struct dl_sweep_index {
+  int nkeys;
+  char **keys;    /* [nkeys]                                     */
+  long npoints;
+  char **names;   /* [npoints] point names                       */
+  char **folders; /* [npoints] folders relative to the sweep dir */
+  char ***values; /* [npoints][nkeys]                            */
+};
+/* DL_ERR_NOTFOUND when DIR/index.tsv does not exist. */
+enum dl_status dl_sweep_index_read(const char *dir, struct dl_sweep_index *ix, struct dl_error *err);
+void dl_sweep_index_free(struct dl_sweep_index *ix);
+
+#endif

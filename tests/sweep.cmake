@@ -1,0 +1,12 @@
+# Parameter sweeps (src/sweep.c, tools/dilato/cmd_sweep.c; owner: sweep).
+# test_sweep: sweep files and sweep folders, nothing runs. sweep_local.sh: expand, run
+# the points here (`sweep local`), stop and resume, status, analysis on the folder.
+# sweep_slurm.sh: a job array on a real single-node Slurm (scripts/slurm-loopback.sh
+# start); skipped (exit 77) when no Slurm answers.
+dl_add_c_test(test_sweep SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep.c LABELS sweep TIMEOUT 60)
+foreach(name sweep_local sweep_slurm)
+  add_test(NAME ${name} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/${name}.sh $<TARGET_FILE:dilato_cli>
+    $<TARGET_FILE_DIR:dilato_cli> WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS sweep SKIP_RETURN_CODE 77
+    ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR};OMP_WAIT_POLICY=passive")
+endforeach()
