@@ -314,7 +314,9 @@ enum dl_status dl_tool_expand_sweeps(int *argc, char ***argv, int first, struct 
     free(v);
     return st;
   }
+  static char **expanded; /* lives until the tool exits (reachable: not a leak) */
+  expanded = v;
   *argc = n;
-  *argv = v; /* lives until the tool exits */
+  *argv = expanded;
   return DL_OK;
 }
