@@ -2,7 +2,9 @@
 # reader and the snapshot-series reader. The whole library is built with coverage
 # instrumentation and ASan + UBSan (-fsanitize=fuzzer-no-link,address,undefined); each
 # target links libFuzzer's main. Run them with bench/fuzz.sh (about a minute each).
-#   CC=clang-14 cmake -S . -B build-fuzz -DDILATO_FUZZ=ON && cmake --build build-fuzz -j1
+#   CC=clang-14 cmake -S . -B build-fuzz -DDILATO_FUZZ=ON -DCMAKE_BUILD_TYPE=Debug \
+#     -DCMAKE_C_FLAGS_DEBUG="-O1 -g" && cmake --build build-fuzz -j1   (-O3 + ASan + coverage
+#     instrumentation of force.c takes more than ten minutes)
 if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "DILATO_FUZZ=ON needs clang (e.g. CC=clang-14), not ${CMAKE_C_COMPILER_ID}")
 endif()
