@@ -12,7 +12,7 @@ set(CMAKE_C_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O3 -g -DNDEBUG")
 
 option(DILATO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(DILATO_NATIVE "Tune for this CPU (-march=native); results stay IEEE-exact" OFF)
+option(DILATO_NATIVE "Tune for this CPU (-march=native): vectorises the contact pass; results are bit-identical to a portable build (IEEE ops, no FMA); turn OFF for valgrind" ON)
 option(DILATO_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 
 find_package(HDF5 REQUIRED COMPONENTS C)

@@ -23,18 +23,28 @@ enum {
   F_GRAV = 1, F_DAMP = 2, F_FRIC = 4, F_WFRIC = 8, F_DRAG = 16, F_DIL = 32, F_CLAMP = 64
 };
 
-/* Wall contacts and body forces of one grain k; writes the initial force and torque. */
-static inline __attribute__((always_inline)) void dl__init_grain(struct dl_sim *restrict s,
+/* Body forces of grain k (gravity, drag): the starting value of its force sum. */
+static inline __attribute__((always_inline)) void dl__body_grain(struct dl_sim *restrict s,
                                                                  long k, const int fl) {
-  const double x = s->x[k], y = s->y[k], r = s->r[k];
   const double m = s->m[k];
-  const double rdot = (fl & F_DIL) ? s->r0[k] * s->sdot : 0.0;
   double fx = 0.0, fy = (fl & F_GRAV) ? -m * s->g : 0.0, tq = 0.0;
   if (fl & F_DRAG) {
     fx -= s->drag * m * s->vx[k];
     fy -= s->drag * m * s->vy[k];
     tq -= s->spin_drag * (0.5 * m * s->r0[k] * s->r0[k]) * s->w[k];
   }
+  s->fx[k] = fx;
+  s->fy[k] = fy;
+  s->tq[k] = tq;
+}
+
+/* Wall contacts of grain k, added to its body forces (only grains of the wall list,
+ * those that can reach a wall before the next neighbour build). */
+static inline __attribute__((always_inline)) void dl__wall_grain(struct dl_sim *restrict s,
+                                                                 long k, const int fl) {
+  const double x = s->x[k], y = s->y[k], r = s->r[k];
+  const double rdot = (fl & F_DIL) ? s->r0[k] * s->sdot : 0.0;
+  double fx = s->fx[k], fy = s->fy[k], tq = s->tq[k];
   double *zw = (fl & F_WFRIC) ? s->zw + 3 * k : NULL;
   /* floor y = 0: normal +y, tangent +x, contact point (0, -r) */
   double d = r - y;
@@ -80,6 +90,62 @@ static inline __attribute__((always_inline)) void dl__init_grain(struct dl_sim *
   s->tq[k] = tq;
 }
 
+/* Pass B of dl__block: contact forces from the contiguous contact arrays. Written as
+ * straight-line arithmetic on restrict pointers so that the compiler vectorises it;
+ * IEEE sqrt, division and selects are exact per lane, so the bits do not depend on it. */
+static inline __attribute__((always_inline)) void dl__contact_forces(
+    long nc, const double *restrict bdx, const double *restrict bdy, const double *restrict bri,
+    const double *restrict brj, const double *restrict breff, const double *restrict bireff,
+    const double *restrict bdvx, const double *restrict bdvy, const double *restrict bwr,
+    const double *restrict br0, double *restrict cz, double *restrict oti, double *restrict otj,
+    double *restrict ofx, double *restrict ofy, double *restrict odel, const double sf,
+    const double isf, const double sdot, const double kn2R, const double etaR2, const double mu,
+    const double kt, const double dt, const int fl) {
+    for (long u = 0; u < nc; u++) {
+      const double dx = bdx[u], dy = bdy[u];
+      const double ri = bri[u], rj = brj[u];
+      const double dist = sqrt(dx * dx + dy * dy);
+      const double inv = 1.0 / dist;
+      const double nx = dx * inv, ny = dy * inv;
+      const double delta = (ri + rj) - dist;
+      /* r_eff = s · r0_i r0_j / (r0_i + r0_j): per pair, fixed at the list build */
+      const double reff = breff[u] * sf;
+      double fn = kn2R * reff * delta;
+      double dvx = 0.0, dvy = 0.0;
+      if (fl & (F_DAMP | F_FRIC)) {
+        dvx = bdvx[u];
+        dvy = bdvy[u];
+      }
+      if (fl & F_DAMP) {
+        double ddelta = -(dvx * nx + dvy * ny);
+        if (fl & F_DIL) ddelta += br0[u] * sdot;
+        fn += etaR2 * ddelta * (bireff[u] * isf);
+      }
+      if (fl & F_CLAMP) fn = fn < 0.0 ? 0.0 : fn;
+      double fjx = fn * nx, fjy = fn * ny;
+      if (fl & F_FRIC) {
+        const double vt = -dvx * ny + dvy * nx - bwr[u];
+        /* Cundall–Strack (contact_law.h, written branch-free) */
+        const double z = cz[u] + vt * dt;
+        const double cap = fn > 0.0 ? mu * fn : 0.0;
+        const double az = fabs(z), f = kt * az;
+        const int slide = f > cap;
+        const double zc = slide ? cap / kt : az;
+        const double fm = slide ? cap : f;
+        const double zs = copysign(zc, z);
+        const double ft = -copysign(fm, z);
+        cz[u] = zs;
+        fjx -= ft * ny;
+        fjy += ft * nx;
+        oti[u] = -ri * ft;
+        otj[u] = -rj * ft;
+      }
+      ofx[u] = fjx;
+      ofy[u] = fjy;
+      odel[u] = delta;
+    }
+}
+
 /* One block: grains bstart[b]..bstart[b+1]-1 and their pairs, in three passes over
  * the block's segment of the pair list:
  *   A. find the candidate pairs in contact and compact them (with their springs) into a
@@ -91,7 +157,8 @@ static inline __attribute__((always_inline)) void dl__init_grain(struct dl_sim *
 static inline __attribute__((always_inline)) void dl__block(struct dl_sim *restrict s, int b,
                                                             const int fl) {
   const long k0 = s->bstart[b], k1 = s->bstart[b + 1];
-  for (long k = k0; k < k1; k++) dl__init_grain(s, k, fl);
+  for (long k = k0; k < k1; k++) dl__body_grain(s, k, fl);
+  for (long q = s->wstart[b]; q < s->wstart[b + 1]; q++) dl__wall_grain(s, s->wl[q], fl);
 
   const double *restrict x = s->x, *restrict y = s->y, *restrict r = s->r;
   const double *restrict vx = s->vx, *restrict vy = s->vy, *restrict w = s->w;
@@ -99,10 +166,10 @@ static inline __attribute__((always_inline)) void dl__block(struct dl_sim *restr
   const double *restrict preff = s->preff0, *restrict pireff = s->pireff0;
   double *restrict fx = s->fx, *restrict fy = s->fy, *restrict tq = s->tq;
   double *restrict zeta = s->zeta;
-  const int32_t *restrict pi = s->pi, *restrict pj = s->pj;
+  const int32_t *restrict pj = s->pj;
   const double kn2R = s->kn2R, etaR2 = s->etaR2, kt = s->kt, mu = s->mu, dt = s->dt;
   const double sdot = s->sdot, sf = s->s, isf = s->inv_s;
-  const long q0 = s->pstart[k0], q1 = s->pstart[k1];
+  const long q0 = s->pstart[k0];
   /* this block's segment of the contact scratch arrays */
   int32_t *restrict cl = s->c_pair + q0, *restrict ci = s->c_i + q0, *restrict cj = s->c_j + q0;
   double *restrict cz = s->c_z + q0, *restrict ofx = s->c_fx + q0, *restrict ofy = s->c_fy + q0;
@@ -115,62 +182,48 @@ static inline __attribute__((always_inline)) void dl__block(struct dl_sim *restr
     s->ctq[c] = 0.0;
   }
 
-  /* A: contacts of the block */
+  /* A: contacts of the block, with everything pass B needs copied contiguously */
   long nc = 0;
-  for (long p = q0; p < q1; p++) {
-    const long i = pi[p], j = pj[p];
-    const double dx = x[j] - x[i], dy = y[j] - y[i], rs = r[i] + r[j];
-    const int in = dx * dx + dy * dy < rs * rs;
-    cl[nc] = (int32_t)p;
-    ci[nc] = (int32_t)i;
-    cj[nc] = (int32_t)j;
-    if (fl & F_FRIC) {
-      const double z = in ? zeta[p] : 0.0;
-      cz[nc] = z;
-      zeta[p] = z;
+  double *restrict bdx = s->b_dx + q0, *restrict bdy = s->b_dy + q0;
+  double *restrict bri = s->b_ri + q0, *restrict brj = s->b_rj + q0;
+  double *restrict breff = s->b_reff + q0, *restrict bireff = s->b_ireff + q0;
+  double *restrict bdvx = s->b_dvx + q0, *restrict bdvy = s->b_dvy + q0;
+  double *restrict bwr = s->b_wr + q0, *restrict br0 = s->b_r0 + q0;
+  for (long i = k0; i < k1; i++) {
+    const double xi = x[i], yi = y[i], ri = r[i];
+    const double vxi = vx[i], vyi = vy[i], wri = w[i] * ri, r0i = r0[i];
+    for (long p = s->pstart[i], pe = s->pstart[i + 1]; p < pe; p++) {
+      const long j = pj[p];
+      const double dx = x[j] - xi, dy = y[j] - yi, rj = r[j], rs = ri + rj;
+      const int in = dx * dx + dy * dy < rs * rs;
+      cl[nc] = (int32_t)p;
+      ci[nc] = (int32_t)i;
+      cj[nc] = (int32_t)j;
+      bdx[nc] = dx;
+      bdy[nc] = dy;
+      bri[nc] = ri;
+      brj[nc] = rj;
+      breff[nc] = preff[p];
+      if (fl & F_DAMP) bireff[nc] = pireff[p];
+      if (fl & (F_DAMP | F_FRIC)) {
+        bdvx[nc] = vx[j] - vxi;
+        bdvy[nc] = vy[j] - vyi;
+      }
+      if (fl & F_FRIC) {
+        bwr[nc] = wri + w[j] * rj;
+        const double z = in ? zeta[p] : 0.0;
+        cz[nc] = z;
+        zeta[p] = z;
+      }
+      if (fl & F_DIL) br0[nc] = r0i + r0[j];
+      nc += in;
     }
-    nc += in;
   }
 
   /* B: contact forces (force on j: fn n + ft t, t = (-ny, nx); on i the opposite) */
-  for (long u = 0; u < nc; u++) {
-    const long p = cl[u], i = ci[u], j = cj[u];
-    const double dx = x[j] - x[i], dy = y[j] - y[i];
-    const double ri = r[i], rj = r[j], rs = ri + rj;
-    const double dist = sqrt(dx * dx + dy * dy);
-    const double inv = 1.0 / dist;
-    const double nx = dx * inv, ny = dy * inv;
-    const double delta = rs - dist;
-    /* r_eff = s · r0_i r0_j / (r0_i + r0_j): per pair, fixed at the list build */
-    const double reff = preff[p] * sf;
-    const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
-    double ddelta = -(dvx * nx + dvy * ny);
-    if (fl & F_DIL) ddelta += (r0[i] + r0[j]) * sdot;
-    double fn = kn2R * reff * delta;
-    if (fl & F_DAMP) fn += etaR2 * ddelta * (pireff[p] * isf);
-    if (fl & F_CLAMP) fn = fn < 0.0 ? 0.0 : fn;
-    double fjx = fn * nx, fjy = fn * ny;
-    if (fl & F_FRIC) {
-      const double vt = -dvx * ny + dvy * nx - (w[i] * ri + w[j] * rj);
-      /* Cundall–Strack (contact_law.h, written branch-free) */
-      const double z = cz[u] + vt * dt;
-      const double cap = fn > 0.0 ? mu * fn : 0.0;
-      const double az = fabs(z), f = kt * az;
-      const int slide = f > cap;
-      const double zc = slide ? cap / kt : az;
-      const double fm = slide ? cap : f;
-      const double zs = copysign(zc, z);
-      const double ft = -copysign(fm, z);
-      cz[u] = zs;
-      fjx -= ft * ny;
-      fjy += ft * nx;
-      oti[u] = -ri * ft;
-      otj[u] = -rj * ft;
-    }
-    ofx[u] = fjx;
-    ofy[u] = fjy;
-    odel[u] = delta;
-  }
+  dl__contact_forces(nc, s->b_dx + q0, s->b_dy + q0, s->b_ri + q0, s->b_rj + q0, s->b_reff + q0,
+                     s->b_ireff + q0, s->b_dvx + q0, s->b_dvy + q0, s->b_wr + q0, s->b_r0 + q0, cz,
+                     oti, otj, ofx, ofy, odel, sf, isf, sdot, kn2R, etaR2, mu, kt, dt, fl);
 
   /* C: accumulate in list order; springs back to the pair list */
   double maxd = 0.0;

@@ -82,8 +82,10 @@ enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err) {
       if (!v) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
       *iv[q] = v;
     }
-    double **dv[] = {&s->c_z, &s->c_fx, &s->c_fy, &s->c_ti, &s->c_tj, &s->c_d};
-    for (int q = 0; q < 6; q++) {
+    double **dv[] = {&s->c_z, &s->c_fx, &s->c_fy, &s->c_ti, &s->c_tj, &s->c_d,
+                     &s->b_dx, &s->b_dy, &s->b_ri, &s->b_rj, &s->b_reff, &s->b_ireff,
+                     &s->b_dvx, &s->b_dvy, &s->b_wr, &s->b_r0};
+    for (size_t q = 0; q < sizeof dv / sizeof dv[0]; q++) {
       double *v = realloc(*dv[q], (size_t)c2 * sizeof *v);
       if (!v) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
       *dv[q] = v;
@@ -95,6 +97,24 @@ enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err) {
     s->preff0[q] = a * b2 / (a + b2);
     s->pireff0[q] = (a + b2) / (a * b2);
     s->cslot[q] = -1;
+  }
+  /* wall list from the reference positions (saved state), so it is the same after a
+   * resume: a grain outside it stays clear of the walls until the list is stale */
+  if (dl__grow((void **)&s->wl, &s->wl_cap, n > 0 ? n : 1, sizeof *s->wl))
+    return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
+  {
+    const double L = s->scene.width, skin = s->scene.skin;
+    const double grow = 1.0 + ((s->scene.effects & DL_EFFECT_DILATION) ? s->scene.amplitude : 0.0);
+    long nw = 0;
+    for (int b = 0; b < DL_NBLOCK; b++) {
+      s->wstart[b] = nw;
+      for (long k = s->bstart[b]; k < s->bstart[b + 1]; k++) {
+        double rr = s->r0[k] * grow;
+        if (s->xref[k] - rr < skin || L - s->xref[k] - rr < skin || s->yref[k] - rr < skin)
+          s->wl[nw++] = (int32_t)k;
+      }
+    }
+    s->wstart[DL_NBLOCK] = nw;
   }
   nc = 0;
   for (int b = 0; b < DL_NBLOCK; b++) {

@@ -1,4 +1,6 @@
 # Tests: every area registers its own tests in tests/<area>.cmake (one owner each).
+# OMP_WAIT_POLICY=passive: tests share the cores (ctest -j2), and spinning OpenMP threads
+# waiting for a descheduled peer make 2-thread tests crawl; results do not depend on it.
 # Helper: dl_add_c_test(NAME SOURCES... [LIBS ...]) builds tests/NAME and registers it.
 function(dl_add_c_test name)
   cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;ARGS;LABELS" ${ARGN})
@@ -15,7 +17,7 @@ function(dl_add_c_test name)
     set(T_TIMEOUT 300)
   endif()
   set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT}
-    ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR};DILATO_BIN=$<TARGET_FILE:dilato_cli>")
+    ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR};DILATO_BIN=$<TARGET_FILE:dilato_cli>;OMP_WAIT_POLICY=passive")
   if(T_LABELS)
     set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
   endif()

@@ -150,6 +150,8 @@ static int load_all(const char *dir) {
     struct stat stt;
     if (stat(path, &stt) != 0) continue;
     if (S_ISDIR(stt.st_mode)) {
+      /* examples/sweep holds sweep files (base scene + parameters), tested by test_sweep */
+      if (strcmp(e->d_name, "sweep") == 0) continue;
       count += load_all(path);
       continue;
     }
@@ -195,8 +197,8 @@ static void t_examples(void) {
   snprintf(dir, sizeof dir, "%s/examples/quick/quick.cfg", src_dir());
   if (dl_scene_load(dir, &sc, &err) == DL_OK) {
     DL_CHECK(sc.n_grains == 1000 && sc.width == 20 && sc.effects == all);
-    DL_CHECK(sc.amplitude == 2.5e-3 && sc.steps_per_cycle == 5000 && sc.cycles == 6);
-    DL_CHECK(sc.checkpoint_every == 2 && sc.snapshot_every == 1);
+    DL_CHECK(sc.amplitude == 2.5e-3 && sc.steps_per_cycle == 10000 && sc.cycles == 16);
+    DL_CHECK(sc.checkpoint_every == 4 && sc.snapshot_every == 1);
     DL_CHECK(sc.kn == 1e5 && sc.eta == 100 && sc.kt == 3.3e4 && sc.mu == 0.3 && !sc.clamp_normal);
   } else {
     DL_CHECK_MSG(0, "%s", err.msg);

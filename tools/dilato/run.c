@@ -87,7 +87,7 @@ static void dl__free_run(struct dl__run *R) {
 
 static int dl__checkpoint(struct dl__run *R, const char *kind) {
   struct dl_error err = {0};
-  char path[PATH_MAX];
+  char path[PATH_MAX + 64];
   if (R->series && dl_series_flush(R->series, &err) != DL_OK) {
     fprintf(stderr, "dilato: %s\n", err.msg);
     return -1;
