@@ -449,6 +449,13 @@ static enum dl_status dl__step(struct dl_sim *s, struct dl_error *err) {
   double maxd2 = 0.0;
   int bad = 0;
   const double L = s->scene.width;
+  /* the radii of the new step are set in the same pass as the drift */
+  const int dil = (s->scene.effects & DL_EFFECT_DILATION) != 0;
+  s->step++;
+  if (dil) dl__update_factor(s);
+  const double fs = s->s;
+  double *restrict r = s->r;
+  const double *restrict r0 = s->r0;
 #pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static) reduction(max : maxd2) reduction(| : bad)
   for (long k = 0; k < n; k++) {
     double a = vx[k] + hdt * fx[k] * im[k];
@@ -459,21 +466,13 @@ static enum dl_status dl__step(struct dl_sim *s, struct dl_error *err) {
     double xn = x[k] + dt * a, yn = y[k] + dt * b;
     x[k] = xn;
     y[k] = yn;
+    if (dil) r[k] = r0[k] * fs;
     double ex = xn - xr[k], ey = yn - yr[k];
     double d2 = ex * ex + ey * ey;
     if (d2 > maxd2) maxd2 = d2;
     bad |= !(xn > -1.0 && xn < L + 1.0 && yn > -1.0 && d2 < 1e18);
   }
-  s->step++;
   if (bad) return dl__unstable(s, err);
-  if (s->scene.effects & DL_EFFECT_DILATION) {
-    dl__update_factor(s);
-    const double f = s->s;
-    double *restrict r = s->r;
-    const double *restrict r0 = s->r0;
-#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
-    for (long k = 0; k < n; k++) r[k] = r0[k] * f;
-  }
   if (dl__neighbor_stale(s, maxd2)) {
     enum dl_status st = dl__neighbor_build(s, err);
     if (st != DL_OK) return st;
