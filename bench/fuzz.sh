@@ -18,6 +18,7 @@ fi
 mkdir -p "$BD/artifacts"
 export DILATO_FUZZ_BASEDIR="$PWD/tests/fuzz/corpus_scene"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/fuzz/lsan.supp}
 total_crash=0
 printf '%-11s %10s %10s %8s %8s\n' target inputs exec/s corpus crashes
 for t in scene checkpoint series; do

@@ -11,8 +11,16 @@ endif()
 target_compile_options(dilato_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
   -fno-omit-frame-pointer -g)
 target_link_options(dilato_flags INTERFACE -fsanitize=address,undefined)
+# The scene and series targets build from their own sources only (fast to instrument);
+# the checkpoint target needs the whole library.
+add_executable(fuzz_scene ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_scene.c ${CMAKE_SOURCE_DIR}/src/scene.c
+  ${CMAKE_SOURCE_DIR}/src/status.c)
+target_include_directories(fuzz_scene PRIVATE ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(fuzz_scene PRIVATE dilato_flags PkgConfig::LIBCONFIG m)
+add_executable(fuzz_series ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_series.c)
+target_link_libraries(fuzz_series PRIVATE dilato_series)
+add_executable(fuzz_checkpoint ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_checkpoint.c)
+target_link_libraries(fuzz_checkpoint PRIVATE dilato)
 foreach(t scene checkpoint series)
-  add_executable(fuzz_${t} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${t}.c)
-  target_link_libraries(fuzz_${t} PRIVATE dilato)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
 endforeach()
