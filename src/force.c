@@ -40,8 +40,9 @@ static inline __attribute__((always_inline)) void dl__body_grain(struct dl_sim *
 
 /* Wall contacts of grain k, added to its body forces (only grains of the wall list,
  * those that can reach a wall before the next neighbour build). */
-static inline __attribute__((always_inline)) void dl__wall_grain(struct dl_sim *restrict s,
-                                                                 long k, const int fl) {
+static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim *restrict s,
+                                                                   long k, const int fl) {
+  double dmax = 0.0;
   const double x = s->x[k], y = s->y[k], r = s->r[k];
   const double rdot = (fl & F_DIL) ? s->r0[k] * s->sdot : 0.0;
   double fx = s->fx[k], fy = s->fy[k], tq = s->tq[k];
@@ -49,6 +50,7 @@ static inline __attribute__((always_inline)) void dl__wall_grain(struct dl_sim *
   /* floor y = 0: normal +y, tangent +x, contact point (0, -r) */
   double d = r - y;
   if (d > 0.0) {
+    if (d > dmax) dmax = d;
     double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vy[k], fl & F_DAMP, fl & F_CLAMP);
     fy += fn;
     if (fl & F_WFRIC) {
@@ -62,6 +64,7 @@ static inline __attribute__((always_inline)) void dl__wall_grain(struct dl_sim *
   /* left wall x = 0: normal +x, tangent +y, contact point (-r, 0) */
   d = r - x;
   if (d > 0.0) {
+    if (d > dmax) dmax = d;
     double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vx[k], fl & F_DAMP, fl & F_CLAMP);
     fx += fn;
     if (fl & F_WFRIC) {
@@ -75,6 +78,7 @@ static inline __attribute__((always_inline)) void dl__wall_grain(struct dl_sim *
   /* right wall x = L: normal -x, tangent +y, contact point (+r, 0) */
   d = r - (s->scene.width - x);
   if (d > 0.0) {
+    if (d > dmax) dmax = d;
     double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot + s->vx[k], fl & F_DAMP, fl & F_CLAMP);
     fx -= fn;
     if (fl & F_WFRIC) {
@@ -88,6 +92,7 @@ static inline __attribute__((always_inline)) void dl__wall_grain(struct dl_sim *
   s->fx[k] = fx;
   s->fy[k] = fy;
   s->tq[k] = tq;
+  return dmax;
 }
 
 /* Pass B of dl__block: contact forces from the contiguous contact arrays. Written as
@@ -154,11 +159,21 @@ static inline __attribute__((always_inline)) void dl__contact_forces(
  *      arrays, which the compiler vectorises (gathers of the grain data);
  *   C. add the forces to the grains in list order — the fixed summation order.
  * IEEE arithmetic is exact per lane, so B gives the same bits vectorised or not. */
-static inline __attribute__((always_inline)) void dl__block(struct dl_sim *restrict s, int b,
-                                                            const int fl) {
+static inline __attribute__((always_inline)) void dl__grains(struct dl_sim *restrict s, int b,
+                                                             const int fl) {
   const long k0 = s->bstart[b], k1 = s->bstart[b + 1];
   for (long k = k0; k < k1; k++) dl__body_grain(s, k, fl);
-  for (long q = s->wstart[b]; q < s->wstart[b + 1]; q++) dl__wall_grain(s, s->wl[q], fl);
+  double dw = 0.0;
+  for (long q = s->wstart[b]; q < s->wstart[b + 1]; q++) {
+    double d = dl__wall_grain(s, s->wl[q], fl);
+    if (d > dw) dw = d;
+  }
+  s->bwall[b] = dw;
+}
+
+static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restrict s, int b,
+                                                            const int fl) {
+  const long k0 = s->bstart[b], k1 = s->bstart[b + 1];
 
   const double *restrict x = s->x, *restrict y = s->y, *restrict r = s->r;
   const double *restrict vx = s->vx, *restrict vy = s->vy, *restrict w = s->w;
@@ -251,24 +266,34 @@ static inline __attribute__((always_inline)) void dl__block(struct dl_sim *restr
   s->bmaxd[b] = maxd;
 }
 
-#define DL__VARIANT(FL)                                                        \
-  static void dl__force_##FL(struct dl_sim *s, int b0, int b1) {              \
-    for (int b = b0; b < b1; b++) dl__block(s, b, FL);                        \
+/* Kernel variants. The pair passes depend on 4 effects (damping, friction, dilation,
+ * clamp): 16 variants; the grain passes (body forces, walls) on 6 (gravity, damping,
+ * wall friction, drag, dilation, clamp): 64 small variants. A block runs its grain
+ * variant, then its pair variant: the summation order of DESIGN-notes.md. */
+#define DL__PFL(k) (((k)&1 ? F_DAMP : 0) | ((k)&2 ? F_FRIC : 0) | ((k)&4 ? F_DIL : 0) | ((k)&8 ? F_CLAMP : 0))
+#define DL__GFL(k)                                                                          \
+  (((k)&1 ? F_GRAV : 0) | ((k)&2 ? F_DAMP : 0) | ((k)&4 ? F_WFRIC : 0) | ((k)&8 ? F_DRAG : 0) | \
+   ((k)&16 ? F_DIL : 0) | ((k)&32 ? F_CLAMP : 0))
+#define DL__PV(k)                                                                           \
+  static void dl__pairs_##k(struct dl_sim *s, int b0, int b1) {                             \
+    for (int b = b0; b < b1; b++) dl__pairs(s, b, DL__PFL(k));                             \
   }
-#define DL__V8(base)                                                           \
-  DL__VARIANT(base##0) DL__VARIANT(base##1) DL__VARIANT(base##2) DL__VARIANT(base##3) \
-  DL__VARIANT(base##4) DL__VARIANT(base##5) DL__VARIANT(base##6) DL__VARIANT(base##7)
-/* All 128 combinations of the seven flags, named by octal value (0..0177). */
-DL__V8(00) DL__V8(01) DL__V8(02) DL__V8(03) DL__V8(04) DL__V8(05) DL__V8(06) DL__V8(07)
-DL__V8(010) DL__V8(011) DL__V8(012) DL__V8(013) DL__V8(014) DL__V8(015) DL__V8(016) DL__V8(017)
-
-#define DL__E(FL) dl__force_##FL,
-#define DL__E8(base) DL__E(base##0) DL__E(base##1) DL__E(base##2) DL__E(base##3) \
-  DL__E(base##4) DL__E(base##5) DL__E(base##6) DL__E(base##7)
-static const dl__force_fn dl__variants[128] = {
-  DL__E8(00) DL__E8(01) DL__E8(02) DL__E8(03) DL__E8(04) DL__E8(05) DL__E8(06) DL__E8(07)
-  DL__E8(010) DL__E8(011) DL__E8(012) DL__E8(013) DL__E8(014) DL__E8(015) DL__E8(016) DL__E8(017)
-};
+#define DL__GV(k)                                                                           \
+  static void dl__grains_##k(struct dl_sim *s, int b0, int b1) {                            \
+    for (int b = b0; b < b1; b++) dl__grains(s, b, DL__GFL(k));                            \
+  }
+#define DL__X4(M, a) M(a##0) M(a##1) M(a##2) M(a##3)
+#define DL__X8(M, a) DL__X4(M, a) M(a##4) M(a##5) M(a##6) M(a##7)
+/* names are octal literals: 00..017 and 00..077 */
+DL__X8(DL__PV, 0) DL__X8(DL__PV, 01)
+DL__X8(DL__GV, 0) DL__X8(DL__GV, 01) DL__X8(DL__GV, 02) DL__X8(DL__GV, 03)
+DL__X8(DL__GV, 04) DL__X8(DL__GV, 05) DL__X8(DL__GV, 06) DL__X8(DL__GV, 07)
+#define DL__PE(k) dl__pairs_##k,
+#define DL__GE(k) dl__grains_##k,
+static const dl__force_fn dl__pair_variants[16] = {DL__X8(DL__PE, 0) DL__X8(DL__PE, 01)};
+static const dl__force_fn dl__grain_variants[64] = {
+    DL__X8(DL__GE, 0) DL__X8(DL__GE, 01) DL__X8(DL__GE, 02) DL__X8(DL__GE, 03)
+    DL__X8(DL__GE, 04) DL__X8(DL__GE, 05) DL__X8(DL__GE, 06) DL__X8(DL__GE, 07)};
 
 unsigned dl__force_flags(const struct dl_sim *s, int depositing) {
   unsigned e = s->scene.effects, fl = 0;
@@ -282,7 +307,14 @@ unsigned dl__force_flags(const struct dl_sim *s, int depositing) {
   return fl;
 }
 
-dl__force_fn dl__force_select(unsigned flags) { return dl__variants[flags & 127u]; }
+void dl__force_select(unsigned fl, dl__force_fn *grains, dl__force_fn *pairs) {
+  unsigned p = ((fl & F_DAMP) ? 1u : 0u) | ((fl & F_FRIC) ? 2u : 0u) | ((fl & F_DIL) ? 4u : 0u) |
+               ((fl & F_CLAMP) ? 8u : 0u);
+  unsigned g = ((fl & F_GRAV) ? 1u : 0u) | ((fl & F_DAMP) ? 2u : 0u) | ((fl & F_WFRIC) ? 4u : 0u) |
+               ((fl & F_DRAG) ? 8u : 0u) | ((fl & F_DIL) ? 16u : 0u) | ((fl & F_CLAMP) ? 32u : 0u);
+  *pairs = dl__pair_variants[p];
+  *grains = dl__grain_variants[g];
+}
 
 /* Add the cross-block forces, in pair order (the summation order is part of the
  * numerical definition; see the file comment). */

@@ -164,7 +164,7 @@ static void dl__update_factor(struct dl_sim *s) {
 }
 
 static void dl__select_kernel(struct dl_sim *s) {
-  s->pair_force = dl__force_select(dl__force_flags(s, s->stage == DL_STAGE_DEPOSIT));
+  dl__force_select(dl__force_flags(s, s->stage == DL_STAGE_DEPOSIT), &s->grain_force, &s->pair_force);
 }
 
 enum dl_status dl__sim_derive(struct dl_sim *s, struct dl_error *err) {
@@ -255,7 +255,10 @@ static int dl__draw_radii(struct dl_sim *s) {
 static void dl__initial_forces(struct dl_sim *s) {
   const double kt = s->kt;
   s->kt = 0.0;
-  for (int b = 0; b < DL_NBLOCK; b++) s->pair_force(s, b, b + 1);
+  for (int b = 0; b < DL_NBLOCK; b++) {
+    s->grain_force(s, b, b + 1);
+    s->pair_force(s, b, b + 1);
+  }
   dl__force_cross(s);
   s->kt = kt;
   if (s->zeta)
@@ -421,6 +424,22 @@ static enum dl_status dl__unstable(struct dl_sim *s, struct dl_error *err) {
   return dl_error_set(err, DL_ERR_UNSTABLE, "step %lld: state became unstable", (long long)s->step);
 }
 
+static enum dl_status dl__wall_overlap_error(struct dl_sim *s, double maxw, struct dl_error *err) {
+  const double L = s->scene.width;
+  for (long k = 0; k < s->n; k++) {
+    const double d[3] = {s->r[k] - s->y[k], s->r[k] - s->x[k], s->r[k] - (L - s->x[k])};
+    const char *nm[3] = {"floor", "left wall", "right wall"};
+    for (int q = 0; q < 3; q++)
+      if (d[q] >= maxw)
+        return dl_error_set(err, DL_ERR_UNSTABLE,
+                            "step %lld, cycle %ld: grain %lld overlaps the %s by %.4g d (limit %.2g d)",
+                            (long long)s->step, dl_sim_cycle(s), (long long)s->id[k], nm[q],
+                            d[q] / s->scene.diameter, DL_OVERLAP_LIMIT);
+  }
+  return dl_error_set(err, DL_ERR_UNSTABLE, "step %lld: wall overlap %.4g d beyond the limit",
+                      (long long)s->step, maxw / s->scene.diameter);
+}
+
 static enum dl_status dl__overlap_error(struct dl_sim *s, double maxd, struct dl_error *err) {
   /* find the pair for the message */
   for (long p = 0; p < s->npair; p++) {
@@ -470,26 +489,31 @@ static enum dl_status dl__step(struct dl_sim *s, struct dl_error *err) {
     double ex = xn - xr[k], ey = yn - yr[k];
     double d2 = ex * ex + ey * ey;
     if (d2 > maxd2) maxd2 = d2;
-    bad |= !(xn > -1.0 && xn < L + 1.0 && yn > -1.0 && d2 < 1e18);
+    bad |= !(xn > -1.0 && xn < L + 1.0 && yn > -1.0 && d2 < 1e18 && fabs(w[k]) < 1e300);
   }
   if (bad) return dl__unstable(s, err);
   if (dl__neighbor_stale(s, maxd2)) {
     enum dl_status st = dl__neighbor_build(s, err);
     if (st != DL_OK) return st;
   }
-  dl__force_fn kern = s->pair_force;
+  dl__force_fn gk = s->grain_force, pk = s->pair_force;
 #pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
-  for (int b = 0; b < DL_NBLOCK; b++) kern(s, b, b + 1);
+  for (int b = 0; b < DL_NBLOCK; b++) {
+    gk(s, b, b + 1);
+    pk(s, b, b + 1);
+  }
   dl__force_cross(s);
-  double maxd = 0.0;
+  double maxd = 0.0, maxw = 0.0;
   long nc = 0;
   for (int b = 0; b < DL_NBLOCK; b++) {
     if (s->bmaxd[b] > maxd) maxd = s->bmaxd[b];
+    if (s->bwall[b] > maxw) maxw = s->bwall[b];
     nc += s->bcontact[b];
   }
   s->ncontact = nc;
-  s->max_overlap = maxd;
+  s->max_overlap = maxd > maxw ? maxd : maxw;
   if (maxd > DL_OVERLAP_LIMIT * s->scene.diameter) return dl__overlap_error(s, maxd, err);
+  if (maxw > DL_OVERLAP_LIMIT * s->scene.diameter) return dl__wall_overlap_error(s, maxw, err);
 #pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
   for (long k = 0; k < n; k++) {
     vx[k] += hdt * fx[k] * im[k];

@@ -78,6 +78,7 @@ struct dl_sim {
   long cross_first[DL_NBLOCK + 1]; /* first cross slot of block b                DERIVED */
   long bcontact[DL_NBLOCK];   /* contacts counted by block b in the last pass (scratch) */
   double bmaxd[DL_NBLOCK];    /* largest grain–grain overlap of block b (scratch)       */
+  double bwall[DL_NBLOCK];    /* largest grain–wall overlap of block b (scratch)        */
 
   /* ---- cell grid and sort scratch (DERIVED; rebuilt from positions) ---- */
   double cell;     /* cell size = 2 r0_max (1 + ΔT) + skin                         */
@@ -113,6 +114,7 @@ struct dl_sim {
   void *rng;        /* gsl_rng *                                              STATE */
 
   /* ---- composition chosen at set-up from scene.effects (DERIVED) ---- */
+  dl__force_fn grain_force;  /* grain kernel variant (body forces, walls)            */
   dl__force_fn pair_force;   /* pair kernel variant                                 */
   double kn2R, etaR2, kt, mu, muw, dt, hdt, g, drag, spin_drag;
 
