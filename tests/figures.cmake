@@ -1,0 +1,16 @@
+# Figures (owner: figures): examples/figures/run.sh --quick deposits a small packing, runs
+# five short scenes and every analysis tool, draws Figs. 1–5, then check.sh asserts that
+# each PNG and TSV exists and that the robust numbers are sane (docs/figures.md).
+# About 1 minute on 2 cores (THREADS=1: the scenes run one after the other).
+# (bench/ is added after tests/, so its target is named only in a generator expression.)
+if(TARGET dilato-compaction AND EXISTS ${CMAKE_SOURCE_DIR}/bench/make_packing.c)
+  find_program(DL_GNUPLOT gnuplot)
+  if(DL_GNUPLOT)
+    add_test(NAME figures_quick
+      COMMAND sh -c "rm -rf \"$1\" && sh \"$0/examples/figures/run.sh\" --quick \"$2\" \"$1\" && sh \"$0/examples/figures/check.sh\" \"$1\""
+              ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/figures-quick ${CMAKE_BINARY_DIR}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(figures_quick PROPERTIES TIMEOUT 600 LABELS "figures;slow"
+      ENVIRONMENT "THREADS=1;MAKE_PACKING=$<TARGET_FILE:bench_make_packing>")
+  endif()
+endif()
