@@ -311,6 +311,10 @@ void dl_sim_set_threads(struct dl_sim *s, int nthreads) {
   s->nthreads = nthreads < 1 ? 1 : nthreads;
 }
 
+void dl_sim_set_min_grains_per_thread(struct dl_sim *s, long grains) {
+  s->min_per_thread = grains > 0 ? grains : 0;
+}
+
 /* ---------------------------------------------------------------- deposition ---- */
 static double dl__max_speed2(const struct dl_sim *s) {
   double m = 0.0;
@@ -459,7 +463,9 @@ static enum dl_status dl__overlap_error(struct dl_sim *s, double maxd, struct dl
 static enum dl_status dl__step(struct dl_sim *s, struct dl_error *err) {
   const long n = s->n;
   const double dt = s->dt, hdt = s->hdt;
-  const int nt = s->nthreads;
+  int nt = s->nthreads;
+  if (nt > 1 && s->min_per_thread > 0 && n < (long)nt * s->min_per_thread)
+    nt = n / s->min_per_thread > 1 ? (int)(n / s->min_per_thread) : 1;
   double *restrict x = s->x, *restrict y = s->y, *restrict vx = s->vx, *restrict vy = s->vy;
   double *restrict w = s->w;
   const double *restrict fx = s->fx, *restrict fy = s->fy, *restrict tq = s->tq;

@@ -119,6 +119,7 @@ struct dl_sim {
   double kn2R, etaR2, kt, mu, muw, dt, hdt, g, drag, spin_drag;
 
   int nthreads;
+  long min_per_thread; /* use fewer threads while n < nthreads · this (0: never) */
   /* diagnostics of the last force pass (not state) */
   long ncontact;
   double max_overlap;

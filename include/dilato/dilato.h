@@ -26,6 +26,10 @@ void dl_sim_free(struct dl_sim *s);
 
 /* Threads of the force pass (results are bit-identical for every count). */
 void dl_sim_set_threads(struct dl_sim *s, int nthreads);
+/* Use fewer threads while the grains present are fewer than nthreads · grains (e.g.
+ * early in the deposition): below ~2000 grains per thread the barriers of a step cost
+ * more than a thread saves. 0 (the default) always uses nthreads. Speed only. */
+void dl_sim_set_min_grains_per_thread(struct dl_sim *s, long grains);
 
 /* Advance exactly nsteps steps through the protocol (deposition → relax → cycles).
  * Stops early (with DL_OK) when the protocol is done. Returns DL_ERR_UNSTABLE with a

@@ -378,14 +378,10 @@ static int dl__setup_and_loop(struct dl__run *R, const struct dl_scene *sc, cons
     }
     R->last_ckpt_step = -1;
   }
-  if (R->threads <= 0) {
-    /* default: all cores, but not fewer than ~2000 grains per thread — below that the
-     * barriers of the step cost more than a thread saves (only speed depends on it) */
-    long n = dl_sim_scene(R->sim)->grains_file ? dl_sim_scene(R->sim)->init.n : dl_sim_scene(R->sim)->n_grains;
-    int cores = omp_get_num_procs();
-    R->threads = (int)(n / 2000 < cores ? (n / 2000 > 1 ? n / 2000 : 1) : cores);
-  }
+  if (R->threads <= 0) R->threads = omp_get_num_procs();
   dl_sim_set_threads(R->sim, R->threads);
+  /* at most one thread per 2000 grains present (a rain-in starts with few grains) */
+  dl_sim_set_min_grains_per_thread(R->sim, 2000);
   R->t_start = R->t_last_report = R->t_last_ckpt = dl__now();
   R->step_last_report = dl_sim_step(R->sim);
   struct sigaction sa;
@@ -409,8 +405,8 @@ static const char *dl__run_help =
     "\n"
     "options:\n"
     "  --out DIR              output folder (default: out/<scene name>)\n"
-    "  --threads N            threads of the force pass (default: all cores, at most one\n"
-    "                         per 2000 grains); results are bit-identical for every N\n"
+    "  --threads N            threads of the force pass (default: all cores; at most one\n"
+    "                         per 2000 grains present); results are bit-identical for every N\n"
     "  --until-cycle N        stop after cycle N instead of the scene's cycling.cycles\n"
     "  --checkpoint-every K   checkpoint every K cycles (overrides output.checkpoint_every)\n"
     "  --checkpoint-minutes M and every M minutes of wall time (output.checkpoint_minutes)\n"
