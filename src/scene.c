@@ -877,15 +877,20 @@ static enum dl_status read_grains_csv(struct dl_scene *sc, const char *path, str
     fmt_double(yb, sizeof yb, g->y[i]);
     fmt_double(rb, sizeof rb, g->r[i]);
     fmt_double(lb, sizeof lb, sc->width);
-    if (g->x[i] - g->r[i] < 0)
-      st = err_csv(err, path, lines[i], "x", xb, "grain outside the container (x - r < 0 with r = %s)",
-                   rb);
-    else if (g->x[i] + g->r[i] > sc->width)
+    /* a settled packing presses into the walls (overlap ~ m g H / k_n): up to 5 % of
+     * the radius is a contact, beyond that the grain is outside */
+    const double tol = 0.05 * g->r[i];
+    if (g->x[i] - g->r[i] < -tol)
       st = err_csv(err, path, lines[i], "x", xb,
-                   "grain outside the container (x + r > container.width = %s with r = %s)", lb, rb);
-    else if (g->y[i] - g->r[i] < 0)
-      st = err_csv(err, path, lines[i], "y", yb, "grain outside the container (y - r < 0 with r = %s)",
-                   rb);
+                   "grain outside the container (x - r < -0.05 r with r = %s)", rb);
+    else if (g->x[i] + g->r[i] > sc->width + tol)
+      st = err_csv(err, path, lines[i], "x", xb,
+                   "grain outside the container (x + r > container.width + 0.05 r = %s + 0.05 r "
+                   "with r = %s)",
+                   lb, rb);
+    else if (g->y[i] - g->r[i] < -tol)
+      st = err_csv(err, path, lines[i], "y", yb,
+                   "grain outside the container (y - r < -0.05 r with r = %s)", rb);
   }
   /* no two grains at the same centre (the contact normal would be undefined) */
   if (!st && n > 1) {
@@ -969,10 +974,11 @@ static enum dl_status check_init(struct dl_error *err, const struct dl__ctx *c) 
     if (!(g->r[i] > 0))
       return dl_error_set(err, DL_ERR_SCENE, "%sgrains.init = %ld grains: grain %lld: r = %g: must be > 0",
                           w, g->n, id, g->r[i]);
-    if (g->x[i] - g->r[i] < 0 || g->x[i] + g->r[i] > sc->width || g->y[i] - g->r[i] < 0)
+    const double tol = 0.05 * g->r[i]; /* wall contacts of a settled packing, as in the CSV */
+    if (g->x[i] - g->r[i] < -tol || g->x[i] + g->r[i] > sc->width + tol || g->y[i] - g->r[i] < -tol)
       return dl_error_set(err, DL_ERR_SCENE,
                           "%sgrains.init = %ld grains: grain %lld at (%g, %g) with r = %g: outside the "
-                          "container (0 <= x - r, x + r <= %g, 0 <= y - r)",
+                          "container (-0.05 r <= x - r, x + r <= %g + 0.05 r, -0.05 r <= y - r)",
                           w, g->n, id, g->x[i], g->y[i], g->r[i], sc->width);
   }
   struct pos_key *keys = malloc((size_t)g->n * sizeof *keys);

@@ -512,7 +512,7 @@ static void t_csv(void) {
       {"csv_radius.csv", "%s/csv_radius.csv:3: r = 0: must be > 0"},
       {"csv_id_range.csv", "%s/csv_id_range.csv:3: id = 2: ids must be exactly 0..1 (the file has 2 rows)"},
       {"csv_outside.csv", "%s/csv_outside.csv:3: x = 9.75: grain outside the container (x + r > "
-                          "container.width = 10 with r = 0.5)"},
+                          "container.width + 0.05 r = 10 + 0.05 r with r = 0.5)"},
       {"csv_empty.csv", "%s/csv_empty.csv:1: rows = 0: need at least one grain"},
   };
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {

@@ -320,3 +320,14 @@ enum dl_status dl_tool_expand_sweeps(int *argc, char ***argv, int first, struct 
   *argv = expanded;
   return DL_OK;
 }
+
+int dl_tool_start(const char *tool, int *argc, char ***argv, int first, const char *out, char *dir,
+                  size_t dirsize) {
+  struct dl_error err = {0};
+  if (dl_tool_expand_sweeps(argc, argv, first, &err) != DL_OK ||
+      dl_tool_outdir(out, (*argv)[first], dir, dirsize, &err) != DL_OK) {
+    fprintf(stderr, "%s: %s\n", tool, err.msg);
+    return DL_TOOL_FAIL;
+  }
+  return DL_TOOL_OK;
+}

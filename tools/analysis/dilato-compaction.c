@@ -70,17 +70,10 @@ int main(int argc, char **argv) {
     usage(stderr);
     return DL_TOOL_USAGE;
   }
-  struct dl_error xerr = {0}; /* sweep folders stand for the series of their points */
-  if (dl_tool_expand_sweeps(&argc, &argv, optind, &xerr) != DL_OK) {
-    fprintf(stderr, "dilato-compaction: %s\n", xerr.msg);
-    return DL_TOOL_FAIL;
-  }
   char dir[DL_TOOL_PATH_MAX];
   struct dl_error err = {0};
-  if (dl_tool_outdir(out, argv[optind], dir, sizeof dir, &err) != DL_OK) {
-    fprintf(stderr, "dilato-compaction: %s\n", err.msg);
+  if (dl_tool_start("dilato-compaction", &argc, &argv, optind, out, dir, sizeof dir) != DL_TOOL_OK)
     return DL_TOOL_FAIL;
-  }
   int rc = DL_TOOL_OK;
   long nr = argc - optind, ok = 0;
   struct run *runs = calloc((size_t)nr, sizeof *runs);

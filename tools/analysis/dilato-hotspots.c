@@ -168,17 +168,9 @@ int main(int argc, char **argv) {
     usage(stderr);
     return DL_TOOL_USAGE;
   }
-  struct dl_error xerr = {0}; /* sweep folders stand for the series of their points */
-  if (dl_tool_expand_sweeps(&argc, &argv, optind, &xerr) != DL_OK) {
-    fprintf(stderr, "dilato-hotspots: %s\n", xerr.msg);
-    return DL_TOOL_FAIL;
-  }
   char dir[DL_TOOL_PATH_MAX];
-  struct dl_error err = {0};
-  if (dl_tool_outdir(o.out, argv[optind], dir, sizeof dir, &err) != DL_OK) {
-    fprintf(stderr, "dilato-hotspots: %s\n", err.msg);
+  if (dl_tool_start("dilato-hotspots", &argc, &argv, optind, o.out, dir, sizeof dir) != DL_TOOL_OK)
     return DL_TOOL_FAIL;
-  }
   int rc = DL_TOOL_OK;
   for (int a = optind; a < argc; a++)
     if (analyse(argv[a], &o, dir) != DL_TOOL_OK) rc = DL_TOOL_FAIL;
