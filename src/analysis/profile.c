@@ -2,8 +2,8 @@
  *
  * Heights are binned in slices [h0 + k·dh, h0 + (k+1)·dh) (dh = one diameter in the
  * paper). The characteristic height h_c is the breakpoint of a continuous two-segment
- * least-squares fit y = a + b·u(h) + c·s + e·s², s = max(0, h − h_c) (u = 0, sqrt h or h
- * below h_c; the hinge terms make the upper segment continuous with the lower one), chosen among
+ * least-squares fit y = a + b·u(h) + c·s + e·s², s = max(0, h − h_c) (u = sqrt h or h
+ * below h_c; for a plateau, u = 0 and e = 0: constant, then straight; the hinge terms make the upper segment continuous with the lower one), chosen among
  * the profile's points and midpoints by least residual (gsl_multifit_linear). */
 #include "dilato/analysis.h"
 
@@ -50,7 +50,11 @@ enum dl_status dl_profile_breakpoint(const double *h, const double *y, long n,
     return dl_error_set(err, DL_ERR_ARG, "breakpoint: empty profile");
   if (lower != DL_HINGE_CONST && lower != DL_HINGE_SQRT && lower != DL_HINGE_LINEAR)
     return dl_error_set(err, DL_ERR_ARG, "breakpoint: unknown lower regime %d", (int)lower);
-  size_t p = lower == DL_HINGE_CONST ? 3 : 4;
+  /* a plateau below h_c is followed by a straight segment (the unscreened, nearly
+   * hydrostatic top: a free curvature there lets the fit bend the whole Janssen profile
+   * and pull h_c down to the noisy bottom slices); the other regimes keep c·s + e·s² */
+  const int quad = lower != DL_HINGE_CONST;
+  size_t p = lower == DL_HINGE_CONST ? 2 : 4;
   if (min_points < (long)p - 1) min_points = (long)p - 1; /* >= parameters per side */
   double *hs = malloc((size_t)n * sizeof *hs), *ys = malloc((size_t)n * sizeof *ys);
   if (!hs || !ys) {
@@ -98,7 +102,7 @@ enum dl_status dl_profile_breakpoint(const double *h, const double *y, long n,
         if (p == 4) gsl_matrix_set(X, (size_t)i, col++, hinge_u(lower, hs[i]));
         double dh = hs[i] > hc ? hs[i] - hc : 0.0;
         gsl_matrix_set(X, (size_t)i, col++, dh);
-        gsl_matrix_set(X, (size_t)i, col, dh * dh);
+        if (quad) gsl_matrix_set(X, (size_t)i, col, dh * dh);
       }
       double chisq;
       if (gsl_multifit_linear(X, yv, c, cov, &chisq, ws) != 0) continue;
@@ -107,8 +111,8 @@ enum dl_status dl_profile_breakpoint(const double *h, const double *y, long n,
         out->hc = hc;
         out->a = gsl_vector_get(c, 0);
         out->b = p == 4 ? gsl_vector_get(c, 1) : 0.0;
-        out->c = gsl_vector_get(c, p - 2);
-        out->e = gsl_vector_get(c, p - 1);
+        out->c = gsl_vector_get(c, quad ? p - 2 : p - 1);
+        out->e = quad ? gsl_vector_get(c, p - 1) : 0.0;
         out->rss = chisq;
         out->npts = m;
       }
