@@ -662,5 +662,13 @@ int main(int argc, char **argv) {
     check(fin, "column cycles stable with finite dphi and positive per-cycle displacement");
   }
   printf("# total wall time %.0f s\n", now() - wall0);
+  for (int q = 0; q < nseed; q++) {
+    free(col[q].x);
+    free(col[q].y);
+    free(col[q].r);
+    free(col[q].vx);
+    free(col[q].vy);
+    free(col[q].w);
+  }
   return g_fail;
 }

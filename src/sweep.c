@@ -669,12 +669,14 @@ enum dl_status dl_sweep_write(const struct dl_sweep *sw, const char *dir, int up
       int known = 0;
       for (long p = 0; p < sw->npoints && !known; p++) known = !strcmp(sw->points[p].name, e->d_name);
       if (!known) {
+        /* the message first: e->d_name lives in the DIR that closedir frees */
+        dl_error_set(err, DL_ERR_ARG,
+                     "%s/points/%s: this sweep (%ld points) does not define that point: the "
+                     "folder holds another sweep; choose another --out", dir, e->d_name,
+                     sw->npoints);
         closedir(d);
         free(action);
-        return dl_error_set(err, DL_ERR_ARG,
-                            "%s/points/%s: this sweep (%ld points) does not define that point: the "
-                            "folder holds another sweep; choose another --out", dir, e->d_name,
-                            sw->npoints);
+        return DL_ERR_ARG;
       }
     }
     closedir(d);

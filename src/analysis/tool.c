@@ -238,6 +238,8 @@ static int is_sweep_dir(const char *path) {
   return stat(ix, &sb) == 0;
 }
 
+char **dl_tool_expanded_argv; /* see dl_tool_expand_sweeps */
+
 static enum dl_status add_arg(char ***v, int *n, int *cap, const char *s, struct dl_error *err) {
   if (*n + 2 > *cap) {
     int nc = *cap ? 2 * *cap : 16;
@@ -314,10 +316,11 @@ enum dl_status dl_tool_expand_sweeps(int *argc, char ***argv, int first, struct 
     free(v);
     return st;
   }
-  static char **expanded; /* lives until the tool exits (reachable: not a leak) */
-  expanded = v;
+  /* lives until the tool exits; an external global (a static that is only written
+   * may be optimised away, and LeakSanitizer would then see the list as leaked) */
+  dl_tool_expanded_argv = v;
   *argc = n;
-  *argv = expanded;
+  *argv = v;
   return DL_OK;
 }
 

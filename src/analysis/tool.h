@@ -48,6 +48,7 @@ int dl_tool_parse_list(const char *s, double *out, long max, long *n);
  * sweep folder was given. The run name of a point's series is the point's name, and
  * the default output folder is DIR/analysis. */
 enum dl_status dl_tool_expand_sweeps(int *argc, char ***argv, int first, struct dl_error *err);
+extern char **dl_tool_expanded_argv; /* the expanded list (kept reachable until exit) */
 /* The common start of every tool once its options are parsed: sweep folders among
  * argv[first..] are expanded to their points' series, and the output folder is resolved
  * (created) from `out` or the first series. Prints "TOOL: message" on failure and
