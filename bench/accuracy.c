@@ -49,25 +49,13 @@ int gethostname(char *name, size_t len);
 #include <gsl/gsl_rng.h>
 
 #include "dilato/dilato.h"
+#include "bench_util.h"
 
 #define MAXS 8
 #define MAXSEED 8
 
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
-static int cmpd(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
 
-static double median(double *v, int n) {
-  qsort(v, (size_t)n, sizeof *v, cmpd);
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 static void mean_sd(const double *v, int n, double *m, double *sd) {
   double s = 0, q = 0;
@@ -362,7 +350,7 @@ static struct cyc_result run_cycles(const struct column *c, double width, int se
   if (dl_sim_advance(s, dl_sim_steps_to_cycle_end(s), &err) != DL_OK || dl_sim_stage(s) != 2) goto out;
   double phi0 = dl_sim_bulk_phi(s);
   dl_sim_get_positions(s, prev);
-  double dsum = 0, t0 = now();
+  double dsum = 0, t0 = bench_now();
   long dcount = 0;
   for (long k = 1; k <= C; k++) {
     if (dl_sim_advance(s, S, &err) != DL_OK) {
@@ -380,7 +368,7 @@ static struct cyc_result run_cycles(const struct column *c, double width, int se
     }
     memcpy(prev, cur, 16 * (size_t)n);
   }
-  double t = now() - t0; /* observables at phase 0 only: O(N) per cycle, negligible */
+  double t = bench_now() - t0; /* observables at phase 0 only: O(N) per cycle, negligible */
   res.dphi = dl_sim_bulk_phi(s) - phi0;
   res.disp = dcount ? dsum / (double)dcount : NAN;
   res.sec_per_cycle = t / (double)C;
@@ -404,17 +392,17 @@ static double pack_cost(const struct column *c, double width, double dt, double 
     struct dl_sim *s = create(&sc);
     struct dl_error err = {0};
     long nsteps = (long)llround(T / dt);
-    double t0 = now();
+    double t0 = bench_now();
     if (dl_sim_advance(s, nsteps, &err) != DL_OK) {
       fprintf(stderr, "accuracy: packing at dt = %g: %s\n", dt, err.msg);
       *stable = 0;
     }
-    v[r] = (now() - t0) / T;
+    v[r] = (bench_now() - t0) / T;
     if (*stable) *stable = inside(s);
     dl_sim_free(s);
     dl_scene_free(&sc);
   }
-  return median(v, 3);
+  return bench_median(v, 3);
 }
 
 /* ------------------------------------------------------------------- main ------- */
@@ -448,7 +436,7 @@ int main(int argc, char **argv) {
     return 2;
   }
   mkdir(cache, 0777);
-  double wall0 = now();
+  double wall0 = bench_now();
   char host[256] = "?";
   gethostname(host, sizeof host);
   time_t tt = time(NULL);
@@ -591,8 +579,8 @@ int main(int argc, char **argv) {
     mean_sd(a2, nseed, &dsm[i], &dss[i]);
     mean_sd(a3, nseed, &ddpm[i], &ddps[i]);
     mean_sd(a4, nseed, &ddsm[i], &ddss[i]);
-    spc[i] = median(a5, nseed);
-    double ps = median(a6, nseed);
+    spc[i] = bench_median(a5, nseed);
+    double ps = bench_median(a6, nseed);
     char c1[64], c2[64], c3[64], c4[64];
     snprintf(c1, sizeof c1, "%+.2e ± %.1e", dpm[i], dps[i]);
     snprintf(c2, sizeof c2, "%.4f ± %.4f", dsm[i], dss[i]);
@@ -661,7 +649,7 @@ int main(int argc, char **argv) {
         fin &= R[i][q].stable && isfinite(R[i][q].disp) && R[i][q].disp > 0 && isfinite(R[i][q].dphi);
     check(fin, "column cycles stable with finite dphi and positive per-cycle displacement");
   }
-  printf("# total wall time %.0f s\n", now() - wall0);
+  printf("# total wall time %.0f s\n", bench_now() - wall0);
   for (int q = 0; q < nseed; q++) {
     free(col[q].x);
     free(col[q].y);

@@ -29,28 +29,11 @@
 int gethostname(char *name, size_t len);
 
 #include "dilato/dilato.h"
+#include "bench_util.h"
 
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
-static double cpu_now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
-static int cmpd(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
 
-static double median(double *v, int n) {
-  qsort(v, (size_t)n, sizeof *v, cmpd);
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 /* Scene from SCENE.cfg with the grains of PACKING.csv (id,x,y,r,vx,vy,omega). */
 static int load_scene(const char *csv, const char *cfg, struct dl_scene *sc) {
@@ -160,12 +143,12 @@ int main(int argc, char **argv) {
         fprintf(stderr, "effects: %s: %s\n", var[v].name, err.msg);
         return 1;
       }
-      double t0 = now(), c0 = cpu_now();
+      double t0 = bench_now(), c0 = bench_cpu_now();
       if (dl_sim_advance(s, steps, &err) != DL_OK) {
         fprintf(stderr, "effects: %s: %s\n", var[v].name, err.msg);
         return 1;
       }
-      double t = now() - t0, c = cpu_now() - c0;
+      double t = bench_now() - t0, c = bench_cpu_now() - c0;
       double ps = (double)steps * (double)dl_sim_ngrains(s);
       psps[v][r] = ps / t;
       cpus[v][r] = 100.0 * c / t / threads;
@@ -180,13 +163,13 @@ int main(int argc, char **argv) {
     }
   double med[NV], medc[NV];
   for (int v = 0; v < NV; v++) {
-    med[v] = median(psps[v], reps);
-    medc[v] = median(pcpu[v], reps);
+    med[v] = bench_median(psps[v], reps);
+    medc[v] = bench_median(pcpu[v], reps);
   }
   printf("%-18s %-12s %-8s %-8s %-14s %-10s %-8s %-8s %s\n", "effects", "p-steps/s", "ratio", "ns/p-st",
          "p-steps/CPU-s", "ratio(CPU)", "cpu%", "z(end)", "max overlap/d (end)");
   for (int v = 0; v < NV; v++) {
-    double cm = median(cpus[v], reps);
+    double cm = bench_median(cpus[v], reps);
     printf("%-18s %-12.4g %-8.3f %-8.2f %-14.4g %-10.3f %-8.0f %-8.3f %.3e\n", var[v].name, med[v],
            med[v] / med[0], 1e9 / med[v], medc[v], medc[v] / medc[0], cm, z[v], ovl[v]);
   }

@@ -20,24 +20,11 @@
 int gethostname(char *name, size_t len);
 
 #include "dilato/dilato.h"
+#include "bench_util.h"
 
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
-static double cpu_now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 static double g_cpu_psps; /* last run: particle-steps per CPU second (all threads) */
 
-static int cmpd(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
 
 struct pack {
   long n;
@@ -93,7 +80,7 @@ static int make_scene(const char *scene_path, const struct pack *p, long nwant, 
       key[2 * k] = p->y[k];
       key[2 * k + 1] = (double)k;
     }
-    qsort(key, (size_t)p->n, 2 * sizeof *key, cmpd);
+    qsort(key, (size_t)p->n, 2 * sizeof *key, bench_cmpd);
     for (long k = 0; k < p->n; k++) idx[k] = (long)key[2 * k + 1];
     free(key);
   }
@@ -139,13 +126,13 @@ static double run_once(const struct dl_scene *sc, int threads, long steps, uint6
     fprintf(stderr, "throughput: %s\n", err.msg);
     exit(1);
   }
-  double t0 = now(), c0 = cpu_now();
+  double t0 = bench_now(), c0 = bench_cpu_now();
   if (dl_sim_advance(s, steps, &err) != DL_OK) {
     fprintf(stderr, "throughput: %s\n", err.msg);
     exit(1);
   }
-  double t = now() - t0;
-  g_cpu_psps = (double)steps * (double)dl_sim_ngrains(s) / (cpu_now() - c0);
+  double t = bench_now() - t0;
+  g_cpu_psps = (double)steps * (double)dl_sim_ngrains(s) / (bench_cpu_now() - c0);
   if (hash) *hash = dl_sim_state_hash(s);
   if (z) {
     struct dl_sim_stats st;
@@ -187,7 +174,7 @@ int main(int argc, char **argv) {
     for (int t = 1; t <= 2; t++) {
       double v[32], z = 0;
       for (int r = 0; r < reps && r < 32; r++) v[r] = run_once(&sc, t, steps, &h[t], &z);
-      qsort(v, (size_t)reps, sizeof v[0], cmpd);
+      qsort(v, (size_t)reps, sizeof v[0], bench_cmpd);
       med[t] = v[reps / 2];
       printf("%-8ld %-8d %-14.4g %-10.3f %016llx\n", sc.init.n, t, med[t], z, (unsigned long long)h[t]);
     }
@@ -211,8 +198,8 @@ int main(int argc, char **argv) {
       v[r] = run_once(&sc, 1, st, NULL, NULL);
       cv[r] = g_cpu_psps;
     }
-    qsort(v, (size_t)reps, sizeof v[0], cmpd);
-    qsort(cv, (size_t)reps, sizeof cv[0], cmpd);
+    qsort(v, (size_t)reps, sizeof v[0], bench_cmpd);
+    qsort(cv, (size_t)reps, sizeof cv[0], bench_cmpd);
     printf("%-8ld %-8g %-14.4g %-14.2f %-14.4g\n", sc.init.n, sc.width, v[reps / 2], 1e9 / v[reps / 2], cv[reps / 2]);
     dl_scene_free(&sc);
   }
