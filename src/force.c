@@ -95,68 +95,69 @@ static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim
   return dmax;
 }
 
-/* Pass B of dl__block: contact forces from the contiguous contact arrays. Written as
- * straight-line arithmetic on restrict pointers so that the compiler vectorises it;
- * IEEE sqrt, division and selects are exact per lane, so the bits do not depend on it. */
-static inline __attribute__((always_inline)) void dl__contact_forces(
-    long nc, const double *restrict bdx, const double *restrict bdy, const double *restrict bri,
-    const double *restrict brj, const double *restrict breff, const double *restrict bireff,
-    const double *restrict bdvx, const double *restrict bdvy, const double *restrict bwr,
-    const double *restrict br0, double *restrict cz, double *restrict oti, double *restrict otj,
-    double *restrict ofx, double *restrict ofy, double *restrict odel, const double sf,
-    const double isf, const double sdot, const double kn2R, const double etaR2, const double mu,
-    const double kt, const double dt, const int fl) {
-    for (long u = 0; u < nc; u++) {
-      const double dx = bdx[u], dy = bdy[u];
-      const double ri = bri[u], rj = brj[u];
-      const double dist = sqrt(dx * dx + dy * dy);
-      const double inv = 1.0 / dist;
-      const double nx = dx * inv, ny = dy * inv;
-      const double delta = (ri + rj) - dist;
-      /* r_eff = s · r0_i r0_j / (r0_i + r0_j): per pair, fixed at the list build */
-      const double reff = breff[u] * sf;
-      double fn = kn2R * reff * delta;
-      double dvx = 0.0, dvy = 0.0;
-      if (fl & (F_DAMP | F_FRIC)) {
-        dvx = bdvx[u];
-        dvy = bdvy[u];
-      }
-      if (fl & F_DAMP) {
-        double ddelta = -(dvx * nx + dvy * ny);
-        if (fl & F_DIL) ddelta += br0[u] * sdot;
-        fn += etaR2 * ddelta * (bireff[u] * isf);
-      }
-      if (fl & F_CLAMP) fn = fn < 0.0 ? 0.0 : fn;
-      double fjx = fn * nx, fjy = fn * ny;
-      if (fl & F_FRIC) {
-        const double vt = -dvx * ny + dvy * nx - bwr[u];
-        /* Cundall–Strack (contact_law.h, written branch-free) */
-        const double z = cz[u] + vt * dt;
-        const double cap = fn > 0.0 ? mu * fn : 0.0;
-        const double az = fabs(z), f = kt * az;
-        const int slide = f > cap;
-        const double zc = slide ? cap / kt : az;
-        const double fm = slide ? cap : f;
-        const double zs = copysign(zc, z);
-        const double ft = -copysign(fm, z);
-        cz[u] = zs;
-        fjx -= ft * ny;
-        fjy += ft * nx;
-        oti[u] = -ri * ft;
-        otj[u] = -rj * ft;
-      }
-      ofx[u] = fjx;
-      ofy[u] = fjy;
-      odel[u] = delta;
+/* Pass B of dl__pairs: the force of every contact of the compacted list, gathering the
+ * grain data through the contact's indices. Straight-line arithmetic on restrict
+ * pointers, so the compiler vectorises it (AVX2/AVX-512 gathers); IEEE sqrt, division
+ * and selects are exact per lane, so the bits do not depend on it. */
+static inline __attribute__((always_inline)) void dl__contact_forces_g(
+    long nc, const int32_t *restrict cl, const int32_t *restrict ci, const int32_t *restrict cj,
+    const double *restrict x, const double *restrict y, const double *restrict r,
+    const double *restrict vx, const double *restrict vy, const double *restrict w,
+    const double *restrict r0, const double *restrict preff, const double *restrict pireff,
+    double *restrict cz, double *restrict oti, double *restrict otj, double *restrict ofx,
+    double *restrict ofy, double *restrict odel, const double sf, const double isf,
+    const double sdot, const double kn2R, const double etaR2, const double mu, const double kt,
+    const double dt, const int fl) {
+  for (long u = 0; u < nc; u++) {
+    const long p = cl[u], i = ci[u], j = cj[u];
+    const double ri = r[i], rj = r[j];
+    const double dx = x[j] - x[i], dy = y[j] - y[i];
+    const double dist = sqrt(dx * dx + dy * dy);
+    const double inv = 1.0 / dist;
+    const double nx = dx * inv, ny = dy * inv;
+    const double delta = (ri + rj) - dist;
+    const double reff = preff[p] * sf;
+    double fn = kn2R * reff * delta;
+    double dvx = 0.0, dvy = 0.0;
+    if (fl & (F_DAMP | F_FRIC)) {
+      dvx = vx[j] - vx[i];
+      dvy = vy[j] - vy[i];
     }
+    if (fl & F_DAMP) {
+      double ddelta = -(dvx * nx + dvy * ny);
+      if (fl & F_DIL) ddelta += (r0[i] + r0[j]) * sdot;
+      fn += etaR2 * ddelta * (pireff[p] * isf);
+    }
+    if (fl & F_CLAMP) fn = fn < 0.0 ? 0.0 : fn;
+    double fjx = fn * nx, fjy = fn * ny;
+    if (fl & F_FRIC) {
+      const double vt = -dvx * ny + dvy * nx - (w[i] * ri + w[j] * rj);
+      const double z = cz[u] + vt * dt;
+      const double cap = fn > 0.0 ? mu * fn : 0.0;
+      const double az = fabs(z), f = kt * az;
+      const int slide = f > cap;
+      const double zc = slide ? cap / kt : az;
+      const double fm = slide ? cap : f;
+      const double zs = copysign(zc, z);
+      const double ft = -copysign(fm, z);
+      cz[u] = zs;
+      fjx -= ft * ny;
+      fjy += ft * nx;
+      oti[u] = -ri * ft;
+      otj[u] = -rj * ft;
+    }
+    ofx[u] = fjx;
+    ofy[u] = fjy;
+    odel[u] = delta;
+  }
 }
 
 /* One block: grains bstart[b]..bstart[b+1]-1 and their pairs, in three passes over
  * the block's segment of the pair list:
  *   A. find the candidate pairs in contact and compact them (with their springs) into a
  *      contact list, clearing the spring of the others — branch-free;
- *   B. compute every contact's force and torques — straight-line code over contiguous
- *      arrays, which the compiler vectorises (gathers of the grain data);
+ *   B. compute every contact's force and torques — straight-line code over the contact
+ *      list, which the compiler vectorises (gathers of the grain data by index);
  *   C. add the forces to the grains in list order — the fixed summation order.
  * IEEE arithmetic is exact per lane, so B gives the same bits vectorised or not. */
 static inline __attribute__((always_inline)) void dl__grains(struct dl_sim *restrict s, int b,
@@ -197,48 +198,29 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
     s->ctq[c] = 0.0;
   }
 
-  /* A: contacts of the block, with everything pass B needs copied contiguously */
+  /* A: the contacts of the block, compacted (indices and springs) */
   long nc = 0;
-  double *restrict bdx = s->b_dx + q0, *restrict bdy = s->b_dy + q0;
-  double *restrict bri = s->b_ri + q0, *restrict brj = s->b_rj + q0;
-  double *restrict breff = s->b_reff + q0, *restrict bireff = s->b_ireff + q0;
-  double *restrict bdvx = s->b_dvx + q0, *restrict bdvy = s->b_dvy + q0;
-  double *restrict bwr = s->b_wr + q0, *restrict br0 = s->b_r0 + q0;
   for (long i = k0; i < k1; i++) {
     const double xi = x[i], yi = y[i], ri = r[i];
-    const double vxi = vx[i], vyi = vy[i], wri = w[i] * ri, r0i = r0[i];
     for (long p = s->pstart[i], pe = s->pstart[i + 1]; p < pe; p++) {
       const long j = pj[p];
-      const double dx = x[j] - xi, dy = y[j] - yi, rj = r[j], rs = ri + rj;
+      const double dx = x[j] - xi, dy = y[j] - yi, rs = ri + r[j];
       const int in = dx * dx + dy * dy < rs * rs;
       cl[nc] = (int32_t)p;
       ci[nc] = (int32_t)i;
       cj[nc] = (int32_t)j;
-      bdx[nc] = dx;
-      bdy[nc] = dy;
-      bri[nc] = ri;
-      brj[nc] = rj;
-      breff[nc] = preff[p];
-      if (fl & F_DAMP) bireff[nc] = pireff[p];
-      if (fl & (F_DAMP | F_FRIC)) {
-        bdvx[nc] = vx[j] - vxi;
-        bdvy[nc] = vy[j] - vyi;
-      }
       if (fl & F_FRIC) {
-        bwr[nc] = wri + w[j] * rj;
         const double z = in ? zeta[p] : 0.0;
         cz[nc] = z;
         zeta[p] = z;
       }
-      if (fl & F_DIL) br0[nc] = r0i + r0[j];
       nc += in;
     }
   }
 
   /* B: contact forces (force on j: fn n + ft t, t = (-ny, nx); on i the opposite) */
-  dl__contact_forces(nc, s->b_dx + q0, s->b_dy + q0, s->b_ri + q0, s->b_rj + q0, s->b_reff + q0,
-                     s->b_ireff + q0, s->b_dvx + q0, s->b_dvy + q0, s->b_wr + q0, s->b_r0 + q0, cz,
-                     oti, otj, ofx, ofy, odel, sf, isf, sdot, kn2R, etaR2, mu, kt, dt, fl);
+  dl__contact_forces_g(nc, cl, ci, cj, x, y, r, vx, vy, w, r0, preff, pireff, cz, oti, otj, ofx,
+                       ofy, odel, sf, isf, sdot, kn2R, etaR2, mu, kt, dt, fl);
 
   /* C: accumulate in list order; springs back to the pair list */
   double maxd = 0.0;

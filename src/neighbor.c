@@ -82,9 +82,7 @@ enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err) {
       if (!v) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
       *iv[q] = v;
     }
-    double **dv[] = {&s->c_z, &s->c_fx, &s->c_fy, &s->c_ti, &s->c_tj, &s->c_d,
-                     &s->b_dx, &s->b_dy, &s->b_ri, &s->b_rj, &s->b_reff, &s->b_ireff,
-                     &s->b_dvx, &s->b_dvy, &s->b_wr, &s->b_r0};
+    double **dv[] = {&s->c_z, &s->c_fx, &s->c_fy, &s->c_ti, &s->c_tj, &s->c_d};
     for (size_t q = 0; q < sizeof dv / sizeof dv[0]; q++) {
       double *v = realloc(*dv[q], (size_t)c2 * sizeof *v);
       if (!v) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");

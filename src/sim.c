@@ -142,8 +142,7 @@ void dl_sim_free(struct dl_sim *s) {
                s->zeta, s->pstart, s->cross, s->cfx, s->cfy, s->ctq, s->cell_start,
                s->gcell, s->order, s->newslot, s->dtmp, s->bk_start, s->bk_b, s->bk_z, s->pending_r0,
                s->acc_sxx, s->acc_syy, s->acc_sxy, s->cslot, s->preff0, s->pireff0, s->c_pair, s->c_i, s->c_j, s->c_z,
-               s->c_fx, s->c_fy, s->c_ti, s->c_tj, s->c_d, s->b_dx, s->b_dy, s->b_ri, s->b_rj,
-               s->b_reff, s->b_ireff, s->b_dvx, s->b_dvy, s->b_wr, s->b_r0, s->wl};
+               s->c_fx, s->c_fy, s->c_ti, s->c_tj, s->c_d, s->wl};
   for (size_t a = 0; a < sizeof p / sizeof p[0]; a++) free(p[a]);
   if (s->rng) gsl_rng_free(s->rng);
   dl_scene_free(&s->scene);

@@ -72,7 +72,6 @@ struct dl_sim {
   /* contact scratch of the force pass, [npair], each block uses its own segment */
   int32_t *c_pair, *c_i, *c_j;
   double *c_z, *c_fx, *c_fy, *c_ti, *c_tj, *c_d;
-  double *b_dx, *b_dy, *b_ri, *b_rj, *b_reff, *b_ireff, *b_dvx, *b_dvy, *b_wr, *b_r0;
   double *cfx, *cfy, *ctq; /* force / torque on j of each cross pair (scratch)       */
   long bstart[DL_NBLOCK + 1]; /* block b = memory slots bstart[b]..bstart[b+1]-1 DERIVED */
   long cross_first[DL_NBLOCK + 1]; /* first cross slot of block b                DERIVED */
