@@ -30,15 +30,18 @@ static inline double dl_law_normal(double kn2R, double etaR2, double reff, doubl
  * body whose contact point moves with +v_t is returned). */
 static inline double dl_law_tangential(double kt, double mu, double fn, double *zeta,
                                        double vt, double dt) {
-  double z = *zeta + vt * dt;
-  double cap = fn > 0.0 ? mu * fn : 0.0;
-  double f = kt * fabs(z);
-  if (f > cap) {
-    z = copysign(cap / kt, z);
-    f = cap;
-  }
-  *zeta = z;
-  return -copysign(f, z);
+  /* written with selects, not branches, so that the vectorised contact pass can use it;
+   * when the cap is not reached copysign(|z|, z) == z, so ζ is unchanged bit for bit */
+  const double z = *zeta + vt * dt;
+  const double cap = fn > 0.0 ? mu * fn : 0.0;
+  const double az = fabs(z), f = kt * az;
+  const int slide = f > cap;
+  const double zc = slide ? cap / kt : az;
+  const double fm = slide ? cap : f;
+  const double zs = copysign(zc, z);
+  const double ft = -copysign(fm, z);
+  *zeta = zs;
+  return ft;
 }
 
 #endif

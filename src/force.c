@@ -132,15 +132,9 @@ static inline __attribute__((always_inline)) void dl__contact_forces_g(
     double fjx = fn * nx, fjy = fn * ny;
     if (fl & F_FRIC) {
       const double vt = -dvx * ny + dvy * nx - (w[i] * ri + w[j] * rj);
-      const double z = cz[u] + vt * dt;
-      const double cap = fn > 0.0 ? mu * fn : 0.0;
-      const double az = fabs(z), f = kt * az;
-      const int slide = f > cap;
-      const double zc = slide ? cap / kt : az;
-      const double fm = slide ? cap : f;
-      const double zs = copysign(zc, z);
-      const double ft = -copysign(fm, z);
-      cz[u] = zs;
+      double z = cz[u]; /* a local: a pointer into cz would cost the vectorisation */
+      const double ft = dl_law_tangential(kt, mu, fn, &z, vt, dt);
+      cz[u] = z;
       fjx -= ft * ny;
       fjy += ft * nx;
       oti[u] = -ri * ft;
