@@ -158,26 +158,32 @@ static int dl__write_frame(struct dl__run *R, int with_cycle_stress) {
   return 0;
 }
 
+/* Buffers of one frame: positions, velocities [n][2], stress profiles [nslices]. */
+static int dl__frame_buffers(struct dl__run *R) {
+  long n = dl_sim_ngrains(R->sim), ns = dl_sim_stress_nslices(R->sim);
+  size_t nsz = (size_t)(ns > 0 ? ns : 1);
+  R->pos = malloc((size_t)(2 * n) * sizeof(double));
+  R->vel = malloc((size_t)(2 * n) * sizeof(double));
+  R->sxx = calloc(nsz, sizeof(double));
+  R->syy = calloc(nsz, sizeof(double));
+  R->sxy = calloc(nsz, sizeof(double));
+  return R->pos && R->vel && R->sxx && R->syy && R->sxy ? 0 : -1;
+}
+
 /* Start the series when cycling begins (frame 0 = the settled packing). */
 static int dl__open_series(struct dl__run *R) {
   struct dl_sim *s = R->sim;
   const struct dl_scene *sc = dl_sim_scene(s);
   struct dl_error err = {0};
   long n = dl_sim_ngrains(s);
-  R->pos = malloc((size_t)(2 * n) * sizeof(double));
-  R->vel = malloc((size_t)(2 * n) * sizeof(double));
-  if (!R->pos || !R->vel) return -1;
   if (dl_sim_stress_nslices(s) == 0) {
     struct dl_sim_stats st;
     dl_sim_stats(s, &st);
-    long ns = (long)(st.ymax / sc->diameter) + 3;
-    if (dl_sim_stress_set_slices(s, ns) != DL_OK) return -1;
+    long nsl = (long)(st.ymax / sc->diameter) + 3;
+    if (dl_sim_stress_set_slices(s, nsl) != DL_OK) return -1;
   }
   long ns = dl_sim_stress_nslices(s);
-  R->sxx = calloc((size_t)ns, sizeof(double));
-  R->syy = calloc((size_t)ns, sizeof(double));
-  R->sxy = calloc((size_t)ns, sizeof(double));
-  if (!R->sxx || !R->syy || !R->sxy) return -1;
+  if (dl__frame_buffers(R)) return -1;
   double *r0 = malloc((size_t)n * sizeof(double));
   if (!r0) return -1;
   dl_sim_get_rest_radii(s, r0);
@@ -284,9 +290,8 @@ static int dl__loop(struct dl__run *R) {
       return DL_EXIT_FAIL;
     }
     if (dl_sim_stage(s) >= 2 && R->series) {
-      int64_t ph = (dl_sim_step(s)) ; /* events of the step just reached */
+      /* events of the step just reached */
       int64_t into = S - dl_sim_steps_to_cycle_end(s); /* 0 at a cycle boundary */
-      (void)ph;
       if (sc->stress_profile && into % samp == 0) dl_sim_stress_accumulate(s);
       if (into == 0) {
         long c = dl_sim_cycle(s);
@@ -355,20 +360,12 @@ static int dl__setup_and_loop(struct dl__run *R, const struct dl_scene *sc, cons
     if (!R->quiet)
       fprintf(stderr, "dilato: resuming from %s (step %lld, cycle %ld, %ld frames)\n", ckpt,
               (long long)dl_sim_step(R->sim), dl_sim_cycle(R->sim), frames);
-    if (frames > 0 || dl__exists(R->series_path)) {
-      if (frames > 0) {
-        if (dl_series_reopen(R->series_path, frames, &R->series, &err) != DL_OK) {
-          fprintf(stderr, "dilato: %s\n", err.msg);
-          return DL_EXIT_FAIL;
-        }
-        long n = dl_sim_ngrains(R->sim), ns = dl_sim_stress_nslices(R->sim);
-        R->pos = malloc((size_t)(2 * n) * sizeof(double));
-        R->vel = malloc((size_t)(2 * n) * sizeof(double));
-        R->sxx = calloc((size_t)(ns > 0 ? ns : 1), sizeof(double));
-        R->syy = calloc((size_t)(ns > 0 ? ns : 1), sizeof(double));
-        R->sxy = calloc((size_t)(ns > 0 ? ns : 1), sizeof(double));
-        if (!R->pos || !R->vel || !R->sxx || !R->syy || !R->sxy) return DL_EXIT_FAIL;
+    if (frames > 0) {
+      if (dl_series_reopen(R->series_path, frames, &R->series, &err) != DL_OK) {
+        fprintf(stderr, "dilato: %s\n", err.msg);
+        return DL_EXIT_FAIL;
       }
+      if (dl__frame_buffers(R)) return DL_EXIT_FAIL;
     }
     R->last_ckpt_step = dl_sim_step(R->sim);
   } else {
