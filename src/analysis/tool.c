@@ -325,7 +325,12 @@ enum dl_status dl_tool_expand_sweeps(int *argc, char ***argv, int first, struct 
 }
 
 int dl_tool_start(const char *tool, int *argc, char ***argv, int first, const char *out, char *dir,
-                  size_t dirsize) {
+                  size_t dirsize, void (*usage)(FILE *)) {
+  if (first >= *argc) {
+    fprintf(stderr, "%s: no series given\n", tool);
+    usage(stderr);
+    return DL_TOOL_USAGE;
+  }
   struct dl_error err = {0};
   if (dl_tool_expand_sweeps(argc, argv, first, &err) != DL_OK ||
       dl_tool_outdir(out, (*argv)[first], dir, dirsize, &err) != DL_OK) {

@@ -49,12 +49,13 @@ int dl_tool_parse_list(const char *s, double *out, long max, long *n);
  * the default output folder is DIR/analysis. */
 enum dl_status dl_tool_expand_sweeps(int *argc, char ***argv, int first, struct dl_error *err);
 extern char **dl_tool_expanded_argv; /* the expanded list (kept reachable until exit) */
-/* The common start of every tool once its options are parsed: sweep folders among
+/* The common start of every tool once its options are parsed: at least one series must
+ * follow (else "TOOL: no series given", the usage, DL_TOOL_USAGE); sweep folders among
  * argv[first..] are expanded to their points' series, and the output folder is resolved
  * (created) from `out` or the first series. Prints "TOOL: message" on failure and
  * returns DL_TOOL_FAIL; DL_TOOL_OK otherwise. */
 int dl_tool_start(const char *tool, int *argc, char ***argv, int first, const char *out, char *dir,
-                  size_t dirsize);
+                  size_t dirsize, void (*usage)(FILE *));
 
 /* Open a series and check it has at least min_frames frames. */
 enum dl_status dl_tool_open_series(const char *path, long min_frames, struct dl_series **out,

@@ -65,15 +65,10 @@ int main(int argc, char **argv) {
       return DL_TOOL_USAGE;
     }
   }
-  if (optind >= argc) {
-    fprintf(stderr, "dilato-compaction: no series given\n");
-    usage(stderr);
-    return DL_TOOL_USAGE;
-  }
   char dir[DL_TOOL_PATH_MAX];
   struct dl_error err = {0};
-  if (dl_tool_start("dilato-compaction", &argc, &argv, optind, out, dir, sizeof dir) != DL_TOOL_OK)
-    return DL_TOOL_FAIL;
+  int st0 = dl_tool_start("dilato-compaction", &argc, &argv, optind, out, dir, sizeof dir, usage);
+  if (st0 != DL_TOOL_OK) return st0;
   int rc = DL_TOOL_OK;
   long nr = argc - optind, ok = 0;
   struct run *runs = calloc((size_t)nr, sizeof *runs);

@@ -183,15 +183,10 @@ int main(int argc, char **argv) {
       return DL_TOOL_USAGE;
     }
   }
-  if (optind >= argc) {
-    fprintf(stderr, "dilato-profile: no series given\n");
-    usage(stderr);
-    return DL_TOOL_USAGE;
-  }
   char dir[DL_TOOL_PATH_MAX];
   struct dl_error err = {0};
-  if (dl_tool_start("dilato-profile", &argc, &argv, optind, o.out, dir, sizeof dir) != DL_TOOL_OK)
-    return DL_TOOL_FAIL;
+  int st0 = dl_tool_start("dilato-profile", &argc, &argv, optind, o.out, dir, sizeof dir, usage);
+  if (st0 != DL_TOOL_OK) return st0;
   FILE *sf = dl_tool_open(dir, "profile_summary.tsv", &err);
   if (!sf) {
     fprintf(stderr, "dilato-profile: %s\n", err.msg);

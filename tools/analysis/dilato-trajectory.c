@@ -150,8 +150,8 @@ int main(int argc, char **argv) {
     return DL_TOOL_USAGE;
   }
   char dir[DL_TOOL_PATH_MAX];
-  if (dl_tool_start("dilato-trajectory", &argc, &argv, optind, o.out, dir, sizeof dir) != DL_TOOL_OK)
-    return DL_TOOL_FAIL;
+  int st0 = dl_tool_start("dilato-trajectory", &argc, &argv, optind, o.out, dir, sizeof dir, usage);
+  if (st0 != DL_TOOL_OK) return st0;
   int rc = DL_TOOL_OK;
   for (int a = optind; a < argc; a++)
     if (analyse(argv[a], &o, dir) != DL_TOOL_OK) rc = DL_TOOL_FAIL;
