@@ -19,7 +19,7 @@
 #include "dl_test.h"
 
 /* Parse `text` into *sc and allocate sc->init for n grains (all zero, ids 0..n-1). */
-static void pu_scene(const char *text, long n, struct dl_scene *sc) {
+static inline void pu_scene(const char *text, long n, struct dl_scene *sc) {
   struct dl_error err;
   memset(&err, 0, sizeof err);
   if (dl_scene_parse(text, "physics.cfg", NULL, sc, &err) != DL_OK) {
@@ -45,7 +45,7 @@ static void pu_scene(const char *text, long n, struct dl_scene *sc) {
   sc->relax_steps = 0;
 }
 
-static void pu_grain(struct dl_scene *sc, long k, double x, double y, double r, double vx,
+static inline void pu_grain(struct dl_scene *sc, long k, double x, double y, double r, double vx,
                      double vy, double w) {
   struct dl_grains_init *g = &sc->init;
   g->x[k] = x;
@@ -56,7 +56,7 @@ static void pu_grain(struct dl_scene *sc, long k, double x, double y, double r, 
   g->omega[k] = w;
 }
 
-static struct dl_sim *pu_create(const struct dl_scene *sc) {
+static inline struct dl_sim *pu_create(const struct dl_scene *sc) {
   struct dl_error err;
   memset(&err, 0, sizeof err);
   struct dl_sim *s = NULL;
@@ -67,7 +67,7 @@ static struct dl_sim *pu_create(const struct dl_scene *sc) {
   return s;
 }
 
-static int pu_advance(struct dl_sim *s, long n) {
+static inline int pu_advance(struct dl_sim *s, long n) {
   struct dl_error err;
   memset(&err, 0, sizeof err);
   if (dl_sim_advance(s, n, &err) != DL_OK) {
@@ -78,12 +78,12 @@ static int pu_advance(struct dl_sim *s, long n) {
 }
 
 /* Mass of a disk of radius r in the default 2D density 4/π. */
-static double pu_mass(double r) { return 4.0 / M_PI * M_PI * r * r; }
+static inline double pu_mass(double r) { return 4.0 / M_PI * M_PI * r * r; }
 
 /* Containment: every grain inside the container up to `tol` (an overlap with a wall is
  * allowed, an escape is not): x−r ≥ −tol, x+r ≤ L+tol, y−r ≥ −tol. Returns the number
  * of grains outside; scratch arrays are allocated per call (tests only). */
-static long pu_outside(const struct dl_sim *s, double tol) {
+static inline long pu_outside(const struct dl_sim *s, double tol) {
   long n = dl_sim_ngrains(s), bad = 0;
   double L = dl_sim_scene(s)->width;
   double *xy = malloc((size_t)(2 * n + 1) * sizeof *xy), *r = malloc((size_t)(n + 1) * sizeof *r);
