@@ -28,7 +28,9 @@ target_compile_options(dilato_flags INTERFACE -Wall -Wextra -Wpedantic -ffp-cont
   -fno-fast-math -fno-math-errno)
 target_compile_definitions(dilato_flags INTERFACE _POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
 if(DILATO_NATIVE)
-  target_compile_options(dilato_flags INTERFACE -march=native)
+  # 256-bit vectors: on the AVX-512 machines we run on, the contact pass is 12 % faster
+  # with 256-bit than with 512-bit vectors (bench/README.md); bits are the same
+  target_compile_options(dilato_flags INTERFACE -march=native -mprefer-vector-width=256)
 endif()
 if(DILATO_SANITIZE)
   target_compile_options(dilato_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer

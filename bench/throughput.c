@@ -7,7 +7,7 @@
  * (after a warm-up of 2000 steps) and the median is printed, with the speed-up of 2
  * threads and the bit-identity check of the two thread counts.
  *
- * usage: throughput PACKING.csv SCENE.cfg [--steps K] [--reps R] [--threads 1,2]
+ * usage: throughput PACKING.csv SCENE.cfg [--steps K] [--reps R] [--threads 1|1,2] [--profile]
  *                   [--scale]      N = 1e3 … 1e5 built from the packing (see below)
  * --scale: N ≈ 1e3 takes the lowest 1000 grains; larger N place copies of the packing
  * side by side in a container of k·L (the seam overlaps are those of a wall). */
@@ -144,17 +144,52 @@ static double run_once(const struct dl_scene *sc, int threads, long steps, uint6
   return psps;
 }
 
+/* Where the time of a step goes: a profiled segment (dl_sim_profile) after the warm-up. */
+static void profile_once(const struct dl_scene *sc, int threads, long steps) {
+  struct dl_error err = {0};
+  struct dl_sim *s;
+  if (dl_sim_create(sc, &s, &err) != DL_OK || (dl_sim_set_threads(s, threads), 0) ||
+      dl_sim_advance(s, 2000, &err) != DL_OK) {
+    fprintf(stderr, "throughput: %s\n", err.msg);
+    exit(1);
+  }
+  dl_sim_profile(s, 1);
+  double t0 = bench_now();
+  if (dl_sim_advance(s, steps, &err) != DL_OK) {
+    fprintf(stderr, "throughput: %s\n", err.msg);
+    exit(1);
+  }
+  double wall = bench_now() - t0;
+  struct dl_sim_profile p;
+  dl_sim_profile_get(s, &p);
+  const double ps = (double)p.steps * (double)dl_sim_ngrains(s);
+  printf("# profile, %d thread(s), %lld steps, %lld rebuilds; per grain: %.3f candidate pairs, "
+         "%.3f contacts, %.3f on the wall list\n",
+         threads, (long long)p.steps, (long long)p.builds, (double)p.pairs / dl_sim_ngrains(s),
+         (double)p.contacts / dl_sim_ngrains(s), (double)p.wall_candidates / dl_sim_ngrains(s));
+  printf("%-14s %12s %8s\n", "phase", "ns/p-step", "share");
+  double tot = 0;
+  for (int q = 0; q < DL_NPHASE; q++) tot += p.seconds[q];
+  for (int q = 0; q < DL_NPHASE; q++)
+    printf("%-14s %12.2f %7.1f%%\n", dl_phase_name(q), 1e9 * p.seconds[q] / ps, 100 * p.seconds[q] / tot);
+  printf("%-14s %12.2f   (wall %.2f ns/p-step%s)\n", "sum", 1e9 * tot / ps, 1e9 * wall / ps,
+         threads > 1 ? "; force phases are CPU time of all threads" : "");
+  dl_sim_free(s);
+}
+
 int main(int argc, char **argv) {
   if (argc < 3) {
-    fprintf(stderr, "usage: throughput PACKING.csv SCENE.cfg [--steps K] [--reps R] [--scale]\n");
+    fprintf(stderr, "usage: throughput PACKING.csv SCENE.cfg [--steps K] [--reps R] [--threads 1|1,2] [--profile] [--scale]\n");
     return 2;
   }
   long steps = 20000;
-  int reps = 3, scale = 0;
+  int reps = 3, scale = 0, tmax = 2, prof = 0;
   for (int a = 3; a < argc; a++) {
     if (!strcmp(argv[a], "--steps") && a + 1 < argc) steps = atol(argv[++a]);
+    else if (!strcmp(argv[a], "--threads") && a + 1 < argc) tmax = strcmp(argv[++a], "1") ? 2 : 1;
     else if (!strcmp(argv[a], "--reps") && a + 1 < argc) reps = atoi(argv[++a]);
     else if (!strcmp(argv[a], "--scale")) scale = 1;
+    else if (!strcmp(argv[a], "--profile")) prof = 1;
   }
   struct pack p;
   if (read_pack(argv[1], &p)) {
@@ -171,12 +206,18 @@ int main(int argc, char **argv) {
     printf("%-8s %-8s %-14s %-10s %s\n", "N", "threads", "p-steps/s", "z", "state hash");
     double med[3] = {0};
     uint64_t h[3] = {0};
-    for (int t = 1; t <= 2; t++) {
+    for (int t = 1; t <= tmax; t++) {
       double v[32], z = 0;
       for (int r = 0; r < reps && r < 32; r++) v[r] = run_once(&sc, t, steps, &h[t], &z);
       qsort(v, (size_t)reps, sizeof v[0], bench_cmpd);
       med[t] = v[reps / 2];
       printf("%-8ld %-8d %-14.4g %-10.3f %016llx\n", sc.init.n, t, med[t], z, (unsigned long long)h[t]);
+    }
+    if (prof)
+      for (int t = 1; t <= tmax; t++) profile_once(&sc, t, steps);
+    if (tmax < 2) {
+      dl_scene_free(&sc);
+      return 0;
     }
     printf("speed-up 2/1 threads: %.2f; bit-identical: %s\n", med[2] / med[1], h[1] == h[2] ? "yes" : "NO");
     double hours = 7500.0 * 75000.0 * 1000.0 / med[2] / 3600.0;

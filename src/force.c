@@ -99,15 +99,16 @@ static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim
  * grain data through the contact's indices. Straight-line arithmetic on restrict
  * pointers, so the compiler vectorises it (AVX2/AVX-512 gathers); IEEE sqrt, division
  * and selects are exact per lane, so the bits do not depend on it. */
-static inline __attribute__((always_inline)) void dl__contact_forces_g(
+static inline __attribute__((always_inline)) int64_t dl__contact_forces_g(
     long nc, const int32_t *restrict cl, const int32_t *restrict ci, const int32_t *restrict cj,
     const double *restrict x, const double *restrict y, const double *restrict r,
     const double *restrict vx, const double *restrict vy, const double *restrict w,
     const double *restrict r0, const double *restrict preff, const double *restrict pireff,
     double *restrict cz, double *restrict oti, double *restrict otj, double *restrict ofx,
-    double *restrict ofy, double *restrict odel, const double sf, const double isf,
+    double *restrict ofy, const double sf, const double isf,
     const double sdot, const double kn2R, const double etaR2, const double mu, const double kt,
     const double dt, const int fl) {
+  int64_t m = 0; /* largest overlap, as the bits of a positive double (monotone) */
   for (long u = 0; u < nc; u++) {
     const long p = cl[u], i = ci[u], j = cj[u];
     const double ri = r[i], rj = r[j];
@@ -142,8 +143,11 @@ static inline __attribute__((always_inline)) void dl__contact_forces_g(
     }
     ofx[u] = fjx;
     ofy[u] = fjy;
-    odel[u] = delta;
+    int64_t bits;
+    memcpy(&bits, &delta, sizeof bits);
+    m = bits > m ? bits : m;
   }
+  return m;
 }
 
 /* One block: grains bstart[b]..bstart[b+1]-1 and their pairs, in three passes over
@@ -179,11 +183,11 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
   const int32_t *restrict pj = s->pj;
   const double kn2R = s->kn2R, etaR2 = s->etaR2, kt = s->kt, mu = s->mu, dt = s->dt;
   const double sdot = s->sdot, sf = s->s, isf = s->inv_s;
-  const long q0 = s->pstart[k0];
-  /* this block's segment of the contact scratch arrays */
+  const long q0 = (long)b * s->c_cap;
+  /* this block's contact scratch: one chunk of grains at a time */
   int32_t *restrict cl = s->c_pair + q0, *restrict ci = s->c_i + q0, *restrict cj = s->c_j + q0;
   double *restrict cz = s->c_z + q0, *restrict ofx = s->c_fx + q0, *restrict ofy = s->c_fy + q0;
-  double *restrict oti = s->c_ti + q0, *restrict otj = s->c_tj + q0, *restrict odel = s->c_d + q0;
+  double *restrict oti = s->c_ti + q0, *restrict otj = s->c_tj + q0;
 
   /* cross slots of this block start at zero: pairs out of contact leave them so */
   for (long c = s->cross_first[b]; c < s->cross_first[b + 1]; c++) {
@@ -192,53 +196,62 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
     s->ctq[c] = 0.0;
   }
 
-  /* A: the contacts of the block, compacted (indices and springs) */
-  long nc = 0;
-  for (long i = k0; i < k1; i++) {
-    const double xi = x[i], yi = y[i], ri = r[i];
-    for (long p = s->pstart[i], pe = s->pstart[i + 1]; p < pe; p++) {
-      const long j = pj[p];
-      const double dx = x[j] - xi, dy = y[j] - yi, rs = ri + r[j];
-      const int in = dx * dx + dy * dy < rs * rs;
-      cl[nc] = (int32_t)p;
-      ci[nc] = (int32_t)i;
-      cj[nc] = (int32_t)j;
-      if (fl & F_FRIC) {
-        const double z = in ? zeta[p] : 0.0;
-        cz[nc] = z;
-        zeta[p] = z;
+  int64_t maxbits = 0;
+  long ncontact = 0;
+  for (long g0 = k0; g0 < k1; g0 += DL_CHUNK) {
+    const long g1 = g0 + DL_CHUNK < k1 ? g0 + DL_CHUNK : k1;
+    /* A: the contacts of the chunk, compacted (indices and springs) */
+    long nc = 0;
+    for (long i = g0; i < g1; i++) {
+      const double xi = x[i], yi = y[i], ri = r[i];
+      for (long p = s->pstart[i], pe = s->pstart[i + 1]; p < pe; p++) {
+        const long j = pj[p];
+        const double dx = x[j] - xi, dy = y[j] - yi, rs = ri + r[j];
+        const int in = dx * dx + dy * dy < rs * rs;
+        cl[nc] = (int32_t)p;
+        ci[nc] = (int32_t)i;
+        cj[nc] = (int32_t)j;
+        if (fl & F_FRIC) {
+          const double z = in ? zeta[p] : 0.0;
+          cz[nc] = z;
+          zeta[p] = z;
+        }
+        nc += in;
       }
-      nc += in;
     }
-  }
 
-  /* B: contact forces (force on j: fn n + ft t, t = (-ny, nx); on i the opposite) */
-  dl__contact_forces_g(nc, cl, ci, cj, x, y, r, vx, vy, w, r0, preff, pireff, cz, oti, otj, ofx,
-                       ofy, odel, sf, isf, sdot, kn2R, etaR2, mu, kt, dt, fl);
+    const int64_t mb = dl__contact_forces_g(nc, cl, ci, cj, x, y, r, vx, vy, w, r0, preff, pireff,
+                                            cz, oti, otj, ofx, ofy, sf, isf, sdot, kn2R, etaR2, mu,
+                                            kt, dt, fl);
+    if (mb > maxbits) maxbits = mb;
 
-  /* C: accumulate in list order; springs back to the pair list */
-  double maxd = 0.0;
-  for (long u = 0; u < nc; u++) {
-    const long i = ci[u], j = cj[u];
-    fx[i] -= ofx[u];
-    fy[i] -= ofy[u];
-    if (fl & F_FRIC) {
-      tq[i] += oti[u];
-      zeta[cl[u]] = cz[u];
+    /* C: accumulate in list order; springs back to the pair list. Grain i's own contacts
+     * are consecutive: its sum is carried in registers (the same additions in the same
+     * order as adding to fx[i] each time, without the store-to-load chain). */
+    for (long u = 0; u < nc; u++) {
+      const long i = ci[u], j = cj[u];
+      fx[i] -= ofx[u];
+      fy[i] -= ofy[u];
+      if (fl & F_FRIC) {
+        tq[i] += oti[u];
+        zeta[cl[u]] = cz[u];
+      }
+      if (j < k1) {
+        fx[j] += ofx[u];
+        fy[j] += ofy[u];
+        if (fl & F_FRIC) tq[j] += otj[u];
+      } else {
+        const long c = s->cslot[cl[u]];
+        s->cfx[c] = ofx[u];
+        s->cfy[c] = ofy[u];
+        s->ctq[c] = (fl & F_FRIC) ? otj[u] : 0.0;
+      }
     }
-    if (j < k1) {
-      fx[j] += ofx[u];
-      fy[j] += ofy[u];
-      if (fl & F_FRIC) tq[j] += otj[u];
-    } else {
-      const long c = s->cslot[cl[u]];
-      s->cfx[c] = ofx[u];
-      s->cfy[c] = ofy[u];
-      s->ctq[c] = (fl & F_FRIC) ? otj[u] : 0.0;
-    }
-    if (odel[u] > maxd) maxd = odel[u];
+    ncontact += nc;
   }
-  s->bcontact[b] = nc;
+  double maxd;
+  memcpy(&maxd, &maxbits, sizeof maxd);
+  s->bcontact[b] = ncontact;
   s->bmaxd[b] = maxd;
 }
 

@@ -60,6 +60,33 @@ enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err) {
     for (long q = s->pstart[s->bstart[b]]; q < s->pstart[end]; q++)
       if (s->pj[q] >= end) nc++;
   }
+  /* contact scratch of the force pass: one chunk of DL_CHUNK grains per block at a time,
+   * sized for the chunk with the most candidate pairs (so that it stays in L1) */
+  {
+    long cmax = 1;
+    for (int b = 0; b < DL_NBLOCK; b++)
+      for (long g0 = s->bstart[b]; g0 < s->bstart[b + 1]; g0 += DL_CHUNK) {
+        long g1 = g0 + DL_CHUNK < s->bstart[b + 1] ? g0 + DL_CHUNK : s->bstart[b + 1];
+        long c = s->pstart[g1] - s->pstart[g0];
+        if (c > cmax) cmax = c;
+      }
+    if (cmax > s->c_cap) {
+      long c2 = cmax + cmax / 4 + 16;
+      int32_t **iv[] = {&s->c_pair, &s->c_i, &s->c_j};
+      for (int q = 0; q < 3; q++) {
+        int32_t *v = realloc(*iv[q], (size_t)(c2 * DL_NBLOCK) * sizeof *v);
+        if (!v) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
+        *iv[q] = v;
+      }
+      double **dv[] = {&s->c_z, &s->c_fx, &s->c_fy, &s->c_ti, &s->c_tj};
+      for (size_t q = 0; q < sizeof dv / sizeof dv[0]; q++) {
+        double *v = realloc(*dv[q], (size_t)(c2 * DL_NBLOCK) * sizeof *v);
+        if (!v) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
+        *dv[q] = v;
+      }
+      s->c_cap = c2;
+    }
+  }
   if (dl__grow((void **)&s->cross, &s->cross_cap, nc > 0 ? nc : 1, sizeof *s->cross))
     return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
   long cc = s->cross_cap;
@@ -76,18 +103,6 @@ enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err) {
     double *b2 = realloc(s->pireff0, (size_t)c2 * sizeof *b2);
     if (b2) s->pireff0 = b2;
     if (!cs || !a || !b2) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
-    int32_t **iv[] = {&s->c_pair, &s->c_i, &s->c_j};
-    for (int q = 0; q < 3; q++) {
-      int32_t *v = realloc(*iv[q], (size_t)c2 * sizeof *v);
-      if (!v) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
-      *iv[q] = v;
-    }
-    double **dv[] = {&s->c_z, &s->c_fx, &s->c_fy, &s->c_ti, &s->c_tj, &s->c_d};
-    for (size_t q = 0; q < sizeof dv / sizeof dv[0]; q++) {
-      double *v = realloc(*dv[q], (size_t)c2 * sizeof *v);
-      if (!v) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
-      *dv[q] = v;
-    }
     s->pderiv_cap = c2;
   }
   for (long q = 0; q < s->npair; q++) {

@@ -14,6 +14,7 @@
 #include <omp.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "dilation.h"
 #include "force.h"
@@ -142,7 +143,7 @@ void dl_sim_free(struct dl_sim *s) {
                s->zeta, s->pstart, s->cross, s->cfx, s->cfy, s->ctq, s->cell_start,
                s->gcell, s->order, s->newslot, s->dtmp, s->bk_start, s->bk_b, s->bk_z, s->pending_r0,
                s->acc_sxx, s->acc_syy, s->acc_sxy, s->cslot, s->preff0, s->pireff0, s->c_pair, s->c_i, s->c_j, s->c_z,
-               s->c_fx, s->c_fy, s->c_ti, s->c_tj, s->c_d, s->wl};
+               s->c_fx, s->c_fy, s->c_ti, s->c_tj, s->wl};
   for (size_t a = 0; a < sizeof p / sizeof p[0]; a++) free(p[a]);
   if (s->rng) gsl_rng_free(s->rng);
   dl_scene_free(&s->scene);
@@ -459,53 +460,151 @@ static enum dl_status dl__overlap_error(struct dl_sim *s, double maxd, struct dl
                       (long long)s->step, maxd / s->scene.diameter);
 }
 
-static enum dl_status dl__step(struct dl_sim *s, struct dl_error *err) {
-  const long n = s->n;
-  const double dt = s->dt, hdt = s->hdt;
-  int nt = s->nthreads;
-  if (nt > 1 && s->min_per_thread > 0 && n < (long)nt * s->min_per_thread)
-    nt = n / s->min_per_thread > 1 ? (int)(n / s->min_per_thread) : 1;
-  double *restrict x = s->x, *restrict y = s->y, *restrict vx = s->vx, *restrict vy = s->vy;
-  double *restrict w = s->w;
-  const double *restrict fx = s->fx, *restrict fy = s->fy, *restrict tq = s->tq;
-  const double *restrict im = s->inv_m, *restrict iI = s->inv_I;
-  const double *restrict xr = s->xref, *restrict yr = s->yref;
-  double maxd2 = 0.0;
+/* Kick–drift of the grains of block b. With `pending`, the second half kick of the
+ * previous step is done here first (fused: the same additions in the same order as two
+ * separate passes, so the same bits, one sweep over the arrays instead of two).
+ * Written so that the compiler vectorises it: the largest displacement² is reduced as
+ * the bits of a non-negative double (monotone as an integer; a NaN sets `bad`). */
+static inline __attribute__((always_inline)) void dl__kick_drift_g(
+    long k0, long k1, const double dt, const double hdt, const double L, const double fs,
+    double *restrict x, double *restrict y, double *restrict vx, double *restrict vy,
+    double *restrict w, double *restrict r, const double *restrict fx, const double *restrict fy,
+    const double *restrict tq, const double *restrict im, const double *restrict iI,
+    const double *restrict r0, const double *restrict xr, const double *restrict yr,
+    double *restrict d2out, int *restrict badout, const int pending, const int dil) {
+  int64_t m = 0;
   int bad = 0;
-  const double L = s->scene.width;
-  /* the radii of the new step are set in the same pass as the drift */
-  const int dil = (s->scene.effects & DL_EFFECT_DILATION) != 0;
-  s->step++;
-  if (dil) dl__update_factor(s);
-  const double fs = s->s;
-  double *restrict r = s->r;
-  const double *restrict r0 = s->r0;
-#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static) reduction(max : maxd2) reduction(| : bad)
-  for (long k = 0; k < n; k++) {
-    double a = vx[k] + hdt * fx[k] * im[k];
-    double b = vy[k] + hdt * fy[k] * im[k];
+  for (long k = k0; k < k1; k++) {
+    const double kx = hdt * fx[k] * im[k], ky = hdt * fy[k] * im[k], kw = hdt * tq[k] * iI[k];
+    double a = vx[k] + kx, c = vy[k] + ky, o = w[k] + kw;
+    if (pending) {
+      a = a + kx;
+      c = c + ky;
+      o = o + kw;
+    }
     vx[k] = a;
-    vy[k] = b;
-    w[k] += hdt * tq[k] * iI[k];
-    double xn = x[k] + dt * a, yn = y[k] + dt * b;
+    vy[k] = c;
+    w[k] = o;
+    const double xn = x[k] + dt * a, yn = y[k] + dt * c;
     x[k] = xn;
     y[k] = yn;
     if (dil) r[k] = r0[k] * fs;
-    double ex = xn - xr[k], ey = yn - yr[k];
-    double d2 = ex * ex + ey * ey;
-    if (d2 > maxd2) maxd2 = d2;
-    bad |= !(xn > -1.0 && xn < L + 1.0 && yn > -1.0 && d2 < 1e18 && fabs(w[k]) < 1e300);
+    const double ex = xn - xr[k], ey = yn - yr[k];
+    const double d2 = ex * ex + ey * ey;
+    int64_t bits;
+    memcpy(&bits, &d2, sizeof bits);
+    m = bits > m ? bits : m;
+    bad |= !(xn > -1.0) | !(xn < L + 1.0) | !(yn > -1.0) | !(d2 < 1e18) | !(fabs(o) < 1e300);
+  }
+  memcpy(d2out, &m, sizeof m);
+  *badout = bad;
+}
+
+static inline __attribute__((always_inline)) void dl__kick_drift(struct dl_sim *s, int b,
+                                                                 const int pending,
+                                                                 const int dil) {
+  dl__kick_drift_g(s->bstart[b], s->bstart[b + 1], s->dt, s->hdt, s->scene.width, s->s, s->x,
+                   s->y, s->vx, s->vy, s->w, s->r, s->fx, s->fy, s->tq, s->inv_m, s->inv_I, s->r0,
+                   s->xref, s->yref, &s->bdisp2[b], &s->bbad[b], pending, dil);
+}
+
+static void dl__kick_drift_b(struct dl_sim *s, int b, int pending, int dil) {
+  if (pending) {
+    if (dil) dl__kick_drift(s, b, 1, 1);
+    else dl__kick_drift(s, b, 1, 0);
+  } else {
+    if (dil) dl__kick_drift(s, b, 0, 1);
+    else dl__kick_drift(s, b, 0, 0);
+  }
+}
+
+/* Second half kick of block b. */
+static inline __attribute__((always_inline)) void dl__kick_g(
+    long k0, long k1, const double hdt, double *restrict vx, double *restrict vy,
+    double *restrict w, const double *restrict fx, const double *restrict fy,
+    const double *restrict tq, const double *restrict im, const double *restrict iI) {
+  for (long k = k0; k < k1; k++) {
+    vx[k] += hdt * fx[k] * im[k];
+    vy[k] += hdt * fy[k] * im[k];
+    w[k] += hdt * tq[k] * iI[k];
+  }
+}
+static void dl__kick(struct dl_sim *s, int b) {
+  dl__kick_g(s->bstart[b], s->bstart[b + 1], s->hdt, s->vx, s->vy, s->w, s->fx, s->fy, s->tq,
+             s->inv_m, s->inv_I);
+}
+
+static inline double dl__clock(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* Apply a second half kick left pending by a fused step (before anything reads v). */
+static void dl__flush_kick(struct dl_sim *s) {
+  if (!s->kick_pending) return;
+  double t0 = s->prof_on ? dl__clock() : 0.0;
+  for (int b = 0; b < DL_NBLOCK; b++) dl__kick(s, b);
+  s->kick_pending = 0;
+  if (s->prof_on) s->prof.seconds[DL_PHASE_KICK] += dl__clock() - t0;
+}
+
+/* One step. With `fuse`, the second half kick is left pending for the next step's
+ * first sweep (the caller guarantees nothing reads the velocities in between). */
+static enum dl_status dl__step(struct dl_sim *s, int fuse, struct dl_error *err) {
+  const long n = s->n;
+  int nt = s->nthreads;
+  if (nt > 1 && s->min_per_thread > 0 && n < (long)nt * s->min_per_thread)
+    nt = n / s->min_per_thread > 1 ? (int)(n / s->min_per_thread) : 1;
+  const int prof = s->prof_on;
+  double t0 = prof ? dl__clock() : 0.0, t1;
+  /* the radii of the new step are set in the same pass as the drift */
+  const int dil = (s->scene.effects & DL_EFFECT_DILATION) != 0;
+  const int pending = s->kick_pending;
+  s->step++;
+  if (dil) dl__update_factor(s);
+#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
+  for (int b = 0; b < DL_NBLOCK; b++) dl__kick_drift_b(s, b, pending, dil);
+  s->kick_pending = 0;
+  double maxd2 = 0.0;
+  int bad = 0;
+  for (int b = 0; b < DL_NBLOCK; b++) {
+    if (s->bdisp2[b] > maxd2) maxd2 = s->bdisp2[b];
+    bad |= s->bbad[b];
+  }
+  if (prof) {
+    t1 = dl__clock();
+    s->prof.seconds[DL_PHASE_KICK_DRIFT] += t1 - t0;
+    t0 = t1;
   }
   if (bad) return dl__unstable(s, err);
   if (dl__neighbor_stale(s, maxd2)) {
     enum dl_status st = dl__neighbor_build(s, err);
     if (st != DL_OK) return st;
+    s->prof.builds++;
+  }
+  if (prof) {
+    t1 = dl__clock();
+    s->prof.seconds[DL_PHASE_NEIGHBOR] += t1 - t0;
   }
   dl__force_fn gk = s->grain_force, pk = s->pair_force;
+  if (prof) {
 #pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
-  for (int b = 0; b < DL_NBLOCK; b++) {
-    gk(s, b, b + 1);
-    pk(s, b, b + 1);
+    for (int b = 0; b < DL_NBLOCK; b++) {
+      double a = dl__clock();
+      gk(s, b, b + 1);
+      double c = dl__clock();
+      pk(s, b, b + 1);
+      s->prof_block[b][0] += c - a;
+      s->prof_block[b][1] += dl__clock() - c;
+    }
+    t0 = dl__clock();
+  } else {
+#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
+    for (int b = 0; b < DL_NBLOCK; b++) {
+      gk(s, b, b + 1);
+      pk(s, b, b + 1);
+    }
   }
   dl__force_cross(s);
   double maxd = 0.0, maxw = 0.0;
@@ -517,14 +616,21 @@ static enum dl_status dl__step(struct dl_sim *s, struct dl_error *err) {
   }
   s->ncontact = nc;
   s->max_overlap = maxd > maxw ? maxd : maxw;
+  if (prof) {
+    t1 = dl__clock();
+    s->prof.seconds[DL_PHASE_REDUCE] += t1 - t0;
+    t0 = t1;
+    s->prof.steps++;
+  }
   if (maxd > DL_OVERLAP_LIMIT * s->scene.diameter) return dl__overlap_error(s, maxd, err);
   if (maxw > DL_OVERLAP_LIMIT * s->scene.diameter) return dl__wall_overlap_error(s, maxw, err);
-#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
-  for (long k = 0; k < n; k++) {
-    vx[k] += hdt * fx[k] * im[k];
-    vy[k] += hdt * fy[k] * im[k];
-    w[k] += hdt * tq[k] * iI[k];
+  if (fuse) {
+    s->kick_pending = 1;
+    return DL_OK;
   }
+#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
+  for (int b = 0; b < DL_NBLOCK; b++) dl__kick(s, b);
+  if (prof) s->prof.seconds[DL_PHASE_KICK] += dl__clock() - t0;
   return DL_OK;
 }
 
@@ -543,15 +649,44 @@ static int dl__done(const struct dl_sim *s) {
          s->step - s->cycle_step0 >= (int64_t)s->scene.cycles * s->scene.steps_per_cycle;
 }
 
+/* The protocol reads velocities only while depositing: elsewhere consecutive steps of
+ * one advance call fuse their half kicks. Every return leaves a complete state. */
 enum dl_status dl_sim_advance(struct dl_sim *s, int64_t nsteps, struct dl_error *err) {
+  enum dl_status st = DL_OK;
   for (int64_t it = 0; it < nsteps; it++) {
-    enum dl_status st = dl__protocol(s, err);
-    if (st != DL_OK) return st;
-    if (dl__done(s)) return DL_OK;
-    st = dl__step(s, err);
-    if (st != DL_OK) return st;
+    if (s->stage == DL_STAGE_DEPOSIT) dl__flush_kick(s);
+    st = dl__protocol(s, err);
+    if (st != DL_OK || dl__done(s)) break;
+    st = dl__step(s, it + 1 < nsteps, err);
+    if (st != DL_OK) break;
   }
+  dl__flush_kick(s);
+  if (st != DL_OK) return st;
   return dl__protocol(s, err);
+}
+
+const char *dl_phase_name(int phase) {
+  static const char *nm[DL_NPHASE] = {"kick+drift", "neighbour", "grains+walls", "pairs", "reduce", "kick"};
+  return phase >= 0 && phase < DL_NPHASE ? nm[phase] : "?";
+}
+
+void dl_sim_profile(struct dl_sim *s, int on) {
+  if (on) {
+    memset(&s->prof, 0, sizeof s->prof);
+    memset(s->prof_block, 0, sizeof s->prof_block);
+  }
+  s->prof_on = on != 0;
+}
+
+void dl_sim_profile_get(const struct dl_sim *s, struct dl_sim_profile *p) {
+  *p = s->prof;
+  for (int b = 0; b < DL_NBLOCK; b++) {
+    p->seconds[DL_PHASE_GRAINS] += s->prof_block[b][0];
+    p->seconds[DL_PHASE_PAIRS] += s->prof_block[b][1];
+  }
+  p->pairs = s->npair;
+  p->contacts = s->ncontact;
+  p->wall_candidates = s->wstart[DL_NBLOCK];
 }
 
 /* ---------------------------------------------------------------- accessors ----- */

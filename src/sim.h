@@ -24,6 +24,9 @@ enum dl_stage {
 /* Number of fixed force blocks: the memory range is cut into DL_NBLOCK blocks whatever
  * the thread count, which fixes the summation order (DESIGN notes: docs/DESIGN-notes.md). */
 #define DL_NBLOCK 16
+/* The pair pass of a block runs in chunks of this many grains, so that its contact
+ * scratch stays in the L1 cache (speed only: the summation order does not depend on it). */
+#define DL_CHUNK 64
 
 struct dl_sim;
 typedef void (*dl__force_fn)(struct dl_sim *s, int b0, int b1);
@@ -69,15 +72,20 @@ struct dl_sim {
   long pderiv_cap;
   /* wall list: grains whose reference position is within skin of a wall, by block */
   int32_t *wl; long wl_cap; long wstart[DL_NBLOCK + 1];
-  /* contact scratch of the force pass, [npair], each block uses its own segment */
+  /* contact scratch of the force pass: block b uses [b·c_cap, (b+1)·c_cap), one chunk of
+   * DL_CHUNK grains at a time (c_cap: most candidates of any chunk)          DERIVED */
+  long c_cap;
   int32_t *c_pair, *c_i, *c_j;
-  double *c_z, *c_fx, *c_fy, *c_ti, *c_tj, *c_d;
+  double *c_z, *c_fx, *c_fy, *c_ti, *c_tj;
   double *cfx, *cfy, *ctq; /* force / torque on j of each cross pair (scratch)       */
   long bstart[DL_NBLOCK + 1]; /* block b = memory slots bstart[b]..bstart[b+1]-1 DERIVED */
   long cross_first[DL_NBLOCK + 1]; /* first cross slot of block b                DERIVED */
   long bcontact[DL_NBLOCK];   /* contacts counted by block b in the last pass (scratch) */
   double bmaxd[DL_NBLOCK];    /* largest grain–grain overlap of block b (scratch)       */
   double bwall[DL_NBLOCK];    /* largest grain–wall overlap of block b (scratch)        */
+  double bdisp2[DL_NBLOCK];   /* largest squared displacement since the build (scratch) */
+  int bbad[DL_NBLOCK];        /* a non-finite or escaped grain in block b (scratch)     */
+  int kick_pending;           /* second half kick not applied yet: only inside dl_sim_advance */
 
   /* ---- cell grid and sort scratch (DERIVED; rebuilt from positions) ---- */
   double cell;     /* cell size = 2 r0_max (1 + ΔT) + skin                         */
@@ -119,6 +127,10 @@ struct dl_sim {
 
   int nthreads;
   long min_per_thread; /* use fewer threads while n < nthreads · this (0: never) */
+  /* profiling (dl_sim_profile; not state) */
+  int prof_on;
+  struct dl_sim_profile prof;
+  double prof_block[DL_NBLOCK][2]; /* seconds of the grain and pair kernels per block */
   /* diagnostics of the last force pass (not state) */
   long ncontact;
   double max_overlap;

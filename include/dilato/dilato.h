@@ -92,6 +92,32 @@ long dl_sim_stress_nslices(const struct dl_sim *s);
 void dl_sim_stress_accumulate(struct dl_sim *s);
 long dl_sim_stress_take(struct dl_sim *s, double *sxx, double *syy, double *sxy);
 
+/* Where the time of a step goes (for benchmarks; off by default, costs about 1 % when
+ * on). Seconds are summed over threads: with more than one thread the force phases
+ * count CPU time of all threads, the others wall time of the calling thread. */
+enum dl_phase {
+  DL_PHASE_KICK_DRIFT = 0, /* first half kick, drift, radii of the new step (and the
+                              second half kick of the step before when fused)        */
+  DL_PHASE_NEIGHBOR,       /* staleness check, sort and pair-list rebuild             */
+  DL_PHASE_GRAINS,         /* body forces and wall contacts                           */
+  DL_PHASE_PAIRS,          /* grain–grain contacts (detection, forces, accumulation)  */
+  DL_PHASE_REDUCE,         /* cross-block forces, overlap and contact reductions      */
+  DL_PHASE_KICK,           /* second half kick (when not fused with the next step)    */
+  DL_NPHASE
+};
+struct dl_sim_profile {
+  double seconds[DL_NPHASE];
+  int64_t steps;   /* steps profiled                                                  */
+  int64_t builds;  /* neighbour-list rebuilds among them                               */
+  long pairs;      /* candidate pairs in the list now                                  */
+  long contacts;   /* grain–grain contacts of the last step                            */
+  long wall_candidates; /* grains on the wall list now                                 */
+};
+const char *dl_phase_name(int phase);
+/* Start (on = 1, counters reset) or stop (on = 0) profiling. */
+void dl_sim_profile(struct dl_sim *s, int on);
+void dl_sim_profile_get(const struct dl_sim *s, struct dl_sim_profile *p);
+
 /* A state hash (FNV-1a over every STATE array in id order); equal hashes ⇔ equal bits
  * in practice. Used by fixtures and tests. */
 uint64_t dl_sim_state_hash(const struct dl_sim *s);
