@@ -95,28 +95,34 @@ static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim
   return dmax;
 }
 
-/* Pass B of dl__pairs: the force of every contact of the compacted list, gathering the
- * grain data through the contact's indices. Straight-line arithmetic on restrict
- * pointers, so the compiler vectorises it (AVX2/AVX-512 gathers); IEEE sqrt, division
- * and selects are exact per lane, so the bits do not depend on it. */
-static inline __attribute__((always_inline)) int64_t dl__contact_forces_g(
-    long nc, const int32_t *restrict cl, const int32_t *restrict ci, const int32_t *restrict cj,
+/* Pass 1 of dl__pairs: the force of every candidate pair p0..p1-1 of the Verlet list,
+ * zero for a pair out of contact (its spring is cleared). Straight-line arithmetic with
+ * selects on restrict pointers, so the compiler vectorises it (the grain data is
+ * gathered through the pair's ends); IEEE sqrt, division and selects are exact per lane,
+ * so the bits do not depend on the vector width. Out-of-contact lanes give +0.0, and
+ * adding +0.0 to a force sum changes no bit (a sum that starts at +0.0 or a nonzero value
+ * is never -0.0 in round-to-nearest), so the sums equal those over the contacts alone. */
+static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
+    long p0, long p1, const int32_t *restrict pi, const int32_t *restrict pj,
     const double *restrict x, const double *restrict y, const double *restrict r,
     const double *restrict vx, const double *restrict vy, const double *restrict w,
     const double *restrict r0, const double *restrict preff, const double *restrict pireff,
-    double *restrict cz, double *restrict oti, double *restrict otj, double *restrict ofx,
-    double *restrict ofy, const double sf, const double isf,
+    double *restrict zeta, double *restrict oti, double *restrict otj, double *restrict ofx,
+    double *restrict ofy, long *restrict ncontact, const double sf, const double isf,
     const double sdot, const double kn2R, const double etaR2, const double mu, const double kt,
     const double dt, const int fl) {
   int64_t m = 0; /* largest overlap, as the bits of a positive double (monotone) */
-  for (long u = 0; u < nc; u++) {
-    const long p = cl[u], i = ci[u], j = cj[u];
+  long nc = 0;
+  for (long p = p0; p < p1; p++) {
+    const long u = p - p0, i = pi[p], j = pj[p];
     const double ri = r[i], rj = r[j];
-    const double dx = x[j] - x[i], dy = y[j] - y[i];
-    const double dist = sqrt(dx * dx + dy * dy);
+    const double dx = x[j] - x[i], dy = y[j] - y[i], rs = ri + rj;
+    const double d2 = dx * dx + dy * dy;
+    const int in = d2 < rs * rs;
+    const double dist = sqrt(d2);
     const double inv = 1.0 / dist;
     const double nx = dx * inv, ny = dy * inv;
-    const double delta = (ri + rj) - dist;
+    const double delta = rs - dist;
     const double reff = preff[p] * sf;
     double fn = kn2R * reff * delta;
     double dvx = 0.0, dvy = 0.0;
@@ -133,31 +139,32 @@ static inline __attribute__((always_inline)) int64_t dl__contact_forces_g(
     double fjx = fn * nx, fjy = fn * ny;
     if (fl & F_FRIC) {
       const double vt = -dvx * ny + dvy * nx - (w[i] * ri + w[j] * rj);
-      double z = cz[u]; /* a local: a pointer into cz would cost the vectorisation */
+      double z = zeta[p]; /* a local: a pointer into zeta would cost the vectorisation */
       const double ft = dl_law_tangential(kt, mu, fn, &z, vt, dt);
-      cz[u] = z;
+      zeta[p] = in ? z : 0.0;
       fjx -= ft * ny;
       fjy += ft * nx;
-      oti[u] = -ri * ft;
-      otj[u] = -rj * ft;
+      oti[u] = in ? -ri * ft : 0.0;
+      otj[u] = in ? -rj * ft : 0.0;
     }
-    ofx[u] = fjx;
-    ofy[u] = fjy;
+    ofx[u] = in ? fjx : 0.0;
+    ofy[u] = in ? fjy : 0.0;
     int64_t bits;
     memcpy(&bits, &delta, sizeof bits);
+    bits = in ? bits : 0;
     m = bits > m ? bits : m;
+    nc += in;
   }
+  *ncontact = nc;
   return m;
 }
 
-/* One block: grains bstart[b]..bstart[b+1]-1 and their pairs, in three passes over
- * the block's segment of the pair list:
- *   A. find the candidate pairs in contact and compact them (with their springs) into a
- *      contact list, clearing the spring of the others — branch-free;
- *   B. compute every contact's force and torques — straight-line code over the contact
- *      list, which the compiler vectorises (gathers of the grain data by index);
- *   C. add the forces to the grains in list order — the fixed summation order.
- * IEEE arithmetic is exact per lane, so B gives the same bits vectorised or not. */
+/* One block: grains bstart[b]..bstart[b+1]-1. dl__grains starts each grain's sum with
+ * its body forces and wall contacts; dl__pairs then walks the block's pairs (i in the
+ * block, i < j) in chunks of DL_CHUNK grains, in two passes per chunk:
+ *   1. every candidate pair's force and torques (vectorised, dl__pair_forces_g);
+ *   2. their accumulation onto the grains in list order — the fixed summation order.
+ * A pair whose j lies in a later block leaves its force on j in a cross slot. */
 static inline __attribute__((always_inline)) void dl__grains(struct dl_sim *restrict s, int b,
                                                              const int fl) {
   const long k0 = s->bstart[b], k1 = s->bstart[b + 1];
@@ -180,74 +187,44 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
   const double *restrict preff = s->preff0, *restrict pireff = s->pireff0;
   double *restrict fx = s->fx, *restrict fy = s->fy, *restrict tq = s->tq;
   double *restrict zeta = s->zeta;
-  const int32_t *restrict pj = s->pj;
+  const int32_t *restrict pi = s->pi, *restrict pj = s->pj;
+  const int32_t *restrict pstart = s->pstart, *restrict cslot = s->cslot;
+  double *restrict cfx = s->cfx, *restrict cfy = s->cfy, *restrict ctq = s->ctq;
   const double kn2R = s->kn2R, etaR2 = s->etaR2, kt = s->kt, mu = s->mu, dt = s->dt;
   const double sdot = s->sdot, sf = s->s, isf = s->inv_s;
   const long q0 = (long)b * s->c_cap;
-  /* this block's contact scratch: one chunk of grains at a time */
-  int32_t *restrict cl = s->c_pair + q0, *restrict ci = s->c_i + q0, *restrict cj = s->c_j + q0;
-  double *restrict cz = s->c_z + q0, *restrict ofx = s->c_fx + q0, *restrict ofy = s->c_fy + q0;
+  /* this block's scratch: the forces of one chunk's pairs */
+  double *restrict ofx = s->c_fx + q0, *restrict ofy = s->c_fy + q0;
   double *restrict oti = s->c_ti + q0, *restrict otj = s->c_tj + q0;
-
-  /* cross slots of this block start at zero: pairs out of contact leave them so */
-  for (long c = s->cross_first[b]; c < s->cross_first[b + 1]; c++) {
-    s->cfx[c] = 0.0;
-    s->cfy[c] = 0.0;
-    s->ctq[c] = 0.0;
-  }
 
   int64_t maxbits = 0;
   long ncontact = 0;
   for (long g0 = k0; g0 < k1; g0 += DL_CHUNK) {
     const long g1 = g0 + DL_CHUNK < k1 ? g0 + DL_CHUNK : k1;
-    /* A: the contacts of the chunk, compacted (indices and springs) */
-    long nc = 0;
-    for (long i = g0; i < g1; i++) {
-      const double xi = x[i], yi = y[i], ri = r[i];
-      for (long p = s->pstart[i], pe = s->pstart[i + 1]; p < pe; p++) {
-        const long j = pj[p];
-        const double dx = x[j] - xi, dy = y[j] - yi, rs = ri + r[j];
-        const int in = dx * dx + dy * dy < rs * rs;
-        cl[nc] = (int32_t)p;
-        ci[nc] = (int32_t)i;
-        cj[nc] = (int32_t)j;
-        if (fl & F_FRIC) {
-          const double z = in ? zeta[p] : 0.0;
-          cz[nc] = z;
-          zeta[p] = z;
-        }
-        nc += in;
-      }
-    }
-
-    const int64_t mb = dl__contact_forces_g(nc, cl, ci, cj, x, y, r, vx, vy, w, r0, preff, pireff,
-                                            cz, oti, otj, ofx, ofy, sf, isf, sdot, kn2R, etaR2, mu,
-                                            kt, dt, fl);
+    const long p0 = pstart[g0], p1 = pstart[g1];
+    long nc;
+    const int64_t mb = dl__pair_forces_g(p0, p1, pi, pj, x, y, r, vx, vy, w, r0, preff, pireff,
+                                         zeta, oti, otj, ofx, ofy, &nc, sf, isf, sdot, kn2R,
+                                         etaR2, mu, kt, dt, fl);
     if (mb > maxbits) maxbits = mb;
-
-    /* C: accumulate in list order; springs back to the pair list. Grain i's own contacts
-     * are consecutive: its sum is carried in registers (the same additions in the same
-     * order as adding to fx[i] each time, without the store-to-load chain). */
-    for (long u = 0; u < nc; u++) {
-      const long i = ci[u], j = cj[u];
+    ncontact += nc;
+    /* accumulate in list order (force on j: +f, on i: -f) */
+    for (long p = p0; p < p1; p++) {
+      const long u = p - p0, i = pi[p], j = pj[p];
       fx[i] -= ofx[u];
       fy[i] -= ofy[u];
-      if (fl & F_FRIC) {
-        tq[i] += oti[u];
-        zeta[cl[u]] = cz[u];
-      }
+      if (fl & F_FRIC) tq[i] += oti[u];
       if (j < k1) {
         fx[j] += ofx[u];
         fy[j] += ofy[u];
         if (fl & F_FRIC) tq[j] += otj[u];
       } else {
-        const long c = s->cslot[cl[u]];
-        s->cfx[c] = ofx[u];
-        s->cfy[c] = ofy[u];
-        s->ctq[c] = (fl & F_FRIC) ? otj[u] : 0.0;
+        const long c = cslot[p];
+        cfx[c] = ofx[u];
+        cfy[c] = ofy[u];
+        ctq[c] = (fl & F_FRIC) ? otj[u] : 0.0;
       }
     }
-    ncontact += nc;
   }
   double maxd;
   memcpy(&maxd, &maxbits, sizeof maxd);

@@ -60,8 +60,8 @@ enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err) {
     for (long q = s->pstart[s->bstart[b]]; q < s->pstart[end]; q++)
       if (s->pj[q] >= end) nc++;
   }
-  /* contact scratch of the force pass: one chunk of DL_CHUNK grains per block at a time,
-   * sized for the chunk with the most candidate pairs (so that it stays in L1) */
+  /* pair-force scratch of the force pass: one chunk of DL_CHUNK grains per block at a
+   * time, sized for the chunk with the most candidate pairs (so that it stays in L1) */
   {
     long cmax = 1;
     for (int b = 0; b < DL_NBLOCK; b++)
@@ -72,13 +72,7 @@ enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err) {
       }
     if (cmax > s->c_cap) {
       long c2 = cmax + cmax / 4 + 16;
-      int32_t **iv[] = {&s->c_pair, &s->c_i, &s->c_j};
-      for (int q = 0; q < 3; q++) {
-        int32_t *v = realloc(*iv[q], (size_t)(c2 * DL_NBLOCK) * sizeof *v);
-        if (!v) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
-        *iv[q] = v;
-      }
-      double **dv[] = {&s->c_z, &s->c_fx, &s->c_fy, &s->c_ti, &s->c_tj};
+      double **dv[] = {&s->c_fx, &s->c_fy, &s->c_ti, &s->c_tj};
       for (size_t q = 0; q < sizeof dv / sizeof dv[0]; q++) {
         double *v = realloc(*dv[q], (size_t)(c2 * DL_NBLOCK) * sizeof *v);
         if (!v) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");

@@ -142,7 +142,7 @@ void dl_sim_free(struct dl_sim *s) {
                s->r, s->inv_m, s->inv_I, s->zw, s->xref, s->yref, s->slot, s->pi, s->pj,
                s->zeta, s->pstart, s->cross, s->cfx, s->cfy, s->ctq, s->cell_start,
                s->gcell, s->order, s->newslot, s->dtmp, s->bk_start, s->bk_b, s->bk_z, s->pending_r0,
-               s->acc_sxx, s->acc_syy, s->acc_sxy, s->cslot, s->preff0, s->pireff0, s->c_pair, s->c_i, s->c_j, s->c_z,
+               s->acc_sxx, s->acc_syy, s->acc_sxy, s->cslot, s->preff0, s->pireff0,
                s->c_fx, s->c_fy, s->c_ti, s->c_tj, s->wl};
   for (size_t a = 0; a < sizeof p / sizeof p[0]; a++) free(p[a]);
   if (s->rng) gsl_rng_free(s->rng);

@@ -72,11 +72,11 @@ struct dl_sim {
   long pderiv_cap;
   /* wall list: grains whose reference position is within skin of a wall, by block */
   int32_t *wl; long wl_cap; long wstart[DL_NBLOCK + 1];
-  /* contact scratch of the force pass: block b uses [b·c_cap, (b+1)·c_cap), one chunk of
-   * DL_CHUNK grains at a time (c_cap: most candidates of any chunk)          DERIVED */
+  /* pair-force scratch of the force pass (force on j, torques on i and j of each
+   * candidate pair): block b uses [b·c_cap, (b+1)·c_cap), one chunk of DL_CHUNK grains
+   * at a time (c_cap: most candidates of any chunk)                          DERIVED */
   long c_cap;
-  int32_t *c_pair, *c_i, *c_j;
-  double *c_z, *c_fx, *c_fy, *c_ti, *c_tj;
+  double *c_fx, *c_fy, *c_ti, *c_tj;
   double *cfx, *cfy, *ctq; /* force / torque on j of each cross pair (scratch)       */
   long bstart[DL_NBLOCK + 1]; /* block b = memory slots bstart[b]..bstart[b+1]-1 DERIVED */
   long cross_first[DL_NBLOCK + 1]; /* first cross slot of block b                DERIVED */
