@@ -23,7 +23,8 @@ enum {
   F_GRAV = 1, F_DAMP = 2, F_FRIC = 4, F_WFRIC = 8, F_DRAG = 16, F_DIL = 32, F_CLAMP = 64
 };
 
-/* Body forces of grain k (gravity, drag): the starting value of its force sum. */
+/* Body forces of grain k (gravity, drag): the starting value of its force sum, in the
+ * packed sums f4 of the force pass (dl__pairs writes them back to fx, fy, tq). */
 static inline __attribute__((always_inline)) void dl__body_grain(struct dl_sim *restrict s,
                                                                  long k, const int fl) {
   const double m = s->m[k];
@@ -33,9 +34,7 @@ static inline __attribute__((always_inline)) void dl__body_grain(struct dl_sim *
     fy -= s->drag * m * s->vy[k];
     tq -= s->spin_drag * (0.5 * m * s->r0[k] * s->r0[k]) * s->w[k];
   }
-  s->fx[k] = fx;
-  s->fy[k] = fy;
-  s->tq[k] = tq;
+  s->f4[k] = (dl_v4){fx, fy, tq, 0.0};
 }
 
 /* Wall contacts of grain k, added to its body forces (only grains of the wall list,
@@ -45,7 +44,7 @@ static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim
   double dmax = 0.0;
   const double x = s->x[k], y = s->y[k], r = s->r[k];
   const double rdot = (fl & F_DIL) ? s->r0[k] * s->sdot : 0.0;
-  double fx = s->fx[k], fy = s->fy[k], tq = s->tq[k];
+  double fx = s->f4[k][0], fy = s->f4[k][1], tq = s->f4[k][2];
   double *zw = (fl & F_WFRIC) ? s->zw + 3 * k : NULL;
   /* floor y = 0: normal +y, tangent +x, contact point (0, -r) */
   double d = r - y;
@@ -89,9 +88,7 @@ static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim
   } else if (fl & F_WFRIC) {
     zw[2] = 0.0;
   }
-  s->fx[k] = fx;
-  s->fy[k] = fy;
-  s->tq[k] = tq;
+  s->f4[k] = (dl_v4){fx, fy, tq, 0.0};
   return dmax;
 }
 
@@ -197,6 +194,11 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
   double *restrict ofx = s->c_fx + q0, *restrict ofy = s->c_fy + q0;
   double *restrict oti = s->c_ti + q0, *restrict otj = s->c_tj + q0;
 
+  /* the block's force sums, packed (fx, fy, tq, 0) per grain: one vector add per pair end
+   * instead of three scalar read-modify-writes (lane-wise IEEE adds: the same bits;
+   * a - b and a + (-b) are the same operation) */
+  dl_v4 *restrict f4 = s->f4; /* started by dl__grains (body forces and walls) */
+
   int64_t maxbits = 0;
   long ncontact = 0;
   for (long g0 = k0; g0 < k1; g0 += DL_CHUNK) {
@@ -208,23 +210,25 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
                                          etaR2, mu, kt, dt, fl);
     if (mb > maxbits) maxbits = mb;
     ncontact += nc;
-    /* accumulate in list order (force on j: +f, on i: -f) */
+    /* accumulate in list order (force on j: +f, on i: -f), on the packed sums */
     for (long p = p0; p < p1; p++) {
       const long u = p - p0, i = pi[p], j = pj[p];
-      fx[i] -= ofx[u];
-      fy[i] -= ofy[u];
-      if (fl & F_FRIC) tq[i] += oti[u];
+      const double ti = (fl & F_FRIC) ? oti[u] : 0.0, tj = (fl & F_FRIC) ? otj[u] : 0.0;
+      f4[i] += (dl_v4){-ofx[u], -ofy[u], ti, 0.0};
       if (j < k1) {
-        fx[j] += ofx[u];
-        fy[j] += ofy[u];
-        if (fl & F_FRIC) tq[j] += otj[u];
+        f4[j] += (dl_v4){ofx[u], ofy[u], tj, 0.0};
       } else {
         const long c = cslot[p];
         cfx[c] = ofx[u];
         cfy[c] = ofy[u];
-        ctq[c] = (fl & F_FRIC) ? otj[u] : 0.0;
+        ctq[c] = tj;
       }
     }
+  }
+  for (long k = k0; k < k1; k++) {
+    fx[k] = f4[k][0];
+    fy[k] = f4[k][1];
+    tq[k] = f4[k][2];
   }
   double maxd;
   memcpy(&maxd, &maxbits, sizeof maxd);

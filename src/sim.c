@@ -82,6 +82,10 @@ enum dl_status dl__sim_reserve(struct dl_sim *s, long cap, long pair_cap) {
       memset(q + s->cap, 0, (size_t)(cap - s->cap) * sizeof(double));
       *d[a] = q;
     }
+    dl_v4 *f4 = aligned_alloc(32, (size_t)cap * sizeof *f4);
+    if (!f4) return DL_ERR_NOMEM;
+    free(s->f4);
+    s->f4 = f4;
     int64_t *q = realloc(s->id, (size_t)cap * sizeof *q);
     if (!q) return DL_ERR_NOMEM;
     s->id = q;
@@ -143,7 +147,7 @@ void dl_sim_free(struct dl_sim *s) {
                s->zeta, s->pstart, s->cross, s->cfx, s->cfy, s->ctq, s->cell_start,
                s->gcell, s->order, s->newslot, s->dtmp, s->bk_start, s->bk_b, s->bk_z, s->pending_r0,
                s->acc_sxx, s->acc_syy, s->acc_sxy, s->cslot, s->preff0, s->pireff0,
-               s->c_fx, s->c_fy, s->c_ti, s->c_tj, s->wl};
+               s->c_fx, s->c_fy, s->c_ti, s->c_tj, s->wl, s->f4};
   for (size_t a = 0; a < sizeof p / sizeof p[0]; a++) free(p[a]);
   if (s->rng) gsl_rng_free(s->rng);
   dl_scene_free(&s->scene);
@@ -680,9 +684,11 @@ void dl_sim_profile(struct dl_sim *s, int on) {
 
 void dl_sim_profile_get(const struct dl_sim *s, struct dl_sim_profile *p) {
   *p = s->prof;
+  p->nblocks = DL_NBLOCK;
   for (int b = 0; b < DL_NBLOCK; b++) {
     p->seconds[DL_PHASE_GRAINS] += s->prof_block[b][0];
     p->seconds[DL_PHASE_PAIRS] += s->prof_block[b][1];
+    p->block_seconds[b] = s->prof_block[b][0] + s->prof_block[b][1];
   }
   p->pairs = s->npair;
   p->contacts = s->ncontact;

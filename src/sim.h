@@ -29,6 +29,8 @@ enum dl_stage {
 #define DL_CHUNK 64
 
 struct dl_sim;
+/* A packed 4-vector (GCC/clang vector extension; lowered to scalars where there is no SIMD). */
+typedef double dl_v4 __attribute__((vector_size(32)));
 typedef void (*dl__force_fn)(struct dl_sim *s, int b0, int b1);
 
 struct dl_sim {
@@ -46,6 +48,7 @@ struct dl_sim {
   double *w;      /* angular velocity                                         STATE */
   double *fx, *fy;/* last force (Verlet needs it)                             STATE */
   double *tq;     /* last torque                                              STATE */
+  dl_v4 *f4;      /* (fx, fy, tq, 0) sums while the force pass runs (32-byte aligned) scratch */
   double *r0;     /* rest radius                                              STATE */
   double *m;      /* mass ρ π r0² (constant under dilation)                   STATE */
   double *r;      /* current radius r0 · s(step)                             DERIVED */

@@ -105,6 +105,7 @@ enum dl_phase {
   DL_PHASE_KICK,           /* second half kick (when not fused with the next step)    */
   DL_NPHASE
 };
+#define DL_PROFILE_MAXBLOCK 64
 struct dl_sim_profile {
   double seconds[DL_NPHASE];
   int64_t steps;   /* steps profiled                                                  */
@@ -112,6 +113,10 @@ struct dl_sim_profile {
   long pairs;      /* candidate pairs in the list now                                  */
   long contacts;   /* grain–grain contacts of the last step                            */
   long wall_candidates; /* grains on the wall list now                                 */
+  /* force phases (grains + pairs) of each of the fixed blocks: a thread runs a
+   * contiguous run of blocks, so these show the load balance between threads */
+  int nblocks;
+  double block_seconds[DL_PROFILE_MAXBLOCK];
 };
 const char *dl_phase_name(int phase);
 /* Start (on = 1, counters reset) or stop (on = 0) profiling. */
