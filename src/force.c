@@ -289,9 +289,16 @@ void dl__force_select(unsigned fl, dl__force_fn *grains, dl__force_fn *pairs) {
 /* Add the cross-block forces, in pair order (the summation order is part of the
  * numerical definition; see the file comment). */
 void dl__force_cross(struct dl_sim *s) {
-  const int32_t *pj = s->pj;
-  for (long c = 0; c < s->ncross; c++) {
-    long j = pj[s->cross[c]];
+  for (int b = 0; b < DL_NBLOCK; b++) dl__force_cross_block(s, b);
+}
+
+/* The cross-block forces on the grains of block b, in pair order: the cross slots are
+ * grouped by the block of j (stably), so blocks can be done in parallel and every grain
+ * still receives them in the serial order. */
+void dl__force_cross_block(struct dl_sim *s, int b) {
+  const int32_t *pj = s->pj, *cross = s->cross, *xd = s->xdst;
+  for (long q = s->xdst_start[b]; q < s->xdst_start[b + 1]; q++) {
+    const long c = xd[q], j = pj[cross[c]];
     s->fx[j] += s->cfx[c];
     s->fy[j] += s->cfy[c];
     s->tq[j] += s->ctq[c];

@@ -11,6 +11,8 @@ unsigned dl__force_flags(const struct dl_sim *s, int depositing);
 void dl__force_select(unsigned flags, dl__force_fn *grains, dl__force_fn *pairs);
 /* Add the cross-block pair forces in pair order (after every block ran). */
 void dl__force_cross(struct dl_sim *s);
+/* The same for the grains of block b only (blocks are independent). */
+void dl__force_cross_block(struct dl_sim *s, int b);
 
 /* Rebuild the neighbour structure: sort grains by cell, rebuild the Verlet pair list
  * carrying the tangential springs over, reset the reference positions. */

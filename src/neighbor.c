@@ -135,6 +135,28 @@ enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err) {
   }
   s->cross_first[DL_NBLOCK] = nc;
   s->ncross = nc;
+  /* cross slots by the block of j (stable counting sort) */
+  {
+    int32_t *xd = realloc(s->xdst, (size_t)s->cross_cap * sizeof *xd);
+    if (!xd) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
+    s->xdst = xd;
+    long cnt[DL_NBLOCK + 1] = {0};
+    int db = 0;
+    for (long c = 0; c < nc; c++) {
+      long j = s->pj[s->cross[c]];
+      db = 0;
+      while (db + 1 < DL_NBLOCK && j >= s->bstart[db + 1]) db++;
+      cnt[db + 1]++;
+    }
+    for (int b = 0; b < DL_NBLOCK; b++) cnt[b + 1] += cnt[b];
+    for (int b = 0; b <= DL_NBLOCK; b++) s->xdst_start[b] = cnt[b];
+    for (long c = 0; c < nc; c++) {
+      long j = s->pj[s->cross[c]];
+      db = 0;
+      while (db + 1 < DL_NBLOCK && j >= s->bstart[db + 1]) db++;
+      xd[cnt[db]++] = (int32_t)c;
+    }
+  }
   return DL_OK;
 }
 

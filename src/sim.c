@@ -147,7 +147,7 @@ void dl_sim_free(struct dl_sim *s) {
                s->zeta, s->pstart, s->cross, s->cfx, s->cfy, s->ctq, s->cell_start,
                s->gcell, s->order, s->newslot, s->dtmp, s->bk_start, s->bk_b, s->bk_z, s->pending_r0,
                s->acc_sxx, s->acc_syy, s->acc_sxy, s->cslot, s->preff0, s->pireff0,
-               s->c_fx, s->c_fy, s->c_ti, s->c_tj, s->wl, s->f4};
+               s->c_fx, s->c_fy, s->c_ti, s->c_tj, s->wl, s->f4, s->xdst};
   for (size_t a = 0; a < sizeof p / sizeof p[0]; a++) free(p[a]);
   if (s->rng) gsl_rng_free(s->rng);
   dl_scene_free(&s->scene);
@@ -567,50 +567,68 @@ static enum dl_status dl__step(struct dl_sim *s, int fuse, struct dl_error *err)
   const int pending = s->kick_pending;
   s->step++;
   if (dil) dl__update_factor(s);
-#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
-  for (int b = 0; b < DL_NBLOCK; b++) dl__kick_drift_b(s, b, pending, dil);
-  s->kick_pending = 0;
-  double maxd2 = 0.0;
-  int bad = 0;
-  for (int b = 0; b < DL_NBLOCK; b++) {
-    if (s->bdisp2[b] > maxd2) maxd2 = s->bdisp2[b];
-    bad |= s->bbad[b];
-  }
-  if (prof) {
-    t1 = dl__clock();
-    s->prof.seconds[DL_PHASE_KICK_DRIFT] += t1 - t0;
-    t0 = t1;
-  }
-  if (bad) return dl__unstable(s, err);
-  if (dl__neighbor_stale(s, maxd2)) {
-    enum dl_status st = dl__neighbor_build(s, err);
-    if (st != DL_OK) return st;
-    s->prof.builds++;
-  }
-  if (prof) {
-    t1 = dl__clock();
-    s->prof.seconds[DL_PHASE_NEIGHBOR] += t1 - t0;
-  }
+  /* One parallel region per step: kick-drift of every block; then (one thread) the
+   * displacement check and, when stale, the neighbour rebuild; then every block's force
+   * pass; then the cross-block forces by destination block. Blocks are fixed and
+   * independent within each loop, so the bits do not depend on the thread count. */
   dl__force_fn gk = s->grain_force, pk = s->pair_force;
-  if (prof) {
-#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
-    for (int b = 0; b < DL_NBLOCK; b++) {
-      double a = dl__clock();
-      gk(s, b, b + 1);
-      double c = dl__clock();
-      pk(s, b, b + 1);
-      s->prof_block[b][0] += c - a;
-      s->prof_block[b][1] += dl__clock() - c;
+  enum dl_status st = DL_OK;
+  int bad = 0;
+#pragma omp parallel num_threads(nt) if (nt > 1)
+  {
+#pragma omp for schedule(static)
+    for (int b = 0; b < DL_NBLOCK; b++) dl__kick_drift_b(s, b, pending, dil);
+#pragma omp masked
+    {
+      double maxd2 = 0.0;
+      for (int b = 0; b < DL_NBLOCK; b++) {
+        if (s->bdisp2[b] > maxd2) maxd2 = s->bdisp2[b];
+        bad |= s->bbad[b];
+      }
+      if (prof) {
+        t1 = dl__clock();
+        s->prof.seconds[DL_PHASE_KICK_DRIFT] += t1 - t0;
+        t0 = t1;
+      }
+      if (bad) {
+        st = DL_ERR_UNSTABLE;
+      } else if (dl__neighbor_stale(s, maxd2)) {
+        st = dl__neighbor_build(s, err);
+        s->prof.builds++;
+      }
+      if (prof) {
+        t1 = dl__clock();
+        s->prof.seconds[DL_PHASE_NEIGHBOR] += t1 - t0;
+      }
     }
-    t0 = dl__clock();
-  } else {
-#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
-    for (int b = 0; b < DL_NBLOCK; b++) {
-      gk(s, b, b + 1);
-      pk(s, b, b + 1);
+#pragma omp barrier
+    if (st == DL_OK) {
+      if (prof) {
+#pragma omp for schedule(static)
+        for (int b = 0; b < DL_NBLOCK; b++) {
+          double a = dl__clock();
+          gk(s, b, b + 1);
+          double c = dl__clock();
+          pk(s, b, b + 1);
+          s->prof_block[b][0] += c - a;
+          s->prof_block[b][1] += dl__clock() - c;
+        }
+#pragma omp masked
+        t0 = dl__clock();
+      } else {
+#pragma omp for schedule(static)
+        for (int b = 0; b < DL_NBLOCK; b++) {
+          gk(s, b, b + 1);
+          pk(s, b, b + 1);
+        }
+      }
+#pragma omp for schedule(static)
+      for (int b = 0; b < DL_NBLOCK; b++) dl__force_cross_block(s, b);
     }
   }
-  dl__force_cross(s);
+  s->kick_pending = 0;
+  if (bad) return dl__unstable(s, err);
+  if (st != DL_OK) return st;
   double maxd = 0.0, maxw = 0.0;
   long nc = 0;
   for (int b = 0; b < DL_NBLOCK; b++) {

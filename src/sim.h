@@ -71,6 +71,8 @@ struct dl_sim {
   long ncross, cross_cap;
   int32_t *cross;  /* pair indices                                                  */
   int32_t *cslot;  /* [npair] cross slot of a pair whose j is in a later block, else -1 */
+  int32_t *xdst;   /* [ncross] cross slots grouped by the block of j, in slot order       */
+  long xdst_start[DL_NBLOCK + 1];
   double *preff0, *pireff0; /* [npair] r0_i r0_j/(r0_i+r0_j) and its inverse  DERIVED */
   long pderiv_cap;
   /* wall list: grains whose reference position is within skin of a wall, by block */
