@@ -164,9 +164,10 @@ static void profile_once(const struct dl_scene *sc, int threads, long steps) {
   dl_sim_profile_get(s, &p);
   const double ps = (double)p.steps * (double)dl_sim_ngrains(s);
   printf("# profile, %d thread(s), %lld steps, %lld rebuilds; per grain: %.3f candidate pairs, "
-         "%.3f contacts, %.3f on the wall list\n",
+         "%.3f contacts, %.3f on the wall list; %ld cross-block pairs\n",
          threads, (long long)p.steps, (long long)p.builds, (double)p.pairs / dl_sim_ngrains(s),
-         (double)p.contacts / dl_sim_ngrains(s), (double)p.wall_candidates / dl_sim_ngrains(s));
+         (double)p.contacts / dl_sim_ngrains(s), (double)p.wall_candidates / dl_sim_ngrains(s),
+         p.cross_pairs);
   printf("%-14s %12s %8s\n", "phase", "ns/p-step", "share");
   double tot = 0;
   for (int q = 0; q < DL_NPHASE; q++) tot += p.seconds[q];

@@ -296,11 +296,13 @@ void dl__force_cross(struct dl_sim *s) {
  * grouped by the block of j (stably), so blocks can be done in parallel and every grain
  * still receives them in the serial order. */
 void dl__force_cross_block(struct dl_sim *s, int b) {
-  const int32_t *pj = s->pj, *cross = s->cross, *xd = s->xdst;
+  const int32_t *restrict xd = s->xdst, *restrict xj = s->xdst_j;
+  const double *restrict cfx = s->cfx, *restrict cfy = s->cfy, *restrict ctq = s->ctq;
+  double *restrict fx = s->fx, *restrict fy = s->fy, *restrict tq = s->tq;
   for (long q = s->xdst_start[b]; q < s->xdst_start[b + 1]; q++) {
-    const long c = xd[q], j = pj[cross[c]];
-    s->fx[j] += s->cfx[c];
-    s->fy[j] += s->cfy[c];
-    s->tq[j] += s->ctq[c];
+    const long c = xd[q], j = xj[q];
+    fx[j] += cfx[c];
+    fy[j] += cfy[c];
+    tq[j] += ctq[c];
   }
 }

@@ -138,8 +138,10 @@ enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err) {
   /* cross slots by the block of j (stable counting sort) */
   {
     int32_t *xd = realloc(s->xdst, (size_t)s->cross_cap * sizeof *xd);
-    if (!xd) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
-    s->xdst = xd;
+    if (xd) s->xdst = xd;
+    int32_t *xj = realloc(s->xdst_j, (size_t)s->cross_cap * sizeof *xj);
+    if (xj) s->xdst_j = xj;
+    if (!xd || !xj) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
     long cnt[DL_NBLOCK + 1] = {0};
     int db = 0;
     for (long c = 0; c < nc; c++) {
@@ -154,6 +156,7 @@ enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err) {
       long j = s->pj[s->cross[c]];
       db = 0;
       while (db + 1 < DL_NBLOCK && j >= s->bstart[db + 1]) db++;
+      xj[cnt[db]] = (int32_t)j;
       xd[cnt[db]++] = (int32_t)c;
     }
   }

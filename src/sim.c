@@ -147,7 +147,7 @@ void dl_sim_free(struct dl_sim *s) {
                s->zeta, s->pstart, s->cross, s->cfx, s->cfy, s->ctq, s->cell_start,
                s->gcell, s->order, s->newslot, s->dtmp, s->bk_start, s->bk_b, s->bk_z, s->pending_r0,
                s->acc_sxx, s->acc_syy, s->acc_sxy, s->cslot, s->preff0, s->pireff0,
-               s->c_fx, s->c_fy, s->c_ti, s->c_tj, s->wl, s->f4, s->xdst};
+               s->c_fx, s->c_fy, s->c_ti, s->c_tj, s->wl, s->f4, s->xdst, s->xdst_j};
   for (size_t a = 0; a < sizeof p / sizeof p[0]; a++) free(p[a]);
   if (s->rng) gsl_rng_free(s->rng);
   dl_scene_free(&s->scene);
@@ -553,6 +553,71 @@ static void dl__flush_kick(struct dl_sim *s) {
   if (s->prof_on) s->prof.seconds[DL_PHASE_KICK] += dl__clock() - t0;
 }
 
+/* The parallel part of a step (dl__step): called inside a parallel region, or alone on
+ * one thread (the worksharing constructs are then orphaned and run serially, without
+ * the cost of a team of one). */
+struct dl__step_ctx {
+  int pending, dil, prof, bad;
+  enum dl_status st;
+  double t0;
+  struct dl_error *err;
+};
+
+static void dl__step_par(struct dl_sim *s, struct dl__step_ctx *x) {
+  const int pending = x->pending, dil = x->dil, prof = x->prof;
+  dl__force_fn gk = s->grain_force, pk = s->pair_force;
+  double t1;
+#pragma omp for schedule(static)
+  for (int b = 0; b < DL_NBLOCK; b++) dl__kick_drift_b(s, b, pending, dil);
+#pragma omp masked
+  {
+    double maxd2 = 0.0;
+    for (int b = 0; b < DL_NBLOCK; b++) {
+      if (s->bdisp2[b] > maxd2) maxd2 = s->bdisp2[b];
+      x->bad |= s->bbad[b];
+    }
+    if (prof) {
+      t1 = dl__clock();
+      s->prof.seconds[DL_PHASE_KICK_DRIFT] += t1 - x->t0;
+      x->t0 = t1;
+    }
+    if (x->bad) {
+      x->st = DL_ERR_UNSTABLE;
+    } else if (dl__neighbor_stale(s, maxd2)) {
+      x->st = dl__neighbor_build(s, x->err);
+      s->prof.builds++;
+    }
+    if (prof) {
+      t1 = dl__clock();
+      s->prof.seconds[DL_PHASE_NEIGHBOR] += t1 - x->t0;
+    }
+  }
+#pragma omp barrier
+  if (x->st == DL_OK) {
+    if (prof) {
+#pragma omp for schedule(static)
+      for (int b = 0; b < DL_NBLOCK; b++) {
+        double a = dl__clock();
+        gk(s, b, b + 1);
+        double c = dl__clock();
+        pk(s, b, b + 1);
+        s->prof_block[b][0] += c - a;
+        s->prof_block[b][1] += dl__clock() - c;
+      }
+#pragma omp masked
+      x->t0 = dl__clock();
+    } else {
+#pragma omp for schedule(static)
+      for (int b = 0; b < DL_NBLOCK; b++) {
+        gk(s, b, b + 1);
+        pk(s, b, b + 1);
+      }
+    }
+#pragma omp for schedule(static)
+    for (int b = 0; b < DL_NBLOCK; b++) dl__force_cross_block(s, b);
+  }
+}
+
 /* One step. With `fuse`, the second half kick is left pending for the next step's
  * first sweep (the caller guarantees nothing reads the velocities in between). */
 static enum dl_status dl__step(struct dl_sim *s, int fuse, struct dl_error *err) {
@@ -571,61 +636,16 @@ static enum dl_status dl__step(struct dl_sim *s, int fuse, struct dl_error *err)
    * displacement check and, when stale, the neighbour rebuild; then every block's force
    * pass; then the cross-block forces by destination block. Blocks are fixed and
    * independent within each loop, so the bits do not depend on the thread count. */
-  dl__force_fn gk = s->grain_force, pk = s->pair_force;
-  enum dl_status st = DL_OK;
-  int bad = 0;
-#pragma omp parallel num_threads(nt) if (nt > 1)
-  {
-#pragma omp for schedule(static)
-    for (int b = 0; b < DL_NBLOCK; b++) dl__kick_drift_b(s, b, pending, dil);
-#pragma omp masked
-    {
-      double maxd2 = 0.0;
-      for (int b = 0; b < DL_NBLOCK; b++) {
-        if (s->bdisp2[b] > maxd2) maxd2 = s->bdisp2[b];
-        bad |= s->bbad[b];
-      }
-      if (prof) {
-        t1 = dl__clock();
-        s->prof.seconds[DL_PHASE_KICK_DRIFT] += t1 - t0;
-        t0 = t1;
-      }
-      if (bad) {
-        st = DL_ERR_UNSTABLE;
-      } else if (dl__neighbor_stale(s, maxd2)) {
-        st = dl__neighbor_build(s, err);
-        s->prof.builds++;
-      }
-      if (prof) {
-        t1 = dl__clock();
-        s->prof.seconds[DL_PHASE_NEIGHBOR] += t1 - t0;
-      }
-    }
-#pragma omp barrier
-    if (st == DL_OK) {
-      if (prof) {
-#pragma omp for schedule(static)
-        for (int b = 0; b < DL_NBLOCK; b++) {
-          double a = dl__clock();
-          gk(s, b, b + 1);
-          double c = dl__clock();
-          pk(s, b, b + 1);
-          s->prof_block[b][0] += c - a;
-          s->prof_block[b][1] += dl__clock() - c;
-        }
-#pragma omp masked
-        t0 = dl__clock();
-      } else {
-#pragma omp for schedule(static)
-        for (int b = 0; b < DL_NBLOCK; b++) {
-          gk(s, b, b + 1);
-          pk(s, b, b + 1);
-        }
-      }
-#pragma omp for schedule(static)
-      for (int b = 0; b < DL_NBLOCK; b++) dl__force_cross_block(s, b);
-    }
+  struct dl__step_ctx cx = {pending, dil, prof, 0, DL_OK, t0, err};
+  if (nt > 1) {
+#pragma omp parallel num_threads(nt)
+    dl__step_par(s, &cx);
+  } else {
+    dl__step_par(s, &cx);
   }
+  t0 = cx.t0;
+  const int bad = cx.bad;
+  const enum dl_status st = cx.st;
   s->kick_pending = 0;
   if (bad) return dl__unstable(s, err);
   if (st != DL_OK) return st;
@@ -711,6 +731,7 @@ void dl_sim_profile_get(const struct dl_sim *s, struct dl_sim_profile *p) {
   p->pairs = s->npair;
   p->contacts = s->ncontact;
   p->wall_candidates = s->wstart[DL_NBLOCK];
+  p->cross_pairs = s->ncross;
 }
 
 /* ---------------------------------------------------------------- accessors ----- */

@@ -72,6 +72,7 @@ struct dl_sim {
   int32_t *cross;  /* pair indices                                                  */
   int32_t *cslot;  /* [npair] cross slot of a pair whose j is in a later block, else -1 */
   int32_t *xdst;   /* [ncross] cross slots grouped by the block of j, in slot order       */
+  int32_t *xdst_j; /* [ncross] the j of each of them                                      */
   long xdst_start[DL_NBLOCK + 1];
   double *preff0, *pireff0; /* [npair] r0_i r0_j/(r0_i+r0_j) and its inverse  DERIVED */
   long pderiv_cap;

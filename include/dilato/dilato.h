@@ -113,6 +113,7 @@ struct dl_sim_profile {
   long pairs;      /* candidate pairs in the list now                                  */
   long contacts;   /* grain–grain contacts of the last step                            */
   long wall_candidates; /* grains on the wall list now                                 */
+  long cross_pairs;     /* candidate pairs whose ends lie in different force blocks    */
   /* force phases (grains + pairs) of each of the fixed blocks: a thread runs a
    * contiguous run of blocks, so these show the load balance between threads */
   int nblocks;
