@@ -23,18 +23,27 @@ enum {
   F_GRAV = 1, F_DAMP = 2, F_FRIC = 4, F_WFRIC = 8, F_DRAG = 16, F_DIL = 32, F_CLAMP = 64
 };
 
-/* Body forces of grain k (gravity, drag): the starting value of its force sum, in the
- * packed sums f4 of the force pass (dl__pairs writes them back to fx, fy, tq). */
-static inline __attribute__((always_inline)) void dl__body_grain(struct dl_sim *restrict s,
-                                                                 long k, const int fl) {
-  const double m = s->m[k];
-  double fx = 0.0, fy = (fl & F_GRAV) ? -m * s->g : 0.0, tq = 0.0;
-  if (fl & F_DRAG) {
-    fx -= s->drag * m * s->vx[k];
-    fy -= s->drag * m * s->vy[k];
-    tq -= s->spin_drag * (0.5 * m * s->r0[k] * s->r0[k]) * s->w[k];
+/* Body forces (gravity, drag) of grains k0..k1-1: the starting values of their force
+ * sums, in the packed sums f4 of the force pass (dl__pairs writes them back to fx, fy,
+ * tq). Explicit restrict pointers and scalar stores, so that the compiler vectorises it. */
+static inline __attribute__((always_inline)) void dl__body_g(
+    long k0, long k1, const double *restrict m_, const double *restrict vx,
+    const double *restrict vy, const double *restrict w, const double *restrict r0,
+    double *restrict f4d, const double g, const double drag, const double spin_drag,
+    const int fl) {
+  for (long k = k0; k < k1; k++) {
+    const double m = m_[k];
+    double fx = 0.0, fy = (fl & F_GRAV) ? -m * g : 0.0, tq = 0.0;
+    if (fl & F_DRAG) {
+      fx -= drag * m * vx[k];
+      fy -= drag * m * vy[k];
+      tq -= spin_drag * (0.5 * m * r0[k] * r0[k]) * w[k];
+    }
+    f4d[4 * k] = fx;
+    f4d[4 * k + 1] = fy;
+    f4d[4 * k + 2] = tq;
+    f4d[4 * k + 3] = 0.0;
   }
-  s->f4[k] = (dl_v4){fx, fy, tq, 0.0};
 }
 
 /* Wall contacts of grain k, added to its body forces (only grains of the wall list,
@@ -165,13 +174,27 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
 static inline __attribute__((always_inline)) void dl__grains(struct dl_sim *restrict s, int b,
                                                              const int fl) {
   const long k0 = s->bstart[b], k1 = s->bstart[b + 1];
-  for (long k = k0; k < k1; k++) dl__body_grain(s, k, fl);
+  dl__body_g(k0, k1, s->m, s->vx, s->vy, s->w, s->r0, (double *)s->f4, s->g, s->drag,
+             s->spin_drag, fl);
   double dw = 0.0;
   for (long q = s->wstart[b]; q < s->wstart[b + 1]; q++) {
     double d = dl__wall_grain(s, s->wl[q], fl);
     if (d > dw) dw = d;
   }
   s->bwall[b] = dw;
+}
+
+/* The packed sums back into fx, fy, tq (vectorised: scalar loads on restrict pointers). */
+static inline __attribute__((always_inline)) void dl__unpack_g(long k0, long k1,
+                                                               const double *restrict f4d,
+                                                               double *restrict fx,
+                                                               double *restrict fy,
+                                                               double *restrict tq) {
+  for (long k = k0; k < k1; k++) {
+    fx[k] = f4d[4 * k];
+    fy[k] = f4d[4 * k + 1];
+    tq[k] = f4d[4 * k + 2];
+  }
 }
 
 static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restrict s, int b,
@@ -225,11 +248,7 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
       }
     }
   }
-  for (long k = k0; k < k1; k++) {
-    fx[k] = f4[k][0];
-    fy[k] = f4[k][1];
-    tq[k] = f4[k][2];
-  }
+  dl__unpack_g(k0, k1, (const double *)f4, fx, fy, tq);
   double maxd;
   memcpy(&maxd, &maxbits, sizeof maxd);
   s->bcontact[b] = ncontact;
