@@ -10,3 +10,6 @@ set_tests_properties(test_walls.initial_force PROPERTIES TIMEOUT 60 LABELS physi
 dl_add_c_test(test_dilation SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_dilation.c LABELS physics TIMEOUT 60)
 dl_add_c_test(test_determinism SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_determinism.c LABELS physics TIMEOUT 120)
 dl_add_c_test(test_deposition SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_deposition.c LABELS "physics;slow" TIMEOUT 300)
+# The compiled library holds no fused multiply-add (bits independent of the build).
+add_test(NAME no_fma COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/no_fma.sh $<TARGET_FILE:dilato>)
+set_tests_properties(no_fma PROPERTIES LABELS physics TIMEOUT 60)
