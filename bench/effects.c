@@ -129,6 +129,8 @@ int main(int argc, char **argv) {
          "taken round robin\n",
          steps, threads, reps);
   double psps[NV][64], cpus[NV][64], pcpu[NV][64], z[NV] = {0}, ovl[NV] = {0};
+  /* per-phase profile: pair-kernel ns per candidate pair, rebuilds, other phases */
+  double npair[NV][64], ngrain[NV][64], nreb[NV][64], nkd[NV][64], rebuilds[NV], cand[NV];
   for (int r = 0; r < reps; r++)
     for (int v = 0; v < NV; v++) {
       sc.effects = full & ~var[v].off;
@@ -143,6 +145,7 @@ int main(int argc, char **argv) {
         fprintf(stderr, "effects: %s: %s\n", var[v].name, err.msg);
         return 1;
       }
+      dl_sim_profile(s, 1);
       double t0 = bench_now(), c0 = bench_cpu_now();
       if (dl_sim_advance(s, steps, &err) != DL_OK) {
         fprintf(stderr, "effects: %s: %s\n", var[v].name, err.msg);
@@ -153,6 +156,16 @@ int main(int argc, char **argv) {
       psps[v][r] = ps / t;
       cpus[v][r] = 100.0 * c / t / threads;
       pcpu[v][r] = ps / c * threads; /* per CPU-second of one thread */
+      struct dl_sim_profile pf;
+      dl_sim_profile_get(s, &pf);
+      npair[v][r] = 1e9 * pf.seconds[DL_PHASE_PAIRS] / ((double)pf.steps * (double)(pf.pairs > 0 ? pf.pairs : 1));
+      ngrain[v][r] = 1e9 * pf.seconds[DL_PHASE_GRAINS] / ps;
+      nreb[v][r] = 1e9 * pf.seconds[DL_PHASE_NEIGHBOR] / ps;
+      nkd[v][r] = 1e9 * pf.seconds[DL_PHASE_KICK_DRIFT] / ps;
+      if (r == 0) {
+        rebuilds[v] = (double)pf.builds;
+        cand[v] = (double)pf.pairs / (double)dl_sim_ngrains(s);
+      }
       struct dl_sim_stats st;
       dl_sim_stats(s, &st);
       z[v] = st.coordination;
@@ -173,6 +186,19 @@ int main(int argc, char **argv) {
     printf("%-18s %-12.4g %-8.3f %-8.2f %-14.4g %-10.3f %-8.0f %-8.3f %.3e\n", var[v].name, med[v],
            med[v] / med[0], 1e9 / med[v], medc[v], medc[v] / medc[0], cm, z[v], ovl[v]);
   }
+  printf("\n# where it goes (dl_sim_profile, medians): the pair kernel per candidate pair is the\n"
+         "# arithmetic an effect adds, free of the changed dynamics (contacts, rebuilds)\n");
+  printf("%-18s %-14s %-10s %-12s %-12s %-12s %-10s %s\n", "effects", "pairs ns/cand", "ratio",
+         "grains ns/p", "kick ns/p", "rebuild ns/p", "rebuilds", "candidates/grain (end)");
+  const double np0 = bench_median(npair[0], reps);
+  for (int v = 0; v < NV; v++) {
+    const double np = bench_median(npair[v], reps);
+    printf("%-18s %-14.3f %-10.3f %-12.3f %-12.3f %-12.3f %-10.0f %.3f\n", var[v].name, np, np0 / np,
+           bench_median(ngrain[v], reps), bench_median(nkd[v], reps), bench_median(nreb[v], reps),
+           rebuilds[v], cand[v]);
+  }
+  printf("# ratio = pair-kernel cost per candidate of the full set / of the variant (> 1: the "
+         "absent effect's arithmetic is not done); rebuilds in the first repetition's timed segment\n");
   printf("# ratio = median p-steps/s (wall clock) of the variant / that of the full set (> 1: the "
          "absent effect saved time); p-steps/CPU-s and ratio(CPU) = the same per CPU second of the "
          "process (less sensitive to other work on a shared machine); cpu%% = CPU time / wall time "

@@ -119,6 +119,9 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
     const double dt, const int fl) {
   int64_t m = 0; /* largest overlap, as the bits of a positive double (monotone) */
   long nc = 0;
+  /* no iteration touches another's data: without this, gcc 12 (the restrict qualifiers
+   * lost on inlining) failed to vectorise the damping-without-friction variants */
+#pragma GCC ivdep
   for (long p = p0; p < p1; p++) {
     const long u = p - p0, i = pi[p], j = pj[p];
     const double ri = r[i], rj = r[j];
@@ -153,8 +156,21 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
       oti[u] = in ? -ri * ft : 0.0;
       otj[u] = in ? -rj * ft : 0.0;
     }
-    ofx[u] = in ? fjx : 0.0;
-    ofy[u] = in ? fjy : 0.0;
+    if (fl & F_FRIC) {
+      ofx[u] = in ? fjx : 0.0;
+      ofy[u] = in ? fjy : 0.0;
+    } else {
+      /* the same select as bits: gcc 12 otherwise pushes the condition into the
+       * velocity gathers (masked gathers it cannot emulate) and leaves this scalar */
+      const int64_t mk = -(int64_t)in;
+      int64_t bx, by;
+      memcpy(&bx, &fjx, sizeof bx);
+      memcpy(&by, &fjy, sizeof by);
+      bx &= mk;
+      by &= mk;
+      memcpy(&ofx[u], &bx, sizeof bx);
+      memcpy(&ofy[u], &by, sizeof by);
+    }
     int64_t bits;
     memcpy(&bits, &delta, sizeof bits);
     bits = in ? bits : 0;
