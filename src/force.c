@@ -119,9 +119,6 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
     const double dt, const int fl) {
   int64_t m = 0; /* largest overlap, as the bits of a positive double (monotone) */
   long nc = 0;
-  /* no iteration touches another's data: without this, gcc 12 (the restrict qualifiers
-   * lost on inlining) failed to vectorise the damping-without-friction variants */
-#pragma GCC ivdep
   for (long p = p0; p < p1; p++) {
     const long u = p - p0, i = pi[p], j = pj[p];
     const double ri = r[i], rj = r[j];
