@@ -38,11 +38,13 @@ if(DILATO_SANITIZE)
   target_link_options(dilato_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-  OUTPUT_VARIABLE DILATO_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT DILATO_GIT_HASH)
-  set(DILATO_GIT_HASH "unknown")
-endif()
+# The commit the library is built from, regenerated at every build (cmake/githash.cmake).
+set(DILATO_GEN_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(dilato_githash
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${DILATO_GEN_DIR}/dilato_githash.h
+          -P ${CMAKE_SOURCE_DIR}/cmake/githash.cmake
+  BYPRODUCTS ${DILATO_GEN_DIR}/dilato_githash.h
+  COMMENT "commit hash for dl_git_hash()")
 
 # The snapshot-series reader/writer: all that the analysis tools link against.
 add_library(dilato_series STATIC src/status.c src/series.c)
@@ -57,7 +59,8 @@ list(REMOVE_ITEM DILATO_LIB_SOURCES ${CMAKE_SOURCE_DIR}/src/status.c ${CMAKE_SOU
 add_library(dilato STATIC ${DILATO_LIB_SOURCES})
 target_include_directories(dilato PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src
   ${CMAKE_SOURCE_DIR}/restart)
-target_compile_definitions(dilato PRIVATE DILATO_GIT_HASH="${DILATO_GIT_HASH}")
+add_dependencies(dilato dilato_githash)
+target_include_directories(dilato PRIVATE ${DILATO_GEN_DIR})
 target_link_libraries(dilato PUBLIC dilato_series dilato_flags GSL::gsl ZLIB::ZLIB
   PkgConfig::LIBCONFIG OpenMP::OpenMP_C m)
 

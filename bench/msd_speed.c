@@ -11,9 +11,7 @@
 
 #include "dilato/analysis.h"
 
-#ifndef DILATO_GIT_HASH
-#define DILATO_GIT_HASH "unknown"
-#endif
+#include "dilato_githash.h" /* generated at build time: DILATO_GIT_HASH */
 
 static double now(void) {
   struct timespec t;

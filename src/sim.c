@@ -20,9 +20,7 @@
 #include "force.h"
 #include "sim.h"
 
-#ifndef DILATO_GIT_HASH
-#define DILATO_GIT_HASH "unknown"
-#endif
+#include "dilato_githash.h" /* generated at build time: DILATO_GIT_HASH */
 
 const char *dl_version(void) { return DILATO_VERSION; }
 const char *dl_git_hash(void) { return DILATO_GIT_HASH; }

@@ -14,6 +14,7 @@ if(TARGET dilato_analysis)
 
   # Not a test: MSD speed (bench/msd_speed [N FRAMES REPEATS]); prints a table.
   add_executable(bench_msd_speed ${CMAKE_SOURCE_DIR}/bench/msd_speed.c)
-  target_compile_definitions(bench_msd_speed PRIVATE DILATO_GIT_HASH="${DILATO_GIT_HASH}")
+  add_dependencies(bench_msd_speed dilato_githash)
+  target_include_directories(bench_msd_speed PRIVATE ${DILATO_GEN_DIR})
   target_link_libraries(bench_msd_speed PRIVATE dilato_analysis)
 endif()
