@@ -12,8 +12,8 @@ each program's measured median implies.
     bench/run_peer.py --summarize FILE      # summary of a stopped run's rows
 
 * The dilato packing is the paper scene (examples/paper/paper.cfg) deposited once by
-  bench/make_packing and cached as bench/cache/paper.csv (git-ignored; about 5 min on a
-  loaded 2-core machine). LAMMPS deposits its own packing (bench/lammps/cache/); both
+  bench/make_packing and cached as bench/cache/paper.csv (git-ignored; about 1.5 min on a
+  quiet 2-core machine). LAMMPS deposits its own packing (bench/lammps/cache/); both
   contact numbers z are printed so the reader sees that the packings are comparable.
 * Segment lengths: a short calibration run of each program/thread count picks the step
   count so that every timed segment lasts about TARGET seconds (at least 10 s). A segment
@@ -95,7 +95,7 @@ def ensure_packing(build, cache):
     key = hashlib.sha256(open(cfg, "rb").read()).hexdigest()[:16]
     if os.path.exists(csv) and os.path.exists(keyf) and open(keyf).read().strip() == key:
         return csv, cfg
-    log("depositing the paper packing (7500 grains, one thread; about 5 min) ...")
+    log("depositing the paper packing (7500 grains, one thread; about 1.5 min) ...")
     part = csv + ".part"
     p = subprocess.run([os.path.join(build, "bench", "make_packing"), cfg, part, "1"],
                        stderr=subprocess.PIPE, text=True)
@@ -159,6 +159,13 @@ def summary(say, D, L, zd, zl, identical, cpu_l1, short):
             f"{PAPER_PSTEPS / ml[t] / 3600:>15.1f} h")
     say(f"ratio per core (1 thread vs 1 rank): {md[1] / ml[1]:.2f}")
     say(f"ratio at 2 threads (2 threads vs 2 ranks): {md[2] / ml[2]:.2f}")
+    # paired: within one repetition the two programs ran back to back, so their ratio is
+    # less sensitive to the slow and fast phases of a shared host than the ratio of medians
+    for t, what in ((1, "per core"), (2, "at 2 threads")):
+        pr = [d / l for d, l in zip(D[t], L[t])]
+        if pr:
+            say(f"paired ratio {what} (median over repetitions of dilato/LAMMPS in the same repetition): "
+                f"{statistics.median(pr):.2f} (range {min(pr):.2f}-{max(pr):.2f})")
     ident = ("yes in every row (a run whose states differ stops run_peer: throughput exits 1)"
              if identical is None else ("yes" if identical else "NO"))
     say(f"dilato speed-up 2/1 threads: {md[2] / md[1]:.2f}; LAMMPS 2/1 ranks: {ml[2] / ml[1]:.2f}; "
