@@ -3,8 +3,9 @@
 # A straight run A; run B stopped by SIGTERM (exit 75, checkpoint written) and rerun;
 # run C killed with kill -9 at pseudo-random moments (some in the middle of writing a
 # checkpoint: they are written every 0.18 s of wall time) and rerun until done, alternating 1 and 2
-# threads. The final checkpoints must be bit-identical (`dilato diff` exit 0) and the
-# snapshot series identical (h5diff), and every surviving checkpoint must verify.
+# threads; run D resumes after its series file was damaged. The final checkpoints must be
+# bit-identical (`dilato diff` exit 0) and the snapshot series identical (h5diff), and every
+# surviving checkpoint must verify.
 # Usage: restart_kill.sh PATH/TO/dilato
 set -u
 # 2-thread runs on a busy 2-core machine: let idle OpenMP threads sleep, not spin
@@ -17,12 +18,14 @@ effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "di
 grains = { count = 240; seed = 7; };
 container = { width = 10.0; };
 deposition = { drag = 3.0; spin_drag = 3.0; settle_ke = 1e-3; relax_steps = 300; batch = 60; };
-cycling = { amplitude = 5e-3; steps_per_cycle = 400; cycles = 30; };
+cycling = { amplitude = 5e-3; steps_per_cycle = 400; cycles = 90; };
 output = { snapshot_every = 1; checkpoint_every = 3; checkpoint_minutes = 0.003; checkpoint_keep = 2;
            report_seconds = 100; };
 CFG
 
+t0=$(date +%s.%N)
 "$BIN" run --out "$W/A" --threads 1 --quiet "$W/scene.cfg" || fail "straight run exited $?"
+t1=$(date +%s.%N)
 finalA=$(ls "$W"/A/restart/ckpt-*.h5 | tail -n 1)
 [ -n "$finalA" ] || fail "straight run left no checkpoint"
 
@@ -38,9 +41,11 @@ rc=$?
 "$BIN" inspect "$(ls "$W"/B/restart/ckpt-*.h5 | tail -n 1)" > /dev/null || fail "SIGTERM checkpoint does not verify"
 "$BIN" run --out "$W/B" --threads 1 --quiet "$W/scene.cfg" || fail "rerun after SIGTERM exited $?"
 
-# C: kill -9 at several moments (delays from a fixed list: the test is repeatable)
+# C: kill -9 at several moments: fixed fractions of the straight run's wall time TA (so the
+# kills land inside the run on a fast build and under the sanitizers alike)
 kills=0
-for d in 0.35 0.9 0.13 0.6 0.27 1.1 0.05 0.45; do
+for f in 0.2 0.1 0.3 0.07 0.25 0.15 0.04 0.18; do
+  d=$(awk -v a="$t0" -v b="$t1" -v f="$f" 'BEGIN { printf "%.3f", (b - a) * f }')
   th=$((kills % 2 + 1))
   "$BIN" run --out "$W/C" --threads $th --quiet "$W/scene.cfg" 2>>"$W/C.log" &
   pid=$!
@@ -52,7 +57,19 @@ echo "kill -9: $kills kills"
 "$BIN" run --out "$W/C" --threads 1 --quiet "$W/scene.cfg" 2>>"$W/C.log" || fail "final rerun of C exited $?"
 grep -q "skipped bad checkpoint" "$W/C.log" && echo "(a damaged newest checkpoint was skipped on resume)"
 
-for X in B C; do
+# D: the series damaged behind the run's back (a kill -9 in the middle of a frame write can
+# leave an HDF5 file unreadable; here: its second half is lost): the rerun keeps the damaged
+# file aside and continues from the copy of the series taken at the last checkpoint
+"$BIN" run --out "$W/D" --threads 1 --quiet --until-cycle 12 "$W/scene.cfg" || fail "D: run to cycle 12 exited $?"
+[ -f "$W/D/restart/series-backup.h5" ] || fail "D: no series copy beside the checkpoints"
+sz=$(wc -c < "$W/D/series.h5")
+truncate -s $((sz / 2)) "$W/D/series.h5" || fail "D: cannot truncate the series"
+"$BIN" run --out "$W/D" --threads 2 --quiet "$W/scene.cfg" 2> "$W/D.log" || { cat "$W/D.log" >&2; fail "D: rerun with a damaged series exited $?"; }
+grep -q "resumed from the series copy" "$W/D.log" || { cat "$W/D.log" >&2; fail "D: the rerun did not report the series copy"; }
+ls "$W"/D/series.h5.damaged-* > /dev/null 2>&1 || fail "D: the damaged series was not kept"
+echo "damaged series: kept aside, resumed from the checkpoint's copy"
+
+for X in B C D; do
   finalX=$(ls "$W"/$X/restart/ckpt-*.h5 | tail -n 1)
   [ "$(basename "$finalX")" = "$(basename "$finalA")" ] || fail "$X final $(basename "$finalX") != $(basename "$finalA")"
   "$BIN" diff "$finalA" "$finalX" > "$W/diff-$X.txt"
@@ -71,6 +88,6 @@ done
 rc=$?
 [ $rc -eq 4 ] || fail "dilato diff of different states exited $rc, expected 4"
 "$BIN" inspect "$W/scene.cfg" > /dev/null 2>&1 && fail "inspect accepted a text file"
-echo "ok: straight, SIGTERM-resumed and kill-9-resumed runs are bit-identical"
+echo "ok: straight, SIGTERM-resumed, kill-9-resumed and damaged-series runs are bit-identical"
 rm -rf "$W"
 exit 0

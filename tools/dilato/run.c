@@ -85,6 +85,52 @@ static void dl__free_run(struct dl__run *R) {
   free(R->sxy);
 }
 
+/* Copy src to dst atomically (dst.tmp, fsync, rename, fsync of the folder): dst is
+ * either the old copy or the complete new one, whenever the process dies. */
+static int dl__copy_atomic(const char *src, const char *dst) {
+  char tmp[PATH_MAX + 8];
+  snprintf(tmp, sizeof tmp, "%s.tmp", dst);
+  FILE *in = fopen(src, "rb");
+  if (!in) return -1;
+  FILE *out = fopen(tmp, "wb");
+  if (!out) {
+    fclose(in);
+    return -1;
+  }
+  static char buf[1 << 20];
+  size_t n;
+  int bad = 0;
+  while ((n = fread(buf, 1, sizeof buf, in)) > 0)
+    if (fwrite(buf, 1, n, out) != n) {
+      bad = 1;
+      break;
+    }
+  bad |= ferror(in);
+  fclose(in);
+  bad |= fflush(out) != 0 || fsync(fileno(out)) != 0;
+  bad |= fclose(out) != 0;
+  if (bad || rename(tmp, dst)) {
+    unlink(tmp);
+    return -1;
+  }
+  char dir[PATH_MAX];
+  snprintf(dir, sizeof dir, "%s", dst);
+  char *slash = strrchr(dir, '/');
+  if (slash) *slash = '\0';
+  FILE *d = fopen(slash ? dir : ".", "r");
+  if (d) {
+    fsync(fileno(d));
+    fclose(d);
+  }
+  return 0;
+}
+
+/* The copy of the series taken at each checkpoint (HDF5 files are not crash-safe: a
+ * kill -9 in the middle of a frame write can leave the series unreadable). */
+static void dl__series_backup_path(const struct dl__run *R, char *out, size_t len) {
+  snprintf(out, len, "%s/series-backup.h5", R->restart_dir);
+}
+
 static int dl__checkpoint(struct dl__run *R, const char *kind) {
   struct dl_error err = {0};
   char path[PATH_MAX + 64];
@@ -103,8 +149,9 @@ static int dl__checkpoint(struct dl__run *R, const char *kind) {
    * cannot close a file whose flush failed, and crashes at exit). The previous checkpoint
    * and the flushed series stay as they are. */
   struct statvfs vfs;
-  if (R->last_ckpt_bytes > 0 && statvfs(R->restart_dir, &vfs) == 0) {
-    long long avail = (long long)vfs.f_bavail * (long long)vfs.f_frsize;
+  long long avail = -1;
+  if (statvfs(R->restart_dir, &vfs) == 0) avail = (long long)vfs.f_bavail * (long long)vfs.f_frsize;
+  if (R->last_ckpt_bytes > 0 && avail >= 0) {
     long long need = R->last_ckpt_bytes + R->last_ckpt_bytes / 4 + 65536;
     if (avail < need) {
       fprintf(stderr, "dilato: no space for a checkpoint in %s: %lld bytes free, about %lld needed "
@@ -112,6 +159,24 @@ static int dl__checkpoint(struct dl__run *R, const char *kind) {
               R->restart_dir, avail, need, R->last_ckpt_bytes);
       return -1;
     }
+  }
+  /* The flushed series is a complete HDF5 file: keep a copy of it before the checkpoint
+   * that counts its frames, so a resume can always return to a readable series. A
+   * checkpoint matters more than the copy: without room for both, the copy is skipped
+   * (the previous copy stays; it is used only if it holds the frames a resume needs). */
+  if (R->series && strcmp(kind, "postmortem")) {
+    char bpath[PATH_MAX + 32];
+    dl__series_backup_path(R, bpath, sizeof bpath);
+    struct stat sst;
+    long long sb = stat(R->series_path, &sst) == 0 ? (long long)sst.st_size : 0;
+    /* the first checkpoint has no size yet: about 100 bytes a grain (769 kB for 7500) */
+    long long ck = R->last_ckpt_bytes > 0 ? R->last_ckpt_bytes : 32768 + 150LL * dl_sim_ngrains(R->sim);
+    if (avail >= 0 && avail < sb + ck + ck / 4 + 131072)
+      fprintf(stderr, "dilato: warning: no room for a copy of the series (%lld bytes) beside the "
+              "checkpoint in %s; the previous copy is kept\n", sb, R->restart_dir);
+    else if (dl__copy_atomic(R->series_path, bpath))
+      fprintf(stderr, "dilato: warning: cannot copy the series to %s: %s (the previous copy is kept)\n",
+              bpath, strerror(errno));
   }
   if (dl_checkpoint_write(R->sim, path, frames, &err) != DL_OK) {
     fprintf(stderr, "dilato: writing checkpoint %s: %s\n", path, err.msg);
@@ -362,8 +427,23 @@ static int dl__setup_and_loop(struct dl__run *R, const struct dl_scene *sc, cons
               (long long)dl_sim_step(R->sim), dl_sim_cycle(R->sim), frames);
     if (frames > 0) {
       if (dl_series_reopen(R->series_path, frames, &R->series, &err) != DL_OK) {
-        fprintf(stderr, "dilato: %s\n", err.msg);
-        return DL_EXIT_FAIL;
+        /* a series damaged by a kill in the middle of a write: keep it aside and go on
+         * from the copy taken at the last checkpoint (it holds at least these frames) */
+        char bpath[PATH_MAX + 32], aside[PATH_MAX + 64];
+        dl__series_backup_path(R, bpath, sizeof bpath);
+        struct dl_error e2 = {0};
+        snprintf(aside, sizeof aside, "%s.damaged-%ld", R->series_path, (long)time(NULL));
+        int moved = 0;
+        if (!dl__exists(bpath) || !(moved = !rename(R->series_path, aside)) ||
+            dl__copy_atomic(bpath, R->series_path) ||
+            dl_series_reopen(R->series_path, frames, &R->series, &e2) != DL_OK) {
+          if (moved) rename(aside, R->series_path); /* leave the run folder as it was */
+          fprintf(stderr, "dilato: %s\n", err.msg);
+          if (e2.msg[0]) fprintf(stderr, "dilato: the copy %s does not help either: %s\n", bpath, e2.msg);
+          return DL_EXIT_FAIL;
+        }
+        fprintf(stderr, "dilato: warning: %s (kept as %s); resumed from the series copy taken "
+                "at the checkpoint\n", err.msg, aside);
       }
       if (dl__frame_buffers(R)) return DL_EXIT_FAIL;
     }
