@@ -3,7 +3,7 @@
 # A straight run A; run B stopped by SIGTERM (exit 75, checkpoint written) and rerun;
 # run C killed with kill -9 at pseudo-random moments (some in the middle of writing a
 # checkpoint: they are written every 0.18 s of wall time) and rerun until done, alternating 1 and 2
-# threads; run D resumes after its series file was damaged. The final checkpoints must be
+# threads; run D resumes after its series file was damaged, run E after it was deleted. The final checkpoints must be
 # bit-identical (`dilato diff` exit 0) and the snapshot series identical (h5diff), and every
 # surviving checkpoint must verify.
 # Usage: restart_kill.sh PATH/TO/dilato
@@ -68,8 +68,13 @@ truncate -s $((sz / 2)) "$W/D/series.h5" || fail "D: cannot truncate the series"
 grep -q "resumed from the series copy" "$W/D.log" || { cat "$W/D.log" >&2; fail "D: the rerun did not report the series copy"; }
 ls "$W"/D/series.h5.damaged-* > /dev/null 2>&1 || fail "D: the damaged series was not kept"
 echo "damaged series: kept aside, resumed from the checkpoint's copy"
+# E: the series deleted: restored from the copy as well
+"$BIN" run --out "$W/E" --threads 1 --quiet --until-cycle 12 "$W/scene.cfg" || fail "E: run to cycle 12 exited $?"
+rm -f "$W/E/series.h5"
+"$BIN" run --out "$W/E" --threads 1 --quiet "$W/scene.cfg" 2> "$W/E.log" || { cat "$W/E.log" >&2; fail "E: rerun without a series exited $?"; }
+grep -q "it was missing" "$W/E.log" || { cat "$W/E.log" >&2; fail "E: the rerun did not report the missing series"; }
 
-for X in B C D; do
+for X in B C D E; do
   finalX=$(ls "$W"/$X/restart/ckpt-*.h5 | tail -n 1)
   [ "$(basename "$finalX")" = "$(basename "$finalA")" ] || fail "$X final $(basename "$finalX") != $(basename "$finalA")"
   "$BIN" diff "$finalA" "$finalX" > "$W/diff-$X.txt"

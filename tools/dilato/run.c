@@ -433,17 +433,21 @@ static int dl__setup_and_loop(struct dl__run *R, const struct dl_scene *sc, cons
         dl__series_backup_path(R, bpath, sizeof bpath);
         struct dl_error e2 = {0};
         snprintf(aside, sizeof aside, "%s.damaged-%ld", R->series_path, (long)time(NULL));
-        int moved = 0;
-        if (!dl__exists(bpath) || !(moved = !rename(R->series_path, aside)) ||
+        int moved = 0; /* a missing series is restored from the copy too */
+        const int present = dl__exists(R->series_path);
+        if (!dl__exists(bpath) || (present && !(moved = !rename(R->series_path, aside))) ||
             dl__copy_atomic(bpath, R->series_path) ||
             dl_series_reopen(R->series_path, frames, &R->series, &e2) != DL_OK) {
-          if (moved) rename(aside, R->series_path); /* leave the run folder as it was */
+          /* leave the run folder as it was */
+          if (moved) rename(aside, R->series_path);
+          else if (!present && dl__exists(R->series_path)) unlink(R->series_path);
           fprintf(stderr, "dilato: %s\n", err.msg);
           if (e2.msg[0]) fprintf(stderr, "dilato: the copy %s does not help either: %s\n", bpath, e2.msg);
           return DL_EXIT_FAIL;
         }
-        fprintf(stderr, "dilato: warning: %s (kept as %s); resumed from the series copy taken "
-                "at the checkpoint\n", err.msg, aside);
+        fprintf(stderr, "dilato: warning: %s (%s%s); resumed from the series copy taken at the "
+                "checkpoint\n", err.msg, present ? "kept as " : "it was missing",
+                present ? aside : "");
       }
       if (dl__frame_buffers(R)) return DL_EXIT_FAIL;
     }
