@@ -101,6 +101,15 @@ static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim
   return dmax;
 }
 
+/* v where keep is 1, +0.0 where it is 0 (a select on the bits). */
+static inline __attribute__((always_inline)) double dl__keep(double v, int keep) {
+  int64_t b;
+  memcpy(&b, &v, sizeof b);
+  b &= -(int64_t)keep;
+  memcpy(&v, &b, sizeof v);
+  return v;
+}
+
 /* Pass 1 of dl__pairs: the force of every candidate pair p0..p1-1 of the Verlet list,
  * zero for a pair out of contact (its spring is cleared). Straight-line arithmetic with
  * selects on restrict pointers, so the compiler vectorises it (the grain data is
@@ -153,21 +162,11 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
       oti[u] = in ? -ri * ft : 0.0;
       otj[u] = in ? -rj * ft : 0.0;
     }
-    if (fl & F_FRIC) {
-      ofx[u] = in ? fjx : 0.0;
-      ofy[u] = in ? fjy : 0.0;
-    } else {
-      /* the same select as bits: gcc 12 otherwise pushes the condition into the
-       * velocity gathers (masked gathers it cannot emulate) and leaves this scalar */
-      const int64_t mk = -(int64_t)in;
-      int64_t bx, by;
-      memcpy(&bx, &fjx, sizeof bx);
-      memcpy(&by, &fjy, sizeof by);
-      bx &= mk;
-      by &= mk;
-      memcpy(&ofx[u], &bx, sizeof bx);
-      memcpy(&ofy[u], &by, sizeof by);
-    }
+    /* "in ? f : +0.0" done on the bits (x & -1 = x, x & 0 = +0.0): written as a ternary,
+     * gcc 12 pushed the condition into the velocity gathers of the frictionless variants
+     * (masked gathers it cannot emulate) and left them scalar */
+    ofx[u] = dl__keep(fjx, in);
+    ofy[u] = dl__keep(fjy, in);
     int64_t bits;
     memcpy(&bits, &delta, sizeof bits);
     bits = in ? bits : 0;

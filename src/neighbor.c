@@ -44,6 +44,13 @@ static void dl__permute_d(double *a, double *tmp, const int32_t *order, long n) 
   memcpy(a, tmp, (size_t)n * sizeof *a);
 }
 
+/* The force block holding memory slot k. */
+static int dl__block_of(const struct dl_sim *s, long k) {
+  int b = 0;
+  while (b + 1 < DL_NBLOCK && k >= s->bstart[b + 1]) b++;
+  return b;
+}
+
 enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err) {
   const long n = s->n;
   if (dl__grow((void **)&s->pstart, &s->pstart_cap, n + 1, sizeof *s->pstart))
@@ -126,14 +133,12 @@ enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err) {
   nc = 0;
   for (int b = 0; b < DL_NBLOCK; b++) {
     long end = s->bstart[b + 1];
-    s->cross_first[b] = nc;
     for (long q = s->pstart[s->bstart[b]]; q < s->pstart[end]; q++)
       if (s->pj[q] >= end) {
         s->cslot[q] = (int32_t)nc;
         s->cross[nc++] = (int32_t)q;
       }
   }
-  s->cross_first[DL_NBLOCK] = nc;
   s->ncross = nc;
   /* cross slots by the block of j (stable counting sort) */
   {
@@ -143,21 +148,14 @@ enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err) {
     if (xj) s->xdst_j = xj;
     if (!xd || !xj) return dl_error_set(err, DL_ERR_NOMEM, "neighbour index: out of memory");
     long cnt[DL_NBLOCK + 1] = {0};
-    int db = 0;
-    for (long c = 0; c < nc; c++) {
-      long j = s->pj[s->cross[c]];
-      db = 0;
-      while (db + 1 < DL_NBLOCK && j >= s->bstart[db + 1]) db++;
-      cnt[db + 1]++;
-    }
+    for (long c = 0; c < nc; c++) cnt[dl__block_of(s, s->pj[s->cross[c]]) + 1]++;
     for (int b = 0; b < DL_NBLOCK; b++) cnt[b + 1] += cnt[b];
     for (int b = 0; b <= DL_NBLOCK; b++) s->xdst_start[b] = cnt[b];
     for (long c = 0; c < nc; c++) {
-      long j = s->pj[s->cross[c]];
-      db = 0;
-      while (db + 1 < DL_NBLOCK && j >= s->bstart[db + 1]) db++;
-      xj[cnt[db]] = (int32_t)j;
-      xd[cnt[db]++] = (int32_t)c;
+      const long j = s->pj[s->cross[c]];
+      const long q = cnt[dl__block_of(s, j)]++;
+      xj[q] = (int32_t)j;
+      xd[q] = (int32_t)c;
     }
   }
   return DL_OK;

@@ -616,15 +616,15 @@ static void dl__step_par(struct dl_sim *s, struct dl__step_ctx *x) {
   }
 }
 
-/* One step. With `fuse`, the second half kick is left pending for the next step's
- * first sweep (the caller guarantees nothing reads the velocities in between). */
-static enum dl_status dl__step(struct dl_sim *s, int fuse, struct dl_error *err) {
+/* One step. Its second half kick is left pending for the next step's first sweep, or
+ * for dl__flush_kick (the caller flushes before anything reads the velocities). */
+static enum dl_status dl__step(struct dl_sim *s, struct dl_error *err) {
   const long n = s->n;
   int nt = s->nthreads;
   if (nt > 1 && s->min_per_thread > 0 && n < (long)nt * s->min_per_thread)
     nt = n / s->min_per_thread > 1 ? (int)(n / s->min_per_thread) : 1;
   const int prof = s->prof_on;
-  double t0 = prof ? dl__clock() : 0.0, t1;
+  double t0 = prof ? dl__clock() : 0.0;
   /* the radii of the new step are set in the same pass as the drift */
   const int dil = (s->scene.effects & DL_EFFECT_DILATION) != 0;
   const int pending = s->kick_pending;
@@ -657,20 +657,12 @@ static enum dl_status dl__step(struct dl_sim *s, int fuse, struct dl_error *err)
   s->ncontact = nc;
   s->max_overlap = maxd > maxw ? maxd : maxw;
   if (prof) {
-    t1 = dl__clock();
-    s->prof.seconds[DL_PHASE_REDUCE] += t1 - t0;
-    t0 = t1;
+    s->prof.seconds[DL_PHASE_REDUCE] += dl__clock() - t0;
     s->prof.steps++;
   }
   if (maxd > DL_OVERLAP_LIMIT * s->scene.diameter) return dl__overlap_error(s, maxd, err);
   if (maxw > DL_OVERLAP_LIMIT * s->scene.diameter) return dl__wall_overlap_error(s, maxw, err);
-  if (fuse) {
-    s->kick_pending = 1;
-    return DL_OK;
-  }
-#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
-  for (int b = 0; b < DL_NBLOCK; b++) dl__kick(s, b);
-  if (prof) s->prof.seconds[DL_PHASE_KICK] += dl__clock() - t0;
+  s->kick_pending = 1;
   return DL_OK;
 }
 
@@ -697,7 +689,7 @@ enum dl_status dl_sim_advance(struct dl_sim *s, int64_t nsteps, struct dl_error 
     if (s->stage == DL_STAGE_DEPOSIT) dl__flush_kick(s);
     st = dl__protocol(s, err);
     if (st != DL_OK || dl__done(s)) break;
-    st = dl__step(s, it + 1 < nsteps, err);
+    st = dl__step(s, err);
     if (st != DL_OK) break;
   }
   dl__flush_kick(s);

@@ -85,7 +85,6 @@ struct dl_sim {
   double *c_fx, *c_fy, *c_ti, *c_tj;
   double *cfx, *cfy, *ctq; /* force / torque on j of each cross pair (scratch)       */
   long bstart[DL_NBLOCK + 1]; /* block b = memory slots bstart[b]..bstart[b+1]-1 DERIVED */
-  long cross_first[DL_NBLOCK + 1]; /* first cross slot of block b                DERIVED */
   long bcontact[DL_NBLOCK];   /* contacts counted by block b in the last pass (scratch) */
   double bmaxd[DL_NBLOCK];    /* largest grain–grain overlap of block b (scratch)       */
   double bwall[DL_NBLOCK];    /* largest grain–wall overlap of block b (scratch)        */
