@@ -113,8 +113,8 @@ static int make_scene(const char *scene_path, const struct pack *p, long nwant, 
   return 0;
 }
 
-static double run_once(const struct dl_scene *sc, int threads, long steps, uint64_t *hash,
-                       double *z) {
+/* A simulation of the scene at `threads` threads after the 2000 warm-up steps. */
+static struct dl_sim *start_sim(const struct dl_scene *sc, int threads) {
   struct dl_error err = {0};
   struct dl_sim *s;
   if (dl_sim_create(sc, &s, &err) != DL_OK) {
@@ -126,6 +126,13 @@ static double run_once(const struct dl_scene *sc, int threads, long steps, uint6
     fprintf(stderr, "throughput: %s\n", err.msg);
     exit(1);
   }
+  return s;
+}
+
+static double run_once(const struct dl_scene *sc, int threads, long steps, uint64_t *hash,
+                       double *z) {
+  struct dl_error err = {0};
+  struct dl_sim *s = start_sim(sc, threads);
   double t0 = bench_now(), c0 = bench_cpu_now();
   if (dl_sim_advance(s, steps, &err) != DL_OK) {
     fprintf(stderr, "throughput: %s\n", err.msg);
@@ -147,12 +154,7 @@ static double run_once(const struct dl_scene *sc, int threads, long steps, uint6
 /* Where the time of a step goes: a profiled segment (dl_sim_profile) after the warm-up. */
 static void profile_once(const struct dl_scene *sc, int threads, long steps) {
   struct dl_error err = {0};
-  struct dl_sim *s;
-  if (dl_sim_create(sc, &s, &err) != DL_OK || (dl_sim_set_threads(s, threads), 0) ||
-      dl_sim_advance(s, 2000, &err) != DL_OK) {
-    fprintf(stderr, "throughput: %s\n", err.msg);
-    exit(1);
-  }
+  struct dl_sim *s = start_sim(sc, threads);
   dl_sim_profile(s, 1);
   double t0 = bench_now();
   if (dl_sim_advance(s, steps, &err) != DL_OK) {

@@ -151,8 +151,11 @@ static int dl__checkpoint(struct dl__run *R, const char *kind) {
   struct statvfs vfs;
   long long avail = -1;
   if (statvfs(R->restart_dir, &vfs) == 0) avail = (long long)vfs.f_bavail * (long long)vfs.f_frsize;
+  /* the checkpoint's size: the last one's, or for the first about 100 bytes a grain (769 kB
+   * for 7500), estimated generously at 150 */
+  const long long ck = R->last_ckpt_bytes > 0 ? R->last_ckpt_bytes : 32768 + 150LL * dl_sim_ngrains(R->sim);
+  const long long need = ck + ck / 4 + 65536;
   if (R->last_ckpt_bytes > 0 && avail >= 0) {
-    long long need = R->last_ckpt_bytes + R->last_ckpt_bytes / 4 + 65536;
     if (avail < need) {
       fprintf(stderr, "dilato: no space for a checkpoint in %s: %lld bytes free, about %lld needed "
               "(the last one took %lld); the last good checkpoint and the series are kept\n",
@@ -169,9 +172,7 @@ static int dl__checkpoint(struct dl__run *R, const char *kind) {
     dl__series_backup_path(R, bpath, sizeof bpath);
     struct stat sst;
     long long sb = stat(R->series_path, &sst) == 0 ? (long long)sst.st_size : 0;
-    /* the first checkpoint has no size yet: about 100 bytes a grain (769 kB for 7500) */
-    long long ck = R->last_ckpt_bytes > 0 ? R->last_ckpt_bytes : 32768 + 150LL * dl_sim_ngrains(R->sim);
-    if (avail >= 0 && avail < sb + ck + ck / 4 + 131072)
+    if (avail >= 0 && avail < sb + need + 65536)
       fprintf(stderr, "dilato: warning: no room for a copy of the series (%lld bytes) beside the "
               "checkpoint in %s; the previous copy is kept\n", sb, R->restart_dir);
     else if (dl__copy_atomic(R->series_path, bpath))
