@@ -25,6 +25,30 @@ static double energy(const struct dl_sim *s) {
   return st.ke + st.pe_grav + st.pe_elastic;
 }
 
+/* Advance s by nsteps single steps; return the largest |E - E0|/E0 and count the contacts
+ * (grain–grain and wall) every `every` steps into *ncont; check that no grain left the
+ * container, then free s and the scene. */
+static double track_energy(struct dl_sim *s, struct dl_scene *sc, long nsteps, long every,
+                           long *ncont) {
+  double E0 = energy(s), maxerr = 0.0;
+  long nc = 0;
+  for (long k = 0; k < nsteps; k++) {
+    pu_advance(s, 1);
+    double err = fabs(energy(s) - E0) / E0;
+    if (err > maxerr) maxerr = err;
+    if (k % every == 0) {
+      struct dl_sim_stats st;
+      dl_sim_stats(s, &st);
+      nc += st.ncontact + st.nwall;
+    }
+  }
+  DL_CHECK(pu_outside(s, PU_WALL_TOL) == 0);
+  dl_sim_free(s);
+  dl_scene_free(sc);
+  *ncont = nc;
+  return maxerr;
+}
+
 /* Max relative energy error over time span T at dt = dt0 / div; also the number of
  * grain–grain and wall contacts seen (to show the test exercises them). */
 static double run(int column, int seed, int div, double T, long *ncont) {
@@ -51,24 +75,7 @@ static double run(int column, int seed, int div, double T, long *ncont) {
   }
   gsl_rng_free(g);
   struct dl_sim *s = pu_create(&sc);
-  double E0 = energy(s), maxerr = 0.0;
-  long nsteps = (long)llround(T / sc.dt);
-  long nc = 0;
-  for (long k = 0; k < nsteps; k++) {
-    pu_advance(s, 1);
-    double err = fabs(energy(s) - E0) / E0;
-    if (err > maxerr) maxerr = err;
-    struct dl_sim_stats st;
-    if (k % 50 == 0) {
-      dl_sim_stats(s, &st);
-      nc += st.ncontact + st.nwall;
-    }
-  }
-  DL_CHECK(pu_outside(s, PU_WALL_TOL) == 0);
-  dl_sim_free(s);
-  dl_scene_free(&sc);
-  *ncont = nc;
-  return maxerr;
+  return track_energy(s, &sc, (long)llround(T / sc.dt), 50, ncont);
 }
 
 
@@ -94,23 +101,7 @@ static double run_chain(int div, long *ncont) {
   }
   gsl_rng_free(g);
   struct dl_sim *s = pu_create(&sc);
-  double E0 = energy(s), maxerr = 0.0;
-  long nsteps = (long)llround(1.0 / sc.dt), nc = 0;
-  for (long k = 0; k < nsteps; k++) {
-    pu_advance(s, 1);
-    double err = fabs(energy(s) - E0) / E0;
-    if (err > maxerr) maxerr = err;
-    if (k % 20 == 0) {
-      struct dl_sim_stats st;
-      dl_sim_stats(s, &st);
-      nc += st.ncontact + st.nwall;
-    }
-  }
-  DL_CHECK(pu_outside(s, PU_WALL_TOL) == 0);
-  dl_sim_free(s);
-  dl_scene_free(&sc);
-  *ncont = nc;
-  return maxerr;
+  return track_energy(s, &sc, (long)llround(1.0 / sc.dt), 20, ncont);
 }
 
 static void chain_convergence(void) {
