@@ -17,7 +17,7 @@ effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "di
 grains = { count = 150; seed = 3; };
 container = { width = 8.0; };
 deposition = { drag = 3.0; settle_ke = 1e-3; relax_steps = 300; batch = 40; };
-cycling = { amplitude = 5e-3; steps_per_cycle = 400; cycles = 12; };
+cycling = { amplitude = 5e-3; steps_per_cycle = 400; cycles = 60; };
 output = { snapshot_every = 1; checkpoint_every = 2; checkpoint_minutes = 0; report_seconds = 100; };
 CFG
 cat > sweep.cfg <<'CFG'
@@ -62,7 +62,7 @@ grep -q "resuming from" S/points/p000/run.log || fail "p000 did not resume from 
 "$BIN" sweep status S > status2.out
 cat status2.out
 grep -q "4 points: 0 pending, 0 running, 0 stopped, 4 done, 0 failed" status2.out || fail "status after the sweep"
-grep -q "^p001 .* 12/12 " status2.out || fail "status: cycles done/planned"
+grep -q "^p001 .* 60/60 " status2.out || fail "status: cycles done/planned"
 # a third run has nothing left to do
 "$BIN" sweep local sweep.cfg --out S > local3.out 2>&1 || fail "third run exited $?"
 grep -q "0 done now, 4 done before" local3.out || { cat local3.out; fail "done points were rerun"; }

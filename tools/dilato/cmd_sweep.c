@@ -328,7 +328,7 @@ static int dl__local(const char *sweep, struct dl__sopt *o) {
     if (dl__sweep_signal && !forwarded) {
       for (long p = 0; p < sw.npoints; p++)
         if (pids[p] > 0) kill(pids[p], dl__sweep_signal);
-      forwarded = 1;
+      forwarded = (int)dl__sweep_signal; /* which signal, for the points it ends */
       fprintf(stderr, "dilato sweep: signal %d: running points checkpoint and stop\n",
               (int)dl__sweep_signal);
     }
@@ -414,6 +414,13 @@ static int dl__local(const char *sweep, struct dl__sopt *o) {
     } else if (code == DL_EXIT_SIGNALLED) {
       nstop++;
       printf("%s: stopped with a checkpoint (exit 75, %.1f s): rerun to continue\n", nm, secs);
+    } else if (forwarded && WIFSIGNALED(st) && WTERMSIG(st) == forwarded) {
+      /* the signal we passed on reached a point that had just started, before dilato run
+       * could install its handler: stopped, not failed (it resumes from its last
+       * checkpoint, or starts again, on the rerun) */
+      nstop++;
+      printf("%s: stopped by signal %d before it could checkpoint (%.1f s): rerun to continue\n",
+             nm, forwarded, secs);
     } else {
       nfail++;
       char msg[1024], log[PATH_MAX + 64];
