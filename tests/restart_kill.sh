@@ -59,20 +59,20 @@ grep -q "skipped bad checkpoint" "$W/C.log" && echo "(a damaged newest checkpoin
 
 # D: the series damaged behind the run's back (a kill -9 in the middle of a frame write can
 # leave an HDF5 file unreadable; here: its second half is lost): the rerun keeps the damaged
-# file aside and continues from the copy of the series taken at the last checkpoint
+# file as series.h5.before-resume and continues from the copy of the series taken at the last checkpoint
 "$BIN" run --out "$W/D" --threads 1 --quiet --until-cycle 12 "$W/scene.cfg" || fail "D: run to cycle 12 exited $?"
 [ -f "$W/D/restart/series-backup.h5" ] || fail "D: no series copy beside the checkpoints"
 sz=$(wc -c < "$W/D/series.h5")
 truncate -s $((sz / 2)) "$W/D/series.h5" || fail "D: cannot truncate the series"
-"$BIN" run --out "$W/D" --threads 2 --quiet "$W/scene.cfg" 2> "$W/D.log" || { cat "$W/D.log" >&2; fail "D: rerun with a damaged series exited $?"; }
-grep -q "resumed from the series copy" "$W/D.log" || { cat "$W/D.log" >&2; fail "D: the rerun did not report the series copy"; }
-ls "$W"/D/series.h5.damaged-* > /dev/null 2>&1 || fail "D: the damaged series was not kept"
-echo "damaged series: kept aside, resumed from the checkpoint's copy"
+"$BIN" run --out "$W/D" --threads 2 "$W/scene.cfg" 2> "$W/D.log" || { cat "$W/D.log" >&2; fail "D: rerun with a damaged series exited $?"; }
+grep -q "series continued from .*series-backup.h5" "$W/D.log" || { cat "$W/D.log" >&2; fail "D: the rerun did not report the series copy"; }
+[ -f "$W/D/series.h5.before-resume" ] || fail "D: the damaged series was not kept"
+echo "damaged series: kept as series.h5.before-resume, continued from the checkpoint's copy"
 # E: the series deleted: restored from the copy as well
 "$BIN" run --out "$W/E" --threads 1 --quiet --until-cycle 12 "$W/scene.cfg" || fail "E: run to cycle 12 exited $?"
 rm -f "$W/E/series.h5"
 "$BIN" run --out "$W/E" --threads 1 --quiet "$W/scene.cfg" 2> "$W/E.log" || { cat "$W/E.log" >&2; fail "E: rerun without a series exited $?"; }
-grep -q "it was missing" "$W/E.log" || { cat "$W/E.log" >&2; fail "E: the rerun did not report the missing series"; }
+grep -q "series.h5 was missing" "$W/E.log" || { cat "$W/E.log" >&2; fail "E: the rerun did not report the missing series"; }
 
 for X in B C D E; do
   finalX=$(ls "$W"/$X/restart/ckpt-*.h5 | tail -n 1)

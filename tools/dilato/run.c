@@ -427,28 +427,45 @@ static int dl__setup_and_loop(struct dl__run *R, const struct dl_scene *sc, cons
       fprintf(stderr, "dilato: resuming from %s (step %lld, cycle %ld, %ld frames)\n", ckpt,
               (long long)dl_sim_step(R->sim), dl_sim_cycle(R->sim), frames);
     if (frames > 0) {
-      if (dl_series_reopen(R->series_path, frames, &R->series, &err) != DL_OK) {
-        /* a series damaged by a kill in the middle of a write: keep it aside and go on
-         * from the copy taken at the last checkpoint (it holds at least these frames) */
-        char bpath[PATH_MAX + 32], aside[PATH_MAX + 64];
-        dl__series_backup_path(R, bpath, sizeof bpath);
+      /* A series that was open for writing when the process died can be damaged in ways
+       * a reopen does not see (seen: the reopen passed, a later append failed). So when
+       * the copy taken at the checkpoints holds the frames this resume keeps, continue
+       * from it; the series as it was is kept as series.h5.before-resume (one file,
+       * replaced at each resume; what it holds beyond the checkpoint is written again). */
+      char bpath[PATH_MAX + 32], prev[PATH_MAX + 32];
+      dl__series_backup_path(R, bpath, sizeof bpath);
+      snprintf(prev, sizeof prev, "%s.before-resume", R->series_path);
+      int use_copy = 0;
+      if (dl__exists(bpath)) {
+        struct dl_series *rd = NULL;
         struct dl_error e2 = {0};
-        snprintf(aside, sizeof aside, "%s.damaged-%ld", R->series_path, (long)time(NULL));
-        int moved = 0; /* a missing series is restored from the copy too */
-        const int present = dl__exists(R->series_path);
-        if (!dl__exists(bpath) || (present && !(moved = !rename(R->series_path, aside))) ||
-            dl__copy_atomic(bpath, R->series_path) ||
-            dl_series_reopen(R->series_path, frames, &R->series, &e2) != DL_OK) {
-          /* leave the run folder as it was */
-          if (moved) rename(aside, R->series_path);
-          else if (!present && dl__exists(R->series_path)) unlink(R->series_path);
-          fprintf(stderr, "dilato: %s\n", err.msg);
-          if (e2.msg[0]) fprintf(stderr, "dilato: the copy %s does not help either: %s\n", bpath, e2.msg);
+        if (dl_series_open(bpath, &rd, &e2) == DL_OK) {
+          use_copy = dl_series_nframes(rd) >= frames;
+          dl_series_free(rd);
+        }
+      }
+      const int present = dl__exists(R->series_path);
+      if (use_copy) {
+        if (present && rename(R->series_path, prev)) {
+          fprintf(stderr, "dilato: cannot keep %s as %s: %s\n", R->series_path, prev, strerror(errno));
           return DL_EXIT_FAIL;
         }
-        fprintf(stderr, "dilato: warning: %s (%s%s); resumed from the series copy taken at the "
-                "checkpoint\n", err.msg, present ? "kept as " : "it was missing",
-                present ? aside : "");
+        if (dl__copy_atomic(bpath, R->series_path)) {
+          fprintf(stderr, "dilato: cannot copy %s to %s: %s\n", bpath, R->series_path, strerror(errno));
+          if (present) rename(prev, R->series_path);
+          return DL_EXIT_FAIL;
+        }
+        if (!present)
+          fprintf(stderr, "dilato: warning: %s was missing: series continued from %s, the copy "
+                  "taken at the checkpoint\n", R->series_path, bpath);
+        else if (!R->quiet)
+          fprintf(stderr, "dilato: series continued from %s, the copy taken at the checkpoint "
+                  "(the previous file is kept as %s)\n", bpath, prev);
+      }
+      if (dl_series_reopen(R->series_path, frames, &R->series, &err) != DL_OK) {
+        fprintf(stderr, "dilato: %s\n", err.msg);
+        if (use_copy && present) rename(prev, R->series_path); /* leave the folder as it was */
+        return DL_EXIT_FAIL;
       }
       if (dl__frame_buffers(R)) return DL_EXIT_FAIL;
     }
