@@ -49,10 +49,11 @@ static inline __attribute__((always_inline)) void dl__body_g(
 /* Wall contacts of grain k, added to its body forces (only grains of the wall list,
  * those that can reach a wall before the next neighbour build). */
 static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim *restrict s,
-                                                                   long k, const int fl) {
+                                                                   long k, const double sdot,
+                                                                   const int fl) {
   double dmax = 0.0;
   const double x = s->x[k], y = s->y[k], r = s->r[k];
-  const double rdot = (fl & F_DIL) ? s->r0[k] * s->sdot : 0.0;
+  const double rdot = (fl & F_DIL) ? s->r0[k] * sdot : 0.0;
   double fx = s->f4[k][0], fy = s->f4[k][1], tq = s->f4[k][2];
   double *zw = (fl & F_WFRIC) ? s->zw + 3 * k : NULL;
   /* floor y = 0: normal +y, tangent +x, contact point (0, -r) */
@@ -184,13 +185,14 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
  *   2. their accumulation onto the grains in list order — the fixed summation order.
  * A pair whose j lies in a later block leaves its force on j in a cross slot. */
 static inline __attribute__((always_inline)) void dl__grains(struct dl_sim *restrict s, int b,
+                                                             const struct dl__fac *fc,
                                                              const int fl) {
   const long k0 = s->bstart[b], k1 = s->bstart[b + 1];
   dl__body_g(k0, k1, s->m, s->vx, s->vy, s->w, s->r0, (double *)s->f4, s->g, s->drag,
              s->spin_drag, fl);
   double dw = 0.0;
   for (long q = s->wstart[b]; q < s->wstart[b + 1]; q++) {
-    double d = dl__wall_grain(s, s->wl[q], fl);
+    double d = dl__wall_grain(s, s->wl[q], fc->sdot, fl);
     if (d > dw) dw = d;
   }
   s->bwall[b] = dw;
@@ -210,6 +212,7 @@ static inline __attribute__((always_inline)) void dl__unpack_g(long k0, long k1,
 }
 
 static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restrict s, int b,
+                                                            const struct dl__fac *fc,
                                                             const int fl) {
   const long k0 = s->bstart[b], k1 = s->bstart[b + 1];
 
@@ -223,7 +226,7 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
   const int32_t *restrict pstart = s->pstart, *restrict cslot = s->cslot;
   double *restrict cfx = s->cfx, *restrict cfy = s->cfy, *restrict ctq = s->ctq;
   const double kn2R = s->kn2R, etaR2 = s->etaR2, kt = s->kt, mu = s->mu, dt = s->dt;
-  const double sdot = s->sdot, sf = s->s, isf = s->inv_s;
+  const double sdot = fc->sdot, sf = fc->s, isf = fc->inv_s;
   const long q0 = (long)b * s->c_cap;
   /* this block's scratch: the forces of one chunk's pairs */
   double *restrict ofx = s->c_fx + q0, *restrict ofy = s->c_fy + q0;
@@ -276,12 +279,12 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
   (((k)&1 ? F_GRAV : 0) | ((k)&2 ? F_DAMP : 0) | ((k)&4 ? F_WFRIC : 0) | ((k)&8 ? F_DRAG : 0) | \
    ((k)&16 ? F_DIL : 0) | ((k)&32 ? F_CLAMP : 0))
 #define DL__PV(k)                                                                           \
-  static void dl__pairs_##k(struct dl_sim *s, int b0, int b1) {                             \
-    for (int b = b0; b < b1; b++) dl__pairs(s, b, DL__PFL(k));                             \
+  static void dl__pairs_##k(struct dl_sim *s, int b0, int b1, const struct dl__fac *fc) {    \
+    for (int b = b0; b < b1; b++) dl__pairs(s, b, fc, DL__PFL(k));                         \
   }
 #define DL__GV(k)                                                                           \
-  static void dl__grains_##k(struct dl_sim *s, int b0, int b1) {                            \
-    for (int b = b0; b < b1; b++) dl__grains(s, b, DL__GFL(k));                            \
+  static void dl__grains_##k(struct dl_sim *s, int b0, int b1, const struct dl__fac *fc) {   \
+    for (int b = b0; b < b1; b++) dl__grains(s, b, fc, DL__GFL(k));                        \
   }
 #define DL__X4(M, a) M(a##0) M(a##1) M(a##2) M(a##3)
 #define DL__X8(M, a) DL__X4(M, a) M(a##4) M(a##5) M(a##6) M(a##7)

@@ -21,5 +21,7 @@ enum dl_status dl__neighbor_build(struct dl_sim *s, struct dl_error *err);
 enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err);
 /* True when some pair not in the list could touch before the next check. */
 int dl__neighbor_stale(const struct dl_sim *s, double maxdisp2);
+/* The same with the dilation factor of the step given (a batch's steps, sim.c). */
+int dl__neighbor_stale_at(const struct dl_sim *s, double sfac, double maxdisp2);
 
 #endif

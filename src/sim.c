@@ -12,6 +12,8 @@
 #include <gsl/gsl_rng.h>
 #include <math.h>
 #include <omp.h>
+#include <sched.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -145,7 +147,7 @@ void dl_sim_free(struct dl_sim *s) {
                s->zeta, s->pstart, s->cross, s->cfx, s->cfy, s->ctq, s->cell_start,
                s->gcell, s->order, s->newslot, s->dtmp, s->bk_start, s->bk_b, s->bk_z, s->pending_r0,
                s->acc_sxx, s->acc_syy, s->acc_sxy, s->cslot, s->preff0, s->pireff0,
-               s->c_fx, s->c_fy, s->c_ti, s->c_tj, s->wl, s->f4, s->xdst, s->xdst_j};
+               s->c_fx, s->c_fy, s->c_ti, s->c_tj, s->wl, s->f4, s->xdst, s->xdst_j, s->fac};
   for (size_t a = 0; a < sizeof p / sizeof p[0]; a++) free(p[a]);
   if (s->rng) gsl_rng_free(s->rng);
   dl_scene_free(&s->scene);
@@ -153,16 +155,25 @@ void dl_sim_free(struct dl_sim *s) {
 }
 
 /* ---------------------------------------------------------------- derived state -- */
-static void dl__update_factor(struct dl_sim *s) {
+/* The dilation factor of a step: a function of the step number and the stage alone. */
+static void dl__factor_at(const struct dl_sim *s, int64_t step, struct dl__fac *f) {
   const struct dl_scene *sc = &s->scene;
   if ((sc->effects & DL_EFFECT_DILATION) && s->stage == DL_STAGE_CYCLE) {
-    int64_t k = (s->step - s->cycle_step0) % sc->steps_per_cycle;
-    dl_dilation_factor(k, sc->steps_per_cycle, sc->amplitude, sc->dt, &s->s, &s->sdot);
+    int64_t k = (step - s->cycle_step0) % sc->steps_per_cycle;
+    dl_dilation_factor(k, sc->steps_per_cycle, sc->amplitude, sc->dt, &f->s, &f->sdot);
   } else {
-    s->s = 1.0;
-    s->sdot = 0.0;
+    f->s = 1.0;
+    f->sdot = 0.0;
   }
-  s->inv_s = 1.0 / s->s;
+  f->inv_s = 1.0 / f->s;
+}
+
+static void dl__update_factor(struct dl_sim *s) {
+  struct dl__fac f;
+  dl__factor_at(s, s->step, &f);
+  s->s = f.s;
+  s->inv_s = f.inv_s;
+  s->sdot = f.sdot;
 }
 
 static void dl__select_kernel(struct dl_sim *s) {
@@ -257,9 +268,10 @@ static int dl__draw_radii(struct dl_sim *s) {
 static void dl__initial_forces(struct dl_sim *s) {
   const double kt = s->kt;
   s->kt = 0.0;
+  const struct dl__fac fc = {s->s, s->inv_s, s->sdot};
   for (int b = 0; b < DL_NBLOCK; b++) {
-    s->grain_force(s, b, b + 1);
-    s->pair_force(s, b, b + 1);
+    s->grain_force(s, b, b + 1, &fc);
+    s->pair_force(s, b, b + 1, &fc);
   }
   dl__force_cross(s);
   s->kt = kt;
@@ -503,20 +515,21 @@ static inline __attribute__((always_inline)) void dl__kick_drift_g(
 }
 
 static inline __attribute__((always_inline)) void dl__kick_drift(struct dl_sim *s, int b,
+                                                                 const double fs,
                                                                  const int pending,
                                                                  const int dil) {
-  dl__kick_drift_g(s->bstart[b], s->bstart[b + 1], s->dt, s->hdt, s->scene.width, s->s, s->x,
+  dl__kick_drift_g(s->bstart[b], s->bstart[b + 1], s->dt, s->hdt, s->scene.width, fs, s->x,
                    s->y, s->vx, s->vy, s->w, s->r, s->fx, s->fy, s->tq, s->inv_m, s->inv_I, s->r0,
                    s->xref, s->yref, &s->bdisp2[b], &s->bbad[b], pending, dil);
 }
 
-static void dl__kick_drift_b(struct dl_sim *s, int b, int pending, int dil) {
+static void dl__kick_drift_b(struct dl_sim *s, int b, int pending, int dil, double fs) {
   if (pending) {
-    if (dil) dl__kick_drift(s, b, 1, 1);
-    else dl__kick_drift(s, b, 1, 0);
+    if (dil) dl__kick_drift(s, b, fs, 1, 1);
+    else dl__kick_drift(s, b, fs, 1, 0);
   } else {
-    if (dil) dl__kick_drift(s, b, 0, 1);
-    else dl__kick_drift(s, b, 0, 0);
+    if (dil) dl__kick_drift(s, b, fs, 0, 1);
+    else dl__kick_drift(s, b, fs, 0, 0);
   }
 }
 
@@ -551,102 +564,208 @@ static void dl__flush_kick(struct dl_sim *s) {
   if (s->prof_on) s->prof.seconds[DL_PHASE_KICK] += dl__clock() - t0;
 }
 
-/* The parallel part of a step (dl__step): called inside a parallel region, or alone on
- * one thread (the worksharing constructs are then orphaned and run serially, without
- * the cost of a team of one). */
-struct dl__step_ctx {
-  int pending, dil, prof, bad;
+/* ---- the step loop: batches of steps in one parallel region ----
+ *
+ * A batch runs K consecutive steps between two protocol events (the protocol does
+ * nothing inside a batch: see dl__steps_to_event) in one parallel region, with two
+ * barriers per step:
+ *   A  every block: the previous step's cross-block forces, then kick–drift
+ *      (both land on the block's own grains, so no barrier between them);
+ *   -- barrier --
+ *      every thread reads all blocks' displacements and takes the same decision:
+ *      stop (a non-finite or escaped grain), rebuild (one thread, between two more
+ *      barriers: rare), or go on;
+ *   B  every block: body forces, walls, pairs;
+ *   -- barrier --
+ *      every thread reads all blocks' overlaps and takes the same decision.
+ * The blocks are fixed and each loop over them is independent, so the bits do not
+ * depend on the thread count. The barriers are our own (two 64-byte flags per thread,
+ * release/acquire): libgomp's cost 1.5 µs each on the 2-core benchmark host, a fork
+ * 3 µs, i.e. 9 µs of a 77 µs step with four barriers and a region per step
+ * (docs/DESIGN-notes.md, "The step loop"). Dilation factors of the batch's steps are
+ * computed before the region and passed to the kernels, so no thread reads a factor
+ * that another one is moving on. */
+#define DL_MAX_TEAM 64
+#define DL_BATCH 2048
+
+struct dl__flag {
+  _Alignas(64) _Atomic int64_t e;
+};
+
+struct dl__batch {
+  int64_t K, step0;
+  int pending0, dil, prof;
+  int stop;     /* set by the master: 0 none, 1 unstable, 2 rebuild failed, 3 overlap */
+  int64_t done; /* steps begun (set by the master) */
   enum dl_status st;
   double t0;
   struct dl_error *err;
+  const struct dl__fac *fac;
+  struct dl__flag flag[DL_MAX_TEAM];
 };
 
-static void dl__step_par(struct dl_sim *s, struct dl__step_ctx *x) {
-  const int pending = x->pending, dil = x->dil, prof = x->prof;
-  dl__force_fn gk = s->grain_force, pk = s->pair_force;
-  double t1;
-#pragma omp for schedule(static)
-  for (int b = 0; b < DL_NBLOCK; b++) dl__kick_drift_b(s, b, pending, dil);
-#pragma omp masked
-  {
-    double maxd2 = 0.0;
-    for (int b = 0; b < DL_NBLOCK; b++) {
-      if (s->bdisp2[b] > maxd2) maxd2 = s->bdisp2[b];
-      x->bad |= s->bbad[b];
-    }
-    if (prof) {
-      t1 = dl__clock();
-      s->prof.seconds[DL_PHASE_KICK_DRIFT] += t1 - x->t0;
-      x->t0 = t1;
-    }
-    if (x->bad) {
-      x->st = DL_ERR_UNSTABLE;
-    } else if (dl__neighbor_stale(s, maxd2)) {
-      x->st = dl__neighbor_build(s, x->err);
-      s->prof.builds++;
-    }
-    if (prof) {
-      t1 = dl__clock();
-      s->prof.seconds[DL_PHASE_NEIGHBOR] += t1 - x->t0;
-    }
-  }
-#pragma omp barrier
-  if (x->st == DL_OK) {
-    if (prof) {
-#pragma omp for schedule(static)
-      for (int b = 0; b < DL_NBLOCK; b++) {
-        double a = dl__clock();
-        gk(s, b, b + 1);
-        double c = dl__clock();
-        pk(s, b, b + 1);
-        s->prof_block[b][0] += c - a;
-        s->prof_block[b][1] += dl__clock() - c;
-      }
-#pragma omp masked
-      x->t0 = dl__clock();
-    } else {
-#pragma omp for schedule(static)
-      for (int b = 0; b < DL_NBLOCK; b++) {
-        gk(s, b, b + 1);
-        pk(s, b, b + 1);
+/* Barrier of a team of nt threads: publish the new epoch, wait for everyone's (a
+ * release store and acquire loads: writes before it happen before reads after it).
+ * Spins, then yields when the wait is long (an oversubscribed machine). */
+static void dl__bar(struct dl__batch *bx, int t, int nt, int64_t *epoch) {
+  if (nt == 1) return;
+  const int64_t e = ++*epoch;
+  atomic_store_explicit(&bx->flag[t].e, e, memory_order_release);
+  for (int k = 0; k < nt; k++) {
+    if (k == t) continue;
+    long spins = 0;
+    while (atomic_load_explicit(&bx->flag[k].e, memory_order_acquire) < e) {
+      if (++spins < 4000) {
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#endif
+      } else {
+        sched_yield();
       }
     }
-#pragma omp for schedule(static)
-    for (int b = 0; b < DL_NBLOCK; b++) dl__force_cross_block(s, b);
   }
 }
 
-/* One step. Its second half kick is left pending for the next step's first sweep, or
- * for dl__flush_kick (the caller flushes before anything reads the velocities). */
-static enum dl_status dl__step(struct dl_sim *s, struct dl_error *err) {
-  const long n = s->n;
+/* The steps of a batch, as thread t of nt (t = 0 is the master). */
+static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, const int nt) {
+  const int b0 = t * DL_NBLOCK / nt, b1 = (t + 1) * DL_NBLOCK / nt;
+  const int master = t == 0, dil = bx->dil, prof = bx->prof;
+  const dl__force_fn gk = s->grain_force, pk = s->pair_force;
+  const double lim = DL_OVERLAP_LIMIT * s->scene.diameter;
+  int64_t epoch = 0, it;
+  int stop = 0;
+  double t0 = prof && master ? dl__clock() : 0.0, t1;
+  for (it = 0; it < bx->K; it++) {
+    const struct dl__fac *fc = &bx->fac[it];
+    const int pending = it > 0 ? 1 : bx->pending0;
+    for (int b = b0; b < b1; b++) {
+      if (it > 0) dl__force_cross_block(s, b);
+      dl__kick_drift_b(s, b, pending, dil, fc->s);
+    }
+    dl__bar(bx, t, nt, &epoch);
+    if (prof && master) {
+      t1 = dl__clock();
+      s->prof.seconds[DL_PHASE_KICK_DRIFT] += t1 - t0;
+      t0 = t1;
+    }
+    double maxd2 = 0.0;
+    int bad = 0;
+    for (int b = 0; b < DL_NBLOCK; b++) {
+      if (s->bdisp2[b] > maxd2) maxd2 = s->bdisp2[b];
+      bad |= s->bbad[b];
+    }
+    if (bad) {
+      stop = 1;
+      break;
+    }
+    if (dl__neighbor_stale_at(s, fc->s, maxd2)) {
+      dl__bar(bx, t, nt, &epoch); /* everyone has read what the rebuild moves */
+      if (master) {
+        s->step = bx->step0 + it + 1;
+        s->s = fc->s;
+        s->inv_s = fc->inv_s;
+        s->sdot = fc->sdot;
+        bx->st = dl__neighbor_build(s, bx->err);
+        s->prof.builds++;
+      }
+      dl__bar(bx, t, nt, &epoch);
+      if (bx->st != DL_OK) {
+        stop = 2;
+        break;
+      }
+    }
+    if (prof && master) {
+      t1 = dl__clock();
+      s->prof.seconds[DL_PHASE_NEIGHBOR] += t1 - t0;
+      t0 = t1;
+    }
+    for (int b = b0; b < b1; b++) {
+      if (prof) {
+        double a = dl__clock();
+        gk(s, b, b + 1, fc);
+        double c = dl__clock();
+        pk(s, b, b + 1, fc);
+        s->prof_block[b][0] += c - a;
+        s->prof_block[b][1] += dl__clock() - c;
+      } else {
+        gk(s, b, b + 1, fc);
+        pk(s, b, b + 1, fc);
+      }
+    }
+    if (prof && master) t0 = dl__clock();
+    dl__bar(bx, t, nt, &epoch);
+    double maxd = 0.0;
+    for (int b = 0; b < DL_NBLOCK; b++) {
+      if (s->bmaxd[b] > maxd) maxd = s->bmaxd[b];
+      if (s->bwall[b] > maxd) maxd = s->bwall[b];
+    }
+    if (prof && master) {
+      t1 = dl__clock();
+      s->prof.seconds[DL_PHASE_REDUCE] += t1 - t0;
+      t0 = t1;
+    }
+    if (maxd > lim) {
+      stop = 3;
+      break;
+    }
+  }
+  if (master) {
+    bx->stop = stop;
+    bx->done = stop ? it + 1 : it;
+  }
+}
+
+/* Steps to the next protocol event (the protocol does nothing before it). */
+static int64_t dl__steps_to_event(const struct dl_sim *s) {
+  if (s->stage == DL_STAGE_CYCLE)
+    return (int64_t)s->scene.cycles * s->scene.steps_per_cycle - (s->step - s->cycle_step0);
+  return dl_sim_steps_to_cycle_end(s);
+}
+
+/* K steps (1 <= K <= DL_BATCH, no protocol event among them). The second half kick of
+ * the last one is left pending (dl__flush_kick). */
+static enum dl_status dl__steps(struct dl_sim *s, int64_t K, struct dl_error *err) {
   int nt = s->nthreads;
-  if (nt > 1 && s->min_per_thread > 0 && n < (long)nt * s->min_per_thread)
-    nt = n / s->min_per_thread > 1 ? (int)(n / s->min_per_thread) : 1;
-  const int prof = s->prof_on;
-  double t0 = prof ? dl__clock() : 0.0;
-  /* the radii of the new step are set in the same pass as the drift */
-  const int dil = (s->scene.effects & DL_EFFECT_DILATION) != 0;
-  const int pending = s->kick_pending;
-  s->step++;
-  if (dil) dl__update_factor(s);
-  /* One parallel region per step: kick-drift of every block; then (one thread) the
-   * displacement check and, when stale, the neighbour rebuild; then every block's force
-   * pass; then the cross-block forces by destination block. Blocks are fixed and
-   * independent within each loop, so the bits do not depend on the thread count. */
-  struct dl__step_ctx cx = {pending, dil, prof, 0, DL_OK, t0, err};
+  if (nt > 1 && s->min_per_thread > 0 && s->n < (long)nt * s->min_per_thread)
+    nt = s->n / s->min_per_thread > 1 ? (int)(s->n / s->min_per_thread) : 1;
+  if (nt > DL_MAX_TEAM) nt = DL_MAX_TEAM;
+  if (!s->fac) {
+    s->fac = malloc(DL_BATCH * sizeof *s->fac);
+    if (!s->fac) return dl_error_set(err, DL_ERR_NOMEM, "out of memory for the step batch");
+  }
+  for (int64_t k = 0; k < K; k++) dl__factor_at(s, s->step + 1 + k, &s->fac[k]);
+  struct dl__batch *bx = aligned_alloc(64, sizeof *bx);
+  if (!bx) return dl_error_set(err, DL_ERR_NOMEM, "out of memory for the step batch");
+  memset(bx, 0, sizeof *bx);
+  bx->K = K;
+  bx->step0 = s->step;
+  bx->pending0 = s->kick_pending;
+  bx->dil = (s->scene.effects & DL_EFFECT_DILATION) != 0;
+  bx->prof = s->prof_on;
+  bx->st = DL_OK;
+  bx->err = err;
+  bx->fac = s->fac;
   if (nt > 1) {
 #pragma omp parallel num_threads(nt)
-    dl__step_par(s, &cx);
+    dl__batch_run(s, bx, omp_get_thread_num(), omp_get_num_threads());
   } else {
-    dl__step_par(s, &cx);
+    dl__batch_run(s, bx, 0, 1);
   }
-  t0 = cx.t0;
-  const int bad = cx.bad;
-  const enum dl_status st = cx.st;
+  const int stop = bx->stop;
+  const int64_t done = bx->done, bx_step0 = bx->step0; /* the master's rebuilds set s->step */
+  const enum dl_status bst = bx->st;
+  free(bx);
+  s->step = bx_step0 + done;
+  if (done > 0) {
+    s->s = s->fac[done - 1].s;
+    s->inv_s = s->fac[done - 1].inv_s;
+    s->sdot = s->fac[done - 1].sdot;
+  }
   s->kick_pending = 0;
-  if (bad) return dl__unstable(s, err);
-  if (st != DL_OK) return st;
+  if (s->prof_on) s->prof.steps += done;
+  if (stop == 1) return dl__unstable(s, err);
+  if (stop == 2) return bst;
+  dl__force_cross(s); /* the last step's cross-block forces */
   double maxd = 0.0, maxw = 0.0;
   long nc = 0;
   for (int b = 0; b < DL_NBLOCK; b++) {
@@ -656,10 +775,6 @@ static enum dl_status dl__step(struct dl_sim *s, struct dl_error *err) {
   }
   s->ncontact = nc;
   s->max_overlap = maxd > maxw ? maxd : maxw;
-  if (prof) {
-    s->prof.seconds[DL_PHASE_REDUCE] += dl__clock() - t0;
-    s->prof.steps++;
-  }
   if (maxd > DL_OVERLAP_LIMIT * s->scene.diameter) return dl__overlap_error(s, maxd, err);
   if (maxw > DL_OVERLAP_LIMIT * s->scene.diameter) return dl__wall_overlap_error(s, maxw, err);
   s->kick_pending = 1;
@@ -681,16 +796,22 @@ static int dl__done(const struct dl_sim *s) {
          s->step - s->cycle_step0 >= (int64_t)s->scene.cycles * s->scene.steps_per_cycle;
 }
 
-/* The protocol reads velocities only while depositing: elsewhere consecutive steps of
- * one advance call fuse their half kicks. Every return leaves a complete state. */
+/* The protocol reads velocities only while depositing: elsewhere consecutive steps
+ * fuse their half kicks, also across batches. Every return leaves a complete state. */
 enum dl_status dl_sim_advance(struct dl_sim *s, int64_t nsteps, struct dl_error *err) {
   enum dl_status st = DL_OK;
-  for (int64_t it = 0; it < nsteps; it++) {
+  int64_t it = 0;
+  while (it < nsteps) {
     if (s->stage == DL_STAGE_DEPOSIT) dl__flush_kick(s);
     st = dl__protocol(s, err);
     if (st != DL_OK || dl__done(s)) break;
-    st = dl__step(s, err);
+    int64_t k = nsteps - it, e = dl__steps_to_event(s);
+    if (k > e) k = e;
+    if (k > DL_BATCH) k = DL_BATCH;
+    if (k < 1) k = 1;
+    st = dl__steps(s, k, err);
     if (st != DL_OK) break;
+    it += k;
   }
   dl__flush_kick(s);
   if (st != DL_OK) return st;

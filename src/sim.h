@@ -31,7 +31,13 @@ enum dl_stage {
 struct dl_sim;
 /* A packed 4-vector (GCC/clang vector extension; lowered to scalars where there is no SIMD). */
 typedef double dl_v4 __attribute__((vector_size(32)));
-typedef void (*dl__force_fn)(struct dl_sim *s, int b0, int b1);
+/* The dilation factor of one step: s, 1/s and ds/dt. The step loop hands it to the
+ * kernels as an argument (a batch of steps precomputes them), so that no thread reads a
+ * shared factor while another one moves it on to the next step. */
+struct dl__fac {
+  double s, inv_s, sdot;
+};
+typedef void (*dl__force_fn)(struct dl_sim *s, int b0, int b1, const struct dl__fac *fc);
 
 struct dl_sim {
   struct dl_scene scene; /* owned copy of the validated scene                      */
@@ -91,6 +97,7 @@ struct dl_sim {
   double bdisp2[DL_NBLOCK];   /* largest squared displacement since the build (scratch) */
   int bbad[DL_NBLOCK];        /* a non-finite or escaped grain in block b (scratch)     */
   int kick_pending;           /* second half kick not applied yet: only inside dl_sim_advance */
+  struct dl__fac *fac;        /* dilation factors of a batch of steps [DL_BATCH] (scratch)   */
 
   /* ---- cell grid and sort scratch (DERIVED; rebuilt from positions) ---- */
   double cell;     /* cell size = 2 r0_max (1 + ΔT) + skin                         */
