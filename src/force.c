@@ -131,7 +131,10 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
   long nc = 0;
   for (long p = p0; p < p1; p++) {
     const long u = p - p0, i = pi[p], j = pj[p];
-    const double ri = r[i], rj = r[j];
+    /* with dilation r = r0 · s exactly (the drift sets it so): recomputed from the
+     * r0 the damping term reads anyway, two element loads fewer per pair */
+    const double r0i = (fl & F_DIL) ? r0[i] : 0.0, r0j = (fl & F_DIL) ? r0[j] : 0.0;
+    const double ri = (fl & F_DIL) ? r0i * sf : r[i], rj = (fl & F_DIL) ? r0j * sf : r[j];
     const double dx = x[j] - x[i], dy = y[j] - y[i], rs = ri + rj;
     const double d2 = dx * dx + dy * dy;
     const int in = d2 < rs * rs;
@@ -148,7 +151,7 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
     }
     if (fl & F_DAMP) {
       double ddelta = -(dvx * nx + dvy * ny);
-      if (fl & F_DIL) ddelta += (r0[i] + r0[j]) * sdot;
+      if (fl & F_DIL) ddelta += (r0i + r0j) * sdot;
       fn += etaR2 * ddelta * (pireff[p] * isf);
     }
     if (fl & F_CLAMP) fn = fn < 0.0 ? 0.0 : fn;
