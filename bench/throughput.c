@@ -177,16 +177,13 @@ static void profile_once(const struct dl_scene *sc, int threads, long steps) {
     printf("%-14s %12.2f %7.1f%%\n", dl_phase_name(q), 1e9 * p.seconds[q] / ps, 100 * p.seconds[q] / tot);
   printf("%-14s %12.2f   (wall %.2f ns/p-step%s)\n", "sum", 1e9 * tot / ps, 1e9 * wall / ps,
          threads > 1 ? "; force phases are CPU time of all threads" : "");
-  /* force work of each thread under the static schedule of the fixed blocks */
+  /* force work of each fixed block, summed over threads */
   printf("# force blocks (ns/p-step):");
   for (int b = 0; b < p.nblocks; b++) printf(" %.2f", 1e9 * p.block_seconds[b] / ps);
   printf("\n");
   if (threads > 1) {
-    double th[8] = {0};
-    int per = (p.nblocks + threads - 1) / threads;
-    for (int b = 0; b < p.nblocks; b++) th[b / per] += p.block_seconds[b];
-    printf("# force work per thread (ns/p-step):");
-    for (int t = 0; t < threads; t++) printf(" %.2f", 1e9 * th[t] / ps);
+    printf("# compute time per thread (ns/p-step, waits excluded) and mean blocks per step:");
+    for (int t = 0; t < p.nthreads; t++) printf(" %.2f (%.2f)", 1e9 * p.thread_busy[t] / ps, p.thread_blocks[t]);
     printf("\n");
   }
   dl_sim_free(s);

@@ -115,8 +115,11 @@ enum dl_status dl__sim_reserve(struct dl_sim *s, long cap, long pair_cap) {
 enum dl_status dl__sim_alloc(const struct dl_scene *sc, struct dl_sim **out,
                              struct dl_error *err) {
   *out = NULL;
-  struct dl_sim *s = calloc(1, sizeof *s);
+  /* 64-byte aligned: the per-thread load counters are on cache lines of their own */
+  const size_t sz = (sizeof(struct dl_sim) + 63) / 64 * 64;
+  struct dl_sim *s = aligned_alloc(64, sz);
   if (!s) return dl_error_set(err, DL_ERR_NOMEM, "out of memory");
+  memset(s, 0, sz);
   if (dl__scene_copy(&s->scene, sc)) {
     dl_sim_free(s);
     return dl_error_set(err, DL_ERR_NOMEM, "out of memory");
@@ -585,8 +588,9 @@ static void dl__flush_kick(struct dl_sim *s) {
  * (docs/DESIGN-notes.md, "The step loop"). Dilation factors of the batch's steps are
  * computed before the region and passed to the kernels, so no thread reads a factor
  * that another one is moving on. */
-#define DL_MAX_TEAM 64
 #define DL_BATCH 2048
+/* the split between threads is revised every this many steps */
+#define DL_BALANCE_EVERY 64
 
 struct dl__flag {
   _Alignas(64) _Atomic int64_t e;
@@ -601,8 +605,14 @@ struct dl__batch {
   double t0;
   struct dl_error *err;
   const struct dl__fac *fac;
+  int split[2][DL_MAX_TEAM + 1]; /* block split of even and odd steps (see dl__rebalance) */
   struct dl__flag flag[DL_MAX_TEAM];
 };
+
+/* Even split of the blocks among nt threads. */
+static void dl__split_even(int *split, int nt) {
+  for (int t = 0; t <= nt; t++) split[t] = t * DL_NBLOCK / nt;
+}
 
 /* Barrier of a team of nt threads: publish the new epoch, wait for everyone's (a
  * release store and acquire loads: writes before it happen before reads after it).
@@ -626,9 +636,55 @@ static void dl__bar(struct dl__batch *bx, int t, int nt, int64_t *epoch) {
   }
 }
 
-/* The steps of a batch, as thread t of nt (t = 0 is the master). */
+/* A cheap clock for the load balance (any unit). */
+static inline double dl__ticks(void) {
+#if defined(__x86_64__) || defined(__i386__)
+  return (double)__builtin_ia32_rdtsc();
+#else
+  return dl__clock();
+#endif
+}
+
+/* The master's revision of the block split, from each block's force-pass time over the
+ * last DL_BALANCE_EVERY steps as measured on the core that ran it: cut the blocks into
+ * runs of equal time (a slow core's blocks measure longer, so it gets fewer of them; the
+ * revision repeats until the runs agree). Adopted only when it shortens the predicted
+ * step by 3 % (no flapping on noise). The split of step n+1 is written during step n
+ * into the other parity's slot: the threads read it only after the barrier that ends
+ * step n, and nobody reads that slot during step n. */
+static void dl__rebalance(struct dl_sim *s, int *next, int nt) {
+  double m[DL_NBLOCK], pre[DL_NBLOCK + 1];
+  pre[0] = 0.0;
+  for (int b = 0; b < DL_NBLOCK; b++) {
+    const double v = atomic_load_explicit(&s->bal_ticks[b], memory_order_relaxed);
+    m[b] = v - s->bal_ticks0[b];
+    s->bal_ticks0[b] = v;
+    if (!(m[b] > 0.0)) return; /* a block not measured yet */
+    pre[b + 1] = pre[b] + m[b];
+  }
+  if (nt > DL_NBLOCK) return;
+  const double W = pre[DL_NBLOCK];
+  int cand[DL_MAX_TEAM + 1];
+  cand[0] = 0;
+  for (int t = 1; t < nt; t++) {
+    const double goal = W * t / nt;
+    int e = cand[t - 1] + 1;
+    while (e < DL_NBLOCK && pre[e + 1] <= goal) e++;
+    if (e < DL_NBLOCK && goal - pre[e] > pre[e + 1] - goal) e++; /* the nearer cut */
+    if (e > DL_NBLOCK - (nt - t)) e = DL_NBLOCK - (nt - t);       /* room for the rest */
+    cand[t] = e;
+  }
+  cand[nt] = DL_NBLOCK;
+  double now = 0.0, then = 0.0;
+  for (int t = 0; t < nt; t++) {
+    const double a = pre[next[t + 1]] - pre[next[t]], b = pre[cand[t + 1]] - pre[cand[t]];
+    if (a > now) now = a;
+    if (b > then) then = b;
+  }
+  if (then < 0.97 * now) memcpy(next, cand, (size_t)(nt + 1) * sizeof *next);
+}
+
 static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, const int nt) {
-  const int b0 = t * DL_NBLOCK / nt, b1 = (t + 1) * DL_NBLOCK / nt;
   const int master = t == 0, dil = bx->dil, prof = bx->prof;
   const dl__force_fn gk = s->grain_force, pk = s->pair_force;
   const double lim = DL_OVERLAP_LIMIT * s->scene.diameter;
@@ -638,15 +694,25 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
   for (it = 0; it < bx->K; it++) {
     const struct dl__fac *fc = &bx->fac[it];
     const int pending = it > 0 ? 1 : bx->pending0;
+    const int *split = bx->split[it & 1];
+    const int b0 = split[t], b1 = split[t + 1];
+    const double ca = prof ? dl__clock() : 0.0;
     for (int b = b0; b < b1; b++) {
       if (it > 0) dl__force_cross_block(s, b);
       dl__kick_drift_b(s, b, pending, dil, fc->s);
     }
+    const double cb = prof ? dl__clock() : 0.0;
     dl__bar(bx, t, nt, &epoch);
     if (prof && master) {
       t1 = dl__clock();
       s->prof.seconds[DL_PHASE_KICK_DRIFT] += t1 - t0;
       t0 = t1;
+    }
+    if (master) {
+      int *next = bx->split[(it + 1) & 1];
+      memcpy(next, split, (size_t)(nt + 1) * sizeof *next);
+      if (nt > 1 && (bx->step0 + it) % DL_BALANCE_EVERY == DL_BALANCE_EVERY - 1)
+        dl__rebalance(s, next, nt);
     }
     double maxd2 = 0.0;
     int bad = 0;
@@ -679,7 +745,10 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
       s->prof.seconds[DL_PHASE_NEIGHBOR] += t1 - t0;
       t0 = t1;
     }
+    const double cc = prof ? dl__clock() : 0.0;
+    const int meas = nt > 1 && ((bx->step0 + it) & 3) == 0; /* time blocks 1 step in 4 */
     for (int b = b0; b < b1; b++) {
+      const double ta = meas ? dl__ticks() : 0.0;
       if (prof) {
         double a = dl__clock();
         gk(s, b, b + 1, fc);
@@ -691,6 +760,15 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
         gk(s, b, b + 1, fc);
         pk(s, b, b + 1, fc);
       }
+      if (meas)
+        atomic_store_explicit(&s->bal_ticks[b],
+                              atomic_load_explicit(&s->bal_ticks[b], memory_order_relaxed) +
+                                  (dl__ticks() - ta),
+                              memory_order_relaxed);
+    }
+    if (prof && nt > 1) {
+      s->prof_thread[t][0] += (cb - ca) + (dl__clock() - cc);
+      s->prof_thread[t][1] += b1 - b0;
     }
     if (prof && master) t0 = dl__clock();
     dl__bar(bx, t, nt, &epoch);
@@ -745,12 +823,20 @@ static enum dl_status dl__steps(struct dl_sim *s, int64_t K, struct dl_error *er
   bx->st = DL_OK;
   bx->err = err;
   bx->fac = s->fac;
+  if (nt != s->bal_nt) { /* a new team: start even */
+    dl__split_even(s->bsplit, nt);
+    for (int b = 0; b < DL_NBLOCK; b++)
+      s->bal_ticks0[b] = atomic_load_explicit(&s->bal_ticks[b], memory_order_relaxed);
+    s->bal_nt = nt;
+  }
+  memcpy(bx->split[0], s->bsplit, sizeof bx->split[0]);
   if (nt > 1) {
 #pragma omp parallel num_threads(nt)
     dl__batch_run(s, bx, omp_get_thread_num(), omp_get_num_threads());
   } else {
     dl__batch_run(s, bx, 0, 1);
   }
+  memcpy(s->bsplit, bx->split[bx->done & 1], sizeof s->bsplit); /* the split of the next step */
   const int stop = bx->stop;
   const int64_t done = bx->done, bx_step0 = bx->step0; /* the master's rebuilds set s->step */
   const enum dl_status bst = bx->st;
@@ -827,6 +913,7 @@ void dl_sim_profile(struct dl_sim *s, int on) {
   if (on) {
     memset(&s->prof, 0, sizeof s->prof);
     memset(s->prof_block, 0, sizeof s->prof_block);
+    memset(s->prof_thread, 0, sizeof s->prof_thread);
   }
   s->prof_on = on != 0;
 }
@@ -838,6 +925,12 @@ void dl_sim_profile_get(const struct dl_sim *s, struct dl_sim_profile *p) {
     p->seconds[DL_PHASE_GRAINS] += s->prof_block[b][0];
     p->seconds[DL_PHASE_PAIRS] += s->prof_block[b][1];
     p->block_seconds[b] = s->prof_block[b][0] + s->prof_block[b][1];
+  }
+  p->nthreads = 0;
+  for (int t = 0; t < DL_MAX_TEAM && t < DL_PROFILE_MAXTHREAD; t++) {
+    p->thread_busy[t] = s->prof_thread[t][0];
+    p->thread_blocks[t] = p->steps > 0 ? s->prof_thread[t][1] / (double)p->steps : 0.0;
+    if (s->prof_thread[t][1] > 0) p->nthreads = t + 1;
   }
   p->pairs = s->npair;
   p->contacts = s->ncontact;

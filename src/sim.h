@@ -11,6 +11,7 @@
 #ifndef DILATO_SIM_H
 #define DILATO_SIM_H
 
+#include <stdatomic.h>
 #include <stdint.h>
 #include "dilato/dilato.h"
 
@@ -27,6 +28,9 @@ enum dl_stage {
 /* The pair pass of a block runs in chunks of this many grains, so that its contact
  * scratch stays in the L1 cache (speed only: the summation order does not depend on it). */
 #define DL_CHUNK 64
+
+/* Most threads of a team (a larger request runs with this many). */
+#define DL_MAX_TEAM 64
 
 struct dl_sim;
 /* A packed 4-vector (GCC/clang vector extension; lowered to scalars where there is no SIMD). */
@@ -98,6 +102,14 @@ struct dl_sim {
   int bbad[DL_NBLOCK];        /* a non-finite or escaped grain in block b (scratch)     */
   int kick_pending;           /* second half kick not applied yet: only inside dl_sim_advance */
   struct dl__fac *fac;        /* dilation factors of a batch of steps [DL_BATCH] (scratch)   */
+  /* load balance (speed only; the bits do not depend on which thread runs a block):
+   * the blocks of thread t are bsplit[t]..bsplit[t+1]-1, cut so that the blocks' measured
+   * times (on whichever core runs them: cores of a VM differ in speed) are equal */
+  int bal_nt;
+  int bsplit[DL_MAX_TEAM + 1];
+  _Atomic double bal_ticks[DL_NBLOCK]; /* force-pass time of each block, summed (its owner adds) */
+  double bal_ticks0[DL_NBLOCK];        /* the same at the last revision                      */
+  double prof_thread[DL_MAX_TEAM][2]; /* profiling: busy seconds, block-steps per thread */
 
   /* ---- cell grid and sort scratch (DERIVED; rebuilt from positions) ---- */
   double cell;     /* cell size = 2 r0_max (1 + ΔT) + skin                         */

@@ -106,6 +106,7 @@ enum dl_phase {
   DL_NPHASE
 };
 #define DL_PROFILE_MAXBLOCK 64
+#define DL_PROFILE_MAXTHREAD 64
 struct dl_sim_profile {
   double seconds[DL_NPHASE];
   int64_t steps;   /* steps profiled                                                  */
@@ -114,10 +115,15 @@ struct dl_sim_profile {
   long contacts;   /* grain–grain contacts of the last step                            */
   long wall_candidates; /* grains on the wall list now                                 */
   long cross_pairs;     /* candidate pairs whose ends lie in different force blocks    */
-  /* force phases (grains + pairs) of each of the fixed blocks: a thread runs a
-   * contiguous run of blocks, so these show the load balance between threads */
+  /* force phases (grains + pairs) of each of the fixed blocks (summed over threads) */
   int nblocks;
   double block_seconds[DL_PROFILE_MAXBLOCK];
+  /* with more than one thread: each thread's compute time (kick-drift and force
+   * phases, barrier waits excluded) and the mean number of blocks it ran per step (the
+   * split between threads follows their measured speed; it does not change the bits) */
+  int nthreads;
+  double thread_busy[DL_PROFILE_MAXTHREAD];
+  double thread_blocks[DL_PROFILE_MAXTHREAD];
 };
 const char *dl_phase_name(int phase);
 /* Start (on = 1, counters reset) or stop (on = 0) profiling. */
