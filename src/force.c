@@ -201,6 +201,29 @@ static inline __attribute__((always_inline)) void dl__grains(struct dl_sim *rest
   s->bwall[b] = dw;
 }
 
+typedef double dl_v4u __attribute__((vector_size(32), aligned(8))); /* unaligned loads */
+typedef int64_t dl_m4 __attribute__((vector_size(32)));
+
+/* One pair's force on its ends, from its row (f_x, f_y, τ_i, τ_j) (the force on j):
+ * i gets (−f_x, −f_y, τ_i), j (f_x, f_y, τ_j), or j's share goes to the pair's cross
+ * slot when j lies in a later block. The padding lane of the sums collects the other
+ * torque: finite, never read. */
+static inline __attribute__((always_inline)) void dl__accumulate(
+    dl_v4 *restrict f4, const dl_v4 row, const long i, const long j, const long k1,
+    const int32_t *restrict cs,
+    double *restrict cfx, double *restrict cfy, double *restrict ctq) {
+  const dl_m4 neg = {INT64_MIN, INT64_MIN, 0, 0};
+  f4[i] += (dl_v4)((dl_m4)row ^ neg); /* exact negation of f_x, f_y (a sign flip) */
+  if (j < k1) {
+    f4[j] += __builtin_shufflevector(row, row, 0, 1, 3, 2);
+  } else {
+    const long c = *cs;
+    cfx[c] = row[0];
+    cfy[c] = row[1];
+    ctq[c] = row[3];
+  }
+}
+
 /* The packed sums back into fx, fy, tq (vectorised: scalar loads on restrict pointers). */
 static inline __attribute__((always_inline)) void dl__unpack_g(long k0, long k1,
                                                                const double *restrict f4d,
@@ -251,19 +274,31 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
                                          etaR2, mu, kt, dt, fl);
     if (mb > maxbits) maxbits = mb;
     ncontact += nc;
-    /* accumulate in list order (force on j: +f, on i: -f), on the packed sums */
-    for (long p = p0; p < p1; p++) {
-      const long u = p - p0, i = pi[p], j = pj[p];
+    /* accumulate in list order (force on j: +f, on i: -f), on the packed sums: four
+     * pairs at a time, their (f_x, f_y, τ_i, τ_j) rows made by a 4×4 transpose of the
+     * scratch vectors (shuffles are exact: the same values as element loads) */
+    long p = p0;
+    for (; p + 4 <= p1; p += 4) {
+      const long u = p - p0;
+      const dl_v4 X = *(const dl_v4u *)&ofx[u], Y = *(const dl_v4u *)&ofy[u];
+      const dl_v4 TI = (fl & F_FRIC) ? *(const dl_v4u *)&oti[u] : (dl_v4){0.0, 0.0, 0.0, 0.0};
+      const dl_v4 TJ = (fl & F_FRIC) ? *(const dl_v4u *)&otj[u] : (dl_v4){0.0, 0.0, 0.0, 0.0};
+      const dl_v4 t0 = __builtin_shufflevector(X, Y, 0, 4, 2, 6);   /* x0 y0 x2 y2 */
+      const dl_v4 t1 = __builtin_shufflevector(X, Y, 1, 5, 3, 7);   /* x1 y1 x3 y3 */
+      const dl_v4 t2 = __builtin_shufflevector(TI, TJ, 0, 4, 2, 6); /* i0 j0 i2 j2 */
+      const dl_v4 t3 = __builtin_shufflevector(TI, TJ, 1, 5, 3, 7); /* i1 j1 i3 j3 */
+      const dl_v4 row[4] = {__builtin_shufflevector(t0, t2, 0, 1, 4, 5),
+                            __builtin_shufflevector(t1, t3, 0, 1, 4, 5),
+                            __builtin_shufflevector(t0, t2, 2, 3, 6, 7),
+                            __builtin_shufflevector(t1, t3, 2, 3, 6, 7)};
+      for (int q = 0; q < 4; q++)
+        dl__accumulate(f4, row[q], pi[p + q], pj[p + q], k1, cslot + p + q, cfx, cfy, ctq);
+    }
+    for (; p < p1; p++) {
+      const long u = p - p0;
       const double ti = (fl & F_FRIC) ? oti[u] : 0.0, tj = (fl & F_FRIC) ? otj[u] : 0.0;
-      f4[i] += (dl_v4){-ofx[u], -ofy[u], ti, 0.0};
-      if (j < k1) {
-        f4[j] += (dl_v4){ofx[u], ofy[u], tj, 0.0};
-      } else {
-        const long c = cslot[p];
-        cfx[c] = ofx[u];
-        cfy[c] = ofy[u];
-        ctq[c] = tj;
-      }
+      dl__accumulate(f4, (dl_v4){ofx[u], ofy[u], ti, tj}, pi[p], pj[p], k1, cslot + p, cfx, cfy,
+                     ctq);
     }
   }
   dl__unpack_g(k0, k1, (const double *)f4, fx, fy, tq);
