@@ -1,13 +1,14 @@
-/* force.c — the force pass: walls, body forces and grain–grain contacts.
+/* force.c — the force pass: walls and grain–grain contacts.
  *
  * The pass is contact-centric and deterministic at any thread count. Memory slots are
- * cut into DL_NBLOCK fixed blocks. For each block, one thread (a) initialises the force
- * of the block's grains with the body forces (gravity, drag) and the wall contacts,
- * then (b) walks the block's pairs (i in the block, i < j) in list order, adding each
- * contact force to i and, when j is in the same block, to j; a pair whose j lies in a
- * later block stores its force on j in a cross-pair slot instead. After all blocks,
- * (c) the cross-pair forces are added in pair order. Every grain's force is therefore
- * summed in an order fixed by the pair list alone, whichever thread ran which block.
+ * cut into DL_NBLOCK fixed blocks. Each grain's sum starts with its body forces
+ * (gravity, drag), written by the kick-drift sweep (sim.c). For each block, one thread
+ * (a) adds the wall contacts of the block's grains, then (b) walks the block's pairs
+ * (i in the block, i < j) in list order, adding each contact force to i and, when j is
+ * in the same block, to j; a pair whose j lies in a later block stores its force on j in
+ * a cross-pair slot instead. After all blocks, (c) the cross-pair forces are added in
+ * pair order. Every grain's force is therefore summed in an order fixed by the pair list
+ * alone, whichever thread ran which block.
  *
  * The scene's effects choose one of the kernel variants below once, at set-up
  * (dl__force_select): an effect that is absent is compiled out, not tested per contact. */
@@ -22,29 +23,6 @@
 enum {
   F_GRAV = 1, F_DAMP = 2, F_FRIC = 4, F_WFRIC = 8, F_DRAG = 16, F_DIL = 32, F_CLAMP = 64
 };
-
-/* Body forces (gravity, drag) of grains k0..k1-1: the starting values of their force
- * sums, in the packed sums f4 of the force pass (dl__pairs writes them back to fx, fy,
- * tq). Explicit restrict pointers and scalar stores, so that the compiler vectorises it. */
-static inline __attribute__((always_inline)) void dl__body_g(
-    long k0, long k1, const double *restrict m_, const double *restrict vx,
-    const double *restrict vy, const double *restrict w, const double *restrict r0,
-    double *restrict f4d, const double g, const double drag, const double spin_drag,
-    const int fl) {
-  for (long k = k0; k < k1; k++) {
-    const double m = m_[k];
-    double fx = 0.0, fy = (fl & F_GRAV) ? -m * g : 0.0, tq = 0.0;
-    if (fl & F_DRAG) {
-      fx -= drag * m * vx[k];
-      fy -= drag * m * vy[k];
-      tq -= spin_drag * (0.5 * m * r0[k] * r0[k]) * w[k];
-    }
-    f4d[4 * k] = fx;
-    f4d[4 * k + 1] = fy;
-    f4d[4 * k + 2] = tq;
-    f4d[4 * k + 3] = 0.0;
-  }
-}
 
 /* Wall contacts of grain k, added to its body forces (only grains of the wall list,
  * those that can reach a wall before the next neighbour build). */
@@ -181,8 +159,8 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
   return m;
 }
 
-/* One block: grains bstart[b]..bstart[b+1]-1. dl__grains starts each grain's sum with
- * its body forces and wall contacts; dl__pairs then walks the block's pairs (i in the
+/* One block: grains bstart[b]..bstart[b+1]-1. dl__grains adds the wall contacts to the
+ * sums (started with the body forces by the kick-drift sweep); dl__pairs then walks the block's pairs (i in the
  * block, i < j) in chunks of DL_CHUNK grains, in two passes per chunk:
  *   1. every candidate pair's force and torques (vectorised, dl__pair_forces_g);
  *   2. their accumulation onto the grains in list order — the fixed summation order.
@@ -190,9 +168,6 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
 static inline __attribute__((always_inline)) void dl__grains(struct dl_sim *restrict s, int b,
                                                              const struct dl__fac *fc,
                                                              const int fl) {
-  const long k0 = s->bstart[b], k1 = s->bstart[b + 1];
-  dl__body_g(k0, k1, s->m, s->vx, s->vy, s->w, s->r0, (double *)s->f4, s->g, s->drag,
-             s->spin_drag, fl);
   double dw = 0.0;
   for (long q = s->wstart[b]; q < s->wstart[b + 1]; q++) {
     double d = dl__wall_grain(s, s->wl[q], fc->sdot, fl);
@@ -224,19 +199,6 @@ static inline __attribute__((always_inline)) void dl__accumulate(
   }
 }
 
-/* The packed sums back into fx, fy, tq (vectorised: scalar loads on restrict pointers). */
-static inline __attribute__((always_inline)) void dl__unpack_g(long k0, long k1,
-                                                               const double *restrict f4d,
-                                                               double *restrict fx,
-                                                               double *restrict fy,
-                                                               double *restrict tq) {
-  for (long k = k0; k < k1; k++) {
-    fx[k] = f4d[4 * k];
-    fy[k] = f4d[4 * k + 1];
-    tq[k] = f4d[4 * k + 2];
-  }
-}
-
 static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restrict s, int b,
                                                             const struct dl__fac *fc,
                                                             const int fl) {
@@ -246,7 +208,6 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
   const double *restrict vx = s->vx, *restrict vy = s->vy, *restrict w = s->w;
   const double *restrict r0 = s->r0;
   const double *restrict preff = s->preff0, *restrict pireff = s->pireff0;
-  double *restrict fx = s->fx, *restrict fy = s->fy, *restrict tq = s->tq;
   double *restrict zeta = s->zeta;
   const int32_t *restrict pi = s->pi, *restrict pj = s->pj;
   const int32_t *restrict pstart = s->pstart, *restrict cslot = s->cslot;
@@ -301,7 +262,6 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
                      ctq);
     }
   }
-  dl__unpack_g(k0, k1, (const double *)f4, fx, fy, tq);
   double maxd;
   memcpy(&maxd, &maxbits, sizeof maxd);
   s->bcontact[b] = ncontact;
@@ -309,13 +269,11 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
 }
 
 /* Kernel variants. The pair passes depend on 4 effects (damping, friction, dilation,
- * clamp): 16 variants; the grain passes (body forces, walls) on 6 (gravity, damping,
- * wall friction, drag, dilation, clamp): 64 small variants. A block runs its grain
- * variant, then its pair variant: the summation order of DESIGN-notes.md. */
+ * clamp), the wall passes on 4 (damping, wall friction, dilation, clamp): 16 variants
+ * each. A block runs its wall variant, then its pair variant: the summation order of
+ * DESIGN-notes.md. */
 #define DL__PFL(k) (((k)&1 ? F_DAMP : 0) | ((k)&2 ? F_FRIC : 0) | ((k)&4 ? F_DIL : 0) | ((k)&8 ? F_CLAMP : 0))
-#define DL__GFL(k)                                                                          \
-  (((k)&1 ? F_GRAV : 0) | ((k)&2 ? F_DAMP : 0) | ((k)&4 ? F_WFRIC : 0) | ((k)&8 ? F_DRAG : 0) | \
-   ((k)&16 ? F_DIL : 0) | ((k)&32 ? F_CLAMP : 0))
+#define DL__GFL(k) (((k)&1 ? F_DAMP : 0) | ((k)&2 ? F_WFRIC : 0) | ((k)&4 ? F_DIL : 0) | ((k)&8 ? F_CLAMP : 0))
 #define DL__PV(k)                                                                           \
   static void dl__pairs_##k(struct dl_sim *s, int b0, int b1, const struct dl__fac *fc) {    \
     for (int b = b0; b < b1; b++) dl__pairs(s, b, fc, DL__PFL(k));                         \
@@ -326,16 +284,13 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
   }
 #define DL__X4(M, a) M(a##0) M(a##1) M(a##2) M(a##3)
 #define DL__X8(M, a) DL__X4(M, a) M(a##4) M(a##5) M(a##6) M(a##7)
-/* names are octal literals: 00..017 and 00..077 */
+/* names are octal literals: 00..017 */
 DL__X8(DL__PV, 0) DL__X8(DL__PV, 01)
-DL__X8(DL__GV, 0) DL__X8(DL__GV, 01) DL__X8(DL__GV, 02) DL__X8(DL__GV, 03)
-DL__X8(DL__GV, 04) DL__X8(DL__GV, 05) DL__X8(DL__GV, 06) DL__X8(DL__GV, 07)
+DL__X8(DL__GV, 0) DL__X8(DL__GV, 01)
 #define DL__PE(k) dl__pairs_##k,
 #define DL__GE(k) dl__grains_##k,
 static const dl__force_fn dl__pair_variants[16] = {DL__X8(DL__PE, 0) DL__X8(DL__PE, 01)};
-static const dl__force_fn dl__grain_variants[64] = {
-    DL__X8(DL__GE, 0) DL__X8(DL__GE, 01) DL__X8(DL__GE, 02) DL__X8(DL__GE, 03)
-    DL__X8(DL__GE, 04) DL__X8(DL__GE, 05) DL__X8(DL__GE, 06) DL__X8(DL__GE, 07)};
+static const dl__force_fn dl__grain_variants[16] = {DL__X8(DL__GE, 0) DL__X8(DL__GE, 01)};
 
 unsigned dl__force_flags(const struct dl_sim *s, int depositing) {
   unsigned e = s->scene.effects, fl = 0;
@@ -352,8 +307,8 @@ unsigned dl__force_flags(const struct dl_sim *s, int depositing) {
 void dl__force_select(unsigned fl, dl__force_fn *grains, dl__force_fn *pairs) {
   unsigned p = ((fl & F_DAMP) ? 1u : 0u) | ((fl & F_FRIC) ? 2u : 0u) | ((fl & F_DIL) ? 4u : 0u) |
                ((fl & F_CLAMP) ? 8u : 0u);
-  unsigned g = ((fl & F_GRAV) ? 1u : 0u) | ((fl & F_DAMP) ? 2u : 0u) | ((fl & F_WFRIC) ? 4u : 0u) |
-               ((fl & F_DRAG) ? 8u : 0u) | ((fl & F_DIL) ? 16u : 0u) | ((fl & F_CLAMP) ? 32u : 0u);
+  unsigned g = ((fl & F_DAMP) ? 1u : 0u) | ((fl & F_WFRIC) ? 2u : 0u) | ((fl & F_DIL) ? 4u : 0u) |
+               ((fl & F_CLAMP) ? 8u : 0u);
   *pairs = dl__pair_variants[p];
   *grains = dl__grain_variants[g];
 }
@@ -370,11 +325,9 @@ void dl__force_cross(struct dl_sim *s) {
 void dl__force_cross_block(struct dl_sim *s, int b) {
   const int32_t *restrict xd = s->xdst, *restrict xj = s->xdst_j;
   const double *restrict cfx = s->cfx, *restrict cfy = s->cfy, *restrict ctq = s->ctq;
-  double *restrict fx = s->fx, *restrict fy = s->fy, *restrict tq = s->tq;
+  dl_v4 *restrict f4 = s->f4;
   for (long q = s->xdst_start[b]; q < s->xdst_start[b + 1]; q++) {
     const long c = xd[q], j = xj[q];
-    fx[j] += cfx[c];
-    fy[j] += cfy[c];
-    tq[j] += ctq[c];
+    f4[j] += (dl_v4){cfx[c], cfy[c], ctq[c], 0.0};
   }
 }

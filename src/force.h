@@ -6,8 +6,9 @@
 
 /* Kernel flags for the scene's effects; drag only while depositing. */
 unsigned dl__force_flags(const struct dl_sim *s, int depositing);
-/* The kernel variants compiled for exactly those flags: the grain pass (body forces,
- * walls) and the pair pass of a block; a block runs grains, then pairs. */
+/* The kernel variants compiled for exactly those flags: the wall pass and the pair pass
+ * of a block (on the sums in s->f4, started with the body forces by the kick-drift
+ * sweep); a block runs walls, then pairs. */
 void dl__force_select(unsigned flags, dl__force_fn *grains, dl__force_fn *pairs);
 /* Add the cross-block pair forces in pair order (after every block ran). */
 void dl__force_cross(struct dl_sim *s);

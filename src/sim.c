@@ -71,6 +71,9 @@ static int dl__scene_copy(struct dl_scene *dst, const struct dl_scene *src) {
 
 /* ---------------------------------------------------------------- allocation ---- */
 static int dl__draw_radii(struct dl_sim *s);
+static void dl__body_init(struct dl_sim *s, long k0, long k1, int dr);
+static void dl__f4_store(struct dl_sim *s);
+static int dl__drag_on(const struct dl_sim *s);
 
 enum dl_status dl__sim_reserve(struct dl_sim *s, long cap, long pair_cap) {
   if (cap > s->cap) {
@@ -196,6 +199,7 @@ enum dl_status dl__sim_derive(struct dl_sim *s, struct dl_error *err) {
   s->g = sc->gravity;
   s->drag = sc->drag;
   s->spin_drag = sc->spin_drag;
+  s->gneg = (sc->effects & DL_EFFECT_GRAVITY) ? -sc->gravity : 0.0;
   dl__update_factor(s);
   s->rmax0 = 0.0;
   for (long k = 0; k < s->n_total; k++) s->slot[k] = -1;
@@ -272,11 +276,13 @@ static void dl__initial_forces(struct dl_sim *s) {
   const double kt = s->kt;
   s->kt = 0.0;
   const struct dl__fac fc = {s->s, s->inv_s, s->sdot};
+  dl__body_init(s, 0, s->n, dl__drag_on(s));
   for (int b = 0; b < DL_NBLOCK; b++) {
     s->grain_force(s, b, b + 1, &fc);
     s->pair_force(s, b, b + 1, &fc);
   }
   dl__force_cross(s);
+  dl__f4_store(s);
   s->kt = kt;
   if (s->zeta)
     for (long p = 0; p < s->npair; p++) s->zeta[p] = 0.0;
@@ -485,14 +491,16 @@ static enum dl_status dl__overlap_error(struct dl_sim *s, double maxd, struct dl
 static inline __attribute__((always_inline)) void dl__kick_drift_g(
     long k0, long k1, const double dt, const double hdt, const double L, const double fs,
     double *restrict x, double *restrict y, double *restrict vx, double *restrict vy,
-    double *restrict w, double *restrict r, const double *restrict fx, const double *restrict fy,
-    const double *restrict tq, const double *restrict im, const double *restrict iI,
-    const double *restrict r0, const double *restrict xr, const double *restrict yr,
-    double *restrict d2out, int *restrict badout, const int pending, const int dil) {
-  int64_t m = 0;
+    double *restrict w, double *restrict r, double *restrict f4d, const double *restrict im,
+    const double *restrict iI, const double *restrict r0, const double *restrict m_,
+    const double *restrict xr, const double *restrict yr, const double gneg, const double drag,
+    const double spin_drag, double *restrict d2out, int *restrict badout, const int pending,
+    const int dil, const int dr) {
+  int64_t mx = 0;
   int bad = 0;
   for (long k = k0; k < k1; k++) {
-    const double kx = hdt * fx[k] * im[k], ky = hdt * fy[k] * im[k], kw = hdt * tq[k] * iI[k];
+    const double fx = f4d[4 * k], fy = f4d[4 * k + 1], tq = f4d[4 * k + 2];
+    const double kx = hdt * fx * im[k], ky = hdt * fy * im[k], kw = hdt * tq * iI[k];
     double a = vx[k] + kx, c = vy[k] + ky, o = w[k] + kw;
     if (pending) {
       a = a + kx;
@@ -506,34 +514,89 @@ static inline __attribute__((always_inline)) void dl__kick_drift_g(
     x[k] = xn;
     y[k] = yn;
     if (dil) r[k] = r0[k] * fs;
+    /* the body forces (gravity, drag) that start the next force pass's sums: drag
+     * reads the velocities just kicked, which is what the force pass would read */
+    const double m = m_[k];
+    double bx = 0.0, by = m * gneg, bt = 0.0; /* m·(−g) is −(m g) bit for bit; +0 without gravity */
+    if (dr) {
+      bx -= drag * m * a;
+      by -= drag * m * c;
+      bt -= spin_drag * (0.5 * m * r0[k] * r0[k]) * o;
+    }
+    f4d[4 * k] = bx;
+    f4d[4 * k + 1] = by;
+    f4d[4 * k + 2] = bt;
+    f4d[4 * k + 3] = 0.0;
     const double ex = xn - xr[k], ey = yn - yr[k];
     const double d2 = ex * ex + ey * ey;
     int64_t bits;
     memcpy(&bits, &d2, sizeof bits);
-    m = bits > m ? bits : m;
+    mx = bits > mx ? bits : mx;
     bad |= !(xn > -1.0) | !(xn < L + 1.0) | !(yn > -1.0) | !(d2 < 1e18) | !(fabs(o) < 1e300);
   }
-  memcpy(d2out, &m, sizeof m);
+  memcpy(d2out, &mx, sizeof mx);
   *badout = bad;
 }
 
 static inline __attribute__((always_inline)) void dl__kick_drift(struct dl_sim *s, int b,
                                                                  const double fs,
                                                                  const int pending,
-                                                                 const int dil) {
+                                                                 const int dil, const int dr) {
   dl__kick_drift_g(s->bstart[b], s->bstart[b + 1], s->dt, s->hdt, s->scene.width, fs, s->x,
-                   s->y, s->vx, s->vy, s->w, s->r, s->fx, s->fy, s->tq, s->inv_m, s->inv_I, s->r0,
-                   s->xref, s->yref, &s->bdisp2[b], &s->bbad[b], pending, dil);
+                   s->y, s->vx, s->vy, s->w, s->r, (double *)s->f4, s->inv_m, s->inv_I, s->r0,
+                   s->m, s->xref, s->yref, s->gneg, s->drag, s->spin_drag, &s->bdisp2[b],
+                   &s->bbad[b], pending, dil, dr);
 }
 
-static void dl__kick_drift_b(struct dl_sim *s, int b, int pending, int dil, double fs) {
-  if (pending) {
-    if (dil) dl__kick_drift(s, b, fs, 1, 1);
-    else dl__kick_drift(s, b, fs, 1, 0);
-  } else {
-    if (dil) dl__kick_drift(s, b, fs, 0, 1);
-    else dl__kick_drift(s, b, fs, 0, 0);
+/* the variant for the step's flags (pending kick, dilation, drag) */
+static void dl__kick_drift_b(struct dl_sim *s, int b, int pending, int dil, int dr,
+                             double fs) {
+  switch ((pending ? 4 : 0) | (dil ? 2 : 0) | (dr ? 1 : 0)) {
+  case 0: dl__kick_drift(s, b, fs, 0, 0, 0); break;
+  case 1: dl__kick_drift(s, b, fs, 0, 0, 1); break;
+  case 2: dl__kick_drift(s, b, fs, 0, 1, 0); break;
+  case 3: dl__kick_drift(s, b, fs, 0, 1, 1); break;
+  case 4: dl__kick_drift(s, b, fs, 1, 0, 0); break;
+  case 5: dl__kick_drift(s, b, fs, 1, 0, 1); break;
+  case 6: dl__kick_drift(s, b, fs, 1, 1, 0); break;
+  default: dl__kick_drift(s, b, fs, 1, 1, 1); break;
   }
+}
+
+/* The body forces of grains k0..k1-1 into the sums, as the kick-drift sweep writes them
+ * (after a rebuild has reordered the grains, and for the initial forces). */
+static void dl__body_init(struct dl_sim *s, long k0, long k1, int dr) {
+  double *f4d = (double *)s->f4;
+  for (long k = k0; k < k1; k++) {
+    const double m = s->m[k];
+    double bx = 0.0, by = m * s->gneg, bt = 0.0;
+    if (dr) {
+      bx -= s->drag * m * s->vx[k];
+      by -= s->drag * m * s->vy[k];
+      bt -= s->spin_drag * (0.5 * m * s->r0[k] * s->r0[k]) * s->w[k];
+    }
+    f4d[4 * k] = bx;
+    f4d[4 * k + 1] = by;
+    f4d[4 * k + 2] = bt;
+    f4d[4 * k + 3] = 0.0;
+  }
+}
+
+/* The force arrays (state) to and from the packed sums the step works on. */
+static void dl__f4_load(struct dl_sim *s) {
+  for (long k = 0; k < s->n; k++) s->f4[k] = (dl_v4){s->fx[k], s->fy[k], s->tq[k], 0.0};
+}
+static void dl__f4_store(struct dl_sim *s) {
+  for (long k = 0; k < s->n; k++) {
+    s->fx[k] = s->f4[k][0];
+    s->fy[k] = s->f4[k][1];
+    s->tq[k] = s->f4[k][2];
+  }
+}
+
+/* Kernel-flag question the step loop asks: drag only while depositing. */
+static int dl__drag_on(const struct dl_sim *s) {
+  return s->stage == DL_STAGE_DEPOSIT && (s->scene.effects & DL_EFFECT_DRAG);
 }
 
 /* Second half kick of block b. */
@@ -598,7 +661,7 @@ struct dl__flag {
 
 struct dl__batch {
   int64_t K, step0;
-  int pending0, dil, prof;
+  int pending0, dil, prof, drag;
   int stop;     /* set by the master: 0 none, 1 unstable, 2 rebuild failed, 3 overlap */
   int64_t done; /* steps begun (set by the master) */
   enum dl_status st;
@@ -699,7 +762,7 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
     const double ca = prof ? dl__clock() : 0.0;
     for (int b = b0; b < b1; b++) {
       if (it > 0) dl__force_cross_block(s, b);
-      dl__kick_drift_b(s, b, pending, dil, fc->s);
+      dl__kick_drift_b(s, b, pending, dil, bx->drag, fc->s);
     }
     const double cb = prof ? dl__clock() : 0.0;
     dl__bar(bx, t, nt, &epoch);
@@ -732,6 +795,7 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
         s->inv_s = fc->inv_s;
         s->sdot = fc->sdot;
         bx->st = dl__neighbor_build(s, bx->err);
+        if (bx->st == DL_OK) dl__body_init(s, 0, s->n, bx->drag); /* in the new order */
         s->prof.builds++;
       }
       dl__bar(bx, t, nt, &epoch);
@@ -820,6 +884,7 @@ static enum dl_status dl__steps(struct dl_sim *s, int64_t K, struct dl_error *er
   bx->pending0 = s->kick_pending;
   bx->dil = (s->scene.effects & DL_EFFECT_DILATION) != 0;
   bx->prof = s->prof_on;
+  bx->drag = dl__drag_on(s);
   bx->st = DL_OK;
   bx->err = err;
   bx->fac = s->fac;
@@ -830,6 +895,7 @@ static enum dl_status dl__steps(struct dl_sim *s, int64_t K, struct dl_error *er
     s->bal_nt = nt;
   }
   memcpy(bx->split[0], s->bsplit, sizeof bx->split[0]);
+  dl__f4_load(s); /* the step works on the packed sums; fx, fy, tq again at the end */
   if (nt > 1) {
 #pragma omp parallel num_threads(nt)
     dl__batch_run(s, bx, omp_get_thread_num(), omp_get_num_threads());
@@ -849,9 +915,12 @@ static enum dl_status dl__steps(struct dl_sim *s, int64_t K, struct dl_error *er
   }
   s->kick_pending = 0;
   if (s->prof_on) s->prof.steps += done;
+  /* stopped before its force pass (unstable, failed rebuild): fx, fy, tq keep the forces
+   * of the batch's start (the sums hold body forces only); the state is a post-mortem */
   if (stop == 1) return dl__unstable(s, err);
   if (stop == 2) return bst;
   dl__force_cross(s); /* the last step's cross-block forces */
+  dl__f4_store(s);
   double maxd = 0.0, maxw = 0.0;
   long nc = 0;
   for (int b = 0; b < DL_NBLOCK; b++) {

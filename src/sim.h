@@ -58,7 +58,9 @@ struct dl_sim {
   double *w;      /* angular velocity                                         STATE */
   double *fx, *fy;/* last force (Verlet needs it)                             STATE */
   double *tq;     /* last torque                                              STATE */
-  dl_v4 *f4;      /* (fx, fy, tq, 0) sums while the force pass runs (32-byte aligned) scratch */
+  dl_v4 *f4;      /* (fx, fy, tq, ·) during a batch of steps: the forces the kick reads, then
+                     the sums of the next force pass (32-byte aligned); fx, fy, tq hold
+                     them between batches                                  scratch */
   double *r0;     /* rest radius                                              STATE */
   double *m;      /* mass ρ π r0² (constant under dilation)                   STATE */
   double *r;      /* current radius r0 · s(step)                             DERIVED */
@@ -148,6 +150,7 @@ struct dl_sim {
   dl__force_fn grain_force;  /* grain kernel variant (body forces, walls)            */
   dl__force_fn pair_force;   /* pair kernel variant                                 */
   double kn2R, etaR2, kt, mu, muw, dt, hdt, g, drag, spin_drag;
+  double gneg; /* −g with gravity, +0 without: the body force m·gneg */
 
   int nthreads;
   long min_per_thread; /* use fewer threads while n < nthreads · this (0: never) */
