@@ -334,6 +334,11 @@ void dl_sim_set_threads(struct dl_sim *s, int nthreads) {
   s->nthreads = nthreads < 1 ? 1 : nthreads;
 }
 
+void dl_sim_set_balance(struct dl_sim *s, enum dl_balance mode) {
+  s->bal_mode = mode;
+  s->bal_nt = 0; /* start again from an even split */
+}
+
 void dl_sim_set_min_grains_per_thread(struct dl_sim *s, long grains) {
   s->min_per_thread = grains > 0 ? grains : 0;
 }
@@ -661,6 +666,7 @@ struct dl__flag {
 
 struct dl__batch {
   int64_t K, step0;
+  int nt, team; /* threads the split is for; the team that ran (when smaller) */
   int pending0, dil, prof, drag;
   int stop;     /* set by the master: 0 none, 1 unstable, 2 rebuild failed, 3 overlap */
   int64_t done; /* steps begun (set by the master) */
@@ -688,7 +694,7 @@ static void dl__bar(struct dl__batch *bx, int t, int nt, int64_t *epoch) {
     if (k == t) continue;
     long spins = 0;
     while (atomic_load_explicit(&bx->flag[k].e, memory_order_acquire) < e) {
-      if (++spins < 4000) {
+      if (++spins < 1000) { /* about 20 µs; then give the core away (oversubscribed) */
 #if defined(__x86_64__) || defined(__i386__)
         __builtin_ia32_pause();
 #endif
@@ -716,6 +722,17 @@ static inline double dl__ticks(void) {
  * into the other parity's slot: the threads read it only after the barrier that ends
  * step n, and nobody reads that slot during step n. */
 static void dl__rebalance(struct dl_sim *s, int *next, int nt) {
+  if (s->bal_mode == DL_BALANCE_EVEN || nt > DL_NBLOCK) return;
+  if (s->bal_mode == DL_BALANCE_SHUFFLE) { /* any split with a block or more per thread */
+    next[0] = 0;
+    for (int t = 1; t < nt; t++) {
+      s->bal_draw = s->bal_draw * 6364136223846793005ull + 1442695040888963407ull;
+      const int room = DL_NBLOCK - (nt - t) - next[t - 1]; /* blocks this cut may pass */
+      next[t] = next[t - 1] + 1 + (int)((s->bal_draw >> 33) % (uint64_t)room);
+    }
+    next[nt] = DL_NBLOCK;
+    return;
+  }
   double m[DL_NBLOCK], pre[DL_NBLOCK + 1];
   pre[0] = 0.0;
   for (int b = 0; b < DL_NBLOCK; b++) {
@@ -725,7 +742,6 @@ static void dl__rebalance(struct dl_sim *s, int *next, int nt) {
     if (!(m[b] > 0.0)) return; /* a block not measured yet */
     pre[b + 1] = pre[b] + m[b];
   }
-  if (nt > DL_NBLOCK) return;
   const double W = pre[DL_NBLOCK];
   int cand[DL_MAX_TEAM + 1];
   cand[0] = 0;
@@ -749,9 +765,17 @@ static void dl__rebalance(struct dl_sim *s, int *next, int nt) {
 
 static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, const int nt) {
   const int master = t == 0, dil = bx->dil, prof = bx->prof;
+  int64_t epoch = 0, it;
+  if (nt != bx->nt) { /* a smaller team than asked for (OMP_THREAD_LIMIT, dynamic teams) */
+    if (master) {
+      dl__split_even(bx->split[0], nt);
+      dl__split_even(bx->split[1], nt);
+      bx->team = nt;
+    }
+    dl__bar(bx, t, nt, &epoch);
+  }
   const dl__force_fn gk = s->grain_force, pk = s->pair_force;
   const double lim = DL_OVERLAP_LIMIT * s->scene.diameter;
-  int64_t epoch = 0, it;
   int stop = 0;
   double t0 = prof && master ? dl__clock() : 0.0, t1;
   for (it = 0; it < bx->K; it++) {
@@ -895,6 +919,7 @@ static enum dl_status dl__steps(struct dl_sim *s, int64_t K, struct dl_error *er
     s->bal_nt = nt;
   }
   memcpy(bx->split[0], s->bsplit, sizeof bx->split[0]);
+  bx->nt = bx->team = nt;
   dl__f4_load(s); /* the step works on the packed sums; fx, fy, tq again at the end */
   if (nt > 1) {
 #pragma omp parallel num_threads(nt)
@@ -903,6 +928,7 @@ static enum dl_status dl__steps(struct dl_sim *s, int64_t K, struct dl_error *er
     dl__batch_run(s, bx, 0, 1);
   }
   memcpy(s->bsplit, bx->split[bx->done & 1], sizeof s->bsplit); /* the split of the next step */
+  if (bx->team != nt) s->bal_nt = 0; /* it was for another team: start even next time */
   const int stop = bx->stop;
   const int64_t done = bx->done, bx_step0 = bx->step0; /* the master's rebuilds set s->step */
   const enum dl_status bst = bx->st;

@@ -107,7 +107,8 @@ struct dl_sim {
   /* load balance (speed only; the bits do not depend on which thread runs a block):
    * the blocks of thread t are bsplit[t]..bsplit[t+1]-1, cut so that the blocks' measured
    * times (on whichever core runs them: cores of a VM differ in speed) are equal */
-  int bal_nt;
+  int bal_nt, bal_mode;      /* team size the split is for; enum dl_balance          */
+  uint64_t bal_draw;         /* DL_BALANCE_SHUFFLE: state of its random sequence       */
   int bsplit[DL_MAX_TEAM + 1];
   _Atomic double bal_ticks[DL_NBLOCK]; /* force-pass time of each block, summed (its owner adds) */
   double bal_ticks0[DL_NBLOCK];        /* the same at the last revision                      */

@@ -1,6 +1,8 @@
 /* test_determinism.c — DESIGN.md §3 rules 2 and 3.
  *   * The same scene and seed give bit-identical state at 1 and at 2 threads, and from
- *     run to run: dl_sim_state_hash and memcmp of positions, velocities, omegas, forces,
+ *     run to run, and at 3 and 4 threads (more threads than this machine's cores: the
+ *     barriers must yield) with the force blocks split between the threads at random
+ *     every 64 steps (DL_BALANCE_SHUFFLE), so no split changes a bit: dl_sim_state_hash and memcmp of positions, velocities, omegas, forces,
  *     torques and radii, at an early step (mid-deposition) and at the end. The scene rains
  *     120 grains in (deposition, drag, batches), relaxes and runs 3 short dilation cycles.
  *   * The build uses no fast-math and no FP contraction: this file is compiled with the
@@ -45,7 +47,8 @@ static void take(const struct dl_sim *s, struct snap *o) {
 }
 
 /* Run the scene at `threads`; snapshots after 600 steps and at the end. */
-static void run(int threads, struct snap *early, struct snap *end, int *stage_seen) {
+static void run(int threads, enum dl_balance bal, struct snap *early, struct snap *end,
+                int *stage_seen) {
   struct dl_scene sc;
   struct dl_error err;
   memset(&err, 0, sizeof err);
@@ -55,6 +58,7 @@ static void run(int threads, struct snap *early, struct snap *end, int *stage_se
   }
   struct dl_sim *s = pu_create(&sc);
   dl_sim_set_threads(s, threads);
+  dl_sim_set_balance(s, bal);
   DL_CHECK(pu_advance(s, 600) == 0);
   take(s, early);
   int seen = 0;
@@ -103,9 +107,13 @@ int main(void) {
   test_fp_flags();
   struct snap e1, f1, e2, f2, e3, f3;
   int seen1, seen2, seen3;
-  run(1, &e1, &f1, &seen1);
-  run(2, &e2, &f2, &seen2);
-  run(1, &e3, &f3, &seen3);
+  struct snap e4, f4, e5, f5;
+  int seen4, seen5;
+  run(1, DL_BALANCE_MEASURED, &e1, &f1, &seen1);
+  run(2, DL_BALANCE_MEASURED, &e2, &f2, &seen2);
+  run(1, DL_BALANCE_MEASURED, &e3, &f3, &seen3);
+  run(3, DL_BALANCE_SHUFFLE, &e4, &f4, &seen4);
+  run(4, DL_BALANCE_SHUFFLE, &e5, &f5, &seen5);
   printf("end step %lld, %ld grains, hash %016llx; stages seen %#x\n", (long long)f1.step, f1.n,
          (unsigned long long)f1.hash, seen1);
   DL_CHECK(f1.n == 120);
@@ -115,7 +123,11 @@ int main(void) {
   same("end, 1 vs 2 threads", &f1, &f2);
   same("early, run to run", &e1, &e3);
   same("end, run to run", &f1, &f3);
-  struct snap *all[] = {&e1, &f1, &e2, &f2, &e3, &f3};
-  for (int q = 0; q < 6; q++) free(all[q]->a);
+  same("early, 1 vs 3 threads, shuffled splits", &e1, &e4);
+  same("end, 1 vs 3 threads, shuffled splits", &f1, &f4);
+  same("early, 1 vs 4 threads, shuffled splits", &e1, &e5);
+  same("end, 1 vs 4 threads, shuffled splits", &f1, &f5);
+  struct snap *all[] = {&e1, &f1, &e2, &f2, &e3, &f3, &e4, &f4, &e5, &f5};
+  for (int q = 0; q < 10; q++) free(all[q]->a);
   DL_TEST_MAIN_END();
 }

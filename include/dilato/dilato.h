@@ -30,6 +30,13 @@ void dl_sim_set_threads(struct dl_sim *s, int nthreads);
  * early in the deposition): below ~2000 grains per thread the barriers of a step cost
  * more than a thread saves. 0 (the default) always uses nthreads. Speed only. */
 void dl_sim_set_min_grains_per_thread(struct dl_sim *s, long grains);
+/* How the force blocks are split between threads (speed only: the bits do not depend
+ * on it). DL_BALANCE_MEASURED (the default) moves blocks towards equal finishing times
+ * from the blocks' measured times every 64 steps (the cores of a VM differ in speed);
+ * DL_BALANCE_EVEN keeps an even split; DL_BALANCE_SHUFFLE draws a new split at random
+ * (a fixed sequence) every 64 steps: for tests that the split changes no bit. */
+enum dl_balance { DL_BALANCE_MEASURED = 0, DL_BALANCE_EVEN = 1, DL_BALANCE_SHUFFLE = 2 };
+void dl_sim_set_balance(struct dl_sim *s, enum dl_balance mode);
 
 /* Advance exactly nsteps steps through the protocol (deposition → relax → cycles).
  * Stops early (with DL_OK) when the protocol is done. Returns DL_ERR_UNSTABLE with a
