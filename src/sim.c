@@ -835,7 +835,9 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
     }
     const double cc = prof ? dl__clock() : 0.0;
     const int meas = nt > 1 && ((bx->step0 + it) & 3) == 0; /* time blocks 1 step in 4 */
-    for (int b = b0; b < b1; b++) {
+    /* the blocks in reverse order: the kick-drift sweep ended with the last one, whose
+     * data is the freshest in cache (blocks are independent: the order changes no bit) */
+    for (int b = b1 - 1; b >= b0; b--) {
       const double ta = meas ? dl__ticks() : 0.0;
       if (prof) {
         double a = dl__clock();
