@@ -3,7 +3,7 @@
 # the fuzz targets' entry points (no libFuzzer needed), and the command-line scripts in
 # tests/cli.cmake. Full sizes: bench/hard/run.sh.
 set(DL_HARD_GROUPS stiff soft dt_near dt_edge dt_past dT_large dT_small mu0 mu1 kt100 ktkn
-  mono poly50 tall touching cellbound corners resting same_pos)
+  mono poly50 tall touching cellbound corners resting same_pos stop_threads)
 dl_add_c_test(test_hard SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_hard.c LIBS dilato GSL::gsl
   ARGS stiff LABELS hard)
 set_tests_properties(test_hard PROPERTIES ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR}")

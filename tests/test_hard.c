@@ -568,10 +568,58 @@ static void t_same_pos(void) {
   dl_scene_free(&sc);
 }
 
+/* A run that goes wrong in the middle of a batch of steps stops at the same step, with
+ * the same message and the same state, at 1, 2 and 3 threads (the threads take the stop
+ * decision each from the blocks' flags: none may run on). Two ways to go wrong: a grain
+ * shot into a resting heap (grain–grain overlap beyond 0.25 d) and one shot at the right
+ * wall (wall overlap); the first also rebuilds the neighbour list inside the batch. */
+static void stop_run(int threads, double vx, double vy, enum dl_status *st, char *msg,
+                     int64_t *step, uint64_t *hash) {
+  const char *text = "effects = [\"gravity\", \"normal_damping\", \"friction\", \"wall_friction\"];\n"
+                     "gravity = 9.81;\ngrains = { count = 41; };\ncontainer = { width = 10; };\n";
+  struct dl_scene sc;
+  pu_scene(text, 41, &sc);
+  for (long k = 0; k < 40; k++) /* 4 rows of 10, touching, on the floor */
+    pu_grain(&sc, k, 0.5 + (double)(k % 10), 0.5 + (double)(k / 10), 0.5, 0, 0, 0);
+  pu_grain(&sc, 40, 4.3, 8.0, 0.5, vx, vy, 0);
+  struct dl_sim *s = pu_create(&sc);
+  dl_sim_set_threads(s, threads);
+  dl_sim_set_balance(s, DL_BALANCE_SHUFFLE);
+  struct dl_error err = {DL_OK, ""};
+  *st = dl_sim_advance(s, 20000, &err);
+  snprintf(msg, 512, "%s", err.msg);
+  *step = dl_sim_step(s);
+  *hash = dl_sim_state_hash(s);
+  dl_sim_free(s);
+  dl_scene_free(&sc);
+}
+static void t_stop_threads(void) {
+  const double v[2][2] = {{0.0, -600.0}, {4000.0, 0.0}};
+  const char *want[2] = {"overlap by", "right wall"};
+  for (int c = 0; c < 2; c++) {
+    enum dl_status st1, st;
+    char m1[512], m[512];
+    int64_t step1, step;
+    uint64_t h1, h;
+    stop_run(1, v[c][0], v[c][1], &st1, m1, &step1, &h1);
+    printf("stop       %s: step %lld: %s\n", want[c], (long long)step1, m1);
+    DL_CHECK_MSG(st1 == DL_ERR_UNSTABLE, "case %d: status %d", c, (int)st1);
+    DL_CHECK_STR_CONTAINS(m1, want[c]);
+    DL_CHECK_MSG(step1 > 1 && step1 < 20000, "case %d: stopped at step %lld", c, (long long)step1);
+    for (int nt = 2; nt <= 3; nt++) {
+      stop_run(nt, v[c][0], v[c][1], &st, m, &step, &h);
+      DL_CHECK_MSG(st == st1 && step == step1 && h == h1 && !strcmp(m, m1),
+                   "case %d, %d threads: status %d step %lld hash %016llx '%s' vs 1 thread: %d %lld "
+                   "%016llx '%s'", c, nt, (int)st, (long long)step, (unsigned long long)h, m, (int)st1,
+                   (long long)step1, (unsigned long long)h1, m1);
+    }
+  }
+}
+
 static const struct {
   const char *name;
   void (*fn)(void);
-} groups[] = {{"stiff", t_stiff},       {"soft", t_soft},         {"dt_near", t_dt_near},
+} groups[] = {{"stop_threads", t_stop_threads},{"stiff", t_stiff},       {"soft", t_soft},         {"dt_near", t_dt_near},
               {"dt_edge", t_dt_edge},   {"dt_past", t_dt_past},   {"dT_large", t_dT_large},
               {"dT_small", t_dT_small}, {"mu0", t_mu0},           {"mu1", t_mu1},
               {"kt100", t_kt100},       {"ktkn", t_ktkn},         {"mono", t_mono},
