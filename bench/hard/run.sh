@@ -6,7 +6,7 @@
 # energy of the last progress line, and the wall time. The quick sizes of the same cases
 # are ctest's test_hard.* (tests/test_hard.c); docs/robustness.md has both sets of numbers.
 #   sh bench/hard/run.sh [DILATO] [OUTDIR]      env: N (1000), CYCLES (2), CASES (all)
-# The tall column is N = 2e4 in L = 25 whatever N says (hours on 2 cores: CASES=tall).
+# The tall column is N = 2e4 in L = 25 whatever N says (about 11 min on 2 cores: CASES=tall).
 set -u
 B=${1:-build/dilato}
 OUT=${2:-out/bench-hard}
