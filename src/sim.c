@@ -640,13 +640,14 @@ static void dl__flush_kick(struct dl_sim *s) {
  * A batch runs K consecutive steps between two protocol events (the protocol does
  * nothing inside a batch: see dl__steps_to_event) in one parallel region, with two
  * barriers per step:
- *   A  every block: the previous step's cross-block forces, then kick–drift
- *      (both land on the block's own grains, so no barrier between them);
+ *   A  every block: the previous step's cross-block forces, then kick–drift, which also
+ *      writes the next force pass's body forces (all on the block's own grains, so no
+ *      barrier between them);
  *   -- barrier --
  *      every thread reads all blocks' displacements and takes the same decision:
  *      stop (a non-finite or escaped grain), rebuild (one thread, between two more
  *      barriers: rare), or go on;
- *   B  every block: body forces, walls, pairs;
+ *   B  every block: walls, pairs (a thread's blocks in reverse order);
  *   -- barrier --
  *      every thread reads all blocks' overlaps and takes the same decision.
  * The blocks are fixed and each loop over them is independent, so the bits do not
