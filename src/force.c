@@ -21,7 +21,7 @@
 
 /* Effect flags of a kernel variant. */
 enum {
-  F_GRAV = 1, F_DAMP = 2, F_FRIC = 4, F_WFRIC = 8, F_DRAG = 16, F_DIL = 32, F_CLAMP = 64
+  F_DAMP = 2, F_FRIC = 4, F_WFRIC = 8, F_DIL = 32, F_CLAMP = 64
 };
 
 /* Wall contacts of grain k, added to its body forces (only grains of the wall list,
@@ -292,13 +292,11 @@ DL__X8(DL__GV, 0) DL__X8(DL__GV, 01)
 static const dl__force_fn dl__pair_variants[16] = {DL__X8(DL__PE, 0) DL__X8(DL__PE, 01)};
 static const dl__force_fn dl__grain_variants[16] = {DL__X8(DL__GE, 0) DL__X8(DL__GE, 01)};
 
-unsigned dl__force_flags(const struct dl_sim *s, int depositing) {
+unsigned dl__force_flags(const struct dl_sim *s) {
   unsigned e = s->scene.effects, fl = 0;
-  if (e & DL_EFFECT_GRAVITY) fl |= F_GRAV;
   if ((e & DL_EFFECT_NORMAL_DAMPING) && s->scene.eta > 0.0) fl |= F_DAMP;
   if (e & DL_EFFECT_FRICTION) fl |= F_FRIC;
   if (e & DL_EFFECT_WALL_FRICTION) fl |= F_WFRIC;
-  if ((e & DL_EFFECT_DRAG) && depositing) fl |= F_DRAG;
   if (e & DL_EFFECT_DILATION) fl |= F_DIL;
   if (e & DL_EFFECT_CLAMP) fl |= F_CLAMP;
   return fl;

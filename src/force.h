@@ -4,8 +4,8 @@
 
 #include "sim.h"
 
-/* Kernel flags for the scene's effects; drag only while depositing. */
-unsigned dl__force_flags(const struct dl_sim *s, int depositing);
+/* Kernel flags for the scene's effects (body forces are not the kernels': sim.c). */
+unsigned dl__force_flags(const struct dl_sim *s);
 /* The kernel variants compiled for exactly those flags: the wall pass and the pair pass
  * of a block (on the sums in s->f4, started with the body forces by the kick-drift
  * sweep); a block runs walls, then pairs. */
@@ -20,9 +20,8 @@ void dl__force_cross_block(struct dl_sim *s, int b);
 enum dl_status dl__neighbor_build(struct dl_sim *s, struct dl_error *err);
 /* Recompute pstart / cross list / blocks from (pi, pj) after a checkpoint load. */
 enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err);
-/* True when some pair not in the list could touch before the next check. */
-int dl__neighbor_stale(const struct dl_sim *s, double maxdisp2);
-/* The same with the dilation factor of the step given (a batch's steps, sim.c). */
-int dl__neighbor_stale_at(const struct dl_sim *s, double sfac, double maxdisp2);
+/* True when some pair not in the list could touch before the next check, at the
+ * step whose dilation factor is sfac. */
+int dl__neighbor_stale(const struct dl_sim *s, double sfac, double maxdisp2);
 
 #endif

@@ -32,11 +32,7 @@ static int dl__grow(void **p, long *cap, long need, size_t elem) {
   return 0;
 }
 
-int dl__neighbor_stale(const struct dl_sim *s, double maxdisp2) {
-  return dl__neighbor_stale_at(s, s->s, maxdisp2);
-}
-
-int dl__neighbor_stale_at(const struct dl_sim *s, double sfac, double maxdisp2) {
+int dl__neighbor_stale(const struct dl_sim *s, double sfac, double maxdisp2) {
   double grow = sfac > s->s_build ? 2.0 * s->rmax0 * (sfac - s->s_build) : 0.0;
   return 2.0 * sqrt(maxdisp2) + grow >= s->scene.skin;
 }

@@ -118,11 +118,8 @@ enum dl_status dl__sim_reserve(struct dl_sim *s, long cap, long pair_cap) {
 enum dl_status dl__sim_alloc(const struct dl_scene *sc, struct dl_sim **out,
                              struct dl_error *err) {
   *out = NULL;
-  /* 64-byte aligned: the per-thread load counters are on cache lines of their own */
-  const size_t sz = (sizeof(struct dl_sim) + 63) / 64 * 64;
-  struct dl_sim *s = aligned_alloc(64, sz);
+  struct dl_sim *s = calloc(1, sizeof *s);
   if (!s) return dl_error_set(err, DL_ERR_NOMEM, "out of memory");
-  memset(s, 0, sz);
   if (dl__scene_copy(&s->scene, sc)) {
     dl_sim_free(s);
     return dl_error_set(err, DL_ERR_NOMEM, "out of memory");
@@ -182,10 +179,6 @@ static void dl__update_factor(struct dl_sim *s) {
   s->sdot = f.sdot;
 }
 
-static void dl__select_kernel(struct dl_sim *s) {
-  dl__force_select(dl__force_flags(s, s->stage == DL_STAGE_DEPOSIT), &s->grain_force, &s->pair_force);
-}
-
 enum dl_status dl__sim_derive(struct dl_sim *s, struct dl_error *err) {
   const struct dl_scene *sc = &s->scene;
   const double R = 0.5 * sc->diameter;
@@ -224,7 +217,7 @@ enum dl_status dl__sim_derive(struct dl_sim *s, struct dl_error *err) {
   }
   double amp = (sc->effects & DL_EFFECT_DILATION) ? sc->amplitude : 0.0;
   s->cell = 2.0 * rmax_all * (1.0 + amp) + sc->skin;
-  dl__select_kernel(s);
+  dl__force_select(dl__force_flags(s), &s->grain_force, &s->pair_force);
   return dl__neighbor_index(s, err);
 }
 
@@ -418,7 +411,6 @@ static enum dl_status dl__protocol(struct dl_sim *s, struct dl_error *err) {
         s->stage = sc->relax_steps > 0 ? DL_STAGE_RELAX : DL_STAGE_CYCLE;
         s->stage_step = s->step;
         s->cycle_step0 = s->step;
-        dl__select_kernel(s);
         return DL_OK;
       }
     }
@@ -432,7 +424,6 @@ static enum dl_status dl__protocol(struct dl_sim *s, struct dl_error *err) {
       s->stage = DL_STAGE_CYCLE;
       s->stage_step = s->step;
       s->cycle_step0 = s->step;
-      dl__select_kernel(s);
     }
   }
   return DL_OK;
@@ -493,6 +484,24 @@ static enum dl_status dl__overlap_error(struct dl_sim *s, double maxd, struct dl
  * separate passes, so the same bits, one sweep over the arrays instead of two).
  * Written so that the compiler vectorises it: the largest displacement² is reduced as
  * the bits of a non-negative double (monotone as an integer; a NaN sets `bad`). */
+/* The body forces (gravity, drag) of a grain of mass m, rest radius r0 and velocity
+ * (vx, vy, w) into its sum out[0..3]. m·(−g) is −(m g) bit for bit; +0 without gravity. */
+static inline __attribute__((always_inline)) void dl__body(
+    const double m, const double r0, const double vx, const double vy, const double w,
+    const double gneg, const double drag, const double spin_drag, const int dr,
+    double *out) {
+  double bx = 0.0, by = m * gneg, bt = 0.0;
+  if (dr) {
+    bx -= drag * m * vx;
+    by -= drag * m * vy;
+    bt -= spin_drag * (0.5 * m * r0 * r0) * w;
+  }
+  out[0] = bx;
+  out[1] = by;
+  out[2] = bt;
+  out[3] = 0.0;
+}
+
 static inline __attribute__((always_inline)) void dl__kick_drift_g(
     long k0, long k1, const double dt, const double hdt, const double L, const double fs,
     double *restrict x, double *restrict y, double *restrict vx, double *restrict vy,
@@ -519,19 +528,9 @@ static inline __attribute__((always_inline)) void dl__kick_drift_g(
     x[k] = xn;
     y[k] = yn;
     if (dil) r[k] = r0[k] * fs;
-    /* the body forces (gravity, drag) that start the next force pass's sums: drag
-     * reads the velocities just kicked, which is what the force pass would read */
-    const double m = m_[k];
-    double bx = 0.0, by = m * gneg, bt = 0.0; /* m·(−g) is −(m g) bit for bit; +0 without gravity */
-    if (dr) {
-      bx -= drag * m * a;
-      by -= drag * m * c;
-      bt -= spin_drag * (0.5 * m * r0[k] * r0[k]) * o;
-    }
-    f4d[4 * k] = bx;
-    f4d[4 * k + 1] = by;
-    f4d[4 * k + 2] = bt;
-    f4d[4 * k + 3] = 0.0;
+    /* the body forces that start the next force pass's sums: drag reads the velocities
+     * just kicked, which is what the force pass would read */
+    dl__body(m_[k], r0[k], a, c, o, gneg, drag, spin_drag, dr, f4d + 4 * k);
     const double ex = xn - xr[k], ey = yn - yr[k];
     const double d2 = ex * ex + ey * ey;
     int64_t bits;
@@ -571,20 +570,9 @@ static void dl__kick_drift_b(struct dl_sim *s, int b, int pending, int dil, int 
 /* The body forces of grains k0..k1-1 into the sums, as the kick-drift sweep writes them
  * (after a rebuild has reordered the grains, and for the initial forces). */
 static void dl__body_init(struct dl_sim *s, long k0, long k1, int dr) {
-  double *f4d = (double *)s->f4;
-  for (long k = k0; k < k1; k++) {
-    const double m = s->m[k];
-    double bx = 0.0, by = m * s->gneg, bt = 0.0;
-    if (dr) {
-      bx -= s->drag * m * s->vx[k];
-      by -= s->drag * m * s->vy[k];
-      bt -= s->spin_drag * (0.5 * m * s->r0[k] * s->r0[k]) * s->w[k];
-    }
-    f4d[4 * k] = bx;
-    f4d[4 * k + 1] = by;
-    f4d[4 * k + 2] = bt;
-    f4d[4 * k + 3] = 0.0;
-  }
+  for (long k = k0; k < k1; k++)
+    dl__body(s->m[k], s->r0[k], s->vx[k], s->vy[k], s->w[k], s->gneg, s->drag, s->spin_drag, dr,
+             (double *)&s->f4[k]);
 }
 
 /* The force arrays (state) to and from the packed sums the step works on. */
@@ -672,7 +660,6 @@ struct dl__batch {
   int stop;     /* set by the master: 0 none, 1 unstable, 2 rebuild failed, 3 overlap */
   int64_t done; /* steps begun (set by the master) */
   enum dl_status st;
-  double t0;
   struct dl_error *err;
   const struct dl__fac *fac;
   int split[2][DL_MAX_TEAM + 1]; /* block split of even and odd steps (see dl__rebalance) */
@@ -812,7 +799,7 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
       stop = 1;
       break;
     }
-    if (dl__neighbor_stale_at(s, fc->s, maxd2)) {
+    if (dl__neighbor_stale(s, fc->s, maxd2)) {
       dl__bar(bx, t, nt, &epoch); /* everyone has read what the rebuild moves */
       if (master) {
         s->step = bx->step0 + it + 1;

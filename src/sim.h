@@ -148,7 +148,7 @@ struct dl_sim {
   void *rng;        /* gsl_rng *                                              STATE */
 
   /* ---- composition chosen at set-up from scene.effects (DERIVED) ---- */
-  dl__force_fn grain_force;  /* grain kernel variant (body forces, walls)            */
+  dl__force_fn grain_force;  /* wall kernel variant (body forces: the kick-drift sweep) */
   dl__force_fn pair_force;   /* pair kernel variant                                 */
   double kn2R, etaR2, kt, mu, muw, dt, hdt, g, drag, spin_drag;
   double gneg; /* −g with gravity, +0 without: the body force m·gneg */

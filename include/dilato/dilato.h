@@ -106,7 +106,7 @@ enum dl_phase {
   DL_PHASE_KICK_DRIFT = 0, /* first half kick, drift, radii of the new step (and the
                               second half kick of the step before when fused)        */
   DL_PHASE_NEIGHBOR,       /* staleness check, sort and pair-list rebuild             */
-  DL_PHASE_GRAINS,         /* body forces and wall contacts                           */
+  DL_PHASE_GRAINS,         /* wall contacts (body forces are in the kick-drift sweep) */
   DL_PHASE_PAIRS,          /* grain–grain contacts (detection, forces, accumulation)  */
   DL_PHASE_REDUCE,         /* cross-block forces, overlap and contact reductions      */
   DL_PHASE_KICK,           /* second half kick (when not fused with the next step)    */
