@@ -496,7 +496,54 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     }
   }
   const struct dl_scene *use = expect ? expect : &stored;
-  if ((st = dl__sim_alloc(use, &s, err))) goto fail;
+  /* a branched run whose scene leaves grains.count to the source: the count is the file's */
+  struct dl_scene counted;
+  int have_counted = 0;
+  if (use->grains_from && use->n_grains <= 0) {
+    int rank;
+    hsize_t dims[2];
+    size_t c;
+    if ((st = dl__h5_read_array(f, path, "n", DL__H5_I64, &rank, dims, &b, &c, err))) goto fail;
+    int64_t nfile = c == 1 ? *(const int64_t *)b : -1;
+    free(b);
+    b = NULL;
+    if (nfile < 1 || nfile > 10000000) {
+      st = dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset 'n' = %lld is out of range [1, 1e7]", path,
+                        (long long)nfile);
+      goto fail;
+    }
+    if (dl__scene_copy(&counted, use)) {
+      st = dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory", path);
+      goto fail;
+    }
+    have_counted = 1;
+    counted.n_grains = (long)nfile;
+    use = &counted;
+  }
+  st = dl__sim_alloc(use, &s, err);
+  if (have_counted) {
+    dl_scene_free(&counted);
+    if (st == DL_OK) use = &s->scene; /* the sim's copy of it */
+  }
+  if (st) goto fail;
+  /* a branch's provenance lines (src/branch.c) stay with the run when it resumes from a
+   * scene file that does not hold them */
+  if (expect && s->scene.text && strstr(text, DL__BRANCH_MARK) && !strstr(s->scene.text, DL__BRANCH_MARK)) {
+    const char *prov = strstr(text, DL__BRANCH_MARK);
+    while (prov > text && prov[-1] != '\n') prov--;
+    size_t la = strlen(s->scene.text), lp = strlen(prov);
+    char *t = malloc(la + lp + 2);
+    if (!t) {
+      st = dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory", path);
+      goto fail;
+    }
+    memcpy(t, s->scene.text, la);
+    size_t at = la;
+    if (la > 0 && t[la - 1] != '\n') t[at++] = '\n';
+    memcpy(t + at, prov, lp + 1);
+    free(s->scene.text);
+    s->scene.text = t;
+  }
   if ((int64_t)use->effects != h.effects && (int64_t)stored.effects != h.effects) {
     st = dl_error_set(err, DL_ERR_CORRUPT, "%s: root attribute 'effects' = %lld does not match the stored scene",
                       path, (long long)h.effects);

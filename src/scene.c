@@ -56,6 +56,7 @@ static const struct dl__field dl__fields[] = {
     {"grains.density", F_DOUBLE, OFF(density), R_LO | R_LO_OPEN, 0, 0, 1},
     {"grains.seed", F_U64, OFF(seed), R_LO, 0, 0, 1},
     {"grains.file", F_STRING, OFF(grains_file), R_NONE, 0, 0, 1},
+    {"grains.from", F_STRING, OFF(grains_from), R_NONE, 0, 0, 1},
     {"container.width", F_DOUBLE, OFF(width), R_LO | R_LO_OPEN, 0, 0, 1},
     {"container.wall_friction", F_DOUBLE, OFF(wall_friction), R_LO, 0, 0, 1},
     {"contact.kn", F_DOUBLE, OFF(kn), R_LO | R_LO_OPEN, 0, 0, 1},
@@ -170,6 +171,7 @@ void dl_scene_free(struct dl_scene *sc) {
   free(sc->path);
   free(sc->text);
   free(sc->grains_file);
+  free(sc->grains_from);
   init_free(&sc->init);
   dl_scene_defaults(sc);
 }
@@ -938,8 +940,10 @@ static enum dl_status check_ranges(struct dl_error *err, const struct dl__ctx *c
     default:
       continue;
     }
-    if (f->off == offsetof(struct dl_scene, n_grains) && c->sc->n_grains == 0 && c->sc->init.n == 0)
-      return err_field(err, c, f->name, "missing: grains.count is required unless grains.file is set");
+    if (f->off == offsetof(struct dl_scene, n_grains) && c->sc->n_grains == 0 && c->sc->init.n == 0) {
+      if (c->sc->grains_from) continue; /* the source's count, checked when the branch starts */
+      return err_field(err, c, f->name, "missing: grains.count is required unless grains.file or grains.from is set");
+    }
     if (f->off == offsetof(struct dl_scene, width) && v == 0)
       return err_field(err, c, f->name, "missing: container.width is required");
     const char *prob = range_problem(f, v, rb, sizeof rb);
@@ -1010,9 +1014,18 @@ static enum dl_status check_cross(struct dl_error *err, const struct dl__ctx *c)
   }
   if (sc->init.n > 0 && sc->n_grains != sc->init.n)
     return err_field_at(err, c, "grains.count", "grains.file", "grains.file has %ld grains", sc->init.n);
-  if (!sc->deposit && !sc->grains_file && sc->init.n == 0)
+  if (sc->grains_file && sc->grains_from)
+    return err_field_at(err, c, "grains.from", "grains.file",
+                     "give one of grains.file (a CSV of grains) and grains.from (a checkpoint to "
+                     "branch from), not both");
+  if (sc->grains_from && sc->deposit)
+    return err_field_at(err, c, "deposition.enabled", "grains.from",
+                     "must be false with grains.from (a branch starts from the source's "
+                     "settled state: there is nothing to rain in)");
+  if (!sc->deposit && !sc->grains_file && !sc->grains_from && sc->init.n == 0)
     return err_field(err, c, "deposition.enabled",
-                     "needs grains.file (with no rain-in, the grains must come from a file)");
+                     "needs grains.file or grains.from (with no rain-in, the grains must come "
+                     "from a file or a checkpoint)");
   if (sc->deposit && sc->grains_file)
     return err_field_at(err, c, "deposition.enabled", "grains.file",
                      "set it to false with grains.file (the file gives the initial grains; "
@@ -1135,12 +1148,39 @@ enum dl_status dl_scene_parse(const char *text, const char *name, const char *ba
     st = dl_error_set(err, DL_ERR_SCENE, "%scontainer.width = (missing): required (column width L [d])", w);
     goto fail;
   }
-  if (!set[field_index("grains.count")] && !set[field_index("grains.file")]) {
+  if (!set[field_index("grains.count")] && !set[field_index("grains.file")] &&
+      !set[field_index("grains.from")]) {
     char w[512];
     where(w, sizeof w, name, line_of(&c, "grains.count"));
     st = dl_error_set(err, DL_ERR_SCENE,
-                      "%sgrains.count = (missing): required unless grains.file is set", w);
+                      "%sgrains.count = (missing): required unless grains.file or grains.from is set", w);
     goto fail;
+  }
+  if (sc->grains_file && sc->grains_from) {
+    char w[512];
+    where(w, sizeof w, name, line_of(&c, "grains.from"));
+    st = dl_error_set(err, DL_ERR_SCENE,
+                      "%sgrains.from = \"%.200s\": give one of grains.file (a CSV of grains) and "
+                      "grains.from (a checkpoint to branch from), not both", w, sc->grains_from);
+    goto fail;
+  }
+  sc->grains_set = (set[field_index("grains.count")] ? DL_GRAINS_SET_COUNT : 0u) |
+                   (set[field_index("grains.diameter")] ? DL_GRAINS_SET_DIAMETER : 0u) |
+                   (set[field_index("grains.polydispersity")] ? DL_GRAINS_SET_POLYDISPERSITY : 0u) |
+                   (set[field_index("grains.density")] ? DL_GRAINS_SET_DENSITY : 0u) |
+                   (set[field_index("grains.seed")] ? DL_GRAINS_SET_SEED : 0u);
+  /* a branch: the source checkpoint is read when the run starts (dl_sim_create), not here,
+   * so that a branched run resumes from its own checkpoints without the source. The
+   * default of deposition.enabled is false there (an explicit true is refused below). */
+  if (sc->grains_from) {
+    char *full = join_path(basedir, sc->grains_from);
+    if (!full) {
+      st = dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory", name);
+      goto fail;
+    }
+    free(sc->grains_from);
+    sc->grains_from = full;
+    if (!set[field_index("deposition.enabled")]) sc->deposit = 0;
   }
   if (sc->clamp_normal) sc->effects |= DL_EFFECT_CLAMP;
 
@@ -1243,6 +1283,20 @@ static int init_equal(const struct dl_grains_init *a, const struct dl_grains_ini
          !memcmp(a->omega, b->omega, n * sizeof(double));
 }
 
+/* Two spellings of one file: equal after dropping "./" parts, or the same real path. */
+static const char *skip_dots(const char *p) {
+  while (p[0] == '.' && p[1] == '/') {
+    p += 2;
+    while (*p == '/') p++;
+  }
+  return p;
+}
+static int same_path(const char *a, const char *b) {
+  if (!strcmp(skip_dots(a), skip_dots(b))) return 1;
+  char ra[PATH_MAX], rb[PATH_MAX];
+  return realpath(a, ra) && realpath(b, rb) && !strcmp(ra, rb);
+}
+
 int dl_scene_physics_diff(const struct dl_scene *a, const struct dl_scene *b, char *buf,
                           unsigned long bufsize) {
   int count = 0;
@@ -1266,8 +1320,12 @@ int dl_scene_physics_diff(const struct dl_scene *a, const struct dl_scene *b, ch
     case F_U64:
       differ = *CFLD(a, f, uint64_t) != *CFLD(b, f, uint64_t);
       break;
-    case F_STRING: /* grains.file: the grains it gave, not where the file lies */
-      differ = !init_equal(&a->init, &b->init);
+    case F_STRING:
+      if (f->off == offsetof(struct dl_scene, grains_from)) /* the source, by its path */
+        differ = !!a->grains_from != !!b->grains_from ||
+                 (a->grains_from && !same_path(a->grains_from, b->grains_from));
+      else /* grains.file: the grains it gave, not where the file lies */
+        differ = !init_equal(&a->init, &b->init);
       break;
     case F_EFFECTS: /* the clamp bit is reported as contact.clamp_normal */
       differ = (a->effects & ~(unsigned)DL_EFFECT_CLAMP) != (b->effects & ~(unsigned)DL_EFFECT_CLAMP);

@@ -48,11 +48,12 @@ static void *dl__dup(const void *p, size_t n) {
   return d;
 }
 
-static int dl__scene_copy(struct dl_scene *dst, const struct dl_scene *src) {
+int dl__scene_copy(struct dl_scene *dst, const struct dl_scene *src) {
   *dst = *src;
   dst->path = dl__strdup(src->path);
   dst->text = dl__strdup(src->text);
   dst->grains_file = dl__strdup(src->grains_file);
+  dst->grains_from = dl__strdup(src->grains_from);
   const struct dl_grains_init *a = &src->init;
   struct dl_grains_init *b = &dst->init;
   size_t nd = (size_t)a->n * sizeof(double);
@@ -64,6 +65,7 @@ static int dl__scene_copy(struct dl_scene *dst, const struct dl_scene *src) {
   b->vy = dl__dup(a->vy, nd);
   b->omega = dl__dup(a->omega, nd);
   if ((src->path && !dst->path) || (src->text && !dst->text) ||
+      (src->grains_file && !dst->grains_file) || (src->grains_from && !dst->grains_from) ||
       (a->n > 0 && !(b->id && b->x && b->y && b->r && b->vx && b->vy && b->omega)))
     return -1;
   return 0;
@@ -211,7 +213,7 @@ enum dl_status dl__sim_derive(struct dl_sim *s, struct dl_error *err) {
   if (sc->init.n > 0) {
     for (long k = 0; k < sc->init.n; k++)
       if (sc->init.r[k] > rmax_all) rmax_all = sc->init.r[k];
-  } else {
+  } else if (s->pending_r0) { /* NULL for a branch: every grain is present */
     for (long k = 0; k < s->n_total; k++)
       if (s->pending_r0[k] > rmax_all) rmax_all = s->pending_r0[k];
   }
@@ -248,7 +250,7 @@ static double dl__pending_radius(const struct dl_sim *s, long id) { return s->pe
  * (seed + 1), whose state is saved. */
 static int dl__draw_radii(struct dl_sim *s) {
   const struct dl_scene *sc = &s->scene;
-  if (sc->init.n > 0 || s->n_total <= 0) return 0;
+  if (sc->init.n > 0 || s->n_total <= 0 || sc->grains_from) return 0; /* no rain-in */
   s->pending_r0 = malloc((size_t)s->n_total * sizeof *s->pending_r0);
   gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
   if (!s->pending_r0 || !g) {
@@ -284,6 +286,8 @@ static void dl__initial_forces(struct dl_sim *s) {
 
 enum dl_status dl_sim_create(const struct dl_scene *sc, struct dl_sim **out,
                              struct dl_error *err) {
+  if (!sc || !out) return dl_error_set(err, DL_ERR_ARG, "dl_sim_create: NULL argument");
+  if (sc->grains_from) return dl__branch_create(sc, out, err);
   struct dl_sim *s;
   enum dl_status st = dl__sim_alloc(sc, &s, err);
   if (st != DL_OK) return st;

@@ -168,6 +168,13 @@ struct dl_sim {
 enum dl_status dl__sim_derive(struct dl_sim *s, struct dl_error *err);
 /* Allocate arrays for cap grains and pair_cap pairs (keeps contents). */
 enum dl_status dl__sim_reserve(struct dl_sim *s, long cap, long pair_cap);
+/* The start of a branch's provenance comment lines in a scene text (src/branch.c). */
+#define DL__BRANCH_MARK "# dilato branch: "
+/* Deep copy of a scene (0, or -1 when out of memory). */
+int dl__scene_copy(struct dl_scene *dst, const struct dl_scene *src);
+/* dl_sim_create of a scene with grains.from: the state of the source checkpoint with this
+ * scene's physics (src/branch.c). */
+enum dl_status dl__branch_create(const struct dl_scene *sc, struct dl_sim **out, struct dl_error *err);
 /* Allocate an empty sim for a scene (no grains inserted), used by create and load. */
 enum dl_status dl__sim_alloc(const struct dl_scene *sc, struct dl_sim **out, struct dl_error *err);
 

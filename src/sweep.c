@@ -6,7 +6,7 @@
  * config_write (comments are not kept; floats are written with 15 significant digits,
  * so the value a point runs with is the one written in its scene.cfg and in index.tsv)
  * and parsed by dl_scene_parse, the same validation `dilato run` does. A relative
- * grains.file is made absolute, since the point's scene lives in another folder.
+ * grains.file and grains.from are made absolute, since the point's scene lives in another folder.
  *
  * Types: a value keeps its own libconfig type, except that an integer value for a key
  * the base has as a float becomes a float, an integral float for a key the base has as
@@ -430,12 +430,16 @@ static enum dl_status dl__build_point(const struct dl_sweep *sw, const char *bas
       goto done;
     }
   }
-  /* a relative grains.file is relative to the base scene's folder: make it absolute */
-  config_setting_t *gf = config_lookup(&cfg, "grains.file");
-  if (gf && config_setting_type(gf) == CONFIG_TYPE_STRING && config_setting_get_string(gf)[0] != '/') {
-    char full[2 * PATH_MAX + 2];
-    snprintf(full, sizeof full, "%s/%s", base_dir, config_setting_get_string(gf));
-    config_setting_set_string(gf, full);
+  /* a relative grains.file or grains.from is relative to the base scene's folder: make it
+   * absolute */
+  static const char *const rel_keys[] = {"grains.file", "grains.from"};
+  for (int q = 0; q < 2; q++) {
+    config_setting_t *gf = config_lookup(&cfg, rel_keys[q]);
+    if (gf && config_setting_type(gf) == CONFIG_TYPE_STRING && config_setting_get_string(gf)[0] != '/') {
+      char full[2 * PATH_MAX + 2];
+      snprintf(full, sizeof full, "%s/%s", base_dir, config_setting_get_string(gf));
+      config_setting_set_string(gf, full);
+    }
   }
   mem = open_memstream(&buf, &blen);
   if (!mem) {

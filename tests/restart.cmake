@@ -33,3 +33,10 @@ foreach(script ${DL_RESTART_SCRIPTS})
   set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS restart
     ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endforeach()
+
+# Branching (grains.from, src/branch.c): a run that starts from another run's checkpoint.
+dl_add_c_test(test_branch SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_branch.c ARGS equal LABELS restart)
+foreach(group resume change refuse)
+  add_test(NAME test_branch.${group} COMMAND test_branch ${group} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(test_branch.${group} PROPERTIES TIMEOUT 300 LABELS restart)
+endforeach()

@@ -408,10 +408,10 @@ static void t_missing(void) {
   expect_parse("effects = [];\ngrains = { count = 10; };\n", "q.cfg", NULL, DL_ERR_SCENE,
                "q.cfg:1: container.width = (missing): required (column width L [d])");
   expect_parse("effects = [\"gravity\"];\ncontainer = { width = 10; };\n", "q.cfg", NULL,
-               DL_ERR_SCENE, "q.cfg:1: grains.count = (missing): required unless grains.file is set");
+               DL_ERR_SCENE, "q.cfg:1: grains.count = (missing): required unless grains.file or grains.from is set");
   expect_parse("effects = [\"gravity\"];\ncontainer = { width = 10; };\ngrains = { seed = 2; };\n",
                "q.cfg", NULL, DL_ERR_SCENE,
-               "q.cfg:3: grains.count = (missing): required unless grains.file is set");
+               "q.cfg:3: grains.count = (missing): required unless grains.file or grains.from is set");
 }
 
 static void t_inconsistent(void) {
@@ -421,8 +421,8 @@ static void t_inconsistent(void) {
                "q.cfg:3: container.width = 2.9: must be > 2 x the largest diameter = 3 (the "
                "column must hold two grains side by side)");
   expect_parse(BASE "deposition = { enabled = false; };\n", "q.cfg", NULL, DL_ERR_SCENE,
-               "q.cfg:4: deposition.enabled = false: needs grains.file (with no rain-in, the "
-               "grains must come from a file)");
+               "q.cfg:4: deposition.enabled = false: needs grains.file or grains.from (with no "
+               "rain-in, the grains must come from a file or a checkpoint)");
   expect_parse(BASE "deposition = { batch = 50; };\n", "q.cfg", NULL, DL_ERR_SCENE,
                "q.cfg:4: deposition.batch = 50: must be <= grains.count = 10");
   char dir[1024], want[8192];

@@ -38,12 +38,22 @@ struct dl_grains_init {
   double *omega;   /* angular velocity [rad / time unit]             */
 };
 
+/* Bits of dl_scene.grains_set. */
+enum {
+  DL_GRAINS_SET_COUNT = 1u << 0,
+  DL_GRAINS_SET_DIAMETER = 1u << 1,
+  DL_GRAINS_SET_POLYDISPERSITY = 1u << 2,
+  DL_GRAINS_SET_DENSITY = 1u << 3,
+  DL_GRAINS_SET_SEED = 1u << 4
+};
+
 struct dl_scene {
   char *path;   /* file the scene came from (owned)                         */
   char *text;   /* full text of the scene file, stored in checkpoints (owned) */
 
   /* grains { } */
-  long n_grains;          /* count; required unless grains.file is set; 1..1e7       */
+  long n_grains;          /* count; required unless grains.file or grains.from is set;
+                             1..1e7 (0 with grains.from and no count: the source's)  */
   double diameter;        /* mean diameter [d]; default 1; (0, 100]                  */
   double polydispersity;  /* diameters uniform in d·[1-p, 1+p]; default 0.2; [0, 0.9] */
   double density;         /* 2D density; default 4/π (a d=1 disk has mass 1); > 0    */
@@ -51,6 +61,12 @@ struct dl_scene {
   char *grains_file;      /* optional CSV of initial grains (owned, resolved relative to
                              the scene file's folder), or NULL                        */
   struct dl_grains_init init; /* filled when grains_file is set (n = 0 otherwise)     */
+  char *grains_from;      /* optional checkpoint to branch from (owned, resolved like
+                             grains_file), or NULL: the run starts from the saved state
+                             of that run (grains, velocities, spins, forces, tangential
+                             springs, protocol position); see docs/scene.md "Branching" */
+  unsigned grains_set;    /* which grains.* keys the file set (DL_GRAINS_SET_*), so that
+                             a branch can tell an inherited value from a stated one     */
 
   /* container { } */
   double width;           /* L [d]; required; > 2 * max diameter                    */

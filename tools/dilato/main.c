@@ -46,9 +46,23 @@ int dl_cli_check(int argc, char **argv) {
       bad = 1;
       continue;
     }
+    long ngrains = sc.grains_file ? sc.init.n : sc.n_grains;
+    if (sc.grains_from) { /* a branch: validate it against its source as a run would */
+      struct dl_sim *b = NULL;
+      if (dl_sim_create(&sc, &b, &err) != DL_OK) {
+        fprintf(stderr, "dilato: %s\n", err.msg);
+        dl_scene_free(&sc);
+        bad = 1;
+        continue;
+      }
+      ngrains = dl_sim_ngrains(b);
+      printf("%s: branches from %s at step %lld, cycle %ld\n", argv[a], sc.grains_from,
+             (long long)dl_sim_step(b), dl_sim_cycle(b));
+      dl_sim_free(b);
+    }
     printf("%s: ok: %ld grains, L = %g, t_c = %.4g, dt = %.4g (t_c/%.1f, limit %.4g), "
            "ΔT = %g = %.3g ΔT_c\n",
-           argv[a], sc.grains_file ? sc.init.n : sc.n_grains, sc.width,
+           argv[a], ngrains, sc.width,
            dl_scene_collision_time(&sc), sc.dt, dl_scene_collision_time(&sc) / sc.dt,
            dl_scene_dt_limit(&sc), sc.amplitude,
            sc.amplitude / dl_scene_critical_amplitude(&sc));

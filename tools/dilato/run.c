@@ -236,7 +236,8 @@ static int dl__frame_buffers(struct dl__run *R) {
   return R->pos && R->vel && R->sxx && R->syy && R->sxy ? 0 : -1;
 }
 
-/* Start the series when cycling begins (frame 0 = the settled packing). */
+/* Start the series when cycling begins (its first frame = the settled packing, or the
+ * source's state for a branch). */
 static int dl__open_series(struct dl__run *R) {
   struct dl_sim *s = R->sim;
   const struct dl_scene *sc = dl_sim_scene(s);
@@ -319,7 +320,9 @@ static int dl__loop(struct dl__run *R) {
   struct dl_error err = {0};
   for (;;) {
     int stage = dl_sim_stage(s);
-    if (stage == 2 && !R->series && dl_sim_steps_to_cycle_end(s) == S && dl_sim_cycle(s) == 0) {
+    /* the series starts at the first cycle boundary of the run: cycle 0, or the cycle a
+     * branch (grains.from) starts at */
+    if (stage == 2 && !R->series && dl_sim_steps_to_cycle_end(s) == S) {
       if (dl__open_series(R) || dl__write_frame(R, 0)) return DL_EXIT_FAIL;
     }
     if (stage == 3) break;
