@@ -1,7 +1,8 @@
 /* branch.c — a run that starts from the saved state of another run (`grains.from`).
  *
  * The paper's protocol is one deposited packing and many amplitudes. A scene with
- * grains.from = "RUN/restart/ckpt-….h5" starts from everything that checkpoint holds:
+ * grains.from = "RUN/restart/ckpt-….h5" (or a run folder RUN: its newest valid checkpoint)
+ * starts from everything that checkpoint holds:
  * grains (rest radii, masses, positions, velocities, spins, last forces and torques),
  * the tangential springs of pairs and walls, the Verlet list with its reference
  * positions and memory order, the RNG and the protocol position (step, stage, cycle).
@@ -30,6 +31,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "dilato/checkpoint.h"
 #include "force.h"
@@ -128,11 +130,12 @@ static void dl__branch_changed(const struct dl_scene *src, const struct dl_scene
 }
 
 /* The scene text of the branch: the file's text and the provenance comment lines. */
-static char *dl__branch_text(const struct dl_scene *sc, const struct dl_sim *src, const char *changed) {
+static char *dl__branch_text(const struct dl_scene *sc, const char *file, const struct dl_sim *src,
+                             const char *changed) {
   const char *base = sc->text ? sc->text : "";
   const size_t lb = strlen(base);
   char full[PATH_MAX];
-  const char *where = realpath(sc->grains_from, full) ? full : sc->grains_from;
+  const char *where = realpath(file, full) ? full : file;
   char line[2048];
   int w = snprintf(line, sizeof line,
                    "%s" DL__BRANCH_MARK "from \"%.900s\" step %" PRId64 " cycle %ld phase %.6f state "
@@ -149,10 +152,30 @@ static char *dl__branch_text(const struct dl_scene *sc, const struct dl_sim *src
   return t;
 }
 
+/* grains.from names a checkpoint, or a run folder: then its newest valid checkpoint
+ * (DIR/restart/ckpt-*.h5, as a resume would pick it). */
+static enum dl_status dl__branch_source_file(const char *from, char *file, size_t size, struct dl_error *err) {
+  struct stat st;
+  if (stat(from, &st) != 0 || !S_ISDIR(st.st_mode)) {
+    snprintf(file, size, "%s", from);
+    return DL_OK;
+  }
+  char dir[PATH_MAX], skipped[2048] = "";
+  snprintf(dir, sizeof dir, "%s/restart", from);
+  if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) snprintf(dir, sizeof dir, "%s", from);
+  enum dl_status r = dl_checkpoint_latest(dir, file, size, skipped, sizeof skipped, err);
+  if (r == DL_ERR_NOTFOUND)
+    return dl_error_set(err, DL_ERR_NOTFOUND, "no valid checkpoint in the run folder %s%s%s", dir,
+                        skipped[0] ? " (skipped: " : "", skipped[0] ? skipped : "");
+  return r;
+}
+
 enum dl_status dl__branch_create(const struct dl_scene *sc, struct dl_sim **out, struct dl_error *err) {
   *out = NULL;
   struct dl_sim *s = NULL;
-  enum dl_status st = dl_checkpoint_load(sc->grains_from, NULL, &s, NULL, err);
+  char file[PATH_MAX];
+  enum dl_status st = dl__branch_source_file(sc->grains_from, file, sizeof file, err);
+  if (st == DL_OK) st = dl_checkpoint_load(file, NULL, &s, NULL, err);
   if (st != DL_OK) {
     dl_error_prefix(err, "%s: grains.from = \"%.300s\": cannot read the source", sc->path ? sc->path : "(scene)",
                     sc->grains_from);
@@ -183,7 +206,7 @@ enum dl_status dl__branch_create(const struct dl_scene *sc, struct dl_sim **out,
   {
     char changed[1024];
     dl__branch_changed(ss, &nsc, s->stage, changed, sizeof changed);
-    char *text = dl__branch_text(sc, s, changed);
+    char *text = dl__branch_text(sc, file, s, changed);
     if (!text) {
       dl_scene_free(&nsc);
       st = dl_error_set(err, DL_ERR_NOMEM, "out of memory");

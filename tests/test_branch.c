@@ -104,8 +104,14 @@ static void group_equal(void) {
   uint64_t h6;
   int64_t step6;
   make_source(at, mid, &h6, &step6);
-  const char *sources[2] = {at, mid};
-  for (int q = 0; q < 2; q++) {
+  /* a run folder names its newest valid checkpoint: here the one mid-cycle */
+  char folder[512], cmd[1600];
+  snprintf(folder, sizeof folder, "%s/run", tmpdir);
+  snprintf(cmd, sizeof cmd, "mkdir -p %s/restart && cp %s %s/restart/ckpt-000000000001.h5 && cp %s %s/restart/ckpt-000000000002.h5",
+           folder, at, folder, mid, folder);
+  DL_CHECK(system(cmd) == 0);
+  const char *sources[3] = {at, mid, folder};
+  for (int q = 0; q < 3; q++) {
     /* the source's physics; only deposition.enabled differs (a branch does not rain in) */
     struct dl_sim *b = create_or_die(branch_text(sources[q], "",
         "container = { width = 8.0; };\n"
@@ -113,7 +119,9 @@ static void group_equal(void) {
         "cycling = { amplitude = 4e-3; steps_per_cycle = 400; cycles = 6; };\n"));
     DL_CHECK(dl_sim_ngrains(b) == 150);
     DL_CHECK(dl_sim_cycle(b) == 2);
-    DL_CHECK_MSG(q == 1 || dl_sim_phase(b) == 0.0, "phase %g", dl_sim_phase(b));
+    DL_CHECK_MSG(q == 0 || dl_sim_phase(b) > 0.0, "phase %g", dl_sim_phase(b));
+    DL_CHECK_MSG(q != 0 || dl_sim_phase(b) == 0.0, "phase %g", dl_sim_phase(b));
+    if (q == 2) DL_CHECK_STR_CONTAINS(dl_sim_scene(b)->text, "run/restart/ckpt-000000000002.h5\" step");
     to_cycle(b, 6);
     DL_CHECK(dl_sim_step(b) == step6);
     DL_CHECK_MSG(dl_sim_state_hash(b) == h6, "branch %d: hash %016llx, straight run %016llx", q,
