@@ -1,0 +1,186 @@
+#!/bin/sh
+# campaign.sh — every paper-scale run behind Figs. 1-5 (docs/paper-scale.md), as one campaign
+# that survives interruptions.
+#   examples/paper-campaign/campaign.sh start  [DIR]   build (first start), then run in the background
+#   examples/paper-campaign/campaign.sh status [DIR]   each point's cycles, state; ETA of the whole
+#   examples/paper-campaign/campaign.sh stop   [DIR]   SIGTERM: every running point checkpoints
+#   examples/paper-campaign/campaign.sh run    [DIR]   the scheduler in the foreground (start uses it)
+# DIR defaults to $DILATO_CAMPAIGN, else $HOME/dilato-campaign: a folder outside the work tree.
+# At its first start the campaign copies the committed sources of this checkout (git archive
+# HEAD) to DIR/src, builds them into DIR/build and records the commit in DIR/COMMIT: later
+# changes to the work tree never mix into a running campaign (a new campaign folder picks them
+# up). The sweep files of this folder are copied to DIR/config the same way.
+# Points run two at a time with one thread each (JOBS, THREADS override), in the order of
+# PLAN below: the depositions, the accuracy study, the default family, the Fig. 1c families,
+# the widths. A branch waits until the deposition it starts from is done. Each point is a
+# sweep point folder (docs/sweep.md): `dilato sweep status DIR/runs/NAME` works on it too.
+# SIGTERM (stop) makes every running point checkpoint and exit 75; `start` again continues
+# every point from its newest checkpoint, bit-identically.
+set -u
+cmd=${1:-status}
+dir=${2:-${DILATO_CAMPAIGN:-$HOME/dilato-campaign}}
+here=$(cd "$(dirname "$0")" && pwd)
+JOBS=${JOBS:-2}
+THREADS=${THREADS:-1}
+PLAN=${PLAN:-"deposit accuracy-S accuracy-dt accuracy-packings default family-kt3300 family-kt100 family-kn1e4 deposit-widths widths family-mu"}
+
+die() { echo "campaign: $*" >&2; exit 1; }
+
+setup() {
+  mkdir -p "$dir" || die "cannot create $dir"
+  dir=$(cd "$dir" && pwd)
+  if [ ! -x "$dir/build/dilato" ]; then
+    repo=$(git -C "$here" rev-parse --show-toplevel 2>/dev/null) || die "$here is not in a git checkout"
+    commit=$(git -C "$repo" rev-parse HEAD)
+    case "$dir" in "$repo"|"$repo"/*) die "$dir is inside the work tree $repo: choose a folder outside it";; esac
+    echo "campaign: first start: building commit $commit into $dir/build"
+    rm -rf "$dir/src" && mkdir -p "$dir/src"
+    git -C "$repo" archive HEAD | tar -x -C "$dir/src" || die "git archive failed"
+    cmake -S "$dir/src" -B "$dir/build" -DCMAKE_BUILD_TYPE=Release > "$dir/build.log" 2>&1 &&
+      cmake --build "$dir/build" -j2 --target dilato_cli >> "$dir/build.log" 2>&1 ||
+      die "build failed: see $dir/build.log"
+    git -C "$repo" status --porcelain | grep -q . && dirty=" (the work tree had uncommitted changes, not included)" || dirty=""
+    echo "$commit $(date -u '+%F %T') UTC$dirty" > "$dir/COMMIT"
+    rm -rf "$dir/config" && cp -r "$dir/src/examples/paper-campaign" "$dir/config"
+  fi
+  bin="$dir/build/dilato"
+  mkdir -p "$dir/runs"
+}
+
+expand_all() {
+  for s in $PLAN; do
+    "$bin" sweep expand "$dir/config/$s.sweep" --out "$dir/runs/$s" > /dev/null || die "cannot expand $s.sweep"
+  done
+}
+
+# The point folders in plan order.
+points() {
+  for s in $PLAN; do
+    tail -n +2 "$dir/runs/$s/index.tsv" | while IFS="$(printf '\t')" read -r name folder rest; do
+      echo "$dir/runs/$s/$folder"
+    done
+  done
+}
+
+exit_code() { [ -s "$1/exit" ] && cut -d' ' -f1 "$1/exit" || echo ""; }
+
+# The run folder a point branches from ("" for a deposition).
+source_of() { sed -n 's/^[[:space:]]*from[[:space:]]*=[[:space:]]*"\([^"]*\)".*/\1/p' "$1/scene.cfg" | head -1; }
+
+# A worker: claims the first point that is neither done, failed in this run, nor claimed,
+# whose source (if any) is done; runs it; repeats. Waits while points wait for a source.
+worker() {
+  trap 'stop=1' TERM INT
+  stop=0
+  while [ $stop = 0 ]; do
+    picked=""; waiting=0
+    for p in $(points); do
+      [ "$(exit_code "$p")" = 0 ] && continue
+      [ -e "$p/.failed-this-run" ] && continue
+      src=$(source_of "$p")
+      if [ -n "$src" ] && [ "$(exit_code "$src")" != 0 ]; then
+        [ -e "$src/.failed-this-run" ] && { touch "$p/.failed-this-run"; continue; }
+        waiting=1; continue
+      fi
+      mkdir "$p/.claim" 2>/dev/null || continue
+      picked=$p; break
+    done
+    if [ -z "$picked" ]; then
+      [ $waiting = 1 ] && { sleep 20; continue; }
+      return 0
+    fi
+    echo "=== $(date '+%F %T') campaign run on $(hostname) ($(cat "$dir/COMMIT"))" >> "$picked/run.log"
+    "$bin" run "$picked/scene.cfg" --out "$picked" --threads "$THREADS" >> "$picked/run.log" 2>&1 &
+    pid=$!
+    echo "local $pid $(hostname) $(date +%s)" > "$picked/running"
+    [ $stop = 1 ] && kill -TERM $pid 2>/dev/null
+    while kill -0 $pid 2>/dev/null; do wait $pid; done
+    wait $pid; rc=$?
+    rm -f "$picked/running"
+    echo "$rc $(date +%s) local" > "$picked/exit"
+    echo "campaign: $(date '+%F %T') ${picked#$dir/runs/}: exit $rc"
+    [ $rc != 0 ] && [ $rc != 75 ] && touch "$picked/.failed-this-run"
+    rmdir "$picked/.claim"
+    [ $rc = 75 ] && return 75
+  done
+  return 75
+}
+
+case "$cmd" in
+prepare) # build and lay out the point folders, run nothing
+  setup
+  expand_all
+  echo "campaign: prepared $dir ($(points | wc -l) points)"
+  ;;
+start)
+  setup
+  if [ -s "$dir/campaign.pid" ] && kill -0 "$(cat "$dir/campaign.pid")" 2>/dev/null; then
+    echo "campaign: already running (pid $(cat "$dir/campaign.pid")) in $dir"; exit 0
+  fi
+  expand_all
+  setsid nohup sh "$0" run "$dir" >> "$dir/campaign.log" 2>&1 < /dev/null &
+  sleep 1
+  echo "campaign: running in $dir (pid $(cat "$dir/campaign.pid" 2>/dev/null)); log $dir/campaign.log"
+  echo "campaign: '$0 status $dir' shows progress; '$0 stop $dir' checkpoints and stops"
+  ;;
+run)
+  setup
+  echo $$ > "$dir/campaign.pid"
+  echo "campaign: $(date '+%F %T') scheduler started: $JOBS points at a time, $THREADS thread(s) each, commit $(cat "$dir/COMMIT")"
+  expand_all
+  for p in $(points); do rm -rf "$p/.claim" "$p/.failed-this-run"; done
+  trap 'for w in $workers; do kill -TERM $w 2>/dev/null; done' TERM INT
+  workers=""
+  j=0
+  while [ $j -lt "$JOBS" ]; do worker & workers="$workers $!"; j=$((j + 1)); sleep 2; done
+  for w in $workers; do while kill -0 $w 2>/dev/null; do wait $w; done; done
+  rm -f "$dir/campaign.pid"
+  echo "campaign: $(date '+%F %T') scheduler stopped"
+  ;;
+stop)
+  [ -s "$dir/campaign.pid" ] || die "no campaign running in $dir"
+  pid=$(cat "$dir/campaign.pid")
+  kill -TERM -- "-$pid" 2>/dev/null || kill -TERM "$pid" || die "cannot signal $pid"
+  echo "campaign: SIGTERM sent; running points checkpoint and stop"
+  i=0; while kill -0 "$pid" 2>/dev/null && [ $i -lt 600 ]; do sleep 1; i=$((i + 1)); done
+  kill -0 "$pid" 2>/dev/null && die "still running after 600 s" || echo "campaign: stopped"
+  ;;
+status)
+  [ -x "$dir/build/dilato" ] || die "no campaign in $dir (start one with '$0 start $dir')"
+  bin="$dir/build/dilato"
+  echo "campaign $dir: commit $(cat "$dir/COMMIT")"
+  if [ -s "$dir/campaign.pid" ] && kill -0 "$(cat "$dir/campaign.pid")" 2>/dev/null; then
+    echo "scheduler: running (pid $(cat "$dir/campaign.pid"))"
+  else
+    echo "scheduler: not running"
+  fi
+  # per point: cycles done / total, grains, steps per cycle, state; then the ETA from the
+  # particle-steps left and the rate of the last progress lines of the running points
+  left=0
+  printf '%-28s %7s %6s %6s %10s  %s\n' point grains S cycles wall state
+  for p in $(points); do
+    name=${p#$dir/runs/}; name=${name%/points/*}/${p##*/}
+    S=$(sed -n 's/.*steps_per_cycle = \([0-9]*\).*/\1/p' "$p/scene.cfg" | head -1)
+    C=$(sed -n 's/.*[^_]cycles = \([0-9]*\).*/\1/p' "$p/scene.cfg" | head -1)
+    n=$(sed -n 's/.*count = \([0-9]*\).*/\1/p' "$p/scene.cfg" | head -1)
+    src=$(source_of "$p"); [ -z "$n" ] && [ -n "$src" ] && n=$(sed -n 's/.*count = \([0-9]*\).*/\1/p' "$src/scene.cfg" | head -1)
+    done_c=$(grep -o 'cycle [0-9]*/' "$p/run.log" 2>/dev/null | tail -1 | tr -dc 0-9)
+    [ -z "$done_c" ] && done_c=0
+    rc=$(exit_code "$p")
+    if [ "$rc" = 0 ]; then state=done; done_c=$C
+    elif [ -e "$p/running" ] && kill -0 "$(cut -d' ' -f2 "$p/running")" 2>/dev/null; then state=running
+    elif [ -n "$rc" ] && [ "$rc" != 75 ]; then state="failed (exit $rc)"
+    elif [ -n "$rc" ]; then state=stopped
+    else state=pending; fi
+    wall=$(grep -o 'done: .* s wall' "$p/run.log" 2>/dev/null | tail -1 | sed 's/.*step [0-9]*, \([0-9.]*\) s wall/\1/')
+    [ -z "$wall" ] && wall=-
+    printf '%-28s %7s %6s %6s %10s  %s\n' "$name" "$n" "$S" "$done_c/$C" "$wall" "$state"
+    [ "$rc" = 0 ] || left=$(awk -v l="$left" -v n="$n" -v s="$S" -v c="$C" -v d="$done_c" 'BEGIN { printf "%.0f", l + n * s * (c - d) }')
+  done
+  rate=$(for p in $(points); do [ -e "$p/running" ] && grep -o '[0-9.e+]* p-steps/s' "$p/run.log" | tail -1; done |
+    awk '{ s += $1; k++ } END { if (k) printf "%.4g", s; else print 0 }')
+  [ "$rate" = 0 ] && rate=$(awk -v j="$JOBS" 'BEGIN { print 5e7 * j }') && note=" (no point running: assumed 5e7 p-steps/s per point)" || note=""
+  awk -v l="$left" -v r="$rate" -v note="$note" 'BEGIN { t = l / r; printf "left: %.3g particle-steps at %.3g p-steps/s: ETA %d h %02d min%s\n", l, r, t / 3600, (t % 3600) / 60, note }'
+  ;;
+*) echo "usage: $0 start|status|stop|run [DIR]" >&2; exit 2 ;;
+esac
