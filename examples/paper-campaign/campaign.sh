@@ -22,6 +22,7 @@ dir=${2:-${DILATO_CAMPAIGN:-$HOME/dilato-campaign}}
 here=$(cd "$(dirname "$0")" && pwd)
 JOBS=${JOBS:-2}
 THREADS=${THREADS:-1}
+NICE=${NICE:-10}   # the campaign yields to interactive work on a shared machine
 PLAN=${PLAN:-"deposit accuracy-S accuracy-dt accuracy-packings default family-kt3300 family-kt100 family-kn1e4 deposit-widths widths family-mu"}
 
 die() { echo "campaign: $*" >&2; exit 1; }
@@ -62,6 +63,9 @@ points() {
   done
 }
 
+# An integer setting of a point's scene (the first `KEY = N;` outside comments).
+setting() { grep -v '^[[:space:]]*#' "$1/scene.cfg" | sed -n "s/^[[:space:]]*$2 = \([0-9]*\);.*/\1/p" | head -1; }
+
 exit_code() { [ -s "$1/exit" ] && cut -d' ' -f1 "$1/exit" || echo ""; }
 
 # The run folder a point branches from ("" for a deposition).
@@ -83,6 +87,8 @@ worker() {
         waiting=1; continue
       fi
       mkdir "$p/.claim" 2>/dev/null || continue
+      # another worker may have finished it between the test above and the claim
+      if [ "$(exit_code "$p")" = 0 ]; then rmdir "$p/.claim"; continue; fi
       picked=$p; break
     done
     if [ -z "$picked" ]; then
@@ -90,7 +96,7 @@ worker() {
       return 0
     fi
     echo "=== $(date '+%F %T') campaign run on $(hostname) ($(cat "$dir/COMMIT"))" >> "$picked/run.log"
-    "$bin" run "$picked/scene.cfg" --out "$picked" --threads "$THREADS" >> "$picked/run.log" 2>&1 &
+    nice -n "$NICE" "$bin" run "$picked/scene.cfg" --out "$picked" --threads "$THREADS" >> "$picked/run.log" 2>&1 &
     pid=$!
     echo "local $pid $(hostname) $(date +%s)" > "$picked/running"
     [ $stop = 1 ] && kill -TERM $pid 2>/dev/null
@@ -127,7 +133,6 @@ run)
   setup
   echo $$ > "$dir/campaign.pid"
   echo "campaign: $(date '+%F %T') scheduler started: $JOBS points at a time, $THREADS thread(s) each, commit $(cat "$dir/COMMIT")"
-  expand_all
   for p in $(points); do rm -rf "$p/.claim" "$p/.failed-this-run"; done
   trap 'for w in $workers; do kill -TERM $w 2>/dev/null; done' TERM INT
   workers=""
@@ -160,10 +165,10 @@ status)
   printf '%-28s %7s %6s %6s %10s  %s\n' point grains S cycles wall state
   for p in $(points); do
     name=${p#$dir/runs/}; name=${name%/points/*}/${p##*/}
-    S=$(sed -n 's/.*steps_per_cycle = \([0-9]*\).*/\1/p' "$p/scene.cfg" | head -1)
-    C=$(sed -n 's/.*[^_]cycles = \([0-9]*\).*/\1/p' "$p/scene.cfg" | head -1)
-    n=$(sed -n 's/.*count = \([0-9]*\).*/\1/p' "$p/scene.cfg" | head -1)
-    src=$(source_of "$p"); [ -z "$n" ] && [ -n "$src" ] && n=$(sed -n 's/.*count = \([0-9]*\).*/\1/p' "$src/scene.cfg" | head -1)
+    S=$(setting "$p" steps_per_cycle)
+    C=$(setting "$p" cycles)
+    n=$(setting "$p" count)
+    src=$(source_of "$p"); [ -z "$n" ] && [ -n "$src" ] && n=$(setting "$src" count)
     done_c=$(grep -o 'cycle [0-9]*/' "$p/run.log" 2>/dev/null | tail -1 | tr -dc 0-9)
     [ -z "$done_c" ] && done_c=0
     rc=$(exit_code "$p")
