@@ -1,9 +1,8 @@
-# Figures (owner: figures): examples/figures/run.sh --quick deposits a small packing, runs
-# five short scenes and every analysis tool, draws Figs. 1–5, then check.sh asserts that
+# Figures (owner: figures): examples/figures/run.sh --quick deposits a small packing, branches
+# five short scenes from it and every analysis tool, draws Figs. 1–5, then check.sh asserts that
 # each PNG and TSV exists and that the robust numbers are sane (docs/figures.md).
 # About 1 minute on 2 cores (THREADS=1: the scenes run one after the other).
-# (bench/ is added after tests/, so its target is named only in a generator expression.)
-if(TARGET dilato-compaction AND EXISTS ${CMAKE_SOURCE_DIR}/bench/make_packing.c)
+if(TARGET dilato-compaction)
   find_program(DL_GNUPLOT gnuplot)
   if(DL_GNUPLOT)
     add_test(NAME figures_quick
@@ -11,6 +10,6 @@ if(TARGET dilato-compaction AND EXISTS ${CMAKE_SOURCE_DIR}/bench/make_packing.c)
               ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/figures-quick ${CMAKE_BINARY_DIR}
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(figures_quick PROPERTIES TIMEOUT 600 LABELS "figures;slow"
-      ENVIRONMENT "THREADS=1;MAKE_PACKING=$<TARGET_FILE:bench_make_packing>")
+      ENVIRONMENT "THREADS=1")
   endif()
 endif()
