@@ -111,8 +111,8 @@ static int dl__cycle_changes(const struct dl_scene *a, const struct dl_scene *b)
 }
 
 /* The physics fields the branch changes, as "contact.kt, cycling.amplitude": those that
- * act from the branch point on (the deposition settings do not once the source settled,
- * except relax_steps while it relaxes; grains.from is the branch itself). */
+ * act from the branch point on (the deposition settings and the drag effect do not once
+ * the source settled, except relax_steps while it relaxes; grains.from is the branch). */
 static void dl__branch_changed(const struct dl_scene *src, const struct dl_scene *br, int stage,
                                char *buf, size_t size) {
   char all[2048];
@@ -121,6 +121,7 @@ static void dl__branch_changed(const struct dl_scene *src, const struct dl_scene
   buf[0] = '\0';
   for (char *tok = strtok(all, ", "); tok; tok = strtok(NULL, ", ")) {
     if (!strcmp(tok, "grains.from")) continue;
+    if (!strcmp(tok, "effects") && !((src->effects ^ br->effects) & ~(unsigned)DL_EFFECT_DRAG)) continue;
     if (!strncmp(tok, "deposition.", 11) && !(stage == DL_STAGE_RELAX && !strcmp(tok, "deposition.relax_steps")))
       continue;
     int w = snprintf(buf + used, size - used, "%s%s", used ? ", " : "", tok);

@@ -56,8 +56,12 @@ int dl_cli_check(int argc, char **argv) {
         continue;
       }
       ngrains = dl_sim_ngrains(b);
-      printf("%s: branches from %s at step %lld, cycle %ld\n", argv[a], sc.grains_from,
-             (long long)dl_sim_step(b), dl_sim_cycle(b));
+      /* the checkpoint it resolved to is the first quoted path of its provenance line */
+      const char *t = dl_sim_scene(b)->text, *mark = "# dilato branch: from \"";
+      const char *p = t ? strstr(t, mark) : NULL, *q = p ? strchr(p + strlen(mark), '"') : NULL;
+      printf("%s: branches from %.*s at step %lld, cycle %ld\n", argv[a],
+             p && q ? (int)(q - p - strlen(mark)) : (int)strlen(sc.grains_from),
+             p && q ? p + strlen(mark) : sc.grains_from, (long long)dl_sim_step(b), dl_sim_cycle(b));
       dl_sim_free(b);
     }
     printf("%s: ok: %ld grains, L = %g, t_c = %.4g, dt = %.4g (t_c/%.1f, limit %.4g), "
