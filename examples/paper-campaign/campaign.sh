@@ -23,7 +23,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 JOBS=${JOBS:-2}
 THREADS=${THREADS:-1}
 NICE=${NICE:-10}   # the campaign yields to interactive work on a shared machine
-PLAN=${PLAN:-"deposit accuracy-S accuracy-dt accuracy-packings default family-kt3300 family-kt100 family-kn1e4 deposit-widths widths family-mu"}
+# the order points are taken in: SWEEP, or SWEEP:A-B for its points A..B (index rows)
+PLAN=${PLAN:-"deposit:0-2 accuracy-S accuracy-dt accuracy-packings default deposit:3-7 family-kt3300 family-kt100 family-kn1e4 deposit-widths widths family-mu"}
 
 die() { echo "campaign: $*" >&2; exit 1; }
 
@@ -48,18 +49,21 @@ setup() {
   mkdir -p "$dir/runs"
 }
 
+sweeps() { for s in $PLAN; do echo "${s%%:*}"; done | awk '!seen[$0]++'; }
+
 expand_all() {
-  for s in $PLAN; do
+  for s in $(sweeps); do
     "$bin" sweep expand "$dir/config/$s.sweep" --out "$dir/runs/$s" > /dev/null || die "cannot expand $s.sweep"
   done
 }
 
 # The point folders in plan order.
 points() {
-  for s in $PLAN; do
-    tail -n +2 "$dir/runs/$s/index.tsv" | while IFS="$(printf '\t')" read -r name folder rest; do
-      echo "$dir/runs/$s/$folder"
-    done
+  for e in $PLAN; do
+    s=${e%%:*}; r=${e#"$s"}; r=${r#:}
+    lo=${r%-*}; hi=${r#*-}; [ -z "$r" ] && lo=0 && hi=1000000000
+    tail -n +2 "$dir/runs/$s/index.tsv" | awk -F'\t' -v lo="$lo" -v hi="$hi" -v d="$dir/runs/$s" \
+      'NR - 1 >= lo && NR - 1 <= hi { print d "/" $2 }'
   done
 }
 
@@ -74,7 +78,8 @@ source_of() { sed -n 's/^[[:space:]]*from[[:space:]]*=[[:space:]]*"\([^"]*\)".*/
 # A worker: claims the first point that is neither done, failed in this run, nor claimed,
 # whose source (if any) is done; runs it; repeats. Waits while points wait for a source.
 worker() {
-  trap 'stop=1' TERM INT
+  pid=""
+  trap 'stop=1; [ -n "$pid" ] && kill -TERM $pid 2>/dev/null' TERM INT
   stop=0
   while [ $stop = 0 ]; do
     picked=""; waiting=0
@@ -102,6 +107,7 @@ worker() {
     [ $stop = 1 ] && kill -TERM $pid 2>/dev/null
     while kill -0 $pid 2>/dev/null; do wait $pid; done
     wait $pid; rc=$?
+    pid=""
     rm -f "$picked/running"
     echo "$rc $(date +%s) local" > "$picked/exit"
     echo "campaign: $(date '+%F %T') ${picked#$dir/runs/}: exit $rc"
@@ -124,7 +130,10 @@ start)
     echo "campaign: already running (pid $(cat "$dir/campaign.pid")) in $dir"; exit 0
   fi
   expand_all
-  setsid nohup sh "$0" run "$dir" >> "$dir/campaign.log" 2>&1 < /dev/null &
+  # the scheduler runs from a copy: a shell reads its script as it goes, so an edit of the
+  # checkout's script must not reach a running scheduler (it does at the next start)
+  cp "$0" "$dir/scheduler.sh"
+  setsid nohup sh "$dir/scheduler.sh" run "$dir" >> "$dir/campaign.log" 2>&1 < /dev/null &
   sleep 1
   echo "campaign: running in $dir (pid $(cat "$dir/campaign.pid" 2>/dev/null)); log $dir/campaign.log"
   echo "campaign: '$0 status $dir' shows progress; '$0 stop $dir' checkpoints and stops"
@@ -145,10 +154,14 @@ run)
 stop)
   [ -s "$dir/campaign.pid" ] || die "no campaign running in $dir"
   pid=$(cat "$dir/campaign.pid")
-  kill -TERM -- "-$pid" 2>/dev/null || kill -TERM "$pid" || die "cannot signal $pid"
+  kill -TERM "$pid" 2>/dev/null || die "cannot signal the scheduler (pid $pid)"
+  # and every running point directly (the scheduler forwards it too)
+  for p in "$dir"/runs/*/points/*; do
+    [ -s "$p/running" ] && kill -TERM "$(cut -d' ' -f2 "$p/running")" 2>/dev/null
+  done
   echo "campaign: SIGTERM sent; running points checkpoint and stop"
-  i=0; while kill -0 "$pid" 2>/dev/null && [ $i -lt 600 ]; do sleep 1; i=$((i + 1)); done
-  kill -0 "$pid" 2>/dev/null && die "still running after 600 s" || echo "campaign: stopped"
+  i=0; while kill -0 "$pid" 2>/dev/null && [ $i -lt 120 ]; do sleep 1; i=$((i + 1)); done
+  kill -0 "$pid" 2>/dev/null && die "still running after 120 s (pid $pid)" || echo "campaign: stopped"
   ;;
 status)
   [ -x "$dir/build/dilato" ] || die "no campaign in $dir (start one with '$0 start $dir')"
