@@ -40,3 +40,8 @@ foreach(group resume change refuse)
   add_test(NAME test_branch.${group} COMMAND test_branch ${group} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(test_branch.${group} PROPERTIES TIMEOUT 300 LABELS restart)
 endforeach()
+
+# The paper campaign's driver on tiny stand-in sweeps (tests/campaign/).
+add_test(NAME campaign_smoke COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/campaign_smoke.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(campaign_smoke PROPERTIES TIMEOUT 400 LABELS restart)

@@ -16,6 +16,8 @@
 # sweep point folder (docs/sweep.md): `dilato sweep status DIR/runs/NAME` works on it too.
 # SIGTERM (stop) makes every running point checkpoint and exit 75; `start` again continues
 # every point from its newest checkpoint, bit-identically.
+# For tests: PLAN (the order, below), CONFIG (a folder of sweep files instead of this one)
+# and PREBUILT (a build folder to use instead of building HEAD) may be set at the first start.
 set -u
 cmd=${1:-status}
 dir=${2:-${DILATO_CAMPAIGN:-$HOME/dilato-campaign}}
@@ -31,6 +33,13 @@ die() { echo "campaign: $*" >&2; exit 1; }
 setup() {
   mkdir -p "$dir" || die "cannot create $dir"
   dir=$(cd "$dir" && pwd)
+  if [ ! -x "$dir/build/dilato" ] && [ -n "${PREBUILT:-}" ]; then
+    # tests: a build folder of this checkout instead of a build of HEAD
+    [ -x "$PREBUILT/dilato" ] || die "PREBUILT=$PREBUILT has no dilato"
+    mkdir -p "$dir/build" && ln -sf "$(cd "$PREBUILT" && pwd)/dilato" "$dir/build/dilato"
+    echo "prebuilt $("$PREBUILT/dilato" --version | cut -d' ' -f2-) $(date -u '+%F %T') UTC" > "$dir/COMMIT"
+    rm -rf "$dir/config" && cp -r "${CONFIG:-$here}" "$dir/config"
+  fi
   if [ ! -x "$dir/build/dilato" ]; then
     repo=$(git -C "$here" rev-parse --show-toplevel 2>/dev/null) || die "$here is not in a git checkout"
     commit=$(git -C "$repo" rev-parse HEAD)
@@ -43,7 +52,7 @@ setup() {
       die "build failed: see $dir/build.log"
     git -C "$repo" status --porcelain | grep -q . && dirty=" (the work tree had uncommitted changes, not included)" || dirty=""
     echo "$commit $(date -u '+%F %T') UTC$dirty" > "$dir/COMMIT"
-    rm -rf "$dir/config" && cp -r "$dir/src/examples/paper-campaign" "$dir/config"
+    rm -rf "$dir/config" && cp -r "${CONFIG:-$dir/src/examples/paper-campaign}" "$dir/config"
   fi
   bin="$dir/build/dilato"
   mkdir -p "$dir/runs"

@@ -1,0 +1,49 @@
+#!/bin/sh
+# campaign_smoke.sh — examples/paper-campaign/campaign.sh on tiny stand-in sweeps
+# (tests/campaign/: two 100-grain depositions, four branches of them).
+# start → stop while branches run (every running point checkpoints, exit 75) → start again
+# → every point done; the branches waited for their deposition and name it in their
+# provenance; a branch stopped and resumed by the campaign ends bit-identical to the same
+# scene run straight outside it; status reports every point done and nothing left.
+# Usage: campaign_smoke.sh PATH/TO/BUILD_DIR SOURCE_DIR
+set -u
+B=${1:?usage: campaign_smoke.sh BUILD_DIR SOURCE_DIR}
+SRC=${2:?usage: campaign_smoke.sh BUILD_DIR SOURCE_DIR}
+W=$(mktemp -d /tmp/dl_campaign_XXXXXX)
+C="$W/campaign"
+fail() { echo "FAIL: $*" >&2; echo "files kept in $W" >&2; exit 1; }
+export PLAN="deposit default" CONFIG="$SRC/tests/campaign" PREBUILT="$B" NICE=0
+drv="$SRC/examples/paper-campaign/campaign.sh"
+sh "$drv" start "$C" > "$W/start1.txt" 2>&1 || fail "start: $(cat "$W/start1.txt")"
+# wait until a branch has written a checkpoint, then stop
+i=0
+until ls "$C"/runs/default/points/p00*/restart/ckpt-*.h5 > /dev/null 2>&1; do
+  sleep 0.2; i=$((i + 1)); [ $i -lt 600 ] || fail "no branch checkpoint after 120 s: $(cat "$C/campaign.log")"
+done
+sh "$drv" stop "$C" > "$W/stop.txt" 2>&1 || fail "stop: $(cat "$W/stop.txt")"
+grep -q "exit 75" "$C/campaign.log" || echo "note: every point had finished before the stop"
+stopped=$(grep -c "exit 75" "$C/campaign.log")
+sh "$drv" start "$C" > "$W/start2.txt" 2>&1 || fail "restart: $(cat "$W/start2.txt")"
+i=0
+while [ -s "$C/campaign.pid" ] && kill -0 "$(cat "$C/campaign.pid")" 2>/dev/null; do
+  sleep 0.5; i=$((i + 1)); [ $i -lt 600 ] || fail "campaign not done after 300 s"
+done
+sh "$drv" status "$C" > "$W/status.txt" 2>&1 || fail "status: $(cat "$W/status.txt")"
+[ "$(grep -c ' done$' "$W/status.txt")" = 6 ] || fail "not every point done: $(cat "$W/status.txt")"
+grep -q "^left: 0 particle-steps" "$W/status.txt" || fail "status: work left: $(tail -1 "$W/status.txt")"
+for p in 0 1 2 3; do
+  pd="$C/runs/default/points/p00$p"
+  [ "$(cut -d' ' -f1 "$pd/exit")" = 0 ] || fail "p00$p exit $(cat "$pd/exit")"
+  want=p000; [ $p -ge 2 ] && want=p001
+  last=$(ls "$pd"/restart/ckpt-*.h5 | tail -n 1)
+  "$B/dilato" inspect "$last" | grep -q "^# dilato branch: from \".*/runs/deposit/points/$want/restart/ckpt-" ||
+    fail "p00$p does not branch from deposit $want"
+done
+# the first branch again, straight, outside the campaign: the same final state
+p0="$C/runs/default/points/p000"
+"$B/dilato" run "$p0/scene.cfg" --out "$W/straight" --threads 1 --quiet || fail "straight run exited $?"
+a=$(ls "$p0"/restart/ckpt-*.h5 | tail -n 1); b=$(ls "$W"/straight/restart/ckpt-*.h5 | tail -n 1)
+"$B/dilato" diff "$a" "$b" > "$W/diff.txt" || fail "campaign point differs from a straight run: $(cat "$W/diff.txt")"
+echo "campaign: 6 points done ($stopped stopped by SIGTERM and resumed), branches name their source, p000 equals a straight run"
+rm -rf "$W"
+echo "campaign_smoke: all passed"
