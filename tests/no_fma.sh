@@ -2,7 +2,7 @@
 # no_fma.sh LIBRARY — fail if the compiled library contains a fused multiply-add.
 # The bits of a run must not depend on the build (DESIGN-notes.md, "-march=native"):
 # -ffp-contract=off forbids contraction, but gcc 12's vectoriser still formed
-# vfmaddsub from an alternating (a - b·c, d + e·f) pair in a trial kernel (session 2).
+# vfmaddsub from an alternating (a - b·c, d + e·f) pair in a trial kernel (while writing commit 452adaf).
 # This test catches any such instruction in whatever the compiler produced.
 lib=${1:?usage: no_fma.sh LIBRARY}
 command -v objdump >/dev/null || { echo "no_fma.sh: objdump not found (binutils)"; exit 1; }
