@@ -22,7 +22,8 @@
  *
  * Provenance: the branch's scene text (stored in its checkpoints and its series) gets
  * comment lines "# dilato branch: …" naming the source file, its step, cycle and state
- * hash, the code that wrote it and the physics fields that differ. libconfig ignores
+ * hash, the code that wrote it and the physics fields that differ, then the source's own
+ * provenance lines if it is a branch too ("# dilato branch: the source's: …"). libconfig ignores
  * comments, so they change nothing in the run; a resume keeps them (restart/checkpoint.c). */
 #include <inttypes.h>
 #include <limits.h>
@@ -137,19 +138,56 @@ static char *dl__branch_text(const struct dl_scene *sc, const char *file, const 
   const size_t lb = strlen(base);
   char full[PATH_MAX];
   const char *where = realpath(file, full) ? full : file;
-  char line[2048];
+  struct dl_ckpt_info info;
+  struct dl_error e2;
+  memset(&info, 0, sizeof info);
+  char writer[128] = "unknown";
+  if (dl_checkpoint_inspect(file, &info, &e2) == DL_OK)
+    snprintf(writer, sizeof writer, "%s (%s)", info.code_version, info.git_hash);
+  dl_ckpt_info_free(&info);
+  /* the source's own provenance, when it is a branch too: its lines, marked as the source's */
+  const char *anc = src->scene.text ? strstr(src->scene.text, DL__BRANCH_MARK) : NULL;
+  size_t la = 0;
+  char *ancestry = NULL;
+  if (anc) {
+    la = strlen(anc) + 64 * 4;
+    ancestry = malloc(la);
+    if (!ancestry) return NULL;
+    size_t used = 0;
+    for (const char *l = anc; l && *l;) {
+      const char *e = strchr(l, '\n');
+      size_t n = e ? (size_t)(e - l) : strlen(l);
+      if (!strncmp(l, DL__BRANCH_MARK, strlen(DL__BRANCH_MARK))) {
+        const char *rest = l + strlen(DL__BRANCH_MARK);
+        int w = snprintf(ancestry + used, la - used, DL__BRANCH_MARK "the source's: %.*s\n",
+                         (int)(n - strlen(DL__BRANCH_MARK)), rest);
+        if (w < 0 || (size_t)w >= la - used) break;
+        used += (size_t)w;
+      }
+      l = e ? e + 1 : NULL;
+    }
+  }
+  char line[2400];
   int w = snprintf(line, sizeof line,
                    "%s" DL__BRANCH_MARK "from \"%.900s\" step %" PRId64 " cycle %ld phase %.6f state "
-                   "hash %016" PRIx64 " (source written by dilato %s)\n"
+                   "hash %016" PRIx64 " (written by dilato %s)\n"
                    DL__BRANCH_MARK "physics that differs from the source: %.600s\n",
                    (lb > 0 && base[lb - 1] != '\n') ? "\n" : "", where, src->step,
-                   dl_sim_cycle(src), dl_sim_phase(src), dl_sim_state_hash(src), dl_version(),
+                   dl_sim_cycle(src), dl_sim_phase(src), dl_sim_state_hash(src), writer,
                    changed[0] ? changed : "none");
-  if (w < 0) return NULL;
-  char *t = malloc(lb + (size_t)w + 1);
-  if (!t) return NULL;
-  memcpy(t, base, lb);
-  memcpy(t + lb, line, (size_t)w + 1);
+  if (w < 0) {
+    free(ancestry);
+    return NULL;
+  }
+  const size_t lan = ancestry ? strlen(ancestry) : 0;
+  char *t = malloc(lb + (size_t)w + lan + 1);
+  if (t) {
+    memcpy(t, base, lb);
+    memcpy(t + lb, line, (size_t)w);
+    if (lan) memcpy(t + lb + (size_t)w, ancestry, lan);
+    t[lb + (size_t)w + lan] = '\0';
+  }
+  free(ancestry);
   return t;
 }
 

@@ -145,9 +145,22 @@ static void group_resume(void) {
   DL_CHECK_STR_CONTAINS(t0, "# dilato branch: from \"");
   DL_CHECK_STR_CONTAINS(t0, "src-cycle2.h5\" step ");
   DL_CHECK_STR_CONTAINS(t0, "physics that differs from the source: cycling.amplitude\n");
+  DL_CHECK_STR_CONTAINS(t0, "(written by dilato 0.");
   to_cycle(b, 4);
   snprintf(ck, sizeof ck, "%s/branch-cycle4.h5", tmpdir);
   write_or_die(b, ck);
+  {
+    /* a branch of the branch carries both provenances, the source's marked as such */
+    char t2[4096];
+    snprintf(t2, sizeof t2, "%s", branch_text(ck, "", body));
+    struct dl_sim *bb = create_or_die(t2);
+    const char *tt = dl_sim_scene(bb)->text;
+    DL_CHECK_STR_CONTAINS(tt, "branch-cycle4.h5\" step ");
+    DL_CHECK_STR_CONTAINS(tt, "# dilato branch: the source's: from \"");
+    DL_CHECK_STR_CONTAINS(tt, "src-cycle2.h5\" step ");
+    DL_CHECK(dl_sim_cycle(bb) == 4);
+    dl_sim_free(bb);
+  }
   to_cycle(b, 6);
   const uint64_t hb = dl_sim_state_hash(b);
   dl_sim_free(b);
