@@ -105,7 +105,7 @@ static void group_equal(void) {
   int64_t step6;
   make_source(at, mid, &h6, &step6);
   /* a run folder names its newest valid checkpoint: here the one mid-cycle */
-  char folder[512], cmd[1600];
+  char folder[512], cmd[4096];
   snprintf(folder, sizeof folder, "%s/run", tmpdir);
   snprintf(cmd, sizeof cmd, "mkdir -p %s/restart && cp %s %s/restart/ckpt-000000000001.h5 && cp %s %s/restart/ckpt-000000000002.h5",
            folder, at, folder, mid, folder);
@@ -131,7 +131,7 @@ static void group_equal(void) {
 }
 
 static void group_resume(void) {
-  char at[512], mid[512], ck[512], moved[512];
+  char at[512], mid[512], ck[512], moved[600];
   uint64_t h6;
   int64_t step6;
   make_source(at, mid, &h6, &step6);
@@ -291,7 +291,7 @@ static void group_refuse(void) {
   char both[2048];
   snprintf(both, sizeof both, EFFECTS "grains = { from = \"%s\"; file = \"pack.csv\"; };\n%s", at, body);
   refused(both, "grains.from", "not both");
-  char dep_on[2048];
+  char dep_on[4200];
   snprintf(dep_on, sizeof dep_on, "%sdeposition = { enabled = true; };\n", branch_text(at, "", body));
   refused(dep_on, "deposition.enabled", "must be false with grains.from");
   refused(branch_text("no-such-checkpoint.h5", "", body), "grains.from = \"no-such-checkpoint.h5\": cannot read the source",
