@@ -308,7 +308,7 @@ static void group_refuse(void) {
 int main(int argc, char **argv) {
   const char *group = argc > 1 ? argv[1] : "equal";
   snprintf(tmpdir, sizeof tmpdir, "branch-%s.tmp", group);
-  char cmd[300];
+  char cmd[600];
   snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", tmpdir, tmpdir);
   if (system(cmd) != 0) return 99;
   if (!strcmp(group, "equal")) group_equal();
