@@ -11,12 +11,14 @@
  * alone, whichever thread ran which block.
  *
  * The scene's effects choose one of the kernel variants below once, at set-up
- * (dl__force_select): an effect that is absent is compiled out, not tested per contact. */
+ * (dl__force_select): an effect that is absent is compiled out, not tested per contact.
+ * Every variant exists once per instruction-set path (isa.h), chosen at the same time. */
 #include <math.h>
 #include <string.h>
 
 #include "contact_law.h"
 #include "force.h"
+#include "isa.h"
 #include "sim.h"
 
 /* Effect flags of a kernel variant. */
@@ -274,23 +276,32 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
  * DESIGN-notes.md. */
 #define DL__PFL(k) (((k)&1 ? F_DAMP : 0) | ((k)&2 ? F_FRIC : 0) | ((k)&4 ? F_DIL : 0) | ((k)&8 ? F_CLAMP : 0))
 #define DL__GFL(k) (((k)&1 ? F_DAMP : 0) | ((k)&2 ? F_WFRIC : 0) | ((k)&4 ? F_DIL : 0) | ((k)&8 ? F_CLAMP : 0))
-#define DL__PV(k)                                                                           \
-  static void dl__pairs_##k(struct dl_sim *s, int b0, int b1, const struct dl__fac *fc) {    \
+#define DL__PV(k, I, T)                                                                    \
+  T static void dl__pairs_##I##k(struct dl_sim *s, int b0, int b1, const struct dl__fac *fc) { \
     for (int b = b0; b < b1; b++) dl__pairs(s, b, fc, DL__PFL(k));                         \
   }
-#define DL__GV(k)                                                                           \
-  static void dl__grains_##k(struct dl_sim *s, int b0, int b1, const struct dl__fac *fc) {   \
+#define DL__GV(k, I, T)                                                                    \
+  T static void dl__grains_##I##k(struct dl_sim *s, int b0, int b1, const struct dl__fac *fc) { \
     for (int b = b0; b < b1; b++) dl__grains(s, b, fc, DL__GFL(k));                        \
   }
-#define DL__X4(M, a) M(a##0) M(a##1) M(a##2) M(a##3)
-#define DL__X8(M, a) DL__X4(M, a) M(a##4) M(a##5) M(a##6) M(a##7)
-/* names are octal literals: 00..017 */
-DL__X8(DL__PV, 0) DL__X8(DL__PV, 01)
-DL__X8(DL__GV, 0) DL__X8(DL__GV, 01)
-#define DL__PE(k) dl__pairs_##k,
-#define DL__GE(k) dl__grains_##k,
-static const dl__force_fn dl__pair_variants[16] = {DL__X8(DL__PE, 0) DL__X8(DL__PE, 01)};
-static const dl__force_fn dl__grain_variants[16] = {DL__X8(DL__GE, 0) DL__X8(DL__GE, 01)};
+#define DL__X4(M, a, I, T) M(a##0, I, T) M(a##1, I, T) M(a##2, I, T) M(a##3, I, T)
+#define DL__X8(M, a, I, T) DL__X4(M, a, I, T) M(a##4, I, T) M(a##5, I, T) M(a##6, I, T) M(a##7, I, T)
+#define DL__X16(M, I, T) DL__X8(M, 0, I, T) DL__X8(M, 01, I, T)
+/* names are octal literals: 00..017, after the instruction-set path (isa.h) */
+#define DL__PE(k, I, T) dl__pairs_##I##k,
+#define DL__GE(k, I, T) dl__grains_##I##k,
+DL__X16(DL__PV, base_, ) DL__X16(DL__GV, base_, )
+#if DL_ISA_DISPATCH
+DL__X16(DL__PV, avx2_, DL_TARGET_AVX2) DL__X16(DL__GV, avx2_, DL_TARGET_AVX2)
+DL__X16(DL__PV, avx512_, DL_TARGET_AVX512) DL__X16(DL__GV, avx512_, DL_TARGET_AVX512)
+static const dl__force_fn dl__pair_variants[DL_NISA][16] = {
+    {DL__X16(DL__PE, base_, )}, {DL__X16(DL__PE, avx2_, )}, {DL__X16(DL__PE, avx512_, )}};
+static const dl__force_fn dl__grain_variants[DL_NISA][16] = {
+    {DL__X16(DL__GE, base_, )}, {DL__X16(DL__GE, avx2_, )}, {DL__X16(DL__GE, avx512_, )}};
+#else
+static const dl__force_fn dl__pair_variants[1][16] = {{DL__X16(DL__PE, base_, )}};
+static const dl__force_fn dl__grain_variants[1][16] = {{DL__X16(DL__GE, base_, )}};
+#endif
 
 unsigned dl__force_flags(const struct dl_sim *s) {
   unsigned e = s->scene.effects, fl = 0;
@@ -302,13 +313,14 @@ unsigned dl__force_flags(const struct dl_sim *s) {
   return fl;
 }
 
-void dl__force_select(unsigned fl, dl__force_fn *grains, dl__force_fn *pairs) {
+void dl__force_select(unsigned fl, int isa, dl__force_fn *grains, dl__force_fn *pairs) {
+  if (!DL_ISA_DISPATCH || isa < 0 || isa >= DL_NISA) isa = DL_ISA_BASE;
   unsigned p = ((fl & F_DAMP) ? 1u : 0u) | ((fl & F_FRIC) ? 2u : 0u) | ((fl & F_DIL) ? 4u : 0u) |
                ((fl & F_CLAMP) ? 8u : 0u);
   unsigned g = ((fl & F_DAMP) ? 1u : 0u) | ((fl & F_WFRIC) ? 2u : 0u) | ((fl & F_DIL) ? 4u : 0u) |
                ((fl & F_CLAMP) ? 8u : 0u);
-  *pairs = dl__pair_variants[p];
-  *grains = dl__grain_variants[g];
+  *pairs = dl__pair_variants[isa][p];
+  *grains = dl__grain_variants[isa][g];
 }
 
 /* Add the cross-block forces, in pair order (the summation order is part of the

@@ -20,6 +20,7 @@
 
 #include "dilation.h"
 #include "force.h"
+#include "isa.h"
 #include "sim.h"
 
 #include "dilato_githash.h" /* generated at build time: DILATO_GIT_HASH */
@@ -217,7 +218,8 @@ enum dl_status dl__sim_derive(struct dl_sim *s, struct dl_error *err) {
   }
   double amp = (sc->effects & DL_EFFECT_DILATION) ? sc->amplitude : 0.0;
   s->cell = 2.0 * rmax_all * (1.0 + amp) + sc->skin;
-  dl__force_select(dl__force_flags(s), &s->grain_force, &s->pair_force);
+  s->isa = dl__isa_detect();
+  dl__force_select(dl__force_flags(s), s->isa, &s->grain_force, &s->pair_force);
   return dl__neighbor_index(s, err);
 }
 
@@ -552,19 +554,39 @@ static inline __attribute__((always_inline)) void dl__kick_drift(struct dl_sim *
                    &s->bbad[b], pending, dil, dr);
 }
 
-/* the variant for the step's flags (pending kick, dilation, drag) */
+/* the variant for the step's flags (pending kick, dilation, drag), compiled once per
+ * instruction-set path (isa.h) */
+#define DL__KICK_DRIFT_B(name, T)                                                          \
+  T static void name(struct dl_sim *s, int b, int pending, int dil, int dr, double fs) {    \
+    switch ((pending ? 4 : 0) | (dil ? 2 : 0) | (dr ? 1 : 0)) {                            \
+    case 0: dl__kick_drift(s, b, fs, 0, 0, 0); break;                                      \
+    case 1: dl__kick_drift(s, b, fs, 0, 0, 1); break;                                      \
+    case 2: dl__kick_drift(s, b, fs, 0, 1, 0); break;                                      \
+    case 3: dl__kick_drift(s, b, fs, 0, 1, 1); break;                                      \
+    case 4: dl__kick_drift(s, b, fs, 1, 0, 0); break;                                      \
+    case 5: dl__kick_drift(s, b, fs, 1, 0, 1); break;                                      \
+    case 6: dl__kick_drift(s, b, fs, 1, 1, 0); break;                                      \
+    default: dl__kick_drift(s, b, fs, 1, 1, 1); break;                                     \
+    }                                                                                      \
+  }
+DL__KICK_DRIFT_B(dl__kick_drift_base, )
+#if DL_ISA_DISPATCH
+DL__KICK_DRIFT_B(dl__kick_drift_avx2, DL_TARGET_AVX2)
+DL__KICK_DRIFT_B(dl__kick_drift_avx512, DL_TARGET_AVX512)
+#endif
 static void dl__kick_drift_b(struct dl_sim *s, int b, int pending, int dil, int dr,
                              double fs) {
-  switch ((pending ? 4 : 0) | (dil ? 2 : 0) | (dr ? 1 : 0)) {
-  case 0: dl__kick_drift(s, b, fs, 0, 0, 0); break;
-  case 1: dl__kick_drift(s, b, fs, 0, 0, 1); break;
-  case 2: dl__kick_drift(s, b, fs, 0, 1, 0); break;
-  case 3: dl__kick_drift(s, b, fs, 0, 1, 1); break;
-  case 4: dl__kick_drift(s, b, fs, 1, 0, 0); break;
-  case 5: dl__kick_drift(s, b, fs, 1, 0, 1); break;
-  case 6: dl__kick_drift(s, b, fs, 1, 1, 0); break;
-  default: dl__kick_drift(s, b, fs, 1, 1, 1); break;
+#if DL_ISA_DISPATCH
+  if (s->isa == DL_ISA_AVX512) {
+    dl__kick_drift_avx512(s, b, pending, dil, dr, fs);
+    return;
   }
+  if (s->isa == DL_ISA_AVX2) {
+    dl__kick_drift_avx2(s, b, pending, dil, dr, fs);
+    return;
+  }
+#endif
+  dl__kick_drift_base(s, b, pending, dil, dr, fs);
 }
 
 /* The body forces of grains k0..k1-1 into the sums, as the kick-drift sweep writes them

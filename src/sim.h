@@ -150,6 +150,7 @@ struct dl_sim {
   /* ---- composition chosen at set-up from scene.effects (DERIVED) ---- */
   dl__force_fn grain_force;  /* wall kernel variant (body forces: the kick-drift sweep) */
   dl__force_fn pair_force;   /* pair kernel variant                                 */
+  int isa;                   /* instruction-set path of the hot kernels (isa.h)     */
   double kn2R, etaR2, kt, mu, muw, dt, hdt, g, drag, spin_drag;
   double gneg; /* −g with gravity, +0 without: the body force m·gneg */
 

@@ -14,6 +14,11 @@
 #define DILATO_VERSION "0.1.0"
 const char *dl_version(void);  /* "0.1.0" */
 const char *dl_git_hash(void); /* commit the library was built from, or "unknown" */
+/* The instruction set the hot kernels run with in this process: "x86-64", "avx2" or
+ * "avx512" (the widest the CPU has; the environment variable DILATO_ISA chooses a lower
+ * one), or "native" for a build with -DDILATO_NATIVE=ON. Speed only: every path gives
+ * the same bits. */
+const char *dl_kernel_isa(void);
 
 struct dl_sim;
 
