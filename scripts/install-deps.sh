@@ -3,7 +3,7 @@
 # Used by the README's first command and by .ci/run, so both install the same set.
 set -e
 PKGS="cmake make gcc pkg-config libhdf5-dev hdf5-tools zlib1g-dev libgsl-dev libconfig-dev \
-gnuplot-nox libxml2-utils"
+gnuplot-nox libxml2-utils help2man"
 missing=""
 for p in $PKGS; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

@@ -1,0 +1,65 @@
+#!/bin/sh
+# embed.sh MODE BUILD_DIR SOURCE_DIR WORK — dilato used by an outside project (tests/embed/).
+#   install:      `cmake --install BUILD_DIR --prefix WORK/prefix`, then check the installed
+#                 tree (programs, man pages, headers, libdilato.a/.so with its SONAME, CMake
+#                 package, dilato.pc); build tests/embed with find_package(dilato), and
+#                 tests/embed/main.c with `cc $(pkg-config --cflags --libs dilato)`; run all.
+#   subdirectory: build tests/embed with add_subdirectory(SOURCE_DIR) (library only) and run it.
+set -e
+mode=$1 build=$2 src=$3 work=$4
+[ -n "$work" ] || { echo "usage: embed.sh install|subdirectory BUILD SOURCE WORK"; exit 2; }
+rm -rf "$work" && mkdir -p "$work"
+fail() { echo "embed.sh: FAIL: $*"; exit 1; }
+cfg_quiet() { cmake "$@" > "$work/configure.log" 2>&1 || { cat "$work/configure.log"; fail "configure $*"; }; }
+if [ "$mode" = install ]; then
+  p=$work/prefix
+  cmake --install "$build" --prefix "$p" > "$work/install.log" || fail "cmake --install"
+  libdir=$(ls -d "$p"/lib*/ | head -1); libdir=${libdir%/}
+  for f in bin/dilato bin/dilato-msd bin/dilato-compaction include/dilato/dilato.h \
+           include/dilato/series.h; do
+    [ -e "$p/$f" ] || fail "not installed: $f"
+  done
+  [ -e "$libdir/libdilato.a" ] || fail "not installed: libdilato.a"
+  [ -e "$libdir/cmake/dilato/dilatoConfig.cmake" ] || fail "no dilatoConfig.cmake"
+  [ -e "$libdir/cmake/dilato/dilatoConfigVersion.cmake" ] || fail "no dilatoConfigVersion.cmake"
+  [ -e "$libdir/pkgconfig/dilato.pc" ] || fail "no dilato.pc"
+  if [ -e "$libdir/libdilato.so" ]; then
+    soname=$(objdump -p "$libdir/libdilato.so" | awk '/SONAME/ {print $2}')
+    echo "embed.sh: libdilato.so SONAME $soname"
+    [ "$soname" = "libdilato.so.0.1" ] || fail "SONAME $soname, expected libdilato.so.0.1"
+  fi
+  if command -v help2man > /dev/null; then
+    for m in dilato dilato-msd; do
+      [ -e "$p/share/man/man1/$m.1" ] || fail "no man page $m.1"
+    done
+  fi
+  "$p/bin/dilato" --version || fail "installed dilato --version"
+  cfg_quiet -S "$src/tests/embed" -B "$work/user" -DCMAKE_PREFIX_PATH="$p"
+  grep "dilato 0.1" "$work/configure.log" || true
+  cmake --build "$work/user" > "$work/build.log" 2>&1 || { cat "$work/build.log"; fail "build (find_package)"; }
+  "$work/user/user" || fail "user program (shared library)"
+  "$work/user/user_static" || fail "user program (static library)"
+  if command -v pkg-config > /dev/null; then
+    PKG_CONFIG_PATH=$libdir/pkgconfig; export PKG_CONFIG_PATH
+    [ "$(pkg-config --modversion dilato)" = 0.1.0 ] || fail "pkg-config --modversion"
+    # shellcheck disable=SC2046
+    cc -o "$work/user_pc" "$src/tests/embed/main.c" $(pkg-config --cflags --libs dilato) \
+       -Wl,-rpath,"$libdir" || fail "cc with pkg-config"
+    "$work/user_pc" || fail "user program (pkg-config)"
+    # shellcheck disable=SC2046
+    cc -o "$work/user_pc_static" "$src/tests/embed/main.c" $(pkg-config --cflags dilato) \
+       $(pkg-config --static --libs dilato | sed 's/-ldilato /-l:libdilato.a /') \
+       || fail "cc with pkg-config --static"
+    objdump -p "$work/user_pc_static" | grep -q 'NEEDED.*libdilato' && fail "--static linked libdilato.so"
+    "$work/user_pc_static" || fail "user program (pkg-config --static)"
+  fi
+elif [ "$mode" = subdirectory ]; then
+  cfg_quiet -S "$src/tests/embed" -B "$work/user" -DDILATO_SOURCE="$src" -DDILATO_SHARED=OFF \
+    -DCMAKE_BUILD_TYPE=Release
+  grep -q "dilato_cli\|dilato-msd" "$work/user/Makefile" 2>/dev/null && fail "programs built as a subproject"
+  cmake --build "$work/user" -j2 --target user > "$work/build.log" 2>&1 || { cat "$work/build.log"; fail "build (add_subdirectory)"; }
+  "$work/user/user" || fail "user program (add_subdirectory)"
+else
+  echo "embed.sh: unknown mode $mode"; exit 2
+fi
+echo "embed.sh: $mode: ok"
