@@ -1,0 +1,16 @@
+# Instruction-set paths of the hot kernels (src/isa.h): each gives the golden hash, and
+# the default binary runs on an old x86-64 (Nehalem, under qemu-user) with the same bits.
+foreach(isa x86-64 avx2 avx512)
+  add_test(NAME isa_path.${isa}
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/isa_path.sh ${isa} $<TARGET_FILE:dilato_cli>
+            $<TARGET_FILE:test_restart> $<TARGET_FILE:test_determinism>
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(isa_path.${isa} PROPERTIES LABELS "isa;physics" TIMEOUT 300
+    SKIP_RETURN_CODE 77
+    ENVIRONMENT "DILATO_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_WAIT_POLICY=passive")
+endforeach()
+add_test(NAME qemu_nehalem
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/qemu_nehalem.sh $<TARGET_FILE:dilato_cli>
+          ${CMAKE_CURRENT_BINARY_DIR}/qemu-nehalem)
+set_tests_properties(qemu_nehalem PROPERTIES LABELS isa TIMEOUT 300 SKIP_RETURN_CODE 77
+  ENVIRONMENT "OMP_WAIT_POLICY=passive")
