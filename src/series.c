@@ -27,6 +27,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <pwd.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -93,12 +96,14 @@ static void close_id(hid_t *id) {
   *id = H5I_INVALID_HID;
 }
 
-/* Fixed-length, NUL-terminated ASCII string type of size len+1. */
+/* Fixed-length, NUL-terminated UTF-8 string type of size len+1 bytes (the scene text
+ * holds UTF-8: ΔT, σ; 0.1.0 wrote the same bytes labelled ASCII, which the reader still
+ * reads: the character set does not change the bytes read). */
 static hid_t str_type(size_t len) {
   hid_t t = H5Tcopy(H5T_C_S1);
   if (t < 0) return t;
   if (H5Tset_size(t, len + 1) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0 ||
-      H5Tset_cset(t, H5T_CSET_ASCII) < 0) {
+      H5Tset_cset(t, H5T_CSET_UTF8) < 0) {
     H5Tclose(t);
     return H5I_INVALID_HID;
   }
@@ -117,6 +122,19 @@ static herr_t attr_write(hid_t obj, const char *name, hid_t ftype, hid_t mtype, 
 done:
   close_id(&a);
   close_id(&sp);
+  return rc;
+}
+
+static herr_t attr_strings(hid_t obj, const char *name, const char *const *s, size_t count);
+
+/* The H5MD `unit` attribute of a dataset, in the reduced units of docs/scene.md (d,
+ * mass, time; "d time-1" is d/time). NULL: dimensionless, no attribute. */
+static herr_t set_unit(hid_t loc, const char *dset, const char *unit) {
+  if (!unit) return 0;
+  hid_t d = H5Dopen2(loc, dset, H5P_DEFAULT);
+  if (d < 0) return -1;
+  herr_t rc = attr_strings(d, "unit", &unit, 0);
+  H5Dclose(d);
   return rc;
 }
 
@@ -265,7 +283,7 @@ static htri_t path_exists(hid_t file, const char *p, char *missing, size_t cap) 
  * The tables: per-frame elements and stored parameters.
  * ---------------------------------------------------------------------------------- */
 
-enum el_kind { K_VEC, K_SCALAR_D, K_SCALAR_I, K_PROFILE };
+enum el_kind { K_VEC, K_SCALAR_D, K_SCALAR_I, K_PROFILE, K_EDGES };
 
 enum {
   EL_POS,
@@ -280,6 +298,7 @@ enum {
   EL_SXX,
   EL_SYY,
   EL_SXY,
+  EL_EDGES, /* box edges per frame; 0.1.0 wrote one time-independent dataset instead */
   EL_COUNT
 };
 
@@ -287,21 +306,23 @@ struct el_def {
   const char *path;  /* H5MD element group                                  */
   const char *name;  /* name in the read API ("phi", "stress_xx", …)        */
   enum el_kind kind;
+  const char *unit;  /* `unit` attribute of value (docs/series.md); NULL: none */
 };
 
 static const struct el_def el_defs[EL_COUNT] = {
-    [EL_POS] = {"/particles/grains/position", "position", K_VEC},
-    [EL_VEL] = {"/particles/grains/velocity", "velocity", K_VEC},
-    [EL_PHI] = {"/observables/phi", "phi", K_SCALAR_D},
-    [EL_KE] = {"/observables/ke", "ke", K_SCALAR_D},
-    [EL_COORD] = {"/observables/coordination", "coordination", K_SCALAR_D},
-    [EL_HEIGHT] = {"/observables/height", "height", K_SCALAR_D},
-    [EL_CYCLE] = {"/observables/cycle", "cycle", K_SCALAR_I},
-    [EL_PHASE] = {"/observables/phase", "phase", K_SCALAR_D},
-    [EL_TOP] = {"/observables/top_bound", "top_bound", K_SCALAR_D},
-    [EL_SXX] = {"/observables/stress_xx", "stress_xx", K_PROFILE},
-    [EL_SYY] = {"/observables/stress_yy", "stress_yy", K_PROFILE},
-    [EL_SXY] = {"/observables/stress_xy", "stress_xy", K_PROFILE},
+    [EL_POS] = {"/particles/grains/position", "position", K_VEC, "d"},
+    [EL_VEL] = {"/particles/grains/velocity", "velocity", K_VEC, "d time-1"},
+    [EL_PHI] = {"/observables/phi", "phi", K_SCALAR_D, NULL},
+    [EL_KE] = {"/observables/ke", "ke", K_SCALAR_D, "mass d+2 time-2"},
+    [EL_COORD] = {"/observables/coordination", "coordination", K_SCALAR_D, NULL},
+    [EL_HEIGHT] = {"/observables/height", "height", K_SCALAR_D, "d"},
+    [EL_CYCLE] = {"/observables/cycle", "cycle", K_SCALAR_I, NULL},
+    [EL_PHASE] = {"/observables/phase", "phase", K_SCALAR_D, NULL},
+    [EL_TOP] = {"/observables/top_bound", "top_bound", K_SCALAR_D, "d"},
+    [EL_SXX] = {"/observables/stress_xx", "stress_xx", K_PROFILE, "mass time-2"},
+    [EL_SYY] = {"/observables/stress_yy", "stress_yy", K_PROFILE, "mass time-2"},
+    [EL_SXY] = {"/observables/stress_xy", "stress_xy", K_PROFILE, "mass time-2"},
+    [EL_EDGES] = {"/particles/grains/box/edges", "box_edges", K_EDGES, "d"},
 };
 
 /* Scalars readable through dl_series_read_scalar (a subset of the table). */
@@ -313,6 +334,7 @@ static int el_row(int e, long n, long nslices, hsize_t *row) {
   switch (el_defs[e].kind) {
   case K_VEC: row[0] = (hsize_t)n; row[1] = 2; return 2;
   case K_PROFILE: row[0] = (hsize_t)nslices; return 1;
+  case K_EDGES: row[0] = 2; return 1;
   default: return 0;
   }
 }
@@ -479,7 +501,10 @@ static enum dl_status read_string_dataset(hid_t file, const char *path, const ch
     st = dl_error_set(err, DL_ERR_NOMEM, "%s: %s: cannot allocate %zu bytes", path, name, sz + 1);
     goto fail;
   }
-  if ((mt = str_type(sz - 1)) < 0 || H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) {
+  /* the memory type takes the file's character set: HDF5 converts no string between
+   * character sets, and a 0.1.0 series labelled its UTF-8 text ASCII */
+  if ((mt = str_type(sz - 1)) < 0 || H5Tset_cset(mt, H5Tget_cset(t)) < 0 ||
+      H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) {
     st = h5_fail(err, path, name, "cannot read");
     goto fail;
   }
@@ -491,6 +516,18 @@ fail:
   close_id(&t);
   close_id(&d);
   return st;
+}
+
+/* Is /particles/grains/box/edges one time-independent dataset [2] (the 0.1.0 layout)
+ * rather than an element? (Called with the error stack silenced.) */
+static int box_edges_legacy(hid_t file) {
+  hid_t d = H5Dopen2(file, "/particles/grains/box/edges", H5P_DEFAULT);
+  if (d < 0) {
+    H5Eclear2(H5E_DEFAULT);
+    return 0;
+  }
+  H5Dclose(d);
+  return 1;
 }
 
 /* Open the step/time/value datasets of an element and report its frame count (the
@@ -508,6 +545,7 @@ static enum dl_status open_element(hid_t file, const char *path, int e, long n, 
   htri_t r = path_exists(file, el_defs[e].path, NULL, 0);
   if (r < 0) return h5_fail(err, path, el_defs[e].path, "cannot check for group");
   if (r == 0) return DL_OK;
+  if (e == EL_EDGES && box_edges_legacy(file)) return DL_OK; /* a 0.1.0 series */
   long fmin = -1;
   for (int k = 0; k < 3; k++) {
     snprintf(name, sizeof name, "%s/%s", el_defs[e].path, sub[k]);
@@ -758,6 +796,11 @@ static enum dl_status create_element(struct dl_series_writer *w, int e, struct d
     }
     close_id(&sp);
     close_id(&dcpl);
+    const char *unit = k == 1 ? "time" : k == 2 ? el_defs[e].unit : NULL;
+    if (set_unit(w->file, name, unit) < 0) {
+      st = h5_fail(err, path, name, "cannot write the unit attribute");
+      goto fail;
+    }
   }
 fail:
   close_id(&dcpl);
@@ -767,22 +810,27 @@ fail:
   return st;
 }
 
-/* /observables/slice_edges [nslices+1] = k · slice_height. */
+/* /parameters/slice_edges [nslices+1] = k · slice_height (0.1.0 wrote it as
+ * /observables/slice_edges, where H5MD readers expect only time series). */
+#define SLICE_EDGES "/parameters/slice_edges"
+#define SLICE_EDGES_010 "/observables/slice_edges"
 static enum dl_status write_slice_edges(struct dl_series_writer *w, struct dl_error *err) {
   double *edges = malloc(sizeof *edges * (size_t)(w->nslices + 1));
   if (!edges) return dl_error_set(err, DL_ERR_NOMEM, "%s: slice edges", w->path);
   for (long k = 0; k <= w->nslices; k++) edges[k] = (double)k * w->slice_height;
   hsize_t dims = (hsize_t)(w->nslices + 1);
   enum dl_status st = DL_OK;
-  if (write_fixed(w->file, "/observables/slice_edges", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dims,
-                  edges) < 0)
-    st = h5_fail(err, w->path, "/observables/slice_edges", "cannot write");
+  if (write_fixed(w->file, SLICE_EDGES, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dims, edges) < 0 ||
+      set_unit(w->file, SLICE_EDGES, "d") < 0)
+    st = h5_fail(err, w->path, SLICE_EDGES, "cannot write");
   free(edges);
   return st;
 }
 
-/* Box edges [L, top bound]. */
+/* Box edges [L, top bound] of a 0.1.0 series being resumed (one time-independent
+ * dataset); a newer series stores them per frame (EL_EDGES) and has no such dataset. */
 static enum dl_status write_edges(struct dl_series_writer *w, struct dl_error *err) {
+  if (w->edges < 0) return DL_OK;
   double e[2] = {w->width, w->top};
   if (H5Dwrite(w->edges, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, e) < 0)
     return h5_fail(err, w->path, "/particles/grains/box/edges", "cannot write");
@@ -797,8 +845,19 @@ static enum dl_status write_header(struct dl_series_writer *w, const struct dl_s
   hid_t g = H5I_INVALID_HID, g2 = H5I_INVALID_HID, lcpl = H5I_INVALID_HID, sp = H5I_INVALID_HID;
   int64_t *ids = NULL;
   int version[2] = {1, 1}, dim = 2;
+  /* author: $USER, else the passwd entry of the user running (batch jobs and containers
+   * often have no $USER), else the numeric uid */
   const char *author = getenv("USER");
-  if (!author || !*author) author = "unknown";
+  char uidname[32];
+  if (!author || !*author) {
+    const struct passwd *pw = getpwuid(geteuid());
+    if (pw && pw->pw_name && *pw->pw_name) {
+      author = pw->pw_name;
+    } else {
+      snprintf(uidname, sizeof uidname, "uid %ld", (long)geteuid());
+      author = uidname;
+    }
+  }
   const char *creator_name = "dilato", *creator_version = DILATO_VERSION;
   const char *boundary[2] = {"none", "none"};
 #define CHK(expr, o)                                       \
@@ -827,17 +886,12 @@ static enum dl_status write_header(struct dl_series_writer *w, const struct dl_s
   CHK(attr_write(g, "dimension", H5T_STD_I32LE, H5T_NATIVE_INT, 0, &dim),
       "/particles/grains/box dimension");
   CHK(attr_strings(g, "boundary", boundary, 2), "/particles/grains/box boundary");
-  hsize_t two = 2;
-  CHK(sp = H5Screate_simple(1, &two, NULL), "/particles/grains/box/edges");
-  CHK(w->edges = H5Dcreate2(g, "edges", H5T_IEEE_F64LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-      "/particles/grains/box/edges");
-  close_id(&sp);
-  close_id(&g);
-  if ((st = write_edges(w, err)) != DL_OK) goto fail;
+  close_id(&g); /* box/edges is an element, written with each frame (create_element) */
 
   hsize_t n = (hsize_t)p->n;
   CHK(write_fixed(w->file, "/particles/grains/radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &n,
                   radius), "/particles/grains/radius");
+  CHK(set_unit(w->file, "/particles/grains/radius", "d"), "/particles/grains/radius unit");
   if (!(ids = malloc(sizeof *ids * (size_t)p->n))) {
     st = dl_error_set(err, DL_ERR_NOMEM, "%s: grain ids", path);
     goto fail;
@@ -966,7 +1020,8 @@ enum dl_status dl_series_reopen(const char *path, long keep_frames, struct dl_se
   w->amplitude = p.amplitude;
   w->slice_height = p.slice_height;
   if ((st = read_radii(w->file, path, p.n, &w->radius, err)) != DL_OK) goto fail;
-  if ((w->edges = H5Dopen2(w->file, "/particles/grains/box/edges", H5P_DEFAULT)) < 0) {
+  if (box_edges_legacy(w->file) &&
+      (w->edges = H5Dopen2(w->file, "/particles/grains/box/edges", H5P_DEFAULT)) < 0) {
     st = h5_fail(err, path, "/particles/grains/box/edges", "cannot open");
     goto fail;
   }
@@ -978,7 +1033,7 @@ enum dl_status dl_series_reopen(const char *path, long keep_frames, struct dl_se
         DL_OK)
       goto fail;
     if (!present) {
-      if (e == EL_VEL || is_profile_el(e)) continue;
+      if (e == EL_VEL || is_profile_el(e) || (e == EL_EDGES && w->edges >= 0)) continue;
       st = dl_error_set(err, DL_ERR_SERIES, "%s: not a dilato snapshot series: missing %s", path,
                         el_defs[e].path);
       goto fail;
@@ -1090,7 +1145,8 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
   }
   if (w->stress == -1) {
     if (has) {
-      if (path_exists(w->file, "/observables/slice_edges", NULL, 0) == 0 &&
+      if (path_exists(w->file, SLICE_EDGES, NULL, 0) == 0 &&
+          path_exists(w->file, SLICE_EDGES_010, NULL, 0) == 0 &&
           (st = write_slice_edges(w, err)) != DL_OK)
         goto out;
       for (int e = EL_SXX; e <= EL_SXY; e++)
@@ -1101,13 +1157,15 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
   /* Highest possible grain top in this frame (NaN positions are skipped by fmax). */
   double top = 0, grow = 1 + fabs(w->amplitude);
   for (long i = 0; i < w->n; i++) top = fmax(top, pos[2 * i + 1] + w->radius[i] * grow);
+  /* box edges of the frame: [L, the largest top bound of every frame so far] */
+  const double edges[2] = {w->width, fmax(w->top, top)};
   int64_t step64 = step, cycle = obs->cycle;
   const void *vals[EL_COUNT] = {
       [EL_POS] = pos,           [EL_VEL] = vel,          [EL_PHI] = &obs->phi,
       [EL_KE] = &obs->ke,       [EL_COORD] = &obs->coordination,
       [EL_HEIGHT] = &obs->height, [EL_CYCLE] = &cycle,   [EL_PHASE] = &obs->phase,
       [EL_TOP] = &top,          [EL_SXX] = obs->sxx,     [EL_SYY] = obs->syy,
-      [EL_SXY] = obs->sxy,
+      [EL_SXY] = obs->sxy,      [EL_EDGES] = edges,
   };
   hsize_t f = (hsize_t)w->frames;
   for (int e = 0; e < EL_COUNT; e++) {
@@ -1167,7 +1225,7 @@ enum dl_status dl_series_close(struct dl_series_writer *w, struct dl_error *err)
  * ---------------------------------------------------------------------------------- */
 
 struct dl_series {
-  char *path;
+  char *path;                 /* the file read (the run's copy for a running run) */
   hid_t file;
   struct dl_series_params p;  /* scene_text points to scene          */
   char *scene;
@@ -1193,9 +1251,48 @@ void dl_series_free(struct dl_series *s) {
   free(s);
 }
 
+/* Is path held open for writing by another process? HDF5 (1.10 and later) holds an
+ * flock on a file open for writing, so a shared non-blocking lock is then refused. */
+static int locked_by_writer(const char *path) {
+  int fd = open(path, O_RDONLY);
+  if (fd < 0) return 0;
+  int locked = 0;
+  if (flock(fd, LOCK_SH | LOCK_NB) != 0) locked = errno == EWOULDBLOCK || errno == EAGAIN;
+  else flock(fd, LOCK_UN);
+  close(fd);
+  return locked;
+}
+
+/* DIR/restart/series-backup.h5 for DIR/NAME.h5: the copy `dilato run` makes of the
+ * flushed series before every checkpoint (docs/series.md). malloc'd, or NULL. */
+static char *backup_of(const char *path) {
+  static const char tail[] = "restart/series-backup.h5";
+  const char *slash = strrchr(path, '/');
+  size_t dir = slash ? (size_t)(slash - path) + 1 : 0;
+  char *b = malloc(dir + sizeof tail);
+  if (!b) return NULL;
+  memcpy(b, path, dir);
+  memcpy(b + dir, tail, sizeof tail);
+  return b;
+}
+
+const char *dl_series_path(const struct dl_series *s) { return s ? s->path : NULL; }
+
 enum dl_status dl_series_open(const char *path, struct dl_series **out, struct dl_error *err) {
   if (out) *out = NULL;
   if (!path || !out) return dl_error_set(err, DL_ERR_ARG, "dl_series_open: path and out must not be NULL");
+  /* A running run holds its series open for writing: it cannot be opened (HDF5's file
+   * lock), and with the lock turned off it would be read between two writes. Read the
+   * run's copy as of its last checkpoint instead, when there is one. */
+  char *backup = NULL;
+  struct stat sb;
+  if (locked_by_writer(path) && (backup = backup_of(path)) && stat(backup, &sb) == 0 &&
+      S_ISREG(sb.st_mode) && !locked_by_writer(backup)) {
+    enum dl_status st = dl_series_open(backup, out, err);
+    free(backup);
+    return st;
+  }
+  free(backup);
   struct h5quiet q;
   quiet_begin(&q);
   enum dl_status st = DL_OK;

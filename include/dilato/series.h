@@ -7,12 +7,15 @@
  *   /particles/grains/position/{step,time,value}   value [frame][N][2], by grain id
  *   /particles/grains/velocity/{step,time,value}   optional
  *   /particles/grains/radius                 rest radii [N] (time-independent)
- *   /particles/grains/box                    dimension 2, boundary none, edges [L, H]
+ *   /particles/grains/box                    dimension 2, boundary none
+ *   /particles/grains/box/edges/{step,time,value}  value [frame][2] = [L, H]
  *                                            (H: bound on every grain top so far)
  *   /particles/grains/id                     ids [N] = 0..N-1 (for the XDMF sidecar)
  *   /observables/<name>/{step,time,value}    per frame scalars or profiles
- *   /observables/slice_edges                 [nslices+1] when profiles are stored
- *   /parameters                              attributes (dt, width, kn, …) and scene text
+ *   /parameters                              attributes (dt, width, kn, …), scene text
+ *                                            (UTF-8), slice_edges [nslices+1] with profiles
+ * Datasets with a dimension carry an H5MD `unit` attribute (d, time, mass: docs/series.md).
+ * Series of 0.1.0 (box/edges one dataset [2], /observables/slice_edges) are read too.
  * Frames are indexed 0..nframes-1; every frame holds every grain in id order.
  * A sidecar <series>.xdmf (".h5" replaced, else appended) lets ParaView open the
  * series; it is rewritten at create, reopen, flush and close. */
@@ -79,8 +82,15 @@ enum dl_status dl_series_close(struct dl_series_writer *w, struct dl_error *err)
 /* ---- read-only API ---- */
 struct dl_series;
 
+/* Open a series for reading. A series that another process holds open for writing
+ * (a running `dilato run`) cannot be read consistently; when DIR/restart/series-backup.h5
+ * exists next to it (the copy a run makes at every checkpoint), that copy is opened
+ * instead: the series as of the last checkpoint. dl_series_path tells which file was
+ * read. Reads series written by every dilato version from 0.1.0 on. */
 enum dl_status dl_series_open(const char *path, struct dl_series **out, struct dl_error *err);
 void dl_series_free(struct dl_series *s);
+/* The file actually read: path, or the run's checkpoint copy (see dl_series_open). */
+const char *dl_series_path(const struct dl_series *s);
 
 long dl_series_nframes(const struct dl_series *s);
 long dl_series_ngrains(const struct dl_series *s);
