@@ -298,7 +298,7 @@ enum {
   EL_SXX,
   EL_SYY,
   EL_SXY,
-  EL_EDGES, /* box edges per frame; 0.1.0 wrote one time-independent dataset instead */
+  EL_EDGES, /* box edge vectors per frame; 0.1.0 wrote one dataset [L, H] instead */
   EL_COUNT
 };
 
@@ -334,7 +334,7 @@ static int el_row(int e, long n, long nslices, hsize_t *row) {
   switch (el_defs[e].kind) {
   case K_VEC: row[0] = (hsize_t)n; row[1] = 2; return 2;
   case K_PROFILE: row[0] = (hsize_t)nslices; return 1;
-  case K_EDGES: row[0] = 2; return 1;
+  case K_EDGES: row[0] = row[1] = 2; return 2; /* the box matrix [[L, 0], [0, H]] */
   default: return 0;
   }
 }
@@ -1157,8 +1157,10 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
   /* Highest possible grain top in this frame (NaN positions are skipped by fmax). */
   double top = 0, grow = 1 + fabs(w->amplitude);
   for (long i = 0; i < w->n; i++) top = fmax(top, pos[2 * i + 1] + w->radius[i] * grow);
-  /* box edges of the frame: [L, the largest top bound of every frame so far] */
-  const double edges[2] = {w->width, fmax(w->top, top)};
+  /* box of the frame: H5MD's edge-vector matrix [[L, 0], [0, H]], H the largest top bound
+   * of every frame so far (the matrix form, legal for any box, is the one MDAnalysis
+   * reads; the vector form [L, H] would be read as no box) */
+  const double edges[2][2] = {{w->width, 0.0}, {0.0, fmax(w->top, top)}};
   int64_t step64 = step, cycle = obs->cycle;
   const void *vals[EL_COUNT] = {
       [EL_POS] = pos,           [EL_VEL] = vel,          [EL_PHI] = &obs->phi,

@@ -133,14 +133,15 @@ static void test_layout(void) {
   H5Tclose(t);
   H5Aclose(a);
 
-  /* edges = [L, bound on every grain top of every frame]: the last frame's row of the
-   * time-dependent box/edges element (a single dataset [2] in 0.1.0 series). */
-  double edges_all[7][2], edges[2] = {0, 0}, wantL = 10.0 / 3.0, r[FX_N], top = 0;
+  /* edges = [L, bound on every grain top of every frame]: the diagonal of the last
+   * frame's box matrix in the time-dependent box/edges element (a single dataset [2] in
+   * 0.1.0 series). */
+  double edges_all[7][2][2], edges[2] = {0, 0}, wantL = 10.0 / 3.0, r[FX_N], top = 0;
   hid_t d = H5Dopen2(f, "/particles/grains/box/edges/value", H5P_DEFAULT);
   DL_CHECK(d >= 0 && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, edges_all) >= 0);
   H5Dclose(d);
-  edges[0] = edges_all[6][0];
-  edges[1] = edges_all[6][1];
+  edges[0] = edges_all[6][0][0];
+  edges[1] = edges_all[6][1][1];
   fx_radii(r);
   for (long fr = 0; fr < 7; fr++) {
     struct fx_frame x;

@@ -185,14 +185,14 @@ static void test_layout(void) {
                  ok ? buf : "(none)", units[k][1]);
   }
   DL_CHECK(H5Aexists_by_name(f, "/observables/phi/value", "unit", H5P_DEFAULT) == 0);
-  /* box/edges: an element, value [frames][2] = [L, running bound of the grain tops] */
-  double e[3][2];
+  /* box/edges: an element, value [frames][2][2] = [[L, 0], [0, running bound of the tops]] */
+  double e[3][2][2];
   d = H5Dopen2(f, "/particles/grains/box/edges/value", H5P_DEFAULT);
   DL_CHECK(d >= 0 && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, e) >= 0);
   if (d >= 0) H5Dclose(d);
   double grow = 1.0; /* amplitude 0 */
-  DL_CHECK(e[0][0] == 3.0 && e[2][0] == 3.0);
-  DL_CHECK(e[0][1] == 0.5 + 0.5 * grow && e[2][1] == 2.5 + 0.5 * grow);
+  DL_CHECK(e[0][0][0] == 3.0 && e[2][0][0] == 3.0 && e[1][0][1] == 0.0 && e[1][1][0] == 0.0);
+  DL_CHECK(e[0][1][1] == 0.5 + 0.5 * grow && e[2][1][1] == 2.5 + 0.5 * grow);
   DL_CHECK(H5Lexists(f, "/parameters/slice_edges", H5P_DEFAULT) > 0);
   DL_CHECK(H5Lexists(f, "/observables/slice_edges", H5P_DEFAULT) == 0);
   H5Fclose(f);
@@ -208,9 +208,9 @@ static void test_layout(void) {
   f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
   d = H5Dopen2(f, "/particles/grains/box/edges/value", H5P_DEFAULT);
   hid_t sp = H5Dget_space(d);
-  hsize_t dims[2] = {0, 0};
+  hsize_t dims[3] = {0, 0, 0};
   H5Sget_simple_extent_dims(sp, dims, NULL);
-  DL_CHECK(dims[0] == 2 && dims[1] == 2);
+  DL_CHECK(dims[0] == 2 && dims[1] == 2 && dims[2] == 2);
   H5Sclose(sp);
   H5Dclose(d);
   H5Fclose(f);

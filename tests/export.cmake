@@ -1,0 +1,8 @@
+# `dilato export` and outside readers (docs/series.md): Debian's h5py and MDAnalysis
+# read a run's series, MDAnalysis reads the LAMMPS dump export (skipped without h5py;
+# the MDAnalysis part without MDAnalysis; .ci/run installs both).
+add_test(NAME outside_readers
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/outside_readers.sh $<TARGET_FILE:dilato_cli>
+          ${CMAKE_CURRENT_BINARY_DIR}/outside-readers)
+set_tests_properties(outside_readers PROPERTIES LABELS "series;export" TIMEOUT 300
+  SKIP_RETURN_CODE 77 ENVIRONMENT "DILATO_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_WAIT_POLICY=passive")

@@ -1,0 +1,22 @@
+#!/bin/sh
+# outside_readers.sh DILATO WORK — a 60-grain run's series read by Debian's h5py and
+# MDAnalysis, and its `dilato export` files by MDAnalysis (LAMMPS dump) and by hand
+# (extended XYZ): tests/outside_readers.py. /usr/bin/python3 is Debian's (the python3 on
+# PATH may be another build that does not see python3-h5py). Skipped (77) without h5py.
+dilato=$1 work=$2
+py=/usr/bin/python3
+[ -x $py ] || py=$(command -v python3)
+[ -n "$py" ] || { echo "outside_readers.sh: skipped: no python3"; exit 77; }
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+cat > tiny.cfg <<'CFG'
+# a tiny column; the comment holds UTF-8 on purpose: ΔT, σ_yy
+effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
+gravity = 9.81;
+grains = { count = 60; seed = 5; };
+container = { width = 6.0; };
+deposition = { batch = 30; settle_ke = 1e-3; relax_steps = 500; max_steps = 200000; };
+cycling = { amplitude = 5e-3; steps_per_cycle = 1000; cycles = 3; };
+output = { snapshot_every = 1; snapshot_velocities = true; checkpoint_every = 3; };
+CFG
+env -u USER "$dilato" run tiny.cfg --out run --quiet || { echo "outside_readers.sh: FAIL: run"; exit 1; }
+"$py" "$DILATO_SOURCE_DIR/tests/outside_readers.py" run "$dilato"

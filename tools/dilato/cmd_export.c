@@ -1,0 +1,198 @@
+/* cmd_export.c — `dilato export`: frames of a snapshot series as text that particle
+ * viewers open: a LAMMPS dump (OVITO, VMD, MDAnalysis, LAMMPS's own tools) or extended
+ * XYZ (OVITO, ASE; VMD reads its first four columns). The series is 2-D; the exports
+ * put every grain at z = 0 in a slab of thickness one diameter, with 1-based ids (LAMMPS
+ * convention: id = grain id + 1), the current radius (rest radius × the frame's dilation
+ * factor) and, when the series stores them, velocities. Values are printed with 17
+ * significant digits, so they read back exactly. Reads a running run's series from its
+ * checkpoint copy (dl_series_open). */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "dilato/series.h"
+
+static const char *dl__export_help =
+    "usage: dilato export SERIES.h5 --format lammps|xyz --out FILE [--frames A:B]\n"
+    "\n"
+    "Writes frames of a snapshot series as text for particle viewers:\n"
+    "  lammps  a LAMMPS dump (ITEM: TIMESTEP / NUMBER OF ATOMS / BOX BOUNDS ff ff pp /\n"
+    "          ATOMS id type x y z radius [vx vy vz]): OVITO, VMD, MDAnalysis\n"
+    "  xyz     extended XYZ (Lattice, Properties=species:S:1:pos:R:3:radius:R:1:id:I:1\n"
+    "          [:velo:R:3], Time, Step): OVITO, ASE; VMD reads the first four columns\n"
+    "\n"
+    "The column is 2-D: every grain is at z = 0, the box is [0, L] x [0, H] x [-d/2, d/2]\n"
+    "with H the series' bound on the grain tops; ids are grain id + 1; radius is the\n"
+    "current radius (rest radius x the frame's dilation factor); units are the reduced\n"
+    "units of the series (docs/series.md).\n"
+    "\n"
+    "options:\n"
+    "  --format lammps|xyz    output format (required)\n"
+    "  --out FILE             output file; - for standard output (required)\n"
+    "  --frames A:B           frames A <= k < B (negative: counted from the end; an\n"
+    "                         empty side is the start or the end); --frames K: frame K\n"
+    "                         only (default: every frame)\n"
+    "  --help                 this text\n"
+    "\n"
+    "Exit status: 0 written, 1 error (unreadable series, unwritable file), 2 usage.\n";
+
+static int dl__export_usage(const char *msg, const char *arg) {
+  fprintf(stderr, "dilato export: ");
+  fprintf(stderr, msg, arg);
+  fprintf(stderr, "\n(see `dilato help export`)\n");
+  return DL_EXIT_USAGE;
+}
+
+/* "A:B", "A:", ":B", "K" → [*a, *b) within nframes; 0 when malformed. */
+static int dl__parse_range(const char *s, long nframes, long *a, long *b) {
+  char *end;
+  const char *colon = strchr(s, ':');
+  long lo = 0, hi = nframes;
+  if (!colon) {
+    lo = strtol(s, &end, 10);
+    if (end == s || *end) return 0;
+    if (lo < 0) lo += nframes;
+    hi = lo + 1;
+  } else {
+    if (colon != s) {
+      lo = strtol(s, &end, 10);
+      if (end != colon) return 0;
+      if (lo < 0) lo += nframes;
+    }
+    if (colon[1]) {
+      hi = strtol(colon + 1, &end, 10);
+      if (*end) return 0;
+      if (hi < 0) hi += nframes;
+    }
+  }
+  if (lo < 0) lo = 0;
+  if (hi > nframes) hi = nframes;
+  *a = lo;
+  *b = hi;
+  return 1;
+}
+
+int dl_cli_export(int argc, char **argv) {
+  const char *format = NULL, *out = NULL, *frames = NULL;
+  static const struct option opts[] = {{"format", required_argument, 0, 'f'},
+                                       {"out", required_argument, 0, 'o'},
+                                       {"frames", required_argument, 0, 'r'},
+                                       {"help", no_argument, 0, 'h'},
+                                       {0, 0, 0, 0}};
+  optind = 1;
+  opterr = 0;
+  int c;
+  while ((c = getopt_long(argc, argv, "f:o:r:h", opts, NULL)) != -1) {
+    switch (c) {
+    case 'f': format = optarg; break;
+    case 'o': out = optarg; break;
+    case 'r': frames = optarg; break;
+    case 'h': fputs(dl__export_help, stdout); return DL_EXIT_OK;
+    default: return dl__export_usage("unknown or incomplete option %s", argv[optind - 1]);
+    }
+  }
+  if (optind != argc - 1) return dl__export_usage("%s", "needs exactly one SERIES.h5");
+  if (!format) return dl__export_usage("%s", "--format lammps|xyz is required");
+  int lammps = !strcmp(format, "lammps");
+  if (!lammps && strcmp(format, "xyz"))
+    return dl__export_usage("--format %s: must be lammps or xyz", format);
+  if (!out) return dl__export_usage("%s", "--out FILE is required");
+  const char *path = argv[optind];
+
+  struct dl_series *s = NULL;
+  struct dl_error err = {0};
+  if (dl_series_open(path, &s, &err) != DL_OK) {
+    fprintf(stderr, "dilato export: %s\n", err.msg);
+    return DL_EXIT_FAIL;
+  }
+  if (strcmp(dl_series_path(s), path))
+    fprintf(stderr, "dilato export: %s is being written; reading the run's copy %s\n", path,
+            dl_series_path(s));
+  const long n = dl_series_ngrains(s), nf = dl_series_nframes(s);
+  const struct dl_series_params *p = dl_series_get_params(s);
+  long a = 0, b = nf;
+  if (frames && !dl__parse_range(frames, nf, &a, &b)) {
+    dl_series_free(s);
+    return dl__export_usage("--frames %s: expected A:B, A:, :B or K (frame indices)", frames);
+  }
+  int rc = DL_EXIT_FAIL;
+  double *pos = malloc(sizeof *pos * 2 * (size_t)n), *vel = malloc(sizeof *vel * 2 * (size_t)n);
+  double *top = malloc(sizeof *top * (size_t)(nf + 1)), *phase = malloc(sizeof *phase * (size_t)(nf + 1));
+  FILE *f = !strcmp(out, "-") ? stdout : fopen(out, "w");
+  if (!f) {
+    fprintf(stderr, "dilato export: %s: cannot create: %s\n", out, strerror(errno));
+    goto done;
+  }
+  if (!pos || !vel || !top || !phase) {
+    fprintf(stderr, "dilato export: out of memory for %ld grains\n", n);
+    goto done;
+  }
+  if (dl_series_read_scalar(s, "top_bound", top, &err) != DL_OK ||
+      dl_series_read_scalar(s, "phase", phase, &err) != DL_OK) {
+    fprintf(stderr, "dilato export: %s\n", err.msg);
+    goto done;
+  }
+  int with_v = nf > 0 && dl_series_read_velocities(s, 0, vel, &err) == DL_OK;
+  const double *r0 = dl_series_radii(s), pi = acos(-1.0);
+  const double zlo = -0.5 * p->diameter, zhi = 0.5 * p->diameter;
+  double H = 0.0; /* the box top: the running bound on the grain tops (as box/edges) */
+  for (long k = 0; k < a && k < nf; k++) H = fmax(H, top[k]);
+  for (long k = a; k < b; k++) {
+    H = fmax(H, top[k]);
+    if (dl_series_read_positions(s, k, pos, &err) != DL_OK ||
+        (with_v && dl_series_read_velocities(s, k, vel, &err) != DL_OK)) {
+      fprintf(stderr, "dilato export: %s\n", err.msg);
+      goto done;
+    }
+    /* the dilation factor of the frame (DESIGN.md §1; libm's cos: a display value) */
+    const double sf = 1.0 + p->amplitude * 0.5 * (1.0 - cos(2.0 * pi * phase[k]));
+    const long step = dl_series_frame_step(s, k);
+    const double time = dl_series_frame_time(s, k);
+    if (lammps) {
+      fprintf(f, "ITEM: TIMESTEP\n%ld\nITEM: NUMBER OF ATOMS\n%ld\n", step, n);
+      fprintf(f, "ITEM: BOX BOUNDS ff ff pp\n%.17g %.17g\n%.17g %.17g\n%.17g %.17g\n", 0.0,
+              p->width, 0.0, H, zlo, zhi);
+      fprintf(f, "ITEM: ATOMS id type x y z radius%s\n", with_v ? " vx vy vz" : "");
+      for (long i = 0; i < n; i++) {
+        fprintf(f, "%ld 1 %.17g %.17g 0 %.17g", i + 1, pos[2 * i], pos[2 * i + 1], r0[i] * sf);
+        if (with_v) fprintf(f, " %.17g %.17g 0", vel[2 * i], vel[2 * i + 1]);
+        fputc('\n', f);
+      }
+    } else {
+      fprintf(f, "%ld\n", n);
+      fprintf(f,
+              "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"0 0 %.17g\" "
+              "Properties=species:S:1:pos:R:3:radius:R:1:id:I:1%s Time=%.17g Step=%ld "
+              "pbc=\"F F F\"\n",
+              p->width, H, zhi - zlo, zlo, with_v ? ":velo:R:3" : "", time, step);
+      for (long i = 0; i < n; i++) {
+        fprintf(f, "G %.17g %.17g 0 %.17g %ld", pos[2 * i], pos[2 * i + 1], r0[i] * sf, i + 1);
+        if (with_v) fprintf(f, " %.17g %.17g 0", vel[2 * i], vel[2 * i + 1]);
+        fputc('\n', f);
+      }
+    }
+  }
+  if (ferror(f) || fflush(f) != 0) {
+    fprintf(stderr, "dilato export: %s: write failed: %s\n", out, strerror(errno));
+    goto done;
+  }
+  if (f != stdout)
+    fprintf(stderr, "dilato export: %s: frames %ld..%ld of %ld (%ld grains, %s)\n", out, a, b - 1,
+            nf, n, lammps ? "LAMMPS dump" : "extended XYZ");
+  rc = DL_EXIT_OK;
+done:
+  if (f && f != stdout && fclose(f) != 0 && rc == DL_EXIT_OK) {
+    fprintf(stderr, "dilato export: %s: %s\n", out, strerror(errno));
+    rc = DL_EXIT_FAIL;
+  }
+  free(pos);
+  free(vel);
+  free(top);
+  free(phase);
+  dl_series_free(s);
+  return rc;
+}
