@@ -567,7 +567,7 @@ static enum dl_status open_element(hid_t file, const char *path, int e, long n, 
     if (!ok) {
       st = dl_error_set(err, DL_ERR_SERIES, "%s: %s: wrong shape (rank %d; expected [frames]%s)", path,
                    name, rank,
-                   rrank == 2 ? "[N][2]" : rrank == 1 ? "[nslices]" : "");
+                   e == EL_EDGES ? "[2][2]" : rrank == 2 ? "[N][2]" : rrank == 1 ? "[nslices]" : "");
       goto fail;
     }
     if (fmin < 0 || (long)dims[0] < fmin) fmin = (long)dims[0];

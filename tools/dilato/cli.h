@@ -20,5 +20,7 @@ int dl_cli_inspect(int argc, char **argv); /* cmd_restart.c */
 int dl_cli_diff(int argc, char **argv);    /* cmd_restart.c */
 int dl_cli_check(int argc, char **argv);   /* main.c: validate scene files only */
 int dl_cli_sweep(int argc, char **argv);   /* cmd_sweep.c: parameter sweeps      */
+int dl_cli_status(int argc, char **argv);  /* cmd_status.c: a run's progress    */
+int dl_cli_export(int argc, char **argv);  /* cmd_export.c: LAMMPS dump / XYZ   */
 
 #endif

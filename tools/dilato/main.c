@@ -21,9 +21,15 @@ static const char *dl__usage =
     "  check SCENE.cfg...  validate scene files and print derived quantities\n"
     "  sweep expand|slurm|local|status ...\n"
     "                      parameter sweeps: one scene per point, run here or as a Slurm array\n"
-    "  --version           print version and git hash\n"
+    "  status RUN_DIR...   stage, cycle, φ, rate, ETA and last checkpoint of a run, also\n"
+    "                      while it is running\n"
+    "  export SERIES.h5 --format lammps|xyz [--frames A:B] --out FILE\n"
+    "                      write frames as a LAMMPS dump or extended XYZ (OVITO, VMD)\n"
+    "  help COMMAND        explain a command's options (the same as COMMAND --help)\n"
+    "  --version           print the version, the git hash and the kernels' instruction set\n"
     "\n"
-    "`dilato <command> --help` explains each command's options.\n"
+    "`dilato help <command>` (or `dilato <command> --help`) explains each command's\n"
+    "options; `man dilato` after `cmake --install`.\n"
     "\n"
     "exit status: 0 done, 1 error, 2 bad command line, 3 run became unstable (post-mortem\n"
     "checkpoint kept), 4 diff: states differ, 75 stopped by SIGTERM/SIGINT/SIGUSR1 after\n"
@@ -58,21 +64,31 @@ int dl_cli_check(int argc, char **argv) {
 }
 
 int main(int argc, char **argv) {
-  if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
-    fputs(dl__usage, argc < 2 ? stderr : stdout);
-    return argc < 2 ? DL_EXIT_USAGE : DL_EXIT_OK;
-  }
-  if (!strcmp(argv[1], "--version")) {
-    printf("dilato %s (%s)\n", dl_version(), dl_git_hash());
-    return DL_EXIT_OK;
-  }
   struct {
     const char *name;
     int (*fn)(int, char **);
   } cmds[] = {{"run", dl_cli_run},         {"resume", dl_cli_resume}, {"inspect", dl_cli_inspect},
-              {"diff", dl_cli_diff},       {"check", dl_cli_check},
-              {"sweep", dl_cli_sweep}};
-  for (size_t k = 0; k < sizeof cmds / sizeof cmds[0]; k++)
+              {"diff", dl_cli_diff},       {"check", dl_cli_check},   {"sweep", dl_cli_sweep},
+              {"status", dl_cli_status},   {"export", dl_cli_export}};
+  const size_t ncmds = sizeof cmds / sizeof cmds[0];
+  if (argc >= 3 && !strcmp(argv[1], "help")) { /* dilato help CMD = dilato CMD --help */
+    for (size_t k = 0; k < ncmds; k++)
+      if (!strcmp(argv[2], cmds[k].name)) {
+        char *sub[] = {argv[2], "--help", NULL};
+        return cmds[k].fn(2, sub);
+      }
+    fprintf(stderr, "dilato: help: unknown command '%s'\n\n%s", argv[2], dl__usage);
+    return DL_EXIT_USAGE;
+  }
+  if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+    fputs(dl__usage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? DL_EXIT_USAGE : DL_EXIT_OK;
+  }
+  if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "-V")) {
+    printf("dilato %s (%s)\nkernels: %s\n", dl_version(), dl_git_hash(), dl_kernel_isa());
+    return DL_EXIT_OK;
+  }
+  for (size_t k = 0; k < ncmds; k++)
     if (!strcmp(argv[1], cmds[k].name)) return cmds[k].fn(argc - 1, argv + 1);
   fprintf(stderr, "dilato: unknown command '%s'\n\n%s", argv[1], dl__usage);
   return DL_EXIT_USAGE;

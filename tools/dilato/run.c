@@ -70,6 +70,8 @@ struct dl__run {
   double *pos, *vel, *sxx, *syy, *sxy;
   int64_t last_ckpt_step;
   long long last_ckpt_bytes; /* size of the last checkpoint written (0: none yet)   */
+  double t_rain0;            /* progress report: first report of the rain-in …       */
+  long n_rain0;              /* … and the grains present then (ETA of the rain-in)   */
 };
 
 static void dl__free_run(struct dl__run *R) {
@@ -280,10 +282,52 @@ static int dl__open_series(struct dl__run *R) {
   return 0;
 }
 
+/* "HH:MM:SS" of a duration in seconds. */
+static void dl__hms(char *buf, size_t len, double sec) {
+  if (sec < 0) sec = 0;
+  snprintf(buf, len, "%02ld:%02d:%02d", (long)(sec / 3600), (int)(sec / 60) % 60, (int)sec % 60);
+}
+
+/* DIR/status.txt, rewritten (tmp + rename, so a reader never sees half a file) with each
+ * progress report: what `dilato status DIR` shows while the run goes on. key = value
+ * lines; docs/series.md ("Watching a running run"). Best effort: a failure is ignored. */
+static void dl__status_file(const struct dl__run *R, double t, double psps, double eta,
+                            const char *eta_of) {
+  struct dl_sim *s = R->sim;
+  const struct dl_scene *sc = dl_sim_scene(s);
+  struct dl_sim_stats st;
+  dl_sim_stats(s, &st);
+  char path[PATH_MAX + 32], tmp[PATH_MAX + 48], host[256] = "", ck[PATH_MAX + 64] = "";
+  snprintf(path, sizeof path, "%s/status.txt", R->out);
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  gethostname(host, sizeof host - 1);
+  if (R->last_ckpt_step >= 0 && R->t_last_ckpt > 0)
+    dl_checkpoint_name(R->restart_dir, R->last_ckpt_step, ck, sizeof ck);
+  FILE *f = fopen(tmp, "w");
+  if (!f) return;
+  int stage = dl_sim_stage(s);
+  fprintf(f, "# dilato run status, rewritten with every progress report (dilato status DIR)\n");
+  struct timespec wall; /* the times in the file are Unix times (t is monotonic) */
+  clock_gettime(CLOCK_REALTIME, &wall);
+  const double unix_now = (double)wall.tv_sec + 1e-9 * (double)wall.tv_nsec;
+  fprintf(f, "pid = %ld\nhost = %s\nupdated = %.3f\nstarted = %.3f\n", (long)getpid(), host,
+          unix_now, unix_now - (t - R->t_start));
+  fprintf(f, "report_seconds = %g\n", sc->report_seconds);
+  fprintf(f, "stage = %s\nstep = %lld\ncycle = %ld\ncycles = %ld\nphase = %.6f\n",
+          dl_sim_stage_name(stage), (long long)dl_sim_step(s), dl_sim_cycle(s),
+          R->until_cycle >= 0 ? R->until_cycle : sc->cycles, dl_sim_phase(s));
+  fprintf(f, "grains = %ld\ngrains_total = %ld\nphi = %.6f\nke = %.6e\n", dl_sim_ngrains(s),
+          sc->grains_file ? sc->init.n : sc->n_grains, st.phi, st.ke);
+  fprintf(f, "rate = %.6g\neta_seconds = %.1f\neta_of = %s\n", psps, eta, eta_of);
+  fprintf(f, "last_checkpoint = %s\n", ck);
+  int bad = ferror(f);
+  if (fclose(f) != 0 || bad || rename(tmp, path) != 0) remove(tmp);
+}
+
 static void dl__report(struct dl__run *R, int force) {
   double t = dl__now();
   const struct dl_scene *sc = dl_sim_scene(R->sim);
-  if (R->quiet || (!force && t - R->t_last_report < sc->report_seconds)) return;
+  if (!force && t - R->t_last_report < sc->report_seconds) return;
   struct dl_sim *s = R->sim;
   struct dl_sim_stats st;
   dl_sim_stats(s, &st);
@@ -291,21 +335,41 @@ static void dl__report(struct dl__run *R, int force) {
                 (t - R->t_last_report > 0 ? t - R->t_last_report : 1e-9);
   int stage = dl_sim_stage(s);
   long cycles = R->until_cycle >= 0 ? R->until_cycle : sc->cycles;
-  char eta[64] = "";
+  char eta[64] = "", hms[32];
+  double left = -1.0;
+  const char *eta_of = "";
   if (stage == 2 && psps > 0) {
-    double left = ((double)cycles - dl_sim_cycle(s) - dl_sim_phase(s)) * (double)sc->steps_per_cycle *
-                  (double)dl_sim_ngrains(s) / psps;
-    snprintf(eta, sizeof eta, " ETA %02d:%02d:%02d", (int)(left / 3600), (int)(left / 60) % 60,
-             (int)left % 60);
+    left = ((double)cycles - dl_sim_cycle(s) - dl_sim_phase(s)) * (double)sc->steps_per_cycle *
+           (double)dl_sim_ngrains(s) / psps;
+    dl__hms(hms, sizeof hms, left);
+    snprintf(eta, sizeof eta, " ETA %s", hms);
+    eta_of = "cycles";
+  } else if (stage == 0) {
+    /* the rain-in: grains arrive in batches at a rate measured since the first report
+     * of this process; the settling after the last batch has no estimate */
+    long n = dl_sim_ngrains(s), total = sc->grains_file ? sc->init.n : sc->n_grains;
+    if (R->t_rain0 <= 0) {
+      R->t_rain0 = t;
+      R->n_rain0 = n;
+    } else if (n < total && n > R->n_rain0 && t > R->t_rain0) {
+      left = (double)(total - n) * (t - R->t_rain0) / (double)(n - R->n_rain0);
+      dl__hms(hms, sizeof hms, left);
+      snprintf(eta, sizeof eta, " ETA rain-in %s", hms);
+      eta_of = "rain-in";
+    } else if (n >= total) {
+      snprintf(eta, sizeof eta, " settling");
+    }
   }
+  dl__status_file(R, t, psps, left, eta_of);
+  R->t_last_report = t;
+  R->step_last_report = dl_sim_step(s);
+  if (R->quiet) return;
   fprintf(stderr,
           "%-7s step %lld cycle %ld/%ld phase %.3f grains %ld phi %.4f KE %.3e overlap/d %.4f "
           "z %.2f %.3g p-steps/s%s\n",
           dl_sim_stage_name(stage), (long long)dl_sim_step(s), dl_sim_cycle(s), cycles,
           dl_sim_phase(s), dl_sim_ngrains(s), st.phi, st.ke, st.max_overlap, st.coordination,
           psps, eta);
-  R->t_last_report = t;
-  R->step_last_report = dl_sim_step(s);
 }
 
 /* The loop: advance to the next event, handle it, repeat. */
