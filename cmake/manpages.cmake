@@ -11,19 +11,49 @@ endif()
 set(DL_MAN_DIR ${CMAKE_CURRENT_BINARY_DIR}/man/man1)
 file(MAKE_DIRECTORY ${DL_MAN_DIR})
 set(DL_MAN_PAGES)
+# the NAME line of each page
+set(DL_MAN_dilato "simulate a 2D granular column under thermal cycling")
+set(DL_MAN_run "run a scene, resuming from its checkpoints")
+set(DL_MAN_resume "continue a run from a named checkpoint")
+set(DL_MAN_inspect "print and verify a checkpoint")
+set(DL_MAN_diff "compare two checkpoints bit for bit")
+set(DL_MAN_check "validate scene files")
+set(DL_MAN_sweep "parameter sweeps, run here or as a Slurm job array")
+set(DL_MAN_status "show where a run is, also while it runs")
+set(DL_MAN_export "write series frames as a LAMMPS dump or extended XYZ")
 foreach(t ${DL_PROGRAMS})
   get_target_property(name ${t} OUTPUT_NAME)
   if(NOT name)
     set(name ${t})
   endif()
   set(page ${DL_MAN_DIR}/${name}.1)
+  if(DEFINED DL_MAN_${name})
+    set(what "${DL_MAN_${name}}")
+  else()
+    string(REPLACE "dilato-" "" what ${name})
+    set(what "${what} analysis of dilato snapshot series")
+  endif()
   add_custom_command(OUTPUT ${page}
     COMMAND ${DILATO_HELP2MAN} --no-info --no-discard-stderr
-            --version-string=${PROJECT_VERSION} --name=${name} --section=1
+            --version-string=${PROJECT_VERSION} "--name=${what}" --section=1
             --source=dilato --manual=dilato --output=${page} $<TARGET_FILE:${t}>
     DEPENDS ${t}
-    COMMENT "man page ${name}.1 (help2man)")
+    COMMENT "man page ${name}.1 (help2man)" VERBATIM)
   list(APPEND DL_MAN_PAGES ${page})
 endforeach()
+# `man dilato-run` etc.: one page per sub-command, from `dilato CMD --help`
+if(TARGET dilato_cli)
+  foreach(cmd run resume inspect diff check sweep status export)
+    set(page ${DL_MAN_DIR}/dilato-${cmd}.1)
+    add_custom_command(OUTPUT ${page}
+      COMMAND ${DILATO_HELP2MAN} --no-info --no-discard-stderr "--help-option=${cmd} --help"
+              --version-string=${PROJECT_VERSION} "--name=${DL_MAN_${cmd}}" --section=1
+              --source=dilato --manual=dilato --output=${page} $<TARGET_FILE:dilato_cli>
+      COMMAND ${CMAKE_COMMAND} -DPAGE=${page} -DCMD=${cmd} -P ${CMAKE_CURRENT_LIST_DIR}/manfix.cmake
+      DEPENDS dilato_cli ${CMAKE_CURRENT_LIST_DIR}/manfix.cmake
+      COMMENT "man page dilato-${cmd}.1 (help2man)" VERBATIM)
+    list(APPEND DL_MAN_PAGES ${page})
+  endforeach()
+endif()
 add_custom_target(dilato_man ALL DEPENDS ${DL_MAN_PAGES})
 install(FILES ${DL_MAN_PAGES} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)

@@ -29,7 +29,7 @@ if [ "$mode" = install ]; then
     [ "$soname" = "libdilato.so.0.1" ] || fail "SONAME $soname, expected libdilato.so.0.1"
   fi
   if command -v help2man > /dev/null; then
-    for m in dilato dilato-msd; do
+    for m in dilato dilato-run dilato-status dilato-export dilato-msd; do
       [ -e "$p/share/man/man1/$m.1" ] || fail "no man page $m.1"
     done
   fi
