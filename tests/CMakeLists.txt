@@ -5,8 +5,8 @@
 function(dl_add_c_test name)
   cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;ARGS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/restart
-    ${CMAKE_SOURCE_DIR}/tests)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/restart
+    ${PROJECT_SOURCE_DIR}/tests)
   if(T_LIBS)
     target_link_libraries(${name} PRIVATE ${T_LIBS})
   else()
@@ -17,7 +17,7 @@ function(dl_add_c_test name)
     set(T_TIMEOUT 300)
   endif()
   set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT}
-    ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR};DILATO_BIN=$<TARGET_FILE:dilato_cli>;OMP_WAIT_POLICY=passive")
+    ENVIRONMENT "DILATO_SOURCE_DIR=${PROJECT_SOURCE_DIR};DILATO_BIN=$<TARGET_FILE:dilato_cli>;OMP_WAIT_POLICY=passive")
   if(T_LABELS)
     set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
   endif()

@@ -8,4 +8,4 @@ add_test(NAME embed_subdirectory
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/embed.sh subdirectory ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/embed-subdirectory)
 set_tests_properties(embed_install embed_subdirectory PROPERTIES LABELS embed TIMEOUT 300
-  ENVIRONMENT "OMP_WAIT_POLICY=passive")
+  SKIP_RETURN_CODE 77 ENVIRONMENT "OMP_WAIT_POLICY=passive;DILATO_SANITIZED=${DILATO_SANITIZE}")

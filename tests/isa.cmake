@@ -13,4 +13,4 @@ add_test(NAME qemu_nehalem
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/qemu_nehalem.sh $<TARGET_FILE:dilato_cli>
           ${CMAKE_CURRENT_BINARY_DIR}/qemu-nehalem)
 set_tests_properties(qemu_nehalem PROPERTIES LABELS isa TIMEOUT 300 SKIP_RETURN_CODE 77
-  ENVIRONMENT "OMP_WAIT_POLICY=passive")
+  ENVIRONMENT "OMP_WAIT_POLICY=passive;DILATO_SANITIZED=${DILATO_SANITIZE}")

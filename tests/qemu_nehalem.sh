@@ -6,6 +6,9 @@
 # package qemu-user, installed by .ci/run) or with a -DDILATO_NATIVE=ON build.
 dilato=$1 work=$2
 command -v qemu-x86_64 > /dev/null || { echo "qemu_nehalem.sh: skipped: no qemu-x86_64 (qemu-user)"; exit 77; }
+case "$DILATO_SANITIZED" in ON|1|TRUE|YES|on|true|yes)
+  echo "qemu_nehalem.sh: skipped: sanitizer runtimes do not run under qemu-user"; exit 77 ;;
+esac
 if [ "$("$dilato" --version | sed -n 's/^kernels: //p')" = native ]; then
   echo "qemu_nehalem.sh: skipped: a -DDILATO_NATIVE=ON build is not meant to run on another CPU"
   exit 77
