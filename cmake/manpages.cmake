@@ -1,7 +1,8 @@
 # manpages.cmake — section-1 man pages made from each program's --help at build time, with
 # help2man (Debian package help2man), installed under share/man/man1. The version comes from
 # the project (--version-string), so a program is not required to have --version for its
-# page to be made. Without help2man the pages are skipped, with a message.
+# page to be made; a program whose --help fails gets a stub page (cmake/manpage.cmake).
+# Without help2man the pages are skipped, with a message.
 # Expects DL_PROGRAMS (target names) from CMakeLists.txt.
 find_program(DILATO_HELP2MAN help2man)
 if(NOT DILATO_HELP2MAN)
@@ -34,10 +35,10 @@ foreach(t ${DL_PROGRAMS})
     set(what "${what} analysis of dilato snapshot series")
   endif()
   add_custom_command(OUTPUT ${page}
-    COMMAND ${DILATO_HELP2MAN} --no-info --no-discard-stderr
-            --version-string=${PROJECT_VERSION} "--name=${what}" --section=1
-            --source=dilato --manual=dilato --output=${page} $<TARGET_FILE:${t}>
-    DEPENDS ${t}
+    COMMAND ${CMAKE_COMMAND} -DHELP2MAN=${DILATO_HELP2MAN} -DPROG=$<TARGET_FILE:${t}>
+            -DPAGE=${page} -DNAME=${name} -DWHAT=${what} -DVERSION=${PROJECT_VERSION}
+            -P ${CMAKE_CURRENT_LIST_DIR}/manpage.cmake
+    DEPENDS ${t} ${CMAKE_CURRENT_LIST_DIR}/manpage.cmake
     COMMENT "man page ${name}.1 (help2man)" VERBATIM)
   list(APPEND DL_MAN_PAGES ${page})
 endforeach()
@@ -46,11 +47,10 @@ if(TARGET dilato_cli)
   foreach(cmd run resume inspect diff check sweep status export)
     set(page ${DL_MAN_DIR}/dilato-${cmd}.1)
     add_custom_command(OUTPUT ${page}
-      COMMAND ${DILATO_HELP2MAN} --no-info --no-discard-stderr "--help-option=${cmd} --help"
-              --version-string=${PROJECT_VERSION} "--name=${DL_MAN_${cmd}}" --section=1
-              --source=dilato --manual=dilato --output=${page} $<TARGET_FILE:dilato_cli>
-      COMMAND ${CMAKE_COMMAND} -DPAGE=${page} -DCMD=${cmd} -P ${CMAKE_CURRENT_LIST_DIR}/manfix.cmake
-      DEPENDS dilato_cli ${CMAKE_CURRENT_LIST_DIR}/manfix.cmake
+      COMMAND ${CMAKE_COMMAND} -DHELP2MAN=${DILATO_HELP2MAN} -DPROG=$<TARGET_FILE:dilato_cli>
+              -DPAGE=${page} -DNAME=dilato-${cmd} -DWHAT=${DL_MAN_${cmd}}
+              -DVERSION=${PROJECT_VERSION} -DCMD=${cmd} -P ${CMAKE_CURRENT_LIST_DIR}/manpage.cmake
+      DEPENDS dilato_cli ${CMAKE_CURRENT_LIST_DIR}/manpage.cmake
       COMMENT "man page dilato-${cmd}.1 (help2man)" VERBATIM)
     list(APPEND DL_MAN_PAGES ${page})
   endforeach()
