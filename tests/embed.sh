@@ -58,8 +58,9 @@ if [ "$mode" = install ]; then
     "$work/user_pc_static" || fail "user program (pkg-config --static)"
   fi
 elif [ "$mode" = subdirectory ]; then
+  # no optimisation: this checks the build system, and -O0 compiles the library 4x faster
   cfg_quiet -S "$src/tests/embed" -B "$work/user" -DDILATO_SOURCE="$src" -DDILATO_SHARED=OFF \
-    -DCMAKE_BUILD_TYPE=Release
+    -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_FLAGS_DEBUG=-O0
   grep -q "dilato_cli\|dilato-msd" "$work/user/Makefile" 2>/dev/null && fail "programs built as a subproject"
   cmake --build "$work/user" -j2 --target user > "$work/build.log" 2>&1 || { cat "$work/build.log"; fail "build (add_subdirectory)"; }
   "$work/user/user" || fail "user program (add_subdirectory)"

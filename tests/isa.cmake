@@ -14,3 +14,14 @@ add_test(NAME qemu_nehalem
           ${CMAKE_CURRENT_BINARY_DIR}/qemu-nehalem)
 set_tests_properties(qemu_nehalem PROPERTIES LABELS isa TIMEOUT 300 SKIP_RETURN_CODE 77
   ENVIRONMENT "OMP_WAIT_POLICY=passive;DILATO_SANITIZED=${DILATO_SANITIZE}")
+# isa_path.* run test_determinism's 1-4-thread runs again: never at the same time as
+# test_determinism itself (tests/physics.cmake, added after this file), or the two
+# oversubscribe 2 cores four times over.
+set_tests_properties(isa_path.x86-64 isa_path.avx2 isa_path.avx512 PROPERTIES
+  RESOURCE_LOCK dl_determinism_threads)
+function(dl__lock_determinism)
+  if(TEST test_determinism)
+    set_tests_properties(test_determinism PROPERTIES RESOURCE_LOCK dl_determinism_threads)
+  endif()
+endfunction()
+cmake_language(DEFER CALL dl__lock_determinism)
