@@ -291,12 +291,10 @@ static void dl__hms(char *buf, size_t len, double sec) {
 /* DIR/status.txt, rewritten (tmp + rename, so a reader never sees half a file) with each
  * progress report: what `dilato status DIR` shows while the run goes on. key = value
  * lines; docs/series.md ("Watching a running run"). Best effort: a failure is ignored. */
-static void dl__status_file(const struct dl__run *R, double t, double psps, double eta,
-                            const char *eta_of) {
+static void dl__status_file(const struct dl__run *R, const struct dl_sim_stats *st, double t,
+                            double psps, double eta, const char *eta_of) {
   struct dl_sim *s = R->sim;
   const struct dl_scene *sc = dl_sim_scene(s);
-  struct dl_sim_stats st;
-  dl_sim_stats(s, &st);
   char path[PATH_MAX + 32], tmp[PATH_MAX + 48], host[256] = "", ck[PATH_MAX + 64] = "";
   snprintf(path, sizeof path, "%s/status.txt", R->out);
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
@@ -317,7 +315,7 @@ static void dl__status_file(const struct dl__run *R, double t, double psps, doub
           dl_sim_stage_name(stage), (long long)dl_sim_step(s), dl_sim_cycle(s),
           R->until_cycle >= 0 ? R->until_cycle : sc->cycles, dl_sim_phase(s));
   fprintf(f, "grains = %ld\ngrains_total = %ld\nphi = %.6f\nke = %.6e\n", dl_sim_ngrains(s),
-          sc->grains_file ? sc->init.n : sc->n_grains, st.phi, st.ke);
+          sc->grains_file ? sc->init.n : sc->n_grains, st->phi, st->ke);
   fprintf(f, "rate = %.6g\neta_seconds = %.1f\neta_of = %s\n", psps, eta, eta_of);
   fprintf(f, "last_checkpoint = %s\n", ck);
   int bad = ferror(f);
@@ -360,7 +358,7 @@ static void dl__report(struct dl__run *R, int force) {
       snprintf(eta, sizeof eta, " settling");
     }
   }
-  dl__status_file(R, t, psps, left, eta_of);
+  dl__status_file(R, &st, t, psps, left, eta_of);
   R->t_last_report = t;
   R->step_last_report = dl_sim_step(s);
   if (R->quiet) return;
