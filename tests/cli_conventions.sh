@@ -6,7 +6,8 @@
 #   a run reports an ETA during the rain-in;
 #   while a run goes on, `dilato status DIR` says running, with stage, cycle, φ, rate,
 #   ETA and the checkpoint; `dilato export` and an analysis tool read its series (from the
-#   copy at the last checkpoint); after SIGTERM, status says stopped.
+#   copy at the last checkpoint); export's frame ranges and refusals; after SIGTERM,
+#   status says stopped.
 dilato=$1 compaction=$2 work=$3
 fail() { echo "cli_conventions.sh: FAIL: $*"; [ -n "$pid" ] && kill "$pid" 2>/dev/null; exit 1; }
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
@@ -57,6 +58,13 @@ grep -q "checkpoint: run/restart/ckpt-" st.txt || fail "status: checkpoint"
 "$dilato" export run/series.h5 --format xyz --out running.xyz 2> ex.txt || fail "export of a running series: $(cat ex.txt)"
 grep -q "reading the run's copy run/restart/series-backup.h5" ex.txt || fail "export: $(cat ex.txt)"
 [ "$(head -1 running.xyz)" = 400 ] || fail "export: grain count"
+"$dilato" export run/series.h5 --format lammps --frames -1: --out last.lammpstrj 2> /dev/null ||
+  fail "export --frames -1:"
+[ "$(grep -c '^ITEM: TIMESTEP' last.lammpstrj)" = 1 ] || fail "export --frames -1: wrote not one frame"
+"$dilato" export run/series.h5 --format pdb --out x 2> e.txt; [ $? -eq 2 ] || fail "export --format pdb: exit 2"
+grep -q "must be lammps or xyz" e.txt || fail "export --format pdb: $(cat e.txt)"
+"$dilato" export run/series.h5 --format xyz --frames 1:x --out x 2> /dev/null; [ $? -eq 2 ] || fail "export --frames 1:x: exit 2"
+"$dilato" export missing.h5 --format xyz --out x 2> e.txt; [ $? -eq 1 ] || fail "export of a missing file: exit 1"
 "$compaction" --out an run/series.h5 > an.txt 2>&1 || fail "dilato-compaction on a running series: $(tail -3 an.txt)"
 ls an/*.tsv > /dev/null 2>&1 || fail "dilato-compaction wrote no table"
 kill -TERM $pid
