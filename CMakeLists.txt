@@ -126,6 +126,10 @@ if(DILATO_SHARED)
   set_target_properties(dilato_shared PROPERTIES VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR} EXPORT_NAME dilato)
   target_compile_options(dilato_shared PRIVATE -fno-semantic-interposition)
+  # export only the public API (dl_*), not the internals (dl__*)
+  target_link_options(dilato_shared PRIVATE
+    -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cmake/dilato.map)
+  set_target_properties(dilato_shared PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/dilato.map)
   list(APPEND DL_LIB_TARGETS dilato_shared)
 endif()
 foreach(t ${DL_LIB_TARGETS})

@@ -31,6 +31,8 @@ if [ "$mode" = install ]; then
     soname=$(objdump -p "$libdir/libdilato.so" | awk '/SONAME/ {print $2}')
     echo "embed.sh: libdilato.so SONAME $soname"
     [ "$soname" = "libdilato.so.0.1" ] || fail "SONAME $soname, expected libdilato.so.0.1"
+    nm -D --defined-only "$libdir/libdilato.so" | grep -q ' dl__' && fail "libdilato.so exports internal dl__ symbols"
+    nm -D --defined-only "$libdir/libdilato.so" | grep -q ' T dl_sim_create$' || fail "libdilato.so lacks dl_sim_create"
   fi
   if command -v help2man > /dev/null; then
     for m in dilato dilato-run dilato-status dilato-export dilato-msd; do
