@@ -70,6 +70,17 @@ if(DILATO_ANALYSIS_SOURCES)
   add_library(dilato_analysis STATIC ${DILATO_ANALYSIS_SOURCES})
   target_include_directories(dilato_analysis PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src/analysis)
   target_link_libraries(dilato_analysis PUBLIC dilato_series GSL::gsl m)
+  # --version of the tools: DILATO_GIT_HASH from the generated header
+  add_dependencies(dilato_analysis dilato_githash)
+  target_include_directories(dilato_analysis PRIVATE ${DILATO_GEN_DIR})
+  # the tools draw their PNGs with gnuplot when it is on PATH at run time; without it they
+  # write their tables and gnuplot scripts, warn once and exit 0
+  find_program(DILATO_GNUPLOT gnuplot)
+  if(DILATO_GNUPLOT)
+    message(STATUS "gnuplot: ${DILATO_GNUPLOT} (the analysis tools draw PNGs)")
+  else()
+    message(STATUS "gnuplot: not found (the analysis tools will write tables and scripts only)")
+  endif()
 endif()
 
 # Command-line programs.

@@ -65,6 +65,34 @@ int main(void) {
   const double zero[5] = {0};
   DL_CHECK(dl_compaction_normalize(x, zero, 5, 1.5, out, &p, &nlow, &err) == DL_ERR_ARG);
   DL_CHECK_STR_CONTAINS(err.msg, "cannot normalise");
+
+  /* Δφ_p against its noise: the flat run's Δφ is a few noise units at most, so its Δφ_p
+   * must be flagged unresolved and the divisor becomes noise_k × its noise; the ramp's is
+   * resolved and divides as in the paper */
+  DL_CHECK(dl_compaction_classify(flat, N, NULL, &jf, &err) == DL_OK);
+  DL_CHECK_REL(jf.total_err, jf.noise * sqrt(N - 1.0), 1e-14);
+  for (long n = 0; n < N; n++) ramp[n] = 0.81 + 1.6e-5 * (double)n + gsl_ran_gaussian(r, 1e-6);
+  DL_CHECK(dl_compaction_classify(ramp, N, NULL, &jr, &err) == DL_OK);
+  const double xs[3] = {0.1, 3, 13};
+  double dp3[3] = {jf.total, jr.total, 10 * jr.total}, de3[3] = {jf.total_err, jr.total_err, jr.total_err};
+  struct dl_dphi_ref ref;
+  DL_CHECK(dl_compaction_reference(xs, dp3, de3, 3, 1.5, 5.0, &ref, &err) == DL_OK);
+  DL_CHECK_MSG(!ref.resolved, "flat run: dphi_p = %g +- %g flagged resolved", ref.dphi_p, ref.dphi_p_err);
+  DL_CHECK(ref.nlow == 1);
+  DL_CHECK_REL(ref.norm, 5.0 * jf.total_err, 1e-14);
+  dp3[0] = jr.total; /* a lowest-amplitude run that does compact */
+  de3[0] = jr.total_err;
+  DL_CHECK(dl_compaction_reference(xs, dp3, de3, 3, 1.5, 5.0, &ref, &err) == DL_OK);
+  DL_CHECK(ref.resolved && ref.norm == jr.total);
+  /* a negative Δφ_p (the paper-scale case of issue 12: −1.7e-5) is never resolved */
+  dp3[0] = -1.7e-5;
+  de3[0] = 2e-6;
+  DL_CHECK(dl_compaction_reference(xs, dp3, de3, 3, 1.5, 5.0, &ref, &err) == DL_OK);
+  DL_CHECK(!ref.resolved);
+  DL_CHECK_REL(ref.norm, 1e-5, 1e-12);
+  de3[0] = 0;
+  DL_CHECK(dl_compaction_reference(xs, dp3, de3, 3, 1.5, 5.0, &ref, &err) == DL_ERR_ARG);
+  DL_CHECK_STR_CONTAINS(err.msg, "can normalise");
   gsl_rng_free(r);
   DL_TEST_MAIN_END();
 }

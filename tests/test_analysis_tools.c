@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "dilato/dilato.h" /* DILATO_VERSION */
 #include "dilato/series.h"
 #include "dl_test.h"
 
@@ -49,6 +50,22 @@ static double tsv_value(const char *path, const char *col_name, int line) {
   }
   fclose(f);
   return v;
+}
+
+/* the whole of a small text file (for messages a tool printed) */
+static void slurp(const char *path, char *buf, size_t size) {
+  buf[0] = 0;
+  FILE *f = fopen(path, "r");
+  if (!f) return;
+  size_t got = fread(buf, 1, size - 1, f);
+  buf[got] = 0;
+  fclose(f);
+}
+
+static int count_str(const char *hay, const char *needle) {
+  int n = 0;
+  for (const char *p = strstr(hay, needle); p; p = strstr(p + 1, needle)) n++;
+  return n;
 }
 
 static int write_series(const char *path) {
@@ -144,6 +161,25 @@ int main(int argc, char **argv) {
     DL_CHECK(run("%s --no-such-option ana_e2e.h5 2>/dev/null %s", tools[t], "") == 2);
     DL_CHECK(run("%s 2>/dev/null %s", tools[t], "") == 2);
   }
+  /* --version: the version and commit, exit 0 */
+  static char vbuf[8192];
+  for (int t = 0; t < 6; t++) {
+    DL_CHECK(run("%s --version >ana_out/version.txt %s", tools[t], "") == 0);
+    slurp("ana_out/version.txt", vbuf, sizeof vbuf);
+    DL_CHECK_STR_CONTAINS(vbuf, "(dilato) " DILATO_VERSION ", commit ");
+  }
+  /* without gnuplot on PATH: tables and scripts written, one warning, exit 0 */
+  mkdir("ana_nognu", 0777);
+  DL_CHECK(run("PATH=/nonexistent-dilato-dir %s --out ana_nognu ana_e2e.h5 2>ana_nognu/err.txt %s",
+               msd, "") == 0);
+  DL_CHECK(exists("ana_nognu/msd_fits.tsv") && exists("ana_nognu/msd_fits.gp") &&
+           exists("ana_nognu/dilato.gp"));
+  DL_CHECK(!exists("ana_nognu/msd_fits.png") && !exists("ana_nognu/msd_ana_e2e.png"));
+  slurp("ana_nognu/err.txt", vbuf, sizeof vbuf);
+  DL_CHECK_MSG(count_str(vbuf, "gnuplot not found") == 1, "stderr: %s", vbuf);
+  DL_CHECK(run("PATH=/nonexistent-dilato-dir %s --out ana_nognu ana_e2e.h5 2>/dev/null %s", comp,
+               "") == 0);
+  DL_CHECK(exists("ana_nognu/compaction_summary.tsv") && !exists("ana_nognu/compaction_phi.png"));
   DL_CHECK(run("%s --skip -3 ana_e2e.h5 2>/dev/null %s", msd, "") == 2);
   DL_CHECK(run("%s --no-plot --out ana_out missing_series.h5 2>ana_out/err.txt %s", msd, "") == 1);
   FILE *f = fopen("ana_out/err.txt", "r");

@@ -54,6 +54,8 @@ struct dl_jumps {
   long ntop;           /* max(1, round(top_frac·(n−1)))                             */
   double noise;        /* per-cycle noise: 1.4826·MAD of the increments             */
   long njumps;         /* increments above median + noise_k·noise                   */
+  double total_err;    /* noise·sqrt(n−1): the noise of total if φ did a random walk
+                        * of the per-cycle increments (the criterion of NONE below)   */
   enum dl_compaction_regime regime;
 };
 
@@ -75,6 +77,24 @@ double dl_compaction_dtc(double density, double diameter, double gravity, double
 enum dl_status dl_compaction_normalize(const double *x, const double *dphi, long nruns,
                                        double low_factor, double *out, double *dphi_p,
                                        long *nlow, struct dl_error *err);
+
+/* Fig. 1(c) with the noise taken into account. Δφ_p = mean Δφ of the lowest-amplitude
+ * runs (x[i] <= low_factor·min x, as dl_compaction_normalize), its noise
+ * dphi_p_err = sqrt(Σ dphi_err[i]²)/nlow over those runs. Δφ_p is *resolved* when
+ * Δφ_p > k·dphi_p_err (k = noise_k: the same test that calls a run's compaction
+ * "none"). Then norm = Δφ_p and Δφ/norm is the paper's Δφ/Δφ_p. Otherwise Δφ_p is
+ * compatible with 0 (or negative) and the ratio is meaningless; norm = k·dphi_p_err,
+ * the largest Δφ_p the data allow, so |Δφ|/norm is a lower bound of |Δφ/Δφ_p|.
+ * Fails when neither is usable (Δφ_p not above a zero noise). */
+struct dl_dphi_ref {
+  double dphi_p, dphi_p_err; /* mean Δφ of the lowest-amplitude runs and its noise   */
+  long nlow;                 /* runs averaged                                         */
+  int resolved;              /* 1: dphi_p > k·dphi_p_err                              */
+  double norm;               /* divisor for Fig. 1(c): dphi_p or k·dphi_p_err         */
+};
+enum dl_status dl_compaction_reference(const double *x, const double *dphi, const double *dphi_err,
+                                       long nruns, double low_factor, double k,
+                                       struct dl_dphi_ref *out, struct dl_error *err);
 
 /* ============================================================= profiles (profile.c) */
 

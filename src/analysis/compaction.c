@@ -77,6 +77,7 @@ enum dl_status dl_compaction_classify(const double *phi, long n, const struct dl
   out->ntop = ntop;
   out->noise = noise;
   out->njumps = njumps;
+  out->total_err = noise * sqrt((double)m);
   if (positive <= 0 || out->total <= o.noise_k * noise * sqrt((double)m))
     out->regime = DL_COMPACTION_NONE;
   else if (out->top_share >= o.jump_threshold)
@@ -124,5 +125,38 @@ enum dl_status dl_compaction_normalize(const double *x, const double *dphi, long
   for (long i = 0; i < nruns; i++) out[i] = dphi[i] / p;
   if (dphi_p) *dphi_p = p;
   if (nlow) *nlow = k;
+  return DL_OK;
+}
+
+enum dl_status dl_compaction_reference(const double *x, const double *dphi, const double *dphi_err,
+                                       long nruns, double low_factor, double k,
+                                       struct dl_dphi_ref *out, struct dl_error *err) {
+  if (!x || !dphi || !dphi_err || !out || nruns < 1)
+    return dl_error_set(err, DL_ERR_ARG, "compaction reference: no runs");
+  if (!(low_factor >= 1) || !(k > 0))
+    return dl_error_set(err, DL_ERR_ARG, "compaction reference: low_factor = %g must be >= 1, "
+                        "k = %g > 0", low_factor, k);
+  double xmin = INFINITY;
+  for (long i = 0; i < nruns; i++)
+    if (x[i] < xmin) xmin = x[i];
+  if (!isfinite(xmin) || !(xmin > 0))
+    return dl_error_set(err, DL_ERR_ARG, "compaction reference: smallest ΔT/ΔT_c = %g", xmin);
+  double s = 0, v = 0;
+  long n = 0;
+  for (long i = 0; i < nruns; i++)
+    if (x[i] <= low_factor * xmin) {
+      s += dphi[i];
+      v += dphi_err[i] * dphi_err[i];
+      n++;
+    }
+  out->nlow = n;
+  out->dphi_p = s / (double)n;
+  out->dphi_p_err = sqrt(v) / (double)n;
+  out->resolved = out->dphi_p > k * out->dphi_p_err && isfinite(out->dphi_p_err);
+  out->norm = out->resolved ? out->dphi_p : k * out->dphi_p_err;
+  if (!(out->norm > 0) || !isfinite(out->norm))
+    return dl_error_set(err, DL_ERR_ARG,
+                        "compaction reference: Δφ_p = %g ± %g (%ld lowest-amplitude run(s)): "
+                        "neither Δφ_p nor its noise can normalise", out->dphi_p, out->dphi_p_err, n);
   return DL_OK;
 }

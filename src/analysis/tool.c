@@ -8,6 +8,10 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include "dilato/dilato.h" /* DILATO_VERSION (macro only: no link to the simulation) */
+#include "dilato_githash.h" /* generated at build time: DILATO_GIT_HASH */
 
 /* Is path ".../points/NAME/series.h5" (a point of a sweep folder)? Then *name, *name_len
  * give NAME and *dir_len the length of the sweep folder prefix (0: the current folder). */
@@ -102,27 +106,98 @@ enum dl_status dl_tool_close(FILE *f, const char *dir, const char *name, struct 
   return DL_OK;
 }
 
+/* The shared gnuplot preamble (written as dir/dilato.gp, loaded by every script the tools
+ * write and by examples/figures/plot.sh): terminal, fonts, UTF-8, a 12-colour line
+ * palette, a continuous palette for curves coloured by height, key placement inside the
+ * plot, and macros that switch log axes on with 1e%T tick labels. A script may set
+ * dl_size ("W,H" in pixels) before loading it. */
+static const char preamble[] =
+    "# dilato.gp: shared gnuplot preamble of the dilato analysis tools (written by them)\n"
+    "if (!exists('dl_size')) dl_size = '900,650'\n"
+    "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
+    "  eval('set terminal pngcairo size '.dl_size.\" font 'Sans,11' noenhanced\")\n"
+    "} else {\n"
+    "  eval('set terminal png size '.dl_size.' noenhanced')\n"
+    "}\n"
+    "set encoding utf8\n"
+    "set datafile separator '\\t'\n"
+    "set datafile missing 'nan'\n"
+    "# 12 distinct line colours (Tableau 10 + 2), thicker lines, filled points\n"
+    "set linetype 1 lc rgb '#1f77b4' lw 1.5 pt 7 ps 0.6\n"
+    "set linetype 2 lc rgb '#d62728' lw 1.5 pt 5 ps 0.6\n"
+    "set linetype 3 lc rgb '#2ca02c' lw 1.5 pt 9 ps 0.7\n"
+    "set linetype 4 lc rgb '#ff7f0e' lw 1.5 pt 11 ps 0.7\n"
+    "set linetype 5 lc rgb '#9467bd' lw 1.5 pt 13 ps 0.7\n"
+    "set linetype 6 lc rgb '#8c564b' lw 1.5 pt 7 ps 0.6\n"
+    "set linetype 7 lc rgb '#e377c2' lw 1.5 pt 5 ps 0.6\n"
+    "set linetype 8 lc rgb '#7f7f7f' lw 1.5 pt 9 ps 0.7\n"
+    "set linetype 9 lc rgb '#bcbd22' lw 1.5 pt 11 ps 0.7\n"
+    "set linetype 10 lc rgb '#17becf' lw 1.5 pt 13 ps 0.7\n"
+    "set linetype 11 lc rgb '#000000' lw 1.5 pt 6 ps 0.7\n"
+    "set linetype 12 lc rgb '#aec7e8' lw 1.5 pt 4 ps 0.7\n"
+    "set linetype cycle 12\n"
+    "# curves coloured by height (bottom red ... top pink, as in the paper's Fig. 3)\n"
+    "set palette defined (0 '#d62728', 0.2 '#ff7f0e', 0.4 '#bcbd22', 0.6 '#2ca02c', "
+    "0.8 '#1f77b4', 1 '#e377c2')\n"
+    "set key inside top left opaque box lc rgb 'grey70' samplen 2 spacing 1.1 font ',9'\n"
+    "set grid back lc rgb 'grey90'\n"
+    "set tics out nomirror\n"
+    "set border 3\n"
+    "LOGX = \"set logscale x; set format x '1e%T'\"\n"
+    "LOGY = \"set logscale y; set format y '1e%T'\"\n"
+    "LOGXY = \"set logscale xy; set format x '1e%T'; set format y '1e%T'\"\n"
+    "NOLOG = \"unset logscale; set format x '% h'; set format y '% h'\"\n";
+
+const char *dl_tool_gnuplot_preamble(void) { return preamble; }
+
+static const char *tool_name = "dilato analysis"; /* set by dl_tool_start */
+static int gnuplot_state = -1;                     /* -1 unknown, 0 absent, 1 found */
+
+int dl_tool_have_gnuplot(void) {
+  if (gnuplot_state >= 0) return gnuplot_state;
+  gnuplot_state = 0;
+  const char *path = getenv("PATH");
+  if (!path) path = "/usr/bin:/bin";
+  char dirbuf[DL_TOOL_PATH_MAX];
+  for (const char *p = path; *p;) {
+    const char *c = strchr(p, ':');
+    size_t L = c ? (size_t)(c - p) : strlen(p);
+    if (snprintf(dirbuf, sizeof dirbuf, "%.*s/gnuplot", (int)L, L ? p : ".") < (int)sizeof dirbuf &&
+        access(dirbuf, X_OK) == 0) {
+      gnuplot_state = 1;
+      break;
+    }
+    if (!c) break;
+    p = c + 1;
+  }
+  return gnuplot_state;
+}
+
 enum dl_status dl_tool_gnuplot(const char *dir, const char *name, const char *body,
                                struct dl_error *err) {
   if (strchr(dir, '\'') || strchr(name, '\''))
     return dl_error_set(err, DL_ERR_ARG, "%s: folder name with a quote: plot skipped", dir);
   char gp[512];
   snprintf(gp, sizeof gp, "%s.gp", name);
-  FILE *f = dl_tool_open(dir, gp, err);
+  FILE *f = dl_tool_open(dir, "dilato.gp", err);
   if (!f) return err ? err->status : DL_ERR_IO;
-  fprintf(f,
-          "# written by dilato analysis tools; run: gnuplot %s\n"
-          "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-          "  set terminal pngcairo size 900,650 noenhanced\n"
-          "} else {\n"
-          "  set terminal png size 900,650 noenhanced\n"
-          "}\n"
-          "set datafile separator '\\t'\n"
-          "set key outside right\n"
-          "%s",
-          gp, body);
-  enum dl_status st = dl_tool_close(f, dir, gp, err);
+  fputs(preamble, f);
+  enum dl_status st = dl_tool_close(f, dir, "dilato.gp", err);
   if (st != DL_OK) return st;
+  f = dl_tool_open(dir, gp, err);
+  if (!f) return err ? err->status : DL_ERR_IO;
+  fprintf(f, "# written by %s; run in this folder: gnuplot %s\nload 'dilato.gp'\n%s", tool_name, gp,
+          body);
+  st = dl_tool_close(f, dir, gp, err);
+  if (st != DL_OK) return st;
+  if (!dl_tool_have_gnuplot()) {
+    static int warned;
+    if (!warned)
+      fprintf(stderr, "%s: warning: gnuplot not found on PATH: tables and gnuplot scripts (*.gp) "
+                      "written, no PNG drawn\n", tool_name);
+    warned = 1;
+    return DL_OK;
+  }
   char cmd[DL_TOOL_PATH_MAX + 600];
   snprintf(cmd, sizeof cmd, "cd '%s' && gnuplot '%s' 2>'%s.log'", dir, gp, name);
   int rc = system(cmd);
@@ -130,6 +205,10 @@ enum dl_status dl_tool_gnuplot(const char *dir, const char *name, const char *bo
     return dl_error_set(err, DL_ERR_IO, "%s/%s: gnuplot failed (exit %d): see %s/%s.log", dir, gp,
                         rc == -1 ? -1 : WEXITSTATUS(rc), dir, name);
   return DL_OK;
+}
+
+void dl_tool_version(const char *tool, FILE *f) {
+  fprintf(f, "%s (dilato) %s, commit %s\n", tool, DILATO_VERSION, DILATO_GIT_HASH);
 }
 
 int dl_tool_parse_double(const char *s, double *out) {
@@ -331,6 +410,7 @@ int dl_tool_start(const char *tool, int *argc, char ***argv, int first, const ch
     usage(stderr);
     return DL_TOOL_USAGE;
   }
+  tool_name = tool;
   struct dl_error err = {0};
   if (dl_tool_expand_sweeps(argc, argv, first, &err) != DL_OK ||
       dl_tool_outdir(out, (*argv)[first], dir, dirsize, &err) != DL_OK) {

@@ -28,10 +28,20 @@ void dl_tool_run_name(const char *series_path, char *buf, size_t size);
 FILE *dl_tool_open(const char *dir, const char *name, struct dl_error *err);
 /* Close a file opened by dl_tool_open, checking for write errors. */
 enum dl_status dl_tool_close(FILE *f, const char *dir, const char *name, struct dl_error *err);
-/* Write dir/name.gp (the terminal preamble is prepended; the script must set output to a
- * file in dir, plotting data files by their name relative to dir) and run gnuplot in dir. */
+/* Write dir/dilato.gp (the shared preamble: terminal, fonts, palettes, key, the log-axis
+ * macros @LOGX @LOGY @LOGXY @NOLOG) and dir/name.gp (which loads it, then body: the
+ * body sets output to a file in dir and plots data files by their name relative to dir),
+ * then run gnuplot in dir. Without gnuplot on PATH: the scripts are written, a warning
+ * is printed once per process, no PNG is drawn and DL_OK is returned. */
 enum dl_status dl_tool_gnuplot(const char *dir, const char *name, const char *body,
                                struct dl_error *err);
+/* The preamble text written as dilato.gp. */
+const char *dl_tool_gnuplot_preamble(void);
+/* 1 when an executable gnuplot is on PATH (looked up once). */
+int dl_tool_have_gnuplot(void);
+/* `TOOL --version`: "TOOL (dilato) VERSION, commit HASH" (what dl_version() and
+ * dl_git_hash() return, without linking the simulation library). */
+void dl_tool_version(const char *tool, FILE *f);
 
 /* Numbers from the command line: whole string must parse; returns 0 on success. */
 int dl_tool_parse_double(const char *s, double *out);

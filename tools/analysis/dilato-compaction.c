@@ -13,23 +13,31 @@ static void usage(FILE *f) {
   fprintf(f,
           "usage: dilato-compaction [options] SERIES.h5 [SERIES.h5 ...]\n"
           "Packing fraction vs cycles, compaction regime, dphi/dphi_p vs dT/dT_c across runs.\n"
+          "dphi_p (per material family k_n, k_t, mu) is the mean dphi of the family's lowest\n"
+          "amplitudes; when it is not above K x its noise (noise of a run's dphi: per-cycle\n"
+          "noise x sqrt(cycles)) the tool says so and divides by K x that noise instead, so\n"
+          "the plotted dphi/ref is a lower bound of |dphi/dphi_p| (docs/analysis.md).\n"
           "  --out DIR          output folder (default: folder of the first series)\n"
           "  --no-plot          write tables only\n"
           "  --cycles N         dphi after N cycles from the first frame (default: last frame)\n"
           "  --top-frac F       share of increments counted as the largest (default 0.05)\n"
           "  --jump-threshold S jumps when the largest carry >= S of the increase (default 0.5)\n"
-          "  --noise-k K        jump = increment > median + K x noise (default 5)\n"
+          "  --noise-k K        jump = increment > median + K x noise; also the K of 'none'\n"
+          "                     and of a resolved dphi_p (default 5)\n"
           "  --low-factor X     dphi_p = mean dphi of runs with dT/dT_c <= X x the smallest\n"
           "                     (default 1.5)\n"
           "  --help             this text\n"
+          "  --version          version and commit of this build\n"
           "Tables: compaction_RUN.tsv, compaction_summary.tsv. Frames are taken as cycles\n"
           "(the 'cycle' observable labels them when stored).\n"
+          "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
+          "gnuplot on PATH the tables and scripts are written, one warning is printed, exit 0.\n"
           "Exit: 0 ok, 1 error, 2 bad arguments.\n");
 }
 
 struct run {
   char name[256];
-  double amp, dtc, x, phi0, dphi, norm;
+  double amp, dtc, x, phi0, dphi, dphi_err, norm;
   long ncyc;
   struct dl_jumps j;
   double kn, kt, mu;
@@ -44,7 +52,7 @@ int main(int argc, char **argv) {
   static const struct option lo[] = {{"out", 1, 0, 'o'},        {"no-plot", 0, 0, 'n'},
                                      {"cycles", 1, 0, 'c'},     {"top-frac", 1, 0, 't'},
                                      {"jump-threshold", 1, 0, 'j'}, {"noise-k", 1, 0, 'k'},
-                                     {"low-factor", 1, 0, 'l'}, {"help", 0, 0, 'H'},
+                                     {"low-factor", 1, 0, 'l'}, {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},
                                      {0, 0, 0, 0}};
   int c, li = 0;
   while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
@@ -58,6 +66,7 @@ int main(int argc, char **argv) {
       case 'k': bad = dl_tool_parse_double(optarg, &jo.noise_k) || !(jo.noise_k >= 0); break;
       case 'l': bad = dl_tool_parse_double(optarg, &low) || !(low >= 1); break;
       case 'H': usage(stdout); return DL_TOOL_OK;
+      case 'V': dl_tool_version("dilato-compaction", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;
     }
     if (bad) {
@@ -116,6 +125,7 @@ int main(int argc, char **argv) {
       dl_series_free(s);
       continue;
     }
+    r->dphi_err = r->j.total_err;
     char name[512];
     snprintf(name, sizeof name, "compaction_%s.tsv", r->name);
     FILE *f = dl_tool_open(dir, name, &err);
@@ -129,52 +139,120 @@ int main(int argc, char **argv) {
       rc = DL_TOOL_FAIL;
     } else if (plot) {
       size_t u = strlen(plotphi);
-      snprintf(plotphi + u, sizeof plotphi - u, "%s'%s' using 2:4 with lines title '%s (%s)'",
-               u ? ", " : "", name, r->name, dl_compaction_regime_str(r->j.regime));
+      snprintf(plotphi + u, sizeof plotphi - u,
+               "%s'%s' using 2:4 with lines title 'ΔT = %g, %.3g ΔT_c (%s)'", u ? ", " : "", name,
+               r->amp, r->x, dl_compaction_regime_str(r->j.regime));
     }
     ok++;
     free(phi), free(cyc);
     dl_series_free(s);
   }
+  /* Δφ_p per material family (k_n, k_t, μ): the paper normalises each family by its own
+   * low-amplitude limit */
   double *x = malloc((size_t)(ok ? ok : 1) * sizeof *x), *dp = malloc((size_t)(ok ? ok : 1) * sizeof *dp);
-  double *nm = malloc((size_t)(ok ? ok : 1) * sizeof *nm), pp = NAN;
-  long nlow = 0;
-  for (long i = 0; i < ok; i++) x[i] = runs[i].x, dp[i] = runs[i].dphi, nm[i] = NAN;
-  if (ok > 0 && dl_compaction_normalize(x, dp, ok, low, nm, &pp, &nlow, &err) != DL_OK)
-    fprintf(stderr, "dilato-compaction: %s (dphi/dphi_p left NaN)\n", err.msg);
+  double *de = malloc((size_t)(ok ? ok : 1) * sizeof *de), *nm = malloc((size_t)(ok ? ok : 1) * sizeof *nm);
+  double *ratio = malloc((size_t)(ok ? ok : 1) * sizeof *ratio);
+  struct dl_dphi_ref *ref = calloc((size_t)(ok ? ok : 1), sizeof *ref);
+  long *fam = malloc((size_t)(ok ? ok : 1) * sizeof *fam), nfam = 0;
+  if (!x || !dp || !de || !nm || !ratio || !ref || !fam) {
+    fprintf(stderr, "dilato-compaction: out of memory\n");
+    return DL_TOOL_FAIL;
+  }
+  for (long i = 0; i < ok; i++) {
+    fam[i] = -1;
+    for (long j = 0; j < i; j++)
+      if (runs[j].kn == runs[i].kn && runs[j].kt == runs[i].kt && runs[j].mu == runs[i].mu) {
+        fam[i] = fam[j];
+        break;
+      }
+    if (fam[i] < 0) fam[i] = nfam++;
+    nm[i] = ratio[i] = NAN;
+  }
+  for (long fi = 0; fi < nfam; fi++) {
+    long m = 0, first = -1;
+    for (long i = 0; i < ok; i++)
+      if (fam[i] == fi) {
+        if (first < 0) first = i;
+        x[m] = runs[i].x, dp[m] = runs[i].dphi, de[m] = runs[i].dphi_err;
+        m++;
+      }
+    struct dl_dphi_ref rf;
+    if (dl_compaction_reference(x, dp, de, m, low, jo.noise_k, &rf, &err) != DL_OK) {
+      fprintf(stderr, "dilato-compaction: family k_n = %g, k_t = %g, mu = %g: %s (normalised "
+                      "columns left NaN)\n", runs[first].kn, runs[first].kt, runs[first].mu, err.msg);
+      rf.norm = NAN;
+      rf.resolved = 0;
+    } else if (rf.resolved) {
+      fprintf(stderr, "dilato-compaction: family k_n = %g, k_t = %g, mu = %g: dphi_p = %.3g +- %.2g "
+                      "from %ld lowest-amplitude run(s): resolved (> %g x noise)\n", runs[first].kn,
+              runs[first].kt, runs[first].mu, rf.dphi_p, rf.dphi_p_err, rf.nlow, jo.noise_k);
+    } else {
+      fprintf(stderr, "dilato-compaction: family k_n = %g, k_t = %g, mu = %g: dphi_p = %.3g +- %.2g "
+                      "from %ld lowest-amplitude run(s) is NOT above %g x its noise: dphi/dphi_p "
+                      "is meaningless here (column left NaN); dphi is divided by %g x noise = %.3g "
+                      "instead (dphi_over_ref, a lower bound of |dphi/dphi_p|)\n", runs[first].kn,
+              runs[first].kt, runs[first].mu, rf.dphi_p, rf.dphi_p_err, rf.nlow, jo.noise_k,
+              jo.noise_k, rf.norm);
+    }
+    for (long i = 0; i < ok; i++)
+      if (fam[i] == fi) {
+        ref[i] = rf;
+        ratio[i] = runs[i].dphi / rf.norm;
+        nm[i] = rf.resolved ? ratio[i] : NAN;
+      }
+  }
   FILE *sf = dl_tool_open(dir, "compaction_summary.tsv", &err);
   if (!sf) {
     fprintf(stderr, "dilato-compaction: %s\n", err.msg);
-    free(runs), free(x), free(dp), free(nm);
+    free(runs), free(x), free(dp), free(de), free(nm), free(ratio), free(ref), free(fam);
     return DL_TOOL_FAIL;
   }
   fprintf(sf, "run\tamplitude\tkn\tkt\tmu\tdTc\tdT_over_dTc\tphi0\tn_cycles\tdphi\tdphi_over_dphi_p\t"
-              "top_share\tnjumps\tnoise\tregime\n");
+              "top_share\tnjumps\tnoise\tregime\tdphi_err\tfamily\tdphi_p\tdphi_p_err\treference\t"
+              "dphi_over_ref\n");
   for (long i = 0; i < ok; i++) {
     struct run *r = &runs[i];
-    fprintf(sf, "%s\t%g\t%g\t%g\t%g\t%.6g\t%.6g\t%.8g\t%ld\t%.6g\t%.6g\t%.4g\t%ld\t%.3g\t%s\n",
+    fprintf(sf, "%s\t%g\t%g\t%g\t%g\t%.6g\t%.6g\t%.8g\t%ld\t%.6g\t%.6g\t%.4g\t%ld\t%.3g\t%s",
             r->name, r->amp, r->kn, r->kt, r->mu, r->dtc, r->x, r->phi0, r->ncyc, r->dphi, nm[i],
             r->j.top_share, r->j.njumps, r->j.noise, dl_compaction_regime_str(r->j.regime));
+    fprintf(sf, "\t%.3g\t%ld\t%.6g\t%.3g\t%s\t%.6g\n", r->dphi_err, fam[i], ref[i].dphi_p,
+            ref[i].dphi_p_err, ref[i].resolved ? "dphi_p" : "noise_bound", ratio[i]);
   }
   if (dl_tool_close(sf, dir, "compaction_summary.tsv", &err) != DL_OK) {
     fprintf(stderr, "dilato-compaction: %s\n", err.msg);
     rc = DL_TOOL_FAIL;
   }
-  if (ok > 0) fprintf(stderr, "dilato-compaction: %ld run(s); dphi_p = %g from %ld lowest-amplitude run(s)\n", ok, pp, nlow);
+  if (ok > 0) fprintf(stderr, "dilato-compaction: %ld run(s) in %ld material famil%s\n", ok, nfam, nfam == 1 ? "y" : "ies");
   if (plot && plotphi[0]) {
     static char body[20000];
+    int anyres = 0, anybound = 0;
+    for (long i = 0; i < ok; i++) {
+      if (ref[i].resolved) anyres = 1;
+      else if (isfinite(ratio[i])) anybound = 1;
+    }
     snprintf(body, sizeof body,
-             "set output 'compaction_phi.png'\nset xlabel 'n [cycles]'\nset ylabel 'phi - phi0'\n"
+             "set output 'compaction_phi.png'\nset key top left\nset xlabel 'n [cycles]'\n"
+             "set ylabel 'φ − φ0'\nset title 'packing fraction change per cycle (φ at phase 0)'\n"
              "plot %s\n"
-             "set output 'compaction_master.png'\nset logscale x\nset xlabel 'dT / dT_c'\n"
-             "set ylabel 'dphi / dphi_p'\nset arrow from 1, graph 0 to 1, graph 1 nohead dt 2\n"
-             "plot 'compaction_summary.tsv' using 7:11 with points pt 7 title 'runs'\n",
-             plotphi);
+             "set output 'compaction_master.png'\n@LOGX\nset xlabel 'ΔT / ΔT_c'\n"
+             "set ylabel 'Δφ / Δφ_p   (open: Δφ / (%g σ_p), Δφ_p not resolved)'\n"
+             "set title 'Fig. 1c: compaction after n cycles, normalised by the low-amplitude limit'\n"
+             "set key top left\nset xzeroaxis lt -1\n"
+             "set arrow 1 from 1, graph 0 to 1, graph 1 nohead dt 2 lc rgb 'black'\n"
+             "set label 1 'ΔT_c' at 1, graph 0.95 offset 0.5,0\n"
+             "plot %s%s%s%s\n",
+             plotphi, jo.noise_k,
+             anyres ? "'compaction_summary.tsv' using 7:(strcol(20) eq 'dphi_p' ? $21 : NaN) "
+                      "with points pt 7 ps 1.2 title 'Δφ / Δφ_p'" : "",
+             anyres && anybound ? ", " : "",
+             anybound ? "'compaction_summary.tsv' using 7:(strcol(20) eq 'noise_bound' ? $21 : NaN) "
+                        "with points pt 8 ps 1.4 title 'Δφ / (K σ_p): Δφ_p below its noise'" : "",
+             anyres || anybound ? "" : "NaN notitle");
     if (dl_tool_gnuplot(dir, "compaction", body, &err) != DL_OK) {
       fprintf(stderr, "dilato-compaction: %s\n", err.msg);
       rc = DL_TOOL_FAIL;
     }
   }
-  free(runs), free(x), free(dp), free(nm);
+  free(runs), free(x), free(dp), free(de), free(nm), free(ratio), free(ref), free(fam);
   return rc;
 }

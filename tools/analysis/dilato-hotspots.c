@@ -24,7 +24,10 @@ static void usage(FILE *f) {
           "  --seed S         seed of those draws (default 1)\n"
           "  --skip N         first frame of the first window (default 0)\n"
           "  --help           this text\n"
+          "  --version        version and commit of this build\n"
           "Tables: hotspots_RUN.tsv (one line per window), hot_RUN.tsv (the hot grains).\n"
+          "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
+          "gnuplot on PATH the tables and scripts are written, one warning is printed, exit 0.\n"
           "Exit: 0 ok, 1 error, 2 bad arguments.\n");
 }
 
@@ -140,7 +143,7 @@ int main(int argc, char **argv) {
   struct opts o = {.plot = 1, .window = 5, .samples = 20, .factor = 5, .contact = 1.2, .seed = 1};
   static const struct option lo[] = {{"out", 1, 0, 'o'},     {"no-plot", 0, 0, 'n'}, {"window", 1, 0, 'w'},
                                      {"factor", 1, 0, 'f'},  {"contact", 1, 0, 'c'}, {"samples", 1, 0, 'N'},
-                                     {"seed", 1, 0, 'S'},    {"skip", 1, 0, 's'},    {"help", 0, 0, 'H'},
+                                     {"seed", 1, 0, 'S'},    {"skip", 1, 0, 's'},    {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},
                                      {0, 0, 0, 0}};
   int c, li = 0;
   long seed = 1;
@@ -156,6 +159,7 @@ int main(int argc, char **argv) {
       case 'S': bad = dl_tool_parse_long(optarg, &seed) || seed < 0; o.seed = (unsigned long)seed; break;
       case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
       case 'H': usage(stdout); return DL_TOOL_OK;
+      case 'V': dl_tool_version("dilato-hotspots", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;
     }
     if (bad) {

@@ -28,7 +28,10 @@ static void usage(FILE *f) {
           "                   T = frames used)\n"
           "  --min-grains N   slices with fewer grains are not fitted (default 5)\n"
           "  --help           this text\n"
+          "  --version        version and commit of this build\n"
           "Tables: msd_RUN.tsv (tau and one MSD column per slice), msd_fits.tsv.\n"
+          "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
+          "gnuplot on PATH the tables and scripts are written, one warning is printed, exit 0.\n"
           "Exit: 0 ok, 1 error, 2 bad arguments.\n");
 }
 
@@ -180,7 +183,8 @@ int main(int argc, char **argv) {
                                      {"skip", 1, 0, 's'},      {"slice", 1, 0, 'h'},
                                      {"assign", 1, 0, 'a'},    {"short", 1, 0, 'S'},
                                      {"long", 1, 0, 'L'},      {"min-grains", 1, 0, 'm'},
-                                     {"help", 0, 0, '?' + 256}, {0, 0, 0, 0}};
+                                     {"help", 0, 0, '?' + 256}, {"version", 0, 0, 'V'},
+                                     {0, 0, 0, 0}};
   int c, li = 0;
   while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
     int bad = 0;
@@ -201,6 +205,7 @@ int main(int argc, char **argv) {
         break;
       case 'm': bad = dl_tool_parse_long(optarg, &o.min_grains) || o.min_grains < 1; break;
       case '?' + 256: usage(stdout); return DL_TOOL_OK;
+      case 'V': dl_tool_version("dilato-msd", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;
     }
     if (bad) {

@@ -27,8 +27,11 @@ static void usage(FILE *f) {
           "  --bins N         histogram bins over [-umax, umax] (default 60)\n"
           "  --umax U         histogram half-range in units of sigma (default 6)\n"
           "  --help           this text\n"
+          "  --version        version and commit of this build\n"
           "Tables: pdf_RUN.tsv (u, one sigmaP column per band, gauss, expo), pdf_summary.tsv\n"
           "(kurtosis: 3 Gaussian, 6 exponential; shape split at %.1f).\n"
+          "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
+          "gnuplot on PATH the tables and scripts are written, one warning is printed, exit 0.\n"
           "Exit: 0 ok, 1 error, 2 bad arguments.\n", DL_PDF_KURTOSIS_SPLIT);
 }
 
@@ -134,7 +137,7 @@ int main(int argc, char **argv) {
   struct opts o = {.plot = 1, .band = 1, .umax = 6, .lag = 1, .skip = 20, .bins = 60};
   static const struct option lo[] = {{"out", 1, 0, 'o'},  {"no-plot", 0, 0, 'n'}, {"heights", 1, 0, 'z'},
                                      {"band", 1, 0, 'w'}, {"lag", 1, 0, 'l'},     {"skip", 1, 0, 's'},
-                                     {"bins", 1, 0, 'b'}, {"umax", 1, 0, 'u'},    {"help", 0, 0, 'H'},
+                                     {"bins", 1, 0, 'b'}, {"umax", 1, 0, 'u'},    {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},
                                      {0, 0, 0, 0}};
   int c, li = 0;
   while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
@@ -149,6 +152,7 @@ int main(int argc, char **argv) {
       case 'b': bad = dl_tool_parse_long(optarg, &o.bins) || o.bins < 2; break;
       case 'u': bad = dl_tool_parse_double(optarg, &o.umax) || !(o.umax > 0); break;
       case 'H': usage(stdout); return DL_TOOL_OK;
+      case 'V': dl_tool_version("dilato-pdf", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;
     }
     if (bad) {

@@ -24,7 +24,10 @@ static void usage(FILE *f) {
           "  --min-grains N   slices with fewer grain-frames are left out of the fit (default 5)\n"
           "  --min-points N   points per regime in the breakpoint fit (default 3)\n"
           "  --help           this text\n"
+          "  --version        version and commit of this build\n"
           "Tables: profile_dr_RUN.tsv, profile_sigma_RUN.tsv, profile_summary.tsv.\n"
+          "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
+          "gnuplot on PATH the tables and scripts are written, one warning is printed, exit 0.\n"
           "Exit: 0 ok, 1 error, 2 bad arguments.\n");
 }
 
@@ -164,7 +167,7 @@ int main(int argc, char **argv) {
   static const struct option lo[] = {{"out", 1, 0, 'o'},        {"no-plot", 0, 0, 'n'},
                                      {"skip", 1, 0, 's'},       {"slice", 1, 0, 'h'},
                                      {"min-grains", 1, 0, 'm'}, {"min-points", 1, 0, 'p'},
-                                     {"help", 0, 0, 'H'},       {0, 0, 0, 0}};
+                                     {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},       {0, 0, 0, 0}};
   int c, li = 0;
   while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
     int bad = 0;
@@ -176,6 +179,7 @@ int main(int argc, char **argv) {
       case 'm': bad = dl_tool_parse_long(optarg, &o.min_grains) || o.min_grains < 1; break;
       case 'p': bad = dl_tool_parse_long(optarg, &o.min_points) || o.min_points < 2; break;
       case 'H': usage(stdout); return DL_TOOL_OK;
+      case 'V': dl_tool_version("dilato-profile", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;
     }
     if (bad) {

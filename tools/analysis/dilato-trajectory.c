@@ -22,7 +22,10 @@ static void usage(FILE *f) {
           "  --band W         band width [d] (default 1)\n"
           "  --skip N         first frame used (default 0)\n"
           "  --help           this text\n"
+          "  --version        version and commit of this build\n"
           "Table: trajectory_RUN.tsv (id, frame, cycle, x, y, x-x0, y-y0 in d).\n"
+          "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
+          "gnuplot on PATH the tables and scripts are written, one warning is printed, exit 0.\n"
           "Exit: 0 ok, 1 error, 2 bad arguments.\n", MAXID);
 }
 
@@ -125,7 +128,7 @@ int main(int argc, char **argv) {
   struct opts o = {.plot = 1, .band = 1};
   static const struct option lo[] = {{"out", 1, 0, 'o'}, {"no-plot", 0, 0, 'n'}, {"id", 1, 0, 'i'},
                                      {"height", 1, 0, 'z'}, {"band", 1, 0, 'w'}, {"skip", 1, 0, 's'},
-                                     {"help", 0, 0, 'H'}, {0, 0, 0, 0}};
+                                     {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'}, {0, 0, 0, 0}};
   int c, li = 0, have_sel = 0;
   while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
     int bad = 0;
@@ -137,6 +140,7 @@ int main(int argc, char **argv) {
       case 'w': bad = dl_tool_parse_double(optarg, &o.band) || !(o.band > 0); break;
       case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
       case 'H': usage(stdout); return DL_TOOL_OK;
+      case 'V': dl_tool_version("dilato-trajectory", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;
     }
     if (bad) {
