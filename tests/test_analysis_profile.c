@@ -55,6 +55,39 @@ int main(void) {
   DL_CHECK(dl_profile_breakpoint(hb, yb, 4, DL_HINGE_CONST, 2, &f, &err) == DL_ERR_ARG);
   DL_CHECK_STR_CONTAINS(err.msg, "not increasing");
 
+  /* the paper's scale: δr = 2e-5 sqrt(h) below h_c = 140 d, then rising faster
+   * (exponentially, not the fit's model) over 250 slices, with 5 % multiplicative noise.
+   * A fit in linear y is dominated by the top decade; the power-law fit in log space
+   * must find h_c within 2 slices, the exponent 1/2 and an interval that holds h_c */
+  {
+    enum { NP = 250 };
+    double hp[NP], yp[NP];
+    const double hcp = 140.0;
+    for (int k = 0; k < NP; k++) {
+      hp[k] = k + 0.5;
+      double v = 2e-5 * sqrt(hp[k]);
+      if (hp[k] > hcp) v *= exp((hp[k] - hcp) / 25.0);
+      yp[k] = v * (1 + gsl_ran_gaussian(r, 0.05));
+    }
+    yp[0] = -1; /* a non-positive value is skipped in log space */
+    DL_CHECK(dl_profile_breakpoint(hp, yp, NP, DL_HINGE_POWER, 5, &f, &err) == DL_OK);
+    DL_CHECK_MSG(fabs(f.hc - hcp) <= 2.0, "power: hc = %.2f, planted %.2f", f.hc, hcp);
+    DL_CHECK_MSG(fabs(f.b - 0.5) < 0.05, "power: exponent below hc %.3f, planted 0.5", f.b);
+    DL_CHECK_MSG(f.hc_lo <= hcp && f.hc_hi >= hcp - 1, "power: interval [%.1f, %.1f]", f.hc_lo,
+                 f.hc_hi);
+    DL_CHECK(f.npts == NP - 1 && f.lower == DL_HINGE_POWER);
+    DL_CHECK_REL(dl_hinge_eval(&f, 50.5), 2e-5 * sqrt(50.5), 0.03);
+    /* a flat bulk (exponent 0) is reported as such, not as sqrt */
+    for (int k = 0; k < NP; k++) {
+      double v = 3e-5;
+      if (hp[k] > hcp) v *= exp((hp[k] - hcp) / 25.0);
+      yp[k] = v * (1 + gsl_ran_gaussian(r, 0.05));
+    }
+    DL_CHECK(dl_profile_breakpoint(hp, yp, NP, DL_HINGE_POWER, 5, &f, &err) == DL_OK);
+    DL_CHECK_MSG(fabs(f.hc - hcp) <= 2.0, "flat+exp: hc = %.2f", f.hc);
+    DL_CHECK_MSG(fabs(f.b) < 0.05, "flat+exp: exponent %.3f, planted 0", f.b);
+  }
+
   /* displacement binning by start height */
   const double p0[8] = {1, 0.2, 2, 0.9, 3, 1.5, 4, 7.0}; /* last grain above the slices */
   const double p1[8] = {1.3, 0.6, 2, 0.9, 3, 2.5, 0, 0};

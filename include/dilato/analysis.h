@@ -110,24 +110,37 @@ enum dl_status dl_profile_displacement_add(const double *p0, const double *p1, l
 /* Lower-regime shape of a two-regime profile. */
 enum dl_hinge_lower {
   DL_HINGE_CONST = 0, /* y = a                  below h_c (σ_yy, Fig. 2b)             */
-  DL_HINGE_SQRT,      /* y = a + b·sqrt(h)      below h_c (δr, Fig. 2a)               */
-  DL_HINGE_LINEAR     /* y = a + b·h            below h_c                             */
+  DL_HINGE_SQRT,      /* y = a + b·sqrt(h)      below h_c                             */
+  DL_HINGE_LINEAR,    /* y = a + b·h            below h_c                             */
+  DL_HINGE_POWER      /* log10 y = a + b·log10 h below h_c (y ∝ h^b; δr, Fig. 2a), and the
+                       * upper terms c·s + e·s² act on log10 y: the fit is in log space,
+                       * where every slice counts by its relative deviation; points with
+                       * y <= 0 or h <= 0 are skipped                                  */
 };
 
 struct dl_hinge_fit {
   double hc;         /* breakpoint                                                  */
-  double a, b, c, e; /* y = a + b·u(h) + c·s + e·s², s = max(0, h − hc) (b = 0: CONST) */
-  double rss;        /* residual sum of squares at the optimum                      */
+  double a, b, c, e; /* Y = a + b·u(h) + c·s + e·s², s = max(0, h − hc) (b = 0: CONST;
+                      * Y = log10 y and u = log10 h for POWER)                       */
+  double rss;        /* residual sum of squares at the optimum (of Y)               */
   long npts;         /* finite points used                                          */
+  double hc_lo, hc_hi; /* candidates whose rss exceeds the best by < 4 × the residual
+                        * variance rss/(npts − p): a 2σ profile interval for h_c if the
+                        * residuals were independent (they are not quite: a lower bound
+                        * of the uncertainty)                                          */
+  enum dl_hinge_lower lower; /* the model fitted                                   */
 };
 
 /* Characteristic height by a continuous two-segment fit: for each candidate hc (every
  * point h[i] and every midpoint, keeping >= min_points points on each side) fit
- * y = a + b·u(h) + c·s + e·s², s = max(0, h − hc) (the upper regime may curve: "faster
- * than below") by linear least squares and keep the hc of least residual. Points with non-finite y are skipped. h must be increasing. */
+ * Y = a + b·u(h) + c·s + e·s², s = max(0, h − hc) (the upper regime may curve: "faster
+ * than below") by linear least squares and keep the hc of least residual. Points with
+ * non-finite y are skipped. h must be increasing. */
 enum dl_status dl_profile_breakpoint(const double *h, const double *y, long n,
                                      enum dl_hinge_lower lower, long min_points,
                                      struct dl_hinge_fit *out, struct dl_error *err);
+/* The fitted model at height h, in the units of y (10^Y for POWER). */
+double dl_hinge_eval(const struct dl_hinge_fit *f, double h);
 
 /* Ids of grains whose height (pos[i][1]) lies in [y0, y1): ids[0..*nsel-1]. */
 void dl_select_band(const double *pos, long n, double y0, double y1, long *ids, long *nsel);

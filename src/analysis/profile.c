@@ -3,8 +3,10 @@
  * Heights are binned in slices [h0 + k·dh, h0 + (k+1)·dh) (dh = one diameter in the
  * paper). The characteristic height h_c is the breakpoint of a continuous two-segment
  * least-squares fit y = a + b·u(h) + c·s + e·s², s = max(0, h − h_c) (u = sqrt h or h
- * below h_c; for a plateau, u = 0 and e = 0: constant, then straight; the hinge terms make the upper segment continuous with the lower one), chosen among
- * the profile's points and midpoints by least residual (gsl_multifit_linear). */
+ * below h_c, or a power law fitted in log space; for a plateau, u = 0 and e = 0:
+ * constant, then straight; the hinge terms make the upper segment continuous with the
+ * lower one), chosen among the profile's points and midpoints by least residual
+ * (gsl_multifit_linear), with a profile interval [hc_lo, hc_hi] from the residuals. */
 #include "dilato/analysis.h"
 
 #include <gsl/gsl_multifit.h>
@@ -38,6 +40,7 @@ static double hinge_u(enum dl_hinge_lower lower, double h) {
   switch (lower) {
     case DL_HINGE_SQRT: return sqrt(h > 0 ? h : 0);
     case DL_HINGE_LINEAR: return h;
+    case DL_HINGE_POWER: return log10(h);
     case DL_HINGE_CONST: break;
   }
   return 0;
@@ -48,7 +51,8 @@ enum dl_status dl_profile_breakpoint(const double *h, const double *y, long n,
                                      struct dl_hinge_fit *out, struct dl_error *err) {
   if (!h || !y || !out || n < 1)
     return dl_error_set(err, DL_ERR_ARG, "breakpoint: empty profile");
-  if (lower != DL_HINGE_CONST && lower != DL_HINGE_SQRT && lower != DL_HINGE_LINEAR)
+  if (lower != DL_HINGE_CONST && lower != DL_HINGE_SQRT && lower != DL_HINGE_LINEAR &&
+      lower != DL_HINGE_POWER)
     return dl_error_set(err, DL_ERR_ARG, "breakpoint: unknown lower regime %d", (int)lower);
   /* a plateau below h_c is followed by a straight segment (the unscreened, nearly
    * hydrostatic top: a free curvature there lets the fit bend the whole Janssen profile
@@ -65,6 +69,7 @@ enum dl_status dl_profile_breakpoint(const double *h, const double *y, long n,
   long m = 0;
   for (long i = 0; i < n; i++) {
     if (!isfinite(y[i]) || !isfinite(h[i])) continue;
+    if (lower == DL_HINGE_POWER && !(y[i] > 0 && h[i] > 0)) continue;
     if (m > 0 && !(h[i] > hs[m - 1])) {
       free(hs);
       free(ys);
@@ -72,7 +77,7 @@ enum dl_status dl_profile_breakpoint(const double *h, const double *y, long n,
                           i, h[i]);
     }
     hs[m] = h[i];
-    ys[m] = y[i];
+    ys[m] = lower == DL_HINGE_POWER ? log10(y[i]) : y[i];
     m++;
   }
   if (m < 2 * min_points) {
@@ -92,6 +97,16 @@ enum dl_status dl_profile_breakpoint(const double *h, const double *y, long n,
   }
   for (long i = 0; i < m; i++) gsl_vector_set(yv, (size_t)i, ys[i]);
   double best = INFINITY;
+  /* rss of every candidate, for the profile interval of h_c */
+  long ncand = 2 * (m - 2 * min_points + 1) + 2, nc = 0;
+  double *crss = malloc((size_t)(ncand > 0 ? ncand : 1) * sizeof *crss);
+  double *chc = malloc((size_t)(ncand > 0 ? ncand : 1) * sizeof *chc);
+  if (!crss || !chc) {
+    free(crss);
+    free(chc);
+    st = dl_error_set(err, DL_ERR_NOMEM, "breakpoint: out of memory");
+    goto done;
+  }
   /* candidates: point j and the midpoint after it; lower side holds points 0..j */
   for (long j = min_points - 1; j <= m - min_points - 1; j++) {
     for (int half = 0; half < 2; half++) {
@@ -106,6 +121,8 @@ enum dl_status dl_profile_breakpoint(const double *h, const double *y, long n,
       }
       double chisq;
       if (gsl_multifit_linear(X, yv, c, cov, &chisq, ws) != 0) continue;
+      crss[nc] = chisq;
+      chc[nc++] = hc;
       if (chisq < best) {
         best = chisq;
         out->hc = hc;
@@ -115,10 +132,24 @@ enum dl_status dl_profile_breakpoint(const double *h, const double *y, long n,
         out->e = quad ? gsl_vector_get(c, p - 1) : 0.0;
         out->rss = chisq;
         out->npts = m;
+        out->lower = lower;
       }
     }
   }
-  if (!isfinite(best)) st = dl_error_set(err, DL_ERR_ARG, "breakpoint: no candidate could be fitted");
+  if (!isfinite(best)) {
+    st = dl_error_set(err, DL_ERR_ARG, "breakpoint: no candidate could be fitted");
+  } else {
+    /* one extra parameter (h_c) beyond the p linear ones */
+    double dof = (double)m - (double)p - 1.0, var = dof > 0 ? best / dof : 0.0;
+    out->hc_lo = out->hc_hi = out->hc;
+    for (long q = 0; q < nc; q++)
+      if (crss[q] - best <= 4.0 * var) {
+        if (chc[q] < out->hc_lo) out->hc_lo = chc[q];
+        if (chc[q] > out->hc_hi) out->hc_hi = chc[q];
+      }
+  }
+  free(crss);
+  free(chc);
 done:
   gsl_multifit_linear_free(ws);
   gsl_vector_free(c);
@@ -128,6 +159,14 @@ done:
   free(hs);
   free(ys);
   return st;
+}
+
+double dl_hinge_eval(const struct dl_hinge_fit *f, double h) {
+  if (!f || !isfinite(f->hc)) return NAN;
+  double s = h > f->hc ? h - f->hc : 0.0;
+  double Y = f->a + (f->lower == DL_HINGE_CONST ? 0.0 : f->b * hinge_u(f->lower, h)) + f->c * s +
+             f->e * s * s;
+  return f->lower == DL_HINGE_POWER ? pow(10.0, Y) : Y;
 }
 
 void dl_select_band(const double *pos, long n, double y0, double y1, long *ids, long *nsel) {

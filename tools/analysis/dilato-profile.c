@@ -2,8 +2,9 @@
  *
  * δr(h): mean |r(f+1) − r(f)| over consecutive frames f >= --skip, grains binned by their
  * height at frame f. σ_yy(h): the stored stress_yy profile averaged over the same frames.
- * h_c: breakpoint of a continuous two-segment fit (sqrt(h) below for δr, constant below
- * for σ_yy; docs/analysis.md). H: mean of the "height" observable. */
+ * h_c: breakpoint of a continuous two-segment fit (a power law h^b fitted in log space
+ * below for δr, the paper's b = 1/2 reported as measured; constant below for σ_yy;
+ * docs/analysis.md), drawn over the profiles. H: mean of the "height" observable. */
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -23,19 +24,27 @@ static void usage(FILE *f) {
           "  --slice H        slice height of delta_r [d] (default 1)\n"
           "  --min-grains N   slices with fewer grain-frames are left out of the fit (default 5)\n"
           "  --min-points N   points per regime in the breakpoint fit (default 3)\n"
+          "  --dr-model M     lower regime of the delta_r fit: 'power' (default: log delta_r =\n"
+          "                   a + b log h, b reported, fitted in log space) or 'sqrt'\n"
+          "                   (delta_r = a + b sqrt(h), fitted in linear space)\n"
           "  --help           this text\n"
           "  --version        version and commit of this build\n"
-          "Tables: profile_dr_RUN.tsv, profile_sigma_RUN.tsv, profile_summary.tsv.\n"
+          "Tables: profile_dr_RUN.tsv, profile_sigma_RUN.tsv (data and fitted curve),\n"
+          "profile_summary.tsv (h_c with its profile interval, exponent of delta_r below h_c).\n"
           "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
           "gnuplot on PATH the tables and scripts are written, one warning is printed, exit 0.\n"
           "Exit: 0 ok, 1 error, 2 bad arguments.\n");
 }
+
+/* "set arrow" lines of h_c for the two profile plots, one per run (filled by analyse) */
+static char arrows_dr[16384], arrows_sg[16384];
 
 struct opts {
   const char *out;
   int plot;
   long skip, min_grains, min_points;
   double dh;
+  enum dl_hinge_lower dr_model;
 };
 
 static int analyse(const char *path, const struct opts *o, const char *dir, FILE *sum_f,
@@ -75,18 +84,21 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
   }
   char run[256], name[512];
   dl_tool_run_name(path, run, sizeof run);
+  struct dl_hinge_fit fdr = {.hc = NAN, .hc_lo = NAN, .hc_hi = NAN, .b = NAN},
+                      fsg = {.hc = NAN, .hc_lo = NAN, .hc_hi = NAN};
+  struct dl_error e2 = {0};
+  if (dl_profile_breakpoint(hh, dr, ns, o->dr_model, o->min_points, &fdr, &e2) != DL_OK) {
+    fprintf(stderr, "dilato-profile: %s: delta_r: %s\n", path, e2.msg);
+    fdr.hc = fdr.hc_lo = fdr.hc_hi = fdr.b = NAN;
+  }
   snprintf(name, sizeof name, "profile_dr_%s.tsv", run);
   FILE *f = dl_tool_open(dir, name, &err);
   if (!f) goto fail;
-  fprintf(f, "h_d\tgrain_frames\tdelta_r_d\n");
-  for (long k = 0; k < ns; k++) fprintf(f, "%g\t%ld\t%.10g\n", hh[k], cnt[k], dr[k]);
+  fprintf(f, "h_d\tgrain_frames\tdelta_r_d\tdelta_r_fit_d\n");
+  for (long k = 0; k < ns; k++)
+    fprintf(f, "%g\t%ld\t%.10g\t%.6g\n", hh[k], cnt[k], dr[k],
+            isfinite(dr[k]) ? dl_hinge_eval(&fdr, hh[k]) : NAN);
   if (dl_tool_close(f, dir, name, &err) != DL_OK) goto fail;
-  struct dl_hinge_fit fdr = {.hc = NAN}, fsg = {.hc = NAN};
-  struct dl_error e2 = {0};
-  if (dl_profile_breakpoint(hh, dr, ns, DL_HINGE_SQRT, o->min_points, &fdr, &e2) != DL_OK) {
-    fprintf(stderr, "dilato-profile: %s: delta_r: %s\n", path, e2.msg);
-    fdr.hc = NAN;
-  }
   /* stress */
   long nsl = p->nslices;
   if (nsl > 0 && p->slice_height > 0) {
@@ -111,19 +123,20 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
         syy[k] /= (double)used;
         hs[k] = (k + 0.5) * p->slice_height;
       }
-      snprintf(name, sizeof name, "profile_sigma_%s.tsv", run);
-      f = dl_tool_open(dir, name, &err);
-      if (!f) goto fail;
-      fprintf(f, "h_d\tsigma_yy\n");
-      for (long k = 0; k < nsl; k++) fprintf(f, "%g\t%.10g\n", hs[k], syy[k]);
-      if (dl_tool_close(f, dir, name, &err) != DL_OK) goto fail;
       /* fit only inside the column: slices below the top grain */
       long nin = 0;
       while (nin < nsl && hs[nin] <= ymax) nin++;
       if (dl_profile_breakpoint(hs, syy, nin, DL_HINGE_CONST, o->min_points, &fsg, &e2) != DL_OK) {
         fprintf(stderr, "dilato-profile: %s: sigma_yy: %s\n", path, e2.msg);
-        fsg.hc = NAN;
+        fsg.hc = fsg.hc_lo = fsg.hc_hi = NAN;
       }
+      snprintf(name, sizeof name, "profile_sigma_%s.tsv", run);
+      f = dl_tool_open(dir, name, &err);
+      if (!f) goto fail;
+      fprintf(f, "h_d\tsigma_yy\tsigma_yy_fit\n");
+      for (long k = 0; k < nsl; k++)
+        fprintf(f, "%g\t%.10g\t%.6g\n", hs[k], syy[k], k < nin ? dl_hinge_eval(&fsg, hs[k]) : NAN);
+      if (dl_tool_close(f, dir, name, &err) != DL_OK) goto fail;
     }
   }
   double Hm = NAN;
@@ -137,17 +150,45 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
   }
   if (first)
     fprintf(sum_f, "run\tamplitude\twidth_d\tngrains\tH_d\thc_dr_d\thc_sigma_d\tH_minus_hc_dr_d\t"
-                   "H_minus_hc_sigma_d\n");
-  fprintf(sum_f, "%s\t%g\t%g\t%ld\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\n", run, p->amplitude, p->width, n,
-          Hm, fdr.hc, fsg.hc, Hm - fdr.hc, Hm - fsg.hc);
+                   "H_minus_hc_sigma_d\thc_dr_lo_d\thc_dr_hi_d\tdr_exponent_below\tdr_model\t"
+                   "hc_sigma_lo_d\thc_sigma_hi_d\tframes_used\n");
+  fprintf(sum_f, "%s\t%g\t%g\t%ld\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.4g\t%s\t%.6g\t%.6g\t%ld\n",
+          run, p->amplitude, p->width, n, Hm, fdr.hc, fsg.hc, Hm - fdr.hc, Hm - fsg.hc, fdr.hc_lo,
+          fdr.hc_hi, o->dr_model == DL_HINGE_POWER ? fdr.b : NAN,
+          o->dr_model == DL_HINGE_POWER ? "power" : "sqrt", fsg.hc_lo, fsg.hc_hi, F - o->skip);
+  fprintf(stderr, "dilato-profile: %s: H = %.4g d, h_c^(dT) = %.4g d [%.4g, %.4g]%s%.3g, "
+                  "h_c^(sigma) = %.4g d [%.4g, %.4g]\n", path, Hm, fdr.hc, fdr.hc_lo, fdr.hc_hi,
+          o->dr_model == DL_HINGE_POWER ? ", delta_r ~ h^" : ", sqrt fit b = ", fdr.b, fsg.hc,
+          fsg.hc_lo, fsg.hc_hi);
   if (o->plot) {
+    /* data as points, the fit as a line, h_c as a dashed horizontal line; one colour per run */
+    static long nrun;
+    long lt = ++nrun;
     size_t u = strlen(pl_dr);
-    snprintf(pl_dr + u, plsz - u, "%s'profile_dr_%s.tsv' using 3:1 with linespoints title '%s'",
-             u ? ", " : "", run, run);
+    snprintf(pl_dr + u, plsz - u,
+             "%s'profile_dr_%s.tsv' using 3:1 with points lt %ld title 'ΔT = %g', "
+             "'' using 4:1 with lines lt %ld lw 2 notitle, "
+             "NaN with lines lt %ld dt 2 title 'h_c^(ΔT) = %.0f d'",
+             u ? ", " : "", run, lt, p->amplitude, lt, lt, fdr.hc);
+    if (isfinite(fdr.hc)) {
+      u = strlen(arrows_dr);
+      snprintf(arrows_dr + u, sizeof arrows_dr - u,
+               "set arrow from graph 0, first %g to graph 1, first %g nohead lt %ld dt 2\n", fdr.hc,
+               fdr.hc, lt);
+    }
     if (syy) {
       u = strlen(pl_sig);
-      snprintf(pl_sig + u, plsz - u, "%s'profile_sigma_%s.tsv' using 2:1 with linespoints title '%s'",
-               u ? ", " : "", run, run);
+      snprintf(pl_sig + u, plsz - u,
+               "%s'profile_sigma_%s.tsv' using 2:1 with points lt %ld title 'ΔT = %g', "
+               "'' using 3:1 with lines lt %ld lw 2 notitle, "
+               "NaN with lines lt %ld dt 2 title 'h_c^(σ) = %.0f d'",
+               u ? ", " : "", run, lt, p->amplitude, lt, lt, fsg.hc);
+      if (isfinite(fsg.hc)) {
+        u = strlen(arrows_sg);
+        snprintf(arrows_sg + u, sizeof arrows_sg - u,
+                 "set arrow from graph 0, first %g to graph 1, first %g nohead lt %ld dt 2\n",
+                 fsg.hc, fsg.hc, lt);
+      }
     }
   }
   rc = DL_TOOL_OK;
@@ -163,10 +204,12 @@ fail:
 }
 
 int main(int argc, char **argv) {
-  struct opts o = {.plot = 1, .skip = 20, .min_grains = 5, .min_points = 3, .dh = 1};
+  struct opts o = {.plot = 1, .skip = 20, .min_grains = 5, .min_points = 3, .dh = 1,
+                   .dr_model = DL_HINGE_POWER};
   static const struct option lo[] = {{"out", 1, 0, 'o'},        {"no-plot", 0, 0, 'n'},
                                      {"skip", 1, 0, 's'},       {"slice", 1, 0, 'h'},
                                      {"min-grains", 1, 0, 'm'}, {"min-points", 1, 0, 'p'},
+                                     {"dr-model", 1, 0, 'M'},
                                      {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},       {0, 0, 0, 0}};
   int c, li = 0;
   while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
@@ -178,6 +221,11 @@ int main(int argc, char **argv) {
       case 'h': bad = dl_tool_parse_double(optarg, &o.dh) || !(o.dh > 0); break;
       case 'm': bad = dl_tool_parse_long(optarg, &o.min_grains) || o.min_grains < 1; break;
       case 'p': bad = dl_tool_parse_long(optarg, &o.min_points) || o.min_points < 2; break;
+      case 'M':
+        if (!strcmp(optarg, "power")) o.dr_model = DL_HINGE_POWER;
+        else if (!strcmp(optarg, "sqrt")) o.dr_model = DL_HINGE_SQRT;
+        else bad = 1;
+        break;
       case 'H': usage(stdout); return DL_TOOL_OK;
       case 'V': dl_tool_version("dilato-profile", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;
@@ -196,7 +244,7 @@ int main(int argc, char **argv) {
     fprintf(stderr, "dilato-profile: %s\n", err.msg);
     return DL_TOOL_FAIL;
   }
-  static char pdr[16384], psg[16384];
+  static char pdr[65536], psg[65536];
   int rc = DL_TOOL_OK;
   for (int a = optind; a < argc; a++)
     if (analyse(argv[a], &o, dir, sf, a == optind, pdr, psg, sizeof pdr) != DL_TOOL_OK) rc = DL_TOOL_FAIL;
@@ -205,20 +253,28 @@ int main(int argc, char **argv) {
     return DL_TOOL_FAIL;
   }
   if (o.plot && pdr[0]) {
-    static char body[40000];
+    static char body[140000];
     int k = snprintf(body, sizeof body,
-                     "set output 'profile_dr.png'\nset logscale x\nset xlabel 'delta r [d]'\n"
-                     "set ylabel 'h [d]'\nplot %s\nunset logscale\n"
-                     "set output 'profile_hc.png'\nset xlabel 'hc^(sigma) [d]'\n"
-                     "set ylabel 'hc^(dT) [d]'\nplot 'profile_summary.tsv' using 7:6 with points "
-                     "title 'runs', x with lines title 'slope 1'\n"
-                     "set output 'profile_Hhc.png'\nset xlabel 'L [d]'\nset ylabel 'H - hc [d]'\n"
-                     "plot 'profile_summary.tsv' using 3:8 with points title 'H - hc^(dT)', "
-                     "'' using 3:9 with points title 'H - hc^(sigma)', 2.5*x with lines title '2.5 L'\n",
-                     pdr);
+                     "set output 'profile_dr.png'\n@LOGX\nset xlabel 'δr: mean displacement per cycle [d]'\n"
+                     "set ylabel 'h [d]'\nset key top left\n"
+                     "set title 'Fig. 2a: δr(h); points: data, lines: two-regime fit, dashed: h_c^(ΔT)'\n"
+                     "set autoscale xfix\n%splot %s\nunset arrow\n@NOLOG\nset autoscale\n"
+                     "set output 'profile_hc.png'\nset xlabel 'h_c^(σ) [d]'\n"
+                     "set ylabel 'h_c^(ΔT) [d]'\nset title 'Fig. 2c: the two characteristic heights'\n"
+                     "plot 'profile_summary.tsv' using 7:6:10:11 with yerrorbars pt 7 title 'runs "
+                     "(bars: h_c^(ΔT) interval)', x with lines lt 11 title 'slope 1'\n"
+                     "set output 'profile_Hhc.png'\nset xlabel 'L [d]'\nset ylabel 'H − h_c [d]'\n"
+                     "set title 'Fig. 2d: extent of the unscreened top'\nset xrange [0:*]\nset yrange [0:*]\n"
+                     "plot 'profile_summary.tsv' using 3:8 with points pt 7 title 'H − h_c^(ΔT)', "
+                     "'' using 3:9 with points pt 5 title 'H − h_c^(σ)', 2.5*x with lines lt 11 title "
+                     "'2.5 L (paper)'\nset autoscale\n",
+                     arrows_dr, pdr);
     if (psg[0] && k > 0 && (size_t)k < sizeof body)
       snprintf(body + k, sizeof body - (size_t)k,
-               "set output 'profile_sigma.png'\nset xlabel 'sigma_yy'\nset ylabel 'h [d]'\nplot %s\n", psg);
+               "set output 'profile_sigma.png'\nset xlabel 'σ_yy [m/τ²] (compressive > 0)'\n"
+               "set ylabel 'h [d]'\nset key top right\n"
+               "set title 'Fig. 2b: σ_yy(h) averaged over the width; lines: plateau + slope fit, "
+               "dashed: h_c^(σ)'\nset autoscale xfix\n%splot %s\nunset arrow\n", arrows_sg, psg);
     if (dl_tool_gnuplot(dir, "profile", body, &err) != DL_OK) {
       fprintf(stderr, "dilato-profile: %s\n", err.msg);
       rc = DL_TOOL_FAIL;
