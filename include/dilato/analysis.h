@@ -222,11 +222,34 @@ struct dl_cluster_stats {
   double largest_fraction;/* largest / nhot                                           */
 };
 
+/* The same with some grains set apart (exclude[i] != 0, e.g. rattlers; exclude NULL: none):
+ * the mean runs over the other grains only and an excluded grain is never hot; its
+ * displacement is still written to disp, so the caller can show the excluded grains that
+ * moved more than factor × mean separately. With fewer than 2 grains left the mean runs
+ * over all grains (and excluded grains still are not hot). */
+enum dl_status dl_hotspots_detect_masked(const double *p0, const double *p1, long n, double factor,
+                                         const unsigned char *exclude, unsigned char *hot,
+                                         double *disp, long *nhot, double *mean_disp,
+                                         struct dl_error *err);
+
 /* Clustering of the hot grains (needs nhot >= 2): nearest-neighbour ratio against
  * nsamples random draws (GSL mt19937, seed), and the largest cluster with links between
  * hot grains closer than contact (centre distance). */
 enum dl_status dl_hotspots_cluster(const double *pos, long n, const unsigned char *hot,
                                    double contact, long nsamples, unsigned long seed,
                                    struct dl_cluster_stats *out, struct dl_error *err);
+
+/* ================================================================ rattlers (rattlers.c) */
+
+/* Contacts of each grain at one frame, from positions [n][2] and rest radii (exact at
+ * phase 0, where radii are at rest): pairs with r_i + r_j − |x_j − x_i| > 0, plus the
+ * floor y = 0 and, if width > 0, the side walls x = 0 and x = width. O(n) (cell grid). */
+enum dl_status dl_contacts_count(const double *pos, const double *radius, long n, double width,
+                                 int *ncontacts, struct dl_error *err);
+
+/* The rattler rule (docs/analysis.md): at most this many contacts (grains and walls). */
+#define DL_RATTLER_MAX_CONTACTS 1
+/* rattler[i] = ncontacts[i] <= DL_RATTLER_MAX_CONTACTS; returns the number of rattlers. */
+long dl_rattlers_mark(const int *ncontacts, long n, unsigned char *rattler);
 
 #endif

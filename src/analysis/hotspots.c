@@ -5,7 +5,9 @@
  * distance of the hot grains divided by that of the same number of grains drawn at random
  * among all grains (Clark–Evans-like ratio against the real packing, so walls and the
  * free surface do not bias it: < 1 clustered, ≈ 1 random), and the largest connected
- * cluster of hot grains linked when closer than a contact distance. */
+ * cluster of hot grains linked when closer than a contact distance. Rattlers (grains with
+ * at most one contact, rattlers.c) can be set apart: they do not enter the mean and are
+ * never hot, and the tool shows the ones that moved far separately. */
 #include "dilato/analysis.h"
 
 #include <gsl/gsl_randist.h>
@@ -16,21 +18,32 @@
 enum dl_status dl_hotspots_detect(const double *p0, const double *p1, long n, double factor,
                                   unsigned char *hot, double *disp, long *nhot,
                                   double *mean_disp, struct dl_error *err) {
+  return dl_hotspots_detect_masked(p0, p1, n, factor, NULL, hot, disp, nhot, mean_disp, err);
+}
+
+enum dl_status dl_hotspots_detect_masked(const double *p0, const double *p1, long n, double factor,
+                                         const unsigned char *exclude, unsigned char *hot,
+                                         double *disp, long *nhot, double *mean_disp,
+                                         struct dl_error *err) {
   if (!p0 || !p1 || !hot || !nhot || n < 1)
     return dl_error_set(err, DL_ERR_ARG, "hotspots: no grains");
   if (!(factor > 0)) return dl_error_set(err, DL_ERR_ARG, "hotspots: factor = %g must be > 0", factor);
   double *d = disp ? disp : malloc((size_t)n * sizeof *d);
   if (!d) return dl_error_set(err, DL_ERR_NOMEM, "hotspots: out of memory");
-  double s = 0;
+  double s = 0, sall = 0;
+  long m = 0;
   for (long i = 0; i < n; i++) {
     double dx = p1[2 * i] - p0[2 * i], dy = p1[2 * i + 1] - p0[2 * i + 1];
     d[i] = sqrt(dx * dx + dy * dy);
+    sall += d[i];
+    if (exclude && exclude[i]) continue;
     s += d[i];
+    m++;
   }
-  double mean = s / (double)n;
+  double mean = m >= 2 ? s / (double)m : sall / (double)n;
   long k = 0;
   for (long i = 0; i < n; i++) {
-    hot[i] = d[i] > factor * mean;
+    hot[i] = d[i] > factor * mean && !(exclude && exclude[i]);
     k += hot[i];
   }
   *nhot = k;

@@ -1,7 +1,10 @@
 /* dilato-hotspots — the most mobile grains per window of frames and their clustering (Fig. 5).
  * Windows [f, f + W] for f = skip, skip + W, …; hot: displacement over the window > factor ×
  * the mean over all grains; clustering: nearest-neighbour ratio against random grains and
- * largest connected cluster (docs/analysis.md). */
+ * largest connected cluster (docs/analysis.md). Rattlers (at most one contact at the
+ * window's first or last frame, contacts from positions and rest radii) are set apart:
+ * they do not enter the mean, are never hot, and those that moved more than FACTOR × the
+ * mean are listed and drawn separately. */
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -23,9 +26,13 @@ static void usage(FILE *f) {
           "  --samples N      random draws of the nearest-neighbour reference (default 20)\n"
           "  --seed S         seed of those draws (default 1)\n"
           "  --skip N         first frame of the first window (default 0)\n"
+          "  --keep-rattlers  do not set rattlers apart (grains with <= 1 contact at the\n"
+          "                   window's first or last frame; contacts: overlap > 0 from the\n"
+          "                   stored positions and rest radii, walls included)\n"
           "  --help           this text\n"
           "  --version        version and commit of this build\n"
-          "Tables: hotspots_RUN.tsv (one line per window), hot_RUN.tsv (the hot grains).\n"
+          "Tables: hotspots_RUN.tsv (one line per window), hot_RUN.tsv (the hot grains, class\n"
+          "'hot', and the rattlers that moved as far, class 'rattler').\n"
           "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
           "gnuplot on PATH the tables and scripts are written, one warning is printed, exit 0.\n"
           "Exit: 0 ok, 1 error, 2 bad arguments.\n");
@@ -35,6 +42,7 @@ struct opts {
   const char *out;
   int plot;
   long window, samples, skip;
+  int keep_rattlers;
   double factor, contact;
   unsigned long seed;
 };
@@ -53,8 +61,9 @@ static int exists_hot(const char *dir, const char *name) {
 static int analyse(const char *path, const struct opts *o, const char *dir) {
   struct dl_error err = {0};
   struct dl_series *s = NULL;
-  double *p0 = NULL, *p1 = NULL, *disp = NULL;
-  unsigned char *hot = NULL;
+  double *p0 = NULL, *p1 = NULL, *disp = NULL, *cyc = NULL;
+  unsigned char *hot = NULL, *ratt = NULL;
+  int *nc0 = NULL, *nc1 = NULL;
   FILE *fw = NULL, *fh = NULL;
   int rc = DL_TOOL_FAIL;
   char run[256], nw[512], nhn[512];
@@ -67,39 +76,85 @@ static int analyse(const char *path, const struct opts *o, const char *dir) {
   p1 = malloc((size_t)n * 2 * sizeof *p1);
   disp = malloc((size_t)n * sizeof *disp);
   hot = malloc((size_t)n);
-  if (!p0 || !p1 || !disp || !hot) {
+  ratt = calloc((size_t)n, 1);
+  nc0 = malloc((size_t)n * sizeof *nc0);
+  nc1 = malloc((size_t)n * sizeof *nc1);
+  if (!p0 || !p1 || !disp || !hot || !ratt || !nc0 || !nc1) {
     dl_error_set(&err, DL_ERR_NOMEM, "%s: out of memory", path);
     goto fail;
   }
+  if (dl_tool_scalar(s, "cycle", 1, &cyc, &err) != DL_OK) goto fail;
   if (!(fw = dl_tool_open(dir, nw, &err)) || !(fh = dl_tool_open(dir, nhn, &err))) goto fail;
   fprintf(fw, "window\tframe0\tframe1\tnhot\tmean_disp_d\tmean_hot_h_d\tnn_hot_d\tnn_random_d\t"
-              "nn_random_sd_d\tnn_ratio\tnn_z\tlargest\tlargest_fraction\n");
-  fprintf(fh, "window\tid\tx_d\ty_d\tdisp_d\n");
-  long w = 0, measured = 0;
+              "nn_random_sd_d\tnn_ratio\tnn_z\tlargest\tlargest_fraction\tcycle0\tnrattlers\t"
+              "nhot_rattlers\tmean_hot_rattler_h_d\n");
+  fprintf(fh, "window\tid\tx_d\ty_d\tdisp_d\tcycle0\tclass\tcontacts\n");
+  const struct dl_series_params *prm = dl_series_get_params(s);
+  const double *rad = dl_series_radii(s);
+  long w = 0, measured = 0, rule_off = 0, tot_rh = 0;
+  double ymax = 0;
   for (long f = o->skip; f + o->window < F; f += o->window, w++) {
     if (dl_series_read_positions(s, f, p0, &err) != DL_OK) goto fail;
     if (dl_series_read_positions(s, f + o->window, p1, &err) != DL_OK) goto fail;
+    for (long i = 0; i < n; i++) ymax = fmax(ymax, p0[2 * i + 1]);
+    long nratt = 0;
+    if (!o->keep_rattlers && rad) {
+      if (dl_contacts_count(p0, rad, n, prm->width, nc0, &err) != DL_OK ||
+          dl_contacts_count(p1, rad, n, prm->width, nc1, &err) != DL_OK)
+        goto fail;
+      long loaded = 0;
+      for (long i = 0; i < n; i++) {
+        ratt[i] = nc0[i] <= DL_RATTLER_MAX_CONTACTS || nc1[i] <= DL_RATTLER_MAX_CONTACTS;
+        nratt += ratt[i];
+        loaded += nc0[i] > DL_RATTLER_MAX_CONTACTS;
+      }
+      if (2 * loaded < n) { /* not a packing at rest: the rule means nothing here */
+        if (!rule_off++)
+          fprintf(stderr, "dilato-hotspots: %s: only %ld of %ld grains have >= 2 contacts at frame "
+                          "%ld (positions and radii are not a packing at rest): rattlers not set "
+                          "apart\n", path, loaded, n, f);
+        memset(ratt, 0, (size_t)n);
+        nratt = 0;
+      }
+    } else {
+      for (long i = 0; i < n; i++) nc0[i] = -1;
+    }
     long nhot;
     double mean;
-    if (dl_hotspots_detect(p0, p1, n, o->factor, hot, disp, &nhot, &mean, &err) != DL_OK) goto fail;
-    double hm = 0;
+    if (dl_hotspots_detect_masked(p0, p1, n, o->factor, ratt, hot, disp, &nhot, &mean, &err) != DL_OK)
+      goto fail;
+    double hm = 0, hr = 0;
+    long nrh = 0;
     for (long i = 0; i < n; i++)
-      if (hot[i]) {
-        hm += p0[2 * i + 1] / (double)nhot;
-        fprintf(fh, "%ld\t%ld\t%.8g\t%.8g\t%.6g\n", w, i, p0[2 * i], p0[2 * i + 1], disp[i]);
+      if (hot[i] || (ratt[i] && disp[i] > o->factor * mean)) {
+        int is_r = !hot[i];
+        if (is_r) {
+          nrh++;
+          hr += p0[2 * i + 1];
+        } else {
+          hm += p0[2 * i + 1] / (double)nhot;
+        }
+        fprintf(fh, "%ld\t%ld\t%.8g\t%.8g\t%.6g\t%.0f\t%s\t%d\n", w, i, p0[2 * i], p0[2 * i + 1],
+                disp[i], cyc[f], is_r ? "rattler" : "hot", nc0[i]);
       }
+    tot_rh += nrh;
     struct dl_cluster_stats cs;
     struct dl_error e2 = {0};
     if (nhot >= 2 &&
         dl_hotspots_cluster(p0, n, hot, o->contact, o->samples, o->seed, &cs, &e2) == DL_OK &&
         ++measured)
-      fprintf(fw, "%ld\t%ld\t%ld\t%ld\t%.6g\t%.6g\t%.6g\t%.6g\t%.4g\t%.4g\t%.3g\t%ld\t%.4g\n", w, f,
+      fprintf(fw, "%ld\t%ld\t%ld\t%ld\t%.6g\t%.6g\t%.6g\t%.6g\t%.4g\t%.4g\t%.3g\t%ld\t%.4g", w, f,
               f + o->window, nhot, mean, hm, cs.nn_hot, cs.nn_random, cs.nn_random_sd, cs.ratio,
               cs.z, cs.largest, cs.largest_fraction);
     else
-      fprintf(fw, "%ld\t%ld\t%ld\t%ld\t%.6g\t%.6g\tnan\tnan\tnan\tnan\tnan\t%ld\tnan\n", w, f,
+      fprintf(fw, "%ld\t%ld\t%ld\t%ld\t%.6g\t%.6g\tnan\tnan\tnan\tnan\tnan\t%ld\tnan", w, f,
               f + o->window, nhot, mean, nhot ? hm : NAN, nhot);
+    fprintf(fw, "\t%.0f\t%ld\t%ld\t%.6g\n", cyc[f], nratt, nrh, nrh ? hr / (double)nrh : NAN);
   }
+  fprintf(stderr, "dilato-hotspots: %s: %ld window(s) of %ld frames; rattlers %s%s\n", path, w,
+          o->window, o->keep_rattlers ? "kept among the grains (--keep-rattlers)"
+                     : rule_off ? "not set apart (no packing)" : "set apart",
+          !o->keep_rattlers && !rule_off && tot_rh ? " (some moved > FACTOR x mean: class 'rattler' in the hot table)" : "");
   dl_tool_close(fh, dir, nhn, &err);
   fh = NULL;
   if (dl_tool_close(fw, dir, nw, &err) != DL_OK) {
@@ -108,24 +163,37 @@ static int analyse(const char *path, const struct opts *o, const char *dir) {
   }
   fw = NULL;
   if (o->plot) {
-    const struct dl_series_params *p = dl_series_get_params(s);
-    char body[4096], name[512];
+    char body[8192], name[512];
     if (w > 0 && !measured && !exists_hot(dir, nhn)) {
       fprintf(stderr, "dilato-hotspots: %s: no hot grain in any window; no plot\n", path);
       rc = DL_TOOL_OK;
       goto fail;
     }
+    double c0 = cyc[o->skip], c1 = cyc[o->skip + (w > 0 ? w - 1 : 0) * o->window];
+    char xt[64] = "set xtics autofreq"; /* a tick per window when there are few */
+    if (w > 1 && w <= 12) snprintf(xt, sizeof xt, "set xtics %g", (c1 - c0) / (double)(w - 1));
     snprintf(body, sizeof body,
-             "set output 'hot_%s.png'\nset size ratio -1\nset xrange [0:%g]\n"
-             "set xlabel 'x [d]'\nset ylabel 'y [d]'\nset cblabel 'window'\n"
-             "set title '%s: hot grains (disp > %g x mean over %ld frames)'\n"
-             "plot 'hot_%s.tsv' using 3:4:1 with points pt 7 ps 0.5 lc palette notitle\n"
-             "set output 'hotspots_%s.png'\nset size noratio\nset autoscale\nset xlabel 'window'\n"
-             "set ylabel 'hot grains'\nset y2label 'clustering'\nset y2tics\n"
-             "plot 'hotspots_%s.tsv' using 1:4 with linespoints title 'hot grains'%s\n",
-             run, p->width > 0 ? p->width : 30.0, run, o->factor, o->window, run, run, run,
-             measured ? ", '' using 1:10 axes x1y2 with linespoints title 'nn ratio (<1 clustered)', "
-                        "'' using 1:13 axes x1y2 with linespoints title 'largest cluster fraction'" : "");
+             "dl_size = '700,900'\nload 'dilato.gp'\n"
+             "set output 'hot_%s.png'\nset size ratio -1\nset xrange [0:%g]\nset yrange [0:%g]\n"
+             "set xlabel 'x [d]'\nset ylabel 'h [d]'\nset cblabel 'cycle at the window start'\n"
+             "set cbrange [%g:%g]\nset key outside top center horizontal\n"
+             "set title 'ΔT = %g: hot grains (displacement over %ld frames > %g × mean)'\n"
+             "plot 'hot_%s.tsv' using (strcol(7) eq 'hot' ? $3 : NaN):4:(0.5):6 with circles lc palette "
+             "fs solid 0.9 noborder title 'hot grains (colour: cycle)', "
+             "'' using (strcol(7) eq 'rattler' ? $3 : NaN):4:(0.5) with circles lc rgb 'black' lw 1.5 "
+             "title 'rattlers (≤ 1 contact) that moved as far'\n"
+             "dl_size = '900,650'\nload 'dilato.gp'\n"
+             "set output 'hotspots_%s.png'\nset size noratio\nset autoscale\nset xlabel 'cycle at the window start'\n"
+             "%s\nset format x '%%.0f'\nset key outside bottom center horizontal\nset bmargin 7\nset yrange [0:*]\n"
+             "set ylabel 'grains'\nset y2label 'clustering (ratio, fraction)'\nset y2tics\nset y2range [0:*]\n"
+             "set title 'ΔT = %g: hot grains per window of %ld frames'\n"
+             "plot 'hotspots_%s.tsv' using 14:4 with linespoints title 'hot grains', "
+             "'' using 14:16 with linespoints lt 11 title 'rattlers as mobile'%s\n",
+             run, prm->width > 0 ? prm->width : 30.0, ceil(ymax + 1), c0, c1 > c0 ? c1 : c0 + 1,
+             prm->amplitude, o->window, o->factor, run, run, xt, prm->amplitude,
+             o->window, run,
+             measured ? ", '' using 14:10 axes x1y2 with linespoints title 'nn ratio (< 1: clustered)', "
+                        "'' using 14:13 axes x1y2 with linespoints title 'largest cluster fraction'" : "");
     snprintf(name, sizeof name, "hotspots_%s", run);
     if (dl_tool_gnuplot(dir, name, body, &err) != DL_OK) goto fail;
   }
@@ -134,7 +202,7 @@ fail:
   if (fh) fclose(fh);
   if (fw) fclose(fw);
   if (rc != DL_TOOL_OK) fprintf(stderr, "dilato-hotspots: %s\n", err.msg);
-  free(p0), free(p1), free(disp), free(hot);
+  free(p0), free(p1), free(disp), free(hot), free(ratt), free(nc0), free(nc1), free(cyc);
   dl_series_free(s);
   return rc;
 }
@@ -143,7 +211,7 @@ int main(int argc, char **argv) {
   struct opts o = {.plot = 1, .window = 5, .samples = 20, .factor = 5, .contact = 1.2, .seed = 1};
   static const struct option lo[] = {{"out", 1, 0, 'o'},     {"no-plot", 0, 0, 'n'}, {"window", 1, 0, 'w'},
                                      {"factor", 1, 0, 'f'},  {"contact", 1, 0, 'c'}, {"samples", 1, 0, 'N'},
-                                     {"seed", 1, 0, 'S'},    {"skip", 1, 0, 's'},    {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},
+                                     {"seed", 1, 0, 'S'},    {"skip", 1, 0, 's'},    {"keep-rattlers", 0, 0, 'K'}, {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},
                                      {0, 0, 0, 0}};
   int c, li = 0;
   long seed = 1;
@@ -158,6 +226,7 @@ int main(int argc, char **argv) {
       case 'N': bad = dl_tool_parse_long(optarg, &o.samples) || o.samples < 2; break;
       case 'S': bad = dl_tool_parse_long(optarg, &seed) || seed < 0; o.seed = (unsigned long)seed; break;
       case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
+      case 'K': o.keep_rattlers = 1; break;
       case 'H': usage(stdout); return DL_TOOL_OK;
       case 'V': dl_tool_version("dilato-hotspots", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;

@@ -1,0 +1,89 @@
+/* rattlers.c — contacts counted from what a series holds, and the rattler rule.
+ *
+ * A series stores positions and rest radii, not the contact table. At a frame taken at
+ * cycle phase 0 every radius is its rest radius, so the contacts the simulation had at
+ * that instant are exactly the pairs with overlap δ = r_i + r_j − |x_j − x_i| > 0 and the
+ * walls with δ = r_i − (distance to the wall) > 0 (DESIGN.md §1). A grain with at most one
+ * contact carries no load: it is a rattler, its motion is not slaved to its neighbours',
+ * and a few of them can dominate a mean displacement (docs/analysis.md). Pairs are found
+ * with a cell grid of cell size >= 2 r_max: O(n). */
+#include "dilato/analysis.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+enum dl_status dl_contacts_count(const double *pos, const double *radius, long n, double width,
+                                 int *ncontacts, struct dl_error *err) {
+  if (!pos || !radius || !ncontacts || n < 1)
+    return dl_error_set(err, DL_ERR_ARG, "contacts: no grains");
+  double rmax = 0, ymin = INFINITY, ymax = -INFINITY, xmin = INFINITY, xmax = -INFINITY;
+  for (long i = 0; i < n; i++) {
+    if (!(radius[i] > 0) || !isfinite(pos[2 * i]) || !isfinite(pos[2 * i + 1]))
+      return dl_error_set(err, DL_ERR_ARG, "contacts: grain %ld: radius %g, position (%g, %g)", i,
+                          radius[i], pos[2 * i], pos[2 * i + 1]);
+    rmax = fmax(rmax, radius[i]);
+    xmin = fmin(xmin, pos[2 * i]);
+    xmax = fmax(xmax, pos[2 * i]);
+    ymin = fmin(ymin, pos[2 * i + 1]);
+    ymax = fmax(ymax, pos[2 * i + 1]);
+  }
+  double cs = 2 * rmax;
+  long nx, ny;
+  for (;;) { /* a sparse spread (grains far apart) gets larger cells, not a huge grid */
+    nx = (long)floor((xmax - xmin) / cs) + 1;
+    ny = (long)floor((ymax - ymin) / cs) + 1;
+    if ((double)nx * (double)ny <= 4.0 * (double)n + 64) break;
+    cs *= 2;
+  }
+  long *head = malloc((size_t)(nx * ny) * sizeof *head), *next = malloc((size_t)n * sizeof *next);
+  if (!head || !next) {
+    free(head);
+    free(next);
+    return dl_error_set(err, DL_ERR_NOMEM, "contacts: out of memory");
+  }
+  for (long c = 0; c < nx * ny; c++) head[c] = -1;
+  for (long i = 0; i < n; i++) {
+    long cx = (long)floor((pos[2 * i] - xmin) / cs), cy = (long)floor((pos[2 * i + 1] - ymin) / cs);
+    if (cx >= nx) cx = nx - 1;
+    if (cy >= ny) cy = ny - 1;
+    next[i] = head[cy * nx + cx];
+    head[cy * nx + cx] = i;
+    /* walls: floor y = 0, sides x = 0 and x = width (width <= 0: no side walls) */
+    int k = 0;
+    if (pos[2 * i + 1] < radius[i]) k++;
+    if (width > 0 && pos[2 * i] < radius[i]) k++;
+    if (width > 0 && width - pos[2 * i] < radius[i]) k++;
+    ncontacts[i] = k;
+  }
+  for (long cy = 0; cy < ny; cy++)
+    for (long cx = 0; cx < nx; cx++)
+      for (long i = head[cy * nx + cx]; i >= 0; i = next[i])
+        for (long dy = 0; dy <= 1; dy++)
+          for (long dx = -1; dx <= 1; dx++) {
+            if (dy == 0 && dx < 0) continue; /* each neighbouring cell pair once */
+            long qx = cx + dx, qy = cy + dy;
+            if (qx < 0 || qx >= nx || qy >= ny) continue;
+            long start = head[qy * nx + qx];
+            for (long j = start; j >= 0; j = next[j]) {
+              if (dx == 0 && dy == 0 && j <= i) continue; /* same cell: each pair once (j > i) */
+              double ddx = pos[2 * j] - pos[2 * i], ddy = pos[2 * j + 1] - pos[2 * i + 1];
+              double rs = radius[i] + radius[j];
+              if (ddx * ddx + ddy * ddy < rs * rs) {
+                ncontacts[i]++;
+                ncontacts[j]++;
+              }
+            }
+          }
+  free(head);
+  free(next);
+  return DL_OK;
+}
+
+long dl_rattlers_mark(const int *ncontacts, long n, unsigned char *rattler) {
+  long k = 0;
+  for (long i = 0; i < n; i++) {
+    rattler[i] = ncontacts[i] <= DL_RATTLER_MAX_CONTACTS;
+    k += rattler[i];
+  }
+  return k;
+}
