@@ -27,9 +27,14 @@ static void usage(FILE *f) {
           "  --long A:B       lag window [frames] of alpha2 and D (default T/10:T/4,\n"
           "                   T = frames used)\n"
           "  --min-grains N   slices with fewer grains are not fitted (default 5)\n"
+          "  --rattler-frac F a grain with <= 1 contact (overlap > 0 from positions and rest\n"
+          "                   radii, walls included) in >= F of the frames used is a rattler:\n"
+          "                   its MSD goes to msd_rattlers_RUN.tsv, not to its slice (0.1)\n"
+          "  --keep-rattlers  keep rattlers in the slice MSD\n"
           "  --help           this text\n"
           "  --version        version and commit of this build\n"
-          "Tables: msd_RUN.tsv (tau and one MSD column per slice), msd_fits.tsv.\n"
+          "Tables: msd_RUN.tsv (tau and one MSD column per slice), msd_rattlers_RUN.tsv,\n"
+          "msd_fits.tsv (D_resolved = 1 when D > 2 x its standard error).\n"
           "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
           "gnuplot on PATH the tables and scripts are written, one warning is printed, exit 0.\n"
           "Exit: 0 ok, 1 error, 2 bad arguments.\n");
@@ -39,16 +44,22 @@ struct opts {
   const char *out;
   int plot, assign_first;
   long skip, min_grains;
-  double dh, s0, s1, l0, l1;
-  int have_long;
+  double dh, s0, s1, l0, l1, rattler_frac;
+  int have_long, keep_rattlers;
 };
+
+/* plot lists of the summary plots over all series (filled by analyse) */
+static char plot_D[16384], plot_alpha[16384];
+static int nplot;
 
 static int analyse(const char *path, const struct opts *o, const char *dir, FILE *fits,
                    int first, char *plot_master, size_t pm_size) {
   struct dl_error err = {0};
   struct dl_series *s = NULL;
   double *xs = NULL, *h = NULL, *pos = NULL, *msd = NULL, *tau = NULL, *syy = NULL, *prof = NULL;
-  long *count = NULL;
+  double *hr = NULL, *msdr = NULL, *pool = NULL;
+  long *count = NULL, *countr = NULL, *nratt = NULL;
+  int *nc = NULL;
   int rc = DL_TOOL_FAIL;
   if (dl_tool_open_series(path, o->skip + 4, &s, &err) != DL_OK) goto fail;
   const struct dl_series_params *p = dl_series_get_params(s);
@@ -57,13 +68,32 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
   h = calloc((size_t)n, sizeof *h);
   pos = malloc((size_t)n * 2 * sizeof *pos);
   tau = malloc((size_t)T * sizeof *tau);
-  if (!xs || !h || !pos || !tau) {
+  nratt = calloc((size_t)n, sizeof *nratt);
+  nc = malloc((size_t)n * sizeof *nc);
+  hr = malloc((size_t)n * sizeof *hr);
+  if (!xs || !h || !pos || !tau || !nratt || !nc || !hr) {
     dl_error_set(&err, DL_ERR_NOMEM, "%s: out of memory (%ld grains x %ld frames)", path, n, T);
     goto fail;
   }
   double ymax = 0;
+  const double *rad = dl_series_radii(s);
+  int use_r = !o->keep_rattlers && rad;
+  long loaded0 = 0;
   for (long t = 0; t < T; t++) {
     if (dl_series_read_positions(s, o->skip + t, pos, &err) != DL_OK) goto fail;
+    if (use_r) { /* rattler frames of every grain: <= 1 contact (rattlers.c) */
+      if (dl_contacts_count(pos, rad, n, p->width, nc, &err) != DL_OK) goto fail;
+      for (long i = 0; i < n; i++) {
+        nratt[i] += nc[i] <= DL_RATTLER_MAX_CONTACTS;
+        if (t == 0) loaded0 += nc[i] > DL_RATTLER_MAX_CONTACTS;
+      }
+      if (t == 0 && 2 * loaded0 < n) {
+        fprintf(stderr, "dilato-msd: %s: only %ld of %ld grains have >= 2 contacts at frame %ld "
+                        "(positions and radii are not a packing at rest): rattlers not set apart\n",
+                path, loaded0, n, o->skip);
+        use_r = 0;
+      }
+    }
     for (long i = 0; i < n; i++) {
       xs[(size_t)i * (size_t)T + (size_t)t] = pos[2 * i];
       if (o->assign_first ? t == 0 : 1) h[i] += pos[2 * i + 1];
@@ -76,11 +106,36 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
   if (ns < 1) ns = 1;
   msd = malloc((size_t)ns * (size_t)T * sizeof *msd);
   count = malloc((size_t)ns * sizeof *count);
-  if (!msd || !count) {
+  msdr = malloc((size_t)ns * (size_t)T * sizeof *msdr);
+  countr = malloc((size_t)ns * sizeof *countr);
+  pool = calloc((size_t)T, sizeof *pool);
+  if (!msd || !count || !msdr || !countr || !pool) {
     dl_error_set(&err, DL_ERR_NOMEM, "%s: out of memory (%ld slices)", path, ns);
     goto fail;
   }
+  /* a grain that is a rattler in >= rattler_frac of the frames used is set apart: its
+   * slice MSD is computed separately (h = NaN takes a grain out of dl_msd_slices) */
+  long nr_tot = 0;
+  for (long i = 0; i < n; i++) {
+    int r = use_r && (double)nratt[i] >= o->rattler_frac * (double)T;
+    hr[i] = r ? h[i] : NAN;
+    if (r) {
+      h[i] = NAN;
+      nr_tot++;
+    }
+  }
   if (dl_msd_slices(xs, h, n, T, 0.0, o->dh, ns, msd, count, &err) != DL_OK) goto fail;
+  if (dl_msd_slices(xs, hr, n, T, 0.0, o->dh, ns, msdr, countr, &err) != DL_OK) goto fail;
+  for (long k = 0, c = 0; k < ns; k++) /* all rattlers pooled, for the plot */
+    if (countr[k] > 0) {
+      c += countr[k];
+      for (long m = 0; m < T; m++)
+        pool[m] += (msdr[(size_t)k * (size_t)T + (size_t)m] - pool[m]) * (double)countr[k] / (double)c;
+    }
+  if (use_r)
+    fprintf(stderr, "dilato-msd: %s: %ld rattler(s) (<= %d contact in >= %g of the frames used) set "
+                    "apart (msd_rattlers_*.tsv)\n", path, nr_tot, DL_RATTLER_MAX_CONTACTS,
+            o->rattler_frac);
   for (long m = 0; m < T; m++) tau[m] = (double)m;
   /* stress profile averaged over the frames used (optional) */
   if (p->nslices > 0 && p->slice_height > 0) {
@@ -115,6 +170,20 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
     fputc('\n', f);
   }
   if (dl_tool_close(f, dir, name, &err) != DL_OK) goto fail;
+  snprintf(name, sizeof name, "msd_rattlers_%s.tsv", run);
+  f = dl_tool_open(dir, name, &err);
+  if (!f) goto fail;
+  fprintf(f, "tau_frames\tmsd_all_rattlers_d2");
+  for (long k = 0; k < ns; k++)
+    if (countr[k] > 0) fprintf(f, "\tmsd_h%.3g_d2", (k + 0.5) * o->dh);
+  fputc('\n', f);
+  for (long m = 1; m < T; m++) {
+    fprintf(f, "%ld\t%.10g", m, nr_tot ? pool[m] : NAN);
+    for (long k = 0; k < ns; k++)
+      if (countr[k] > 0) fprintf(f, "\t%.10g", msdr[(size_t)k * (size_t)T + (size_t)m]);
+    fputc('\n', f);
+  }
+  if (dl_tool_close(f, dir, name, &err) != DL_OK) goto fail;
 
   double s0 = o->s0, s1 = o->s1, l0 = o->l0, l1 = o->l1;
   if (!o->have_long) {
@@ -123,8 +192,9 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
   }
   if (first)
     fprintf(fits, "run\tamplitude\twidth_d\tslice\th_d\tngrains\talpha1\talpha1_err\talpha2\t"
-                  "alpha2_err\tD_d2_per_frame\tD_err\tplateau_d2\tsigma_yy\tx_scaled\tD_sigma\n");
-  long fitted = 0;
+                  "alpha2_err\tD_d2_per_frame\tD_err\tplateau_d2\tsigma_yy\tx_scaled\tD_sigma\t"
+                  "D_resolved\tnrattlers\trattler_msd_lag1_d2\tmsd_lag1_d2\n");
+  long fitted = 0, unresolved = 0;
   for (long k = 0; k < ns; k++) {
     if (count[k] < o->min_grains) continue;
     const double *row = msd + (size_t)k * (size_t)T;
@@ -140,11 +210,17 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
       if (j >= 0) sig = syy[j];
     }
     double xsc = pow(hk * p->amplitude / p->width, 4) * p->kn * p->diameter;
-    fprintf(fits, "%s\t%g\t%g\t%ld\t%g\t%ld\t%.6g\t%.3g\t%.6g\t%.3g\t%.6g\t%.3g\t%.6g\t%.6g\t%.6g\t%.6g\n",
+    /* D is resolved when the slope is above twice its standard error (a D <= 0 is not a
+     * diffusion coefficient: the long window is then noise or a plateau) */
+    int dres = okd && dif.D > 2 * dif.D_err;
+    if (okd && !dres) unresolved++;
+    fprintf(fits, "%s\t%g\t%g\t%ld\t%g\t%ld\t%.6g\t%.3g\t%.6g\t%.3g\t%.6g\t%.3g\t%.6g\t%.6g\t%.6g\t%.6g"
+                  "\t%d\t%ld\t%.6g\t%.6g\n",
             run, p->amplitude, p->width, k, hk, count[k], ok1 ? a1.slope : NAN,
             ok1 ? a1.slope_err : NAN, ok2 ? a2.slope : NAN, ok2 ? a2.slope_err : NAN,
             okd ? dif.D : NAN, okd ? dif.D_err : NAN, okd ? dif.c : NAN, sig, xsc,
-            okd ? dif.D * fabs(sig) : NAN);
+            okd ? dif.D * fabs(sig) : NAN, dres, countr[k],
+            countr[k] > 0 && T > 1 ? msdr[(size_t)k * (size_t)T + 1] : NAN, T > 1 ? row[1] : NAN);
     fitted++;
   }
   if (fitted == 0)
@@ -152,38 +228,78 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
             o->min_grains);
   fprintf(stderr, "dilato-msd: %s: %ld grains, %ld frames used, %ld slices, windows short %g:%g "
                   "long %g:%g frames\n", path, n, T, ns, s0, s1, l0, l1);
+  if (unresolved)
+    fprintf(stderr, "dilato-msd: %s: D not resolved (D <= 2 x its error) in %ld slice(s): "
+                    "D_resolved = 0, left out of the D plots\n", path, unresolved);
+  if (l0 < 100)
+    fprintf(stderr, "dilato-msd: %s: note: the long window starts at tau = %g frames; the paper "
+                    "fits alpha2 and D at tau >~ 100 cycles (%ld frames used: 1000 cycles give "
+                    "98:245)\n", path, l0, T);
   double fpc = dl_tool_frames_per_cycle(s);
   if (isfinite(fpc) && fabs(fpc - 1) > 1e-9)
     fprintf(stderr, "dilato-msd: %s: note: %.3g frames per cycle (tau is in frames)\n", path, fpc);
   if (o->plot) {
-    char body[4096];
-    long stepk = ns > 10 ? ns / 10 : 1;
-    snprintf(body, sizeof body,
-             "set output 'msd_%s.png'\nset logscale xy\nset xlabel 'tau [frames]'\n"
-             "set ylabel '<dx^2> [d^2]'\nset title '%s: MSD per slice (every %ld-th)'\n"
-             "plot for [k=2:%ld:%ld] 'msd_%s.tsv' using 1:k with lines title columnhead(k)\n",
-             run, run, stepk, ns + 1, stepk, run);
+    /* about 12 slices from bottom to top, coloured by height (palette, with its key) */
+    static char body[65536];
+    long stepk = ns > 12 ? (ns + 11) / 12 : 1;
+    int k0 = snprintf(body, sizeof body,
+                      "set output 'msd_%s.png'\n@LOGXY\nset xlabel 'τ [cycles]'\n"
+                      "set ylabel '⟨Δx²⟩ [d²]'\nset autoscale xfix\nset cblabel 'h [d] (slice centre)'\n"
+                      "set cbrange [0:%g]\nset key bottom right\n"
+                      "set title 'ΔT = %g: horizontal MSD per slice of %g d (every %ld-th slice)'\n"
+                      "set arrow 1 from %g, graph 0 to %g, graph 1 nohead dt 3 lc rgb 'grey50'\n"
+                      "set arrow 2 from %g, graph 0 to %g, graph 1 nohead dt 3 lc rgb 'grey50'\n"
+                      "set arrow 3 from %g, graph 0 to %g, graph 1 nohead dt 2 lc rgb 'grey30'\n"
+                      "set arrow 4 from %g, graph 0 to %g, graph 1 nohead dt 2 lc rgb 'grey30'\n"
+                      "plot ",
+                      run, ns * o->dh, p->amplitude, o->dh, stepk, s0, s0, s1, s1, l0, l0, l1, l1);
+    for (long k = 0; k < ns && k0 > 0 && (size_t)k0 < sizeof body; k += stepk) {
+      if (count[k] < o->min_grains) continue;
+      k0 += snprintf(body + k0, sizeof body - (size_t)k0,
+                     "'msd_%s.tsv' using 1:%ld with lines lw 2 lc palette cb %g notitle, ", run, k + 2,
+                     (k + 0.5) * o->dh);
+    }
+    if (k0 > 0 && (size_t)k0 < sizeof body)
+      snprintf(body + k0, sizeof body - (size_t)k0,
+               "NaN with lines lt 8 dt 3 title 'fit windows: α1 (dotted), α2 and D (dashed)'%s%s%s\n",
+               nr_tot ? ", 'msd_rattlers_" : "", nr_tot ? run : "",
+               nr_tot ? ".tsv' using 1:2 with lines lw 2 dt 2 lc rgb 'black' title 'rattlers, all heights'" : "");
     snprintf(name, sizeof name, "msd_%s", run);
     if (dl_tool_gnuplot(dir, name, body, &err) != DL_OK) goto fail;
     size_t used = strlen(plot_master);
-    snprintf(plot_master + used, pm_size - used, "%s'msd_fits.tsv' using (strcol(1) eq '%s' ? $15 : 1/0):16 "
-             "with points title '%s'", used ? ", " : "", run, run);
+    snprintf(plot_master + used, pm_size - used,
+             "%s'msd_fits.tsv' using (strcol(1) eq '%s' && $17 == 1 ? $15 : NaN):16 with points "
+             "title 'ΔT = %g'", used ? ", " : "", run, p->amplitude);
+    used = strlen(plot_D);
+    snprintf(plot_D + used, sizeof plot_D - used,
+             "%s'msd_fits.tsv' using (strcol(1) eq '%s' && $17 == 1 ? $5 : NaN):11:12 with "
+             "yerrorbars title 'ΔT = %g'", used ? ", " : "", run, p->amplitude);
+    used = strlen(plot_alpha);
+    snprintf(plot_alpha + used, sizeof plot_alpha - used,
+             "%s'msd_fits.tsv' using (strcol(1) eq '%s' ? $5 : NaN):7:8 with yerrorbars lt %d "
+             "title 'α1, ΔT = %g', '' using (strcol(1) eq '%s' ? $5 : NaN):9:10 with yerrorbars lt %d "
+             "pt 6 title 'α2, ΔT = %g'", used ? ", " : "", run, 2 * nplot + 1, p->amplitude, run,
+             2 * nplot + 2, p->amplitude);
+    nplot++;
   }
   rc = DL_TOOL_OK;
 fail:
   if (rc != DL_TOOL_OK) fprintf(stderr, "dilato-msd: %s\n", err.msg);
   free(xs), free(h), free(pos), free(msd), free(tau), free(count), free(syy), free(prof);
+  free(hr), free(msdr), free(pool), free(countr), free(nratt), free(nc);
   dl_series_free(s);
   return rc;
 }
 
 int main(int argc, char **argv) {
-  struct opts o = {.plot = 1, .skip = 20, .min_grains = 5, .dh = 1, .s0 = 1, .s1 = 10};
+  struct opts o = {.plot = 1, .skip = 20, .min_grains = 5, .dh = 1, .s0 = 1, .s1 = 10,
+                   .rattler_frac = 0.1};
   static const struct option lo[] = {{"out", 1, 0, 'o'},       {"no-plot", 0, 0, 'n'},
                                      {"skip", 1, 0, 's'},      {"slice", 1, 0, 'h'},
                                      {"assign", 1, 0, 'a'},    {"short", 1, 0, 'S'},
                                      {"long", 1, 0, 'L'},      {"min-grains", 1, 0, 'm'},
                                      {"help", 0, 0, '?' + 256}, {"version", 0, 0, 'V'},
+                                     {"rattler-frac", 1, 0, 'R'}, {"keep-rattlers", 0, 0, 'K'},
                                      {0, 0, 0, 0}};
   int c, li = 0;
   while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
@@ -204,6 +320,8 @@ int main(int argc, char **argv) {
         o.have_long = 1;
         break;
       case 'm': bad = dl_tool_parse_long(optarg, &o.min_grains) || o.min_grains < 1; break;
+      case 'R': bad = dl_tool_parse_double(optarg, &o.rattler_frac) || !(o.rattler_frac > 0 && o.rattler_frac <= 1); break;
+      case 'K': o.keep_rattlers = 1; break;
       case '?' + 256: usage(stdout); return DL_TOOL_OK;
       case 'V': dl_tool_version("dilato-msd", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;
@@ -233,16 +351,19 @@ int main(int argc, char **argv) {
     return DL_TOOL_FAIL;
   }
   if (o.plot && master[0]) {
-    static char body[20000];
+    static char body[60000];
     snprintf(body, sizeof body,
-             "set output 'msd_alpha.png'\nset xlabel 'h [d]'\nset ylabel 'exponent'\n"
-             "plot 'msd_fits.tsv' using 5:7 with points title 'alpha1', "
-             "'' using 5:9 with points title 'alpha2', 1 with lines dt 2 title ''\n"
-             "set output 'msd_D.png'\nset logscale y\nset ylabel 'D [d^2/frame]'\n"
-             "plot 'msd_fits.tsv' using 5:11 with points title 'D'\n"
-             "set output 'msd_master.png'\nset logscale xy\n"
-             "set xlabel '(h dT/L)^4 kn d'\nset ylabel 'D |sigma_yy|'\nplot %s\n",
-             master);
+             "set output 'msd_alpha.png'\nset xlabel 'h [d]'\nset ylabel 'MSD exponent'\n"
+             "set key top left\nset yrange [-0.2:2.2]\n"
+             "set title 'Fig. 3b: α1 (short lags, filled) and α2 (long lags, open) per slice'\n"
+             "plot %s, 1 with lines lt 11 dt 2 notitle\nset autoscale\n"
+             "set output 'msd_D.png'\n@LOGY\nset ylabel 'D [d²/cycle]'\n"
+             "set title 'Fig. 4 inset: D per slice (resolved slices: D > 2 × its error)'\n"
+             "plot %s\n"
+             "set output 'msd_master.png'\n@LOGXY\nset key top left\n"
+             "set xlabel '(h ΔT / L)⁴ k_n d'\nset ylabel 'D · |σ_yy| [d²/cycle · m/τ²]'\n"
+             "set title 'Fig. 4: diffusion rescaled by the pressure'\nplot %s\n",
+             plot_alpha, plot_D, master);
     if (dl_tool_gnuplot(dir, "msd_fits", body, &err) != DL_OK) {
       fprintf(stderr, "dilato-msd: %s\n", err.msg);
       rc = DL_TOOL_FAIL;
