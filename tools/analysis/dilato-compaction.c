@@ -230,12 +230,16 @@ int main(int argc, char **argv) {
       if (ref[i].resolved) anyres = 1;
       else if (isfinite(ratio[i])) anybound = 1;
     }
+    char boundplot[512];
+    snprintf(boundplot, sizeof boundplot,
+             "'compaction_summary.tsv' using 7:(strcol(20) eq 'noise_bound' ? $21 : NaN) with points "
+             "pt 8 ps 1.4 title 'Δφ_p below its noise σ_p: Δφ / (%g σ_p), a lower bound'", jo.noise_k);
     snprintf(body, sizeof body,
              "set output 'compaction_phi.png'\nset key top left\nset xlabel 'n [cycles]'\n"
              "set ylabel 'φ − φ0'\nset title 'packing fraction change per cycle (φ at phase 0)'\n"
              "plot %s\n"
              "set output 'compaction_master.png'\n@LOGX\nset xlabel 'ΔT / ΔT_c'\n"
-             "set ylabel 'Δφ / Δφ_p   (open: Δφ / (%g σ_p), Δφ_p not resolved)'\n"
+             "set ylabel 'Δφ / Δφ_p  (open: Δφ / (%g σ_p))'\nset xrange [*<0.5:2<*]\n"
              "set title 'Fig. 1c: compaction after n cycles, normalised by the low-amplitude limit'\n"
              "set key top left\nset xzeroaxis lt -1\n"
              "set arrow 1 from 1, graph 0 to 1, graph 1 nohead dt 2 lc rgb 'black'\n"
@@ -245,8 +249,7 @@ int main(int argc, char **argv) {
              anyres ? "'compaction_summary.tsv' using 7:(strcol(20) eq 'dphi_p' ? $21 : NaN) "
                       "with points pt 7 ps 1.2 title 'Δφ / Δφ_p'" : "",
              anyres && anybound ? ", " : "",
-             anybound ? "'compaction_summary.tsv' using 7:(strcol(20) eq 'noise_bound' ? $21 : NaN) "
-                        "with points pt 8 ps 1.4 title 'Δφ / (K σ_p): Δφ_p below its noise'" : "",
+             anybound ? boundplot : "",
              anyres || anybound ? "" : "NaN notitle");
     if (dl_tool_gnuplot(dir, "compaction", body, &err) != DL_OK) {
       fprintf(stderr, "dilato-compaction: %s\n", err.msg);

@@ -45,7 +45,7 @@ struct opts {
 static int analyse(const char *path, const struct opts *o, const char *dir, FILE *sf, int first) {
   struct dl_error err = {0};
   struct dl_series *s = NULL;
-  double *p0 = NULL, *p1 = NULL, *dx[MAXB] = {0}, *u = NULL, *pb = NULL;
+  double *p0 = NULL, *p1 = NULL, *dx[MAXB] = {0}, *u = NULL, *pb = NULL, kurt[MAXB];
   long nd[MAXB] = {0}, cap = 0;
   int rc = DL_TOOL_FAIL;
   if (dl_tool_open_series(path, o->skip + o->lag + 1, &s, &err) != DL_OK) goto fail;
@@ -91,11 +91,13 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
       fprintf(stderr, "dilato-pdf: %s: band h = %g: %s\n", path, hts[b], e2.msg);
       for (long k = 0; k < o->bins; k++) pb[b * o->bins + k] = NAN;
       fprintf(sf, "%s\t%g\t%g\t%ld\tnan\tnan\tnan\tnan\tnone\n", run, p->amplitude, hts[b], nd[b]);
+      kurt[b] = NAN;
       continue;
     }
     fprintf(sf, "%s\t%g\t%g\t%ld\t%.6g\t%.5g\t%.4g\t%.4g\t%s\n", run, p->amplitude, hts[b], st.n,
             st.sd, st.kurtosis, st.l1_gauss, st.l1_expo,
             st.kurtosis < DL_PDF_KURTOSIS_SPLIT ? "gaussian" : "exponential");
+    kurt[b] = st.kurtosis;
   }
   snprintf(name, sizeof name, "pdf_%s.tsv", run);
   FILE *f = dl_tool_open(dir, name, &err);
@@ -110,14 +112,27 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
   }
   if (dl_tool_close(f, dir, name, &err) != DL_OK) goto fail;
   if (o->plot) {
-    char body[4096];
-    snprintf(body, sizeof body,
-             "set output 'pdf_%s.png'\nset logscale y\nset xlabel 'dx / sigma'\n"
-             "set ylabel 'sigma P (shifted by 10^k)'\nset title '%s'\n"
-             "plot for [k=2:%ld] 'pdf_%s.tsv' using 1:(column(k)*10**(k-2)) with points title columnhead(k), \\\n"
-             "  for [k=2:%ld] '' using 1:(column(%ld)*10**(k-2)) with lines lc 'black' dt 2 notitle, \\\n"
-             "  for [k=2:%ld] '' using 1:(column(%ld)*10**(k-2)) with lines lc 'gray' notitle\n",
-             run, run, nh + 1, run, nh + 1, nh + 2, nh + 1, nh + 3);
+    /* band k shifted by 10^k; every band has its Gaussian (solid) and exponential (dashed)
+     * reference shifted with it; the key names each band once and each reference once */
+    static char body[32768];
+    int k0 = snprintf(body, sizeof body,
+                      "set output 'pdf_%s.png'\n@LOGY\nset xlabel 'Δx / σ'\n"
+                      "set ylabel 'σ P(Δx/σ), band k shifted by 10^k'\nset key top left\n"
+                      "set xrange [%g:%g]\nset yrange [1e-4:*]\n"
+                      "set title 'ΔT = %g: horizontal displacement over %ld frame(s), bands of %g d'\n"
+                      "plot ",
+                      run, -o->umax, o->umax, p->amplitude, o->lag, o->band);
+    for (long b = 0; b < nh && k0 > 0 && (size_t)k0 < sizeof body; b++)
+      k0 += snprintf(body + k0, sizeof body - (size_t)k0,
+                     "'pdf_%s.tsv' using 1:($%ld > 0 ? $%ld * 10**%ld : NaN) with points lt %ld "
+                     "title sprintf('h = %g d, kurtosis %%.2f', %.4g), "
+                     "'' using 1:($%ld * 10**%ld) with lines lt %ld lw 1 notitle, "
+                     "'' using 1:($%ld * 10**%ld) with lines lt %ld lw 1 dt 2 notitle, ",
+                     run, b + 2, b + 2, b, b + 1, hts[b], kurt[b], nh + 2, b, b + 1, nh + 3, b, b + 1);
+    if (k0 > 0 && (size_t)k0 < sizeof body)
+      snprintf(body + k0, sizeof body - (size_t)k0,
+               "NaN with lines lt 11 title 'Gaussian (kurtosis 3)', "
+               "NaN with lines lt 11 dt 2 title 'exponential (kurtosis 6)'\n");
     snprintf(name, sizeof name, "pdf_%s", run);
     if (dl_tool_gnuplot(dir, name, body, &err) != DL_OK) goto fail;
   }

@@ -106,12 +106,29 @@ static int analyse(const char *path, const struct opts *o, const char *dir) {
   if (cs != DL_OK) goto fail;
   fprintf(stderr, "dilato-trajectory: %s: %ld grain(s), frames %ld..%ld\n", path, nsel, o->skip, F - 1);
   if (o->plot) {
-    char body[2048];
+    /* equal scales on both axes, at most ~6 ticks per axis (the x range of a cage is
+     * tiny and its default ticks overprinted), start and end marked */
+    char body[4096];
+    const struct dl_series_params *p = dl_series_get_params(s);
+    long shown = nsel < 50 ? nsel : 50;
     snprintf(body, sizeof body,
-             "set output 'trajectory_%s.png'\nset size ratio -1\nset xlabel 'x - x0 [d]'\n"
-             "set ylabel 'y - y0 [d]'\nset title '%s'\n"
-             "plot for [k=0:%ld] 'trajectory_%s.tsv' index k using 6:7 with lines notitle\n",
-             run, run, (nsel < 50 ? nsel : 50) - 1, run);
+             "dl_size = '800,800'\nload 'dilato.gp'\n"
+             "set output 'trajectory_%s.png'\nset size ratio -1\nset xlabel 'x − x0 [d]'\n"
+             "set ylabel 'y − y0 [d]'\nset format x '%%.2g'\nset format y '%%.2g'\n"
+             "set key outside bottom center horizontal\nset bmargin 7\n"
+             "set title 'ΔT = %g: %ld grain(s), frames %ld–%ld%s'\n"
+             "stats 'trajectory_%s.tsv' using 6:7 nooutput\n"
+             "dl_r = STATS_max_x - STATS_min_x\n"
+             "dl_ry = STATS_max_y - STATS_min_y\n"
+             "# as many x ticks as the (equal-scale) axis is wide: 1.5 to 5\n"
+             "dl_n = dl_ry > 0 ? dl_r / dl_ry * 6 : 5\ndl_n = dl_n < 1.5 ? 1.5 : dl_n > 5 ? 5 : dl_n\n"
+             "if (dl_r > 0) { dl_p = 10**floor(log10(dl_r / dl_n)); dl_m = dl_r / dl_n / dl_p; "
+             "set xtics dl_p * (dl_m < 2 ? 2 : dl_m < 5 ? 5 : 10) }\n"
+             "plot for [k=0:%ld] 'trajectory_%s.tsv' index k using 6:7 with lines lt (k %% 12) + 1 notitle, "
+             "'' using ($2 == %ld ? $6 : NaN):7 with points pt 7 ps 1 lc rgb 'black' title 'start', "
+             "'' using ($2 == %ld ? $6 : NaN):7 with points pt 6 ps 1.2 lc rgb 'black' title 'end'\n",
+             run, p->amplitude, nsel, o->skip, F - 1, nsel > 50 ? " (first 50 drawn)" : "", run,
+             shown - 1, run, o->skip, F - 1);
     snprintf(name, sizeof name, "trajectory_%s", run);
     if (dl_tool_gnuplot(dir, name, body, &err) != DL_OK) goto fail;
   }
