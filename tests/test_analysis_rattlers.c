@@ -82,6 +82,29 @@ int main(void) {
   DL_CHECK_MSG(nhot == 1 && hot[hg] && !hot[rg], "masked: nhot %ld", nhot);
   DL_CHECK(mean < mean_all && disp[rg] > 5 * mean);
   DL_CHECK_NEAR(disp[rg], 0.8, 0.05);
+
+  /* the full rule: a loose grain that moves 0.8 d among neighbours that move 0.01 d is a
+   * rattler; loose grains in a fluidised region, all moving ~0.5 d, are not */
+  static unsigned char cand[NG], full[NG];
+  for (int g = 0; g < NG; g++) cand[g] = 0;
+  cand[rg] = 1;
+  DL_CHECK(dl_rattlers_outliers(&pos[0][0], rad, NG, disp, DL_RATTLER_FACTOR, DL_RATTLER_SHELL,
+                                cand, full, &err) == DL_OK);
+  DL_CHECK(full[rg] == 1);
+  long nfull = 0;
+  for (int g = 0; g < NG; g++) nfull += full[g];
+  DL_CHECK(nfull == 1);
+  for (int g = 0; g < NG; g++) {
+    int top = g / NX >= 15; /* the top 5 rows: every grain loose and moving */
+    cand[g] = (unsigned char)top;
+    if (top) disp[g] = 0.4 + 0.2 * gsl_rng_uniform(r);
+  }
+  cand[rg] = 1;
+  DL_CHECK(dl_rattlers_outliers(&pos[0][0], rad, NG, disp, DL_RATTLER_FACTOR, DL_RATTLER_SHELL,
+                                cand, full, &err) == DL_OK);
+  nfull = 0;
+  for (int g = 0; g < NG; g++) nfull += full[g];
+  DL_CHECK_MSG(nfull == 1 && full[rg], "fluidised top: %ld rattler(s)", nfull);
   gsl_rng_free(r);
   DL_TEST_MAIN_END();
 }

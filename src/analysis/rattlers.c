@@ -5,8 +5,12 @@
  * that instant are exactly the pairs with overlap δ = r_i + r_j − |x_j − x_i| > 0 and the
  * walls with δ = r_i − (distance to the wall) > 0 (DESIGN.md §1). A grain with at most one
  * contact carries no load: it is a rattler, its motion is not slaved to its neighbours',
- * and a few of them can dominate a mean displacement (docs/analysis.md). Pairs are found
- * with a cell grid of cell size >= 2 r_max: O(n). */
+ * and a few of them can dominate a mean displacement (docs/analysis.md). Contact alone is
+ * not enough where the packing is fluidised at phase 0 (well above ΔT_c the top of the
+ * column holds many grains with <= 1 contact that move with their neighbours), so a
+ * rattler must also move more than FACTOR × the mean of its neighbours (grains within
+ * r_i + r_j + shell): its motion is not slaved to the local mean. Pairs are found with a
+ * cell grid of cell size >= 2 r_max (+ shell): O(n). */
 #include "dilato/analysis.h"
 
 #include <math.h>
@@ -86,4 +90,72 @@ long dl_rattlers_mark(const int *ncontacts, long n, unsigned char *rattler) {
     k += rattler[i];
   }
   return k;
+}
+
+enum dl_status dl_rattlers_outliers(const double *pos, const double *radius, long n,
+                                    const double *disp, double factor, double shell,
+                                    const unsigned char *candidate, unsigned char *rattler,
+                                    struct dl_error *err) {
+  if (!pos || !radius || !disp || !candidate || !rattler || n < 1)
+    return dl_error_set(err, DL_ERR_ARG, "rattlers: no grains");
+  if (!(factor > 0) || !(shell >= 0))
+    return dl_error_set(err, DL_ERR_ARG, "rattlers: factor = %g must be > 0, shell = %g >= 0",
+                        factor, shell);
+  double rmax = 0, ymin = INFINITY, ymax = -INFINITY, xmin = INFINITY, xmax = -INFINITY;
+  for (long i = 0; i < n; i++) {
+    rmax = fmax(rmax, radius[i]);
+    xmin = fmin(xmin, pos[2 * i]);
+    xmax = fmax(xmax, pos[2 * i]);
+    ymin = fmin(ymin, pos[2 * i + 1]);
+    ymax = fmax(ymax, pos[2 * i + 1]);
+  }
+  double cs = 2 * rmax + shell;
+  long nx, ny;
+  for (;;) {
+    nx = (long)floor((xmax - xmin) / cs) + 1;
+    ny = (long)floor((ymax - ymin) / cs) + 1;
+    if ((double)nx * (double)ny <= 4.0 * (double)n + 64) break;
+    cs *= 2;
+  }
+  long *head = malloc((size_t)(nx * ny) * sizeof *head), *next = malloc((size_t)n * sizeof *next);
+  if (!head || !next) {
+    free(head);
+    free(next);
+    return dl_error_set(err, DL_ERR_NOMEM, "rattlers: out of memory");
+  }
+  for (long c = 0; c < nx * ny; c++) head[c] = -1;
+  for (long i = 0; i < n; i++) {
+    long cx = (long)floor((pos[2 * i] - xmin) / cs), cy = (long)floor((pos[2 * i + 1] - ymin) / cs);
+    if (cx >= nx) cx = nx - 1;
+    if (cy >= ny) cy = ny - 1;
+    next[i] = head[cy * nx + cx];
+    head[cy * nx + cx] = i;
+  }
+  for (long i = 0; i < n; i++) {
+    rattler[i] = 0;
+    if (!candidate[i]) continue;
+    long cx = (long)floor((pos[2 * i] - xmin) / cs), cy = (long)floor((pos[2 * i + 1] - ymin) / cs);
+    if (cx >= nx) cx = nx - 1;
+    if (cy >= ny) cy = ny - 1;
+    double s = 0;
+    long k = 0;
+    for (long qy = cy - 1; qy <= cy + 1; qy++)
+      for (long qx = cx - 1; qx <= cx + 1; qx++) {
+        if (qx < 0 || qy < 0 || qx >= nx || qy >= ny) continue;
+        for (long j = head[qy * nx + qx]; j >= 0; j = next[j]) {
+          if (j == i) continue;
+          double dx = pos[2 * j] - pos[2 * i], dy = pos[2 * j + 1] - pos[2 * i + 1];
+          double rs = radius[i] + radius[j] + shell;
+          if (dx * dx + dy * dy < rs * rs) {
+            s += disp[j];
+            k++;
+          }
+        }
+      }
+    /* no neighbour at all: nothing it could be slaved to */
+    rattler[i] = k == 0 || disp[i] > factor * (s / (double)k);
+  }
+  free(head);
+  free(next);
+  return DL_OK;
 }

@@ -2,7 +2,8 @@
  * Windows [f, f + W] for f = skip, skip + W, …; hot: displacement over the window > factor ×
  * the mean over all grains; clustering: nearest-neighbour ratio against random grains and
  * largest connected cluster (docs/analysis.md). Rattlers (at most one contact at the
- * window's first or last frame, contacts from positions and rest radii) are set apart:
+ * window's first or last frame, contacts from positions and rest radii, and moving more
+ * than 5 × their neighbours: rattlers.c) are set apart:
  * they do not enter the mean, are never hot, and those that moved more than FACTOR × the
  * mean are listed and drawn separately. */
 #include <getopt.h>
@@ -26,16 +27,17 @@ static void usage(FILE *f) {
           "  --samples N      random draws of the nearest-neighbour reference (default 20)\n"
           "  --seed S         seed of those draws (default 1)\n"
           "  --skip N         first frame of the first window (default 0)\n"
-          "  --keep-rattlers  do not set rattlers apart (grains with <= 1 contact at the\n"
-          "                   window's first or last frame; contacts: overlap > 0 from the\n"
-          "                   stored positions and rest radii, walls included)\n"
+          "  --keep-rattlers  do not set rattlers apart (rattler: <= 1 contact at the window's\n"
+          "                   first or last frame, contacts from the stored positions and rest\n"
+          "                   radii, walls included, and a displacement > %g x the mean of its\n"
+          "                   neighbours within r_i + r_j + %g d)\n"
           "  --help           this text\n"
           "  --version        version and commit of this build\n"
           "Tables: hotspots_RUN.tsv (one line per window), hot_RUN.tsv (the hot grains, class\n"
           "'hot', and the rattlers that moved as far, class 'rattler').\n"
           "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
           "gnuplot on PATH the tables and scripts are written, one warning is printed, exit 0.\n"
-          "Exit: 0 ok, 1 error, 2 bad arguments.\n");
+          "Exit: 0 ok, 1 error, 2 bad arguments.\n", DL_RATTLER_FACTOR, DL_RATTLER_SHELL);
 }
 
 struct opts {
@@ -104,10 +106,16 @@ static int analyse(const char *path, const struct opts *o, const char *dir) {
         goto fail;
       long loaded = 0;
       for (long i = 0; i < n; i++) {
-        ratt[i] = nc0[i] <= DL_RATTLER_MAX_CONTACTS || nc1[i] <= DL_RATTLER_MAX_CONTACTS;
-        nratt += ratt[i];
+        hot[i] = nc0[i] <= DL_RATTLER_MAX_CONTACTS || nc1[i] <= DL_RATTLER_MAX_CONTACTS;
         loaded += nc0[i] > DL_RATTLER_MAX_CONTACTS;
+        double dx = p1[2 * i] - p0[2 * i], dy = p1[2 * i + 1] - p0[2 * i + 1];
+        disp[i] = sqrt(dx * dx + dy * dy);
       }
+      /* loose (<= 1 contact) and moving more than FACTOR x its neighbours */
+      if (dl_rattlers_outliers(p0, rad, n, disp, DL_RATTLER_FACTOR, DL_RATTLER_SHELL, hot, ratt,
+                               &err) != DL_OK)
+        goto fail;
+      for (long i = 0; i < n; i++) nratt += ratt[i];
       if (2 * loaded < n) { /* not a packing at rest: the rule means nothing here */
         if (!rule_off++)
           fprintf(stderr, "dilato-hotspots: %s: only %ld of %ld grains have >= 2 contacts at frame "

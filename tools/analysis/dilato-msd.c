@@ -27,9 +27,10 @@ static void usage(FILE *f) {
           "  --long A:B       lag window [frames] of alpha2 and D (default T/10:T/4,\n"
           "                   T = frames used)\n"
           "  --min-grains N   slices with fewer grains are not fitted (default 5)\n"
-          "  --rattler-frac F a grain with <= 1 contact (overlap > 0 from positions and rest\n"
-          "                   radii, walls included) in >= F of the frames used is a rattler:\n"
-          "                   its MSD goes to msd_rattlers_RUN.tsv, not to its slice (0.1)\n"
+          "  --rattler-frac F rattler: <= 1 contact (overlap > 0 from positions and rest\n"
+          "                   radii, walls included) in >= F of the frames used (default 0.1)\n"
+          "                   and a path length > 5 x the mean of its neighbours (within\n"
+          "                   r_i + r_j + 0.5 d); its MSD goes to msd_rattlers_RUN.tsv\n"
           "  --keep-rattlers  keep rattlers in the slice MSD\n"
           "  --help           this text\n"
           "  --version        version and commit of this build\n"
@@ -57,7 +58,8 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
   struct dl_error err = {0};
   struct dl_series *s = NULL;
   double *xs = NULL, *h = NULL, *pos = NULL, *msd = NULL, *tau = NULL, *syy = NULL, *prof = NULL;
-  double *hr = NULL, *msdr = NULL, *pool = NULL;
+  double *hr = NULL, *msdr = NULL, *pool = NULL, *plen = NULL, *pos0 = NULL, *prev = NULL;
+  unsigned char *cand = NULL, *isr = NULL;
   long *count = NULL, *countr = NULL, *nratt = NULL;
   int *nc = NULL;
   int rc = DL_TOOL_FAIL;
@@ -71,7 +73,12 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
   nratt = calloc((size_t)n, sizeof *nratt);
   nc = malloc((size_t)n * sizeof *nc);
   hr = malloc((size_t)n * sizeof *hr);
-  if (!xs || !h || !pos || !tau || !nratt || !nc || !hr) {
+  plen = calloc((size_t)n, sizeof *plen);
+  pos0 = malloc((size_t)n * 2 * sizeof *pos0);
+  prev = malloc((size_t)n * 2 * sizeof *prev);
+  cand = malloc((size_t)n);
+  isr = calloc((size_t)n, 1);
+  if (!xs || !h || !pos || !tau || !nratt || !nc || !hr || !plen || !pos0 || !prev || !cand || !isr) {
     dl_error_set(&err, DL_ERR_NOMEM, "%s: out of memory (%ld grains x %ld frames)", path, n, T);
     goto fail;
   }
@@ -93,6 +100,16 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
                 path, loaded0, n, o->skip);
         use_r = 0;
       }
+    }
+    for (long i = 0; i < n; i++) { /* path length: the mobility compared with neighbours */
+      if (t == 0) {
+        pos0[2 * i] = pos[2 * i];
+        pos0[2 * i + 1] = pos[2 * i + 1];
+      } else {
+        plen[i] += hypot(pos[2 * i] - prev[2 * i], pos[2 * i + 1] - prev[2 * i + 1]);
+      }
+      prev[2 * i] = pos[2 * i];
+      prev[2 * i + 1] = pos[2 * i + 1];
     }
     for (long i = 0; i < n; i++) {
       xs[(size_t)i * (size_t)T + (size_t)t] = pos[2 * i];
@@ -116,8 +133,14 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
   /* a grain that is a rattler in >= rattler_frac of the frames used is set apart: its
    * slice MSD is computed separately (h = NaN takes a grain out of dl_msd_slices) */
   long nr_tot = 0;
+  if (use_r) { /* loose often enough, and a path > 5 x its neighbours' (rattlers.c) */
+    for (long i = 0; i < n; i++) cand[i] = (double)nratt[i] >= o->rattler_frac * (double)T;
+    if (dl_rattlers_outliers(pos0, rad, n, plen, DL_RATTLER_FACTOR, DL_RATTLER_SHELL, cand, isr,
+                             &err) != DL_OK)
+      goto fail;
+  }
   for (long i = 0; i < n; i++) {
-    int r = use_r && (double)nratt[i] >= o->rattler_frac * (double)T;
+    int r = isr[i];
     hr[i] = r ? h[i] : NAN;
     if (r) {
       h[i] = NAN;
@@ -133,9 +156,9 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
         pool[m] += (msdr[(size_t)k * (size_t)T + (size_t)m] - pool[m]) * (double)countr[k] / (double)c;
     }
   if (use_r)
-    fprintf(stderr, "dilato-msd: %s: %ld rattler(s) (<= %d contact in >= %g of the frames used) set "
-                    "apart (msd_rattlers_*.tsv)\n", path, nr_tot, DL_RATTLER_MAX_CONTACTS,
-            o->rattler_frac);
+    fprintf(stderr, "dilato-msd: %s: %ld rattler(s) (<= %d contact in >= %g of the frames used and a "
+                    "path > %g x the neighbours') set apart (msd_rattlers_*.tsv)\n", path, nr_tot,
+            DL_RATTLER_MAX_CONTACTS, o->rattler_frac, DL_RATTLER_FACTOR);
   for (long m = 0; m < T; m++) tau[m] = (double)m;
   /* stress profile averaged over the frames used (optional) */
   if (p->nslices > 0 && p->slice_height > 0) {
@@ -286,7 +309,8 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
 fail:
   if (rc != DL_TOOL_OK) fprintf(stderr, "dilato-msd: %s\n", err.msg);
   free(xs), free(h), free(pos), free(msd), free(tau), free(count), free(syy), free(prof);
-  free(hr), free(msdr), free(pool), free(countr), free(nratt), free(nc);
+  free(hr), free(msdr), free(pool), free(countr), free(nratt), free(nc), free(plen), free(pos0),
+      free(prev), free(cand), free(isr);
   dl_series_free(s);
   return rc;
 }
