@@ -67,10 +67,12 @@ int main(void) {
   DL_CHECK_STR_CONTAINS(err.msg, "cannot normalise");
 
   /* Δφ_p against its noise: the flat run's Δφ is a few noise units at most, so its Δφ_p
-   * must be flagged unresolved and the divisor becomes noise_k × its noise; the ramp's is
+   * must be flagged unresolved and the divisor becomes k × its noise; the ramp's is
    * resolved and divides as in the paper */
   DL_CHECK(dl_compaction_classify(flat, N, NULL, &jf, &err) == DL_OK);
-  DL_CHECK_REL(jf.total_err, jf.noise * sqrt(N - 1.0), 1e-14);
+  DL_CHECK_REL(jf.total_err, 1e-6 * sqrt(2.0) * sqrt(N - 1.0), 0.1); /* sd of N(0,1e-6) increments */
+  /* 8 equal jumps: total/total_err ≈ sqrt(8), the counting error of 8 events */
+  DL_CHECK_REL(js.total / js.total_err, sqrt(8.0), 0.05);
   for (long n = 0; n < N; n++) ramp[n] = 0.81 + 1.6e-5 * (double)n + gsl_ran_gaussian(r, 1e-6);
   DL_CHECK(dl_compaction_classify(ramp, N, NULL, &jr, &err) == DL_OK);
   const double xs[3] = {0.1, 3, 13};

@@ -54,8 +54,12 @@ struct dl_jumps {
   long ntop;           /* max(1, round(top_frac·(n−1)))                             */
   double noise;        /* per-cycle noise: 1.4826·MAD of the increments             */
   long njumps;         /* increments above median + noise_k·noise                   */
-  double total_err;    /* noise·sqrt(n−1): the noise of total if φ did a random walk
-                        * of the per-cycle increments (the criterion of NONE below)   */
+  double total_err;    /* sd·sqrt(n−1), sd the standard deviation of the increments
+                        * about their mean: the standard error of total if the
+                        * increments were independent draws (total/total_err is the t
+                        * statistic of a mean increment > 0). Jumps count as noise here:
+                        * k jumps of one size give total/total_err ≈ sqrt(k), the
+                        * counting error of k events                                  */
   enum dl_compaction_regime regime;
 };
 
@@ -80,9 +84,9 @@ enum dl_status dl_compaction_normalize(const double *x, const double *dphi, long
 
 /* Fig. 1(c) with the noise taken into account. Δφ_p = mean Δφ of the lowest-amplitude
  * runs (x[i] <= low_factor·min x, as dl_compaction_normalize), its noise
- * dphi_p_err = sqrt(Σ dphi_err[i]²)/nlow over those runs. Δφ_p is *resolved* when
- * Δφ_p > k·dphi_p_err (k = noise_k: the same test that calls a run's compaction
- * "none"). Then norm = Δφ_p and Δφ/norm is the paper's Δφ/Δφ_p. Otherwise Δφ_p is
+ * dphi_p_err = sqrt(Σ dphi_err[i]²)/nlow over those runs (dphi_err: total_err of
+ * dl_compaction_classify). Δφ_p is *resolved* when Δφ_p > k·dphi_p_err (the tool's
+ * default k = 3). Then norm = Δφ_p and Δφ/norm is the paper's Δφ/Δφ_p. Otherwise Δφ_p is
  * compatible with 0 (or negative) and the ratio is meaningless; norm = k·dphi_p_err,
  * the largest Δφ_p the data allow, so |Δφ|/norm is a lower bound of |Δφ/Δφ_p|.
  * Fails when neither is usable (Δφ_p not above a zero noise). */
@@ -251,5 +255,19 @@ enum dl_status dl_contacts_count(const double *pos, const double *radius, long n
 #define DL_RATTLER_MAX_CONTACTS 1
 /* rattler[i] = ncontacts[i] <= DL_RATTLER_MAX_CONTACTS; returns the number of rattlers. */
 long dl_rattlers_mark(const int *ncontacts, long n, unsigned char *rattler);
+
+/* The full rule: rattler[i] = candidate[i] (e.g. <= 1 contact) and disp[i] > factor × the
+ * mean disp of its neighbours, the grains j with centre distance < r_i + r_j + shell at
+ * pos (a candidate without neighbours is a rattler). disp is any per-grain mobility (the
+ * displacement over a window, the path length over a series). Well above ΔT_c the top of
+ * a column is fluidised at phase 0: many grains there have <= 1 contact yet move with
+ * their neighbours, and they are not rattlers. */
+enum dl_status dl_rattlers_outliers(const double *pos, const double *radius, long n,
+                                    const double *disp, double factor, double shell,
+                                    const unsigned char *candidate, unsigned char *rattler,
+                                    struct dl_error *err);
+/* Defaults of the tools: the hot-spot factor and half a diameter of shell. */
+#define DL_RATTLER_FACTOR 5.0
+#define DL_RATTLER_SHELL 0.5
 
 #endif

@@ -77,7 +77,12 @@ enum dl_status dl_compaction_classify(const double *phi, long n, const struct dl
   out->ntop = ntop;
   out->noise = noise;
   out->njumps = njumps;
-  out->total_err = noise * sqrt((double)m);
+  {
+    double mu = 0, v = 0;
+    for (long i = 0; i < m; i++) mu += d[i] / (double)m;
+    for (long i = 0; i < m; i++) v += (d[i] - mu) * (d[i] - mu);
+    out->total_err = m > 1 ? sqrt(v / (double)(m - 1)) * sqrt((double)m) : NAN;
+  }
   if (positive <= 0 || out->total <= o.noise_k * noise * sqrt((double)m))
     out->regime = DL_COMPACTION_NONE;
   else if (out->top_share >= o.jump_threshold)

@@ -110,12 +110,13 @@ enum dl_status dl_tool_close(FILE *f, const char *dir, const char *name, struct 
  * write and by examples/figures/plot.sh): terminal, fonts, UTF-8, a 12-colour line
  * palette, a continuous palette for curves coloured by height, key placement inside the
  * plot, and macros that switch log axes on with 1e%T tick labels. A script may set
- * dl_size ("W,H" in pixels) before loading it. */
+ * dl_size ("W,H" in pixels) and dl_font ("Sans,11") before loading it. */
 static const char preamble[] =
     "# dilato.gp: shared gnuplot preamble of the dilato analysis tools (written by them)\n"
     "if (!exists('dl_size')) dl_size = '900,650'\n"
+    "if (!exists('dl_font')) dl_font = 'Sans,11'\n"
     "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-    "  eval('set terminal pngcairo size '.dl_size.\" font 'Sans,11' noenhanced\")\n"
+    "  eval('set terminal pngcairo size '.dl_size.\" font '\".dl_font.\"' noenhanced\")\n"
     "} else {\n"
     "  eval('set terminal png size '.dl_size.' noenhanced')\n"
     "}\n"

@@ -14,16 +14,18 @@ static void usage(FILE *f) {
           "usage: dilato-compaction [options] SERIES.h5 [SERIES.h5 ...]\n"
           "Packing fraction vs cycles, compaction regime, dphi/dphi_p vs dT/dT_c across runs.\n"
           "dphi_p (per material family k_n, k_t, mu) is the mean dphi of the family's lowest\n"
-          "amplitudes; when it is not above K x its noise (noise of a run's dphi: per-cycle\n"
-          "noise x sqrt(cycles)) the tool says so and divides by K x that noise instead, so\n"
-          "the plotted dphi/ref is a lower bound of |dphi/dphi_p| (docs/analysis.md).\n"
+          "amplitudes; when it is not above SIG x its noise (noise of a run's dphi: standard\n"
+          "deviation of the per-cycle increments x sqrt(cycles)) the tool says so and divides\n"
+          "by SIG x that noise instead, so the plotted dphi/ref is a lower bound of\n"
+          "|dphi/dphi_p| (docs/analysis.md).\n"
           "  --out DIR          output folder (default: folder of the first series)\n"
           "  --no-plot          write tables only\n"
           "  --cycles N         dphi after N cycles from the first frame (default: last frame)\n"
           "  --top-frac F       share of increments counted as the largest (default 0.05)\n"
           "  --jump-threshold S jumps when the largest carry >= S of the increase (default 0.5)\n"
           "  --noise-k K        jump = increment > median + K x noise; also the K of 'none'\n"
-          "                     and of a resolved dphi_p (default 5)\n"
+          "                     (default 5)\n"
+          "  --sig SIG          dphi_p is resolved when > SIG x its noise (default 3)\n"
           "  --low-factor X     dphi_p = mean dphi of runs with dT/dT_c <= X x the smallest\n"
           "                     (default 1.5)\n"
           "  --help             this text\n"
@@ -47,12 +49,12 @@ int main(int argc, char **argv) {
   const char *out = NULL;
   int plot = 1;
   long cycles = -1;
-  double low = 1.5;
+  double low = 1.5, sig = 3.0;
   struct dl_jump_opts jo = dl_jump_opts_default();
   static const struct option lo[] = {{"out", 1, 0, 'o'},        {"no-plot", 0, 0, 'n'},
                                      {"cycles", 1, 0, 'c'},     {"top-frac", 1, 0, 't'},
                                      {"jump-threshold", 1, 0, 'j'}, {"noise-k", 1, 0, 'k'},
-                                     {"low-factor", 1, 0, 'l'}, {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},
+                                     {"low-factor", 1, 0, 'l'}, {"sig", 1, 0, 'g'}, {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},
                                      {0, 0, 0, 0}};
   int c, li = 0;
   while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
@@ -65,6 +67,7 @@ int main(int argc, char **argv) {
       case 'j': bad = dl_tool_parse_double(optarg, &jo.jump_threshold) || !(jo.jump_threshold > 0 && jo.jump_threshold <= 1); break;
       case 'k': bad = dl_tool_parse_double(optarg, &jo.noise_k) || !(jo.noise_k >= 0); break;
       case 'l': bad = dl_tool_parse_double(optarg, &low) || !(low >= 1); break;
+      case 'g': bad = dl_tool_parse_double(optarg, &sig) || !(sig > 0); break;
       case 'H': usage(stdout); return DL_TOOL_OK;
       case 'V': dl_tool_version("dilato-compaction", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;
@@ -177,7 +180,7 @@ int main(int argc, char **argv) {
         m++;
       }
     struct dl_dphi_ref rf;
-    if (dl_compaction_reference(x, dp, de, m, low, jo.noise_k, &rf, &err) != DL_OK) {
+    if (dl_compaction_reference(x, dp, de, m, low, sig, &rf, &err) != DL_OK) {
       fprintf(stderr, "dilato-compaction: family k_n = %g, k_t = %g, mu = %g: %s (normalised "
                       "columns left NaN)\n", runs[first].kn, runs[first].kt, runs[first].mu, err.msg);
       rf.norm = NAN;
@@ -185,14 +188,13 @@ int main(int argc, char **argv) {
     } else if (rf.resolved) {
       fprintf(stderr, "dilato-compaction: family k_n = %g, k_t = %g, mu = %g: dphi_p = %.3g +- %.2g "
                       "from %ld lowest-amplitude run(s): resolved (> %g x noise)\n", runs[first].kn,
-              runs[first].kt, runs[first].mu, rf.dphi_p, rf.dphi_p_err, rf.nlow, jo.noise_k);
+              runs[first].kt, runs[first].mu, rf.dphi_p, rf.dphi_p_err, rf.nlow, sig);
     } else {
       fprintf(stderr, "dilato-compaction: family k_n = %g, k_t = %g, mu = %g: dphi_p = %.3g +- %.2g "
                       "from %ld lowest-amplitude run(s) is NOT above %g x its noise: dphi/dphi_p "
                       "is meaningless here (column left NaN); dphi is divided by %g x noise = %.3g "
                       "instead (dphi_over_ref, a lower bound of |dphi/dphi_p|)\n", runs[first].kn,
-              runs[first].kt, runs[first].mu, rf.dphi_p, rf.dphi_p_err, rf.nlow, jo.noise_k,
-              jo.noise_k, rf.norm);
+              runs[first].kt, runs[first].mu, rf.dphi_p, rf.dphi_p_err, rf.nlow, sig, sig, rf.norm);
     }
     for (long i = 0; i < ok; i++)
       if (fam[i] == fi) {
@@ -233,7 +235,7 @@ int main(int argc, char **argv) {
     char boundplot[512];
     snprintf(boundplot, sizeof boundplot,
              "'compaction_summary.tsv' using 7:(strcol(20) eq 'noise_bound' ? $21 : NaN) with points "
-             "pt 8 ps 1.4 title 'Δφ_p below its noise σ_p: Δφ / (%g σ_p), a lower bound'", jo.noise_k);
+             "pt 8 ps 1.4 title 'Δφ_p below its noise σ_p: Δφ / (%g σ_p), a lower bound'", sig);
     snprintf(body, sizeof body,
              "set output 'compaction_phi.png'\nset key top left\nset xlabel 'n [cycles]'\n"
              "set ylabel 'φ − φ0'\nset title 'packing fraction change per cycle (φ at phase 0)'\n"
@@ -245,7 +247,7 @@ int main(int argc, char **argv) {
              "set arrow 1 from 1, graph 0 to 1, graph 1 nohead dt 2 lc rgb 'black'\n"
              "set label 1 'ΔT_c' at 1, graph 0.95 offset 0.5,0\n"
              "plot %s%s%s%s\n",
-             plotphi, jo.noise_k,
+             plotphi, sig,
              anyres ? "'compaction_summary.tsv' using 7:(strcol(20) eq 'dphi_p' ? $21 : NaN) "
                       "with points pt 7 ps 1.2 title 'Δφ / Δφ_p'" : "",
              anyres && anybound ? ", " : "",
