@@ -266,7 +266,7 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
     static char body[65536];
     long stepk = ns > 12 ? (ns + 11) / 12 : 1;
     int k0 = snprintf(body, sizeof body,
-                      "set output 'msd_%s.png'\n@LOGXY\nset xlabel 'τ [cycles]'\n"
+                      "set output 'msd_%s.png'\n@LOGXY\nset xlabel 'τ [%s]'\n"
                       "set ylabel '⟨Δx²⟩ [d²]'\nset autoscale xfix\nset cblabel 'h [d] (slice centre)'\n"
                       "set cbrange [0:%g]\nset key bottom right\n"
                       "set title 'ΔT = %g: horizontal MSD per slice of %g d (every %ld-th slice)'\n"
@@ -275,7 +275,8 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
                       "set arrow 3 from %g, graph 0 to %g, graph 1 nohead dt 2 lc rgb 'grey30'\n"
                       "set arrow 4 from %g, graph 0 to %g, graph 1 nohead dt 2 lc rgb 'grey30'\n"
                       "plot ",
-                      run, ns * o->dh, p->amplitude, o->dh, stepk, s0, s0, s1, s1, l0, l0, l1, l1);
+                      run, isfinite(fpc) && fabs(fpc - 1) > 1e-9 ? "frames" : "cycles", ns * o->dh,
+                      p->amplitude, o->dh, stepk, s0, s0, s1, s1, l0, l0, l1, l1);
     for (long k = 0; k < ns && k0 > 0 && (size_t)k0 < sizeof body; k += stepk) {
       if (count[k] < o->min_grains) continue;
       k0 += snprintf(body + k0, sizeof body - (size_t)k0,
