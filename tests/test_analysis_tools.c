@@ -68,7 +68,12 @@ static int count_str(const char *hay, const char *needle) {
   return n;
 }
 
-static int write_series(const char *path) {
+/* packed = 1: a lattice with overlaps 1e-3 d (every grain has 3-4 contacts, walls
+ * included), x jitter 1e-5 d per frame; grain 55 is shrunk to a loose grain (radius 0.3)
+ * and rattles +0.03 d per frame in frames 30..35; the 2×2 block of grains 22, 23, 32, 33
+ * moves as far, together (each keeps its contacts inside the block): the first is a
+ * rattler, the block is hot. packed = 0: the series described at the top. */
+static int write_series_k(const char *path, int packed) {
   struct dl_series_params p = {.n = NG, .width = NX, .dt = 1e-4, .steps_per_cycle = 100,
                                .amplitude = 1e-3, .kn = 1e5, .kt = 3.3e4, .mu = 0.3, .eta = 100,
                                .gravity = 9.81, .density = 4 / M_PI, .diameter = 1,
@@ -76,7 +81,7 @@ static int write_series(const char *path) {
                                .scene_text = "# synthetic series of test_analysis_tools\n"};
   double radius[NG], pos[NG][2], sxx[NSL], syy[NSL], sxy[NSL];
   for (int i = 0; i < NG; i++) {
-    radius[i] = 0.5;
+    radius[i] = packed ? 0.5005 : 0.5;
     pos[i][0] = i % NX + 0.5;
     pos[i][1] = i / NX + 0.5;
   }
@@ -85,6 +90,7 @@ static int write_series(const char *path) {
     sxx[k] = sxy[k] = 0;
     syy[k] = h < 4 ? -20 : -20 + 3.0 * (h - 4);
   }
+  if (packed) radius[55] = 0.3;
   struct dl_error err = {0};
   struct dl_series_writer *w = NULL;
   remove(path);
@@ -104,8 +110,12 @@ static int write_series(const char *path) {
       fprintf(stderr, "%s\n", err.msg);
       return -1;
     }
-    for (int i = 0; i < NG; i++) pos[i][0] += gsl_ran_gaussian(r, sqrt(2e-4));
-    if (f >= 30 && f < 35) pos[0][0] += 0.1;
+    for (int i = 0; i < NG; i++) pos[i][0] += gsl_ran_gaussian(r, packed ? 1e-5 : sqrt(2e-4));
+    if (!packed && f >= 30 && f < 35) pos[0][0] += 0.1;
+    if (packed && f >= 30 && f < 35) {
+      pos[55][0] += 0.03;
+      pos[22][0] += 0.03, pos[23][0] += 0.03, pos[32][0] += 0.03, pos[33][0] += 0.03;
+    }
   }
   gsl_rng_free(r);
   if (dl_series_close(w, &err) != DL_OK) {
@@ -114,6 +124,8 @@ static int write_series(const char *path) {
   }
   return 0;
 }
+
+static int write_series(const char *path) { return write_series_k(path, 0); }
 
 int main(int argc, char **argv) {
   if (argc < 7) {
@@ -149,6 +161,31 @@ int main(int argc, char **argv) {
   DL_CHECK(exists("ana_out/hot_ana_e2e.tsv"));
   DL_CHECK_NEAR(tsv_value("ana_out/hot_ana_e2e.tsv", "id", 0), 0, 0); /* grain 0, window 6 */
   DL_CHECK_NEAR(tsv_value("ana_out/hot_ana_e2e.tsv", "window", 0), 6, 0);
+
+  /* a packing with a planted rattler: set apart, listed with class 'rattler' */
+  DL_CHECK(write_series_k("ana_pack.h5", 1) == 0);
+  DL_CHECK(run("%s --no-plot --out ana_out ana_pack.h5 2>/dev/null %s", hot, "") == 0);
+  DL_CHECK_NEAR(tsv_value("ana_out/hot_ana_pack.tsv", "id", 0), 22, 0);
+  DL_CHECK_NEAR(tsv_value("ana_out/hot_ana_pack.tsv", "window", 0), 6, 0);
+  DL_CHECK_NEAR(tsv_value("ana_out/hot_ana_pack.tsv", "id", 3), 33, 0);
+  DL_CHECK_NEAR(tsv_value("ana_out/hot_ana_pack.tsv", "id", 4), 55, 0);
+  DL_CHECK_NEAR(tsv_value("ana_out/hot_ana_pack.tsv", "contacts", 4), 0, 0);
+  DL_CHECK_NEAR(tsv_value("ana_out/hotspots_ana_pack.tsv", "nhot", 6), 4, 0);
+  DL_CHECK_NEAR(tsv_value("ana_out/hotspots_ana_pack.tsv", "nrattlers", 6), 1, 0);
+  DL_CHECK_NEAR(tsv_value("ana_out/hotspots_ana_pack.tsv", "nhot_rattlers", 6), 1, 0);
+  {
+    char cls[64] = "";
+    FILE *hf = fopen("ana_out/hot_ana_pack.tsv", "r");
+    char line[512];
+    int l = 0;
+    while (hf && fgets(line, sizeof line, hf))
+      if (l++ == 5) sscanf(line, "%*s %*s %*s %*s %*s %*s %63s", cls);
+    if (hf) fclose(hf);
+    DL_CHECK_MSG(!strcmp(cls, "rattler"), "class of grain 55: '%s'", cls);
+  }
+  /* the same packing without the rule: both grains hot */
+  DL_CHECK(run("%s --no-plot --keep-rattlers --out ana_out ana_pack.h5 2>/dev/null %s", hot, "") == 0);
+  DL_CHECK_NEAR(tsv_value("ana_out/hotspots_ana_pack.tsv", "nhot", 6), 5, 0);
 
   DL_CHECK(run("%s --no-plot --id 0,5 --out ana_out ana_e2e.h5 %s", traj, "") == 0);
   DL_CHECK_NEAR(tsv_value("ana_out/trajectory_ana_e2e.tsv", "y_d", 0), 0.5, 1e-12);
