@@ -26,10 +26,14 @@ static void usage(FILE *f) {
           "  --skip N         ignore the first N frames (default 20)\n"
           "  --bins N         histogram bins over [-umax, umax] (default 60)\n"
           "  --umax U         histogram half-range in units of sigma (default 6)\n"
+          "  --keep-rattlers  keep the displacements of rattlers (loose and moving > 5 x\n"
+          "                   their neighbours over the pair of frames, docs/analysis.md)\n"
+          "                   in the bands; by default they are counted apart\n"
           "  --help           this text\n"
           "  --version        version and commit of this build\n"
           "Tables: pdf_RUN.tsv (u, one sigmaP column per band, gauss, expo), pdf_summary.tsv\n"
-          "(kurtosis: 3 Gaussian, 6 exponential; shape split at %.1f).\n"
+          "(kurtosis: 3 Gaussian, 6 exponential; shape split at %.1f; rattler_samples and\n"
+          "kurtosis_with_rattlers say what the rattlers set apart would change).\n"
           "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
           "gnuplot on PATH the tables and scripts are written, one warning is printed, exit 0.\n"
           "Exit: 0 ok, 1 error, 2 bad arguments.\n", DL_PDF_KURTOSIS_SPLIT);
@@ -40,20 +44,30 @@ struct opts {
   int plot;
   double heights[MAXB], band, umax;
   long nh, lag, skip, bins;
+  int keep_rattlers;
 };
 
 static int analyse(const char *path, const struct opts *o, const char *dir, FILE *sf, int first) {
   struct dl_error err = {0};
   struct dl_series *s = NULL;
-  double *p0 = NULL, *p1 = NULL, *dx[MAXB] = {0}, *u = NULL, *pb = NULL, kurt[MAXB];
-  long nd[MAXB] = {0}, cap = 0;
+  double *p0 = NULL, *p1 = NULL, *dx[MAXB] = {0}, *u = NULL, *pb = NULL, kurt[MAXB], *disp = NULL;
+  long nd[MAXB] = {0}, nrs[MAXB] = {0}, cap = 0;
+  int *nc0 = NULL, *nc1 = NULL, use_r = !o->keep_rattlers;
+  unsigned char *cand = NULL, *ratt = NULL;
   int rc = DL_TOOL_FAIL;
   if (dl_tool_open_series(path, o->skip + o->lag + 1, &s, &err) != DL_OK) goto fail;
   const struct dl_series_params *p = dl_series_get_params(s);
   const long n = dl_series_ngrains(s), F = dl_series_nframes(s);
   p0 = malloc((size_t)n * 2 * sizeof *p0);
   p1 = malloc((size_t)n * 2 * sizeof *p1);
-  if (!p0 || !p1) goto nomem;
+  disp = malloc((size_t)n * sizeof *disp);
+  nc0 = malloc((size_t)n * sizeof *nc0);
+  nc1 = malloc((size_t)n * sizeof *nc1);
+  cand = malloc((size_t)n);
+  ratt = calloc((size_t)n, 1);
+  if (!p0 || !p1 || !disp || !nc0 || !nc1 || !cand || !ratt) goto nomem;
+  const double *rad = dl_series_radii(s);
+  if (!rad) use_r = 0;
   double hts[MAXB];
   long nh = o->nh;
   memcpy(hts, o->heights, sizeof hts);
@@ -72,10 +86,33 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
   for (long f = o->skip; f + o->lag < F; f++) {
     if (dl_series_read_positions(s, f, p0, &err) != DL_OK) goto fail;
     if (dl_series_read_positions(s, f + o->lag, p1, &err) != DL_OK) goto fail;
+    if (use_r) { /* rattlers of this pair of frames (rattlers.c): their samples kept apart */
+      if (dl_contacts_count(p0, rad, n, p->width, nc0, &err) != DL_OK ||
+          dl_contacts_count(p1, rad, n, p->width, nc1, &err) != DL_OK)
+        goto fail;
+      long loaded = 0;
+      for (long i = 0; i < n; i++) {
+        cand[i] = nc0[i] <= DL_RATTLER_MAX_CONTACTS || nc1[i] <= DL_RATTLER_MAX_CONTACTS;
+        loaded += nc0[i] > DL_RATTLER_MAX_CONTACTS;
+        disp[i] = hypot(p1[2 * i] - p0[2 * i], p1[2 * i + 1] - p0[2 * i + 1]);
+      }
+      if (2 * loaded < n) {
+        fprintf(stderr, "dilato-pdf: %s: only %ld of %ld grains have >= 2 contacts at frame %ld "
+                        "(not a packing at rest): rattlers not set apart\n", path, loaded, n, f);
+        use_r = 0;
+        memset(ratt, 0, (size_t)n);
+      } else if (dl_rattlers_outliers(p0, rad, n, disp, DL_RATTLER_FACTOR, DL_RATTLER_SHELL, cand,
+                                      ratt, &err) != DL_OK) {
+        goto fail;
+      }
+    }
+    /* band samples from the front of dx[b], rattler samples from its back */
     for (long i = 0; i < n; i++)
       for (long b = 0; b < nh; b++)
-        if (fabs(p0[2 * i + 1] - hts[b]) * 2 < o->band || p0[2 * i + 1] == hts[b] - 0.5 * o->band)
-          dx[b][nd[b]++] = p1[2 * i] - p0[2 * i];
+        if (fabs(p0[2 * i + 1] - hts[b]) * 2 < o->band || p0[2 * i + 1] == hts[b] - 0.5 * o->band) {
+          if (ratt[i]) dx[b][cap - 1 - nrs[b]++] = p1[2 * i] - p0[2 * i];
+          else dx[b][nd[b]++] = p1[2 * i] - p0[2 * i];
+        }
   }
   u = malloc((size_t)o->bins * sizeof *u);
   pb = malloc((size_t)o->bins * (size_t)nh * sizeof *pb);
@@ -83,20 +120,36 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
   char run[256], name[512];
   dl_tool_run_name(path, run, sizeof run);
   if (first)
-    fprintf(sf, "run\tamplitude\th_d\tsamples\tsigma_d\tkurtosis\tl1_gauss\tl1_expo\tshape\n");
+    fprintf(sf, "run\tamplitude\th_d\tsamples\tsigma_d\tkurtosis\tl1_gauss\tl1_expo\tshape\t"
+                "rattler_samples\tkurtosis_with_rattlers\n");
   for (long b = 0; b < nh; b++) {
     struct dl_pdf_stats st;
     struct dl_error e2 = {0};
     if (dl_pdf_scaled(dx[b], nd[b], o->bins, o->umax, u, pb + b * o->bins, &st, &e2) != DL_OK) {
       fprintf(stderr, "dilato-pdf: %s: band h = %g: %s\n", path, hts[b], e2.msg);
       for (long k = 0; k < o->bins; k++) pb[b * o->bins + k] = NAN;
-      fprintf(sf, "%s\t%g\t%g\t%ld\tnan\tnan\tnan\tnan\tnone\n", run, p->amplitude, hts[b], nd[b]);
+      fprintf(sf, "%s\t%g\t%g\t%ld\tnan\tnan\tnan\tnan\tnone\t%ld\tnan\n", run, p->amplitude, hts[b],
+              nd[b], nrs[b]);
       kurt[b] = NAN;
       continue;
     }
-    fprintf(sf, "%s\t%g\t%g\t%ld\t%.6g\t%.5g\t%.4g\t%.4g\t%s\n", run, p->amplitude, hts[b], st.n,
-            st.sd, st.kurtosis, st.l1_gauss, st.l1_expo,
-            st.kurtosis < DL_PDF_KURTOSIS_SPLIT ? "gaussian" : "exponential");
+    /* kurtosis of all samples, rattlers included: how much they weigh in the tails */
+    double mu = 0, m2 = 0, m4 = 0;
+    long na = nd[b] + nrs[b];
+    for (long k = 0; k < nd[b]; k++) mu += dx[b][k];
+    for (long k = 0; k < nrs[b]; k++) mu += dx[b][cap - 1 - k];
+    mu /= (double)na;
+    for (long k = 0; k < na; k++) {
+      double v = (k < nd[b] ? dx[b][k] : dx[b][cap - 1 - (k - nd[b])]) - mu;
+      m2 += v * v;
+      m4 += v * v * v * v;
+    }
+    /* as gsl_stats_kurtosis + 3: fourth moment over n, variance over n − 1 */
+    double var = na > 1 ? m2 / (double)(na - 1) : 0;
+    double kall = var > 0 ? (m4 / (double)na) / (var * var) : NAN;
+    fprintf(sf, "%s\t%g\t%g\t%ld\t%.6g\t%.5g\t%.4g\t%.4g\t%s\t%ld\t%.5g\n", run, p->amplitude, hts[b],
+            st.n, st.sd, st.kurtosis, st.l1_gauss, st.l1_expo,
+            st.kurtosis < DL_PDF_KURTOSIS_SPLIT ? "gaussian" : "exponential", nrs[b], kall);
     kurt[b] = st.kurtosis;
   }
   snprintf(name, sizeof name, "pdf_%s.tsv", run);
@@ -143,7 +196,7 @@ nomem:
 fail:
   if (rc != DL_TOOL_OK) fprintf(stderr, "dilato-pdf: %s\n", err.msg);
   for (int b = 0; b < MAXB; b++) free(dx[b]);
-  free(p0), free(p1), free(u), free(pb);
+  free(p0), free(p1), free(u), free(pb), free(disp), free(nc0), free(nc1), free(cand), free(ratt);
   dl_series_free(s);
   return rc;
 }
@@ -152,7 +205,7 @@ int main(int argc, char **argv) {
   struct opts o = {.plot = 1, .band = 1, .umax = 6, .lag = 1, .skip = 20, .bins = 60};
   static const struct option lo[] = {{"out", 1, 0, 'o'},  {"no-plot", 0, 0, 'n'}, {"heights", 1, 0, 'z'},
                                      {"band", 1, 0, 'w'}, {"lag", 1, 0, 'l'},     {"skip", 1, 0, 's'},
-                                     {"bins", 1, 0, 'b'}, {"umax", 1, 0, 'u'},    {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},
+                                     {"bins", 1, 0, 'b'}, {"umax", 1, 0, 'u'}, {"keep-rattlers", 0, 0, 'K'},    {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},
                                      {0, 0, 0, 0}};
   int c, li = 0;
   while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
@@ -166,6 +219,7 @@ int main(int argc, char **argv) {
       case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
       case 'b': bad = dl_tool_parse_long(optarg, &o.bins) || o.bins < 2; break;
       case 'u': bad = dl_tool_parse_double(optarg, &o.umax) || !(o.umax > 0); break;
+      case 'K': o.keep_rattlers = 1; break;
       case 'H': usage(stdout); return DL_TOOL_OK;
       case 'V': dl_tool_version("dilato-pdf", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;
