@@ -75,7 +75,7 @@ int main(void) {
     DL_CHECK_MSG(fabs(f.b - 0.5) < 0.05, "power: exponent below hc %.3f, planted 0.5", f.b);
     DL_CHECK_MSG(f.hc_lo <= hcp && f.hc_hi >= hcp - 1, "power: interval [%.1f, %.1f]", f.hc_lo,
                  f.hc_hi);
-    DL_CHECK(f.npts == NP - 1 && f.lower == DL_HINGE_POWER);
+    DL_CHECK(f.npts == NP - 1 && f.lower == DL_HINGE_POWER && !f.at_edge);
     DL_CHECK_REL(dl_hinge_eval(&f, 50.5), 2e-5 * sqrt(50.5), 0.03);
     /* a flat bulk (exponent 0) is reported as such, not as sqrt */
     for (int k = 0; k < NP; k++) {
@@ -86,6 +86,11 @@ int main(void) {
     DL_CHECK(dl_profile_breakpoint(hp, yp, NP, DL_HINGE_POWER, 5, &f, &err) == DL_OK);
     DL_CHECK_MSG(fabs(f.hc - hcp) <= 2.0, "flat+exp: hc = %.2f", f.hc);
     DL_CHECK_MSG(fabs(f.b) < 0.05, "flat+exp: exponent %.3f, planted 0", f.b);
+    /* one regime all the way (an exponential rise from the floor): the best breakpoint
+     * sits at the edge of the candidates and is flagged as undetermined */
+    for (int k = 0; k < NP; k++) yp[k] = 1e-5 * exp(hp[k] / 40.0) * (1 + gsl_ran_gaussian(r, 0.05));
+    DL_CHECK(dl_profile_breakpoint(hp, yp, NP, DL_HINGE_POWER, 5, &f, &err) == DL_OK);
+    DL_CHECK_MSG(f.at_edge, "single regime: hc = %.1f not flagged", f.hc);
   }
 
   /* displacement binning by start height */

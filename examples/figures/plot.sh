@@ -79,7 +79,7 @@ ps="$a/profile_summary.tsv"
   echo "set title '(c) h_c^(ΔT) vs h_c^(σ), runs with ΔT > ΔT_c; bars: fit intervals'; set key top left"
   Hm=$(awk -F'\t' 'NR > 1 && $5 > m { m = $5 } END { print int(m + 1) }' "$ps")
   echo "set xlabel 'h_c^(σ) [d]'; set ylabel 'h_c^(ΔT) [d]'"
-  echo "plot [0:$Hm][0:$Hm] '$ps' using (\$2 > 1.87e-4 ? \$7 : NaN):6:14:15:10:11 with xyerrorbars lt 1 pt 7 title 'runs', x with lines lt 11 title 'slope 1'"
+  echo "plot [0:$Hm][0:$Hm] '$ps' using (\$2 > 1.87e-4 && \$17 + \$18 == 0 ? \$7 : NaN):6:14:15:10:11 with xyerrorbars lt 1 pt 7 title 'runs', '' using (\$2 > 1.87e-4 && \$17 + \$18 > 0 ? \$7 : NaN):6:14:15:10:11 with xyerrorbars lt 8 pt 6 title 'an h_c not determined', x with lines lt 11 title 'slope 1'"
   echo "set title '(d) H − h_c vs L (a single width here); line: 2.5 L (paper)'"
   echo "set xlabel 'L [d]'; set ylabel 'H − h_c [d]'"
   echo "plot [0:$((2 * L))][0:*] '$ps' using (\$2 > 1.87e-4 ? \$3 : NaN):8 with points lt 1 pt 7 title 'H − h_c^(ΔT)', '' using (\$2 > 1.87e-4 ? \$3 : NaN):9 with points lt 2 pt 5 title 'H − h_c^(σ)', 2.5 * x with lines lt 11 title '2.5 L'"

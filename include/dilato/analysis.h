@@ -133,6 +133,10 @@ struct dl_hinge_fit {
                         * residuals were independent (they are not quite: a lower bound
                         * of the uncertainty)                                          */
   enum dl_hinge_lower lower; /* the model fitted                                   */
+  int at_edge;       /* 1: the interval [hc_lo, hc_hi] reaches the lowest or highest
+                      * candidate allowed: the data do not exclude a "break" at the end
+                      * of the profile (one regime could fit all of it), so h_c is not
+                      * determined                                                    */
 };
 
 /* Characteristic height by a continuous two-segment fit: for each candidate hc (every

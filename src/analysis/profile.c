@@ -147,6 +147,7 @@ enum dl_status dl_profile_breakpoint(const double *h, const double *y, long n,
         if (chc[q] < out->hc_lo) out->hc_lo = chc[q];
         if (chc[q] > out->hc_hi) out->hc_hi = chc[q];
       }
+    out->at_edge = nc > 0 && (out->hc_lo <= chc[0] || out->hc_hi >= chc[nc - 1]);
   }
   free(crss);
   free(chc);

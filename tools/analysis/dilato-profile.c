@@ -151,11 +151,19 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
   if (first)
     fprintf(sum_f, "run\tamplitude\twidth_d\tngrains\tH_d\thc_dr_d\thc_sigma_d\tH_minus_hc_dr_d\t"
                    "H_minus_hc_sigma_d\thc_dr_lo_d\thc_dr_hi_d\tdr_exponent_below\tdr_model\t"
-                   "hc_sigma_lo_d\thc_sigma_hi_d\tframes_used\n");
-  fprintf(sum_f, "%s\t%g\t%g\t%ld\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.4g\t%s\t%.6g\t%.6g\t%ld\n",
+                   "hc_sigma_lo_d\thc_sigma_hi_d\tframes_used\thc_dr_undetermined\thc_sigma_undetermined\n");
+  int und_dr = !isfinite(fdr.hc) || fdr.at_edge, und_sg = !isfinite(fsg.hc) || fsg.at_edge;
+  fprintf(sum_f, "%s\t%g\t%g\t%ld\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.4g\t%s\t%.6g\t%.6g\t%ld\t%d\t%d\n",
           run, p->amplitude, p->width, n, Hm, fdr.hc, fsg.hc, Hm - fdr.hc, Hm - fsg.hc, fdr.hc_lo,
           fdr.hc_hi, o->dr_model == DL_HINGE_POWER ? fdr.b : NAN,
-          o->dr_model == DL_HINGE_POWER ? "power" : "sqrt", fsg.hc_lo, fsg.hc_hi, F - o->skip);
+          o->dr_model == DL_HINGE_POWER ? "power" : "sqrt", fsg.hc_lo, fsg.hc_hi, F - o->skip, und_dr,
+          und_sg);
+  if (isfinite(fdr.hc) && und_dr)
+    fprintf(stderr, "dilato-profile: %s: h_c^(dT) not determined: its interval [%.4g, %.4g] reaches "
+                    "the end of the profile (one regime fits as well)\n", path, fdr.hc_lo, fdr.hc_hi);
+  if (isfinite(fsg.hc) && und_sg)
+    fprintf(stderr, "dilato-profile: %s: h_c^(sigma) not determined: its interval [%.4g, %.4g] "
+                    "reaches the end of the profile\n", path, fsg.hc_lo, fsg.hc_hi);
   fprintf(stderr, "dilato-profile: %s: H = %.4g d, h_c^(dT) = %.4g d [%.4g, %.4g]%s%.3g, "
                   "h_c^(sigma) = %.4g d [%.4g, %.4g]\n", path, Hm, fdr.hc, fdr.hc_lo, fdr.hc_hi,
           o->dr_model == DL_HINGE_POWER ? ", delta_r ~ h^" : ", sqrt fit b = ", fdr.b, fsg.hc,
@@ -168,8 +176,9 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
     snprintf(pl_dr + u, plsz - u,
              "%s'profile_dr_%s.tsv' using 3:1 with points lt %ld title 'ΔT = %g', "
              "'' using 4:1 with lines lt %ld lw 2 notitle, "
-             "NaN with lines lt %ld dt 2 title 'h_c^(ΔT) = %.0f d'",
-             u ? ", " : "", run, lt, p->amplitude, lt, lt, fdr.hc);
+             "NaN with lines lt %ld dt 2 title 'h_c^(ΔT) = %.0f d [%.0f, %.0f]%s'",
+             u ? ", " : "", run, lt, p->amplitude, lt, lt, fdr.hc, fdr.hc_lo, fdr.hc_hi,
+             und_dr ? ", not determined" : "");
     if (isfinite(fdr.hc)) {
       u = strlen(arrows_dr);
       snprintf(arrows_dr + u, sizeof arrows_dr - u,
@@ -181,8 +190,9 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
       snprintf(pl_sig + u, plsz - u,
                "%s'profile_sigma_%s.tsv' using 2:1 with points lt %ld title 'ΔT = %g', "
                "'' using 3:1 with lines lt %ld lw 2 notitle, "
-               "NaN with lines lt %ld dt 2 title 'h_c^(σ) = %.0f d'",
-               u ? ", " : "", run, lt, p->amplitude, lt, lt, fsg.hc);
+               "NaN with lines lt %ld dt 2 title 'h_c^(σ) = %.0f d [%.0f, %.0f]%s'",
+               u ? ", " : "", run, lt, p->amplitude, lt, lt, fsg.hc, fsg.hc_lo, fsg.hc_hi,
+               und_sg ? ", not determined" : "");
       if (isfinite(fsg.hc)) {
         u = strlen(arrows_sg);
         snprintf(arrows_sg + u, sizeof arrows_sg - u,
@@ -263,8 +273,10 @@ int main(int argc, char **argv) {
                      "set ylabel 'h_c^(ΔT) [d]'\nset title 'Fig. 2c: the two characteristic heights'\n"
                      "stats 'profile_summary.tsv' using 5 nooutput\n"
                      "set xrange [0:STATS_max]\nset yrange [0:STATS_max]\nset size ratio -1\n"
-                     "plot 'profile_summary.tsv' using 7:6:14:15:10:11 with xyerrorbars pt 7 title 'runs "
-                     "(bars: intervals of h_c)', x with lines lt 11 title 'slope 1'\nset size noratio\n"
+                     "plot 'profile_summary.tsv' using 7:($17 + $18 == 0 ? $6 : NaN):14:15:10:11 with xyerrorbars "
+                     "pt 7 title 'runs (bars: intervals of h_c)', '' using 7:($17 + $18 > 0 ? $6 : NaN):14:15:10:11 "
+                     "with xyerrorbars lt 8 pt 6 title 'an h_c not determined', x with lines lt 11 "
+                     "title 'slope 1'\nset size noratio\n"
                      "set autoscale\n"
                      "set output 'profile_Hhc.png'\nset xlabel 'L [d]'\nset ylabel 'H − h_c [d]'\n"
                      "set title 'Fig. 2d: extent of the unscreened top'\n"
