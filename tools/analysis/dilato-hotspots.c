@@ -179,10 +179,18 @@ static int analyse(const char *path, const struct opts *o, const char *dir) {
     }
     double c0 = cyc[o->skip], c1 = cyc[o->skip + (w > 0 ? w - 1 : 0) * o->window];
     char xt[64] = "set xtics autofreq"; /* a tick per window when there are few */
+    const double Lw = prm->width > 0 ? prm->width : 30.0;
+    double xstep = pow(10, floor(log10(Lw / 3))); /* about 3 x ticks across the width */
+    {
+      double m = Lw / 3 / xstep;
+      xstep *= m < 1.5 ? 1 : m < 3.5 ? 2 : m < 7.5 ? 5 : 10;
+    }
+    if (xstep >= Lw) xstep = Lw / 2;
     if (w > 1 && w <= 12) snprintf(xt, sizeof xt, "set xtics %g", (c1 - c0) / (double)(w - 1));
     snprintf(body, sizeof body,
              "dl_size = '700,900'\nload 'dilato.gp'\n"
              "set output 'hot_%s.png'\nset size ratio -1\nset xrange [0:%g]\nset yrange [0:%g]\n"
+             "set xtics %g\nset colorbox user origin graph 1.15, graph 0.25 size graph 0.08, graph 0.5\n"
              "set xlabel 'x [d]'\nset ylabel 'h [d]'\nset cblabel 'cycle at the window start'\n"
              "set cbrange [%g:%g]\nset key outside top center horizontal\n"
              "set title 'ΔT = %g: hot grains (displacement over %ld frames > %g × mean)'\n"
@@ -197,7 +205,7 @@ static int analyse(const char *path, const struct opts *o, const char *dir) {
              "set title 'ΔT = %g: hot grains per window of %ld frames'\n"
              "plot 'hotspots_%s.tsv' using 14:4 with linespoints title 'hot grains', "
              "'' using 14:16 with linespoints lt 11 title 'rattlers as mobile'%s\n",
-             run, prm->width > 0 ? prm->width : 30.0, ceil(ymax + 1), c0, c1 > c0 ? c1 : c0 + 1,
+             run, Lw, ceil(ymax + 1), xstep, c0, c1 > c0 ? c1 : c0 + 1,
              prm->amplitude, o->window, o->factor, run, run, xt, prm->amplitude,
              o->window, run,
              measured ? ", '' using 14:10 axes x1y2 with linespoints title 'nn ratio (< 1: clustered)', "

@@ -269,7 +269,7 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
                       "set output 'msd_%s.png'\n@LOGXY\nset xlabel 'τ [%s]'\n"
                       "set ylabel '⟨Δx²⟩ [d²]'\nset autoscale xfix\nset cblabel 'h [d] (slice centre)'\n"
                       "set cbrange [0:%g]\nset key bottom right\n"
-                      "set title 'ΔT = %g: horizontal MSD per slice of %g d (every %ld-th slice)'\n"
+                      "set title 'ΔT = %g: horizontal MSD per slice of %g d (one slice in %ld)'\n"
                       "set arrow 1 from %g, graph 0 to %g, graph 1 nohead dt 3 lc rgb 'grey50'\n"
                       "set arrow 2 from %g, graph 0 to %g, graph 1 nohead dt 3 lc rgb 'grey50'\n"
                       "set arrow 3 from %g, graph 0 to %g, graph 1 nohead dt 2 lc rgb 'grey30'\n"

@@ -266,11 +266,11 @@ int main(int argc, char **argv) {
     static char body[140000];
     int k = snprintf(body, sizeof body,
                      "set output 'profile_dr.png'\n@LOGX\nset xlabel 'δr: mean displacement per cycle [d]'\n"
-                     "set ylabel 'h [d]'\nset key top left\n"
+                     "set ylabel 'h [d]'\nset key bottom right\n"
                      "set title 'Fig. 2a: δr(h); points: data, lines: two-regime fit, dashed: h_c^(ΔT)'\n"
                      "set autoscale xfix\n%splot %s\nunset arrow\n@NOLOG\nset autoscale\n"
                      "set output 'profile_hc.png'\nset xlabel 'h_c^(σ) [d]'\n"
-                     "set ylabel 'h_c^(ΔT) [d]'\nset title 'Fig. 2c: the two characteristic heights'\n"
+                     "set ylabel 'h_c^(ΔT) [d]'\nset title 'Fig. 2c: the two characteristic heights'\nset key top left\n"
                      "stats 'profile_summary.tsv' using 5 nooutput\n"
                      "set xrange [0:STATS_max]\nset yrange [0:STATS_max]\nset size ratio -1\n"
                      "plot 'profile_summary.tsv' using 7:($17 + $18 == 0 ? $6 : NaN):14:15:10:11 with xyerrorbars "
