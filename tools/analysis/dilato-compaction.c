@@ -232,6 +232,13 @@ int main(int argc, char **argv) {
       if (ref[i].resolved) anyres = 1;
       else if (isfinite(ratio[i])) anybound = 1;
     }
+    /* x range: the runs and ΔT_c = 1 with room on both sides */
+    double xlo = 0.5, xhi = 2;
+    for (long i = 0; i < ok; i++)
+      if (isfinite(runs[i].x) && runs[i].x > 0) {
+        xlo = fmin(xlo, runs[i].x / 2);
+        xhi = fmax(xhi, runs[i].x * 2);
+      }
     char boundplot[512];
     snprintf(boundplot, sizeof boundplot,
              "'compaction_summary.tsv' using 7:(strcol(20) eq 'noise_bound' ? $21 : NaN) with points "
@@ -241,13 +248,13 @@ int main(int argc, char **argv) {
              "set ylabel 'φ − φ0'\nset title 'packing fraction change per cycle (φ at phase 0)'\n"
              "plot %s\n"
              "set output 'compaction_master.png'\n@LOGX\nset xlabel 'ΔT / ΔT_c'\n"
-             "set ylabel 'Δφ / Δφ_p  (open: Δφ / (%g σ_p))'\nset xrange [*<0.5:2<*]\n"
+             "set ylabel 'Δφ / Δφ_p  (open: Δφ / (%g σ_p))'\nset xrange [%g:%g]\n"
              "set title 'Fig. 1c: compaction after n cycles, normalised by the low-amplitude limit'\n"
              "set key top left\nset xzeroaxis lt -1\n"
              "set arrow 1 from 1, graph 0 to 1, graph 1 nohead dt 2 lc rgb 'black'\n"
              "set label 1 'ΔT_c' at 1, graph 0.95 offset 0.5,0\n"
              "plot %s%s%s%s\n",
-             plotphi, sig,
+             plotphi, sig, xlo, xhi,
              anyres ? "'compaction_summary.tsv' using 7:(strcol(20) eq 'dphi_p' ? $21 : NaN) "
                       "with points pt 7 ps 1.2 title 'Δφ / Δφ_p'" : "",
              anyres && anybound ? ", " : "",
