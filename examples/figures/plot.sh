@@ -61,8 +61,8 @@ ps="$a/profile_summary.tsv"
 {
   head_ "1000,760" "$p/fig2.png"
   echo "set multiplot layout 2,2 title 'Fig. 2 — profiles along the column ($scale)'"
-  echo "set title '(a) δr per cycle; lines: two-regime fit, dashed: h_c^(ΔT)'; @LOGX; set key bottom right"
-  echo "set xlabel 'δr [d]'; set ylabel 'h [d]'"
+  echo "set title '(a) δr [d] per cycle (x axis); lines: two-regime fit, dashed: h_c^(ΔT)'; @LOGX; set key outside bottom center horizontal maxrows 2 font ',7'; set bmargin 5"
+  echo "unset xlabel; set ylabel 'h [d]'"
   i=0; cmd="plot"; arrows=""
   for r in $F2; do
     i=$((i + 1)); hc=$(val "$r" hc_dr_d "$ps"); ex=$(val "$r" dr_exponent_below "$ps")
@@ -70,13 +70,13 @@ ps="$a/profile_summary.tsv"
     cmd="$cmd '$a/profile_dr_$r.tsv' using 3:1 with points lt $i title '$(lab "$r"): h_c = $(printf '%.0f' "$hc") d, δr ∝ h^$(printf '%.2f' "$ex")', '' using 4:1 with lines lt $i lw 2 notitle,"
   done
   echo "$arrows"; echo "${cmd%,}"; echo "unset arrow; @NOLOG"
-  hs=$(val "$F1B" hc_sigma_d "$ps")
+  hs=$(val "$F1B" hc_sigma_d "$ps"); echo "set key inside top right vertical maxrows auto font ',9'; set bmargin"
   echo "set title '(b) σ_yy at $(lab "$F1B"); dashed: h_c^(σ) = $(printf '%.0f' "$hs") d'"
   echo "set xlabel 'σ_yy [m/τ²] (compressive > 0)'; set ylabel 'h [d]'; set key top right"
   echo "set arrow from graph 0, first $hs to graph 1, first $hs nohead dt 2 lt 2"
   echo "plot '$a/profile_sigma_$F1B.tsv' using 2:1 with points lt 2 title 'σ_yy', '' using 3:1 with lines lt 2 lw 2 title 'plateau + slope fit'"
   echo "unset arrow"
-  echo "set title '(c) h_c^(ΔT) vs h_c^(σ), runs with ΔT > ΔT_c; bars: fit intervals'; set key top left"
+  echo "set title '(c) h_c^(ΔT) vs h_c^(σ), runs with ΔT > ΔT_c; bars: fit intervals'; set key top left vertical"
   Hm=$(awk -F'\t' 'NR > 1 && $5 > m { m = $5 } END { print int(m + 1) }' "$ps")
   echo "set xlabel 'h_c^(σ) [d]'; set ylabel 'h_c^(ΔT) [d]'"
   echo "plot [0:$Hm][0:$Hm] '$ps' using (\$2 > 1.87e-4 && \$17 + \$18 == 0 ? \$7 : NaN):6:14:15:10:11 with xyerrorbars lt 1 pt 7 title 'runs', '' using (\$2 > 1.87e-4 && \$17 + \$18 > 0 ? \$7 : NaN):6:14:15:10:11 with xyerrorbars lt 8 pt 6 title 'an h_c not determined', x with lines lt 11 title 'slope 1'"
