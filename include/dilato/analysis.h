@@ -54,6 +54,12 @@ struct dl_jumps {
   long ntop;           /* max(1, round(top_frac·(n−1)))                             */
   double noise;        /* per-cycle noise: 1.4826·MAD of the increments             */
   long njumps;         /* increments above median + noise_k·noise                   */
+  double total_err;    /* sd·sqrt(n−1), sd the standard deviation of the increments
+                        * about their mean: the standard error of total if the
+                        * increments were independent draws (total/total_err is the t
+                        * statistic of a mean increment > 0). Jumps count as noise here:
+                        * k jumps of one size give total/total_err ≈ sqrt(k), the
+                        * counting error of k events                                  */
   enum dl_compaction_regime regime;
 };
 
@@ -76,6 +82,24 @@ enum dl_status dl_compaction_normalize(const double *x, const double *dphi, long
                                        double low_factor, double *out, double *dphi_p,
                                        long *nlow, struct dl_error *err);
 
+/* Fig. 1(c) with the noise taken into account. Δφ_p = mean Δφ of the lowest-amplitude
+ * runs (x[i] <= low_factor·min x, as dl_compaction_normalize), its noise
+ * dphi_p_err = sqrt(Σ dphi_err[i]²)/nlow over those runs (dphi_err: total_err of
+ * dl_compaction_classify). Δφ_p is *resolved* when Δφ_p > k·dphi_p_err (the tool's
+ * default k = 3). Then norm = Δφ_p and Δφ/norm is the paper's Δφ/Δφ_p. Otherwise Δφ_p is
+ * compatible with 0 (or negative) and the ratio is meaningless; norm = k·dphi_p_err,
+ * the largest Δφ_p the data allow, so |Δφ|/norm is a lower bound of |Δφ/Δφ_p|.
+ * Fails when neither is usable (Δφ_p not above a zero noise). */
+struct dl_dphi_ref {
+  double dphi_p, dphi_p_err; /* mean Δφ of the lowest-amplitude runs and its noise   */
+  long nlow;                 /* runs averaged                                         */
+  int resolved;              /* 1: dphi_p > k·dphi_p_err                              */
+  double norm;               /* divisor for Fig. 1(c): dphi_p or k·dphi_p_err         */
+};
+enum dl_status dl_compaction_reference(const double *x, const double *dphi, const double *dphi_err,
+                                       long nruns, double low_factor, double k,
+                                       struct dl_dphi_ref *out, struct dl_error *err);
+
 /* ============================================================= profiles (profile.c) */
 
 /* Slice index of height y for slices [h0 + k·dh, h0 + (k+1)·dh), or -1 if outside. */
@@ -90,24 +114,41 @@ enum dl_status dl_profile_displacement_add(const double *p0, const double *p1, l
 /* Lower-regime shape of a two-regime profile. */
 enum dl_hinge_lower {
   DL_HINGE_CONST = 0, /* y = a                  below h_c (σ_yy, Fig. 2b)             */
-  DL_HINGE_SQRT,      /* y = a + b·sqrt(h)      below h_c (δr, Fig. 2a)               */
-  DL_HINGE_LINEAR     /* y = a + b·h            below h_c                             */
+  DL_HINGE_SQRT,      /* y = a + b·sqrt(h)      below h_c                             */
+  DL_HINGE_LINEAR,    /* y = a + b·h            below h_c                             */
+  DL_HINGE_POWER      /* log10 y = a + b·log10 h below h_c (y ∝ h^b; δr, Fig. 2a), and the
+                       * upper terms c·s + e·s² act on log10 y: the fit is in log space,
+                       * where every slice counts by its relative deviation; points with
+                       * y <= 0 or h <= 0 are skipped                                  */
 };
 
 struct dl_hinge_fit {
   double hc;         /* breakpoint                                                  */
-  double a, b, c, e; /* y = a + b·u(h) + c·s + e·s², s = max(0, h − hc) (b = 0: CONST) */
-  double rss;        /* residual sum of squares at the optimum                      */
+  double a, b, c, e; /* Y = a + b·u(h) + c·s + e·s², s = max(0, h − hc) (b = 0: CONST;
+                      * Y = log10 y and u = log10 h for POWER)                       */
+  double rss;        /* residual sum of squares at the optimum (of Y)               */
   long npts;         /* finite points used                                          */
+  double hc_lo, hc_hi; /* candidates whose rss exceeds the best by < 4 × the residual
+                        * variance rss/(npts − p): a 2σ profile interval for h_c if the
+                        * residuals were independent (they are not quite: a lower bound
+                        * of the uncertainty)                                          */
+  enum dl_hinge_lower lower; /* the model fitted                                   */
+  int at_edge;       /* 1: the interval [hc_lo, hc_hi] reaches the lowest or highest
+                      * candidate allowed: the data do not exclude a "break" at the end
+                      * of the profile (one regime could fit all of it), so h_c is not
+                      * determined                                                    */
 };
 
 /* Characteristic height by a continuous two-segment fit: for each candidate hc (every
  * point h[i] and every midpoint, keeping >= min_points points on each side) fit
- * y = a + b·u(h) + c·s + e·s², s = max(0, h − hc) (the upper regime may curve: "faster
- * than below") by linear least squares and keep the hc of least residual. Points with non-finite y are skipped. h must be increasing. */
+ * Y = a + b·u(h) + c·s + e·s², s = max(0, h − hc) (the upper regime may curve: "faster
+ * than below") by linear least squares and keep the hc of least residual. Points with
+ * non-finite y are skipped. h must be increasing. */
 enum dl_status dl_profile_breakpoint(const double *h, const double *y, long n,
                                      enum dl_hinge_lower lower, long min_points,
                                      struct dl_hinge_fit *out, struct dl_error *err);
+/* The fitted model at height h, in the units of y (10^Y for POWER). */
+double dl_hinge_eval(const struct dl_hinge_fit *f, double h);
 
 /* Ids of grains whose height (pos[i][1]) lies in [y0, y1): ids[0..*nsel-1]. */
 void dl_select_band(const double *pos, long n, double y0, double y1, long *ids, long *nsel);
@@ -189,11 +230,48 @@ struct dl_cluster_stats {
   double largest_fraction;/* largest / nhot                                           */
 };
 
+/* The same with some grains set apart (exclude[i] != 0, e.g. rattlers; exclude NULL: none):
+ * the mean runs over the other grains only and an excluded grain is never hot; its
+ * displacement is still written to disp, so the caller can show the excluded grains that
+ * moved more than factor × mean separately. With fewer than 2 grains left the mean runs
+ * over all grains (and excluded grains still are not hot). */
+enum dl_status dl_hotspots_detect_masked(const double *p0, const double *p1, long n, double factor,
+                                         const unsigned char *exclude, unsigned char *hot,
+                                         double *disp, long *nhot, double *mean_disp,
+                                         struct dl_error *err);
+
 /* Clustering of the hot grains (needs nhot >= 2): nearest-neighbour ratio against
  * nsamples random draws (GSL mt19937, seed), and the largest cluster with links between
  * hot grains closer than contact (centre distance). */
 enum dl_status dl_hotspots_cluster(const double *pos, long n, const unsigned char *hot,
                                    double contact, long nsamples, unsigned long seed,
                                    struct dl_cluster_stats *out, struct dl_error *err);
+
+/* ================================================================ rattlers (rattlers.c) */
+
+/* Contacts of each grain at one frame, from positions [n][2] and rest radii (exact at
+ * phase 0, where radii are at rest): pairs with r_i + r_j − |x_j − x_i| > 0, plus the
+ * floor y = 0 and, if width > 0, the side walls x = 0 and x = width. O(n) (cell grid). */
+enum dl_status dl_contacts_count(const double *pos, const double *radius, long n, double width,
+                                 int *ncontacts, struct dl_error *err);
+
+/* The rattler rule (docs/analysis.md): at most this many contacts (grains and walls). */
+#define DL_RATTLER_MAX_CONTACTS 1
+/* rattler[i] = ncontacts[i] <= DL_RATTLER_MAX_CONTACTS; returns the number of rattlers. */
+long dl_rattlers_mark(const int *ncontacts, long n, unsigned char *rattler);
+
+/* The full rule: rattler[i] = candidate[i] (e.g. <= 1 contact) and disp[i] > factor × the
+ * mean disp of its neighbours, the grains j with centre distance < r_i + r_j + shell at
+ * pos (a candidate without neighbours is a rattler). disp is any per-grain mobility (the
+ * displacement over a window, the path length over a series). Well above ΔT_c the top of
+ * a column is fluidised at phase 0: many grains there have <= 1 contact yet move with
+ * their neighbours, and they are not rattlers. */
+enum dl_status dl_rattlers_outliers(const double *pos, const double *radius, long n,
+                                    const double *disp, double factor, double shell,
+                                    const unsigned char *candidate, unsigned char *rattler,
+                                    struct dl_error *err);
+/* Defaults of the tools: the hot-spot factor and half a diameter of shell. */
+#define DL_RATTLER_FACTOR 5.0
+#define DL_RATTLER_SHELL 0.5
 
 #endif

@@ -22,7 +22,10 @@ static void usage(FILE *f) {
           "  --band W         band width [d] (default 1)\n"
           "  --skip N         first frame used (default 0)\n"
           "  --help           this text\n"
+          "  --version        version and commit of this build\n"
           "Table: trajectory_RUN.tsv (id, frame, cycle, x, y, x-x0, y-y0 in d).\n"
+          "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
+          "gnuplot on PATH the tables and scripts are written, one warning is printed, exit 0.\n"
           "Exit: 0 ok, 1 error, 2 bad arguments.\n", MAXID);
 }
 
@@ -103,12 +106,29 @@ static int analyse(const char *path, const struct opts *o, const char *dir) {
   if (cs != DL_OK) goto fail;
   fprintf(stderr, "dilato-trajectory: %s: %ld grain(s), frames %ld..%ld\n", path, nsel, o->skip, F - 1);
   if (o->plot) {
-    char body[2048];
+    /* equal scales on both axes, at most ~6 ticks per axis (the x range of a cage is
+     * tiny and its default ticks overprinted), start and end marked */
+    char body[4096];
+    const struct dl_series_params *p = dl_series_get_params(s);
+    long shown = nsel < 50 ? nsel : 50;
     snprintf(body, sizeof body,
-             "set output 'trajectory_%s.png'\nset size ratio -1\nset xlabel 'x - x0 [d]'\n"
-             "set ylabel 'y - y0 [d]'\nset title '%s'\n"
-             "plot for [k=0:%ld] 'trajectory_%s.tsv' index k using 6:7 with lines notitle\n",
-             run, run, (nsel < 50 ? nsel : 50) - 1, run);
+             "dl_size = '800,800'\nload 'dilato.gp'\n"
+             "set output 'trajectory_%s.png'\nset size ratio -1\nset xlabel 'x − x0 [d]'\n"
+             "set ylabel 'y − y0 [d]'\nset format x '%%.2g'\nset format y '%%.2g'\n"
+             "set key outside bottom center horizontal\nset bmargin 7\n"
+             "set title 'ΔT = %g: %ld grain(s), frames %ld–%ld%s'\n"
+             "stats 'trajectory_%s.tsv' using 6:7 nooutput\n"
+             "dl_r = STATS_max_x - STATS_min_x\n"
+             "dl_ry = STATS_max_y - STATS_min_y\n"
+             "# as many x ticks as the (equal-scale) axis is wide: 1.5 to 5\n"
+             "dl_n = dl_ry > 0 ? dl_r / dl_ry * 6 : 5\ndl_n = dl_n < 1.5 ? 1.5 : dl_n > 5 ? 5 : dl_n\n"
+             "if (dl_r > 0) { dl_p = 10**floor(log10(dl_r / dl_n)); dl_m = dl_r / dl_n / dl_p; "
+             "set xtics dl_p * (dl_m < 2 ? 2 : dl_m < 5 ? 5 : 10) }\n"
+             "plot for [k=0:%ld] 'trajectory_%s.tsv' index k using 6:7 with lines lt (k %% 12) + 1 notitle, "
+             "'' using ($2 == %ld ? $6 : NaN):7 with points pt 7 ps 1 lc rgb 'black' title 'start', "
+             "'' using ($2 == %ld ? $6 : NaN):7 with points pt 6 ps 1.2 lc rgb 'black' title 'end'\n",
+             run, p->amplitude, nsel, o->skip, F - 1, nsel > 50 ? " (first 50 drawn)" : "", run,
+             shown - 1, run, o->skip, F - 1);
     snprintf(name, sizeof name, "trajectory_%s", run);
     if (dl_tool_gnuplot(dir, name, body, &err) != DL_OK) goto fail;
   }
@@ -125,7 +145,7 @@ int main(int argc, char **argv) {
   struct opts o = {.plot = 1, .band = 1};
   static const struct option lo[] = {{"out", 1, 0, 'o'}, {"no-plot", 0, 0, 'n'}, {"id", 1, 0, 'i'},
                                      {"height", 1, 0, 'z'}, {"band", 1, 0, 'w'}, {"skip", 1, 0, 's'},
-                                     {"help", 0, 0, 'H'}, {0, 0, 0, 0}};
+                                     {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'}, {0, 0, 0, 0}};
   int c, li = 0, have_sel = 0;
   while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
     int bad = 0;
@@ -137,6 +157,7 @@ int main(int argc, char **argv) {
       case 'w': bad = dl_tool_parse_double(optarg, &o.band) || !(o.band > 0); break;
       case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
       case 'H': usage(stdout); return DL_TOOL_OK;
+      case 'V': dl_tool_version("dilato-trajectory", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;
     }
     if (bad) {
