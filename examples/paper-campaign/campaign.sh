@@ -26,7 +26,9 @@ JOBS=${JOBS:-2}
 THREADS=${THREADS:-1}
 NICE=${NICE:-10}   # the campaign yields to interactive work on a shared machine
 # the order points are taken in: SWEEP, or SWEEP:A-B for its points A..B (index rows)
-PLAN=${PLAN:-"deposit:0-2 accuracy-S accuracy-dt accuracy-packings default deposit:3-7 family-kt3300 family-kt100 family-kn1e4 deposit-widths widths family-mu"}
+# (the accuracy study one amplitude at a time: reference, S = 75000, the two other packings,
+# dt = t_c/20 at 3 Delta T_c first, so that its comparison is complete as early as possible)
+PLAN=${PLAN:-"deposit:0-2 accuracy-S:0-1 accuracy-packings:0-0 accuracy-packings:2-2 accuracy-dt:0-0 accuracy-S:2-3 accuracy-packings:1-1 accuracy-packings:3-3 accuracy-dt:1-1 default deposit:3-7 family-kt3300 family-kt100 family-kn1e4 deposit-widths widths family-mu"}
 
 die() { echo "campaign: $*" >&2; exit 1; }
 
