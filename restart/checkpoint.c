@@ -29,9 +29,13 @@
 #include <unistd.h>
 
 #include "h5.h"
+#include "isolate.h"
 #include "sim.h"
 
 #define DL__CK_FORMAT "dilato-checkpoint"
+#define DL__CK_TEXT_MAX ((size_t)16 << 20) /* largest scene text read (bytes)         */
+#define DL__CK_MAX_SLICES 1000000L         /* stress slices: a column 1e6 d tall      */
+#define DL__CK_PAIRS_PER_GRAIN 64L         /* Verlet pairs per grain, far above any packing */
 
 /* ---------------------------------------------------------------- the table ----- */
 enum dl__ck_kind {
@@ -199,6 +203,31 @@ struct dl__ckload {
   int64_t *slot; /* [n] */
 };
 
+/* The generator state is copied into GSL as is, so it must be one GSL can reach: for
+ * mt19937 (gsl/rng/mt.c: `unsigned long mt[624]; int mti;`) the index in [0, 624] (an
+ * index outside reads out of bounds on the next draw) and every word a 32-bit value
+ * (a larger one would make gsl_rng_uniform return values >= 1). */
+struct dl__mt_state {
+  unsigned long mt[624];
+  int mti;
+};
+
+static enum dl_status dl__ck_rng_check(const gsl_rng *r, const void *b, const char *path, struct dl_error *err) {
+  if (strcmp(gsl_rng_name(r), "mt19937") || gsl_rng_size(r) != sizeof(struct dl__mt_state))
+    return dl_error_set(err, DL_ERR_MISMATCH, "%s: dataset 'rng_state': this dilato cannot check a '%s' state",
+                        path, gsl_rng_name(r));
+  struct dl__mt_state m;
+  memcpy(&m, b, sizeof m);
+  if (m.mti < 0 || m.mti > 624)
+    return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset 'rng_state': mt19937 index %d is outside [0, 624]",
+                        path, m.mti);
+  for (int k = 0; k < 624; k++)
+    if (m.mt[k] > 0xffffffffUL)
+      return dl_error_set(err, DL_ERR_CORRUPT,
+                          "%s: dataset 'rng_state': mt19937 word %d = %#lx is not a 32-bit value", path, k, m.mt[k]);
+  return DL_OK;
+}
+
 /* Put a verified file-order buffer of field f into s (s->n, s->npair already set). */
 static enum dl_status dl__ck_unpack(struct dl_sim *s, struct dl__ckload *L, const struct dl__ckfield *f,
                                     const void *b, struct dl_error *err) {
@@ -259,9 +288,12 @@ static enum dl_status dl__ck_unpack(struct dl_sim *s, struct dl__ckload *L, cons
   case CK_SLICE:
     if (s->acc_nslices > 0) memcpy(*(double **)m, b, (size_t)s->acc_nslices * sizeof(double));
     break;
-  case CK_RNG:
+  case CK_RNG: {
+    enum dl_status st = dl__ck_rng_check((const gsl_rng *)s->rng, b, L->path, err);
+    if (st) return st;
     memcpy(gsl_rng_state((gsl_rng *)s->rng), b, gsl_rng_size((gsl_rng *)s->rng));
     break;
+  }
   case CK_TEXT: /* read before the sim exists (the scene comes from it) */
     break;
   }
@@ -274,6 +306,22 @@ struct dl__ckheader {
   double phase;
   char code_version[32], git_hash[64], scene_path[1024];
 };
+
+/* CRC32 of the root attributes as the reader sees them (schema 2): a fixed text of every
+ * attribute the future depends on or `inspect` shows; the double as its bits. */
+static uint32_t dl__ck_header_crc(const struct dl__ckheader *h) {
+  char buf[1536];
+  uint64_t pb;
+  memcpy(&pb, &h->phase, sizeof pb);
+  int len = snprintf(buf, sizeof buf,
+                     "schema_version=%lld\ncode_version=%s\ngit_hash=%s\nseries_frames=%lld\n"
+                     "effects=%lld\ncycle=%lld\nphase=%016llx\nscene_path=%s\n",
+                     (long long)h->version, h->code_version, h->git_hash, (long long)h->series_frames,
+                     (long long)h->effects, (long long)h->cycle, (unsigned long long)pb, h->scene_path);
+  if (len < 0) len = 0;
+  if ((size_t)len >= sizeof buf) len = (int)sizeof buf - 1;
+  return dl__h5_crc32(buf, (size_t)len);
+}
 
 static enum dl_status dl__ck_header(hid_t f, const char *path, struct dl__ckheader *h,
                                     struct dl_error *err) {
@@ -315,6 +363,21 @@ static enum dl_status dl__ck_header(hid_t f, const char *path, struct dl__ckhead
     err->status = DL_ERR_CORRUPT;
     return DL_ERR_CORRUPT;
   }
+  if (h->version >= 2) {
+    int64_t crc = 0;
+    if (dl__h5_attr_read_i64(f, path, "/", "header_crc32", &crc, &e2) != DL_OK)
+      return dl_error_set(err, DL_ERR_CORRUPT, "%s: root attribute 'header_crc32' is missing or unreadable",
+                          path);
+    uint32_t want = dl__ck_header_crc(h);
+    if ((int64_t)want != crc)
+      return dl_error_set(err, DL_ERR_CORRUPT,
+                          "%s: root attributes: CRC32 mismatch (header_crc32 = 0x%08llx, the attributes "
+                          "give 0x%08lx): an attribute is corrupted", path, (unsigned long long)crc,
+                          (unsigned long)want);
+  }
+  if (h->series_frames < 0)
+    return dl_error_set(err, DL_ERR_CORRUPT, "%s: root attribute 'series_frames' = %lld is negative", path,
+                        (long long)h->series_frames);
   return DL_OK;
 }
 
@@ -367,6 +430,20 @@ static enum dl_status dl__ck_write_file(const struct dl_sim *s, const char *tmp,
       (st = dl__h5_attr_write_f64(f, tmp, "/", "phase", dl_sim_phase(s), err)) ||
       (st = dl__h5_attr_write_str(f, tmp, "/", "scene_path", sc->path ? sc->path : "", err)))
     goto fail;
+  {
+    struct dl__ckheader h;
+    memset(&h, 0, sizeof h);
+    h.version = DL_CHECKPOINT_SCHEMA_VERSION;
+    h.series_frames = series_frames;
+    h.effects = (int64_t)sc->effects;
+    h.cycle = dl_sim_cycle(s);
+    h.phase = dl_sim_phase(s);
+    snprintf(h.code_version, sizeof h.code_version, "%s", dl_version());
+    snprintf(h.git_hash, sizeof h.git_hash, "%s", dl_git_hash());
+    snprintf(h.scene_path, sizeof h.scene_path, "%s", sc->path ? sc->path : "");
+    if ((st = dl__h5_attr_write_i64(f, tmp, "/", "header_crc32", (int64_t)dl__ck_header_crc(&h), err)))
+      goto fail;
+  }
   for (size_t q = 0; q < DL__NCKFIELDS; q++) {
     const struct dl__ckfield *fd = &dl__ckfields[q];
     if (!dl__ck_present(fd, sc->effects, DL_CHECKPOINT_SCHEMA_VERSION)) continue;
@@ -438,7 +515,8 @@ static enum dl_status dl__ck_read_text(hid_t f, const char *path, char **text, s
   hsize_t dims[2];
   void *b;
   size_t c;
-  enum dl_status st = dl__h5_read_array(f, path, ft->name, ft->elem, &rank, dims, &b, &c, err);
+  enum dl_status st = dl__h5_read_array(f, path, ft->name, ft->elem, DL__H5_ANY, DL__CK_TEXT_MAX, &rank, dims,
+                                        &b, &c, err);
   if (st) return st;
   char *t = realloc(b, c + 1);
   if (!t) {
@@ -454,8 +532,48 @@ static enum dl_status dl__ck_read_text(hid_t f, const char *path, char **text, s
   return DL_OK;
 }
 
+/* The counters must describe a reachable state: every step counter in [0, step] (a
+ * cycle start after `step` makes the cycle count negative and a resume never ends),
+ * contacts at most pairs, the pair list and the stress slices bounded by the grains.
+ * None of these is ever violated by a state the engine writes. */
+static enum dl_status dl__ck_check_counters(const struct dl_sim *s, const char *path, struct dl_error *err) {
+  if (s->n < 0 || s->n > s->n_total || s->inserted < s->n || s->inserted > s->n_total)
+    return dl_error_set(err, DL_ERR_CORRUPT, "%s: n = %ld, inserted = %ld do not fit the scene's %ld grains",
+                        path, s->n, s->inserted, s->n_total);
+  if (s->npair < 0 || (double)s->npair > 0.5 * (double)s->n * (double)s->n ||
+      s->npair > DL__CK_PAIRS_PER_GRAIN * s->n + DL__CK_PAIRS_PER_GRAIN)
+    return dl_error_set(err, DL_ERR_CORRUPT, "%s: npair = %ld is impossible for n = %ld", path, s->npair, s->n);
+  if (s->stage < DL_STAGE_DEPOSIT || s->stage > DL_STAGE_DONE)
+    return dl_error_set(err, DL_ERR_CORRUPT, "%s: stage = %d is not a protocol stage", path, s->stage);
+  const struct {
+    const char *name;
+    int64_t v;
+  } st[] = {{"stage_step", s->stage_step}, {"cycle_step0", s->cycle_step0}, {"batch_step", s->batch_step},
+            {"last_build", (int64_t)s->last_build}};
+  if (s->step < 0)
+    return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset 'step' = %lld is negative", path, (long long)s->step);
+  for (size_t k = 0; k < sizeof st / sizeof st[0]; k++)
+    if (st[k].v < 0 || st[k].v > s->step)
+      return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s' = %lld is outside [0, step = %lld]", path,
+                          st[k].name, (long long)st[k].v, (long long)s->step);
+  if (s->ncontact < 0 || s->ncontact > s->npair)
+    return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset 'ncontact' = %ld is outside [0, npair = %ld]", path,
+                        s->ncontact, s->npair);
+  if (s->acc_nslices < 0 || s->acc_nslices > DL__CK_MAX_SLICES || s->acc_samples < 0 ||
+      s->acc_samples > s->step + 1)
+    return dl_error_set(err, DL_ERR_CORRUPT, "%s: acc_nslices = %ld, acc_samples = %ld are impossible", path,
+                        s->acc_nslices, s->acc_samples);
+  if (!(s->s_build > 0.0) || !isfinite(s->s_build))
+    return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset 's_build' = %g is not a dilation factor", path,
+                        s->s_build);
+  return DL_OK;
+}
+
+/* Load file f. info (may be NULL) receives the header and the counters as soon as they
+ * are read, so a caller describing a bad file can show how far it got. */
 static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct dl_scene *expect,
-                                       struct dl_sim **out, long *series_frames, struct dl_error *err) {
+                                       struct dl_sim **out, long *series_frames,
+                                       struct dl_ckpt_info *info, struct dl_error *err) {
   struct dl__ckheader h;
   struct dl_scene stored;
   int have_stored = 0;
@@ -465,7 +583,16 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
   struct dl__ckload L = {path, NULL};
   enum dl_status st = dl__ck_header(f, path, &h, err);
   if (st) goto fail;
+  if (info) {
+    info->schema_version = (int)h.version;
+    snprintf(info->code_version, sizeof info->code_version, "%s", h.code_version);
+    snprintf(info->git_hash, sizeof info->git_hash, "%s", h.git_hash);
+    info->series_frames = (long)h.series_frames;
+    info->cycle = (long)h.cycle;
+    info->phase = h.phase;
+  }
   if ((st = dl__ck_read_text(f, path, &text, err))) goto fail;
+  if (info) info->scene_text = strdup(text);
   /* the stored scene */
   char basedir[1024];
   if (h.scene_path[0])
@@ -510,36 +637,41 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     int rank;
     hsize_t dims[2];
     size_t c;
-    if ((st = dl__h5_read_array(f, path, fd->name, fd->elem, &rank, dims, &b, &c, err))) goto fail;
-    if (c != 1) {
-      st = dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s' has %zu elements, expected 1", path, fd->name, c);
-      goto fail;
-    }
+    if ((st = dl__h5_read_array(f, path, fd->name, fd->elem, 1, 1, &rank, dims, &b, &c, err))) goto fail;
     if ((st = dl__ck_unpack(s, &L, fd, b, err))) goto fail;
     free(b);
     b = NULL;
   }
-  if (s->n < 0 || s->n > s->n_total || s->inserted < s->n || s->inserted > s->n_total) {
-    st = dl_error_set(err, DL_ERR_CORRUPT, "%s: n = %ld, inserted = %ld do not fit the scene's %ld grains",
-                      path, s->n, s->inserted, s->n_total);
+  if (info) {
+    info->step = s->step;
+    info->stage = s->stage;
+    info->n = s->n;
+    info->npair = s->npair;
+    info->ncontact = s->ncontact;
+  }
+  if ((st = dl__ck_check_counters(s, path, err))) goto fail;
+  if ((int64_t)h.series_frames > s->step + 1) {
+    st = dl_error_set(err, DL_ERR_CORRUPT, "%s: root attribute 'series_frames' = %lld: more frames than steps (%lld)",
+                      path, (long long)h.series_frames, (long long)s->step);
     goto fail;
   }
-  if (s->npair < 0 || (double)s->npair > 0.5 * (double)s->n * (double)s->n) {
-    st = dl_error_set(err, DL_ERR_CORRUPT, "%s: npair = %ld is impossible for n = %ld", path, s->npair, s->n);
-    goto fail;
-  }
-  if (s->stage < DL_STAGE_DEPOSIT || s->stage > DL_STAGE_DONE) {
-    st = dl_error_set(err, DL_ERR_CORRUPT, "%s: stage = %d is not a protocol stage", path, s->stage);
-    goto fail;
+  struct dl__ckdims d = {s->n, s->npair, s->acc_nslices, use->effects, (long)gsl_rng_size((gsl_rng *)s->rng), -1};
+  /* every array's declared size, before anything is allocated from the counters */
+  for (size_t q = 0; q < DL__NCKFIELDS; q++) {
+    const struct dl__ckfield *fd = &dl__ckfields[q];
+    if (fd->kind == CK_SCALAR || fd->kind == CK_TEXT || !dl__ck_present(fd, use->effects, version)) continue;
+    size_t c;
+    long want = dl__ck_count(fd, &d);
+    if ((st = dl__h5_declared_count(f, path, fd->name, &c, err))) goto fail;
+    if ((long)c != want) {
+      st = dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s' has %zu elements, expected %s = %ld", path,
+                        fd->name, c, fd->count, want);
+      goto fail;
+    }
   }
   if ((st = dl__sim_reserve(s, s->cap, s->npair > 0 ? s->npair : 1)) ||
       !(L.slot = malloc((size_t)(s->n > 0 ? s->n : 1) * sizeof *L.slot))) {
     st = dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory for %ld pairs", path, s->npair);
-    goto fail;
-  }
-  if (s->acc_nslices < 0 || s->acc_nslices > 100000000 || s->acc_samples < 0) {
-    st = dl_error_set(err, DL_ERR_CORRUPT, "%s: acc_nslices = %ld, acc_samples = %ld are impossible", path,
-                      s->acc_nslices, s->acc_samples);
     goto fail;
   }
   if (s->acc_nslices > 0) { /* allocates the sums (and zeroes the sample count) */
@@ -550,7 +682,6 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     }
     s->acc_samples = samples;
   }
-  struct dl__ckdims d = {s->n, s->npair, s->acc_nslices, use->effects, (long)gsl_rng_size((gsl_rng *)s->rng), -1};
   /* pass 2: arrays, in table order (memory order before the arrays that need it) */
   for (size_t q = 0; q < DL__NCKFIELDS; q++) {
     const struct dl__ckfield *fd = &dl__ckfields[q];
@@ -558,8 +689,9 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     int rank;
     hsize_t dims[2];
     size_t c;
-    if ((st = dl__h5_read_array(f, path, fd->name, fd->elem, &rank, dims, &b, &c, err))) goto fail;
     long want = dl__ck_count(fd, &d);
+    if ((st = dl__h5_read_array(f, path, fd->name, fd->elem, (size_t)want, (size_t)want, &rank, dims, &b, &c, err)))
+      goto fail;
     if ((long)c != want || (fd->kind == CK_GRAIN && fd->ncomp > 1 && (rank != 2 || (int)dims[1] != fd->ncomp))) {
       st = dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s' has %zu elements, expected %s = %ld", path,
                         fd->name, c, fd->count, want);
@@ -594,6 +726,18 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     dl_error_prefix(err, "%s", path);
     goto fail;
   }
+  /* the informational attributes must be what the state says (schema 1 has no CRC on them) */
+  {
+    long cyc = dl_sim_cycle(s);
+    double ph = dl_sim_phase(s);
+    if ((int64_t)cyc != h.cycle || memcmp(&ph, &h.phase, sizeof ph)) {
+      st = dl_error_set(err, DL_ERR_CORRUPT,
+                        "%s: root attributes 'cycle' = %lld, 'phase' = %.17g do not match the state "
+                        "(cycle %ld, phase %.17g): the attributes are corrupted", path, (long long)h.cycle,
+                        h.phase, cyc, ph);
+      goto fail;
+    }
+  }
   if (series_frames) *series_frames = (long)h.series_frames;
   free(L.slot);
   free(text);
@@ -611,6 +755,119 @@ fail:
   return st;
 }
 
+/* ---------------------------------------------------------------- the verifier -- */
+/* The one verifier of `inspect`, `resume` and `run`: a checkpoint is valid iff it loads,
+ * i.e. passes every check the loader applies (header and its CRC, every dataset's
+ * shape, Fletcher32 and CRC32, counters, permutation, pair ends and order, the RNG's
+ * name, size and state, the stored scene, with `expect` its physics). In-process. */
+static enum dl_status dl__ck_check(const char *path, const struct dl_scene *expect, struct dl_ckpt_info *info,
+                                   struct dl_error *err) {
+  struct dl__h5_quiet q;
+  dl__h5_quiet(&q);
+  enum dl_status st;
+  struct dl_sim *s = NULL;
+  hid_t f = dl__h5_open(path, 0, err);
+  if (f < 0) {
+    st = err->status;
+  } else {
+    st = dl__ck_load_file(f, path, expect, &s, NULL, info, err);
+    H5Fclose(f);
+  }
+  if (st == DL_OK && info) {
+    info->cycle = dl_sim_cycle(s);
+    info->phase = dl_sim_phase(s);
+  }
+  dl_sim_free(s);
+  dl__h5_loud(&q);
+  if (info) {
+    info->checksums_ok = st == DL_OK;
+    if (st != DL_OK) snprintf(info->first_bad, sizeof info->first_bad, "%.255s", err->msg);
+  }
+  return st;
+}
+
+/* Isolated (forked) run of dl__ck_check; the info travels back as the struct followed
+ * by the scene text. */
+struct dl__ck_check_arg {
+  const char *path;
+  const struct dl_scene *expect;
+};
+
+static enum dl_status dl__ck_check_child(void *arg, void *out, size_t *out_len, struct dl_error *err) {
+  const struct dl__ck_check_arg *a = arg;
+  struct dl_ckpt_info info;
+  memset(&info, 0, sizeof info);
+  enum dl_status st = dl__ck_check(a->path, a->expect, &info, err);
+  size_t tl = info.scene_text ? strlen(info.scene_text) : 0;
+  if (tl > DL__CK_TEXT_MAX) tl = DL__CK_TEXT_MAX;
+  char *o = out;
+  char *text = info.scene_text;
+  info.scene_text = NULL;
+  memcpy(o, &info, sizeof info);
+  if (tl > 0) memcpy(o + sizeof info, text, tl);
+  free(text);
+  *out_len = sizeof info + tl;
+  return st;
+}
+
+static long dl__ck_cpu_limit(const char *path) {
+  FILE *fp = fopen(path, "rb");
+  long mb = 0;
+  if (fp) {
+    if (fseek(fp, 0, SEEK_END) == 0) mb = ftell(fp) >> 20;
+    fclose(fp);
+  }
+  return 60 + 4 * mb; /* generous: a cap on loops, not a budget */
+}
+
+static enum dl_status dl__ck_check_isolated(const char *path, const struct dl_scene *expect,
+                                            struct dl_ckpt_info *info, struct dl_error *err) {
+  struct dl__ck_check_arg a = {path, expect};
+  size_t cap = sizeof *info + DL__CK_TEXT_MAX, len = 0;
+  char *buf = malloc(cap);
+  if (!buf) return dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory", path);
+  int sig = 0;
+  enum dl_status st = dl__isolated(dl__ck_check_child, &a, path, dl__ck_cpu_limit(path), buf, cap, &len, &sig, err);
+  if (info) {
+    memset(info, 0, sizeof *info);
+    if (len >= sizeof *info) {
+      memcpy(info, buf, sizeof *info);
+      info->scene_text = NULL;
+      if (len > sizeof *info) {
+        size_t tl = len - sizeof *info;
+        if ((info->scene_text = malloc(tl + 1))) {
+          memcpy(info->scene_text, buf + sizeof *info, tl);
+          info->scene_text[tl] = '\0';
+        }
+      }
+    }
+    info->first_bad[sizeof info->first_bad - 1] = '\0';
+    info->code_version[sizeof info->code_version - 1] = '\0';
+    info->git_hash[sizeof info->git_hash - 1] = '\0';
+    info->checksums_ok = st == DL_OK;
+    if (st != DL_OK) snprintf(info->first_bad, sizeof info->first_bad, "%.255s", err ? err->msg : "");
+  }
+  free(buf);
+  return st;
+}
+
+enum dl_status dl__checkpoint_check_inprocess(const char *path, const struct dl_scene *expect,
+                                              struct dl_ckpt_info *info, struct dl_error *err) {
+  struct dl_error e2;
+  if (!err) err = &e2;
+  if (info) memset(info, 0, sizeof *info);
+  return dl__ck_check(path, expect, info, err);
+}
+
+enum dl_status dl_checkpoint_verify(const char *path, const struct dl_scene *expect, struct dl_ckpt_info *info,
+                                    struct dl_error *err) {
+  if (info) memset(info, 0, sizeof *info);
+  if (!path) return dl_error_set(err, DL_ERR_ARG, "dl_checkpoint_verify: path is NULL");
+  struct dl_error e2;
+  if (!err) err = &e2;
+  return dl__ck_check_isolated(path, expect, info, err);
+}
+
 enum dl_status dl_checkpoint_load(const char *path, const struct dl_scene *expect,
                                   struct dl_sim **out, long *series_frames, struct dl_error *err) {
   if (!out) return dl_error_set(err, DL_ERR_ARG, "dl_checkpoint_load: out is NULL");
@@ -618,14 +875,16 @@ enum dl_status dl_checkpoint_load(const char *path, const struct dl_scene *expec
   if (!path) return dl_error_set(err, DL_ERR_ARG, "dl_checkpoint_load: path is NULL");
   struct dl_error e2;
   if (!err) err = &e2;
+  /* first in a child: a file that crashes the HDF5 library is refused, not fatal */
+  enum dl_status st = dl__ck_check_isolated(path, expect, NULL, err);
+  if (st) return st;
   struct dl__h5_quiet q;
   dl__h5_quiet(&q);
-  enum dl_status st;
   hid_t f = dl__h5_open(path, 0, err);
   if (f < 0) {
     st = err->status;
   } else {
-    st = dl__ck_load_file(f, path, expect, out, series_frames, err);
+    st = dl__ck_load_file(f, path, expect, out, series_frames, NULL, err);
     H5Fclose(f);
   }
   dl__h5_loud(&q);
@@ -639,8 +898,8 @@ void dl_ckpt_info_free(struct dl_ckpt_info *info) {
   info->scene_text = NULL;
 }
 
-/* Read (and verify) every dataset of file f; scalars go into *tmp (a zeroed sim used
- * only for its scalar members). On the first bad dataset returns its error. */
+/* Read (and verify) every dataset of file f for diff; scalars go into *tmp (a zeroed sim
+ * used only for its scalar members). On the first bad dataset returns its error. */
 static enum dl_status dl__ck_verify(hid_t f, const char *path, const struct dl__ckheader *h,
                                     struct dl_sim *tmp, char **text, struct dl_error *err) {
   void *b = NULL;
@@ -657,14 +916,10 @@ static enum dl_status dl__ck_verify(hid_t f, const char *path, const struct dl__
     int rank;
     hsize_t dims[2];
     size_t c;
-    enum dl_status st = dl__h5_read_array(f, path, fd->name, fd->elem, &rank, dims, &b, &c, err);
-    if (st) return st;
     long want = dl__ck_count(fd, &d);
-    if (want >= 0 && (long)c != want) {
-      free(b);
-      return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s' has %zu elements, expected %s = %ld", path,
-                          fd->name, c, fd->count, want);
-    }
+    enum dl_status st = dl__h5_read_array(f, path, fd->name, fd->elem, want >= 0 ? (size_t)want : DL__H5_ANY,
+                                          want >= 0 ? (size_t)want : (size_t)1 << 24, &rank, dims, &b, &c, err);
+    if (st) return st;
     if (fd->kind == CK_SCALAR) {
       st = dl__ck_unpack(tmp, &L, fd, b, err);
       d.n = tmp->n;
@@ -680,45 +935,7 @@ static enum dl_status dl__ck_verify(hid_t f, const char *path, const struct dl__
 
 enum dl_status dl_checkpoint_inspect(const char *path, struct dl_ckpt_info *info, struct dl_error *err) {
   if (!info) return dl_error_set(err, DL_ERR_ARG, "dl_checkpoint_inspect: info is NULL");
-  memset(info, 0, sizeof *info);
-  if (!path) return dl_error_set(err, DL_ERR_ARG, "dl_checkpoint_inspect: path is NULL");
-  struct dl_error e2;
-  if (!err) err = &e2;
-  struct dl__h5_quiet q;
-  dl__h5_quiet(&q);
-  struct dl_sim *tmp = calloc(1, sizeof *tmp);
-  enum dl_status st = DL_OK;
-  hid_t f = H5I_INVALID_HID;
-  struct dl__ckheader h;
-  if (!tmp) {
-    st = dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory", path);
-    goto done;
-  }
-  f = dl__h5_open(path, 0, err);
-  if (f < 0) {
-    st = err->status;
-    goto done;
-  }
-  if ((st = dl__ck_header(f, path, &h, err))) goto done;
-  info->schema_version = (int)h.version;
-  snprintf(info->code_version, sizeof info->code_version, "%s", h.code_version);
-  snprintf(info->git_hash, sizeof info->git_hash, "%s", h.git_hash);
-  info->series_frames = (long)h.series_frames;
-  info->cycle = (long)h.cycle;
-  info->phase = h.phase;
-  st = dl__ck_verify(f, path, &h, tmp, &info->scene_text, err);
-  info->step = tmp->step;
-  info->stage = tmp->stage;
-  info->n = tmp->n;
-  info->npair = tmp->npair;
-  info->ncontact = tmp->ncontact;
-done:
-  info->checksums_ok = st == DL_OK;
-  if (st != DL_OK) snprintf(info->first_bad, sizeof info->first_bad, "%.255s", err->msg);
-  if (f >= 0) H5Fclose(f);
-  free(tmp);
-  dl__h5_loud(&q);
-  return st;
+  return dl_checkpoint_verify(path, NULL, info, err);
 }
 
 /* ---------------------------------------------------------------- diff ---------- */
@@ -767,6 +984,8 @@ enum dl_status dl_checkpoint_diff(const char *a, const char *b, int *identical, 
     st = dl_error_set(err, DL_ERR_NOMEM, "diff: out of memory");
     goto done;
   }
+  for (int k = 0; k < 2; k++) /* the one verifier first, isolated: a bad file is an error */
+    if ((st = dl__ck_check_isolated(paths[k], NULL, NULL, err))) goto done;
   for (int k = 0; k < 2; k++) {
     if ((f[k] = dl__h5_open(paths[k], 0, err)) < 0) {
       st = err->status;
@@ -791,7 +1010,8 @@ enum dl_status dl_checkpoint_diff(const char *a, const char *b, int *identical, 
     hsize_t dims[2][2];
     size_t c[2];
     for (int k = 0; k < 2; k++)
-      if ((st = dl__h5_read_array(f[k], paths[k], fd->name, fd->elem, &rank[k], dims[k], &buf[k], &c[k], err)))
+      if ((st = dl__h5_read_array(f[k], paths[k], fd->name, fd->elem, DL__H5_ANY, DL__CK_TEXT_MAX, &rank[k],
+                                  dims[k], &buf[k], &c[k], err)))
         goto done;
     size_t es = dl__h5_elem_size(fd->elem);
     if (c[0] == c[1] && !memcmp(buf[0], buf[1], c[0] * es)) {
@@ -943,6 +1163,12 @@ static void dl__ck_join(const char *dir, const char *nm, char *path, size_t size
 
 enum dl_status dl_checkpoint_latest(const char *dir, char *path, unsigned long path_size,
                                     char *skipped, unsigned long skipped_size, struct dl_error *err) {
+  return dl_checkpoint_latest_for(dir, NULL, path, path_size, skipped, skipped_size, err);
+}
+
+enum dl_status dl_checkpoint_latest_for(const char *dir, const struct dl_scene *expect, char *path,
+                                        unsigned long path_size, char *skipped, unsigned long skipped_size,
+                                        struct dl_error *err) {
   if (!dir || !path) return dl_error_set(err, DL_ERR_ARG, "dl_checkpoint_latest: NULL argument");
   if (skipped && skipped_size) skipped[0] = '\0';
   path[0] = '\0';
@@ -952,20 +1178,25 @@ enum dl_status dl_checkpoint_latest(const char *dir, char *path, unsigned long p
   if (st) return st;
   size_t used = 0;
   char full[4096];
+  struct dl_error mismatch;
+  mismatch.msg[0] = '\0';
   for (long k = 0; k < n; k++) {
     dl__ck_join(dir, e[k].name, full, sizeof full);
     struct dl_ckpt_info info;
     struct dl_error e2;
-    enum dl_status s2 = dl_checkpoint_inspect(full, &info, &e2);
+    enum dl_status s2 = dl_checkpoint_verify(full, expect, &info, &e2);
     dl_ckpt_info_free(&info);
     if (s2 == DL_OK) {
       snprintf(path, path_size, "%s", full);
       free(e);
       return DL_OK;
     }
+    if (s2 == DL_ERR_MISMATCH && !mismatch.msg[0]) mismatch = e2;
     used = dl__append(skipped, skipped_size, used, "skipped %s: %s\n", e[k].name, e2.msg);
   }
   free(e);
+  /* every candidate refused and one because the scene differs: that is the news */
+  if (mismatch.msg[0]) return dl_error_set(err, DL_ERR_MISMATCH, "%s", mismatch.msg);
   return dl_error_set(err, DL_ERR_NOTFOUND, "%s: no valid checkpoint (%ld file%s named ckpt-*.h5%s)", dir, n,
                       n == 1 ? "" : "s", n > 0 ? ", all damaged or incomplete" : "");
 }

@@ -279,9 +279,9 @@ fail:
 }
 
 enum dl_status dl__h5_read_array(hid_t file, const char *path, const char *name,
-                                 enum dl__h5_elem e, int *rank, hsize_t dims[2], void **buf,
-                                 size_t *count, struct dl_error *err) {
-  hid_t d = H5I_INVALID_HID, t = H5I_INVALID_HID, sp = H5I_INVALID_HID;
+                                 enum dl__h5_elem e, size_t want, size_t max, int *rank,
+                                 hsize_t dims[2], void **buf, size_t *count, struct dl_error *err) {
+  hid_t d = H5I_INVALID_HID, t = H5I_INVALID_HID, sp = H5I_INVALID_HID, dcpl = H5I_INVALID_HID;
   void *b = NULL;
   const char *why = "cannot be opened";
   char whybuf[160];
@@ -296,8 +296,8 @@ enum dl_status dl__h5_read_array(hid_t file, const char *path, const char *name,
   why = "has the wrong element type";
   if ((t = H5Dget_type(d)) < 0) goto fail;
   H5T_class_t cls = H5Tget_class(t);
-  H5T_class_t want = e == DL__H5_F64 ? H5T_FLOAT : H5T_INTEGER;
-  if (cls != want || H5Tget_size(t) != dl__h5_elem_size(e)) {
+  H5T_class_t want_cls = e == DL__H5_F64 ? H5T_FLOAT : H5T_INTEGER;
+  if (cls != want_cls || H5Tget_size(t) != dl__h5_elem_size(e)) {
     snprintf(whybuf, sizeof whybuf, "has the wrong element type (expected %s)", dl__h5_elem_name(e));
     why = whybuf;
     goto fail;
@@ -311,10 +311,49 @@ enum dl_status dl__h5_read_array(hid_t file, const char *path, const char *name,
   }
   hsize_t dd[2] = {0, 1};
   if (H5Sget_simple_extent_dims(sp, dd, NULL) < 0) goto fail;
+  /* Sizes come from the file: compare them with what the caller expects before
+   * allocating anything (a small forged file must not cost gigabytes). */
+  if (dd[0] > ((hsize_t)1 << 40) || (r == 2 && (dd[1] < 1 || dd[1] > 64))) {
+    why = "declares an impossible shape";
+    goto fail;
+  }
   size_t n = (size_t)dd[0] * (size_t)(r == 2 ? dd[1] : 1);
   size_t nbytes = n * dl__h5_elem_size(e);
+  if (want != DL__H5_ANY && n != want) {
+    snprintf(whybuf, sizeof whybuf, "has %zu elements, expected %zu", n, want);
+    why = whybuf;
+    goto fail;
+  }
+  if (n > max) {
+    snprintf(whybuf, sizeof whybuf, "declares %zu elements, more than the %zu this file can hold", n, max);
+    why = whybuf;
+    goto fail;
+  }
+  /* HDF5 allocates a whole chunk to decode one: the chunk shape must be the writer's
+   * (at most DL__H5_CHUNK rows, the full second dimension). */
+  why = "has a damaged or foreign storage layout";
+  if ((dcpl = H5Dget_create_plist(d)) < 0 || H5Pget_layout(dcpl) != H5D_CHUNKED) goto fail;
+  {
+    hsize_t ch[2] = {0, 0};
+    if (H5Pget_chunk(dcpl, 2, ch) != r || ch[0] < 1 || ch[0] > DL__H5_CHUNK ||
+        (r == 2 && ch[1] != dd[1]))
+      goto fail;
+  }
+  H5Pclose(dcpl);
+  dcpl = H5I_INVALID_HID;
+  /* deflate cannot shrink data more than 1032:1: a declared size far beyond what the
+   * chunks stored in the file can hold is a forgery (and would cost memory for nothing) */
+  {
+    hsize_t stored = H5Dget_storage_size(d);
+    if (nbytes > 65536 && (hsize_t)nbytes / 1100 > stored) {
+      snprintf(whybuf, sizeof whybuf, "declares %zu bytes in %llu bytes of storage: more than deflate can hold",
+               nbytes, (unsigned long long)stored);
+      why = whybuf;
+      goto fail;
+    }
+  }
   why = "is too large to read";
-  if (n > ((size_t)1 << 34) || !(b = malloc(nbytes > 0 ? nbytes : 1))) goto fail;
+  if (!(b = malloc(nbytes > 0 ? nbytes : 1))) goto fail;
   why = "cannot be read: Fletcher32 checksum or decompression failed (the data are corrupted)";
   if (n > 0 && H5Dread(d, dl__mtype(e), H5S_ALL, H5S_ALL, H5P_DEFAULT, b) < 0) goto fail;
   H5Sclose(sp);
@@ -345,8 +384,30 @@ enum dl_status dl__h5_read_array(hid_t file, const char *path, const char *name,
   return DL_OK;
 fail:
   free(b);
+  if (dcpl >= 0) H5Pclose(dcpl);
   if (sp >= 0) H5Sclose(sp);
   if (t >= 0) H5Tclose(t);
   if (d >= 0) H5Dclose(d);
   return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s' %s", path, name, why);
+}
+
+enum dl_status dl__h5_declared_count(hid_t file, const char *path, const char *name, size_t *count,
+                                     struct dl_error *err) {
+  hid_t d = H5I_INVALID_HID, sp = H5I_INVALID_HID;
+  *count = 0;
+  int ex = dl__h5_exists(file, name);
+  if (ex <= 0)
+    return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s' is missing%s", path, name,
+                        ex < 0 ? " (link table damaged)" : "");
+  hsize_t dd[2] = {0, 1};
+  int r = -1;
+  if ((d = H5Dopen2(file, name, H5P_DEFAULT)) >= 0 && (sp = H5Dget_space(d)) >= 0)
+    r = H5Sget_simple_extent_ndims(sp);
+  if (r >= 1 && r <= 2 && H5Sget_simple_extent_dims(sp, dd, NULL) < 0) r = -1;
+  if (sp >= 0) H5Sclose(sp);
+  if (d >= 0) H5Dclose(d);
+  if (r < 1 || r > 2 || dd[0] > ((hsize_t)1 << 40) || dd[1] > 64)
+    return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s' has a damaged dataspace", path, name);
+  *count = (size_t)dd[0] * (size_t)(r == 2 ? dd[1] : 1);
+  return DL_OK;
 }

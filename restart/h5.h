@@ -49,13 +49,20 @@ enum dl_status dl__h5_write_array(hid_t file, const char *path, const char *name
 /* Does the dataset exist? 1 yes, 0 no, <0 error (damaged link table). */
 int dl__h5_exists(hid_t file, const char *name);
 
-/* Read an array dataset: checks the element type is e, the rank is 1..2, reads all
- * (Fletcher32 verified by HDF5), checks the CRC32 attribute. *buf is malloc'd (at least
- * one byte) and owned by the caller; dims[0..rank) filled, *count = element count.
+/* Read an array dataset: checks the element type is e, the rank is 1..2, the declared
+ * element count against `want` (DL__H5_ANY: any count up to `max`) and the chunk shape
+ * against the writer's, all *before* allocating; then reads all (Fletcher32 verified by
+ * HDF5) and checks the CRC32 attribute. *buf is malloc'd (at least one byte) and owned
+ * by the caller; dims[0..rank) filled, *count = element count.
  * DL_ERR_CORRUPT with "PATH: dataset 'NAME': problem" on any failure, also when missing. */
+#define DL__H5_ANY ((size_t)-1)
 enum dl_status dl__h5_read_array(hid_t file, const char *path, const char *name,
-                                 enum dl__h5_elem e, int *rank, hsize_t dims[2], void **buf,
-                                 size_t *count, struct dl_error *err);
+                                 enum dl__h5_elem e, size_t want, size_t max, int *rank,
+                                 hsize_t dims[2], void **buf, size_t *count, struct dl_error *err);
+
+/* Declared shape of a dataset without reading it: element count (rank 1 or 2). */
+enum dl_status dl__h5_declared_count(hid_t file, const char *path, const char *name, size_t *count,
+                                     struct dl_error *err);
 
 /* Attributes on an object (the root group "/" or a dataset name). */
 enum dl_status dl__h5_attr_write_i64(hid_t file, const char *path, const char *obj,

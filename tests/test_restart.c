@@ -445,7 +445,11 @@ static void t_bad(void) {
   set_root_i64(p, "schema_version", DL_CHECKPOINT_SCHEMA_VERSION + 1, 0);
   st = try_load(p, NULL, &err);
   DL_CHECK(st == DL_ERR_SCHEMA);
-  DL_CHECK_STR_CONTAINS(err.msg, "schema_version = 2 is newer");
+  {
+    char want[64];
+    snprintf(want, sizeof want, "schema_version = %d is newer", DL_CHECKPOINT_SCHEMA_VERSION + 1);
+    DL_CHECK_STR_CONTAINS(err.msg, want);
+  }
 
   /* no completion marker */
   copy_file(good, p);

@@ -14,7 +14,7 @@
 
 #include "dilato/dilato.h"
 
-#define DL_CHECKPOINT_SCHEMA_VERSION 1
+#define DL_CHECKPOINT_SCHEMA_VERSION 2
 
 /* What `dilato inspect` shows; filled by dl_checkpoint_inspect. */
 struct dl_ckpt_info {
@@ -29,7 +29,7 @@ struct dl_ckpt_info {
   long npair;            /* pairs in the Verlet list              */
   long ncontact;         /* grain–grain contacts of the last force pass */
   long series_frames;    /* frames of the snapshot series at the checkpoint */
-  int checksums_ok;      /* 1 iff every dataset verified (CRC32 + Fletcher32) */
+  int checksums_ok;      /* 1 iff the file verified: every checksum and every check of the loader */
   char *scene_text;      /* owned; free with dl_ckpt_info_free    */
   char first_bad[256];   /* first problem found ("" when ok)       */
 };
@@ -45,9 +45,20 @@ enum dl_status dl_checkpoint_write(const struct dl_sim *s, const char *path, lon
 enum dl_status dl_checkpoint_load(const char *path, const struct dl_scene *expect,
                                   struct dl_sim **out, long *series_frames, struct dl_error *err);
 
-/* Read the header and verify every checksum. Returns DL_OK when the file is a valid
- * checkpoint; on a bad dataset it still fills what it could, sets checksums_ok = 0 and
- * first_bad, and returns the error. Free info with dl_ckpt_info_free in every case. */
+/* The one verifier (used by inspect, load, latest, prune and diff): DL_OK iff the file
+ * loads, i.e. passes every check of dl_checkpoint_load — the header and its CRC32, every
+ * dataset's shape, Fletcher32 and CRC32, the counters and their ranges, the memory order
+ * (a permutation), the pair ends and their order, the RNG's name, size and state, the
+ * stored scene, and with `expect` (may be NULL) its physics. It runs in a forked child,
+ * so a file that crashes the HDF5 library gives DL_ERR_CORRUPT "PATH: unreadable: ...
+ * (signal N, ...)" instead of killing the caller. info (may be NULL) gets what could be
+ * read, checksums_ok and first_bad; free it with dl_ckpt_info_free in every case. */
+enum dl_status dl_checkpoint_verify(const char *path, const struct dl_scene *expect,
+                                    struct dl_ckpt_info *info, struct dl_error *err);
+
+/* dl_checkpoint_verify(path, NULL, info, err): what `dilato inspect` shows. Returns DL_OK
+ * when the file is a valid checkpoint; on a bad file it still fills what it could, sets
+ * checksums_ok = 0 and first_bad, and returns the error. */
 enum dl_status dl_checkpoint_inspect(const char *path, struct dl_ckpt_info *info,
                                      struct dl_error *err);
 void dl_ckpt_info_free(struct dl_ckpt_info *info);
@@ -64,6 +75,13 @@ enum dl_status dl_checkpoint_diff(const char *a, const char *b, int *identical, 
 enum dl_status dl_checkpoint_latest(const char *dir, char *path, unsigned long path_size,
                                     char *skipped, unsigned long skipped_size,
                                     struct dl_error *err);
+/* The same with the scene the user runs now (NULL = each file's stored one): the newest
+ * file that dl_checkpoint_load(path, expect) would accept. When every candidate is
+ * refused and one of them because the scene's physics differ, returns that
+ * DL_ERR_MISMATCH. */
+enum dl_status dl_checkpoint_latest_for(const char *dir, const struct dl_scene *expect, char *path,
+                                        unsigned long path_size, char *skipped, unsigned long skipped_size,
+                                        struct dl_error *err);
 void dl_checkpoint_name(const char *dir, int64_t step, char *path, unsigned long size);
 
 /* Keep the newest `keep` valid checkpoints in dir and delete older ones (and stale

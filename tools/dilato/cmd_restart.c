@@ -44,7 +44,7 @@ int dl_cli_inspect(int argc, char **argv) {
     }
   }
   if (st == DL_OK) {
-    printf("checksums:      ok (every dataset verifies: CRC32 and Fletcher32)\n");
+    printf("checksums:      ok (every checksum and every check of the loader pass)\n");
   } else {
     printf("checksums:      BAD\n");
     fprintf(stderr, "dilato inspect: %s\n", err.msg);

@@ -409,7 +409,8 @@ static int dl__setup_and_loop(struct dl__run *R, const struct dl_scene *sc, cons
   long frames = 0;
   if (!ckpt) {
     char skipped[4096] = "";
-    enum dl_status st = dl_checkpoint_latest(R->restart_dir, latest, sizeof latest, skipped, sizeof skipped, &err);
+    enum dl_status st =
+        dl_checkpoint_latest_for(R->restart_dir, sc, latest, sizeof latest, skipped, sizeof skipped, &err);
     if (skipped[0]) fprintf(stderr, "dilato: skipped bad checkpoint(s): %s\n", skipped);
     if (st == DL_OK) {
       ckpt = latest;
