@@ -545,6 +545,10 @@ static enum dl_status dl__ck_check_counters(const struct dl_sim *s, const char *
     return dl_error_set(err, DL_ERR_CORRUPT, "%s: npair = %ld is impossible for n = %ld", path, s->npair, s->n);
   if (s->stage < DL_STAGE_DEPOSIT || s->stage > DL_STAGE_DONE)
     return dl_error_set(err, DL_ERR_CORRUPT, "%s: stage = %d is not a protocol stage", path, s->stage);
+  if (s->stage > DL_STAGE_DEPOSIT && s->inserted != s->n_total)
+    return dl_error_set(err, DL_ERR_CORRUPT,
+                        "%s: stage = %d (%s) but only %ld of the scene's %ld grains were inserted", path,
+                        s->stage, dl_sim_stage_name(s->stage), s->inserted, s->n_total);
   const struct {
     const char *name;
     int64_t v;
@@ -577,7 +581,7 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
   struct dl__ckheader h;
   struct dl_scene stored;
   int have_stored = 0;
-  struct dl_sim *s = NULL;
+  struct dl_sim *s = NULL, *sc0 = NULL;
   char *text = NULL, *name = NULL;
   void *b = NULL;
   struct dl__ckload L = {path, NULL};
@@ -623,14 +627,19 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     }
   }
   const struct dl_scene *use = expect ? expect : &stored;
-  if ((st = dl__sim_alloc(use, &s, err))) goto fail;
   if ((int64_t)use->effects != h.effects && (int64_t)stored.effects != h.effects) {
     st = dl_error_set(err, DL_ERR_CORRUPT, "%s: root attribute 'effects' = %lld does not match the stored scene",
                       path, (long long)h.effects);
     goto fail;
   }
   const int version = (int)h.version;
-  /* pass 1: scalars */
+  /* pass 1: scalars, into a bare struct, checked before anything is sized from the scene
+   * or from them (a forged scene of 10^7 grains must not cost gigabytes to refuse) */
+  if (!(sc0 = calloc(1, sizeof *sc0))) {
+    st = dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory", path);
+    goto fail;
+  }
+  sc0->n_total = use->init.n > 0 ? use->init.n : use->n_grains; /* as dl__sim_alloc */
   for (size_t q = 0; q < DL__NCKFIELDS; q++) {
     const struct dl__ckfield *fd = &dl__ckfields[q];
     if (fd->kind != CK_SCALAR || !dl__ck_present(fd, use->effects, version)) continue;
@@ -638,18 +647,25 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     hsize_t dims[2];
     size_t c;
     if ((st = dl__h5_read_array(f, path, fd->name, fd->elem, 1, 1, &rank, dims, &b, &c, err))) goto fail;
-    if ((st = dl__ck_unpack(s, &L, fd, b, err))) goto fail;
+    if ((st = dl__ck_unpack(sc0, &L, fd, b, err))) goto fail;
     free(b);
     b = NULL;
   }
   if (info) {
-    info->step = s->step;
-    info->stage = s->stage;
-    info->n = s->n;
-    info->npair = s->npair;
-    info->ncontact = s->ncontact;
+    info->step = sc0->step;
+    info->stage = sc0->stage;
+    info->n = sc0->n;
+    info->npair = sc0->npair;
+    info->ncontact = sc0->ncontact;
   }
-  if ((st = dl__ck_check_counters(s, path, err))) goto fail;
+  if ((st = dl__ck_check_counters(sc0, path, err))) goto fail;
+  if ((st = dl__sim_alloc(use, &s, err))) goto fail;
+  for (size_t q = 0; q < DL__NCKFIELDS; q++) {
+    const struct dl__ckfield *fd = &dl__ckfields[q];
+    if (fd->kind != CK_SCALAR || !dl__ck_present(fd, use->effects, version)) continue;
+    size_t sz = fd->ctype == C_INT ? sizeof(int) : fd->ctype == C_LONG ? sizeof(long) : 8;
+    memcpy((char *)s + fd->off, (const char *)sc0 + fd->off, sz);
+  }
   if ((int64_t)h.series_frames > s->step + 1) {
     st = dl_error_set(err, DL_ERR_CORRUPT, "%s: root attribute 'series_frames' = %lld: more frames than steps (%lld)",
                       path, (long long)h.series_frames, (long long)s->step);
@@ -739,6 +755,7 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     }
   }
   if (series_frames) *series_frames = (long)h.series_frames;
+  free(sc0);
   free(L.slot);
   free(text);
   free(name);
@@ -747,6 +764,7 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
   return DL_OK;
 fail:
   free(b);
+  free(sc0);
   free(L.slot);
   free(text);
   free(name);

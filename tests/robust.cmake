@@ -1,0 +1,13 @@
+# Damaged, forged and half-written inputs (issue 13; docs/robustness.md): the corruption
+# matrix and the forged checkpoints (test_corrupt), and process-level tests of the CLI
+# (start-up signals, full disk, resume into a new folder).
+dl_add_c_test(test_corrupt SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_corrupt.c ARGS matrix
+  LABELS "restart;robust")
+add_test(NAME test_corrupt.forged COMMAND test_corrupt forged WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(test_corrupt.forged PROPERTIES TIMEOUT 300 LABELS "restart;robust"
+  ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR};DILATO_BIN=$<TARGET_FILE:dilato_cli>")
+# every metadata byte and every 16th data byte (minutes): label slow
+add_test(NAME test_corrupt.exhaustive COMMAND test_corrupt matrix --stride 1
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(test_corrupt.exhaustive PROPERTIES TIMEOUT 3600 LABELS "restart;robust;slow"
+  ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR};DILATO_BIN=$<TARGET_FILE:dilato_cli>")
