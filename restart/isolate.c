@@ -94,16 +94,30 @@ enum dl_status dl__isolated(dl__isolated_fn fn, void *arg, const char *what, lon
   int p[2];
   if (pipe(p) != 0) return fn(arg, out, out_len, err);
   fflush(NULL); /* nothing buffered is written twice */
+  /* the stop signals stay blocked across the fork until the child ignores them: a
+   * job-wide SIGTERM must reach the parent's handler, never end the child's check */
+  sigset_t stop, old;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGTERM);
+  sigaddset(&stop, SIGINT);
+  sigaddset(&stop, SIGUSR1);
+  sigprocmask(SIG_BLOCK, &stop, &old);
   pid_t pid = fork();
   if (pid < 0) { /* no fork: check in-process, as before */
+    sigprocmask(SIG_SETMASK, &old, NULL);
     close(p[0]);
     close(p[1]);
     return fn(arg, out, out_len, err);
   }
   if (pid == 0) {
     close(p[0]);
+    signal(SIGTERM, SIG_IGN);
+    signal(SIGINT, SIG_IGN);
+    signal(SIGUSR1, SIG_IGN);
+    sigprocmask(SIG_SETMASK, &old, NULL);
     dl__child(p[1], fn, arg, cpu_seconds, out_cap);
   }
+  sigprocmask(SIG_SETMASK, &old, NULL);
   close(p[1]);
   struct dl__iso_head h;
   char msg[DL_ERROR_MSG_MAX];

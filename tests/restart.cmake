@@ -24,11 +24,15 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/bench/checkpoint_cost.c)
   target_link_libraries(bench_checkpoint_cost PRIVATE dilato)
 endif()
 
+# Two snapshot series compared frame by frame and bit by bit (restart_kill.sh).
+add_executable(series_compare ${CMAKE_CURRENT_SOURCE_DIR}/series_compare.c)
+target_link_libraries(series_compare PRIVATE dilato)
+
 # Process-level: `dilato run` killed (SIGTERM, kill -9) and resumed gives the same state.
 file(GLOB DL_RESTART_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/restart_*.sh)
 foreach(script ${DL_RESTART_SCRIPTS})
   get_filename_component(name ${script} NAME_WE)
-  add_test(NAME ${name} COMMAND sh ${script} $<TARGET_FILE:dilato_cli>
+  add_test(NAME ${name} COMMAND sh ${script} $<TARGET_FILE:dilato_cli> $<TARGET_FILE:series_compare>
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS restart
     ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR}")

@@ -4,13 +4,16 @@
 # run C killed with kill -9 at pseudo-random moments (some in the middle of writing a
 # checkpoint: they are written every 0.18 s of wall time) and rerun until done, alternating 1 and 2
 # threads; run D resumes after its series file was damaged, run E after it was deleted. The final checkpoints must be
-# bit-identical (`dilato diff` exit 0) and the snapshot series identical (h5diff), and every
-# surviving checkpoint must verify.
-# Usage: restart_kill.sh PATH/TO/dilato
+# bit-identical (`dilato diff` exit 0) and the snapshot series identical: frame count, steps
+# and every value compared by series_compare (h5diff 1.10 exits 0 for "not comparable"
+# datasets, e.g. 60 vs 61 frames, so its status alone cannot see a missing frame), and
+# every surviving checkpoint must verify.
+# Usage: restart_kill.sh PATH/TO/dilato PATH/TO/series_compare
 set -u
 # 2-thread runs on a busy 2-core machine: let idle OpenMP threads sleep, not spin
 export OMP_WAIT_POLICY=passive
-BIN=${1:?usage: restart_kill.sh DILATO}
+BIN=${1:?usage: restart_kill.sh DILATO SERIES_COMPARE}
+CMP=${2:?usage: restart_kill.sh DILATO SERIES_COMPARE}
 W=$(mktemp -d /tmp/dl_restart_kill_XXXXXX)
 fail() { echo "FAIL: $*" >&2; echo "files kept in $W" >&2; exit 1; }
 cat > "$W/scene.cfg" <<'CFG'
@@ -62,6 +65,7 @@ grep -q "skipped bad checkpoint" "$W/C.log" && echo "(a damaged newest checkpoin
 # file as series.h5.before-resume and continues from the copy of the series taken at the last checkpoint
 "$BIN" run --out "$W/D" --threads 1 --quiet --until-cycle 12 "$W/scene.cfg" || fail "D: run to cycle 12 exited $?"
 [ -f "$W/D/restart/series-backup.h5" ] || fail "D: no series copy beside the checkpoints"
+cp "$W/D/restart/series-backup.h5" "$W/D-cycle12.h5"
 sz=$(wc -c < "$W/D/series.h5")
 truncate -s $((sz / 2)) "$W/D/series.h5" || fail "D: cannot truncate the series"
 "$BIN" run --out "$W/D" --threads 2 "$W/scene.cfg" 2> "$W/D.log" || { cat "$W/D.log" >&2; fail "D: rerun with a damaged series exited $?"; }
@@ -83,11 +87,18 @@ for X in B C D E; do
   for f in "$W"/$X/restart/ckpt-*.h5; do
     "$BIN" inspect "$f" > /dev/null 2>&1 || fail "$f does not verify"
   done
+  "$CMP" "$W/A/series.h5" "$W/$X/series.h5" > "$W/cmp-$X.txt" 2>&1 || {
+    cat "$W/cmp-$X.txt" >&2; fail "$X: snapshot series differs (frame count, steps or values)"; }
   if command -v h5diff > /dev/null 2>&1; then
     h5diff "$W/A/series.h5" "$W/$X/series.h5" > "$W/h5diff-$X.txt" 2>&1 || {
       head -20 "$W/h5diff-$X.txt" >&2; fail "$X: snapshot series differs"; }
   fi
 done
+# the comparison must see missing frames (the series at cycle 12 against the whole run)
+"$CMP" "$W/A/series.h5" "$W/D-cycle12.h5" > "$W/cmp-short.txt" 2>&1
+rc=$?
+[ $rc -eq 1 ] && grep -q "frames" "$W/cmp-short.txt" || { cat "$W/cmp-short.txt" >&2; fail "series_compare missed missing frames (exit $rc)"; }
+echo "series: $(cat "$W/cmp-B.txt"); a series short of frames is caught: $(cat "$W/cmp-short.txt")"
 # diff must say so when states differ
 "$BIN" diff "$finalA" "$(ls "$W"/A/restart/ckpt-*.h5 | head -n 1)" > /dev/null
 rc=$?

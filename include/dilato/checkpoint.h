@@ -84,6 +84,16 @@ enum dl_status dl_checkpoint_latest_for(const char *dir, const struct dl_scene *
                                         struct dl_error *err);
 void dl_checkpoint_name(const char *dir, int64_t step, char *path, unsigned long size);
 
+/* Is the snapshot series at `path` fit to continue a run resumed from a checkpoint that
+ * covers `frames` frames at step `ckpt_step` (-1: do not check steps)? Checked in a
+ * forked child (a damaged series must not crash the caller): it opens, holds at least
+ * `frames` frames, every dataset of the last kept and the first dropped frame reads,
+ * and frame frames-1 is at or before ckpt_step while frame `frames` is after it.
+ * *nframes (may be NULL) = frames the series holds. DL_ERR_SERIES / DL_ERR_CORRUPT
+ * with a message naming the file otherwise. */
+enum dl_status dl_checkpoint_series_check(const char *path, long frames, int64_t ckpt_step, long *nframes,
+                                          struct dl_error *err);
+
 /* Keep the newest `keep` valid checkpoints in dir and delete older ones (and stale
  * *.h5.tmp files); the newest valid one is never deleted. */
 enum dl_status dl_checkpoint_prune(const char *dir, int keep, struct dl_error *err);

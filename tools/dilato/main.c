@@ -1,6 +1,15 @@
-/* main.c — the `dilato` program: dispatches sub-commands and prints top-level help. */
+/* main.c — the `dilato` program: dispatches sub-commands and prints top-level help.
+ *
+ * Signals from the first instruction: SIGTERM, SIGINT and SIGUSR1 are caught before
+ * main runs (a constructor). Until the step loop takes them over (run.c: finish the
+ * step, write a checkpoint, exit 75), a signal means there is nothing new to save: the
+ * handler says so and exits 75 at once, so a Slurm requeue reruns the same command,
+ * which starts afresh or resumes from the last checkpoint. Everything written before
+ * that point is written kill-safely (atomic renames), as for a kill -9. */
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "dilato/dilato.h"
@@ -28,6 +37,26 @@ static const char *dl__usage =
     "exit status: 0 done, 1 error, 2 bad command line, 3 run became unstable (post-mortem\n"
     "checkpoint kept), 4 diff: states differ, 75 stopped by SIGTERM/SIGINT/SIGUSR1 after\n"
     "writing a checkpoint (rerun the same command to continue).\n";
+
+static void dl__startup_signal(int sig) {
+  static const char msg[] =
+      "dilato: stopped by a signal before the run loop: nothing to save yet; rerun the same "
+      "command (it starts afresh, or resumes from the last checkpoint)\n";
+  ssize_t w = write(2, msg, sizeof msg - 1);
+  (void)w;
+  (void)sig;
+  _exit(DL_EXIT_SIGNALLED);
+}
+
+__attribute__((constructor)) static void dl__startup_signals(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = dl__startup_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGTERM, &sa, NULL);
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGUSR1, &sa, NULL);
+}
 
 int dl_cli_check(int argc, char **argv) {
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {

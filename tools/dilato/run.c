@@ -395,8 +395,12 @@ static int dl__loop(struct dl__run *R) {
 
 static int dl__setup_and_loop(struct dl__run *R, const struct dl_scene *sc, const char *ckpt) {
   struct dl_error err = {0};
-  snprintf(R->restart_dir, sizeof R->restart_dir, "%s/restart", R->out);
-  snprintf(R->series_path, sizeof R->series_path, "%s/series.h5", R->out);
+  if (strlen(R->out) > PATH_MAX - 64) {
+    fprintf(stderr, "dilato: output folder path too long: %s\n", R->out);
+    return DL_EXIT_FAIL;
+  }
+  snprintf(R->restart_dir, sizeof R->restart_dir, "%.*s/restart", PATH_MAX - 64, R->out);
+  snprintf(R->series_path, sizeof R->series_path, "%.*s/series.h5", PATH_MAX - 64, R->out);
   if (dl__mkdir_p(R->restart_dir)) {
     fprintf(stderr, "dilato: cannot create output folder %s: %s\n", R->restart_dir, strerror(errno));
     return DL_EXIT_FAIL;
@@ -436,16 +440,29 @@ static int dl__setup_and_loop(struct dl__run *R, const struct dl_scene *sc, cons
       char bpath[PATH_MAX + 32], prev[PATH_MAX + 32];
       dl__series_backup_path(R, bpath, sizeof bpath);
       snprintf(prev, sizeof prev, "%s.before-resume", R->series_path);
+      /* both candidates are checked in a forked child: a damaged series is a refusal
+       * with a message, never a crash of this process */
       int use_copy = 0;
+      const int64_t ck_step = dl_sim_step(R->sim);
+      struct dl_error e2 = {0};
       if (dl__exists(bpath)) {
-        struct dl_series *rd = NULL;
-        struct dl_error e2 = {0};
-        if (dl_series_open(bpath, &rd, &e2) == DL_OK) {
-          use_copy = dl_series_nframes(rd) >= frames;
-          dl_series_free(rd);
-        }
+        use_copy = dl_checkpoint_series_check(bpath, frames, ck_step, NULL, &e2) == DL_OK;
+        if (!use_copy) fprintf(stderr, "dilato: warning: the series copy cannot be used: %s\n", e2.msg);
       }
       const int present = dl__exists(R->series_path);
+      if (!use_copy) {
+        if (!present) {
+          fprintf(stderr, "dilato: %s is missing and no copy taken at a checkpoint holds the %ld frames "
+                  "%s covers; put the run's series back at %s and rerun\n", R->series_path, frames, ckpt,
+                  R->series_path);
+          return DL_EXIT_FAIL;
+        }
+        if (dl_checkpoint_series_check(R->series_path, frames, ck_step, NULL, &e2) != DL_OK) {
+          fprintf(stderr, "dilato: cannot continue the series: %s (no copy taken at a checkpoint holds its "
+                  "%ld frames; the checkpoint %s itself is valid)\n", e2.msg, frames, ckpt);
+          return DL_EXIT_FAIL;
+        }
+      }
       if (use_copy) {
         if (present && rename(R->series_path, prev)) {
           fprintf(stderr, "dilato: cannot keep %s as %s: %s\n", R->series_path, prev, strerror(errno));
@@ -492,6 +509,54 @@ static int dl__setup_and_loop(struct dl__run *R, const struct dl_scene *sc, cons
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGUSR1, &sa, NULL);
   return dl__loop(R);
+}
+
+/* `resume CKPT --out NEWDIR`: the resumed run appends to NEWDIR/series.h5, so when
+ * NEWDIR has no series yet, the frames the checkpoint covers are carried over from the
+ * run folder the checkpoint belongs to (its copy taken at the checkpoint, else its
+ * series.h5, whichever passes dl_checkpoint_series_check). When neither does, nothing is
+ * created and the message says what to copy. Returns 0 when the resume may go on. */
+static int dl__carry_series(const char *ckpt, const char *srcdir, const char *out) {
+  char dst[PATH_MAX + 16], dstb[PATH_MAX + 40];
+  snprintf(dst, sizeof dst, "%s/series.h5", out);
+  snprintf(dstb, sizeof dstb, "%s/restart/series-backup.h5", out);
+  if (dl__exists(dst) || dl__exists(dstb)) return 0; /* NEWDIR has its own series */
+  struct dl_ckpt_info info;
+  struct dl_error err = {0};
+  if (dl_checkpoint_inspect(ckpt, &info, &err) != DL_OK) {
+    dl_ckpt_info_free(&info);
+    fprintf(stderr, "dilato: %s\n", err.msg);
+    return -1;
+  }
+  long frames = info.series_frames;
+  int64_t step = info.step;
+  dl_ckpt_info_free(&info);
+  if (frames <= 0) return 0; /* no series yet: the run starts one when cycling begins */
+  char cand[2][PATH_MAX + 40];
+  snprintf(cand[0], sizeof cand[0], "%s/restart/series-backup.h5", srcdir);
+  snprintf(cand[1], sizeof cand[1], "%s/series.h5", srcdir);
+  char why[2][DL_ERROR_MSG_MAX];
+  for (int k = 0; k < 2; k++) {
+    struct dl_error e2 = {0};
+    snprintf(why[k], sizeof why[k], "%.2000s: missing", cand[k]);
+    if (!dl__exists(cand[k])) continue;
+    if (dl_checkpoint_series_check(cand[k], frames, step, NULL, &e2) != DL_OK) {
+      snprintf(why[k], sizeof why[k], "%s", e2.msg);
+      continue;
+    }
+    if (dl__mkdir_p(out) || dl__copy_atomic(cand[k], dst)) {
+      fprintf(stderr, "dilato: cannot copy the series %s to %s: %s\n", cand[k], dst, strerror(errno));
+      return -1;
+    }
+    fprintf(stderr, "dilato: series carried over: %s copied to %s (the checkpoint covers %ld frames)\n",
+            cand[k], dst, frames);
+    return 0;
+  }
+  fprintf(stderr,
+          "dilato: %s covers %ld frames of a snapshot series, and neither %s nor %s holds them (%s; %s); "
+          "copy the run's series.h5 to %s, or resume without --out\n",
+          ckpt, frames, cand[0], cand[1], why[0], why[1], dst);
+  return -1;
 }
 
 static const char *dl__run_help =
@@ -638,15 +703,23 @@ static int dl__common(int argc, char **argv, int resume) {
   if (ck_every >= 0) sc.checkpoint_every = ck_every;
   if (ck_min >= 0) sc.checkpoint_minutes = ck_min;
   if (keep >= 1) sc.checkpoint_keep = (int)keep;
+  char srcdir[PATH_MAX];
+  if (resume) {
+    /* CHECKPOINT is DIR/restart/ckpt-*.h5: DIR is the run folder it belongs to */
+    snprintf(srcdir, sizeof srcdir, "%s", arg);
+    char *sl = strrchr(srcdir, '/');
+    if (sl) *sl = 0; else snprintf(srcdir, sizeof srcdir, ".");
+    size_t L = strlen(srcdir);
+    if (L >= 8 && !strcmp(srcdir + L - 8, "/restart")) srcdir[L - 8] = 0;
+    else if (!strcmp(srcdir, "restart")) snprintf(srcdir, sizeof srcdir, ".");
+  }
+  if (resume && out && dl__carry_series(arg, srcdir, out)) {
+    if (have_scene) dl_scene_free(&sc);
+    return DL_EXIT_FAIL;
+  }
   if (!out) {
     if (resume) {
-      /* CHECKPOINT is DIR/restart/ckpt-*.h5 */
-      snprintf(outbuf, sizeof outbuf, "%s", arg);
-      char *sl = strrchr(outbuf, '/');
-      if (sl) *sl = 0; else snprintf(outbuf, sizeof outbuf, ".");
-      size_t L = strlen(outbuf);
-      if (L >= 8 && !strcmp(outbuf + L - 8, "/restart")) outbuf[L - 8] = 0;
-      else if (!strcmp(outbuf, "restart")) snprintf(outbuf, sizeof outbuf, ".");
+      snprintf(outbuf, sizeof outbuf, "%s", srcdir);
     } else {
       const char *b = strrchr(arg, '/');
       b = b ? b + 1 : arg;
