@@ -28,6 +28,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "dl_space.h"
 #include "h5.h"
 #include "isolate.h"
 #include "sim.h"
@@ -411,12 +412,32 @@ static void dl__dirname(const char *path, char *dir, size_t size) {
     *sl = '\0';
 }
 
+/* Bytes a checkpoint of s can take on disk, generously: the raw data (deflate may not
+ * shrink it) plus the metadata of every dataset (object header, attributes, chunk index). */
+long long dl_checkpoint_size_bound(const struct dl_sim *s) {
+  struct dl__ckdims d = {s->n, s->npair, s->acc_nslices, s->scene.effects,
+                         (long)gsl_rng_size((const gsl_rng *)s->rng),
+                         s->scene.text ? (long)strlen(s->scene.text) : 0};
+  long long raw = 0;
+  for (size_t q = 0; q < DL__NCKFIELDS; q++)
+    raw += (long long)dl__ck_count(&dl__ckfields[q], &d) * (long long)dl__h5_elem_size(dl__ckfields[q].elem);
+  return raw + raw / 10 + 3072LL * (long long)DL__NCKFIELDS + 8192; /* 2.6 kB a dataset measured */
+}
+
 static enum dl_status dl__ck_write_file(const struct dl_sim *s, const char *tmp, long series_frames,
                                         struct dl_error *err) {
   enum dl_status st = DL_OK;
   void *buf = NULL;
+  /* a full disk is refused before HDF5 meets it (dl_space.h): the free space first, then
+   * the bytes reserved in the new file itself */
+  const long long need = dl_checkpoint_size_bound(s);
+  if ((st = dl__space_check(tmp, need, err))) return st;
   hid_t f = dl__h5_create(tmp, err);
   if (f < 0) return DL_ERR_IO;
+  if ((st = dl__space_reserve(tmp, need, err))) {
+    H5Fclose(f);
+    return st;
+  }
   const long fault = dl__ck_fault_after();
   long written = 0;
   const struct dl_scene *sc = &s->scene;
@@ -474,6 +495,7 @@ static enum dl_status dl__ck_write_file(const struct dl_sim *s, const char *tmp,
   st = dl__h5_close(f, tmp, err);
   f = H5I_INVALID_HID;
   if (st) goto fail;
+  dl__space_release(tmp);
   return dl__fsync_path(tmp, 0, err);
 fail:
   free(buf);

@@ -18,6 +18,7 @@
 #include "dilato/series.h"
 
 #include "dilato/dilato.h" /* DILATO_VERSION (macro only, no link dependency) */
+#include "dl_space.h"      /* full disk: room reserved before every write */
 
 #include <hdf5.h>
 
@@ -914,11 +915,17 @@ enum dl_status dl_series_create(const char *path, const struct dl_series_params 
     goto fail;
   }
   memcpy(w->radius, radius, sizeof *w->radius * (size_t)p->n);
+  /* full disk: the header's bytes (radii, scene text, every dataset's metadata) must be
+   * free before HDF5 writes any of them (dl_space.h) */
+  const long long need = 8LL * p->n + (p->scene_text ? (long long)strlen(p->scene_text) : 0) +
+                         4096LL * EL_COUNT * 3 + 65536;
+  if ((st = dl__space_check(path, need, err)) != DL_OK) goto fail;
   /* H5F_ACC_EXCL also refuses a file created between the stat() and here. */
   if ((w->file = H5Fcreate(path, H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT)) < 0) {
     st = h5_fail(err, path, "file", "cannot create snapshot series");
     goto fail;
   }
+  if ((st = dl__space_reserve(path, need, err)) != DL_OK) goto fail;
   if ((st = write_header(w, p, radius, err)) != DL_OK) goto fail;
   for (int e = 0; e < EL_COUNT; e++) {
     if (is_profile_el(e) || (e == EL_VEL && !w->with_velocity)) continue;
@@ -929,6 +936,7 @@ enum dl_status dl_series_create(const char *path, const struct dl_series_params 
     goto fail;
   }
   if ((st = write_xdmf(w, err)) != DL_OK) goto fail;
+  dl__space_release(path);
   quiet_end(&q);
   *out = w;
   return DL_OK;
@@ -1075,9 +1083,22 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
   if (w->stress == 0 && has)
     return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: stress profiles given, but the series "
                                          "has none from its first frame", w->path, w->frames);
+  /* Full disk: reserve the frame's bytes first (raw data, a chunk-index share of every
+   * dataset, slack), so HDF5 never meets ENOSPC half-way through a frame; when they are
+   * not there the series is left exactly as it was (dl_space.h). */
+  long long need = (long long)(w->with_velocity ? 4 : 2) * w->n * 8 + 3LL * w->nslices * 8;
+  /* + 1 kB a dataset (value, step, time) and 16 kB: measured, a frame of a 3-grain series
+   * grows the file by 1.8 kB on average and 9.4 kB at most (B-tree nodes, rewritten chunks) */
+  need += need / 10 + 3LL * EL_COUNT * 1024 + 16384;
+  hsize_t eoa = 0;
+  if (H5Fget_filesize(w->file, &eoa) < 0) eoa = 0;
+  enum dl_status st = dl__space_fault_append(w->frames)
+                          ? dl_error_set(err, DL_ERR_IO, "no space left on the device of %s (fault injected by "
+                                         "DILATO_FAULT_SPACE)", w->path)
+                          : dl__space_reserve_at(w->path, (long long)eoa, need, err);
+  if (st) return st;
   struct h5quiet q;
   quiet_begin(&q);
-  enum dl_status st = DL_OK;
   if (w->frames == w->cap) {
     long cap = w->cap ? 2 * w->cap : 64;
     double *t = realloc(w->times, sizeof *t * (size_t)cap);
@@ -1132,6 +1153,7 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
   w->last_step = step64;
 out:
   quiet_end(&q);
+  dl__space_release(w->path);
   return st;
 }
 

@@ -11,3 +11,8 @@ add_test(NAME test_corrupt.exhaustive COMMAND test_corrupt matrix --stride 1
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(test_corrupt.exhaustive PROPERTIES TIMEOUT 3600 LABELS "restart;robust;slow"
   ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR};DILATO_BIN=$<TARGET_FILE:dilato_cli>")
+
+# A full disk on every path (tmpfs of 64 KiB .. 1 MiB; skipped where mounting is not possible).
+add_test(NAME test_fulldisk COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_fulldisk.sh $<TARGET_FILE:dilato_cli>
+  $<TARGET_FILE:series_compare> WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(test_fulldisk PROPERTIES TIMEOUT 300 LABELS "restart;robust")

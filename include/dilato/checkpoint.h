@@ -39,6 +39,10 @@ struct dl_ckpt_info {
 enum dl_status dl_checkpoint_write(const struct dl_sim *s, const char *path, long series_frames,
                                    struct dl_error *err);
 
+/* Bytes a checkpoint of s can take on disk at most (raw data + 10 % + the metadata of
+ * every dataset): what dl_checkpoint_write reserves before HDF5 writes anything. */
+long long dl_checkpoint_size_bound(const struct dl_sim *s);
+
 /* Load a checkpoint. expect: the scene the user runs now (NULL = the stored one). Its
  * physics fields must match the stored scene (DL_ERR_MISMATCH names the differing
  * fields); run-length/output fields are taken from expect. *series_frames may be NULL. */

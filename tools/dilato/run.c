@@ -145,42 +145,45 @@ static int dl__checkpoint(struct dl__run *R, const char *kind) {
   } else {
     dl_checkpoint_name(R->restart_dir, dl_sim_step(R->sim), path, sizeof path);
   }
-  /* A full disk: refuse before HDF5 meets ENOSPC half-way through the file (HDF5 1.10
-   * cannot close a file whose flush failed, and crashes at exit). The previous checkpoint
-   * and the flushed series stay as they are. */
+  /* A full disk (HDF5 1.10 does not survive ENOSPC): the checkpoint writer and the
+   * series writer reserve their bytes before HDF5 writes any (dl_space.h), so a write
+   * either completes or leaves its file as it was. Here, before the library's exact
+   * check, a cheap refusal from the last checkpoint's size. */
   struct statvfs vfs;
   long long avail = -1;
   if (statvfs(R->restart_dir, &vfs) == 0) avail = (long long)vfs.f_bavail * (long long)vfs.f_frsize;
-  /* the checkpoint's size: the last one's, or for the first about 100 bytes a grain (769 kB
-   * for 7500), estimated generously at 150 */
-  const long long ck = R->last_ckpt_bytes > 0 ? R->last_ckpt_bytes : 32768 + 150LL * dl_sim_ngrains(R->sim);
-  const long long need = ck + ck / 4 + 65536;
-  if (R->last_ckpt_bytes > 0 && avail >= 0) {
-    if (avail < need) {
-      fprintf(stderr, "dilato: no space for a checkpoint in %s: %lld bytes free, about %lld needed "
-              "(the last one took %lld); the last good checkpoint and the series are kept\n",
-              R->restart_dir, avail, need, R->last_ckpt_bytes);
-      return -1;
-    }
+  const long long ck = R->last_ckpt_bytes;
+  const long long need = ck > 0 ? ck + ck / 4 + 65536 : dl_checkpoint_size_bound(R->sim);
+  if (ck > 0 && avail >= 0 && avail < need) {
+    fprintf(stderr, "dilato: no space for a checkpoint in %s: %lld bytes free, about %lld needed "
+            "(the last one took %lld); the last good checkpoint and the series are kept\n",
+            R->restart_dir, avail, need, ck);
+    return -1;
   }
   /* The flushed series is a complete HDF5 file: keep a copy of it before the checkpoint
-   * that counts its frames, so a resume can always return to a readable series. A
-   * checkpoint matters more than the copy: without room for both, the copy is skipped
-   * (the previous copy stays; it is used only if it holds the frames a resume needs). */
+   * that counts its frames, so a resume can return to a readable series even after a
+   * kill -9 in the middle of a later frame. A checkpoint matters more than the copy:
+   * without room for both, the copy is skipped (a resume then continues from series.h5
+   * itself, which a failed append no longer damages; it is checked first). */
   if (R->series && strcmp(kind, "postmortem")) {
     char bpath[PATH_MAX + 32];
     dl__series_backup_path(R, bpath, sizeof bpath);
     struct stat sst;
     long long sb = stat(R->series_path, &sst) == 0 ? (long long)sst.st_size : 0;
+    const char *kept = dl__exists(bpath) ? "the previous copy is kept; it serves only a resume from an "
+                                           "older checkpoint" : "there is no copy yet";
     if (avail >= 0 && avail < sb + need + 65536)
       fprintf(stderr, "dilato: warning: no room for a copy of the series (%lld bytes) beside the "
-              "checkpoint in %s; the previous copy is kept\n", sb, R->restart_dir);
+              "checkpoint in %s; %s\n", sb, R->restart_dir, kept);
     else if (dl__copy_atomic(R->series_path, bpath))
-      fprintf(stderr, "dilato: warning: cannot copy the series to %s: %s (the previous copy is kept)\n",
-              bpath, strerror(errno));
+      fprintf(stderr, "dilato: warning: cannot copy the series to %s: %s (%s)\n", bpath, strerror(errno), kept);
   }
   if (dl_checkpoint_write(R->sim, path, frames, &err) != DL_OK) {
-    fprintf(stderr, "dilato: writing checkpoint %s: %s\n", path, err.msg);
+    if (strstr(err.msg, "no space left"))
+      fprintf(stderr, "dilato: no space for a checkpoint: %s; nothing was written: the last good checkpoint "
+              "and the series are kept (rerun on a roomier disk to resume from them)\n", err.msg);
+    else
+      fprintf(stderr, "dilato: writing checkpoint %s: %s\n", path, err.msg);
     return -1;
   }
   R->t_last_ckpt = dl__now();
