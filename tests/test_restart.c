@@ -652,11 +652,12 @@ static void t_fault(void) {
 }
 
 /* ---------------------------------------------------------------- fixture ------- */
-static void t_fixture(void) {
+/* A golden fixture of schema `version` loads and continues to the hash it records. */
+static void t_fixture(int version) {
   const char *src = getenv("DILATO_SOURCE_DIR");
   char h5[1024], txt[1024];
-  snprintf(h5, sizeof h5, "%s/restart/fixtures/v1-cycle.h5", src ? src : "..");
-  snprintf(txt, sizeof txt, "%s/restart/fixtures/v1-cycle.txt", src ? src : "..");
+  snprintf(h5, sizeof h5, "%s/restart/fixtures/v%d-cycle.h5", src ? src : "..", version);
+  snprintf(txt, sizeof txt, "%s/restart/fixtures/v%d-cycle.txt", src ? src : "..", version);
   FILE *f = fopen(txt, "r");
   DL_CHECK_MSG(f != NULL, "cannot open %s", txt);
   if (!f) return;
@@ -673,7 +674,7 @@ static void t_fixture(void) {
   struct dl_ckpt_info info;
   struct dl_error err;
   DL_CHECK(dl_checkpoint_inspect(h5, &info, &err) == DL_OK);
-  DL_CHECK(info.schema_version == 1 && info.checksums_ok);
+  DL_CHECK(info.schema_version == version && info.checksums_ok);
   DL_CHECK(info.n >= 200);
   dl_ckpt_info_free(&info);
   struct dl_sim *s = NULL;
@@ -708,7 +709,8 @@ int main(int argc, char **argv) {
   else if (!strcmp(g, "bad")) t_bad();
   else if (!strcmp(g, "latest")) t_latest();
   else if (!strcmp(g, "fault")) t_fault();
-  else if (!strcmp(g, "fixture")) t_fixture();
+  else if (!strcmp(g, "fixture")) t_fixture(1);
+  else if (!strcmp(g, "fixture_v2")) t_fixture(2);
   else {
     fprintf(stderr, "unknown group %s\n", g);
     return 2;
