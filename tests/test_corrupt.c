@@ -611,6 +611,96 @@ static void t_forged(void) {
 #undef FRESH
 }
 
+/* ---------------------------------------------------------------- the CLI ------- */
+/* Runs a shell command, stderr to T/cli.err; returns the exit status (128 + N for a
+ * signal) and fills `msg` with stderr. */
+static int sh(const char *cmd, char *msg, size_t msz) {
+  char full[4 * PATH_MAX];
+  snprintf(full, sizeof full, "%s 2>'%s/cli.err' >/dev/null", cmd, T);
+  int rc = system(full);
+  char ep[PATH_MAX + 16];
+  snprintf(ep, sizeof ep, "%s/cli.err", T);
+  long el = 0;
+  unsigned char *e = slurp(ep, &el);
+  snprintf(msg, msz, "%.*s", e ? (int)el : 0, e ? (const char *)e : "");
+  free(e);
+  if (rc == -1) return -1;
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
+}
+
+/* The issue's case through the binary: a run folder with a valid older checkpoint and a
+ * newest one whose layout rank byte is 0 (HDF5 1.10: SIGFPE). inspect and resume refuse
+ * it with exit 1, and `dilato run` skips it and resumes from the older one. */
+static void t_cli(const char *bin) {
+  if (!bin) {
+    printf("skip: cli (DILATO_BIN not set)\n");
+    return;
+  }
+  struct dl_sim *s = NULL;
+  struct dl_error err = {0};
+  DL_CHECK(dl_checkpoint_load(ORIG, NULL, &s, NULL, &err) == DL_OK);
+  if (!s) return;
+  char d[PATH_MAX + 32], rd[PATH_MAX + 48], good[PATH_MAX + 96], bad[PATH_MAX + 96], scene[PATH_MAX + 48];
+  snprintf(d, sizeof d, "%s/clirun", T);
+  snprintf(rd, sizeof rd, "%s/restart", d);
+  mkdir(d, 0777);
+  mkdir(rd, 0777);
+  dl_checkpoint_name(rd, dl_sim_step(s), good, sizeof good);
+  DL_CHECK(dl_checkpoint_write(s, good, 0, &err) == DL_OK); /* no series frames: the run needs none */
+  snprintf(scene, sizeof scene, "%s/scene.cfg", T);
+  FILE *f = fopen(scene, "w");
+  fputs(dl_sim_scene(s)->text, f);
+  fclose(f);
+  dl_checkpoint_name(rd, dl_sim_step(s) + 100, bad, sizeof bad);
+  /* the newest: the good one with the rank byte of x's layout message set to 0 */
+  long len;
+  unsigned char *b = slurp(good, &len);
+  hid_t hf = H5Fopen(good, H5F_ACC_RDONLY, H5P_DEFAULT);
+  H5O_info_t oi;
+  H5Oget_info_by_name2(hf, "x", &oi, H5O_INFO_BASIC, H5P_DEFAULT);
+  H5Fclose(hf);
+  long a = (long)oi.addr, p = a + 16, end = a + 16 + (long)(b[a + 8] | b[a + 9] << 8 | b[a + 10] << 16);
+  int done = 0;
+  while (!done && p + 8 <= end && p + 11 < len) {
+    unsigned type = b[p] | b[p + 1] << 8, size = b[p + 2] | b[p + 3] << 8;
+    if (type == 8 && b[p + 8] == 3 && b[p + 9] == 2) {
+      b[p + 10] = 0;
+      done = 1;
+    }
+    p += 8 + (long)size;
+  }
+  DL_CHECK_MSG(done, "no chunked layout message found in x's object header");
+  spit(bad, b, len);
+  free(b);
+  char cmd[4 * PATH_MAX], msg[8192];
+  snprintf(cmd, sizeof cmd, "'%s' inspect '%s'", bin, bad);
+  int rc = sh(cmd, msg, sizeof msg);
+  DL_CHECK_MSG(rc == 1, "inspect of the rank-0 file: exit %d", rc);
+  DL_CHECK_STR_CONTAINS(msg, "unreadable");
+  DL_CHECK_STR_CONTAINS(msg, "(signal 8");
+  printf("  dilato inspect: exit %d: %s", rc, msg);
+  snprintf(cmd, sizeof cmd, "'%s' resume '%s' --until-cycle 2 --quiet", bin, bad);
+  rc = sh(cmd, msg, sizeof msg);
+  DL_CHECK_MSG(rc == 1, "resume of the rank-0 file: exit %d", rc);
+  DL_CHECK_STR_CONTAINS(msg, "(signal 8");
+  printf("  dilato resume: exit %d: %s", rc, msg);
+  snprintf(cmd, sizeof cmd, "'%s' run '%s' --out '%s' --until-cycle 2 --threads 1", bin, scene, d);
+  rc = sh(cmd, msg, sizeof msg);
+  DL_CHECK_MSG(rc == 0, "run beside the rank-0 file: exit %d: %s", rc, msg);
+  DL_CHECK_STR_CONTAINS(msg, "skipped");
+  DL_CHECK_STR_CONTAINS(msg, "(signal 8");
+  DL_CHECK_STR_CONTAINS(msg, "resuming from");
+  printf("  dilato run: exit %d: %.400s\n", rc, msg);
+  /* the fault hook: a verifier child killed by any signal is a skipped file, not fatal */
+  snprintf(cmd, sizeof cmd, "DILATO_FAULT_VERIFY=signal:11 '%s' inspect '%s'", bin, good);
+  rc = sh(cmd, msg, sizeof msg);
+  DL_CHECK_MSG(rc == 1, "inspect with a crashing verifier: exit %d", rc);
+  DL_CHECK_STR_CONTAINS(msg, "(signal 11");
+  dl_sim_free(s);
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", d);
+  DL_CHECK(system(cmd) == 0);
+}
+
 int main(int argc, char **argv) {
   const char *what = argc > 1 ? argv[1] : "all";
   int stride = 23;
@@ -648,6 +738,7 @@ int main(int argc, char **argv) {
   if (!img) DL_TEST_MAIN_END();
   if (!strcmp(what, "matrix") || !strcmp(what, "all")) t_matrix(bin, stride);
   if (!strcmp(what, "forged") || !strcmp(what, "all")) t_forged();
+  if (!strcmp(what, "forged") || !strcmp(what, "cli") || !strcmp(what, "all")) t_cli(bin);
   struct rusage rc, rs;
   getrusage(RUSAGE_CHILDREN, &rc);
   getrusage(RUSAGE_SELF, &rs);
