@@ -936,7 +936,6 @@ enum dl_status dl_series_create(const char *path, const struct dl_series_params 
     goto fail;
   }
   if ((st = write_xdmf(w, err)) != DL_OK) goto fail;
-  dl__space_release(path);
   quiet_end(&q);
   *out = w;
   return DL_OK;
@@ -1084,8 +1083,11 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
     return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: stress profiles given, but the series "
                                          "has none from its first frame", w->path, w->frames);
   /* Full disk: reserve the frame's bytes first (raw data, a chunk-index share of every
-   * dataset, slack), so HDF5 never meets ENOSPC half-way through a frame; when they are
-   * not there the series is left exactly as it was (dl_space.h). */
+   * dataset, slack) past HDF5's end of allocated space, so HDF5 never meets ENOSPC
+   * half-way through a frame or at the next flush (metadata is written then, below that
+   * end); when they are not there the series is left exactly as it was (dl_space.h). The
+   * reservation stands until dl_series_flush or dl_series_close gives back what was not
+   * used (everything is on disk then). */
   long long need = (long long)(w->with_velocity ? 4 : 2) * w->n * 8 + 3LL * w->nslices * 8;
   /* + 1 kB a dataset (value, step, time) and 16 kB: measured, a frame of a 3-grain series
    * grows the file by 1.8 kB on average and 9.4 kB at most (B-tree nodes, rewritten chunks) */
@@ -1153,7 +1155,6 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
   w->last_step = step64;
 out:
   quiet_end(&q);
-  dl__space_release(w->path);
   return st;
 }
 
@@ -1164,8 +1165,12 @@ enum dl_status dl_series_flush(struct dl_series_writer *w, struct dl_error *err)
   struct h5quiet q;
   quiet_begin(&q);
   enum dl_status st = DL_OK;
-  if (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0) st = h5_fail(err, w->path, "file", "cannot flush");
-  else st = write_xdmf(w, err);
+  if (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0) {
+    st = h5_fail(err, w->path, "file", "cannot flush");
+  } else {
+    dl__space_release(w->path); /* all on disk now: the next append reserves again */
+    st = write_xdmf(w, err);
+  }
   quiet_end(&q);
   return st;
 }
@@ -1179,6 +1184,7 @@ enum dl_status dl_series_close(struct dl_series_writer *w, struct dl_error *err)
   close_id(&w->edges);
   if (H5Fclose(w->file) < 0 && st == DL_OK) st = h5_fail(err, w->path, "file", "cannot close");
   w->file = H5I_INVALID_HID;
+  dl__space_release(w->path); /* the reservation of the last append (dl_space.h) */
   writer_free(w);
   quiet_end(&q);
   return st;
