@@ -21,3 +21,8 @@ set_tests_properties(test_fulldisk PROPERTIES TIMEOUT 300 LABELS "restart;robust
 add_test(NAME test_signals COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_signals.sh $<TARGET_FILE:dilato_cli>
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(test_signals PROPERTIES TIMEOUT 300 LABELS "restart;robust")
+
+# resume CKPT --out NEWDIR carries the series along, or says what to copy.
+add_test(NAME test_resume_out COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_resume_out.sh $<TARGET_FILE:dilato_cli>
+  $<TARGET_FILE:series_compare> WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(test_resume_out PROPERTIES TIMEOUT 300 LABELS "restart;robust")
