@@ -850,14 +850,20 @@ static enum dl_status dl__ck_check_child(void *arg, void *out, size_t *out_len, 
   return st;
 }
 
-static long dl__ck_cpu_limit(const char *path) {
+static long dl__ck_file_mb(const char *path) {
   FILE *fp = fopen(path, "rb");
   long mb = 0;
   if (fp) {
     if (fseek(fp, 0, SEEK_END) == 0) mb = ftell(fp) >> 20;
     fclose(fp);
   }
-  return 60 + 4 * mb; /* generous: a cap on loops, not a budget */
+  return mb;
+}
+/* generous: caps on loops and runaway allocations, not budgets (a deposition-stage file
+ * of a 10^7-grain scene is small and needs about 3 GB) */
+static long dl__ck_cpu_limit(const char *path) { return 60 + 4 * dl__ck_file_mb(path); }
+static unsigned long long dl__ck_mem_limit(const char *path) {
+  return (6ULL << 30) + 32ULL * ((unsigned long long)dl__ck_file_mb(path) << 20);
 }
 
 static enum dl_status dl__ck_check_isolated(const char *path, const struct dl_scene *expect,
@@ -867,7 +873,8 @@ static enum dl_status dl__ck_check_isolated(const char *path, const struct dl_sc
   char *buf = malloc(cap);
   if (!buf) return dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory", path);
   int sig = 0;
-  enum dl_status st = dl__isolated(dl__ck_check_child, &a, path, dl__ck_cpu_limit(path), buf, cap, &len, &sig, err);
+  enum dl_status st = dl__isolated(dl__ck_check_child, &a, path, dl__ck_cpu_limit(path), dl__ck_mem_limit(path),
+                                   buf, cap, &len, &sig, err);
   if (info) {
     memset(info, 0, sizeof *info);
     if (len >= sizeof *info) {

@@ -61,7 +61,27 @@ static int dl__fault_signal(void) {
   return atoi(e + 7);
 }
 
-static void dl__child(int fd, dl__isolated_fn fn, void *arg, long cpu_seconds, size_t out_cap) {
+/* Address space of this process now (bytes; 0 if unknown). */
+static unsigned long long dl__vm_bytes(void) {
+  FILE *f = fopen("/proc/self/statm", "r");
+  unsigned long long pages = 0;
+  if (f) {
+    if (fscanf(f, "%llu", &pages) != 1) pages = 0;
+    fclose(f);
+  }
+  return pages * (unsigned long long)sysconf(_SC_PAGESIZE);
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+#define DL__ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define DL__ASAN 1
+#endif
+#endif
+
+static void dl__child(int fd, dl__isolated_fn fn, void *arg, long cpu_seconds, size_t out_cap,
+                      unsigned long long mem_bytes) {
   signal(SIGTERM, SIG_IGN);
   signal(SIGINT, SIG_IGN);
   signal(SIGUSR1, SIG_IGN);
@@ -70,6 +90,19 @@ static void dl__child(int fd, dl__isolated_fn fn, void *arg, long cpu_seconds, s
     struct rlimit rl = {(rlim_t)cpu_seconds, (rlim_t)cpu_seconds + 1};
     setrlimit(RLIMIT_CPU, &rl);
   }
+#ifndef DL__ASAN /* ASan reserves terabytes of address space up front */
+  /* HDF5 sizes some buffers from the file (seen by fuzzing: malloc(8 GB) for a damaged
+   * object header): cap what the check may add to the address space it inherited */
+  if (mem_bytes > 0) {
+    unsigned long long vm = dl__vm_bytes();
+    if (vm > 0) {
+      struct rlimit rl = {(rlim_t)(vm + mem_bytes), (rlim_t)(vm + mem_bytes)};
+      setrlimit(RLIMIT_AS, &rl);
+    }
+  }
+#else
+  (void)mem_bytes;
+#endif
   int fs = dl__fault_signal();
   if (fs > 0) {
     signal(fs, SIG_DFL);
@@ -87,8 +120,9 @@ static void dl__child(int fd, dl__isolated_fn fn, void *arg, long cpu_seconds, s
   _exit(bad ? 3 : 0);
 }
 
-enum dl_status dl__isolated(dl__isolated_fn fn, void *arg, const char *what, long cpu_seconds, void *out,
-                            size_t out_cap, size_t *out_len, int *signal_out, struct dl_error *err) {
+enum dl_status dl__isolated(dl__isolated_fn fn, void *arg, const char *what, long cpu_seconds,
+                            unsigned long long mem_bytes, void *out, size_t out_cap, size_t *out_len,
+                            int *signal_out, struct dl_error *err) {
   *out_len = 0;
   if (signal_out) *signal_out = 0;
   int p[2];
@@ -115,7 +149,7 @@ enum dl_status dl__isolated(dl__isolated_fn fn, void *arg, const char *what, lon
     signal(SIGINT, SIG_IGN);
     signal(SIGUSR1, SIG_IGN);
     sigprocmask(SIG_SETMASK, &old, NULL);
-    dl__child(p[1], fn, arg, cpu_seconds, out_cap);
+    dl__child(p[1], fn, arg, cpu_seconds, out_cap, mem_bytes);
   }
   sigprocmask(SIG_SETMASK, &old, NULL);
   close(p[1]);

@@ -86,7 +86,7 @@ enum dl_status dl_checkpoint_series_check(const char *path, long frames, int64_t
   struct dl__sc_arg a = {path, frames};
   struct dl__sc_out o = {0, -1, -1};
   size_t len = 0;
-  enum dl_status st = dl__isolated(dl__sc_child, &a, path, 120, &o, sizeof o, &len, NULL, err);
+  enum dl_status st = dl__isolated(dl__sc_child, &a, path, 600, 8ULL << 30, &o, sizeof o, &len, NULL, err);
   if (len == sizeof o && nframes) *nframes = o.nframes;
   if (st) return st;
   if (o.nframes < frames)
