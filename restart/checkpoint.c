@@ -604,6 +604,8 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
   struct dl_scene stored;
   int have_stored = 0;
   struct dl_sim *s = NULL, *sc0 = NULL;
+  struct dl_scene counted; /* a branch's scene with the file's grain count */
+  int have_counted = 0;
   char *text = NULL, *name = NULL;
   void *b = NULL;
   struct dl__ckload L = {path, NULL};
@@ -649,6 +651,28 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     }
   }
   const struct dl_scene *use = expect ? expect : &stored;
+  /* a branched run whose scene leaves grains.count to the source: the count is the file's */
+  if (use->grains_from && use->n_grains <= 0) {
+    int rank;
+    hsize_t dims[2];
+    size_t c;
+    if ((st = dl__h5_read_array(f, path, "n", DL__H5_I64, 1, 1, &rank, dims, &b, &c, err))) goto fail;
+    int64_t nfile = c == 1 ? *(const int64_t *)b : -1;
+    free(b);
+    b = NULL;
+    if (nfile < 1 || nfile > 10000000) {
+      st = dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset 'n' = %lld is out of range [1, 1e7]", path,
+                        (long long)nfile);
+      goto fail;
+    }
+    if (dl__scene_copy(&counted, use)) {
+      st = dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory", path);
+      goto fail;
+    }
+    have_counted = 1;
+    counted.n_grains = (long)nfile;
+    use = &counted;
+  }
   if ((int64_t)use->effects != h.effects && (int64_t)stored.effects != h.effects) {
     st = dl_error_set(err, DL_ERR_CORRUPT, "%s: root attribute 'effects' = %lld does not match the stored scene",
                       path, (long long)h.effects);
@@ -681,7 +705,31 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     info->ncontact = sc0->ncontact;
   }
   if ((st = dl__ck_check_counters(sc0, path, err))) goto fail;
-  if ((st = dl__sim_alloc(use, &s, err))) goto fail;
+  st = dl__sim_alloc(use, &s, err);
+  if (have_counted) {
+    dl_scene_free(&counted);
+    have_counted = 0;
+    if (st == DL_OK) use = &s->scene; /* the sim's copy of it */
+  }
+  if (st) goto fail;
+  /* a branch's provenance lines (src/branch.c) stay with the run when it resumes from a
+   * scene file that does not hold them */
+  if (expect && s->scene.text && strstr(text, DL__BRANCH_MARK) && !strstr(s->scene.text, DL__BRANCH_MARK)) {
+    const char *prov = strstr(text, DL__BRANCH_MARK);
+    while (prov > text && prov[-1] != '\n') prov--;
+    size_t la = strlen(s->scene.text), lp = strlen(prov);
+    char *t = malloc(la + lp + 2);
+    if (!t) {
+      st = dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory", path);
+      goto fail;
+    }
+    memcpy(t, s->scene.text, la);
+    size_t at = la;
+    if (la > 0 && t[la - 1] != '\n') t[at++] = '\n';
+    memcpy(t + at, prov, lp + 1);
+    free(s->scene.text);
+    s->scene.text = t;
+  }
   for (size_t q = 0; q < DL__NCKFIELDS; q++) {
     const struct dl__ckfield *fd = &dl__ckfields[q];
     if (fd->kind != CK_SCALAR || !dl__ck_present(fd, use->effects, version)) continue;
@@ -787,6 +835,7 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
 fail:
   free(b);
   free(sc0);
+  if (have_counted) dl_scene_free(&counted);
   free(L.slot);
   free(text);
   free(name);

@@ -20,6 +20,7 @@
 
 #include "dilation.h"
 #include "force.h"
+#include "isa.h"
 #include "sim.h"
 
 #include "dilato_githash.h" /* generated at build time: DILATO_GIT_HASH */
@@ -48,11 +49,12 @@ static void *dl__dup(const void *p, size_t n) {
   return d;
 }
 
-static int dl__scene_copy(struct dl_scene *dst, const struct dl_scene *src) {
+int dl__scene_copy(struct dl_scene *dst, const struct dl_scene *src) {
   *dst = *src;
   dst->path = dl__strdup(src->path);
   dst->text = dl__strdup(src->text);
   dst->grains_file = dl__strdup(src->grains_file);
+  dst->grains_from = dl__strdup(src->grains_from);
   const struct dl_grains_init *a = &src->init;
   struct dl_grains_init *b = &dst->init;
   size_t nd = (size_t)a->n * sizeof(double);
@@ -64,6 +66,7 @@ static int dl__scene_copy(struct dl_scene *dst, const struct dl_scene *src) {
   b->vy = dl__dup(a->vy, nd);
   b->omega = dl__dup(a->omega, nd);
   if ((src->path && !dst->path) || (src->text && !dst->text) ||
+      (src->grains_file && !dst->grains_file) || (src->grains_from && !dst->grains_from) ||
       (a->n > 0 && !(b->id && b->x && b->y && b->r && b->vx && b->vy && b->omega)))
     return -1;
   return 0;
@@ -211,13 +214,14 @@ enum dl_status dl__sim_derive(struct dl_sim *s, struct dl_error *err) {
   if (sc->init.n > 0) {
     for (long k = 0; k < sc->init.n; k++)
       if (sc->init.r[k] > rmax_all) rmax_all = sc->init.r[k];
-  } else {
+  } else if (s->pending_r0) { /* NULL for a branch: every grain is present */
     for (long k = 0; k < s->n_total; k++)
       if (s->pending_r0[k] > rmax_all) rmax_all = s->pending_r0[k];
   }
   double amp = (sc->effects & DL_EFFECT_DILATION) ? sc->amplitude : 0.0;
   s->cell = 2.0 * rmax_all * (1.0 + amp) + sc->skin;
-  dl__force_select(dl__force_flags(s), &s->grain_force, &s->pair_force);
+  s->isa = dl__isa_detect();
+  dl__force_select(dl__force_flags(s), s->isa, &s->grain_force, &s->pair_force);
   return dl__neighbor_index(s, err);
 }
 
@@ -248,7 +252,7 @@ static double dl__pending_radius(const struct dl_sim *s, long id) { return s->pe
  * (seed + 1), whose state is saved. */
 static int dl__draw_radii(struct dl_sim *s) {
   const struct dl_scene *sc = &s->scene;
-  if (sc->init.n > 0 || s->n_total <= 0) return 0;
+  if (sc->init.n > 0 || s->n_total <= 0 || sc->grains_from) return 0; /* no rain-in */
   s->pending_r0 = malloc((size_t)s->n_total * sizeof *s->pending_r0);
   gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
   if (!s->pending_r0 || !g) {
@@ -284,6 +288,8 @@ static void dl__initial_forces(struct dl_sim *s) {
 
 enum dl_status dl_sim_create(const struct dl_scene *sc, struct dl_sim **out,
                              struct dl_error *err) {
+  if (!sc || !out) return dl_error_set(err, DL_ERR_ARG, "dl_sim_create: NULL argument");
+  if (sc->grains_from) return dl__branch_create(sc, out, err);
   struct dl_sim *s;
   enum dl_status st = dl__sim_alloc(sc, &s, err);
   if (st != DL_OK) return st;
@@ -552,19 +558,39 @@ static inline __attribute__((always_inline)) void dl__kick_drift(struct dl_sim *
                    &s->bbad[b], pending, dil, dr);
 }
 
-/* the variant for the step's flags (pending kick, dilation, drag) */
+/* the variant for the step's flags (pending kick, dilation, drag), compiled once per
+ * instruction-set path (isa.h) */
+#define DL__KICK_DRIFT_B(name, T)                                                          \
+  T static void name(struct dl_sim *s, int b, int pending, int dil, int dr, double fs) {    \
+    switch ((pending ? 4 : 0) | (dil ? 2 : 0) | (dr ? 1 : 0)) {                            \
+    case 0: dl__kick_drift(s, b, fs, 0, 0, 0); break;                                      \
+    case 1: dl__kick_drift(s, b, fs, 0, 0, 1); break;                                      \
+    case 2: dl__kick_drift(s, b, fs, 0, 1, 0); break;                                      \
+    case 3: dl__kick_drift(s, b, fs, 0, 1, 1); break;                                      \
+    case 4: dl__kick_drift(s, b, fs, 1, 0, 0); break;                                      \
+    case 5: dl__kick_drift(s, b, fs, 1, 0, 1); break;                                      \
+    case 6: dl__kick_drift(s, b, fs, 1, 1, 0); break;                                      \
+    default: dl__kick_drift(s, b, fs, 1, 1, 1); break;                                     \
+    }                                                                                      \
+  }
+DL__KICK_DRIFT_B(dl__kick_drift_base, )
+#if DL_ISA_DISPATCH
+DL__KICK_DRIFT_B(dl__kick_drift_avx2, DL_TARGET_AVX2)
+DL__KICK_DRIFT_B(dl__kick_drift_avx512, DL_TARGET_AVX512)
+#endif
 static void dl__kick_drift_b(struct dl_sim *s, int b, int pending, int dil, int dr,
                              double fs) {
-  switch ((pending ? 4 : 0) | (dil ? 2 : 0) | (dr ? 1 : 0)) {
-  case 0: dl__kick_drift(s, b, fs, 0, 0, 0); break;
-  case 1: dl__kick_drift(s, b, fs, 0, 0, 1); break;
-  case 2: dl__kick_drift(s, b, fs, 0, 1, 0); break;
-  case 3: dl__kick_drift(s, b, fs, 0, 1, 1); break;
-  case 4: dl__kick_drift(s, b, fs, 1, 0, 0); break;
-  case 5: dl__kick_drift(s, b, fs, 1, 0, 1); break;
-  case 6: dl__kick_drift(s, b, fs, 1, 1, 0); break;
-  default: dl__kick_drift(s, b, fs, 1, 1, 1); break;
+#if DL_ISA_DISPATCH
+  if (s->isa == DL_ISA_AVX512) {
+    dl__kick_drift_avx512(s, b, pending, dil, dr, fs);
+    return;
   }
+  if (s->isa == DL_ISA_AVX2) {
+    dl__kick_drift_avx2(s, b, pending, dil, dr, fs);
+    return;
+  }
+#endif
+  dl__kick_drift_base(s, b, pending, dil, dr, fs);
 }
 
 /* The body forces of grains k0..k1-1 into the sums, as the kick-drift sweep writes them

@@ -30,9 +30,15 @@ static const char *dl__usage =
     "  check SCENE.cfg...  validate scene files and print derived quantities\n"
     "  sweep expand|slurm|local|status ...\n"
     "                      parameter sweeps: one scene per point, run here or as a Slurm array\n"
-    "  --version           print version and git hash\n"
+    "  status RUN_DIR...   stage, cycle, φ, rate, ETA and last checkpoint of a run, also\n"
+    "                      while it is running\n"
+    "  export SERIES.h5 --format lammps|xyz [--frames A:B] --out FILE\n"
+    "                      write frames as a LAMMPS dump or extended XYZ (OVITO, VMD)\n"
+    "  help COMMAND        explain a command's options (the same as COMMAND --help)\n"
+    "  --version           print the version, the git hash and the kernels' instruction set\n"
     "\n"
-    "`dilato <command> --help` explains each command's options.\n"
+    "`dilato help <command>` (or `dilato <command> --help`) explains each command's\n"
+    "options; `man dilato` after `cmake --install`.\n"
     "\n"
     "exit status: 0 done, 1 error, 2 bad command line, 3 run became unstable (post-mortem\n"
     "checkpoint kept), 4 diff: states differ, 75 stopped by SIGTERM/SIGINT/SIGUSR1 after\n"
@@ -75,9 +81,27 @@ int dl_cli_check(int argc, char **argv) {
       bad = 1;
       continue;
     }
+    long ngrains = sc.grains_file ? sc.init.n : sc.n_grains;
+    if (sc.grains_from) { /* a branch: validate it against its source as a run would */
+      struct dl_sim *b = NULL;
+      if (dl_sim_create(&sc, &b, &err) != DL_OK) {
+        fprintf(stderr, "dilato: %s\n", err.msg);
+        dl_scene_free(&sc);
+        bad = 1;
+        continue;
+      }
+      ngrains = dl_sim_ngrains(b);
+      /* the checkpoint it resolved to is the first quoted path of its provenance line */
+      const char *t = dl_sim_scene(b)->text, *mark = "# dilato branch: from \"";
+      const char *p = t ? strstr(t, mark) : NULL, *q = p ? strchr(p + strlen(mark), '"') : NULL;
+      printf("%s: branches from %.*s at step %lld, cycle %ld\n", argv[a],
+             p && q ? (int)(q - p - strlen(mark)) : (int)strlen(sc.grains_from),
+             p && q ? p + strlen(mark) : sc.grains_from, (long long)dl_sim_step(b), dl_sim_cycle(b));
+      dl_sim_free(b);
+    }
     printf("%s: ok: %ld grains, L = %g, t_c = %.4g, dt = %.4g (t_c/%.1f, limit %.4g), "
            "ΔT = %g = %.3g ΔT_c\n",
-           argv[a], sc.grains_file ? sc.init.n : sc.n_grains, sc.width,
+           argv[a], ngrains, sc.width,
            dl_scene_collision_time(&sc), sc.dt, dl_scene_collision_time(&sc) / sc.dt,
            dl_scene_dt_limit(&sc), sc.amplitude,
            sc.amplitude / dl_scene_critical_amplitude(&sc));
@@ -87,21 +111,31 @@ int dl_cli_check(int argc, char **argv) {
 }
 
 int main(int argc, char **argv) {
-  if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
-    fputs(dl__usage, argc < 2 ? stderr : stdout);
-    return argc < 2 ? DL_EXIT_USAGE : DL_EXIT_OK;
-  }
-  if (!strcmp(argv[1], "--version")) {
-    printf("dilato %s (%s)\n", dl_version(), dl_git_hash());
-    return DL_EXIT_OK;
-  }
   struct {
     const char *name;
     int (*fn)(int, char **);
   } cmds[] = {{"run", dl_cli_run},         {"resume", dl_cli_resume}, {"inspect", dl_cli_inspect},
-              {"diff", dl_cli_diff},       {"check", dl_cli_check},
-              {"sweep", dl_cli_sweep}};
-  for (size_t k = 0; k < sizeof cmds / sizeof cmds[0]; k++)
+              {"diff", dl_cli_diff},       {"check", dl_cli_check},   {"sweep", dl_cli_sweep},
+              {"status", dl_cli_status},   {"export", dl_cli_export}};
+  const size_t ncmds = sizeof cmds / sizeof cmds[0];
+  if (argc >= 3 && !strcmp(argv[1], "help")) { /* dilato help CMD = dilato CMD --help */
+    for (size_t k = 0; k < ncmds; k++)
+      if (!strcmp(argv[2], cmds[k].name)) {
+        char *sub[] = {argv[2], "--help", NULL};
+        return cmds[k].fn(2, sub);
+      }
+    fprintf(stderr, "dilato: help: unknown command '%s'\n\n%s", argv[2], dl__usage);
+    return DL_EXIT_USAGE;
+  }
+  if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+    fputs(dl__usage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? DL_EXIT_USAGE : DL_EXIT_OK;
+  }
+  if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "-V")) {
+    printf("dilato %s (%s)\nkernels: %s\n", dl_version(), dl_git_hash(), dl_kernel_isa());
+    return DL_EXIT_OK;
+  }
+  for (size_t k = 0; k < ncmds; k++)
     if (!strcmp(argv[1], cmds[k].name)) return cmds[k].fn(argc - 1, argv + 1);
   fprintf(stderr, "dilato: unknown command '%s'\n\n%s", argv[1], dl__usage);
   return DL_EXIT_USAGE;
