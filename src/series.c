@@ -18,6 +18,7 @@
 #include "dilato/series.h"
 
 #include "dilato/dilato.h" /* DILATO_VERSION (macro only, no link dependency) */
+#include "dl_space.h"      /* full disk: room reserved before every write */
 
 #include <hdf5.h>
 
@@ -968,11 +969,17 @@ enum dl_status dl_series_create(const char *path, const struct dl_series_params 
     goto fail;
   }
   memcpy(w->radius, radius, sizeof *w->radius * (size_t)p->n);
+  /* full disk: the header's bytes (radii, scene text, every dataset's metadata) must be
+   * free before HDF5 writes any of them (dl_space.h) */
+  const long long need = 8LL * p->n + (p->scene_text ? (long long)strlen(p->scene_text) : 0) +
+                         4096LL * EL_COUNT * 3 + 65536;
+  if ((st = dl__space_check(path, need, err)) != DL_OK) goto fail;
   /* H5F_ACC_EXCL also refuses a file created between the stat() and here. */
   if ((w->file = H5Fcreate(path, H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT)) < 0) {
     st = h5_fail(err, path, "file", "cannot create snapshot series");
     goto fail;
   }
+  if ((st = dl__space_reserve(path, need, err)) != DL_OK) goto fail;
   if ((st = write_header(w, p, radius, err)) != DL_OK) goto fail;
   for (int e = 0; e < EL_COUNT; e++) {
     if (is_profile_el(e) || (e == EL_VEL && !w->with_velocity)) continue;
@@ -1130,9 +1137,25 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
   if (w->stress == 0 && has)
     return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: stress profiles given, but the series "
                                          "has none from its first frame", w->path, w->frames);
+  /* Full disk: reserve the frame's bytes first (raw data, a chunk-index share of every
+   * dataset, slack) past HDF5's end of allocated space, so HDF5 never meets ENOSPC
+   * half-way through a frame or at the next flush (metadata is written then, below that
+   * end); when they are not there the series is left exactly as it was (dl_space.h). The
+   * reservation stands until dl_series_flush or dl_series_close gives back what was not
+   * used (everything is on disk then). */
+  long long need = (long long)(w->with_velocity ? 4 : 2) * w->n * 8 + 3LL * w->nslices * 8;
+  /* + 1 kB a dataset (value, step, time) and 16 kB: measured, a frame of a 3-grain series
+   * grows the file by 1.8 kB on average and 9.4 kB at most (B-tree nodes, rewritten chunks) */
+  need += need / 10 + 3LL * EL_COUNT * 1024 + 16384;
+  hsize_t eoa = 0;
+  if (H5Fget_filesize(w->file, &eoa) < 0) eoa = 0;
+  enum dl_status st = dl__space_fault_append(w->frames)
+                          ? dl_error_set(err, DL_ERR_IO, "no space left on the device of %s (fault injected by "
+                                         "DILATO_FAULT_SPACE)", w->path)
+                          : dl__space_reserve_at(w->path, (long long)eoa, need, err);
+  if (st) return st;
   struct h5quiet q;
   quiet_begin(&q);
-  enum dl_status st = DL_OK;
   if (w->frames == w->cap) {
     long cap = w->cap ? 2 * w->cap : 64;
     double *t = realloc(w->times, sizeof *t * (size_t)cap);
@@ -1202,8 +1225,12 @@ enum dl_status dl_series_flush(struct dl_series_writer *w, struct dl_error *err)
   struct h5quiet q;
   quiet_begin(&q);
   enum dl_status st = DL_OK;
-  if (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0) st = h5_fail(err, w->path, "file", "cannot flush");
-  else st = write_xdmf(w, err);
+  if (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0) {
+    st = h5_fail(err, w->path, "file", "cannot flush");
+  } else {
+    dl__space_release(w->path); /* all on disk now: the next append reserves again */
+    st = write_xdmf(w, err);
+  }
   quiet_end(&q);
   return st;
 }
@@ -1217,6 +1244,7 @@ enum dl_status dl_series_close(struct dl_series_writer *w, struct dl_error *err)
   close_id(&w->edges);
   if (H5Fclose(w->file) < 0 && st == DL_OK) st = h5_fail(err, w->path, "file", "cannot close");
   w->file = H5I_INVALID_HID;
+  dl__space_release(w->path); /* the reservation of the last append (dl_space.h) */
   writer_free(w);
   quiet_end(&q);
   return st;

@@ -1,7 +1,7 @@
 # Restart files (restart/, owner: restart): round trip, bit-identical resume at 1 and 2
 # threads, refusal of bad files, checkpoint folder, fault-injection kill, v1 fixture,
 # and process-level tests of `dilato run` resuming (shell scripts).
-set(DL_RESTART_GROUPS roundtrip deposit cycle1 cycle2 threads bad latest fault fixture)
+set(DL_RESTART_GROUPS roundtrip deposit cycle1 cycle2 threads bad latest fault fixture fixture_v2)
 dl_add_c_test(test_restart SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_restart.c ARGS roundtrip
   LABELS restart)
 list(REMOVE_ITEM DL_RESTART_GROUPS roundtrip)
@@ -16,6 +16,9 @@ endforeach()
 # the fixture's hash file; a released fixture .h5 is never regenerated).
 add_executable(restart_make_fixture ${CMAKE_SOURCE_DIR}/restart/fixtures/make_v1.c)
 target_link_libraries(restart_make_fixture PRIVATE dilato)
+# ... and the one that wrote restart/fixtures/v2-cycle.h5 (schema 2: root attributes checksummed).
+add_executable(restart_make_fixture_v2 ${CMAKE_SOURCE_DIR}/restart/fixtures/make_v2.c)
+target_link_libraries(restart_make_fixture_v2 PRIVATE dilato)
 
 # Cost of one checkpoint of a paper-sized state (not a test; run by hand).
 if(EXISTS ${CMAKE_SOURCE_DIR}/bench/checkpoint_cost.c)
@@ -24,11 +27,15 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/bench/checkpoint_cost.c)
   target_link_libraries(bench_checkpoint_cost PRIVATE dilato)
 endif()
 
+# Two snapshot series compared frame by frame and bit by bit (restart_kill.sh).
+add_executable(series_compare ${CMAKE_CURRENT_SOURCE_DIR}/series_compare.c)
+target_link_libraries(series_compare PRIVATE dilato)
+
 # Process-level: `dilato run` killed (SIGTERM, kill -9) and resumed gives the same state.
 file(GLOB DL_RESTART_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/restart_*.sh)
 foreach(script ${DL_RESTART_SCRIPTS})
   get_filename_component(name ${script} NAME_WE)
-  add_test(NAME ${name} COMMAND sh ${script} $<TARGET_FILE:dilato_cli>
+  add_test(NAME ${name} COMMAND sh ${script} $<TARGET_FILE:dilato_cli> $<TARGET_FILE:series_compare>
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS restart
     ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
