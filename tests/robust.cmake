@@ -6,11 +6,15 @@ dl_add_c_test(test_corrupt SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_corrupt.c AR
 add_test(NAME test_corrupt.forged COMMAND test_corrupt forged WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(test_corrupt.forged PROPERTIES TIMEOUT 300 LABELS "restart;robust"
   ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR};DILATO_BIN=$<TARGET_FILE:dilato_cli>")
-# every metadata byte and every 16th data byte (minutes): label slow
-add_test(NAME test_corrupt.exhaustive COMMAND test_corrupt matrix --stride 1
-  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(test_corrupt.exhaustive PROPERTIES TIMEOUT 3600 LABELS "restart;robust;slow"
-  ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR};DILATO_BIN=$<TARGET_FILE:dilato_cli>")
+# every metadata byte and every 16th data byte (about 50 minutes on 2 cores): only with
+# -DDILATO_EXHAUSTIVE_TESTS=ON, so that the default suite stays within minutes
+option(DILATO_EXHAUSTIVE_TESTS "Register the exhaustive corruption matrix (test_corrupt.exhaustive, ~50 min)" OFF)
+if(DILATO_EXHAUSTIVE_TESTS)
+  add_test(NAME test_corrupt.exhaustive COMMAND test_corrupt matrix --stride 1
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(test_corrupt.exhaustive PROPERTIES TIMEOUT 7200 LABELS "restart;robust;slow"
+    ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR};DILATO_BIN=$<TARGET_FILE:dilato_cli>")
+endif()
 
 # A full disk on every path (tmpfs of 64 KiB .. 1 MiB; skipped where mounting is not possible).
 add_test(NAME test_fulldisk COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_fulldisk.sh $<TARGET_FILE:dilato_cli>
