@@ -74,15 +74,7 @@ grep -q "from = \"$W/b/../D\"" "$W/S/points/p000/scene.cfg" || fail "sweep point
 echo "branch: a sweep of two branches ran"
 
 # a source still depositing is refused with a message naming grains.from
-cat > "$W/deposit-long.cfg" <<'CFG'
-effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
-grains = { count = 160; seed = 11; };
-container = { width = 8.0; };
-deposition = { drag = 3.0; settle_ke = 1e-3; relax_steps = 300; batch = 40; };
-cycling = { amplitude = 0.0; steps_per_cycle = 400; cycles = 0; };
-output = { checkpoint_every = 0; checkpoint_minutes = 0; report_seconds = 100; };
-CFG
-"$BIN" run "$W/deposit-long.cfg" --out "$W/E" --threads 1 --quiet &
+"$BIN" run "$W/deposit.cfg" --out "$W/E" --threads 1 --quiet &
 pid=$!
 sleep 0.3
 kill -TERM $pid 2>/dev/null
