@@ -51,4 +51,5 @@ endforeach()
 # The paper campaign's driver on tiny stand-in sweeps (tests/campaign/).
 add_test(NAME campaign_smoke COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/campaign_smoke.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(campaign_smoke PROPERTIES TIMEOUT 400 LABELS restart)
+# (label slow: the shell driver is what it tests; under the sanitizers its runs outlast its waits)
+set_tests_properties(campaign_smoke PROPERTIES TIMEOUT 400 LABELS "restart;slow")

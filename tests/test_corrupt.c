@@ -34,6 +34,16 @@
 #include "dilato/dilato.h"
 #include "dl_test.h"
 
+/* Under AddressSanitizer (the CI's sanitizer pass) a verifier child that HDF5 crashes dies
+ * by SIGABRT (ASan turns the fault into an abort), and the shadow memory makes the resident
+ * size meaningless: the signal number and the memory bar are then not asserted. */
+#if defined(__SANITIZE_ADDRESS__)
+#define DL_UNDER_ASAN 1
+#else
+#define DL_UNDER_ASAN 0
+#endif
+#define DL_FPE_SIGNAL (DL_UNDER_ASAN ? "(signal 6" : "(signal 8")
+
 static char T[PATH_MAX];           /* scratch folder                 */
 static char ORIG[PATH_MAX + 32];   /* the valid checkpoint           */
 static unsigned char *img;         /* its bytes                      */
@@ -677,18 +687,18 @@ static void t_cli(const char *bin) {
   int rc = sh(cmd, msg, sizeof msg);
   DL_CHECK_MSG(rc == 1, "inspect of the rank-0 file: exit %d", rc);
   DL_CHECK_STR_CONTAINS(msg, "unreadable");
-  DL_CHECK_STR_CONTAINS(msg, "(signal 8");
+  DL_CHECK_STR_CONTAINS(msg, DL_FPE_SIGNAL);
   printf("  dilato inspect: exit %d: %s", rc, msg);
   snprintf(cmd, sizeof cmd, "'%s' resume '%s' --until-cycle 2 --quiet", bin, bad);
   rc = sh(cmd, msg, sizeof msg);
   DL_CHECK_MSG(rc == 1, "resume of the rank-0 file: exit %d", rc);
-  DL_CHECK_STR_CONTAINS(msg, "(signal 8");
+  DL_CHECK_STR_CONTAINS(msg, DL_FPE_SIGNAL);
   printf("  dilato resume: exit %d: %s", rc, msg);
   snprintf(cmd, sizeof cmd, "'%s' run '%s' --out '%s' --until-cycle 2 --threads 1", bin, scene, d);
   rc = sh(cmd, msg, sizeof msg);
   DL_CHECK_MSG(rc == 0, "run beside the rank-0 file: exit %d: %s", rc, msg);
   DL_CHECK_STR_CONTAINS(msg, "skipped");
-  DL_CHECK_STR_CONTAINS(msg, "(signal 8");
+  DL_CHECK_STR_CONTAINS(msg, DL_FPE_SIGNAL);
   DL_CHECK_STR_CONTAINS(msg, "resuming from");
   printf("  dilato run: exit %d: %.400s\n", rc, msg);
   /* the fault hook: a verifier child killed by any signal is a skipped file, not fatal */
@@ -744,8 +754,12 @@ int main(int argc, char **argv) {
   getrusage(RUSAGE_SELF, &rs);
   printf("peak resident memory: verifier children and dilato processes %.1f MiB, this process %.1f MiB "
          "(bar: 64 MiB)\n", rc.ru_maxrss / 1024.0, rs.ru_maxrss / 1024.0);
-  DL_CHECK(rc.ru_maxrss < 64 * 1024);
-  DL_CHECK(rs.ru_maxrss < 64 * 1024);
+  if (DL_UNDER_ASAN) {
+    printf("(AddressSanitizer build: the memory bar is not asserted)\n");
+  } else {
+    DL_CHECK(rc.ru_maxrss < 64 * 1024);
+    DL_CHECK(rs.ru_maxrss < 64 * 1024);
+  }
   unlink(ORIG);
   char cp[PATH_MAX + 32];
   snprintf(cp, sizeof cp, "%s/case.h5", T);
