@@ -16,42 +16,76 @@
 #include <math.h>
 #include <stdlib.h>
 
-enum dl_status dl_contacts_count(const double *pos, const double *radius, long n, double width,
-                                 int *ncontacts, struct dl_error *err) {
-  if (!pos || !radius || !ncontacts || n < 1)
-    return dl_error_set(err, DL_ERR_ARG, "contacts: no grains");
-  double rmax = 0, ymin = INFINITY, ymax = -INFINITY, xmin = INFINITY, xmax = -INFINITY;
+/* A linked-cell grid of the grains: head[c] the first grain of cell c, next[i] the next one.
+ * Cells are at least `cs` wide; a sparse spread (grains far apart) gets larger cells, not a
+ * huge grid. */
+struct dl__cells {
+  double xmin, ymin, cs;
+  long nx, ny;
+  long *head, *next;
+};
+
+static void dl__cell_of(const struct dl__cells *g, const double *pos, long i, long *cx, long *cy) {
+  *cx = (long)floor((pos[2 * i] - g->xmin) / g->cs);
+  *cy = (long)floor((pos[2 * i + 1] - g->ymin) / g->cs);
+  if (*cx >= g->nx) *cx = g->nx - 1;
+  if (*cy >= g->ny) *cy = g->ny - 1;
+}
+
+static enum dl_status dl__cells_build(struct dl__cells *g, const double *pos, long n, double cs,
+                                      const char *what, struct dl_error *err) {
+  double ymin = INFINITY, ymax = -INFINITY, xmin = INFINITY, xmax = -INFINITY;
   for (long i = 0; i < n; i++) {
-    if (!(radius[i] > 0) || !isfinite(pos[2 * i]) || !isfinite(pos[2 * i + 1]))
-      return dl_error_set(err, DL_ERR_ARG, "contacts: grain %ld: radius %g, position (%g, %g)", i,
-                          radius[i], pos[2 * i], pos[2 * i + 1]);
-    rmax = fmax(rmax, radius[i]);
     xmin = fmin(xmin, pos[2 * i]);
     xmax = fmax(xmax, pos[2 * i]);
     ymin = fmin(ymin, pos[2 * i + 1]);
     ymax = fmax(ymax, pos[2 * i + 1]);
   }
-  double cs = 2 * rmax;
   long nx, ny;
-  for (;;) { /* a sparse spread (grains far apart) gets larger cells, not a huge grid */
+  for (;;) {
     nx = (long)floor((xmax - xmin) / cs) + 1;
     ny = (long)floor((ymax - ymin) / cs) + 1;
     if ((double)nx * (double)ny <= 4.0 * (double)n + 64) break;
     cs *= 2;
   }
-  long *head = malloc((size_t)(nx * ny) * sizeof *head), *next = malloc((size_t)n * sizeof *next);
-  if (!head || !next) {
-    free(head);
-    free(next);
-    return dl_error_set(err, DL_ERR_NOMEM, "contacts: out of memory");
+  g->xmin = xmin;
+  g->ymin = ymin;
+  g->cs = cs;
+  g->nx = nx;
+  g->ny = ny;
+  g->head = malloc((size_t)(nx * ny) * sizeof *g->head);
+  g->next = malloc((size_t)n * sizeof *g->next);
+  if (!g->head || !g->next) {
+    free(g->head);
+    free(g->next);
+    return dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory", what);
   }
-  for (long c = 0; c < nx * ny; c++) head[c] = -1;
+  for (long c = 0; c < nx * ny; c++) g->head[c] = -1;
   for (long i = 0; i < n; i++) {
-    long cx = (long)floor((pos[2 * i] - xmin) / cs), cy = (long)floor((pos[2 * i + 1] - ymin) / cs);
-    if (cx >= nx) cx = nx - 1;
-    if (cy >= ny) cy = ny - 1;
-    next[i] = head[cy * nx + cx];
-    head[cy * nx + cx] = i;
+    long cx, cy;
+    dl__cell_of(g, pos, i, &cx, &cy);
+    g->next[i] = g->head[cy * nx + cx];
+    g->head[cy * nx + cx] = i;
+  }
+  return DL_OK;
+}
+
+enum dl_status dl_contacts_count(const double *pos, const double *radius, long n, double width,
+                                 int *ncontacts, struct dl_error *err) {
+  if (!pos || !radius || !ncontacts || n < 1)
+    return dl_error_set(err, DL_ERR_ARG, "contacts: no grains");
+  double rmax = 0;
+  for (long i = 0; i < n; i++) {
+    if (!(radius[i] > 0) || !isfinite(pos[2 * i]) || !isfinite(pos[2 * i + 1]))
+      return dl_error_set(err, DL_ERR_ARG, "contacts: grain %ld: radius %g, position (%g, %g)", i,
+                          radius[i], pos[2 * i], pos[2 * i + 1]);
+    rmax = fmax(rmax, radius[i]);
+  }
+  struct dl__cells g;
+  enum dl_status st = dl__cells_build(&g, pos, n, 2 * rmax, "contacts", err);
+  if (st) return st;
+  const long nx = g.nx, ny = g.ny, *head = g.head, *next = g.next;
+  for (long i = 0; i < n; i++) {
     /* walls: floor y = 0, sides x = 0 and x = width (width <= 0: no side walls) */
     int k = 0;
     if (pos[2 * i + 1] < radius[i]) k++;
@@ -78,8 +112,8 @@ enum dl_status dl_contacts_count(const double *pos, const double *radius, long n
               }
             }
           }
-  free(head);
-  free(next);
+  free(g.head);
+  free(g.next);
   return DL_OK;
 }
 
@@ -101,42 +135,17 @@ enum dl_status dl_rattlers_outliers(const double *pos, const double *radius, lon
   if (!(factor > 0) || !(shell >= 0))
     return dl_error_set(err, DL_ERR_ARG, "rattlers: factor = %g must be > 0, shell = %g >= 0",
                         factor, shell);
-  double rmax = 0, ymin = INFINITY, ymax = -INFINITY, xmin = INFINITY, xmax = -INFINITY;
-  for (long i = 0; i < n; i++) {
-    rmax = fmax(rmax, radius[i]);
-    xmin = fmin(xmin, pos[2 * i]);
-    xmax = fmax(xmax, pos[2 * i]);
-    ymin = fmin(ymin, pos[2 * i + 1]);
-    ymax = fmax(ymax, pos[2 * i + 1]);
-  }
-  double cs = 2 * rmax + shell;
-  long nx, ny;
-  for (;;) {
-    nx = (long)floor((xmax - xmin) / cs) + 1;
-    ny = (long)floor((ymax - ymin) / cs) + 1;
-    if ((double)nx * (double)ny <= 4.0 * (double)n + 64) break;
-    cs *= 2;
-  }
-  long *head = malloc((size_t)(nx * ny) * sizeof *head), *next = malloc((size_t)n * sizeof *next);
-  if (!head || !next) {
-    free(head);
-    free(next);
-    return dl_error_set(err, DL_ERR_NOMEM, "rattlers: out of memory");
-  }
-  for (long c = 0; c < nx * ny; c++) head[c] = -1;
-  for (long i = 0; i < n; i++) {
-    long cx = (long)floor((pos[2 * i] - xmin) / cs), cy = (long)floor((pos[2 * i + 1] - ymin) / cs);
-    if (cx >= nx) cx = nx - 1;
-    if (cy >= ny) cy = ny - 1;
-    next[i] = head[cy * nx + cx];
-    head[cy * nx + cx] = i;
-  }
+  double rmax = 0;
+  for (long i = 0; i < n; i++) rmax = fmax(rmax, radius[i]);
+  struct dl__cells g;
+  enum dl_status st = dl__cells_build(&g, pos, n, 2 * rmax + shell, "rattlers", err);
+  if (st) return st;
+  const long nx = g.nx, ny = g.ny, *head = g.head, *next = g.next;
   for (long i = 0; i < n; i++) {
     rattler[i] = 0;
     if (!candidate[i]) continue;
-    long cx = (long)floor((pos[2 * i] - xmin) / cs), cy = (long)floor((pos[2 * i + 1] - ymin) / cs);
-    if (cx >= nx) cx = nx - 1;
-    if (cy >= ny) cy = ny - 1;
+    long cx, cy;
+    dl__cell_of(&g, pos, i, &cx, &cy);
     double s = 0;
     long k = 0;
     for (long qy = cy - 1; qy <= cy + 1; qy++)
@@ -155,7 +164,7 @@ enum dl_status dl_rattlers_outliers(const double *pos, const double *radius, lon
     /* no neighbour at all: nothing it could be slaved to */
     rattler[i] = k == 0 || disp[i] > factor * (s / (double)k);
   }
-  free(head);
-  free(next);
+  free(g.head);
+  free(g.next);
   return DL_OK;
 }
