@@ -45,5 +45,18 @@ p0="$C/runs/default/points/p000"
 a=$(ls "$p0"/restart/ckpt-*.h5 | tail -n 1); b=$(ls "$W"/straight/restart/ckpt-*.h5 | tail -n 1)
 "$B/dilato" diff "$a" "$b" > "$W/diff.txt" || fail "campaign point differs from a straight run: $(cat "$W/diff.txt")"
 echo "campaign: 6 points done ($stopped stopped by SIGTERM and resumed), branches name their source, p000 equals a straight run"
+# the figures of a campaign (examples/figures/run.sh --campaign): every finished point of the
+# default sweep analysed, two of the same amplitude kept apart, five PNGs
+if command -v gnuplot > /dev/null; then
+  sh "$SRC/examples/figures/run.sh" --campaign "$C" "$B" "$W/fig" > "$W/fig.txt" 2>&1 || fail "figures --campaign: $(tail -20 "$W/fig.txt")"
+  grep -q "4 finished runs: dT1e-3 dT4e-3 dT1e-3-p002 dT4e-3-p003" "$W/fig.txt" || fail "figures --campaign: runs: $(grep finished "$W/fig.txt")"
+  for k in 1 2 3 4 5; do
+    [ "$(head -c 4 "$W/fig/png/fig$k.png" 2>/dev/null | od -An -c | tr -d ' ')" = "211PNG" ] || fail "figures --campaign: fig$k.png missing"
+  done
+  grep -q "N = 100, L = 6" "$W/fig/gp/fig1.gp" || fail "figures --campaign: scale not read from the campaign: $(grep -m1 multiplot "$W/fig/gp/fig1.gp")"
+  echo "campaign: figures of the campaign drawn"
+else
+  echo "campaign: gnuplot not found: figures --campaign not checked"
+fi
 rm -rf "$W"
 echo "campaign_smoke: all passed"

@@ -1,6 +1,7 @@
 #!/bin/sh
 # plot.sh — draw OUT/png/fig1.png … fig5.png from the analysis tables of run.sh.
-#   usage: plot.sh OUT N L S FIG1A FIG1B "FIG2 runs" FIG3 "FIG4 runs" "FIG5 runs (3, 1, 0.1 ΔT_c)"
+#   usage: plot.sh OUT N L S FIG1A FIG1B "FIG2 runs" FIG3 "FIG4 runs" "FIG5 runs"
+#   (Fig. 5: one panel per run, titled by its ΔT / ΔT_c; run.sh gives 3, 1 and 0.1 ΔT_c)
 # Called by run.sh; rerun it alone to restyle the figures without rerunning anything.
 # Style comes from OUT/analysis/dilato.gp, the preamble the analysis tools write and load
 # (terminal, fonts, colours, key, 1e%T log ticks): one look for the tools and the figures.
@@ -155,23 +156,21 @@ msd="$a/msd_$F3.tsv"
 cmax=$(for r in $F5; do awk -F'\t' 'NR > 1 { print $14 }' "$a/hotspots_$r.tsv"; done | sort -g | tail -1)
 {
   head_ "1100,700" "$p/fig5.png"
-  echo "set multiplot layout 1,3 title 'Fig. 5 — hot grains: displacement over 5 cycles > 5 × mean ($scale)'"
   echo "set size ratio -1; set key outside bottom center vertical font ',8'; set bmargin 6"
   echo "set xtics $(awk -v L="$L" 'BEGIN { s = L / 4; p = exp(log(10) * int(log(s) / log(10))); m = s / p; print p * (m <= 2 ? 2 : m <= 5 ? 5 : 10) }')"
   echo "set cbrange [0:${cmax:-1}]; set cblabel 'cycle of the window'; unset colorbox"
   echo "set xlabel 'x [d]'; set ylabel 'h [d]'"
-  lab5="(a) 3 ΔT_c
-(b) ΔT_c
-(c) 0.1 ΔT_c"
+  n5=$(echo $F5 | wc -w)
+  echo "set multiplot layout 1,$n5 title 'Fig. 5 — hot grains: displacement over 5 cycles > 5 × mean ($scale)'"
   i=0
   for r in $F5; do
-    i=$((i + 1)); t=$(echo "$lab5" | sed -n "${i}p")
+    i=$((i + 1)); t="($(echo abcdef | cut -c$i)) $(xdc "$r") ΔT_c"
     nh=$(awk -F'\t' 'NR > 1 && $7 != "rattler" { n++ } END { print n + 0 }' "$a/hot_$r.tsv")
     nr=$(awk -F'\t' 'NR > 1 && $7 == "rattler" { n++ } END { print n + 0 }' "$a/hot_$r.tsv")
     nw=$(awk -F'\t' 'NR > 1 && $4 > 0 { n++ } END { print n + 0 }' "$a/hotspots_$r.tsv")
     nwin=$(awk -F'\t' 'NR > 1 { n++ } END { print n + 0 }' "$a/hotspots_$r.tsv")
     printf 'set title "%s\\n%s"\n' "$t, $(lab "$r")" "$nh hot grains in $nw of $nwin windows"
-    [ $i = 3 ] && echo "set colorbox vertical user origin graph 1.05, graph 0.2 size graph 0.06, graph 0.6"
+    [ $i = "$n5" ] && echo "set colorbox vertical user origin graph 1.05, graph 0.2 size graph 0.06, graph 0.6"
     Hr=$(awk -F'\t' -v r="$r" '$1 == r { print int($5 + 2) }' "$ps")
     echo "plot [0:$L][0:$Hr] '$a/all/frame_$r.tsv' using 4:5:(0.5) with circles lc rgb 'grey85' fs solid 0.5 noborder notitle, '$a/hot_$r.tsv' using (strcol(7) ne 'rattler' ? \$3 : NaN):4:(0.5):6 with circles lc palette fs solid 0.9 noborder title 'hot (colour: cycle)', '' using (strcol(7) eq 'rattler' ? \$3 : NaN):4:(0.5) with circles lc rgb 'black' lw 1.5 title 'rattlers as mobile: $nr'"
   done

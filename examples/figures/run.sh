@@ -1,7 +1,10 @@
 #!/bin/sh
-# run.sh — rebuild Figs. 1–5 of Percier, Divoux & Taberlet at reduced scale.
+# run.sh — rebuild Figs. 1–5 of Percier, Divoux & Taberlet.
 #   usage: examples/figures/run.sh [--quick] [BUILD_DIR] [OUT_DIR]
 #          (defaults: build, out/figures or out/figures-quick)
+#          examples/figures/run.sh --campaign CAMPAIGN_DIR [BUILD_DIR] [OUT_DIR]
+#          (default OUT_DIR: out/figures-campaign)
+# Reduced scale (the first form):
 # 1. deposits one packing per contact law (`dilato run` of a scene with rain-in, settling,
 #    5000 relaxation steps and no cycles),
 # 2. branches every scene from its law's packing (grains.from: the grains, their
@@ -12,14 +15,24 @@
 # Scale (docs/figures.md): full N = 500, L = 10, 8000 steps/cycle, 80–150 cycles;
 # --quick N = 300, L = 8, 2500 steps/cycle, 40 cycles. The paper: N = 7500, L = 30,
 # 75000 steps/cycle, 1000 cycles.
+# --campaign: the paper's scale. Steps 1 and 2 are the runs of a campaign folder
+# (examples/paper-campaign/campaign.sh): the finished points of its `default` sweep (and
+# of its family sweeps, for Fig. 1c) are analysed and drawn the same way; each figure takes
+# the amplitude the paper shows when that run has finished, else the nearest finished one,
+# and says which in its title (docs/paper-scale.md).
 # Rerunning reuses the packing and every finished run (dilato run resumes, nothing left
 # to do) and redraws the figures. THREADS (default 1) sets the force-pass threads: on a
 # loaded shared machine 2 OpenMP threads ran 14x slower than 1 (docs/figures.md).
 set -e
-quick=0
+quick=0; campaign=""
 if [ "$1" = "--quick" ]; then quick=1; shift; fi
+if [ "$1" = "--campaign" ]; then
+  campaign=${2:?usage: run.sh --campaign CAMPAIGN_DIR [BUILD_DIR] [OUT_DIR]}; shift 2
+  [ -d "$campaign/runs/default" ] || { echo "figures: $campaign/runs/default not found: not a campaign folder (examples/paper-campaign/campaign.sh)" >&2; exit 1; }
+fi
 build=${1:-build}
-if [ $quick = 1 ]; then out=${2:-out/figures-quick}; else out=${2:-out/figures}; fi
+if [ -n "$campaign" ]; then out=${2:-out/figures-campaign}
+elif [ $quick = 1 ]; then out=${2:-out/figures-quick}; else out=${2:-out/figures}; fi
 threads=${THREADS:-1}
 bin="$build/dilato"
 for b in "$bin" "$build/dilato-compaction"; do
@@ -32,7 +45,47 @@ t_start=$(date +%s)
 log() { echo "figures: [$(( $(date +%s) - t_start )) s] $*"; }
 
 # ---- scale --------------------------------------------------------------------------
-if [ $quick = 1 ]; then
+# nearest finished run to an amplitude: NAME of the run in $RUNS whose amplitude is closest
+# in log to $1 among the runs of the default sweep (names dT...)
+nearest() { echo "$RUNS" | awk -v a="$1" '$1 ~ /^dT/ { d = log($2 / a); if (d < 0) d = -d
+                                            if (best == "" || d < bd) { bd = d; best = $1 } } END { print best }'; }
+if [ -n "$campaign" ]; then
+  # the finished points of the campaign: name amplitude kt cycles (series linked below)
+  skip=20; short=1:10; long=""
+  RUNS=$(for sw in default family-kt3300 family-kt100 family-kn1e4; do
+    [ -f "$campaign/runs/$sw/index.tsv" ] || continue
+    for p in "$campaign/runs/$sw/points"/p*; do
+      [ "$(cut -d' ' -f1 "$p/exit" 2>/dev/null)" = 0 ] || continue
+      cfg=$(grep -v '^[[:space:]]*#' "$p/scene.cfg")
+      amp=$(echo "$cfg" | sed -n 's/.*amplitude = \([^;]*\);.*/\1/p' | head -1)
+      kt=$(echo "$cfg" | sed -n 's/.*kt = \([^;]*\);.*/\1/p' | head -1)
+      kn=$(echo "$cfg" | sed -n 's/.*kn = \([^;]*\);.*/\1/p' | head -1)
+      cyc=$(echo "$cfg" | sed -n 's/.*cycles = \([0-9]*\);.*/\1/p' | head -1)
+      S=$(echo "$cfg" | sed -n 's/.*steps_per_cycle = \([0-9]*\);.*/\1/p' | head -1)
+      # 0.00056 -> 5.6e-4, 33000.0 -> 3.3e4 (the names of the reduced-scale runs)
+      amp=$(awk -v v="$amp" 'BEGIN { e = sprintf("%.4e", v); split(e, m, "e"); sub(/0+$/, "", m[1]); sub(/\.$/, "", m[1])
+                                     printf "%se%d", m[1], m[2] + 0 }')
+      awk -v v="$kn" 'BEGIN { exit !(v < 5e4) }' && kt="kn1e4" || kt=$(awk -v v="$kt" 'BEGIN { e = sprintf("%.4e", v); split(e, m, "e")
+                                     sub(/0+$/, "", m[1]); sub(/\.$/, "", m[1]); printf "%se%d", m[1], m[2] + 0 }')
+      case $sw in default) n="dT$amp";; *) n="${sw#family-}-dT$amp";; esac
+      echo "$n $amp $kt $cyc $p $S"
+    done
+  done | awk '{ k = ++seen[$1]; if (k > 1 || dup[$1]) $1 = $1 "-" substr($5, length($5) - 3) } 1')
+  [ -n "$RUNS" ] || { echo "figures: no finished point in $campaign/runs/default yet (campaign.sh status $campaign)" >&2; exit 1; }
+  S=$(echo "$RUNS" | awk 'NR == 1 { print $6 }')
+  # N and L of the title: the first run's width and its deposition's grain count
+  p1=$(echo "$RUNS" | awk 'NR == 1 { print $5 }')
+  L=$(grep -v '^[[:space:]]*#' "$p1/scene.cfg" | sed -n 's/.*width = \([0-9.]*\);.*/\1/p' | head -1 | sed 's/\.0*$//')
+  src=$(sed -n 's/^[[:space:]]*from[[:space:]]*=[[:space:]]*"\([^"]*\)".*/\1/p' "$p1/scene.cfg" | head -1)
+  N=$(grep -v '^[[:space:]]*#' "$src/scene.cfg" 2>/dev/null | sed -n 's/.*count = \([0-9]*\);.*/\1/p' | head -1)
+  [ -n "$N" ] || N="?"
+  NCMP=$(echo "$RUNS" | awk '$1 ~ /^dT/ { if (m == "" || $4 < m) m = $4 } END { print m }')
+  FIG1A=$(nearest 1e-5); FIG1B=$(nearest 2.5e-3); FIG3=$(nearest 5e-3)
+  FIG2=$(echo "$RUNS" | awk '$1 ~ /^dT/ && $2 > 1.87e-4 { printf "%s ", $1 }' | sed 's/ $//')
+  [ -n "$FIG2" ] || FIG2=$FIG1B
+  FIG4=$FIG2
+  FIG5=$(for a in 5.6e-4 1.87e-4 1.87e-5; do nearest $a; done | awk '!seen[$0]++' | tr '\n' ' ' | sed 's/ $//')
+elif [ $quick = 1 ]; then
   N=300; L=8; S=2500; batch=64; skip=5; short=1:4; long=6:14
   # name amplitude kt cycles
   RUNS="dT1.87e-5 1.87e-5 3.3e4 40
@@ -61,7 +114,7 @@ kt3300-dT2.5e-3 2.5e-3 3300 80"
   FIG2="dT2.5e-4 dT5.6e-4 dT1e-3 dT2.5e-3"
   FIG4="dT2.5e-4 dT5.6e-4 dT1e-3 dT2.5e-3 dT5e-3"
 fi
-FIG1B=dT2.5e-3; FIG3=dT5e-3; FIG5="dT5.6e-4 dT1.87e-4 dT1.87e-5"   # 3, 1, 0.1 dT_c
+[ -n "$campaign" ] || { FIG1B=dT2.5e-3; FIG3=dT5e-3; FIG5="dT5.6e-4 dT1.87e-4 dT1.87e-5"; }   # 3, 1, 0.1 dT_c
 
 # ---- 1. one deposited packing per contact law -----------------------------------------
 # every scene branches from the packing deposited with its own k_t (a branch that changed
@@ -81,6 +134,10 @@ EOF
   log "depositing $N grains in a column $L wide (k_t = $2)"
   "$bin" run "$out/scenes/deposit-$1.cfg" --out "$out/deposit-$1" --threads "$threads" --quiet
 }
+if [ -n "$campaign" ]; then
+  echo "$RUNS" | while read -r name amp kt cycles p rest; do ln -sf "$p/series.h5" "$out/series/$name.h5"; done
+  log "campaign $campaign: $(echo "$RUNS" | wc -l) finished runs: $(echo "$RUNS" | awk '{ printf "%s ", $1 }')"
+else
 for kt in $(echo "$RUNS" | awk '{ print $3 }' | sort -u); do deposit "kt$kt" "$kt"; done
 
 # ---- 2. the scenes, one after the other -----------------------------------------------
@@ -101,6 +158,7 @@ EOF
   ln -sf "../runs/$name/series.h5" "$out/series/$name.h5"
   log "run $name (dT = $amp, kt = $kt, $cycles cycles): $(( $(date +%s) - t0 )) s"
 done
+fi
 
 # ---- 3. analysis ------------------------------------------------------------------------
 a="$out/analysis"; s="$out/series"
