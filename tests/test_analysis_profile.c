@@ -1,5 +1,6 @@
 /* test_analysis_profile.c — displacement profile binning and the two-regime breakpoint
- * h_c on synthetic δr(h) (sqrt below, faster above) and σ_yy(h) (constant below). */
+ * h_c on synthetic δr(h) (sqrt below, faster above) and σ_yy(h) (constant below), and the
+ * Janssen fit of σ_yy(h) (screened, and hydrostatic where it must not converge). */
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
@@ -91,6 +92,39 @@ int main(void) {
     for (int k = 0; k < NP; k++) yp[k] = 1e-5 * exp(hp[k] / 40.0) * (1 + gsl_ran_gaussian(r, 0.05));
     DL_CHECK(dl_profile_breakpoint(hp, yp, NP, DL_HINGE_POWER, 5, &f, &err) == DL_OK);
     DL_CHECK_MSG(f.at_edge, "single regime: hc = %.1f not flagged", f.hc);
+  }
+
+  /* Janssen screening at the paper's scale: σ∞ = 900, λ = 88 d, H = 244 d, 250 slices of
+   * 1 d (the top ones above H hold NaN, as empty slices do), 2 % noise: λ within 3 %, σ∞
+   * within 1 %, an interval that holds λ; the exact form is recovered to 1e-6 */
+  {
+    enum { NJ = 250 };
+    double hj[NJ], yj[NJ];
+    const double Hj = 244.0, lam = 88.0, sinf = 900.0;
+    for (int k = 0; k < NJ; k++) {
+      hj[k] = k + 0.5;
+      yj[k] = hj[k] < Hj ? sinf * (1 - exp(-(Hj - hj[k]) / lam)) : NAN;
+    }
+    struct dl_janssen_fit j;
+    DL_CHECK(dl_profile_janssen(hj, yj, NJ, Hj, 0.5, 2440, &j, &err) == DL_OK);
+    DL_CHECK_REL(j.lambda, lam, 1e-6);
+    DL_CHECK_REL(j.sigma_inf, sinf, 1e-6);
+    DL_CHECK(j.npts == 244 && !j.at_edge);
+    DL_CHECK_REL(dl_janssen_eval(&j, 100.5), sinf * (1 - exp(-143.5 / lam)), 1e-6);
+    DL_CHECK(dl_janssen_eval(&j, 245) == 0);
+    for (int k = 0; k < NJ; k++) if (isfinite(yj[k])) yj[k] *= 1 + gsl_ran_gaussian(r, 0.02);
+    DL_CHECK(dl_profile_janssen(hj, yj, NJ, Hj, 0.5, 2440, &j, &err) == DL_OK);
+    DL_CHECK_MSG(fabs(j.lambda / lam - 1) < 0.03, "Janssen: lambda = %.2f, planted %.0f", j.lambda, lam);
+    DL_CHECK_MSG(fabs(j.sigma_inf / sinf - 1) < 0.01, "Janssen: sigma_inf = %.1f", j.sigma_inf);
+    DL_CHECK_MSG(j.lambda_lo <= lam && j.lambda_hi >= lam && j.lambda_hi / j.lambda_lo < 1.2,
+                 "Janssen: interval [%.1f, %.1f]", j.lambda_lo, j.lambda_hi);
+    /* hydrostatic (no screening: σ ∝ H − h): the best λ runs to the end of the range */
+    for (int k = 0; k < NJ; k++) yj[k] = hj[k] < Hj ? 10.0 * (Hj - hj[k]) : NAN;
+    DL_CHECK(dl_profile_janssen(hj, yj, NJ, Hj, 0.5, 2440, &j, &err) == DL_OK);
+    DL_CHECK_MSG(j.at_edge, "hydrostatic: lambda = %.1f not flagged", j.lambda);
+    DL_CHECK(dl_profile_janssen(hj, yj, 2, Hj, 0.5, 2440, &j, &err) == DL_ERR_ARG);
+    DL_CHECK_STR_CONTAINS(err.msg, "need 3");
+    DL_CHECK(dl_profile_janssen(hj, yj, NJ, Hj, 5, 1, &j, &err) == DL_ERR_ARG);
   }
 
   /* displacement binning by start height */

@@ -150,6 +150,29 @@ enum dl_status dl_profile_breakpoint(const double *h, const double *y, long n,
 /* The fitted model at height h, in the units of y (10^Y for POWER). */
 double dl_hinge_eval(const struct dl_hinge_fit *f, double h);
 
+/* Janssen screening of Fig. 2b: σ_yy(h) = σ∞ (1 − exp(−(H − h)/λ)) (Janssen 1895; the
+ * paper's saturation of σ_yy with depth below the free surface H). */
+struct dl_janssen_fit {
+  double lambda;     /* screening length [length of h]; the depth H − h where σ_yy reaches
+                      * 1 − 1/e of σ∞                                                  */
+  double sigma_inf;  /* saturation value [units of y]                                 */
+  double H;          /* the free surface the fit was given                            */
+  double rss;        /* residual sum of squares at the optimum                        */
+  long npts;         /* finite points used (h < H)                                    */
+  double lambda_lo, lambda_hi; /* λ whose rss exceeds the best by < 4 × rss/(npts − 2):
+                                * the profile interval, as for dl_hinge_fit          */
+  int at_edge;       /* 1: the interval reaches the end of the λ range scanned (the
+                      * profile does not saturate in the column: λ not determined)  */
+};
+/* Least squares of the Janssen form over the points with finite y and h < H: σ∞ in closed
+ * form for each λ, λ by a scan of lam_min … lam_max on a logarithmic grid refined by golden
+ * section. Needs at least 3 such points and 0 < lam_min < lam_max. */
+enum dl_status dl_profile_janssen(const double *h, const double *y, long n, double H,
+                                  double lam_min, double lam_max, struct dl_janssen_fit *out,
+                                  struct dl_error *err);
+/* The fitted Janssen profile at height h (0 above H). */
+double dl_janssen_eval(const struct dl_janssen_fit *f, double h);
+
 /* Ids of grains whose height (pos[i][1]) lies in [y0, y1): ids[0..*nsel-1]. */
 void dl_select_band(const double *pos, long n, double y0, double y1, long *ids, long *nsel);
 

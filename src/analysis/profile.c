@@ -6,7 +6,9 @@
  * below h_c, or a power law fitted in log space; for a plateau, u = 0 and e = 0:
  * constant, then straight; the hinge terms make the upper segment continuous with the
  * lower one), chosen among the profile's points and midpoints by least residual
- * (gsl_multifit_linear), with a profile interval [hc_lo, hc_hi] from the residuals. */
+ * (gsl_multifit_linear), with a profile interval [hc_lo, hc_hi] from the residuals.
+ * The Janssen fit σ∞ (1 − exp(−(H − h)/λ)) gives the screening length λ, a second
+ * measure of where σ_yy saturates that needs no breakpoint (docs/analysis.md). */
 #include "dilato/analysis.h"
 
 #include <gsl/gsl_multifit.h>
@@ -175,4 +177,72 @@ void dl_select_band(const double *pos, long n, double y0, double y1, long *ids, 
   for (long i = 0; i < n; i++)
     if (pos[2 * i + 1] >= y0 && pos[2 * i + 1] < y1) ids[k++] = i;
   *nsel = k;
+}
+
+/* rss of the Janssen form at screening length lam, with its best σ∞ (closed form) */
+static double janssen_rss(const double *h, const double *y, long n, double H, double lam,
+                          double *sinf) {
+  double sgg = 0, sgy = 0;
+  for (long i = 0; i < n; i++) {
+    if (!isfinite(y[i]) || !(h[i] < H)) continue;
+    double g = -expm1(-(H - h[i]) / lam);
+    sgg += g * g;
+    sgy += g * y[i];
+  }
+  double a = sgg > 0 ? sgy / sgg : 0, rss = 0;
+  for (long i = 0; i < n; i++) {
+    if (!isfinite(y[i]) || !(h[i] < H)) continue;
+    double d = y[i] + a * expm1(-(H - h[i]) / lam);
+    rss += d * d;
+  }
+  if (sinf) *sinf = a;
+  return rss;
+}
+
+enum dl_status dl_profile_janssen(const double *h, const double *y, long n, double H,
+                                  double lam_min, double lam_max, struct dl_janssen_fit *out,
+                                  struct dl_error *err) {
+  if (!h || !y || !out || n < 1 || !isfinite(H) || !(lam_min > 0) || !(lam_max > lam_min))
+    return dl_error_set(err, DL_ERR_ARG, "Janssen fit: bad arguments (n = %ld, H = %g, "
+                        "lambda range [%g, %g])", n, H, lam_min, lam_max);
+  long m = 0;
+  for (long i = 0; i < n; i++) m += isfinite(y[i]) && h[i] < H;
+  if (m < 3)
+    return dl_error_set(err, DL_ERR_ARG, "Janssen fit: %ld finite points below H = %g, need 3",
+                        m, H);
+  enum { NG = 2001 };
+  double rg[NG];
+  const double l0 = log(lam_min), dl = (log(lam_max) - l0) / (NG - 1);
+  long best = 0;
+  for (long k = 0; k < NG; k++) {
+    rg[k] = janssen_rss(h, y, n, H, exp(l0 + dl * (double)k), NULL);
+    if (rg[k] < rg[best]) best = k;
+  }
+  /* golden section in log λ between the grid neighbours of the best point */
+  double a = l0 + dl * (double)(best > 0 ? best - 1 : 0);
+  double b = l0 + dl * (double)(best < NG - 1 ? best + 1 : NG - 1);
+  const double gr = 0.5 * (sqrt(5.0) - 1);
+  double c = b - gr * (b - a), d = a + gr * (b - a);
+  double fc = janssen_rss(h, y, n, H, exp(c), NULL), fd = janssen_rss(h, y, n, H, exp(d), NULL);
+  for (int it = 0; it < 100 && b - a > 1e-12; it++) {
+    if (fc < fd) { b = d; d = c; fd = fc; c = b - gr * (b - a); fc = janssen_rss(h, y, n, H, exp(c), NULL); }
+    else         { a = c; c = d; fc = fd; d = a + gr * (b - a); fd = janssen_rss(h, y, n, H, exp(d), NULL); }
+  }
+  double lb = 0.5 * (a + b), sinf;
+  double rss = janssen_rss(h, y, n, H, exp(lb), &sinf);
+  if (rg[best] < rss) { lb = l0 + dl * (double)best; rss = janssen_rss(h, y, n, H, exp(lb), &sinf); }
+  const double tol = rss + 4.0 * rss / (double)(m > 2 ? m - 2 : 1);
+  long lo = best, hi = best;
+  while (lo > 0 && rg[lo - 1] < tol) lo--;
+  while (hi < NG - 1 && rg[hi + 1] < tol) hi++;
+  *out = (struct dl_janssen_fit){.lambda = exp(lb), .sigma_inf = sinf, .H = H, .rss = rss,
+                                 .npts = m, .lambda_lo = exp(l0 + dl * (double)lo),
+                                 .lambda_hi = exp(l0 + dl * (double)hi),
+                                 .at_edge = lo == 0 || hi == NG - 1};
+  return DL_OK;
+}
+
+double dl_janssen_eval(const struct dl_janssen_fit *f, double h) {
+  if (!(h < f->H)) return 0;
+  return -f->sigma_inf * expm1(-(f->H - h) / f->lambda);
 }

@@ -30,7 +30,8 @@ static void usage(FILE *f) {
           "  --help           this text\n"
           "  --version        version and commit of this build\n"
           "Tables: profile_dr_RUN.tsv, profile_sigma_RUN.tsv (data and fitted curve),\n"
-          "profile_summary.tsv (h_c with its profile interval, exponent of delta_r below h_c).\n"
+          "profile_summary.tsv (h_c with its profile interval, exponent of delta_r below h_c,\n"
+          "Janssen screening length lambda of sigma_yy = s_inf (1 - exp(-(H - h)/lambda))).\n"
           "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
           "gnuplot on PATH the tables and scripts are written, one warning is printed, exit 0.\n"
           "Exit: 0 ok, 1 error, 2 bad arguments.\n");
@@ -99,7 +100,18 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
     fprintf(f, "%g\t%ld\t%.10g\t%.6g\n", hh[k], cnt[k], dr[k],
             isfinite(dr[k]) ? dl_hinge_eval(&fdr, hh[k]) : NAN);
   if (dl_tool_close(f, dir, name, &err) != DL_OK) goto fail;
+  double Hm = NAN;
+  if (dl_tool_scalar(s, "height", 0, &H, &e2) == DL_OK) {
+    Hm = 0;
+    for (long fr = o->skip; fr < F; fr++) Hm += H[fr] / (double)(F - o->skip);
+  } else {
+    Hm = ymax;
+    fprintf(stderr, "dilato-profile: %s: no 'height' observable; H = highest grain centre %g\n",
+            path, ymax);
+  }
   /* stress */
+  struct dl_janssen_fit fj = {.lambda = NAN, .lambda_lo = NAN, .lambda_hi = NAN,
+                              .sigma_inf = NAN, .H = Hm};
   long nsl = p->nslices;
   if (nsl > 0 && p->slice_height > 0) {
     syy = calloc((size_t)nsl, sizeof *syy);
@@ -130,34 +142,43 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
         fprintf(stderr, "dilato-profile: %s: sigma_yy: %s\n", path, e2.msg);
         fsg.hc = fsg.hc_lo = fsg.hc_hi = NAN;
       }
+      /* the screening length, from one slice to ten column heights */
+      if (dl_profile_janssen(hs, syy, nin, Hm, p->slice_height, 10 * Hm, &fj, &e2) != DL_OK) {
+        fprintf(stderr, "dilato-profile: %s: sigma_yy Janssen fit: %s\n", path, e2.msg);
+        fj = (struct dl_janssen_fit){.lambda = NAN, .lambda_lo = NAN, .lambda_hi = NAN,
+                                     .sigma_inf = NAN, .H = Hm};
+      }
       snprintf(name, sizeof name, "profile_sigma_%s.tsv", run);
       f = dl_tool_open(dir, name, &err);
       if (!f) goto fail;
-      fprintf(f, "h_d\tsigma_yy\tsigma_yy_fit\n");
+      fprintf(f, "h_d\tsigma_yy\tsigma_yy_fit\tsigma_yy_janssen\n");
       for (long k = 0; k < nsl; k++)
-        fprintf(f, "%g\t%.10g\t%.6g\n", hs[k], syy[k], k < nin ? dl_hinge_eval(&fsg, hs[k]) : NAN);
+        fprintf(f, "%g\t%.10g\t%.6g\t%.6g\n", hs[k], syy[k],
+                k < nin ? dl_hinge_eval(&fsg, hs[k]) : NAN,
+                k < nin && isfinite(fj.lambda) ? dl_janssen_eval(&fj, hs[k]) : NAN);
       if (dl_tool_close(f, dir, name, &err) != DL_OK) goto fail;
     }
-  }
-  double Hm = NAN;
-  if (dl_tool_scalar(s, "height", 0, &H, &e2) == DL_OK) {
-    Hm = 0;
-    for (long fr = o->skip; fr < F; fr++) Hm += H[fr] / (double)(F - o->skip);
-  } else {
-    Hm = ymax;
-    fprintf(stderr, "dilato-profile: %s: no 'height' observable; H = highest grain centre %g\n",
-            path, ymax);
   }
   if (first)
     fprintf(sum_f, "run\tamplitude\twidth_d\tngrains\tH_d\thc_dr_d\thc_sigma_d\tH_minus_hc_dr_d\t"
                    "H_minus_hc_sigma_d\thc_dr_lo_d\thc_dr_hi_d\tdr_exponent_below\tdr_model\t"
-                   "hc_sigma_lo_d\thc_sigma_hi_d\tframes_used\thc_dr_undetermined\thc_sigma_undetermined\n");
+                   "hc_sigma_lo_d\thc_sigma_hi_d\tframes_used\thc_dr_undetermined\thc_sigma_undetermined\t"
+                   "janssen_lambda_d\tjanssen_lambda_lo_d\tjanssen_lambda_hi_d\tjanssen_sigma_inf\t"
+                   "janssen_lambda_over_L\tjanssen_undetermined\n");
   int und_dr = !isfinite(fdr.hc) || fdr.at_edge, und_sg = !isfinite(fsg.hc) || fsg.at_edge;
-  fprintf(sum_f, "%s\t%g\t%g\t%ld\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.4g\t%s\t%.6g\t%.6g\t%ld\t%d\t%d\n",
+  int und_j = !isfinite(fj.lambda) || fj.at_edge;
+  fprintf(sum_f, "%s\t%g\t%g\t%ld\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.4g\t%s\t%.6g\t%.6g\t%ld\t%d\t%d"
+                 "\t%.5g\t%.5g\t%.5g\t%.6g\t%.4g\t%d\n",
           run, p->amplitude, p->width, n, Hm, fdr.hc, fsg.hc, Hm - fdr.hc, Hm - fsg.hc, fdr.hc_lo,
           fdr.hc_hi, o->dr_model == DL_HINGE_POWER ? fdr.b : NAN,
           o->dr_model == DL_HINGE_POWER ? "power" : "sqrt", fsg.hc_lo, fsg.hc_hi, F - o->skip, und_dr,
-          und_sg);
+          und_sg, fj.lambda, fj.lambda_lo, fj.lambda_hi, fj.sigma_inf,
+          p->width > 0 ? fj.lambda / p->width : NAN, und_j);
+  if (isfinite(fj.lambda))
+    fprintf(stderr, "dilato-profile: %s: Janssen screening length lambda = %.4g d [%.4g, %.4g] "
+                    "= %.3g L%s\n", path, fj.lambda, fj.lambda_lo, fj.lambda_hi,
+            p->width > 0 ? fj.lambda / p->width : NAN,
+            fj.at_edge ? " (not determined: the profile does not saturate)" : "");
   if (isfinite(fdr.hc) && und_dr)
     fprintf(stderr, "dilato-profile: %s: h_c^(dT) not determined: its interval [%.4g, %.4g] reaches "
                     "the end of the profile (one regime fits as well)\n", path, fdr.hc_lo, fdr.hc_hi);
@@ -190,9 +211,11 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
       snprintf(pl_sig + u, plsz - u,
                "%s'profile_sigma_%s.tsv' using 2:1 with points lt %ld title 'ΔT = %g', "
                "'' using 3:1 with lines lt %ld lw 2 notitle, "
-               "NaN with lines lt %ld dt 2 title 'h_c^(σ) = %.0f d [%.0f, %.0f]%s'",
+               "NaN with lines lt %ld dt 2 title 'h_c^(σ) = %.0f d [%.0f, %.0f]%s', "
+               "'' using 4:1 with lines lt %ld lw 1 dt 4 title 'Janssen: λ = %.0f d = %.3g L%s'",
                u ? ", " : "", run, lt, p->amplitude, lt, lt, fsg.hc, fsg.hc_lo, fsg.hc_hi,
-               und_sg ? ", not determined" : "");
+               und_sg ? ", not determined" : "", lt, fj.lambda,
+               p->width > 0 ? fj.lambda / p->width : NAN, und_j ? ", not determined" : "");
       if (isfinite(fsg.hc)) {
         u = strlen(arrows_sg);
         snprintf(arrows_sg + u, sizeof arrows_sg - u,
