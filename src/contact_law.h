@@ -1,4 +1,6 @@
-/* contact_law.h — the contact force laws as pure inline kernels (DESIGN.md §1).
+/* contact_law.h — the contact force laws as pure inline kernels (DESIGN.md §1), the one
+ * place the law is written: the pair pass and the wall pass (force.c), the energies and
+ * the stress profile (observe.c) and the unit tests (tests/test_law.c) all call these.
  *
  * Normal force of Schäfer, Dippel & Wolf (J. Phys. I France 6, 1996) as used by
  * Percier, Divoux & Taberlet:
@@ -8,22 +10,45 @@
  *     ζ ← ζ + v_t dt,   F_t = −sgn(ζ) min(k_t |ζ|, μ max(F_n, 0)),
  * and when the Coulomb cap is reached ζ is cut back to μ F_n / k_t (sign kept).
  *
- * These functions hold no state and are unit-tested alone (tests/test_law.c). The
- * flags `damping` and `clamp` are compile-time constants at every call site, so the
- * compiler removes the terms an effect-free scene does not use. */
+ * These functions hold no state. The flags `damping` and `clamp` are compile-time
+ * constants at the hot call sites, so the compiler removes the terms an effect-free scene
+ * does not use (observe.c passes them at run time: it is not in the step loop). Every
+ * operation here is a correctly rounded IEEE operation or a select, written in a fixed
+ * order; with -ffp-contract=off (tests/no_fma.sh) an inlined call gives the same bits on
+ * every instruction-set path and in the vectorised pair pass. */
 #ifndef DILATO_CONTACT_LAW_H
 #define DILATO_CONTACT_LAW_H
 
 #include <math.h>
 
-/* Precomputed coefficients: kn2R = 2 k_n / R, etaR2 = η R / 2. */
+/* max(F_n, 0) when clamp is on (a select: the vectorised pair pass uses it). */
+static inline double dl_law_clamp(double f, const int clamp) {
+  return clamp ? (f < 0.0 ? 0.0 : f) : f;
+}
+
+/* The normal force in its two written forms. They differ only in the damping term's
+ * 1/r_eff, and in its last bit, so each caller keeps the form its state was computed
+ * with (the golden fixtures and the checkpoints of 0.1.0 resume with those bits):
+ *   dl_law_normal      divides by r_eff: the walls (r_eff = r_i, nothing to precompute);
+ *   dl_law_normal_inv  multiplies by 1/r_eff: the pairs, which keep 1/r0_eff per pair
+ *                      (neighbor.c) so that the hot loop has no division for it.
+ * Precomputed coefficients: kn2R = 2 k_n / R, etaR2 = η R / 2. */
 static inline double dl_law_normal(double kn2R, double etaR2, double reff, double delta,
                                    double ddelta, const int damping, const int clamp) {
   double f = kn2R * reff * delta;
   if (damping) f += etaR2 * ddelta / reff;
-  if (clamp && f < 0.0) f = 0.0;
-  return f;
+  return dl_law_clamp(f, clamp);
 }
+static inline double dl_law_normal_inv(double kn2R, double etaR2, double reff, double ireff,
+                                       double delta, double ddelta, const int damping,
+                                       const int clamp) {
+  double f = kn2R * reff * delta;
+  if (damping) f += etaR2 * ddelta * ireff;
+  return dl_law_clamp(f, clamp);
+}
+
+/* The Coulomb cap μ max(F_n, 0). */
+static inline double dl_law_coulomb_cap(double mu, double fn) { return fn > 0.0 ? mu * fn : 0.0; }
 
 /* Advance the tangential spring by v_t dt, apply the Coulomb cap, and return the
  * tangential force (along the tangent whose relative velocity is v_t; the force on the
@@ -33,7 +58,7 @@ static inline double dl_law_tangential(double kt, double mu, double fn, double *
   /* written with selects, not branches, so that the vectorised contact pass can use it;
    * when the cap is not reached copysign(|z|, z) == z, so ζ is unchanged bit for bit */
   const double z = *zeta + vt * dt;
-  const double cap = fn > 0.0 ? mu * fn : 0.0;
+  const double cap = dl_law_coulomb_cap(mu, fn);
   const double az = fabs(z), f = kt * az;
   const int slide = f > cap;
   const double zc = slide ? cap / kt : az;
@@ -42,6 +67,14 @@ static inline double dl_law_tangential(double kt, double mu, double fn, double *
   const double ft = -copysign(fm, z);
   *zeta = zs;
   return ft;
+}
+
+/* The tangential force of a spring ζ as it stands (not advanced, not cut back), with the
+ * cap and the select of dl_law_tangential: the observables read it from a saved state. */
+static inline double dl_law_tangential_force(double kt, double mu, double fn, double zeta) {
+  const double cap = dl_law_coulomb_cap(mu, fn);
+  const double f = kt * fabs(zeta);
+  return -copysign(f > cap ? cap : f, zeta);
 }
 
 #endif

@@ -67,15 +67,12 @@ static int dl__pair_force(const struct dl_sim *s, long p, double *fjx, double *f
   double delta = rs - dist, reff = s->preff0[p] * s->s;
   double dvx = s->vx[j] - s->vx[i], dvy = s->vy[j] - s->vy[i];
   double ddelta = -(dvx * nx + dvy * ny) + (s->r0[i] + s->r0[j]) * s->sdot;
-  int damp = (sc->effects & DL_EFFECT_NORMAL_DAMPING) != 0;
-  double fn = s->kn2R * reff * delta + (damp ? s->etaR2 * ddelta * (s->pireff0[p] * s->inv_s) : 0.0);
-  if ((sc->effects & DL_EFFECT_CLAMP) && fn < 0.0) fn = 0.0;
+  const int damp = (sc->effects & DL_EFFECT_NORMAL_DAMPING) != 0;
+  const int clamp = (sc->effects & DL_EFFECT_CLAMP) != 0;
+  double fn = dl_law_normal_inv(s->kn2R, s->etaR2, reff, s->pireff0[p] * s->inv_s, delta, ddelta,
+                                damp, clamp);
   double ft = 0.0;
-  if (sc->effects & DL_EFFECT_FRICTION) {
-    double z = s->zeta[p], cap = fn > 0 ? s->mu * fn : 0.0;
-    double f = s->kt * fabs(z);
-    ft = -copysign(f < cap ? f : cap, z);
-  }
+  if (sc->effects & DL_EFFECT_FRICTION) ft = dl_law_tangential_force(s->kt, s->mu, fn, s->zeta[p]);
   *fjx = fn * nx - ft * ny;
   *fjy = fn * ny + ft * nx;
   *nx_o = nx;
@@ -96,21 +93,17 @@ static int dl__wall_contacts(const struct dl_sim *s, long k, struct dl__wall_con
   int nw = 0;
   double x = s->x[k], y = s->y[k], r = s->r[k];
   double rdot = s->r0[k] * s->sdot;
-  int damp = (sc->effects & DL_EFFECT_NORMAL_DAMPING) != 0;
-  int wf = (sc->effects & DL_EFFECT_WALL_FRICTION) != 0;
+  const int damp = (sc->effects & DL_EFFECT_NORMAL_DAMPING) != 0;
+  const int clamp = (sc->effects & DL_EFFECT_CLAMP) != 0;
+  const int wf = (sc->effects & DL_EFFECT_WALL_FRICTION) != 0;
   const double dv[3] = {rdot - s->vy[k], rdot - s->vx[k], rdot + s->vx[k]};
   const double del[3] = {r - y, r - x, r - (sc->width - x)};
   const double nxs[3] = {0, 1, -1}, nys[3] = {1, 0, 0};
   for (int q = 0; q < 3; q++) {
     if (del[q] <= 0.0) continue;
-    double fn = s->kn2R * r * del[q] + (damp ? s->etaR2 * dv[q] / r : 0.0);
-    if ((sc->effects & DL_EFFECT_CLAMP) && fn < 0.0) fn = 0.0;
-    double ft = 0.0;
-    if (wf) {
-      double z = s->zw[3 * k + q], cap = fn > 0 ? s->muw * fn : 0.0;
-      double f = s->kt * fabs(z);
-      ft = -copysign(f < cap ? f : cap, z);
-    }
+    /* a wall: r_eff = r */
+    double fn = dl_law_normal(s->kn2R, s->etaR2, r, del[q], dv[q], damp, clamp);
+    double ft = wf ? dl_law_tangential_force(s->kt, s->muw, fn, s->zw[3 * k + q]) : 0.0;
     /* tangents: floor +x, walls +y */
     wc[nw].nx = nxs[q];
     wc[nw].ny = nys[q];

@@ -1,4 +1,5 @@
-/* test_law.c — the pure contact-law kernels of src/contact_law.h against the formulas of
+/* test_law.c — the pure contact-law kernels of src/contact_law.h (the only place the
+ * force pass, the walls and the observables take the law from) against the formulas of
  * DESIGN.md §1, written out independently here:
  *   F_n = 2 k_n (r_eff/R) δ + η (R/(2 r_eff)) dδ/dt   (optionally clamped at 0)
  *   ζ ← ζ + v_t dt,  F_t = −sgn(ζ) min(k_t|ζ|, μ max(F_n, 0)),  ζ cut to μF_n/k_t at the cap. */
@@ -29,7 +30,30 @@ static void test_normal(void) {
         double fc = dl_law_normal(kn2R, etaR2, re, d, dd, 1, 1);
         DL_CHECK_NEAR(fc, ref > 0 ? ref : 0.0, tol);
         DL_CHECK(fc >= 0.0);
+        /* the pair form (1/r_eff precomputed) is the same law: the same checks */
+        const double ire = 1.0 / re;
+        DL_CHECK_NEAR(dl_law_normal_inv(kn2R, etaR2, re, ire, d, dd, 1, 0), ref, tol);
+        DL_CHECK_NEAR(dl_law_normal_inv(kn2R, etaR2, re, ire, d, dd, 0, 0), 2.0 * kn * re / R * d,
+                      4e-16 * fabs(2.0 * kn * re / R * d));
+        double fci = dl_law_normal_inv(kn2R, etaR2, re, ire, d, dd, 1, 1);
+        DL_CHECK_NEAR(fci, ref > 0 ? ref : 0.0, tol);
+        DL_CHECK(fci >= 0.0);
+        /* the elastic term is written identically in both forms: equal bits */
+        DL_CHECK(dl_law_normal_inv(kn2R, etaR2, re, ire, d, dd, 0, 0) ==
+                 dl_law_normal(kn2R, etaR2, re, d, dd, 0, 0));
       }
+  /* the two forms of the damping term differ in rounding only (η dδ/dt / r_eff against
+   * η dδ/dt · (1/r_eff)): the reason both are kept (contact_law.h); find a case where
+   * they differ, so that a change of either form shows up here */
+  {
+    int differ = 0;
+    for (int q = 1; q < 200 && !differ; q++) {
+      const double re = 0.2 + 0.001 * q, dd = 0.37 + 0.01 * q;
+      differ = dl_law_normal(kn2R, etaR2, re, 0.0, dd, 1, 0) !=
+               dl_law_normal_inv(kn2R, etaR2, re, 1.0 / re, 0.0, dd, 1, 0);
+    }
+    DL_CHECK(differ);
+  }
   /* two mean disks: r_eff = R/2, so F_n = k_n δ + η dδ/dt exactly as in DESIGN.md */
   DL_CHECK_NEAR(dl_law_normal(kn2R, etaR2, 0.25, 1e-3, 0.5, 1, 0), 1e5 * 1e-3 + 100 * 0.5, 1e-12);
   /* wall (r_eff = r = R): F_n = 2 k_n δ + (η/2) dδ/dt */
@@ -112,8 +136,30 @@ static void test_tangential(void) {
   }
 }
 
+/* The Coulomb cap and the force of a standing spring (what the observables read). */
+static void test_cap_and_standing_force(void) {
+  const double kt = 3.3e4, mu = 0.3;
+  DL_CHECK(dl_law_coulomb_cap(mu, 2.0) == mu * 2.0);
+  DL_CHECK(dl_law_coulomb_cap(mu, 0.0) == 0.0);
+  DL_CHECK(dl_law_coulomb_cap(mu, -1.0) == 0.0);
+  /* below the cap: −k_t ζ; above: −sgn(ζ) μ F_n; no load: 0 */
+  DL_CHECK_NEAR(dl_law_tangential_force(kt, mu, 10.0, 1e-5), -kt * 1e-5, 1e-15);
+  DL_CHECK_NEAR(dl_law_tangential_force(kt, mu, 10.0, -1e-5), kt * 1e-5, 1e-15);
+  DL_CHECK(dl_law_tangential_force(kt, mu, 1.0, 1.0) == -mu * 1.0);
+  DL_CHECK(dl_law_tangential_force(kt, mu, 1.0, -1.0) == mu * 1.0);
+  DL_CHECK(dl_law_tangential_force(kt, mu, -1.0, 1e-5) == 0.0);
+  /* the spring a step leaves gives the force that step returned (v_t = 0 next) */
+  const double vts[] = {1e-3, -0.2, 3.0, -5.0};
+  for (int q = 0; q < 4; q++) {
+    double z = 2e-6;
+    const double f = dl_law_tangential(kt, mu, 4.0, &z, vts[q], 1e-4);
+    DL_CHECK_NEAR(dl_law_tangential_force(kt, mu, 4.0, z), f, 1e-15 * fabs(f) + 1e-300);
+  }
+}
+
 int main(void) {
   test_normal();
   test_tangential();
+  test_cap_and_standing_force();
   DL_TEST_MAIN_END();
 }
