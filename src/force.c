@@ -21,10 +21,8 @@
 #include "isa.h"
 #include "sim.h"
 
-/* Effect flags of a kernel variant. */
-enum {
-  F_DAMP = 2, F_FRIC = 4, F_WFRIC = 8, F_DIL = 32, F_CLAMP = 64
-};
+/* The flags `fl` of a kernel variant are the scene's effects themselves (DL_EFFECT_*,
+ * dilato/scene.h), those of them the force kernels read: see dl__force_flags. */
 
 /* Wall contacts of grain k, added to its body forces (only grains of the wall list,
  * those that can reach a wall before the next neighbour build). */
@@ -33,49 +31,49 @@ static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim
                                                                    const int fl) {
   double dmax = 0.0;
   const double x = s->x[k], y = s->y[k], r = s->r[k];
-  const double rdot = (fl & F_DIL) ? s->r0[k] * sdot : 0.0;
+  const double rdot = (fl & DL_EFFECT_DILATION) ? s->r0[k] * sdot : 0.0;
   double fx = s->f4[k][0], fy = s->f4[k][1], tq = s->f4[k][2];
-  double *zw = (fl & F_WFRIC) ? s->zw + 3 * k : NULL;
+  double *zw = (fl & DL_EFFECT_WALL_FRICTION) ? s->zw + 3 * k : NULL;
   /* floor y = 0: normal +y, tangent +x, contact point (0, -r) */
   double d = r - y;
   if (d > 0.0) {
     if (d > dmax) dmax = d;
-    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vy[k], fl & F_DAMP, fl & F_CLAMP);
+    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vy[k], fl & DL_EFFECT_NORMAL_DAMPING, fl & DL_EFFECT_CLAMP);
     fy += fn;
-    if (fl & F_WFRIC) {
+    if (fl & DL_EFFECT_WALL_FRICTION) {
       double ft = dl_law_tangential(s->kt, s->muw, fn, &zw[0], s->vx[k] + s->w[k] * r, s->dt);
       fx += ft;
       tq += r * ft;
     }
-  } else if (fl & F_WFRIC) {
+  } else if (fl & DL_EFFECT_WALL_FRICTION) {
     zw[0] = 0.0;
   }
   /* left wall x = 0: normal +x, tangent +y, contact point (-r, 0) */
   d = r - x;
   if (d > 0.0) {
     if (d > dmax) dmax = d;
-    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vx[k], fl & F_DAMP, fl & F_CLAMP);
+    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vx[k], fl & DL_EFFECT_NORMAL_DAMPING, fl & DL_EFFECT_CLAMP);
     fx += fn;
-    if (fl & F_WFRIC) {
+    if (fl & DL_EFFECT_WALL_FRICTION) {
       double ft = dl_law_tangential(s->kt, s->muw, fn, &zw[1], s->vy[k] - s->w[k] * r, s->dt);
       fy += ft;
       tq -= r * ft;
     }
-  } else if (fl & F_WFRIC) {
+  } else if (fl & DL_EFFECT_WALL_FRICTION) {
     zw[1] = 0.0;
   }
   /* right wall x = L: normal -x, tangent +y, contact point (+r, 0) */
   d = r - (s->scene.width - x);
   if (d > 0.0) {
     if (d > dmax) dmax = d;
-    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot + s->vx[k], fl & F_DAMP, fl & F_CLAMP);
+    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot + s->vx[k], fl & DL_EFFECT_NORMAL_DAMPING, fl & DL_EFFECT_CLAMP);
     fx -= fn;
-    if (fl & F_WFRIC) {
+    if (fl & DL_EFFECT_WALL_FRICTION) {
       double ft = dl_law_tangential(s->kt, s->muw, fn, &zw[2], s->vy[k] + s->w[k] * r, s->dt);
       fy += ft;
       tq += r * ft;
     }
-  } else if (fl & F_WFRIC) {
+  } else if (fl & DL_EFFECT_WALL_FRICTION) {
     zw[2] = 0.0;
   }
   s->f4[k] = (dl_v4){fx, fy, tq, 0.0};
@@ -113,8 +111,8 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
     const long u = p - p0, i = pi[p], j = pj[p];
     /* with dilation r = r0 · s exactly (the drift sets it so): recomputed from the
      * r0 the damping term reads anyway, two element loads fewer per pair */
-    const double r0i = (fl & F_DIL) ? r0[i] : 0.0, r0j = (fl & F_DIL) ? r0[j] : 0.0;
-    const double ri = (fl & F_DIL) ? r0i * sf : r[i], rj = (fl & F_DIL) ? r0j * sf : r[j];
+    const double r0i = (fl & DL_EFFECT_DILATION) ? r0[i] : 0.0, r0j = (fl & DL_EFFECT_DILATION) ? r0[j] : 0.0;
+    const double ri = (fl & DL_EFFECT_DILATION) ? r0i * sf : r[i], rj = (fl & DL_EFFECT_DILATION) ? r0j * sf : r[j];
     const double dx = x[j] - x[i], dy = y[j] - y[i], rs = ri + rj;
     const double d2 = dx * dx + dy * dy;
     const int in = d2 < rs * rs;
@@ -122,21 +120,21 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
     const double inv = 1.0 / dist;
     const double nx = dx * inv, ny = dy * inv;
     const double delta = rs - dist;
-    const double reff = preff[p] * sf;
-    double fn = kn2R * reff * delta;
-    double dvx = 0.0, dvy = 0.0;
-    if (fl & (F_DAMP | F_FRIC)) {
+    double dvx = 0.0, dvy = 0.0, ddelta = 0.0;
+    if (fl & (DL_EFFECT_NORMAL_DAMPING | DL_EFFECT_FRICTION)) {
       dvx = vx[j] - vx[i];
       dvy = vy[j] - vy[i];
     }
-    if (fl & F_DAMP) {
-      double ddelta = -(dvx * nx + dvy * ny);
-      if (fl & F_DIL) ddelta += (r0i + r0j) * sdot;
-      fn += etaR2 * ddelta * (pireff[p] * isf);
+    if (fl & DL_EFFECT_NORMAL_DAMPING) {
+      ddelta = -(dvx * nx + dvy * ny);
+      if (fl & DL_EFFECT_DILATION) ddelta += (r0i + r0j) * sdot;
     }
-    if (fl & F_CLAMP) fn = fn < 0.0 ? 0.0 : fn;
+    /* r_eff = r0_eff · s and 1/r_eff = (1/r0_eff) · (1/s), per pair from neighbor.c */
+    const double fn = dl_law_normal_inv(kn2R, etaR2, preff[p] * sf, pireff[p] * isf, delta,
+                                        ddelta, fl & DL_EFFECT_NORMAL_DAMPING,
+                                        fl & DL_EFFECT_CLAMP);
     double fjx = fn * nx, fjy = fn * ny;
-    if (fl & F_FRIC) {
+    if (fl & DL_EFFECT_FRICTION) {
       const double vt = -dvx * ny + dvy * nx - (w[i] * ri + w[j] * rj);
       double z = zeta[p]; /* a local: a pointer into zeta would cost the vectorisation */
       const double ft = dl_law_tangential(kt, mu, fn, &z, vt, dt);
@@ -244,8 +242,8 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
     for (; p + 4 <= p1; p += 4) {
       const long u = p - p0;
       const dl_v4 X = *(const dl_v4u *)&ofx[u], Y = *(const dl_v4u *)&ofy[u];
-      const dl_v4 TI = (fl & F_FRIC) ? *(const dl_v4u *)&oti[u] : (dl_v4){0.0, 0.0, 0.0, 0.0};
-      const dl_v4 TJ = (fl & F_FRIC) ? *(const dl_v4u *)&otj[u] : (dl_v4){0.0, 0.0, 0.0, 0.0};
+      const dl_v4 TI = (fl & DL_EFFECT_FRICTION) ? *(const dl_v4u *)&oti[u] : (dl_v4){0.0, 0.0, 0.0, 0.0};
+      const dl_v4 TJ = (fl & DL_EFFECT_FRICTION) ? *(const dl_v4u *)&otj[u] : (dl_v4){0.0, 0.0, 0.0, 0.0};
       const dl_v4 t0 = __builtin_shufflevector(X, Y, 0, 4, 2, 6);   /* x0 y0 x2 y2 */
       const dl_v4 t1 = __builtin_shufflevector(X, Y, 1, 5, 3, 7);   /* x1 y1 x3 y3 */
       const dl_v4 t2 = __builtin_shufflevector(TI, TJ, 0, 4, 2, 6); /* i0 j0 i2 j2 */
@@ -259,7 +257,7 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
     }
     for (; p < p1; p++) {
       const long u = p - p0;
-      const double ti = (fl & F_FRIC) ? oti[u] : 0.0, tj = (fl & F_FRIC) ? otj[u] : 0.0;
+      const double ti = (fl & DL_EFFECT_FRICTION) ? oti[u] : 0.0, tj = (fl & DL_EFFECT_FRICTION) ? otj[u] : 0.0;
       dl__accumulate(f4, (dl_v4){ofx[u], ofy[u], ti, tj}, pi[p], pj[p], k1, cslot + p, cfx, cfy,
                      ctq);
     }
@@ -272,17 +270,20 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
 
 /* Kernel variants. The pair passes depend on 4 effects (damping, friction, dilation,
  * clamp), the wall passes on 4 (damping, wall friction, dilation, clamp): 16 variants
- * each. A block runs its wall variant, then its pair variant: the summation order of
- * DESIGN-notes.md. */
-#define DL__PFL(k) (((k)&1 ? F_DAMP : 0) | ((k)&2 ? F_FRIC : 0) | ((k)&4 ? F_DIL : 0) | ((k)&8 ? F_CLAMP : 0))
-#define DL__GFL(k) (((k)&1 ? F_DAMP : 0) | ((k)&2 ? F_WFRIC : 0) | ((k)&4 ? F_DIL : 0) | ((k)&8 ? F_CLAMP : 0))
+ * each, variant k having the flags DL__KFL(k, its friction effect). This macro is the one
+ * mapping between variant numbers and flags: the variants are compiled from it and
+ * dl__force_select looks the scene's flags up in it. A block runs its wall variant, then
+ * its pair variant: the summation order of DESIGN-notes.md. */
+#define DL__KFL(k, fric)                                                                   \
+  (((k)&1 ? DL_EFFECT_NORMAL_DAMPING : 0u) | ((k)&2 ? (fric) : 0u) |                       \
+   ((k)&4 ? DL_EFFECT_DILATION : 0u) | ((k)&8 ? DL_EFFECT_CLAMP : 0u))
 #define DL__PV(k, I, T)                                                                    \
-  T static void dl__pairs_##I##k(struct dl_sim *s, int b0, int b1, const struct dl__fac *fc) { \
-    for (int b = b0; b < b1; b++) dl__pairs(s, b, fc, DL__PFL(k));                         \
+  T static void dl__pairs_##I##k(struct dl_sim *s, int b, const struct dl__fac *fc) {       \
+    dl__pairs(s, b, fc, DL__KFL(k, DL_EFFECT_FRICTION));                                   \
   }
 #define DL__GV(k, I, T)                                                                    \
-  T static void dl__grains_##I##k(struct dl_sim *s, int b0, int b1, const struct dl__fac *fc) { \
-    for (int b = b0; b < b1; b++) dl__grains(s, b, fc, DL__GFL(k));                        \
+  T static void dl__grains_##I##k(struct dl_sim *s, int b, const struct dl__fac *fc) {      \
+    dl__grains(s, b, fc, DL__KFL(k, DL_EFFECT_WALL_FRICTION));                             \
   }
 #define DL__X4(M, a, I, T) M(a##0, I, T) M(a##1, I, T) M(a##2, I, T) M(a##3, I, T)
 #define DL__X8(M, a, I, T) DL__X4(M, a, I, T) M(a##4, I, T) M(a##5, I, T) M(a##6, I, T) M(a##7, I, T)
@@ -304,23 +305,24 @@ static const dl__force_fn dl__grain_variants[1][16] = {{DL__X16(DL__GE, base_, )
 #endif
 
 unsigned dl__force_flags(const struct dl_sim *s) {
-  unsigned e = s->scene.effects, fl = 0;
-  if ((e & DL_EFFECT_NORMAL_DAMPING) && s->scene.eta > 0.0) fl |= F_DAMP;
-  if (e & DL_EFFECT_FRICTION) fl |= F_FRIC;
-  if (e & DL_EFFECT_WALL_FRICTION) fl |= F_WFRIC;
-  if (e & DL_EFFECT_DILATION) fl |= F_DIL;
-  if (e & DL_EFFECT_CLAMP) fl |= F_CLAMP;
+  const unsigned read = DL__KFL(15u, DL_EFFECT_FRICTION) | DL_EFFECT_WALL_FRICTION;
+  unsigned fl = s->scene.effects & read;
+  if (!(s->scene.eta > 0.0)) fl &= ~(unsigned)DL_EFFECT_NORMAL_DAMPING; /* η = 0: no term */
   return fl;
+}
+
+/* The variant whose flags are fl's, among those made with friction effect fric. */
+static unsigned dl__kernel_index(unsigned fl, unsigned fric) {
+  const unsigned want = fl & DL__KFL(15u, fric);
+  unsigned k = 0;
+  while (k < 15u && DL__KFL(k, fric) != want) k++;
+  return k;
 }
 
 void dl__force_select(unsigned fl, int isa, dl__force_fn *grains, dl__force_fn *pairs) {
   if (!DL_ISA_DISPATCH || isa < 0 || isa >= DL_NISA) isa = DL_ISA_BASE;
-  unsigned p = ((fl & F_DAMP) ? 1u : 0u) | ((fl & F_FRIC) ? 2u : 0u) | ((fl & F_DIL) ? 4u : 0u) |
-               ((fl & F_CLAMP) ? 8u : 0u);
-  unsigned g = ((fl & F_DAMP) ? 1u : 0u) | ((fl & F_WFRIC) ? 2u : 0u) | ((fl & F_DIL) ? 4u : 0u) |
-               ((fl & F_CLAMP) ? 8u : 0u);
-  *pairs = dl__pair_variants[isa][p];
-  *grains = dl__grain_variants[isa][g];
+  *pairs = dl__pair_variants[isa][dl__kernel_index(fl, DL_EFFECT_FRICTION)];
+  *grains = dl__grain_variants[isa][dl__kernel_index(fl, DL_EFFECT_WALL_FRICTION)];
 }
 
 /* Add the cross-block forces, in pair order (the summation order is part of the

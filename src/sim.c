@@ -275,8 +275,8 @@ static void dl__initial_forces(struct dl_sim *s) {
   const struct dl__fac fc = {s->s, s->inv_s, s->sdot};
   dl__body_init(s, 0, s->n, dl__drag_on(s));
   for (int b = 0; b < DL_NBLOCK; b++) {
-    s->grain_force(s, b, b + 1, &fc);
-    s->pair_force(s, b, b + 1, &fc);
+    s->grain_force(s, b, &fc);
+    s->pair_force(s, b, &fc);
   }
   dl__force_cross(s);
   dl__f4_store(s);
@@ -855,14 +855,14 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
       const double ta = meas ? dl__ticks() : 0.0;
       if (prof) {
         double a = dl__clock();
-        gk(s, b, b + 1, fc);
+        gk(s, b, fc);
         double c = dl__clock();
-        pk(s, b, b + 1, fc);
+        pk(s, b, fc);
         s->prof_block[b][0] += c - a;
         s->prof_block[b][1] += dl__clock() - c;
       } else {
-        gk(s, b, b + 1, fc);
-        pk(s, b, b + 1, fc);
+        gk(s, b, fc);
+        pk(s, b, fc);
       }
       if (meas)
         atomic_store_explicit(&s->bal_ticks[b],

@@ -41,7 +41,8 @@ typedef double dl_v4 __attribute__((vector_size(32)));
 struct dl__fac {
   double s, inv_s, sdot;
 };
-typedef void (*dl__force_fn)(struct dl_sim *s, int b0, int b1, const struct dl__fac *fc);
+/* A force kernel variant (force.c): the wall or the pair pass of force block b. */
+typedef void (*dl__force_fn)(struct dl_sim *s, int b, const struct dl__fac *fc);
 
 struct dl_sim {
   struct dl_scene scene; /* owned copy of the validated scene                      */
