@@ -301,6 +301,93 @@ static enum dl_status dl__ck_unpack(struct dl_sim *s, struct dl__ckload *L, cons
   return DL_OK;
 }
 
+/* ---------------------------------------------------------------- digest -------- */
+/* A strong 64-bit mix (the splitmix64 finaliser), so that a sum of mixed per-pair hashes
+ * is a hash of the set of pairs whatever their order. */
+static uint64_t dl__mix64(uint64_t x) {
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ull;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+/* dl_sim_state_digest (dilato.h): the field table walked as the writer walks it, with the
+ * values the writer would store (ids for slots, id order for grains), hashed in place. */
+uint64_t dl_sim_state_digest(const struct dl_sim *s, unsigned flags) {
+  const int any_order = (flags & DL_DIGEST_ANY_ORDER) != 0;
+  uint64_t h = DL__FNV_BASIS;
+  for (size_t q = 0; q < DL__NCKFIELDS; q++) {
+    const struct dl__ckfield *f = &dl__ckfields[q];
+    if ((f->flags & CKF_META) || !dl__ck_present(f, s->scene.effects, DL_CHECKPOINT_SCHEMA_VERSION))
+      continue;
+    const void *m = dl__ck_member(s, f);
+    if (any_order && (f->kind == CK_ORDER || f->kind == CK_PAIR ||
+                      (f->kind == CK_PAIRID && f->off != offsetof(struct dl_sim, pi))))
+      continue; /* the memory order is left out; ζ and pair_j go with pair_i below */
+    h = dl__fnv(h, f->name, strlen(f->name) + 1);
+    switch (f->kind) {
+    case CK_SCALAR:
+      if (f->elem == DL__H5_F64) {
+        h = dl__fnv(h, m, sizeof(double));
+      } else {
+        const int64_t v = f->ctype == C_INT ? *(const int *)m
+                          : f->ctype == C_LONG ? *(const long *)m : *(const int64_t *)m;
+        h = dl__fnv(h, &v, sizeof v);
+      }
+      break;
+    case CK_ORDER:
+      h = dl__fnv(h, s->id, (size_t)s->n * sizeof *s->id);
+      break;
+    case CK_GRAIN: {
+      const double *a = *(double *const *)m;
+      const size_t nc = (size_t)f->ncomp;
+      for (long id = 0; id < s->n; id++) h = dl__fnv(h, a + (size_t)s->slot[id] * nc, nc * sizeof *a);
+      break;
+    }
+    case CK_PAIRID: {
+      const int32_t *a = *(int32_t *const *)m;
+      if (!any_order) {
+        for (long p = 0; p < s->npair; p++) h = dl__fnv(h, &s->id[a[p]], sizeof *s->id);
+        break;
+      }
+      /* the pairs as a set: the sum of a mixed hash of each (lower id, higher id, ζ) */
+      const int fric = (s->scene.effects & DL_EFFECT_FRICTION) != 0;
+      uint64_t sum = 0;
+      for (long p = 0; p < s->npair; p++) {
+        const int64_t a0 = s->id[s->pi[p]], a1 = s->id[s->pj[p]];
+        const int64_t e[2] = {a0 < a1 ? a0 : a1, a0 < a1 ? a1 : a0};
+        uint64_t hp = dl__fnv(DL__FNV_BASIS, e, sizeof e);
+        if (fric) hp = dl__fnv(hp, &s->zeta[p], sizeof *s->zeta);
+        sum += dl__mix64(hp);
+      }
+      h = dl__fnv(h, &sum, sizeof sum);
+      break;
+    }
+    case CK_PAIR:
+    case CK_SLICE: {
+      const long c = f->kind == CK_PAIR ? s->npair : s->acc_nslices;
+      if (c > 0) h = dl__fnv(h, *(double *const *)m, (size_t)c * sizeof(double));
+      break;
+    }
+    case CK_RNG: {
+      const gsl_rng *r = s->rng;
+      if (!strcmp(gsl_rng_name(r), "mt19937") && gsl_rng_size(r) == sizeof(struct dl__mt_state)) {
+        const struct dl__mt_state *mt = gsl_rng_state(r);
+        h = dl__fnv(h, mt->mt, sizeof mt->mt);
+        h = dl__fnv(h, &mt->mti, sizeof mt->mti);
+      } else {
+        h = dl__fnv(h, gsl_rng_state(r), gsl_rng_size(r));
+      }
+      break;
+    }
+    case CK_TEXT:
+      break;
+    }
+  }
+  return h;
+}
+
 /* ---------------------------------------------------------------- header -------- */
 struct dl__ckheader {
   int64_t version, series_frames, effects, cycle;

@@ -1087,7 +1087,7 @@ void dl_sim_get_rest_radii(const struct dl_sim *s, double *r) { dl__get1(s, s->r
 void dl_sim_get_torques(const struct dl_sim *s, double *t) { dl__get1(s, s->tq, t); }
 
 /* ---------------------------------------------------------------- hash ---------- */
-static uint64_t dl__fnv(uint64_t h, const void *p, size_t n) {
+uint64_t dl__fnv(uint64_t h, const void *p, size_t n) {
   const unsigned char *c = p;
   for (size_t k = 0; k < n; k++) {
     h ^= c[k];
@@ -1097,7 +1097,7 @@ static uint64_t dl__fnv(uint64_t h, const void *p, size_t n) {
 }
 
 uint64_t dl_sim_state_hash(const struct dl_sim *s) {
-  uint64_t h = 1469598103934665603ull;
+  uint64_t h = DL__FNV_BASIS;
   const size_t nd = (size_t)s->n * sizeof(double);
   h = dl__fnv(h, &s->step, sizeof s->step);
   h = dl__fnv(h, &s->stage, sizeof s->stage);

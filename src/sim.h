@@ -12,6 +12,7 @@
 #define DILATO_SIM_H
 
 #include <stdatomic.h>
+#include <stddef.h>
 #include <stdint.h>
 #include "dilato/dilato.h"
 
@@ -166,6 +167,10 @@ struct dl_sim {
   double max_overlap;
 };
 
+/* FNV-1a (64 bit) of n bytes at p, continuing from h (start: DL__FNV_BASIS); the hash of
+ * dl_sim_state_hash and dl_sim_state_digest. */
+#define DL__FNV_BASIS 1469598103934665603ull
+uint64_t dl__fnv(uint64_t h, const void *p, size_t n);
 /* Recompute every DERIVED field from STATE + scene (after create or checkpoint load). */
 enum dl_status dl__sim_derive(struct dl_sim *s, struct dl_error *err);
 /* Allocate arrays for cap grains and pair_cap pairs (keeps contents). */

@@ -12,6 +12,9 @@ foreach(group ${DL_RESTART_GROUPS})
     ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endforeach()
 
+# dl_sim_state_digest: every stored field counts, in id order, whatever the thread count.
+dl_add_c_test(test_state_hash SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_state_hash.c LABELS restart)
+
 # The program that wrote restart/fixtures/v1-cycle.h5 (kept to document and regenerate
 # the fixture's hash file; a released fixture .h5 is never regenerated).
 add_executable(restart_make_fixture ${CMAKE_SOURCE_DIR}/restart/fixtures/make_v1.c)

@@ -142,8 +142,29 @@ const char *dl_phase_name(int phase);
 void dl_sim_profile(struct dl_sim *s, int on);
 void dl_sim_profile_get(const struct dl_sim *s, struct dl_sim_profile *p);
 
-/* A state hash (FNV-1a over every STATE array in id order); equal hashes ⇔ equal bits
- * in practice. Used by fixtures and tests. */
+/* The state hash of 0.1.0, kept bit for bit because fixtures, goldens and recorded runs
+ * store its values. It covers part of the state only, in MEMORY order: FNV-1a (64 bit)
+ * over the bytes of step, stage and n (their C types, host byte order), the grain ids in
+ * memory order, then, each in memory order, x, y, vx, vy, ω, fx, fy, τ, r0 and mass; the
+ * wall springs (3 per grain) when wall friction is on; npair, the pair ends (memory
+ * slots, list order) and the pair springs ζ when friction is on. It leaves out the
+ * reference positions of the neighbour list, the step and dilation factor of the last
+ * build, the stage and cycle start steps, the deposition counters, the stress
+ * accumulators, the generator state and the diagnostics (contacts, largest overlap).
+ * Use dl_sim_state_digest to compare whole states. */
 uint64_t dl_sim_state_hash(const struct dl_sim *s);
+
+/* A digest of everything a checkpoint stores that the future depends on: every dataset
+ * of the checkpoint's field table (restart/SCHEMA.md) but the scene text, the very
+ * fields `dilato diff` compares, each under its name; per-grain arrays in grain-id
+ * order, pair ends as grain ids, the generator's state words (not its padding). Two
+ * simulations of one scene with equal digests continue bit-identically (in practice: a
+ * 64-bit hash); a difference in any stored value changes it. flags 0 covers the memory
+ * order and the pair-list order too (they fix the order of the force sums, so the bits
+ * of the next steps);
+ * DL_DIGEST_ANY_ORDER leaves them out: the same grains, springs and counters in another
+ * memory order give the same digest (the pairs count as a set of (id, id, ζ)). */
+enum { DL_DIGEST_ANY_ORDER = 1 };
+uint64_t dl_sim_state_digest(const struct dl_sim *s, unsigned flags);
 
 #endif

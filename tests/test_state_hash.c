@@ -1,0 +1,258 @@
+/* test_state_hash.c — what dl_sim_state_digest covers (dilato.h), on the v2 fixture
+ * (240 grains in the cycling stage, every effect on, a stress accumulator of 16 slices):
+ *   - one ulp (one bit, or one unit) of any one field of every group the checkpoint
+ *     stores changes the digest, in both of its modes, and putting it back restores it;
+ *   - a checkpoint written and loaded again has the same digest (it covers what the file
+ *     holds, nothing a load does not restore);
+ *   - runs at 1 and 2 threads, with the force blocks split at random, reach one digest;
+ *   - the same state in another memory order: the same DL_DIGEST_ANY_ORDER digest, and
+ *     another full digest (the memory order fixes the force summation order);
+ *   - dl_sim_state_hash covers exactly what dilato.h says: it sees a change of the
+ *     fields it lists and none of those it names as left out. */
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include "dilato/checkpoint.h"
+#include "dilato/dilato.h"
+#include "dl_test.h"
+#include "sim.h"
+
+static struct dl_sim *load_fixture(void) {
+  const char *src = getenv("DILATO_SOURCE_DIR");
+  char h5[4096];
+  snprintf(h5, sizeof h5, "%s/restart/fixtures/v2-cycle.h5", src ? src : "..");
+  struct dl_sim *s = NULL;
+  struct dl_error err = {0};
+  if (dl_checkpoint_load(h5, NULL, &s, NULL, &err) != DL_OK) {
+    fprintf(stderr, "test_state_hash: %s\n", err.msg);
+    exit(1);
+  }
+  return s;
+}
+
+struct digests {
+  uint64_t all, any, hash;
+};
+static struct digests digests(const struct dl_sim *s) {
+  return (struct digests){dl_sim_state_digest(s, 0), dl_sim_state_digest(s, DL_DIGEST_ANY_ORDER),
+                          dl_sim_state_hash(s)};
+}
+
+/* After a change of field `what`: both digests differ from d0; the state hash differs iff
+ * `in_hash` (its documented coverage). */
+static void check_changed(const struct dl_sim *s, const struct digests *d0, const char *what,
+                          int in_hash) {
+  const struct digests d = digests(s);
+  DL_CHECK_MSG(d.all != d0->all, "%s: full digest unchanged", what);
+  DL_CHECK_MSG(d.any != d0->any, "%s: any-order digest unchanged", what);
+  DL_CHECK_MSG((d.hash != d0->hash) == in_hash, "%s: dl_sim_state_hash %s", what,
+               in_hash ? "unchanged" : "changed, but dilato.h says it leaves this out");
+}
+static void check_restored(const struct dl_sim *s, const struct digests *d0, const char *what) {
+  const struct digests d = digests(s);
+  DL_CHECK_MSG(d.all == d0->all && d.any == d0->any && d.hash == d0->hash,
+               "%s: put back, the digests differ", what);
+}
+
+static void flip_double(double *v) { *v = nextafter(*v, INFINITY); }
+
+static void test_fields(void) {
+  struct dl_sim *s = load_fixture();
+  DL_CHECK(s->n == 240 && s->npair > 0 && s->acc_nslices == 16);
+  const struct digests d0 = digests(s);
+  DL_CHECK(d0.all != d0.any);
+  const long k = s->n / 2, p = s->npair / 2; /* a grain and a pair in the middle */
+
+  /* per-grain arrays (memory slot k: the grain id[k]) and the per-pair, per-slice ones */
+  struct {
+    const char *name;
+    double *v;
+    int in_hash;
+  } dv[] = {
+      {"x", &s->x[k], 1},           {"y", &s->y[k], 1},          {"vx", &s->vx[k], 1},
+      {"vy", &s->vy[k], 1},         {"omega", &s->w[k], 1},      {"fx", &s->fx[k], 1},
+      {"fy", &s->fy[k], 1},         {"torque", &s->tq[k], 1},    {"r0", &s->r0[k], 1},
+      {"mass", &s->m[k], 1},        {"xref", &s->xref[k], 0},    {"yref", &s->yref[k], 0},
+      {"zw", &s->zw[3 * k + 1], 1}, {"zeta", &s->zeta[p], 1},    {"acc_sxx", &s->acc_sxx[3], 0},
+      {"acc_syy", &s->acc_syy[3], 0}, {"acc_sxy", &s->acc_sxy[3], 0},
+      {"s_build", &s->s_build, 0},  {"max_overlap", &s->max_overlap, 0},
+  };
+  for (size_t q = 0; q < sizeof dv / sizeof dv[0]; q++) {
+    const double keep = *dv[q].v;
+    flip_double(dv[q].v);
+    check_changed(s, &d0, dv[q].name, dv[q].in_hash);
+    *dv[q].v = keep;
+    check_restored(s, &d0, dv[q].name);
+  }
+  /* a zero spring made -0.0: one bit */
+  {
+    long pz = -1;
+    for (long q = 0; q < s->npair && pz < 0; q++)
+      if (s->zeta[q] == 0.0 && !signbit(s->zeta[q])) pz = q;
+    DL_CHECK(pz >= 0);
+    if (pz >= 0) {
+      s->zeta[pz] = -0.0;
+      check_changed(s, &d0, "zeta = -0", 1);
+      s->zeta[pz] = 0.0;
+      check_restored(s, &d0, "zeta = -0");
+    }
+  }
+  /* counters and stage fields: one unit */
+  struct {
+    const char *name;
+    int64_t *v;
+    int in_hash;
+  } iv[] = {{"step", &s->step, 1},
+            {"stage_step", &s->stage_step, 0},
+            {"cycle_step0", &s->cycle_step0, 0},
+            {"batch_step", &s->batch_step, 0}};
+  for (size_t q = 0; q < sizeof iv / sizeof iv[0]; q++) {
+    *iv[q].v += 1;
+    check_changed(s, &d0, iv[q].name, iv[q].in_hash);
+    *iv[q].v -= 1;
+    check_restored(s, &d0, iv[q].name);
+  }
+  struct {
+    const char *name;
+    long *v;
+    int in_hash;
+  } lv[] = {{"n", &s->n, 1},
+            {"npair", &s->npair, 1},
+            {"inserted", &s->inserted, 0},
+            {"last_build", &s->last_build, 0},
+            {"ncontact", &s->ncontact, 0},
+            {"acc_nslices", &s->acc_nslices, 0},
+            {"acc_samples", &s->acc_samples, 0}};
+  for (size_t q = 0; q < sizeof lv / sizeof lv[0]; q++) {
+    *lv[q].v -= 1; /* down: every array stays large enough */
+    check_changed(s, &d0, lv[q].name, lv[q].in_hash);
+    *lv[q].v += 1;
+    check_restored(s, &d0, lv[q].name);
+  }
+  s->stage += 1;
+  check_changed(s, &d0, "stage", 1);
+  s->stage -= 1;
+  check_restored(s, &d0, "stage");
+  /* a pair end moved to another grain */
+  {
+    const int32_t keep = s->pj[p];
+    s->pj[p] = keep + 1 < s->n ? keep + 1 : keep - 1;
+    check_changed(s, &d0, "pair_j", 1);
+    s->pj[p] = keep;
+    check_restored(s, &d0, "pair_j");
+  }
+  /* the generator: one bit of one state word, then one draw (it moves the index) */
+  {
+    unsigned long *mt = gsl_rng_state(s->rng);
+    mt[100] ^= 1ul;
+    check_changed(s, &d0, "rng_state word", 0);
+    mt[100] ^= 1ul;
+    check_restored(s, &d0, "rng_state word");
+    (void)gsl_rng_get(s->rng);
+    check_changed(s, &d0, "rng_state draw", 0);
+  }
+  dl_sim_free(s);
+}
+
+/* A checkpoint holds what the digest covers: written and loaded, the same digests. */
+static void test_roundtrip(void) {
+  struct dl_sim *s = load_fixture();
+  struct dl_error err = {0};
+  DL_CHECK(dl_sim_advance(s, 137, &err) == DL_OK);
+  char path[] = "/tmp/dl_state_hash_XXXXXX";
+  int fd = mkstemp(path);
+  DL_CHECK(fd >= 0);
+  if (fd >= 0) close(fd);
+  DL_CHECK_MSG(dl_checkpoint_write(s, path, 0, &err) == DL_OK, "%s", err.msg);
+  struct dl_sim *r = NULL;
+  DL_CHECK_MSG(dl_checkpoint_load(path, NULL, &r, NULL, &err) == DL_OK, "%s", err.msg);
+  if (r) {
+    const struct digests a = digests(s), b = digests(r);
+    DL_CHECK(a.all == b.all && a.any == b.any && a.hash == b.hash);
+    /* and they continue alike */
+    DL_CHECK(dl_sim_advance(s, 300, &err) == DL_OK && dl_sim_advance(r, 300, &err) == DL_OK);
+    DL_CHECK(dl_sim_state_digest(s, 0) == dl_sim_state_digest(r, 0));
+    dl_sim_free(r);
+  }
+  unlink(path);
+  dl_sim_free(s);
+}
+
+/* Thread counts and block splits change no bit: one digest. */
+static void test_threads(void) {
+  uint64_t d[3];
+  for (int q = 0; q < 3; q++) {
+    struct dl_sim *s = load_fixture();
+    struct dl_error err = {0};
+    dl_sim_set_threads(s, q == 0 ? 1 : 2);
+    if (q == 2) dl_sim_set_balance(s, DL_BALANCE_SHUFFLE);
+    DL_CHECK(dl_sim_advance(s, 700, &err) == DL_OK);
+    d[q] = dl_sim_state_digest(s, 0);
+    dl_sim_free(s);
+  }
+  DL_CHECK_MSG(d[0] == d[1] && d[0] == d[2], "digests %016llx %016llx %016llx",
+               (unsigned long long)d[0], (unsigned long long)d[1], (unsigned long long)d[2]);
+}
+
+/* Swap the memory slots of two grains: every per-grain array, the id <-> slot maps and
+ * the pair ends (the list may then break its i < j rule: this state is hashed only,
+ * never advanced). */
+static void swap_slots(struct dl_sim *s, long a, long b) {
+  double *arr[] = {s->x, s->y, s->vx, s->vy, s->w, s->fx, s->fy, s->tq, s->r0, s->m, s->r,
+                   s->inv_m, s->inv_I, s->xref, s->yref};
+  for (size_t q = 0; q < sizeof arr / sizeof arr[0]; q++) {
+    const double t = arr[q][a];
+    arr[q][a] = arr[q][b];
+    arr[q][b] = t;
+  }
+  for (int c = 0; c < 3; c++) {
+    const double t = s->zw[3 * a + c];
+    s->zw[3 * a + c] = s->zw[3 * b + c];
+    s->zw[3 * b + c] = t;
+  }
+  const int64_t t = s->id[a];
+  s->id[a] = s->id[b];
+  s->id[b] = t;
+  s->slot[s->id[a]] = a;
+  s->slot[s->id[b]] = b;
+  for (long p = 0; p < s->npair; p++) {
+    if (s->pi[p] == a) s->pi[p] = (int32_t)b; else if (s->pi[p] == b) s->pi[p] = (int32_t)a;
+    if (s->pj[p] == a) s->pj[p] = (int32_t)b; else if (s->pj[p] == b) s->pj[p] = (int32_t)a;
+  }
+}
+
+static void test_memory_order(void) {
+  struct dl_sim *s = load_fixture();
+  const struct digests d0 = digests(s);
+  swap_slots(s, 3, s->n - 5);
+  const struct digests d = digests(s);
+  DL_CHECK_MSG(d.any == d0.any, "another memory order: any-order digest changed");
+  DL_CHECK_MSG(d.all != d0.all, "another memory order: full digest unchanged");
+  DL_CHECK(d.hash != d0.hash);
+  swap_slots(s, 3, s->n - 5);
+  check_restored(s, &d0, "memory order");
+  /* the order of the pair list alone */
+  {
+    const long p = 0, q = s->npair - 1;
+    int32_t ti = s->pi[p], tj = s->pj[p];
+    double tz = s->zeta[p];
+    s->pi[p] = s->pi[q], s->pj[p] = s->pj[q], s->zeta[p] = s->zeta[q];
+    s->pi[q] = ti, s->pj[q] = tj, s->zeta[q] = tz;
+    const struct digests e = digests(s);
+    DL_CHECK_MSG(e.any == d0.any, "another pair-list order: any-order digest changed");
+    DL_CHECK_MSG(e.all != d0.all, "another pair-list order: full digest unchanged");
+  }
+  dl_sim_free(s);
+}
+
+int main(void) {
+  test_fields();
+  test_roundtrip();
+  test_threads();
+  test_memory_order();
+  DL_TEST_MAIN_END();
+}
