@@ -2,7 +2,7 @@
  *   * The same scene and seed give bit-identical state at 1 and at 2 threads, and from
  *     run to run, and at 3 and 4 threads (more threads than this machine's cores: the
  *     barriers must yield) with the force blocks split between the threads at random
- *     every 64 steps (DL_BALANCE_SHUFFLE), so no split changes a bit: dl_sim_state_hash and memcmp of positions, velocities, omegas, forces,
+ *     every 64 steps (DL_BALANCE_SHUFFLE), so no split changes a bit: dl_sim_state_hash, dl_sim_state_digest and memcmp of positions, velocities, omegas, forces,
  *     torques and radii, at an early step (mid-deposition) and at the end. The scene rains
  *     120 grains in (deposition, drag, batches), relaxes and runs 3 short dilation cycles.
  *   * The build uses no fast-math and no FP contraction: this file is compiled with the
@@ -27,6 +27,7 @@ static const char *SCENE =
 
 struct snap {
   uint64_t hash;
+  uint64_t digest; /* dl_sim_state_digest: the whole stored state, memory order too */
   int64_t step;
   long n;
   double *a; /* xy, v, w, f, tq, r concatenated */
@@ -35,6 +36,7 @@ struct snap {
 static void take(const struct dl_sim *s, struct snap *o) {
   long n = dl_sim_ngrains(s);
   o->hash = dl_sim_state_hash(s);
+  o->digest = dl_sim_state_digest(s, 0);
   o->step = dl_sim_step(s);
   o->n = n;
   o->a = malloc((size_t)(9 * n + 1) * sizeof(double));
@@ -81,6 +83,8 @@ static void same(const char *what, const struct snap *a, const struct snap *b) {
   if (a->n != b->n) return;
   DL_CHECK_MSG(a->hash == b->hash, "%s: state hash %016llx != %016llx", what,
                (unsigned long long)a->hash, (unsigned long long)b->hash);
+  DL_CHECK_MSG(a->digest == b->digest, "%s: state digest %016llx != %016llx", what,
+               (unsigned long long)a->digest, (unsigned long long)b->digest);
   DL_CHECK_MSG(memcmp(a->a, b->a, (size_t)(9 * a->n) * sizeof(double)) == 0,
                "%s: state arrays differ", what);
 }

@@ -88,10 +88,12 @@ static struct dl_sim *load_or_die(const char *path, const struct dl_scene *expec
   return s;
 }
 
-/* Everything in id order, memcmp, plus hash, plus a checkpoint diff of all fields. */
+/* Everything in id order, memcmp, plus hash and digest, plus a checkpoint diff of all
+ * fields. */
 static int same_state(const struct dl_sim *a, const struct dl_sim *b, const char *tag) {
   int ok = 1;
   if (dl_sim_state_hash(a) != dl_sim_state_hash(b)) ok = 0;
+  if (dl_sim_state_digest(a, 0) != dl_sim_state_digest(b, 0)) ok = 0;
   long n = dl_sim_ngrains(a);
   if (n != dl_sim_ngrains(b) || dl_sim_step(a) != dl_sim_step(b)) return 0;
   double *p = malloc((size_t)(2 * n + 1) * sizeof *p), *q = malloc((size_t)(2 * n + 1) * sizeof *q);
@@ -146,6 +148,7 @@ static void t_roundtrip(void) {
   DL_CHECK(dl_checkpoint_load(a, NULL, &r, &frames, &err) == DL_OK);
   DL_CHECK(frames == 17);
   DL_CHECK(dl_sim_state_hash(r) == dl_sim_state_hash(s));
+  DL_CHECK(dl_sim_state_digest(r, 0) == dl_sim_state_digest(s, 0));
   DL_CHECK(dl_sim_stress_nslices(r) == 12);
   write_or_die(r, b, 17);
   {
@@ -683,12 +686,16 @@ static void t_fixture(int version) {
   DL_CHECK(dl_sim_stress_nslices(s) == 16);
   DL_CHECK_MSG(dl_sim_state_hash(s) == h_load, "hash at load %016llx, fixture says %016llx",
                (unsigned long long)dl_sim_state_hash(s), h_load);
+  uint64_t digest1 = 0;
   for (int th = 1; th <= 2; th++) {
     struct dl_sim *r = load_or_die(h5, NULL);
     dl_sim_set_threads(r, th);
     DL_CHECK(dl_sim_advance(r, steps, &err) == DL_OK);
     DL_CHECK_MSG(dl_sim_state_hash(r) == h_after, "%d threads: hash after %lld steps %016llx, fixture says %016llx",
                  th, steps, (unsigned long long)dl_sim_state_hash(r), h_after);
+    /* the whole state (generator, accumulators, neighbour references too) */
+    if (th == 1) digest1 = dl_sim_state_digest(r, 0);
+    DL_CHECK_MSG(dl_sim_state_digest(r, 0) == digest1, "%d threads: state digest differs from 1 thread's", th);
     dl_sim_free(r);
   }
   dl_sim_free(s);
