@@ -59,6 +59,12 @@ static void check_restored(const struct dl_sim *s, const struct digests *d0, con
 }
 
 static void flip_double(double *v) { *v = nextafter(*v, INFINITY); }
+static void add_count(void *v, int is64, int d) {
+  if (is64)
+    *(int64_t *)v += d;
+  else
+    *(long *)v += d;
+}
 
 static void test_fields(void) {
   struct dl_sim *s = load_fixture();
@@ -101,37 +107,23 @@ static void test_fields(void) {
       check_restored(s, &d0, "zeta = -0");
     }
   }
-  /* counters and stage fields: one unit */
+  /* counters and stage fields: one unit (down: every array stays large enough) */
   struct {
     const char *name;
-    int64_t *v;
+    void *v;
+    int is64; /* int64_t, else long */
     int in_hash;
-  } iv[] = {{"step", &s->step, 1},
-            {"stage_step", &s->stage_step, 0},
-            {"cycle_step0", &s->cycle_step0, 0},
-            {"batch_step", &s->batch_step, 0}};
-  for (size_t q = 0; q < sizeof iv / sizeof iv[0]; q++) {
-    *iv[q].v += 1;
-    check_changed(s, &d0, iv[q].name, iv[q].in_hash);
-    *iv[q].v -= 1;
-    check_restored(s, &d0, iv[q].name);
-  }
-  struct {
-    const char *name;
-    long *v;
-    int in_hash;
-  } lv[] = {{"n", &s->n, 1},
-            {"npair", &s->npair, 1},
-            {"inserted", &s->inserted, 0},
-            {"last_build", &s->last_build, 0},
-            {"ncontact", &s->ncontact, 0},
-            {"acc_nslices", &s->acc_nslices, 0},
-            {"acc_samples", &s->acc_samples, 0}};
-  for (size_t q = 0; q < sizeof lv / sizeof lv[0]; q++) {
-    *lv[q].v -= 1; /* down: every array stays large enough */
-    check_changed(s, &d0, lv[q].name, lv[q].in_hash);
-    *lv[q].v += 1;
-    check_restored(s, &d0, lv[q].name);
+  } cv[] = {{"step", &s->step, 1, 1},           {"stage_step", &s->stage_step, 1, 0},
+            {"cycle_step0", &s->cycle_step0, 1, 0}, {"batch_step", &s->batch_step, 1, 0},
+            {"n", &s->n, 0, 1},                 {"npair", &s->npair, 0, 1},
+            {"inserted", &s->inserted, 0, 0},   {"last_build", &s->last_build, 0, 0},
+            {"ncontact", &s->ncontact, 0, 0},   {"acc_nslices", &s->acc_nslices, 0, 0},
+            {"acc_samples", &s->acc_samples, 0, 0}};
+  for (size_t q = 0; q < sizeof cv / sizeof cv[0]; q++) {
+    add_count(cv[q].v, cv[q].is64, -1);
+    check_changed(s, &d0, cv[q].name, cv[q].in_hash);
+    add_count(cv[q].v, cv[q].is64, 1);
+    check_restored(s, &d0, cv[q].name);
   }
   s->stage += 1;
   check_changed(s, &d0, "stage", 1);
