@@ -29,51 +29,54 @@
 static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim *restrict s,
                                                                    long k, const double sdot,
                                                                    const int fl) {
+  /* the variant's effects (compile-time constants once inlined) */
+  const int damp = fl & DL_EFFECT_NORMAL_DAMPING, clamp = fl & DL_EFFECT_CLAMP;
+  const int dil = fl & DL_EFFECT_DILATION, wfric = fl & DL_EFFECT_WALL_FRICTION;
   double dmax = 0.0;
   const double x = s->x[k], y = s->y[k], r = s->r[k];
-  const double rdot = (fl & DL_EFFECT_DILATION) ? s->r0[k] * sdot : 0.0;
+  const double rdot = dil ? s->r0[k] * sdot : 0.0;
   double fx = s->f4[k][0], fy = s->f4[k][1], tq = s->f4[k][2];
-  double *zw = (fl & DL_EFFECT_WALL_FRICTION) ? s->zw + 3 * k : NULL;
+  double *zw = wfric ? s->zw + 3 * k : NULL;
   /* floor y = 0: normal +y, tangent +x, contact point (0, -r) */
   double d = r - y;
   if (d > 0.0) {
     if (d > dmax) dmax = d;
-    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vy[k], fl & DL_EFFECT_NORMAL_DAMPING, fl & DL_EFFECT_CLAMP);
+    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vy[k], damp, clamp);
     fy += fn;
-    if (fl & DL_EFFECT_WALL_FRICTION) {
+    if (wfric) {
       double ft = dl_law_tangential(s->kt, s->muw, fn, &zw[0], s->vx[k] + s->w[k] * r, s->dt);
       fx += ft;
       tq += r * ft;
     }
-  } else if (fl & DL_EFFECT_WALL_FRICTION) {
+  } else if (wfric) {
     zw[0] = 0.0;
   }
   /* left wall x = 0: normal +x, tangent +y, contact point (-r, 0) */
   d = r - x;
   if (d > 0.0) {
     if (d > dmax) dmax = d;
-    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vx[k], fl & DL_EFFECT_NORMAL_DAMPING, fl & DL_EFFECT_CLAMP);
+    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vx[k], damp, clamp);
     fx += fn;
-    if (fl & DL_EFFECT_WALL_FRICTION) {
+    if (wfric) {
       double ft = dl_law_tangential(s->kt, s->muw, fn, &zw[1], s->vy[k] - s->w[k] * r, s->dt);
       fy += ft;
       tq -= r * ft;
     }
-  } else if (fl & DL_EFFECT_WALL_FRICTION) {
+  } else if (wfric) {
     zw[1] = 0.0;
   }
   /* right wall x = L: normal -x, tangent +y, contact point (+r, 0) */
   d = r - (s->scene.width - x);
   if (d > 0.0) {
     if (d > dmax) dmax = d;
-    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot + s->vx[k], fl & DL_EFFECT_NORMAL_DAMPING, fl & DL_EFFECT_CLAMP);
+    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot + s->vx[k], damp, clamp);
     fx -= fn;
-    if (fl & DL_EFFECT_WALL_FRICTION) {
+    if (wfric) {
       double ft = dl_law_tangential(s->kt, s->muw, fn, &zw[2], s->vy[k] + s->w[k] * r, s->dt);
       fy += ft;
       tq += r * ft;
     }
-  } else if (fl & DL_EFFECT_WALL_FRICTION) {
+  } else if (wfric) {
     zw[2] = 0.0;
   }
   s->f4[k] = (dl_v4){fx, fy, tq, 0.0};
@@ -105,14 +108,16 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
     double *restrict ofy, long *restrict ncontact, const double sf, const double isf,
     const double sdot, const double kn2R, const double etaR2, const double mu, const double kt,
     const double dt, const int fl) {
+  const int damp = fl & DL_EFFECT_NORMAL_DAMPING, clamp = fl & DL_EFFECT_CLAMP;
+  const int dil = fl & DL_EFFECT_DILATION, fric = fl & DL_EFFECT_FRICTION;
   int64_t m = 0; /* largest overlap, as the bits of a positive double (monotone) */
   long nc = 0;
   for (long p = p0; p < p1; p++) {
     const long u = p - p0, i = pi[p], j = pj[p];
     /* with dilation r = r0 · s exactly (the drift sets it so): recomputed from the
      * r0 the damping term reads anyway, two element loads fewer per pair */
-    const double r0i = (fl & DL_EFFECT_DILATION) ? r0[i] : 0.0, r0j = (fl & DL_EFFECT_DILATION) ? r0[j] : 0.0;
-    const double ri = (fl & DL_EFFECT_DILATION) ? r0i * sf : r[i], rj = (fl & DL_EFFECT_DILATION) ? r0j * sf : r[j];
+    const double r0i = dil ? r0[i] : 0.0, r0j = dil ? r0[j] : 0.0;
+    const double ri = dil ? r0i * sf : r[i], rj = dil ? r0j * sf : r[j];
     const double dx = x[j] - x[i], dy = y[j] - y[i], rs = ri + rj;
     const double d2 = dx * dx + dy * dy;
     const int in = d2 < rs * rs;
@@ -121,20 +126,19 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
     const double nx = dx * inv, ny = dy * inv;
     const double delta = rs - dist;
     double dvx = 0.0, dvy = 0.0, ddelta = 0.0;
-    if (fl & (DL_EFFECT_NORMAL_DAMPING | DL_EFFECT_FRICTION)) {
+    if (damp || fric) {
       dvx = vx[j] - vx[i];
       dvy = vy[j] - vy[i];
     }
-    if (fl & DL_EFFECT_NORMAL_DAMPING) {
+    if (damp) {
       ddelta = -(dvx * nx + dvy * ny);
-      if (fl & DL_EFFECT_DILATION) ddelta += (r0i + r0j) * sdot;
+      if (dil) ddelta += (r0i + r0j) * sdot;
     }
     /* r_eff = r0_eff · s and 1/r_eff = (1/r0_eff) · (1/s), per pair from neighbor.c */
-    const double fn = dl_law_normal_inv(kn2R, etaR2, preff[p] * sf, pireff[p] * isf, delta,
-                                        ddelta, fl & DL_EFFECT_NORMAL_DAMPING,
-                                        fl & DL_EFFECT_CLAMP);
+    const double fn =
+        dl_law_normal_inv(kn2R, etaR2, preff[p] * sf, pireff[p] * isf, delta, ddelta, damp, clamp);
     double fjx = fn * nx, fjy = fn * ny;
-    if (fl & DL_EFFECT_FRICTION) {
+    if (fric) {
       const double vt = -dvx * ny + dvy * nx - (w[i] * ri + w[j] * rj);
       double z = zeta[p]; /* a local: a pointer into zeta would cost the vectorisation */
       const double ft = dl_law_tangential(kt, mu, fn, &z, vt, dt);
@@ -160,8 +164,9 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
 }
 
 /* One block: grains bstart[b]..bstart[b+1]-1. dl__grains adds the wall contacts to the
- * sums (started with the body forces by the kick-drift sweep); dl__pairs then walks the block's pairs (i in the
- * block, i < j) in chunks of DL_CHUNK grains, in two passes per chunk:
+ * sums (started with the body forces by the kick-drift sweep); dl__pairs then walks the
+ * block's pairs (i in the block, i < j) in chunks of DL_CHUNK grains, in two passes per
+ * chunk:
  *   1. every candidate pair's force and torques (vectorised, dl__pair_forces_g);
  *   2. their accumulation onto the grains in list order — the fixed summation order.
  * A pair whose j lies in a later block leaves its force on j in a cross slot. */
@@ -224,6 +229,7 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
    * a - b and a + (-b) are the same operation) */
   dl_v4 *restrict f4 = s->f4; /* started by dl__grains (body forces and walls) */
 
+  const int fric = fl & DL_EFFECT_FRICTION;
   int64_t maxbits = 0;
   long ncontact = 0;
   for (long g0 = k0; g0 < k1; g0 += DL_CHUNK) {
@@ -242,8 +248,8 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
     for (; p + 4 <= p1; p += 4) {
       const long u = p - p0;
       const dl_v4 X = *(const dl_v4u *)&ofx[u], Y = *(const dl_v4u *)&ofy[u];
-      const dl_v4 TI = (fl & DL_EFFECT_FRICTION) ? *(const dl_v4u *)&oti[u] : (dl_v4){0.0, 0.0, 0.0, 0.0};
-      const dl_v4 TJ = (fl & DL_EFFECT_FRICTION) ? *(const dl_v4u *)&otj[u] : (dl_v4){0.0, 0.0, 0.0, 0.0};
+      const dl_v4 TI = fric ? *(const dl_v4u *)&oti[u] : (dl_v4){0.0, 0.0, 0.0, 0.0};
+      const dl_v4 TJ = fric ? *(const dl_v4u *)&otj[u] : (dl_v4){0.0, 0.0, 0.0, 0.0};
       const dl_v4 t0 = __builtin_shufflevector(X, Y, 0, 4, 2, 6);   /* x0 y0 x2 y2 */
       const dl_v4 t1 = __builtin_shufflevector(X, Y, 1, 5, 3, 7);   /* x1 y1 x3 y3 */
       const dl_v4 t2 = __builtin_shufflevector(TI, TJ, 0, 4, 2, 6); /* i0 j0 i2 j2 */
@@ -257,7 +263,7 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
     }
     for (; p < p1; p++) {
       const long u = p - p0;
-      const double ti = (fl & DL_EFFECT_FRICTION) ? oti[u] : 0.0, tj = (fl & DL_EFFECT_FRICTION) ? otj[u] : 0.0;
+      const double ti = fric ? oti[u] : 0.0, tj = fric ? otj[u] : 0.0;
       dl__accumulate(f4, (dl_v4){ofx[u], ofy[u], ti, tj}, pi[p], pj[p], k1, cslot + p, cfx, cfy,
                      ctq);
     }
