@@ -21,61 +21,62 @@
 #include "isa.h"
 #include "sim.h"
 
-/* Effect flags of a kernel variant. */
-enum {
-  F_DAMP = 2, F_FRIC = 4, F_WFRIC = 8, F_DIL = 32, F_CLAMP = 64
-};
+/* The flags `fl` of a kernel variant are the scene's effects themselves (DL_EFFECT_*,
+ * dilato/scene.h), those of them the force kernels read: see dl__force_flags. */
 
 /* Wall contacts of grain k, added to its body forces (only grains of the wall list,
  * those that can reach a wall before the next neighbour build). */
 static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim *restrict s,
                                                                    long k, const double sdot,
                                                                    const int fl) {
+  /* the variant's effects (compile-time constants once inlined) */
+  const int damp = fl & DL_EFFECT_NORMAL_DAMPING, clamp = fl & DL_EFFECT_CLAMP;
+  const int dil = fl & DL_EFFECT_DILATION, wfric = fl & DL_EFFECT_WALL_FRICTION;
   double dmax = 0.0;
   const double x = s->x[k], y = s->y[k], r = s->r[k];
-  const double rdot = (fl & F_DIL) ? s->r0[k] * sdot : 0.0;
+  const double rdot = dil ? s->r0[k] * sdot : 0.0;
   double fx = s->f4[k][0], fy = s->f4[k][1], tq = s->f4[k][2];
-  double *zw = (fl & F_WFRIC) ? s->zw + 3 * k : NULL;
+  double *zw = wfric ? s->zw + 3 * k : NULL;
   /* floor y = 0: normal +y, tangent +x, contact point (0, -r) */
   double d = r - y;
   if (d > 0.0) {
     if (d > dmax) dmax = d;
-    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vy[k], fl & F_DAMP, fl & F_CLAMP);
+    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vy[k], damp, clamp);
     fy += fn;
-    if (fl & F_WFRIC) {
+    if (wfric) {
       double ft = dl_law_tangential(s->kt, s->muw, fn, &zw[0], s->vx[k] + s->w[k] * r, s->dt);
       fx += ft;
       tq += r * ft;
     }
-  } else if (fl & F_WFRIC) {
+  } else if (wfric) {
     zw[0] = 0.0;
   }
   /* left wall x = 0: normal +x, tangent +y, contact point (-r, 0) */
   d = r - x;
   if (d > 0.0) {
     if (d > dmax) dmax = d;
-    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vx[k], fl & F_DAMP, fl & F_CLAMP);
+    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vx[k], damp, clamp);
     fx += fn;
-    if (fl & F_WFRIC) {
+    if (wfric) {
       double ft = dl_law_tangential(s->kt, s->muw, fn, &zw[1], s->vy[k] - s->w[k] * r, s->dt);
       fy += ft;
       tq -= r * ft;
     }
-  } else if (fl & F_WFRIC) {
+  } else if (wfric) {
     zw[1] = 0.0;
   }
   /* right wall x = L: normal -x, tangent +y, contact point (+r, 0) */
   d = r - (s->scene.width - x);
   if (d > 0.0) {
     if (d > dmax) dmax = d;
-    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot + s->vx[k], fl & F_DAMP, fl & F_CLAMP);
+    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot + s->vx[k], damp, clamp);
     fx -= fn;
-    if (fl & F_WFRIC) {
+    if (wfric) {
       double ft = dl_law_tangential(s->kt, s->muw, fn, &zw[2], s->vy[k] + s->w[k] * r, s->dt);
       fy += ft;
       tq += r * ft;
     }
-  } else if (fl & F_WFRIC) {
+  } else if (wfric) {
     zw[2] = 0.0;
   }
   s->f4[k] = (dl_v4){fx, fy, tq, 0.0};
@@ -107,14 +108,16 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
     double *restrict ofy, long *restrict ncontact, const double sf, const double isf,
     const double sdot, const double kn2R, const double etaR2, const double mu, const double kt,
     const double dt, const int fl) {
+  const int damp = fl & DL_EFFECT_NORMAL_DAMPING, clamp = fl & DL_EFFECT_CLAMP;
+  const int dil = fl & DL_EFFECT_DILATION, fric = fl & DL_EFFECT_FRICTION;
   int64_t m = 0; /* largest overlap, as the bits of a positive double (monotone) */
   long nc = 0;
   for (long p = p0; p < p1; p++) {
     const long u = p - p0, i = pi[p], j = pj[p];
     /* with dilation r = r0 · s exactly (the drift sets it so): recomputed from the
      * r0 the damping term reads anyway, two element loads fewer per pair */
-    const double r0i = (fl & F_DIL) ? r0[i] : 0.0, r0j = (fl & F_DIL) ? r0[j] : 0.0;
-    const double ri = (fl & F_DIL) ? r0i * sf : r[i], rj = (fl & F_DIL) ? r0j * sf : r[j];
+    const double r0i = dil ? r0[i] : 0.0, r0j = dil ? r0[j] : 0.0;
+    const double ri = dil ? r0i * sf : r[i], rj = dil ? r0j * sf : r[j];
     const double dx = x[j] - x[i], dy = y[j] - y[i], rs = ri + rj;
     const double d2 = dx * dx + dy * dy;
     const int in = d2 < rs * rs;
@@ -122,21 +125,20 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
     const double inv = 1.0 / dist;
     const double nx = dx * inv, ny = dy * inv;
     const double delta = rs - dist;
-    const double reff = preff[p] * sf;
-    double fn = kn2R * reff * delta;
-    double dvx = 0.0, dvy = 0.0;
-    if (fl & (F_DAMP | F_FRIC)) {
+    double dvx = 0.0, dvy = 0.0, ddelta = 0.0;
+    if (damp || fric) {
       dvx = vx[j] - vx[i];
       dvy = vy[j] - vy[i];
     }
-    if (fl & F_DAMP) {
-      double ddelta = -(dvx * nx + dvy * ny);
-      if (fl & F_DIL) ddelta += (r0i + r0j) * sdot;
-      fn += etaR2 * ddelta * (pireff[p] * isf);
+    if (damp) {
+      ddelta = -(dvx * nx + dvy * ny);
+      if (dil) ddelta += (r0i + r0j) * sdot;
     }
-    if (fl & F_CLAMP) fn = fn < 0.0 ? 0.0 : fn;
+    /* r_eff = r0_eff · s and 1/r_eff = (1/r0_eff) · (1/s), per pair from neighbor.c */
+    const double fn =
+        dl_law_normal_inv(kn2R, etaR2, preff[p] * sf, pireff[p] * isf, delta, ddelta, damp, clamp);
     double fjx = fn * nx, fjy = fn * ny;
-    if (fl & F_FRIC) {
+    if (fric) {
       const double vt = -dvx * ny + dvy * nx - (w[i] * ri + w[j] * rj);
       double z = zeta[p]; /* a local: a pointer into zeta would cost the vectorisation */
       const double ft = dl_law_tangential(kt, mu, fn, &z, vt, dt);
@@ -162,8 +164,9 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
 }
 
 /* One block: grains bstart[b]..bstart[b+1]-1. dl__grains adds the wall contacts to the
- * sums (started with the body forces by the kick-drift sweep); dl__pairs then walks the block's pairs (i in the
- * block, i < j) in chunks of DL_CHUNK grains, in two passes per chunk:
+ * sums (started with the body forces by the kick-drift sweep); dl__pairs then walks the
+ * block's pairs (i in the block, i < j) in chunks of DL_CHUNK grains, in two passes per
+ * chunk:
  *   1. every candidate pair's force and torques (vectorised, dl__pair_forces_g);
  *   2. their accumulation onto the grains in list order — the fixed summation order.
  * A pair whose j lies in a later block leaves its force on j in a cross slot. */
@@ -226,6 +229,7 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
    * a - b and a + (-b) are the same operation) */
   dl_v4 *restrict f4 = s->f4; /* started by dl__grains (body forces and walls) */
 
+  const int fric = fl & DL_EFFECT_FRICTION;
   int64_t maxbits = 0;
   long ncontact = 0;
   for (long g0 = k0; g0 < k1; g0 += DL_CHUNK) {
@@ -244,8 +248,8 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
     for (; p + 4 <= p1; p += 4) {
       const long u = p - p0;
       const dl_v4 X = *(const dl_v4u *)&ofx[u], Y = *(const dl_v4u *)&ofy[u];
-      const dl_v4 TI = (fl & F_FRIC) ? *(const dl_v4u *)&oti[u] : (dl_v4){0.0, 0.0, 0.0, 0.0};
-      const dl_v4 TJ = (fl & F_FRIC) ? *(const dl_v4u *)&otj[u] : (dl_v4){0.0, 0.0, 0.0, 0.0};
+      const dl_v4 TI = fric ? *(const dl_v4u *)&oti[u] : (dl_v4){0.0, 0.0, 0.0, 0.0};
+      const dl_v4 TJ = fric ? *(const dl_v4u *)&otj[u] : (dl_v4){0.0, 0.0, 0.0, 0.0};
       const dl_v4 t0 = __builtin_shufflevector(X, Y, 0, 4, 2, 6);   /* x0 y0 x2 y2 */
       const dl_v4 t1 = __builtin_shufflevector(X, Y, 1, 5, 3, 7);   /* x1 y1 x3 y3 */
       const dl_v4 t2 = __builtin_shufflevector(TI, TJ, 0, 4, 2, 6); /* i0 j0 i2 j2 */
@@ -259,7 +263,7 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
     }
     for (; p < p1; p++) {
       const long u = p - p0;
-      const double ti = (fl & F_FRIC) ? oti[u] : 0.0, tj = (fl & F_FRIC) ? otj[u] : 0.0;
+      const double ti = fric ? oti[u] : 0.0, tj = fric ? otj[u] : 0.0;
       dl__accumulate(f4, (dl_v4){ofx[u], ofy[u], ti, tj}, pi[p], pj[p], k1, cslot + p, cfx, cfy,
                      ctq);
     }
@@ -272,17 +276,20 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
 
 /* Kernel variants. The pair passes depend on 4 effects (damping, friction, dilation,
  * clamp), the wall passes on 4 (damping, wall friction, dilation, clamp): 16 variants
- * each. A block runs its wall variant, then its pair variant: the summation order of
- * DESIGN-notes.md. */
-#define DL__PFL(k) (((k)&1 ? F_DAMP : 0) | ((k)&2 ? F_FRIC : 0) | ((k)&4 ? F_DIL : 0) | ((k)&8 ? F_CLAMP : 0))
-#define DL__GFL(k) (((k)&1 ? F_DAMP : 0) | ((k)&2 ? F_WFRIC : 0) | ((k)&4 ? F_DIL : 0) | ((k)&8 ? F_CLAMP : 0))
+ * each, variant k having the flags DL__KFL(k, its friction effect). This macro is the one
+ * mapping between variant numbers and flags: the variants are compiled from it and
+ * dl__force_select looks the scene's flags up in it. A block runs its wall variant, then
+ * its pair variant: the summation order of DESIGN-notes.md. */
+#define DL__KFL(k, fric)                                                                   \
+  (((k)&1 ? DL_EFFECT_NORMAL_DAMPING : 0u) | ((k)&2 ? (fric) : 0u) |                       \
+   ((k)&4 ? DL_EFFECT_DILATION : 0u) | ((k)&8 ? DL_EFFECT_CLAMP : 0u))
 #define DL__PV(k, I, T)                                                                    \
-  T static void dl__pairs_##I##k(struct dl_sim *s, int b0, int b1, const struct dl__fac *fc) { \
-    for (int b = b0; b < b1; b++) dl__pairs(s, b, fc, DL__PFL(k));                         \
+  T static void dl__pairs_##I##k(struct dl_sim *s, int b, const struct dl__fac *fc) {       \
+    dl__pairs(s, b, fc, DL__KFL(k, DL_EFFECT_FRICTION));                                   \
   }
 #define DL__GV(k, I, T)                                                                    \
-  T static void dl__grains_##I##k(struct dl_sim *s, int b0, int b1, const struct dl__fac *fc) { \
-    for (int b = b0; b < b1; b++) dl__grains(s, b, fc, DL__GFL(k));                        \
+  T static void dl__grains_##I##k(struct dl_sim *s, int b, const struct dl__fac *fc) {      \
+    dl__grains(s, b, fc, DL__KFL(k, DL_EFFECT_WALL_FRICTION));                             \
   }
 #define DL__X4(M, a, I, T) M(a##0, I, T) M(a##1, I, T) M(a##2, I, T) M(a##3, I, T)
 #define DL__X8(M, a, I, T) DL__X4(M, a, I, T) M(a##4, I, T) M(a##5, I, T) M(a##6, I, T) M(a##7, I, T)
@@ -304,23 +311,24 @@ static const dl__force_fn dl__grain_variants[1][16] = {{DL__X16(DL__GE, base_, )
 #endif
 
 unsigned dl__force_flags(const struct dl_sim *s) {
-  unsigned e = s->scene.effects, fl = 0;
-  if ((e & DL_EFFECT_NORMAL_DAMPING) && s->scene.eta > 0.0) fl |= F_DAMP;
-  if (e & DL_EFFECT_FRICTION) fl |= F_FRIC;
-  if (e & DL_EFFECT_WALL_FRICTION) fl |= F_WFRIC;
-  if (e & DL_EFFECT_DILATION) fl |= F_DIL;
-  if (e & DL_EFFECT_CLAMP) fl |= F_CLAMP;
+  const unsigned read = DL__KFL(15u, DL_EFFECT_FRICTION) | DL_EFFECT_WALL_FRICTION;
+  unsigned fl = s->scene.effects & read;
+  if (!(s->scene.eta > 0.0)) fl &= ~(unsigned)DL_EFFECT_NORMAL_DAMPING; /* η = 0: no term */
   return fl;
+}
+
+/* The variant whose flags are fl's, among those made with friction effect fric. */
+static unsigned dl__kernel_index(unsigned fl, unsigned fric) {
+  const unsigned want = fl & DL__KFL(15u, fric);
+  unsigned k = 0;
+  while (k < 15u && DL__KFL(k, fric) != want) k++;
+  return k;
 }
 
 void dl__force_select(unsigned fl, int isa, dl__force_fn *grains, dl__force_fn *pairs) {
   if (!DL_ISA_DISPATCH || isa < 0 || isa >= DL_NISA) isa = DL_ISA_BASE;
-  unsigned p = ((fl & F_DAMP) ? 1u : 0u) | ((fl & F_FRIC) ? 2u : 0u) | ((fl & F_DIL) ? 4u : 0u) |
-               ((fl & F_CLAMP) ? 8u : 0u);
-  unsigned g = ((fl & F_DAMP) ? 1u : 0u) | ((fl & F_WFRIC) ? 2u : 0u) | ((fl & F_DIL) ? 4u : 0u) |
-               ((fl & F_CLAMP) ? 8u : 0u);
-  *pairs = dl__pair_variants[isa][p];
-  *grains = dl__grain_variants[isa][g];
+  *pairs = dl__pair_variants[isa][dl__kernel_index(fl, DL_EFFECT_FRICTION)];
+  *grains = dl__grain_variants[isa][dl__kernel_index(fl, DL_EFFECT_WALL_FRICTION)];
 }
 
 /* Add the cross-block forces, in pair order (the summation order is part of the

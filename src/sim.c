@@ -275,8 +275,8 @@ static void dl__initial_forces(struct dl_sim *s) {
   const struct dl__fac fc = {s->s, s->inv_s, s->sdot};
   dl__body_init(s, 0, s->n, dl__drag_on(s));
   for (int b = 0; b < DL_NBLOCK; b++) {
-    s->grain_force(s, b, b + 1, &fc);
-    s->pair_force(s, b, b + 1, &fc);
+    s->grain_force(s, b, &fc);
+    s->pair_force(s, b, &fc);
   }
   dl__force_cross(s);
   dl__f4_store(s);
@@ -855,14 +855,14 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
       const double ta = meas ? dl__ticks() : 0.0;
       if (prof) {
         double a = dl__clock();
-        gk(s, b, b + 1, fc);
+        gk(s, b, fc);
         double c = dl__clock();
-        pk(s, b, b + 1, fc);
+        pk(s, b, fc);
         s->prof_block[b][0] += c - a;
         s->prof_block[b][1] += dl__clock() - c;
       } else {
-        gk(s, b, b + 1, fc);
-        pk(s, b, b + 1, fc);
+        gk(s, b, fc);
+        pk(s, b, fc);
       }
       if (meas)
         atomic_store_explicit(&s->bal_ticks[b],
@@ -1087,7 +1087,7 @@ void dl_sim_get_rest_radii(const struct dl_sim *s, double *r) { dl__get1(s, s->r
 void dl_sim_get_torques(const struct dl_sim *s, double *t) { dl__get1(s, s->tq, t); }
 
 /* ---------------------------------------------------------------- hash ---------- */
-static uint64_t dl__fnv(uint64_t h, const void *p, size_t n) {
+uint64_t dl__fnv(uint64_t h, const void *p, size_t n) {
   const unsigned char *c = p;
   for (size_t k = 0; k < n; k++) {
     h ^= c[k];
@@ -1097,7 +1097,7 @@ static uint64_t dl__fnv(uint64_t h, const void *p, size_t n) {
 }
 
 uint64_t dl_sim_state_hash(const struct dl_sim *s) {
-  uint64_t h = 1469598103934665603ull;
+  uint64_t h = DL__FNV_BASIS;
   const size_t nd = (size_t)s->n * sizeof(double);
   h = dl__fnv(h, &s->step, sizeof s->step);
   h = dl__fnv(h, &s->stage, sizeof s->stage);
