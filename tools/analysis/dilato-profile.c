@@ -195,10 +195,10 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
     long lt = ++nrun;
     size_t u = strlen(pl_dr);
     snprintf(pl_dr + u, plsz - u,
-             "%s'profile_dr_%s.tsv' using 3:1 with points lt %ld title 'ΔT = %g', "
+             "%s'profile_dr_%s.tsv' using 3:1 with points lt %ld title 'ΔT = %g, L = %g', "
              "'' using 4:1 with lines lt %ld lw 2 notitle, "
              "NaN with lines lt %ld dt 2 title 'h_c^(ΔT) = %.0f d [%.0f, %.0f]%s'",
-             u ? ", " : "", run, lt, p->amplitude, lt, lt, fdr.hc, fdr.hc_lo, fdr.hc_hi,
+             u ? ", " : "", run, lt, p->amplitude, p->width, lt, lt, fdr.hc, fdr.hc_lo, fdr.hc_hi,
              und_dr ? ", not determined" : "");
     if (isfinite(fdr.hc)) {
       u = strlen(arrows_dr);
@@ -209,11 +209,11 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
     if (syy) {
       u = strlen(pl_sig);
       snprintf(pl_sig + u, plsz - u,
-               "%s'profile_sigma_%s.tsv' using 2:1 with points lt %ld title 'ΔT = %g', "
+               "%s'profile_sigma_%s.tsv' using 2:1 with points lt %ld title 'ΔT = %g, L = %g', "
                "'' using 3:1 with lines lt %ld lw 2 notitle, "
                "NaN with lines lt %ld dt 2 title 'h_c^(σ) = %.0f d [%.0f, %.0f]%s', "
                "'' using 4:1 with lines lt %ld lw 1 dt 4 title 'Janssen: λ = %.0f d = %.3g L%s'",
-               u ? ", " : "", run, lt, p->amplitude, lt, lt, fsg.hc, fsg.hc_lo, fsg.hc_hi,
+               u ? ", " : "", run, lt, p->amplitude, p->width, lt, lt, fsg.hc, fsg.hc_lo, fsg.hc_hi,
                und_sg ? ", not determined" : "", lt, fj.lambda,
                p->width > 0 ? fj.lambda / p->width : NAN, und_j ? ", not determined" : "");
       if (isfinite(fsg.hc)) {

@@ -9,29 +9,33 @@
 # table ends with least-squares lines through the origin of both against L.
 # About 14 min of CPU in all, two runs at a time, one thread each.
 #   examples/paper-campaign/targeted/widths.sh BUILD_DIR [OUT_DIR]
+# WIDTHS (default "25 30 40 60") lists the widths; an entry L:N sets the grain count too (a
+# taller column: "40:15000 60:33000" gives H ~ 9 L, where a column of N = 250 L is only 4-6 L
+# tall at L = 40-60), named L40n15000. CYCLES (default 30) and SKIP (default 10) set the runs.
 set -e
 b=${1:?usage: widths.sh BUILD_DIR [OUT_DIR]}
 here=$(cd "$(dirname "$0")" && pwd); cfg=$here/..
 out=${2:-out/targeted-widths}; mkdir -p "$out/runs"; out=$(cd "$out" && pwd)
 [ -x "$b/dilato" ] && [ -x "$b/dilato-profile" ] || { echo "widths: $b has no dilato / dilato-profile" >&2; exit 1; }
-WIDTHS=${WIDTHS:-"25 30 40 60"}; CYCLES=${CYCLES:-30}
-scene() { # L KIND -> the scene file of width L (deposit or cycle)
-  L=$1; N=$((250 * L)); B=$((8 * L))
+WIDTHS=${WIDTHS:-"25 30 40 60"}; CYCLES=${CYCLES:-30}; SKIP=${SKIP:-10}
+name() { case $1 in *:*) echo "L${1%%:*}n${1#*:}";; *) echo "L$1";; esac; }
+scene() { # ENTRY KIND -> the scene file of that width (deposit or cycle)
+  L=${1%%:*}; N=$((250 * L)); case $1 in *:*) N=${1#*:};; esac; B=$((8 * L)); n=$(name "$1")
   if [ "$2" = deposit ]; then
     sed -e "s/count = 7500;/count = $N;/" -e "s/width = 30.0;/width = $L.0;/" -e "s/batch = 240;/batch = $B;/" \
-        "$cfg/deposit.cfg" > "$out/deposit-L$L.cfg"
+        "$cfg/deposit.cfg" > "$out/deposit-$n.cfg"
   else
-    sed -e "s|from = \"[^\"]*\"|from = \"$out/runs/deposit-L$L\"|" -e "s/width = 30.0;/width = $L.0;/" \
-        -e "s/cycles = 1000;/cycles = $CYCLES;/" "$cfg/branch.cfg" > "$out/cycle-L$L.cfg"
+    sed -e "s|from = \"[^\"]*\"|from = \"$out/runs/deposit-$n\"|" -e "s/width = 30.0;/width = $L.0;/" \
+        -e "s/cycles = 1000;/cycles = $CYCLES;/" "$cfg/branch.cfg" > "$out/cycle-$n.cfg"
   fi
-  grep -q "width = $L.0;" "$out/$2-L$L.cfg" || { echo "widths: could not set the width in $2-L$L.cfg" >&2; exit 1; }
+  grep -q "width = $L.0;" "$out/$2-$n.cfg" || { echo "widths: could not set the width in $2-$n.cfg" >&2; exit 1; }
 }
 pair() { # KIND L... : two at a time
   kind=$1; shift
   while [ $# -gt 0 ]; do
-    for L in $1 ${2:-}; do
-      scene "$L" "$kind"
-      "$b/dilato" run "$out/$kind-L$L.cfg" --out "$out/runs/$kind-L$L" --threads 1 --quiet &
+    for e in $1 ${2:-}; do
+      scene "$e" "$kind"
+      "$b/dilato" run "$out/$kind-$(name "$e").cfg" --out "$out/runs/$kind-$(name "$e")" --threads 1 --quiet &
     done
     wait
     shift; [ $# -gt 0 ] && shift
@@ -39,8 +43,8 @@ pair() { # KIND L... : two at a time
 }
 pair deposit $WIDTHS
 pair cycle $WIDTHS
-files=""; for L in $WIDTHS; do ln -sf "runs/cycle-L$L/series.h5" "$out/L$L.h5"; files="$files $out/L$L.h5"; done
-"$b/dilato-profile" --out "$out" --skip 10 $files 2> "$out/profile.log"
+files=""; for e in $WIDTHS; do n=$(name "$e"); ln -sf "runs/cycle-$n/series.h5" "$out/$n.h5"; files="$files $out/$n.h5"; done
+"$b/dilato-profile" --out "$out" --skip "$SKIP" $files 2> "$out/profile.log"
 # H - h_c^(sigma) and lambda vs L: slope of a line through the origin, and the free line
 awk -F'\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
   { L = $c["width_d"]; y = $c["H_minus_hc_sigma_d"]; l = $c["janssen_lambda_d"]
