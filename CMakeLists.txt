@@ -79,7 +79,7 @@ add_custom_target(dilato_githash
 
 set(DL_SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(DL_INC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-set(DL_SERIES_SOURCES ${DL_SRC}/status.c ${DL_SRC}/series.c)
+set(DL_SERIES_SOURCES ${DL_SRC}/status.c ${DL_SRC}/dl_fs.c ${DL_SRC}/sweep_dir.c ${DL_SRC}/series.c)
 file(GLOB DL_CORE_SOURCES CONFIGURE_DEPENDS ${DL_SRC}/*.c ${CMAKE_CURRENT_SOURCE_DIR}/restart/*.c)
 list(REMOVE_ITEM DL_CORE_SOURCES ${DL_SERIES_SOURCES})
 # src/analysis/tool.c is the analysis programs' command-line plumbing, not library API

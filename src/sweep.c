@@ -28,6 +28,7 @@
 #include <dirent.h>
 
 #include "dilato/scene.h"
+#include "dl_fs.h"
 
 /* ------------------------------------------------------------------ small helpers */
 
@@ -52,50 +53,6 @@ static char *dl__strdup(const char *s) {
   char *d = malloc(n);
   if (d) memcpy(d, s, n);
   return d;
-}
-
-static enum dl_status dl__read_text(const char *path, char **out, struct dl_error *err) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return dl_error_set(err, DL_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
-  size_t cap = 4096, len = 0;
-  char *buf = malloc(cap);
-  for (;;) {
-    if (!buf) {
-      fclose(f);
-      return dl_error_set(err, DL_ERR_NOMEM, "out of memory");
-    }
-    size_t got = fread(buf + len, 1, cap - len - 1, f);
-    len += got;
-    if (got == 0) break;
-    if (len + 1 == cap) {
-      cap *= 2;
-      char *nb = realloc(buf, cap);
-      if (!nb) free(buf);
-      buf = nb;
-    }
-  }
-  int bad = ferror(f);
-  fclose(f);
-  if (bad) {
-    free(buf);
-    return dl_error_set(err, DL_ERR_IO, "%s: read error", path);
-  }
-  buf[len] = 0;
-  *out = buf;
-  return DL_OK;
-}
-
-static int dl__mkdir_p(const char *path) {
-  char tmp[PATH_MAX];
-  if (snprintf(tmp, sizeof tmp, "%s", path) >= (int)sizeof tmp) return -1;
-  for (char *p = tmp + 1; *p; p++) {
-    if (*p != '/') continue;
-    *p = 0;
-    if (mkdir(tmp, 0777) && errno != EEXIST) return -1;
-    *p = '/';
-  }
-  if (mkdir(tmp, 0777) && errno != EEXIST) return -1;
-  return 0;
 }
 
 /* Write path atomically (path.tmp, fsync, rename). */
@@ -504,7 +461,7 @@ enum dl_status dl_sweep_load(const char *path, struct dl_sweep *sw, struct dl_er
     goto fail;
   }
   char *sweep_text = NULL;
-  if ((st = dl__read_text(path, &sweep_text, err))) goto fail;
+  if ((st = dl__read_file(path, &sweep_text, err))) goto fail;
   dl__arrays_to_lists(sweep_text);
   int ok = config_read_string(&cfg, sweep_text);
   free(sweep_text);
@@ -562,7 +519,7 @@ enum dl_status dl_sweep_load(const char *path, struct dl_sweep *sw, struct dl_er
     st = dl_error_set(err, DL_ERR_NOMEM, "out of memory");
     goto fail;
   }
-  if ((st = dl__read_text(sw->base, &base_text, err))) {
+  if ((st = dl__read_file(sw->base, &base_text, err))) {
     dl_error_prefix(err, "%s:%d: base", path, config_setting_source_line(config_lookup(&cfg, "base")));
     goto fail;
   }
@@ -664,7 +621,7 @@ enum dl_status dl_sweep_write(const struct dl_sweep *sw, const char *dir, int up
   if (!action) return dl_error_set(err, DL_ERR_NOMEM, "out of memory");
   if (report && report_size) report[0] = 0;
   /* 1. check everything before writing anything */
-  snprintf(path, sizeof path, "%s/points", dir);
+  snprintf(path, sizeof path, "%s/" DL_SWEEP_POINTS, dir);
   DIR *d = opendir(path);
   if (d) {
     struct dirent *e;
@@ -675,7 +632,7 @@ enum dl_status dl_sweep_write(const struct dl_sweep *sw, const char *dir, int up
       if (!known) {
         /* the message first: e->d_name lives in the DIR that closedir frees */
         dl_error_set(err, DL_ERR_ARG,
-                     "%s/points/%s: this sweep (%ld points) does not define that point: the "
+                     "%s/" DL_SWEEP_POINTS "/%s: this sweep (%ld points) does not define that point: the "
                      "folder holds another sweep; choose another --out", dir, e->d_name,
                      sw->npoints);
         closedir(d);
@@ -687,10 +644,10 @@ enum dl_status dl_sweep_write(const struct dl_sweep *sw, const char *dir, int up
   }
   for (long p = 0; p < sw->npoints; p++) {
     const struct dl_sweep_point *pt = &sw->points[p];
-    snprintf(path, sizeof path, "%s/points/%s/scene.cfg", dir, pt->name);
+    snprintf(path, sizeof path, "%s/" DL_SWEEP_POINTS "/%s/scene.cfg", dir, pt->name);
     char *old = NULL;
     if (access(path, F_OK)) continue;
-    if ((st = dl__read_text(path, &old, err))) goto out;
+    if ((st = dl__read_file(path, &old, err))) goto out;
     if (!strcmp(dl__body(old), dl__body(pt->text))) {
       action[p] = 1;
       free(old);
@@ -732,16 +689,16 @@ enum dl_status dl_sweep_write(const struct dl_sweep *sw, const char *dir, int up
       nsame++;
       continue;
     }
-    snprintf(path, sizeof path, "%s/points/%s", dir, pt->name);
-    if (dl__mkdir_p(path)) {
+    dl_sweep_point_dir(dir, pt->name, path, sizeof path);
+    if (dl__mkdir_p(path, NULL)) {
       st = dl_error_set(err, DL_ERR_IO, "%s: cannot create folder: %s", path, strerror(errno));
       goto out;
     }
-    snprintf(path, sizeof path, "%s/points/%s/scene.cfg", dir, pt->name);
+    snprintf(path, sizeof path, "%s/" DL_SWEEP_POINTS "/%s/scene.cfg", dir, pt->name);
     if ((st = dl__write_atomic(path, pt->text, err))) goto out;
     if (action[p] == 2) {
       /* the run length changed: the point is no longer "done" */
-      snprintf(path, sizeof path, "%s/points/%s/exit", dir, pt->name);
+      snprintf(path, sizeof path, "%s/" DL_SWEEP_POINTS "/%s/exit", dir, pt->name);
       unlink(path);
       nupd++;
     } else {
@@ -749,7 +706,7 @@ enum dl_status dl_sweep_write(const struct dl_sweep *sw, const char *dir, int up
     }
     if (report && report_size) {
       size_t L = strlen(report);
-      snprintf(report + L, report_size - L, "%s %s/points/%s/scene.cfg\n",
+      snprintf(report + L, report_size - L, "%s %s/" DL_SWEEP_POINTS "/%s/scene.cfg\n",
                action[p] == 2 ? "updated" : "wrote", dir, pt->name);
     }
   }
@@ -765,106 +722,21 @@ enum dl_status dl_sweep_write(const struct dl_sweep *sw, const char *dir, int up
   for (int k = 0; k < sw->nkeys; k++) fprintf(m, "\t%s", sw->keys[k]);
   fputc('\n', m);
   for (long p = 0; p < sw->npoints; p++) {
-    fprintf(m, "%s\tpoints/%s", sw->points[p].name, sw->points[p].name);
+    fprintf(m, "%s\t" DL_SWEEP_POINTS "/%s", sw->points[p].name, sw->points[p].name);
     for (int k = 0; k < sw->nkeys; k++) fprintf(m, "\t%s", sw->points[p].values[k]);
     fputc('\n', m);
   }
   fclose(m);
-  snprintf(path, sizeof path, "%s/index.tsv", dir);
+  snprintf(path, sizeof path, "%s/" DL_SWEEP_INDEX, dir);
   st = dl__write_atomic(path, ix, err);
   free(ix);
   if (st) goto out;
   if (report && report_size) {
     size_t L = strlen(report);
     snprintf(report + L, report_size - L, "%s: %ld points (%ld written, %ld updated, %ld unchanged); "
-             "index %s/index.tsv\n", dir, sw->npoints, nnew, nupd, nsame, dir);
+             "index %s/" DL_SWEEP_INDEX "\n", dir, sw->npoints, nnew, nupd, nsame, dir);
   }
 out:
   free(action);
-  return st;
-}
-
-/* ------------------------------------------------------------------ reading index.tsv */
-
-void dl_sweep_index_free(struct dl_sweep_index *ix) {
-  if (!ix) return;
-  for (int k = 0; k < ix->nkeys && ix->keys; k++) free(ix->keys[k]);
-  for (long p = 0; p < ix->npoints; p++) {
-    if (ix->names) free(ix->names[p]);
-    if (ix->folders) free(ix->folders[p]);
-    for (int k = 0; ix->values && ix->values[p] && k < ix->nkeys; k++) free(ix->values[p][k]);
-    if (ix->values) free(ix->values[p]);
-  }
-  free(ix->keys);
-  free(ix->names);
-  free(ix->folders);
-  free(ix->values);
-  memset(ix, 0, sizeof *ix);
-}
-
-/* Split line at tabs into at most max fields (strdup'ed); returns the count. */
-static int dl__split(char *line, char **f, int max) {
-  int n = 0;
-  char *s = line;
-  for (;;) {
-    char *t = strchr(s, '\t');
-    if (t) *t = 0;
-    if (n < max) f[n] = s;
-    n++;
-    if (!t) break;
-    s = t + 1;
-  }
-  return n;
-}
-
-enum dl_status dl_sweep_index_read(const char *dir, struct dl_sweep_index *ix, struct dl_error *err) {
-  memset(ix, 0, sizeof *ix);
-  char path[PATH_MAX + 16];
-  snprintf(path, sizeof path, "%s/index.tsv", dir);
-  if (access(path, F_OK))
-    return dl_error_set(err, DL_ERR_NOTFOUND, "%s: not a sweep folder (no index.tsv)", dir);
-  char *text = NULL;
-  enum dl_status st = dl__read_text(path, &text, err);
-  if (st) return st;
-  char *save = NULL;
-  char *line = strtok_r(text, "\n", &save);
-  char *f[260];
-  int nf = line ? dl__split(line, f, 260) : 0;
-  if (nf < 2 || nf > 258 || strcmp(f[0], "point") || strcmp(f[1], "folder")) {
-    free(text);
-    return dl_error_set(err, DL_ERR_CORRUPT, "%s:1: header must start with point<TAB>folder", path);
-  }
-  ix->nkeys = nf - 2;
-  ix->keys = calloc((size_t)(ix->nkeys + 1), sizeof *ix->keys);
-  for (int k = 0; ix->keys && k < ix->nkeys; k++) ix->keys[k] = dl__strdup(f[k + 2]);
-  long cap = 0, lineno = 1;
-  while ((line = strtok_r(NULL, "\n", &save))) {
-    lineno++;
-    if (!line[0]) continue;
-    if (dl__split(line, f, 260) != nf) {
-      st = dl_error_set(err, DL_ERR_CORRUPT, "%s:%ld: expected %d columns", path, lineno, nf);
-      break;
-    }
-    if (ix->npoints == cap) {
-      cap = cap ? 2 * cap : 16;
-      char **a = realloc(ix->names, (size_t)cap * sizeof *a);
-      if (a) ix->names = a;
-      char **b = realloc(ix->folders, (size_t)cap * sizeof *b);
-      if (b) ix->folders = b;
-      char ***c = realloc(ix->values, (size_t)cap * sizeof *c);
-      if (c) ix->values = c;
-      if (!a || !b || !c) {
-        st = dl_error_set(err, DL_ERR_NOMEM, "out of memory");
-        break;
-      }
-    }
-    long p = ix->npoints++;
-    ix->names[p] = dl__strdup(f[0]);
-    ix->folders[p] = dl__strdup(f[1]);
-    ix->values[p] = calloc((size_t)(ix->nkeys + 1), sizeof **ix->values);
-    for (int k = 0; ix->values[p] && k < ix->nkeys; k++) ix->values[p][k] = dl__strdup(f[k + 2]);
-  }
-  free(text);
-  if (st) dl_sweep_index_free(ix);
   return st;
 }

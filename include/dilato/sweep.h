@@ -58,6 +58,25 @@ enum dl_status dl_sweep_write(const struct dl_sweep *sw, const char *dir, int up
 
 void dl_sweep_free(struct dl_sweep *sw);
 
+/* ---- Sweep folders: the layout, owned by src/sweep_dir.c ----
+ * DIR/index.tsv         point<TAB>folder<TAB>one column per varied key
+ * DIR/points/<name>/    one run folder per point (scene.cfg, series.h5, restart/, run.log,
+ *                       running, exit: docs/sweep.md)
+ * DIR/analysis/         where the analysis tools write when given a sweep's series */
+#define DL_SWEEP_INDEX "index.tsv"
+#define DL_SWEEP_POINTS "points"
+#define DL_SWEEP_ANALYSIS "analysis"
+
+/* buf = "DIR/points/NAME" (a point's run folder); -1 when it does not fit in size. */
+int dl_sweep_point_dir(const char *dir, const char *name, char *buf, size_t size);
+
+/* Is path a sweep folder (a folder holding index.tsv)? 1 yes, 0 no. */
+int dl_sweep_is_folder(const char *path);
+
+/* Is path "[DIR/]points/NAME/series.h5", a point's series? Then *name, *name_len give
+ * NAME and *dir_len the length of DIR (0: the current folder). 1 yes, 0 no. */
+int dl_sweep_point_of(const char *path, const char **name, size_t *name_len, size_t *dir_len);
+
 /* A sweep folder's index.tsv, read back (for `dilato sweep status` and tools). */
 struct dl_sweep_index {
   int nkeys;

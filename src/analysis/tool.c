@@ -12,46 +12,8 @@
 
 #include "dilato/dilato.h" /* DILATO_VERSION (macro only: no link to the simulation) */
 #include "dilato_githash.h" /* generated at build time: DILATO_GIT_HASH */
-
-/* Is path ".../points/NAME/series.h5" (a point of a sweep folder)? Then *name, *name_len
- * give NAME and *dir_len the length of the sweep folder prefix (0: the current folder). */
-static int sweep_point(const char *path, const char **name, size_t *name_len, size_t *dir_len) {
-  static const char tail[] = "/series.h5";
-  size_t L = strlen(path), T = sizeof tail - 1;
-  if (L <= T || strcmp(path + L - T, tail)) return 0;
-  const char *end = path + L - T, *s = end;
-  while (s > path && s[-1] != '/') s--;
-  if (s == end) return 0;
-  if (s - path == 7 && !strncmp(path, "points/", 7)) {
-    *dir_len = 0;
-  } else if (s - path > 8 && !strncmp(s - 8, "/points/", 8)) {
-    *dir_len = (size_t)(s - 8 - path);
-  } else {
-    return 0;
-  }
-  *name = s;
-  *name_len = (size_t)(end - s);
-  return 1;
-}
-
-static enum dl_status mkdir_p(const char *dir, struct dl_error *err) {
-  char tmp[DL_TOOL_PATH_MAX];
-  if (snprintf(tmp, sizeof tmp, "%s", dir) >= (int)sizeof tmp)
-    return dl_error_set(err, DL_ERR_ARG, "%s: path too long", dir);
-  for (char *p = tmp + 1; *p; p++) {
-    if (*p != '/') continue;
-    *p = 0;
-    if (mkdir(tmp, 0777) != 0 && errno != EEXIST)
-      return dl_error_set(err, DL_ERR_IO, "%s: cannot create folder: %s", tmp, strerror(errno));
-    *p = '/';
-  }
-  if (mkdir(tmp, 0777) != 0 && errno != EEXIST)
-    return dl_error_set(err, DL_ERR_IO, "%s: cannot create folder: %s", tmp, strerror(errno));
-  struct stat sb;
-  if (stat(tmp, &sb) != 0 || !S_ISDIR(sb.st_mode))
-    return dl_error_set(err, DL_ERR_IO, "%s: not a folder", tmp);
-  return DL_OK;
-}
+#include "dilato/sweep.h"     /* the sweep folder layout (series library) */
+#include "../dl_fs.h"       /* dl__mkdir_p (series library: no link to the simulation) */
 
 enum dl_status dl_tool_outdir(const char *out, const char *series_path, char *buf, size_t size,
                               struct dl_error *err) {
@@ -60,8 +22,8 @@ enum dl_status dl_tool_outdir(const char *out, const char *series_path, char *bu
   if (out) {
     if (snprintf(buf, size, "%s", out) >= (int)size)
       return dl_error_set(err, DL_ERR_ARG, "--out %s: path too long", out);
-  } else if (sweep_point(series_path, &pn, &pl, &dl)) { /* a sweep: DIR/analysis */
-    if (snprintf(buf, size, "%.*s%sanalysis", (int)dl, series_path, dl ? "/" : "") >= (int)size)
+  } else if (dl_sweep_point_of(series_path, &pn, &pl, &dl)) { /* a sweep: DIR/analysis */
+    if (snprintf(buf, size, "%.*s%s" DL_SWEEP_ANALYSIS, (int)dl, series_path, dl ? "/" : "") >= (int)size)
       return dl_error_set(err, DL_ERR_ARG, "%s: path too long", series_path);
   } else {
     const char *slash = strrchr(series_path, '/');
@@ -71,13 +33,13 @@ enum dl_status dl_tool_outdir(const char *out, const char *series_path, char *bu
       return dl_error_set(err, DL_ERR_ARG, "%s: path too long", series_path);
     if (!buf[0]) snprintf(buf, size, "/");
   }
-  return mkdir_p(buf, err);
+  return dl__mkdir_p(buf, err);
 }
 
 void dl_tool_run_name(const char *series_path, char *buf, size_t size) {
   const char *pn;
   size_t pl, dl;
-  if (sweep_point(series_path, &pn, &pl, &dl)) { /* a sweep point: its name, not "series" */
+  if (dl_sweep_point_of(series_path, &pn, &pl, &dl)) { /* a sweep point: its name, not "series" */
     snprintf(buf, size, "%.*s", (int)pl, pn);
     return;
   }
@@ -308,16 +270,6 @@ double dl_tool_frames_per_cycle(const struct dl_series *s) {
 
 /* ------------------------------------------------------------------ sweep folders */
 
-/* A sweep folder (`dilato sweep expand`) holds index.tsv: a header "point<TAB>folder<TAB>…"
- * then one row per point; the point's series is DIR/<folder>/series.h5. */
-static int is_sweep_dir(const char *path) {
-  struct stat sb;
-  char ix[DL_TOOL_PATH_MAX];
-  if (stat(path, &sb) != 0 || !S_ISDIR(sb.st_mode)) return 0;
-  if (snprintf(ix, sizeof ix, "%s/index.tsv", path) >= (int)sizeof ix) return 0;
-  return stat(ix, &sb) == 0;
-}
-
 char **dl_tool_expanded_argv; /* see dl_tool_expand_sweeps */
 
 static enum dl_status add_arg(char ***v, int *n, int *cap, const char *s, struct dl_error *err) {
@@ -339,54 +291,32 @@ static enum dl_status add_arg(char ***v, int *n, int *cap, const char *s, struct
 
 enum dl_status dl_tool_expand_sweeps(int *argc, char ***argv, int first, struct dl_error *err) {
   int any = 0;
-  for (int a = first; a < *argc; a++) any |= is_sweep_dir((*argv)[a]);
+  for (int a = first; a < *argc; a++) any |= dl_sweep_is_folder((*argv)[a]);
   if (!any) return DL_OK;
   char **v = NULL;
   int n = 0, cap = 0;
   enum dl_status st = DL_OK;
   for (int a = 0; a < *argc && st == DL_OK; a++) {
     const char *arg = (*argv)[a];
-    if (a < first || !is_sweep_dir(arg)) {
+    if (a < first || !dl_sweep_is_folder(arg)) {
       st = add_arg(&v, &n, &cap, arg, err);
       continue;
     }
-    char ix[DL_TOOL_PATH_MAX];
-    snprintf(ix, sizeof ix, "%s/index.tsv", arg);
-    FILE *f = fopen(ix, "r");
-    if (!f) {
-      st = dl_error_set(err, DL_ERR_IO, "%s: cannot read: %s", ix, strerror(errno));
-      break;
-    }
-    char line[8192];
-    long lineno = 0, found = 0, rows = 0;
-    while (st == DL_OK && fgets(line, sizeof line, f)) {
-      lineno++;
-      line[strcspn(line, "\r\n")] = 0;
-      char *t1 = strchr(line, '\t');
-      if (lineno == 1) {
-        if (!t1 || strncmp(line, "point\tfolder", 12))
-          st = dl_error_set(err, DL_ERR_ARG, "%s:1: not a sweep index (header point<TAB>folder)", ix);
-        continue;
-      }
-      if (!line[0]) continue;
-      if (!t1) {
-        st = dl_error_set(err, DL_ERR_ARG, "%s:%ld: expected point<TAB>folder<TAB>...", ix, lineno);
-        break;
-      }
-      char *folder = t1 + 1, *t2 = strchr(folder, '\t');
-      if (t2) *t2 = 0;
-      rows++;
+    struct dl_sweep_index ix;
+    if ((st = dl_sweep_index_read(arg, &ix, err))) break;
+    long found = 0, rows = ix.npoints;
+    for (long p = 0; p < ix.npoints && st == DL_OK; p++) {
       char sp[DL_TOOL_PATH_MAX];
       struct stat sb;
-      if (snprintf(sp, sizeof sp, "%s/%s/series.h5", arg, folder) >= (int)sizeof sp) {
-        st = dl_error_set(err, DL_ERR_ARG, "%s:%ld: path too long", ix, lineno);
+      if (snprintf(sp, sizeof sp, "%s/%s/series.h5", arg, ix.folders[p]) >= (int)sizeof sp) {
+        st = dl_error_set(err, DL_ERR_ARG, "%s: point %s: path too long", arg, ix.names[p]);
         break;
       }
       if (stat(sp, &sb) != 0) continue; /* a point that has not started cycling yet */
       found++;
       st = add_arg(&v, &n, &cap, sp, err);
     }
-    fclose(f);
+    dl_sweep_index_free(&ix);
     if (st == DL_OK && found == 0)
       st = dl_error_set(err, DL_ERR_NOTFOUND, "%s: sweep folder with %ld point(s), none has a "
                         "series.h5 yet", arg, rows);

@@ -31,6 +31,7 @@
 #include "dilato/checkpoint.h"
 #include "dilato/dilato.h"
 #include "dilato/sweep.h"
+#include "dl_fs.h"
 
 static const char *dl__sweep_help =
     "usage: dilato sweep <expand|slurm|local|status> ...\n"
@@ -64,18 +65,6 @@ static int dl__usage_err(const char *fmt, const char *arg) {
   fprintf(stderr, fmt, arg);
   fprintf(stderr, "\n(see `dilato sweep --help`)\n");
   return DL_EXIT_USAGE;
-}
-
-static int dl__mkdirs(const char *path) {
-  char tmp[PATH_MAX];
-  snprintf(tmp, sizeof tmp, "%s", path);
-  for (char *p = tmp + 1; *p; p++) {
-    if (*p != '/') continue;
-    *p = 0;
-    if (mkdir(tmp, 0777) && errno != EEXIST) return -1;
-    *p = '/';
-  }
-  return mkdir(tmp, 0777) && errno != EEXIST ? -1 : 0;
 }
 
 /* First line of a small file into buf ("" when missing). */
@@ -118,7 +107,7 @@ static int dl__expand(const char *sweep, const char *out, int update, int quiet,
     fprintf(stderr, "dilato sweep: %s\n", err.msg);
     return DL_EXIT_FAIL;
   }
-  if (dl__mkdirs(out)) {
+  if (dl__mkdir_p(out, NULL)) {
     fprintf(stderr, "dilato sweep: cannot create %s: %s\n", out, strerror(errno));
     dl_sweep_free(sw);
     return DL_EXIT_FAIL;
@@ -206,7 +195,7 @@ static int dl__slurm(const char *sweep, struct dl__sopt *o) {
     return DL_EXIT_FAIL;
   }
   snprintf(path, sizeof path, "%s/slurm", dir);
-  dl__mkdirs(path);
+  dl__mkdir_p(path, NULL);
   snprintf(path, sizeof path, "%s/sweep.sbatch", dir);
   FILE *f = fopen(path, "w");
   if (!f) {
@@ -335,14 +324,14 @@ static int dl__local(const char *sweep, struct dl__sopt *o) {
     while (!dl__sweep_signal && running < o->jobs && next < sw.npoints) {
       long p = next++;
       const char *nm = sw.points[p].name;
-      snprintf(path, sizeof path, "%s/points/%s/exit", o->out, nm);
+      snprintf(path, sizeof path, "%s/" DL_SWEEP_POINTS "/%s/exit", o->out, nm);
       dl__read_line(path, line, sizeof line);
       if (line[0] == '0' && line[1] == ' ') {
         nskip++;
         continue;
       }
       char scene[PATH_MAX + 64], pdir[PATH_MAX + 64], log[PATH_MAX + 64], th[16];
-      snprintf(pdir, sizeof pdir, "%s/points/%s", o->out, nm);
+      dl_sweep_point_dir(o->out, nm, pdir, sizeof pdir);
       snprintf(scene, sizeof scene, "%s/scene.cfg", pdir);
       snprintf(log, sizeof log, "%s/run.log", pdir);
       snprintf(th, sizeof th, "%d", o->threads);
@@ -397,9 +386,9 @@ static int dl__local(const char *sweep, struct dl__sopt *o) {
     running--;
     int code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
     const char *nm = sw.points[p].name;
-    snprintf(path, sizeof path, "%s/points/%s/running", o->out, nm);
+    snprintf(path, sizeof path, "%s/" DL_SWEEP_POINTS "/%s/running", o->out, nm);
     unlink(path);
-    snprintf(path, sizeof path, "%s/points/%s/exit", o->out, nm);
+    snprintf(path, sizeof path, "%s/" DL_SWEEP_POINTS "/%s/exit", o->out, nm);
     FILE *ef = fopen(path, "w");
     if (ef) {
       fprintf(ef, "%d %ld local\n", code, (long)time(NULL));
@@ -424,7 +413,7 @@ static int dl__local(const char *sweep, struct dl__sopt *o) {
     } else {
       nfail++;
       char msg[1024], log[PATH_MAX + 64];
-      snprintf(log, sizeof log, "%s/points/%s/run.log", o->out, nm);
+      snprintf(log, sizeof log, "%s/" DL_SWEEP_POINTS "/%s/run.log", o->out, nm);
       dl__last_error(log, msg, sizeof msg);
       printf("%s: FAILED (exit %d, %.1f s): %s (log %s)\n", nm, code, secs, msg[0] ? msg : "?", log);
     }

@@ -28,6 +28,7 @@
 #include "dilato/checkpoint.h"
 #include "dilato/dilato.h"
 #include "dilato/series.h"
+#include "dl_fs.h"
 
 #define DL_STRESS_SAMPLES 50 /* stress samples per cycle (fixed phases) */
 
@@ -38,24 +39,6 @@ static double dl__now(void) {
   struct timespec t;
   clock_gettime(CLOCK_MONOTONIC, &t);
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int dl__mkdir_p(const char *path) {
-  char tmp[PATH_MAX];
-  snprintf(tmp, sizeof tmp, "%s", path);
-  for (char *p = tmp + 1; *p; p++) {
-    if (*p != '/') continue;
-    *p = 0;
-    if (mkdir(tmp, 0777) && errno != EEXIST) return -1;
-    *p = '/';
-  }
-  if (mkdir(tmp, 0777) && errno != EEXIST) return -1;
-  return 0;
-}
-
-static int dl__exists(const char *p) {
-  struct stat st;
-  return stat(p, &st) == 0;
 }
 
 struct dl__run {
@@ -85,46 +68,6 @@ static void dl__free_run(struct dl__run *R) {
   free(R->sxx);
   free(R->syy);
   free(R->sxy);
-}
-
-/* Copy src to dst atomically (dst.tmp, fsync, rename, fsync of the folder): dst is
- * either the old copy or the complete new one, whenever the process dies. */
-static int dl__copy_atomic(const char *src, const char *dst) {
-  char tmp[PATH_MAX + 8];
-  snprintf(tmp, sizeof tmp, "%s.tmp", dst);
-  FILE *in = fopen(src, "rb");
-  if (!in) return -1;
-  FILE *out = fopen(tmp, "wb");
-  if (!out) {
-    fclose(in);
-    return -1;
-  }
-  static char buf[1 << 20];
-  size_t n;
-  int bad = 0;
-  while ((n = fread(buf, 1, sizeof buf, in)) > 0)
-    if (fwrite(buf, 1, n, out) != n) {
-      bad = 1;
-      break;
-    }
-  bad |= ferror(in);
-  fclose(in);
-  bad |= fflush(out) != 0 || fsync(fileno(out)) != 0;
-  bad |= fclose(out) != 0;
-  if (bad || rename(tmp, dst)) {
-    unlink(tmp);
-    return -1;
-  }
-  char dir[PATH_MAX];
-  snprintf(dir, sizeof dir, "%s", dst);
-  char *slash = strrchr(dir, '/');
-  if (slash) *slash = '\0';
-  FILE *d = fopen(slash ? dir : ".", "r");
-  if (d) {
-    fsync(fileno(d));
-    fclose(d);
-  }
-  return 0;
 }
 
 /* The copy of the series taken at each checkpoint (HDF5 files are not crash-safe: a
@@ -172,7 +115,7 @@ static int dl__checkpoint(struct dl__run *R, const char *kind) {
     dl__series_backup_path(R, bpath, sizeof bpath);
     struct stat sst;
     long long sb = stat(R->series_path, &sst) == 0 ? (long long)sst.st_size : 0;
-    const char *kept = dl__exists(bpath) ? "the previous copy is kept; it serves only a resume from an "
+    const char *kept = dl__path_exists(bpath) ? "the previous copy is kept; it serves only a resume from an "
                                            "older checkpoint" : "there is no copy yet";
     if (avail >= 0 && avail < sb + need + 65536)
       fprintf(stderr, "dilato: warning: no room for a copy of the series (%lld bytes) beside the "
@@ -266,7 +209,7 @@ static int dl__open_series(struct dl__run *R) {
                                .diameter = sc->diameter, .wall_friction = sc->wall_friction,
                                .slice_height = sc->diameter, .nslices = ns,
                                .scene_text = sc->text};
-  if (dl__exists(R->series_path)) {
+  if (dl__path_exists(R->series_path)) {
     /* a series without a checkpoint that covers it: keep it aside, never delete it */
     char bak[PATH_MAX + 32];
     snprintf(bak, sizeof bak, "%s.old-%ld", R->series_path, (long)time(NULL));
@@ -445,7 +388,7 @@ static int dl__loop(struct dl__run *R) {
     dl__report(R, 0);
   }
   dl__report(R, 1);
-  if (R->last_ckpt_step != dl_sim_step(s) || !dl__exists(R->restart_dir))
+  if (R->last_ckpt_step != dl_sim_step(s) || !dl__path_exists(R->restart_dir))
     if (dl__checkpoint(R, "final")) return DL_EXIT_FAIL;
   if (R->series) {
     if (dl_series_close(R->series, &err) != DL_OK) {
@@ -469,7 +412,7 @@ static int dl__setup_and_loop(struct dl__run *R, const struct dl_scene *sc, cons
   }
   snprintf(R->restart_dir, sizeof R->restart_dir, "%.*s/restart", PATH_MAX - 64, R->out);
   snprintf(R->series_path, sizeof R->series_path, "%.*s/series.h5", PATH_MAX - 64, R->out);
-  if (dl__mkdir_p(R->restart_dir)) {
+  if (dl__mkdir_p(R->restart_dir, NULL)) {
     fprintf(stderr, "dilato: cannot create output folder %s: %s\n", R->restart_dir, strerror(errno));
     return DL_EXIT_FAIL;
   }
@@ -513,11 +456,11 @@ static int dl__setup_and_loop(struct dl__run *R, const struct dl_scene *sc, cons
       int use_copy = 0;
       const int64_t ck_step = dl_sim_step(R->sim);
       struct dl_error e2 = {0};
-      if (dl__exists(bpath)) {
+      if (dl__path_exists(bpath)) {
         use_copy = dl_checkpoint_series_check(bpath, frames, ck_step, NULL, &e2) == DL_OK;
         if (!use_copy) fprintf(stderr, "dilato: warning: the series copy cannot be used: %s\n", e2.msg);
       }
-      const int present = dl__exists(R->series_path);
+      const int present = dl__path_exists(R->series_path);
       if (!use_copy) {
         if (!present) {
           fprintf(stderr, "dilato: %s is missing and no copy taken at a checkpoint holds the %ld frames "
@@ -588,7 +531,7 @@ static int dl__carry_series(const char *ckpt, const char *srcdir, const char *ou
   char dst[PATH_MAX + 16], dstb[PATH_MAX + 40];
   snprintf(dst, sizeof dst, "%s/series.h5", out);
   snprintf(dstb, sizeof dstb, "%s/restart/series-backup.h5", out);
-  if (dl__exists(dst) || dl__exists(dstb)) return 0; /* NEWDIR has its own series */
+  if (dl__path_exists(dst) || dl__path_exists(dstb)) return 0; /* NEWDIR has its own series */
   struct dl_ckpt_info info;
   struct dl_error err = {0};
   if (dl_checkpoint_inspect(ckpt, &info, &err) != DL_OK) {
@@ -607,12 +550,12 @@ static int dl__carry_series(const char *ckpt, const char *srcdir, const char *ou
   for (int k = 0; k < 2; k++) {
     struct dl_error e2 = {0};
     snprintf(why[k], sizeof why[k], "%.2000s: missing", cand[k]);
-    if (!dl__exists(cand[k])) continue;
+    if (!dl__path_exists(cand[k])) continue;
     if (dl_checkpoint_series_check(cand[k], frames, step, NULL, &e2) != DL_OK) {
       snprintf(why[k], sizeof why[k], "%s", e2.msg);
       continue;
     }
-    if (dl__mkdir_p(out) || dl__copy_atomic(cand[k], dst)) {
+    if (dl__mkdir_p(out, NULL) || dl__copy_atomic(cand[k], dst)) {
       fprintf(stderr, "dilato: cannot copy the series %s to %s: %s\n", cand[k], dst, strerror(errno));
       return -1;
     }
