@@ -31,6 +31,12 @@ endif()
 add_executable(series_compare ${CMAKE_CURRENT_SOURCE_DIR}/series_compare.c)
 target_link_libraries(series_compare PRIVATE dilato)
 
+# The library's run loop (include/dilato/run.h) through its public API: open, advance,
+# stop, close, reopen, continue, against a straight run (state hash, final checkpoint,
+# every series frame).
+dl_add_c_test(test_run SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_run.c ARGS $<TARGET_FILE:series_compare>
+  LABELS restart)
+
 # Process-level: `dilato run` killed (SIGTERM, kill -9) and resumed gives the same state.
 file(GLOB DL_RESTART_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/restart_*.sh)
 foreach(script ${DL_RESTART_SCRIPTS})
