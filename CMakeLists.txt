@@ -79,7 +79,7 @@ add_custom_target(dilato_githash
 
 set(DL_SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(DL_INC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-set(DL_SERIES_SOURCES ${DL_SRC}/status.c ${DL_SRC}/dl_fs.c ${DL_SRC}/sweep_dir.c ${DL_SRC}/series.c)
+set(DL_SERIES_SOURCES ${DL_SRC}/status.c ${DL_SRC}/dl_fs.c ${DL_SRC}/h5.c ${DL_SRC}/sweep_dir.c ${DL_SRC}/series.c)
 file(GLOB DL_CORE_SOURCES CONFIGURE_DEPENDS ${DL_SRC}/*.c ${CMAKE_CURRENT_SOURCE_DIR}/restart/*.c)
 list(REMOVE_ITEM DL_CORE_SOURCES ${DL_SERIES_SOURCES})
 # src/analysis/tool.c is the analysis programs' command-line plumbing, not library API
@@ -91,7 +91,7 @@ list(REMOVE_ITEM DL_ANALYSIS_LIB_SOURCES ${DL_SRC}/analysis/tool.c)
 # The snapshot-series reader/writer: all that the analysis tools link against.
 add_library(dilato_series STATIC ${DL_SERIES_SOURCES})
 target_include_directories(dilato_series PUBLIC $<BUILD_INTERFACE:${DL_INC}> ${HDF5_INCLUDE_DIRS})
-target_link_libraries(dilato_series PUBLIC hdf5::hdf5 ${HDF5_C_LIBRARIES} m)
+target_link_libraries(dilato_series PUBLIC hdf5::hdf5 ${HDF5_C_LIBRARIES} ZLIB::ZLIB m)
 
 # The simulation library: src/ (physics, protocol) and restart/ (checkpoints).
 add_library(dilato STATIC ${DL_CORE_SOURCES})

@@ -435,7 +435,7 @@ static enum dl_status dl__ck_write_file(const struct dl_sim *s, const char *tmp,
   hid_t f = dl__h5_create(tmp, err);
   if (f < 0) return DL_ERR_IO;
   if ((st = dl__space_reserve(tmp, need, err))) {
-    H5Fclose(f);
+    dl__h5_file_close(&f);
     return st;
   }
   const long fault = dl__ck_fault_after();
@@ -499,7 +499,7 @@ static enum dl_status dl__ck_write_file(const struct dl_sim *s, const char *tmp,
   return dl__fsync_path(tmp, 0, err);
 fail:
   free(buf);
-  if (f >= 0) H5Fclose(f);
+  dl__h5_file_close(&f);
   return st;
 }
 
@@ -860,7 +860,7 @@ static enum dl_status dl__ck_check(const char *path, const struct dl_scene *expe
     st = err->status;
   } else {
     st = dl__ck_load_file(f, path, expect, &s, NULL, info, err);
-    H5Fclose(f);
+    dl__h5_file_close(&f);
   }
   if (st == DL_OK && info) {
     info->cycle = dl_sim_cycle(s);
@@ -981,7 +981,7 @@ enum dl_status dl_checkpoint_load(const char *path, const struct dl_scene *expec
     st = err->status;
   } else {
     st = dl__ck_load_file(f, path, expect, out, series_frames, NULL, err);
-    H5Fclose(f);
+    dl__h5_file_close(&f);
   }
   dl__h5_loud(&q);
   return st;
@@ -1184,7 +1184,7 @@ done:
     free(buf[k]);
     free(tmp[k]);
     free(text[k]);
-    if (f[k] >= 0) H5Fclose(f[k]);
+    dl__h5_file_close(&f[k]);
   }
   dl__h5_loud(&q);
   return st;

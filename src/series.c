@@ -1,6 +1,6 @@
 /* series.c — the snapshot series: writer, reader and XDMF sidecar (H5MD 1.1 layout).
  *
- * This file owns every HDF5 call of the series. A series is one HDF5 file per run
+ * Every HDF5 call goes through the library's one helper module (src/h5.c). A series is one HDF5 file per run
  * holding, per frame, the positions (and optionally velocities) of all grains in id
  * order and a few observables; docs/series.md documents every object. The writer
  * appends one frame at a time to datasets that grow along an unlimited frame axis
@@ -20,7 +20,7 @@
 #include "dilato/dilato.h" /* DILATO_VERSION (macro only, no link dependency) */
 #include "dl_space.h"      /* full disk: room reserved before every write */
 
-#include <hdf5.h>
+#include "h5.h" /* the HDF5 helper module of series and checkpoints */
 
 #include <errno.h>
 #include <math.h>
@@ -34,251 +34,17 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-/* ------------------------------------------------------------------------------------
- * HDF5 helpers: quiet error stack, error detail, small checked building blocks.
- * Helpers return a negative value on failure and leave the HDF5 error stack for the
- * caller, which turns it into a dl_error naming the file and the object.
- * ---------------------------------------------------------------------------------- */
-
-struct h5quiet {
-  H5E_auto2_t func;
-  void *data;
-};
-
-static void quiet_begin(struct h5quiet *q) {
-  q->func = NULL;
-  q->data = NULL;
-  if (H5Eget_auto2(H5E_DEFAULT, &q->func, &q->data) < 0) q->func = NULL;
-  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-}
-
-static void quiet_end(const struct h5quiet *q) { H5Eset_auto2(H5E_DEFAULT, q->func, q->data); }
-
-#define DETAIL_MAX 320
-
-static herr_t detail_cb(unsigned n, const H5E_error2_t *e, void *data) {
-  char *buf = data;
-  if (n == 0) {
-    char minor[160] = "";
-    if (H5Eget_msg(e->min_num, NULL, minor, sizeof minor) < 0) minor[0] = '\0';
-    snprintf(buf, DETAIL_MAX, "%s%s%s", e->desc ? e->desc : "", minor[0] ? ": " : "", minor);
-  }
-  return 0;
-}
-
-/* Innermost message of the HDF5 error stack (then clears the stack). */
-static const char *h5_detail(char *buf) {
-  buf[0] = '\0';
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, detail_cb, buf);
-  H5Eclear2(H5E_DEFAULT);
-  if (!buf[0]) snprintf(buf, DETAIL_MAX, "no detail from HDF5");
-  return buf;
-}
-
-/* "file: object: what failed (HDF5 detail)". */
-static enum dl_status h5_fail(struct dl_error *err, const char *file, const char *obj,
-                              const char *what) {
-  char d[DETAIL_MAX];
-  return dl_error_set(err, DL_ERR_HDF5, "%s: %s: %s (HDF5: %s)", file, obj, what, h5_detail(d));
-}
-
-static void close_id(hid_t *id) {
-  if (*id < 0) return;
-  switch (H5Iget_type(*id)) {
-  case H5I_FILE: H5Fclose(*id); break;
-  case H5I_GROUP: H5Gclose(*id); break;
-  case H5I_DATASET: H5Dclose(*id); break;
-  case H5I_DATASPACE: H5Sclose(*id); break;
-  case H5I_DATATYPE: H5Tclose(*id); break;
-  case H5I_ATTR: H5Aclose(*id); break;
-  case H5I_GENPROP_LST: H5Pclose(*id); break;
-  default: break;
-  }
-  *id = H5I_INVALID_HID;
-}
-
-/* Fixed-length, NUL-terminated UTF-8 string type of size len+1 bytes (the scene text
- * holds UTF-8: ΔT, σ; 0.1.0 wrote the same bytes labelled ASCII, which the reader still
- * reads: the character set does not change the bytes read). */
-static hid_t str_type(size_t len) {
-  hid_t t = H5Tcopy(H5T_C_S1);
-  if (t < 0) return t;
-  if (H5Tset_size(t, len + 1) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0 ||
-      H5Tset_cset(t, H5T_CSET_UTF8) < 0) {
-    H5Tclose(t);
-    return H5I_INVALID_HID;
-  }
-  return t;
-}
-
-/* Attribute holding count values (count 0 = scalar). */
-static herr_t attr_write(hid_t obj, const char *name, hid_t ftype, hid_t mtype, hsize_t count,
-                         const void *buf) {
-  herr_t rc = -1;
-  hid_t sp = H5I_INVALID_HID, a = H5I_INVALID_HID;
-  if ((sp = count ? H5Screate_simple(1, &count, NULL) : H5Screate(H5S_SCALAR)) < 0) goto done;
-  if ((a = H5Acreate2(obj, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT)) < 0) goto done;
-  if (H5Awrite(a, mtype, buf) < 0) goto done;
-  rc = 0;
-done:
-  close_id(&a);
-  close_id(&sp);
-  return rc;
-}
-
-static herr_t attr_strings(hid_t obj, const char *name, const char *const *s, size_t count);
-
 /* The H5MD `unit` attribute of a dataset, in the reduced units of docs/scene.md (d,
  * mass, time; "d time-1" is d/time). NULL: dimensionless, no attribute. */
 static herr_t set_unit(hid_t loc, const char *dset, const char *unit) {
   if (!unit) return 0;
-  hid_t d = H5Dopen2(loc, dset, H5P_DEFAULT);
+  hid_t d = dl__h5_dset_open(loc, dset);
   if (d < 0) return -1;
-  herr_t rc = attr_strings(d, "unit", &unit, 0);
-  H5Dclose(d);
+  herr_t rc = dl__h5_attr_strings(d, "unit", &unit, 0);
+  dl__h5_close_id(&d);
   return rc;
 }
 
-/* String attribute (count 0: scalar string; else an array of count strings). */
-static herr_t attr_strings(hid_t obj, const char *name, const char *const *s, size_t count) {
-  herr_t rc = -1;
-  size_t len = 0, nstr = count ? count : 1;
-  char *buf = NULL;
-  hid_t t = H5I_INVALID_HID;
-  for (size_t i = 0; i < nstr; i++)
-    if (strlen(s[i]) > len) len = strlen(s[i]);
-  if (!(buf = calloc(nstr, len + 1))) goto done;
-  for (size_t i = 0; i < nstr; i++) memcpy(buf + i * (len + 1), s[i], strlen(s[i]));
-  if ((t = str_type(len)) < 0) goto done;
-  rc = attr_write(obj, name, t, t, count, buf);
-done:
-  close_id(&t);
-  free(buf);
-  return rc;
-}
-
-/* Read a numeric attribute of exactly count values (count 0: scalar). -2: wrong shape. */
-static herr_t attr_read(hid_t obj, const char *name, hid_t mtype, hsize_t count, void *buf) {
-  herr_t rc = -1;
-  hid_t a = H5I_INVALID_HID, sp = H5I_INVALID_HID;
-  if ((a = H5Aopen(obj, name, H5P_DEFAULT)) < 0) goto done;
-  if ((sp = H5Aget_space(a)) < 0) goto done;
-  hssize_t np = H5Sget_simple_extent_npoints(sp);
-  if (np < 0) goto done;
-  if ((hsize_t)np != (count ? count : 1)) {
-    rc = -2;
-    goto done;
-  }
-  if (H5Aread(a, mtype, buf) < 0) goto done;
-  rc = 0;
-done:
-  close_id(&sp);
-  close_id(&a);
-  return rc;
-}
-
-/* Dataset creation property list: chunked along the frame axis, shuffle + deflate. */
-static hid_t chunked_dcpl(int rank, const hsize_t *chunk) {
-  hid_t p = H5Pcreate(H5P_DATASET_CREATE);
-  if (p < 0) return p;
-  if (H5Pset_chunk(p, rank, chunk) < 0 || H5Pset_shuffle(p) < 0 || H5Pset_deflate(p, 4) < 0) {
-    H5Pclose(p);
-    return H5I_INVALID_HID;
-  }
-  return p;
-}
-
-/* A dataset of rank dims, written whole from buf (contiguous, time-independent). */
-static herr_t write_fixed(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int rank,
-                          const hsize_t *dims, const void *buf) {
-  herr_t rc = -1;
-  hid_t sp = H5I_INVALID_HID, d = H5I_INVALID_HID;
-  if ((sp = rank ? H5Screate_simple(rank, dims, NULL) : H5Screate(H5S_SCALAR)) < 0) goto done;
-  if ((d = H5Dcreate2(loc, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) < 0) goto done;
-  if (H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) goto done;
-  rc = 0;
-done:
-  close_id(&d);
-  close_id(&sp);
-  return rc;
-}
-
-/* Size of a dataset's axis 0 (frames) and, optionally, its full shape. */
-static herr_t dset_shape(hid_t d, int *rank, hsize_t *dims /* [4] */) {
-  hid_t sp = H5Dget_space(d);
-  if (sp < 0) return -1;
-  int r = H5Sget_simple_extent_ndims(sp);
-  herr_t rc = -1;
-  if (r < 0 || r > 4) goto done;
-  if (r > 0 && H5Sget_simple_extent_dims(sp, dims, NULL) < 0) goto done;
-  *rank = r;
-  rc = 0;
-done:
-  H5Sclose(sp);
-  return rc;
-}
-
-/* Write row f (shape rowdims, rank rrank) of a dataset growing along axis 0. */
-static herr_t append_row(hid_t d, hid_t mtype, int rrank, const hsize_t *rowdims, hsize_t f,
-                         const void *buf) {
-  herr_t rc = -1;
-  hid_t fs = H5I_INVALID_HID, ms = H5I_INVALID_HID;
-  hsize_t ext[4], start[4] = {0}, count[4];
-  ext[0] = f + 1;
-  count[0] = 1;
-  start[0] = f;
-  for (int k = 0; k < rrank; k++) ext[k + 1] = count[k + 1] = rowdims[k];
-  if (H5Dset_extent(d, ext) < 0) goto done;
-  if ((fs = H5Dget_space(d)) < 0) goto done;
-  if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0) goto done;
-  if ((ms = H5Screate_simple(rrank + 1, count, NULL)) < 0) goto done;
-  if (H5Dwrite(d, mtype, ms, fs, H5P_DEFAULT, buf) < 0) goto done;
-  rc = 0;
-done:
-  close_id(&ms);
-  close_id(&fs);
-  return rc;
-}
-
-/* Read rows f0 .. f0+nf-1 of a dataset (row shape rowdims). */
-static herr_t read_rows(hid_t d, hid_t mtype, int rrank, const hsize_t *rowdims, hsize_t f0,
-                        hsize_t nf, void *buf) {
-  herr_t rc = -1;
-  hid_t fs = H5I_INVALID_HID, ms = H5I_INVALID_HID;
-  hsize_t start[4] = {0}, count[4];
-  start[0] = f0;
-  count[0] = nf;
-  for (int k = 0; k < rrank; k++) count[k + 1] = rowdims[k];
-  if (nf == 0) return 0;
-  if ((fs = H5Dget_space(d)) < 0) goto done;
-  if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0) goto done;
-  if ((ms = H5Screate_simple(rrank + 1, count, NULL)) < 0) goto done;
-  if (H5Dread(d, mtype, ms, fs, H5P_DEFAULT, buf) < 0) goto done;
-  rc = 0;
-done:
-  close_id(&ms);
-  close_id(&fs);
-  return rc;
-}
-
-/* 1: every component of the absolute path p exists; 0: one is missing (its prefix
- * copied to missing); <0: error. */
-static htri_t path_exists(hid_t file, const char *p, char *missing, size_t cap) {
-  char buf[256];
-  size_t len = strlen(p);
-  if (len >= sizeof buf) return -1;
-  for (size_t i = 1; i <= len; i++) {
-    if (p[i] != '/' && p[i] != '\0') continue;
-    memcpy(buf, p, i);
-    buf[i] = '\0';
-    htri_t r = H5Lexists(file, buf, H5P_DEFAULT);
-    if (r <= 0) {
-      if (r == 0 && missing) snprintf(missing, cap, "%s", buf);
-      return r;
-    }
-  }
-  return 1;
-}
 
 /* ------------------------------------------------------------------------------------
  * The tables: per-frame elements and stored parameters.
@@ -403,23 +169,23 @@ static enum dl_status open_series_file(const char *path, unsigned flags, hid_t *
   if (!S_ISREG(sb.st_mode))
     return dl_error_set(err, DL_ERR_IO, "%s: cannot open snapshot series: not a regular file",
                         path);
-  htri_t is = H5Fis_hdf5(path);
+  htri_t is = dl__h5_is_hdf5(path);
   if (is == 0)
     return dl_error_set(err, DL_ERR_SERIES,
                         "%s: not an HDF5 file (no HDF5 signature), so not a snapshot series",
                         path);
-  if (is < 0) return h5_fail(err, path, "file", "cannot check the HDF5 signature");
-  hid_t f = H5Fopen(path, flags, H5P_DEFAULT);
+  if (is < 0) return dl__h5_fail(err, path, "file", "cannot check the HDF5 signature");
+  hid_t f = dl__h5_file_open_plain(path, flags);
   if (f < 0)
-    return h5_fail(err, path, "file",
+    return dl__h5_fail(err, path, "file",
                    flags == H5F_ACC_RDWR ? "cannot open for appending" : "cannot open");
   hid_t g = H5I_INVALID_HID;
   enum dl_status st = DL_OK;
   for (size_t i = 0; i < sizeof required_objects / sizeof required_objects[0]; i++) {
     char missing[256] = "";
-    htri_t r = path_exists(f, required_objects[i], missing, sizeof missing);
+    htri_t r = dl__h5_path_exists(f, required_objects[i], missing, sizeof missing);
     if (r < 0) {
-      st = h5_fail(err, path, required_objects[i], "cannot check for object");
+      st = dl__h5_fail(err, path, required_objects[i], "cannot check for object");
       goto fail;
     }
     if (r == 0) {
@@ -429,107 +195,58 @@ static enum dl_status open_series_file(const char *path, unsigned flags, hid_t *
     }
   }
   int version[2];
-  if ((g = H5Gopen2(f, "/h5md", H5P_DEFAULT)) < 0) {
-    st = h5_fail(err, path, "/h5md", "cannot open group");
+  if ((g = dl__h5_group_open(f, "/h5md")) < 0) {
+    st = dl__h5_fail(err, path, "/h5md", "cannot open group");
     goto fail;
   }
-  herr_t rc = attr_read(g, "version", H5T_NATIVE_INT, 2, version);
+  herr_t rc = dl__h5_attr_get(g, "version", H5T_NATIVE_INT, 2, version);
   if (rc < 0 || version[0] != 1) {
-    if (rc == -1) H5Eclear2(H5E_DEFAULT);
+    if (rc == -1) dl__h5_clear();
     st = dl_error_set(err, DL_ERR_SERIES,
                       "%s: /h5md: attribute version is missing or not H5MD 1.x (expected [1,1])",
                       path);
     goto fail;
   }
-  close_id(&g);
+  dl__h5_close_id(&g);
   *out = f;
   return DL_OK;
 fail:
-  close_id(&g);
-  H5Fclose(f);
+  dl__h5_close_id(&g);
+  dl__h5_close_id(&f);
   return st;
 }
 
 /* Read the /parameters attributes into p (scene_text not touched). */
 static enum dl_status read_params(hid_t file, const char *path, struct dl_series_params *p,
                                   struct dl_error *err) {
-  hid_t g = H5Gopen2(file, "/parameters", H5P_DEFAULT);
+  hid_t g = dl__h5_group_open(file, "/parameters");
   enum dl_status st = DL_OK;
-  if (g < 0) return h5_fail(err, path, "/parameters", "cannot open group");
+  if (g < 0) return dl__h5_fail(err, path, "/parameters", "cannot open group");
   for (size_t i = 0; i < NPARAM; i++) {
     const struct param_field *pf = &param_fields[i];
     herr_t rc;
     if (pf->is_long) {
       int64_t v;
-      rc = attr_read(g, pf->name, H5T_NATIVE_INT64, 0, &v);
+      rc = dl__h5_attr_get(g, pf->name, H5T_NATIVE_INT64, 0, &v);
       if (rc == 0) *(long *)((char *)p + pf->off) = (long)v;
     } else {
-      rc = attr_read(g, pf->name, H5T_NATIVE_DOUBLE, 0, (char *)p + pf->off);
+      rc = dl__h5_attr_get(g, pf->name, H5T_NATIVE_DOUBLE, 0, (char *)p + pf->off);
     }
     if (rc < 0) {
-      char d[DETAIL_MAX];
+      char d[DL__H5_DETAIL_MAX];
       st = dl_error_set(err, DL_ERR_SERIES, "%s: /parameters: attribute %s missing or unreadable (%s)",
-                        path, pf->name, rc == -2 ? "not a scalar" : h5_detail(d));
+                        path, pf->name, rc == -2 ? "not a scalar" : dl__h5_detail(d));
       goto fail;
     }
   }
 fail:
-  H5Gclose(g);
-  return st;
-}
-
-/* Read a fixed-length string dataset (malloc'd, NUL-terminated). */
-static enum dl_status read_string_dataset(hid_t file, const char *path, const char *name,
-                                          char **out, struct dl_error *err) {
-  enum dl_status st = DL_OK;
-  hid_t d = H5I_INVALID_HID, t = H5I_INVALID_HID, mt = H5I_INVALID_HID;
-  char *buf = NULL;
-  *out = NULL;
-  if ((d = H5Dopen2(file, name, H5P_DEFAULT)) < 0) {
-    st = h5_fail(err, path, name, "cannot open dataset");
-    goto fail;
-  }
-  if ((t = H5Dget_type(d)) < 0) {
-    st = h5_fail(err, path, name, "cannot get type");
-    goto fail;
-  }
-  if (H5Tget_class(t) != H5T_STRING || H5Tis_variable_str(t) != 0) {
-    st = dl_error_set(err, DL_ERR_SERIES, "%s: %s: not a fixed-length string", path, name);
-    goto fail;
-  }
-  size_t sz = H5Tget_size(t);
-  if (sz == 0 || !(buf = calloc(sz + 1, 1))) {
-    st = dl_error_set(err, DL_ERR_NOMEM, "%s: %s: cannot allocate %zu bytes", path, name, sz + 1);
-    goto fail;
-  }
-  /* the memory type takes the file's character set: HDF5 converts no string between
-   * character sets, and a 0.1.0 series labelled its UTF-8 text ASCII */
-  if ((mt = str_type(sz - 1)) < 0 || H5Tset_cset(mt, H5Tget_cset(t)) < 0 ||
-      H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) {
-    st = h5_fail(err, path, name, "cannot read");
-    goto fail;
-  }
-  *out = buf;
-  buf = NULL;
-fail:
-  free(buf);
-  close_id(&mt);
-  close_id(&t);
-  close_id(&d);
+  dl__h5_close_id(&g);
   return st;
 }
 
 /* Is /particles/grains/box/edges one time-independent dataset [2] (the 0.1.0 layout)
  * rather than an element? (Called with the error stack silenced.) */
-static int box_edges_legacy(hid_t file) {
-  hid_t d = H5Dopen2(file, "/particles/grains/box/edges", H5P_DEFAULT);
-  if (d < 0) {
-    H5Eclear2(H5E_DEFAULT);
-    return 0;
-  }
-  H5Dclose(d);
-  return 1;
-}
+static int box_edges_legacy(hid_t file) { return dl__h5_dset_opens(file, "/particles/grains/box/edges"); }
 
 /* Open the step/time/value datasets of an element and report its frame count (the
  * smallest of the three). present: 0 if the element group does not exist. */
@@ -543,24 +260,24 @@ static enum dl_status open_element(hid_t file, const char *path, int e, long n, 
   ids->step = ids->time = ids->value = H5I_INVALID_HID;
   *present = 0;
   *frames = 0;
-  htri_t r = path_exists(file, el_defs[e].path, NULL, 0);
-  if (r < 0) return h5_fail(err, path, el_defs[e].path, "cannot check for group");
+  htri_t r = dl__h5_path_exists(file, el_defs[e].path, NULL, 0);
+  if (r < 0) return dl__h5_fail(err, path, el_defs[e].path, "cannot check for group");
   if (r == 0) return DL_OK;
   if (e == EL_EDGES && box_edges_legacy(file)) return DL_OK; /* a 0.1.0 series */
   long fmin = -1;
   for (int k = 0; k < 3; k++) {
     snprintf(name, sizeof name, "%s/%s", el_defs[e].path, sub[k]);
-    if ((*slot[k] = H5Dopen2(file, name, H5P_DEFAULT)) < 0) {
-      char d[DETAIL_MAX];
+    if ((*slot[k] = dl__h5_dset_open(file, name)) < 0) {
+      char d[DL__H5_DETAIL_MAX];
       st = dl_error_set(err, DL_ERR_SERIES, "%s: %s: missing or unreadable dataset (%s)", path, name,
-                   h5_detail(d));
+                   dl__h5_detail(d));
       goto fail;
     }
     int rank;
     hsize_t dims[4], row[2];
     int rrank = k == 2 ? el_row(e, n, nslices, row) : 0;
-    if (dset_shape(*slot[k], &rank, dims) < 0) {
-      st = h5_fail(err, path, name, "cannot read the shape");
+    if (dl__h5_dset_shape(*slot[k], &rank, dims) < 0) {
+      st = dl__h5_fail(err, path, name, "cannot read the shape");
       goto fail;
     }
     int ok = rank == rrank + 1;
@@ -577,14 +294,14 @@ static enum dl_status open_element(hid_t file, const char *path, int e, long n, 
   *frames = fmin;
   return DL_OK;
 fail:
-  for (int k = 0; k < 3; k++) close_id(slot[k]);
+  for (int k = 0; k < 3; k++) dl__h5_close_id(slot[k]);
   return st;
 }
 
 static void close_element(struct el_ids *ids) {
-  close_id(&ids->step);
-  close_id(&ids->time);
-  close_id(&ids->value);
+  dl__h5_close_id(&ids->step);
+  dl__h5_close_id(&ids->time);
+  dl__h5_close_id(&ids->value);
 }
 
 /* Rest radii [n]; checks the shape. */
@@ -596,9 +313,9 @@ static enum dl_status read_radii(hid_t file, const char *path, long n, double **
   int rank;
   hsize_t dims[4];
   *out = NULL;
-  if ((d = H5Dopen2(file, "/particles/grains/radius", H5P_DEFAULT)) < 0 ||
-      dset_shape(d, &rank, dims) < 0) {
-    st = h5_fail(err, path, "/particles/grains/radius", "cannot open");
+  if ((d = dl__h5_dset_open(file, "/particles/grains/radius")) < 0 ||
+      dl__h5_dset_shape(d, &rank, dims) < 0) {
+    st = dl__h5_fail(err, path, "/particles/grains/radius", "cannot open");
     goto fail;
   }
   if (rank != 1 || (long)dims[0] != n) {
@@ -611,15 +328,15 @@ static enum dl_status read_radii(hid_t file, const char *path, long n, double **
     st = dl_error_set(err, DL_ERR_NOMEM, "%s: radii of %ld grains", path, n);
     goto fail;
   }
-  if (H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, r) < 0) {
-    st = h5_fail(err, path, "/particles/grains/radius", "cannot read");
+  if (dl__h5_read_all(d, H5T_NATIVE_DOUBLE, r) < 0) {
+    st = dl__h5_fail(err, path, "/particles/grains/radius", "cannot read");
     goto fail;
   }
   *out = r;
   r = NULL;
 fail:
   free(r);
-  close_id(&d);
+  dl__h5_close_id(&d);
   return st;
 }
 
@@ -666,8 +383,8 @@ static char *xdmf_path_of(const char *path) {
 static void writer_free(struct dl_series_writer *w) {
   if (!w) return;
   for (int e = 0; e < EL_COUNT; e++) close_element(&w->el[e]);
-  close_id(&w->edges);
-  close_id(&w->file);
+  dl__h5_close_id(&w->edges);
+  dl__h5_close_id(&w->file);
   free(w->path);
   free(w->xdmf);
   free(w->radius);
@@ -773,11 +490,10 @@ static enum dl_status write_xdmf(const struct dl_series_writer *w, struct dl_err
 static enum dl_status create_element(struct dl_series_writer *w, int e, struct dl_error *err) {
   enum dl_status st = DL_OK;
   const char *path = w->path;
-  hid_t g = H5I_INVALID_HID, lcpl = H5I_INVALID_HID, sp = H5I_INVALID_HID, dcpl = H5I_INVALID_HID;
+  hid_t g = H5I_INVALID_HID;
   char name[300];
-  if ((lcpl = H5Pcreate(H5P_LINK_CREATE)) < 0 || H5Pset_create_intermediate_group(lcpl, 1) < 0 ||
-      (g = H5Gcreate2(w->file, el_defs[e].path, lcpl, H5P_DEFAULT, H5P_DEFAULT)) < 0) {
-    st = h5_fail(err, path, el_defs[e].path, "cannot create group");
+  if ((g = dl__h5_group_create(w->file, el_defs[e].path, 1)) < 0) {
+    st = dl__h5_fail(err, path, el_defs[e].path, "cannot create group");
     goto fail;
   }
   for (int k = 0; k < 3; k++) {
@@ -789,25 +505,18 @@ static enum dl_status create_element(struct dl_series_writer *w, int e, struct d
     hid_t ftype = k == 0 ? H5T_STD_I64LE : k == 1 ? H5T_IEEE_F64LE : el_ftype(e);
     snprintf(name, sizeof name, "%s/%s", el_defs[e].path, k == 0 ? "step" : k == 1 ? "time" : "value");
     hid_t *slot = k == 0 ? &w->el[e].step : k == 1 ? &w->el[e].time : &w->el[e].value;
-    if ((sp = H5Screate_simple(rrank + 1, dims, maxd)) < 0 ||
-        (dcpl = chunked_dcpl(rrank + 1, chunk)) < 0 ||
-        (*slot = H5Dcreate2(w->file, name, ftype, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT)) < 0) {
-      st = h5_fail(err, path, name, "cannot create dataset");
+    if ((*slot = dl__h5_create_growing(w->file, name, ftype, rrank + 1, dims, maxd, chunk)) < 0) {
+      st = dl__h5_fail(err, path, name, "cannot create dataset");
       goto fail;
     }
-    close_id(&sp);
-    close_id(&dcpl);
     const char *unit = k == 1 ? "time" : k == 2 ? el_defs[e].unit : NULL;
     if (set_unit(w->file, name, unit) < 0) {
-      st = h5_fail(err, path, name, "cannot write the unit attribute");
+      st = dl__h5_fail(err, path, name, "cannot write the unit attribute");
       goto fail;
     }
   }
 fail:
-  close_id(&dcpl);
-  close_id(&sp);
-  close_id(&g);
-  close_id(&lcpl);
+  dl__h5_close_id(&g);
   return st;
 }
 
@@ -821,9 +530,9 @@ static enum dl_status write_slice_edges(struct dl_series_writer *w, struct dl_er
   for (long k = 0; k <= w->nslices; k++) edges[k] = (double)k * w->slice_height;
   hsize_t dims = (hsize_t)(w->nslices + 1);
   enum dl_status st = DL_OK;
-  if (write_fixed(w->file, SLICE_EDGES, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dims, edges) < 0 ||
+  if (dl__h5_write_fixed(w->file, SLICE_EDGES, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dims, edges) < 0 ||
       set_unit(w->file, SLICE_EDGES, "d") < 0)
-    st = h5_fail(err, w->path, SLICE_EDGES, "cannot write");
+    st = dl__h5_fail(err, w->path, SLICE_EDGES, "cannot write");
   free(edges);
   return st;
 }
@@ -833,8 +542,8 @@ static enum dl_status write_slice_edges(struct dl_series_writer *w, struct dl_er
 static enum dl_status write_edges(struct dl_series_writer *w, struct dl_error *err) {
   if (w->edges < 0) return DL_OK;
   double e[2] = {w->width, w->top};
-  if (H5Dwrite(w->edges, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, e) < 0)
-    return h5_fail(err, w->path, "/particles/grains/box/edges", "cannot write");
+  if (dl__h5_write_all(w->edges, H5T_NATIVE_DOUBLE, e) < 0)
+    return dl__h5_fail(err, w->path, "/particles/grains/box/edges", "cannot write");
   return DL_OK;
 }
 
@@ -843,7 +552,7 @@ static enum dl_status write_header(struct dl_series_writer *w, const struct dl_s
                                    const double *radius, struct dl_error *err) {
   enum dl_status st = DL_OK;
   const char *path = w->path, *obj = "/h5md";
-  hid_t g = H5I_INVALID_HID, g2 = H5I_INVALID_HID, lcpl = H5I_INVALID_HID, sp = H5I_INVALID_HID;
+  hid_t g = H5I_INVALID_HID, g2 = H5I_INVALID_HID, sp = H5I_INVALID_HID;
   int64_t *ids = NULL;
   int version[2] = {1, 1}, dim = 2;
   /* author: $USER, else the passwd entry of the user running (batch jobs and containers
@@ -865,32 +574,29 @@ static enum dl_status write_header(struct dl_series_writer *w, const struct dl_s
   do {                                                     \
     obj = (o);                                             \
     if ((expr) < 0) {                                      \
-      st = h5_fail(err, path, obj, "cannot write");        \
+      st = dl__h5_fail(err, path, obj, "cannot write");        \
       goto fail;                                           \
     }                                                      \
   } while (0)
-  CHK(g = H5Gcreate2(w->file, "/h5md", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "/h5md");
-  CHK(attr_write(g, "version", H5T_STD_I32LE, H5T_NATIVE_INT, 2, version), "/h5md version");
-  CHK(g2 = H5Gcreate2(g, "author", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "/h5md/author");
-  CHK(attr_strings(g2, "name", &author, 0), "/h5md/author name");
-  close_id(&g2);
-  CHK(g2 = H5Gcreate2(g, "creator", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "/h5md/creator");
-  CHK(attr_strings(g2, "name", &creator_name, 0), "/h5md/creator name");
-  CHK(attr_strings(g2, "version", &creator_version, 0), "/h5md/creator version");
-  close_id(&g2);
-  close_id(&g);
+  CHK(g = dl__h5_group_create(w->file, "/h5md", 0), "/h5md");
+  CHK(dl__h5_attr_put(g, "version", H5T_STD_I32LE, H5T_NATIVE_INT, 2, version), "/h5md version");
+  CHK(g2 = dl__h5_group_create(g, "author", 0), "/h5md/author");
+  CHK(dl__h5_attr_strings(g2, "name", &author, 0), "/h5md/author name");
+  dl__h5_close_id(&g2);
+  CHK(g2 = dl__h5_group_create(g, "creator", 0), "/h5md/creator");
+  CHK(dl__h5_attr_strings(g2, "name", &creator_name, 0), "/h5md/creator name");
+  CHK(dl__h5_attr_strings(g2, "version", &creator_version, 0), "/h5md/creator version");
+  dl__h5_close_id(&g2);
+  dl__h5_close_id(&g);
 
-  CHK(lcpl = H5Pcreate(H5P_LINK_CREATE), "link property list");
-  CHK(H5Pset_create_intermediate_group(lcpl, 1), "link property list");
-  CHK(g = H5Gcreate2(w->file, "/particles/grains/box", lcpl, H5P_DEFAULT, H5P_DEFAULT),
-      "/particles/grains/box");
-  CHK(attr_write(g, "dimension", H5T_STD_I32LE, H5T_NATIVE_INT, 0, &dim),
+  CHK(g = dl__h5_group_create(w->file, "/particles/grains/box", 1), "/particles/grains/box");
+  CHK(dl__h5_attr_put(g, "dimension", H5T_STD_I32LE, H5T_NATIVE_INT, 0, &dim),
       "/particles/grains/box dimension");
-  CHK(attr_strings(g, "boundary", boundary, 2), "/particles/grains/box boundary");
-  close_id(&g); /* box/edges is an element, written with each frame (create_element) */
+  CHK(dl__h5_attr_strings(g, "boundary", boundary, 2), "/particles/grains/box boundary");
+  dl__h5_close_id(&g); /* box/edges is an element, written with each frame (create_element) */
 
   hsize_t n = (hsize_t)p->n;
-  CHK(write_fixed(w->file, "/particles/grains/radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &n,
+  CHK(dl__h5_write_fixed(w->file, "/particles/grains/radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &n,
                   radius), "/particles/grains/radius");
   CHK(set_unit(w->file, "/particles/grains/radius", "d"), "/particles/grains/radius unit");
   if (!(ids = malloc(sizeof *ids * (size_t)p->n))) {
@@ -898,36 +604,35 @@ static enum dl_status write_header(struct dl_series_writer *w, const struct dl_s
     goto fail;
   }
   for (long i = 0; i < p->n; i++) ids[i] = i;
-  CHK(write_fixed(w->file, "/particles/grains/id", H5T_STD_I64LE, H5T_NATIVE_INT64, 1, &n, ids),
+  CHK(dl__h5_write_fixed(w->file, "/particles/grains/id", H5T_STD_I64LE, H5T_NATIVE_INT64, 1, &n, ids),
       "/particles/grains/id");
 
-  CHK(g = H5Gcreate2(w->file, "/parameters", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "/parameters");
+  CHK(g = dl__h5_group_create(w->file, "/parameters", 0), "/parameters");
   for (size_t i = 0; i < NPARAM; i++) {
     const struct param_field *pf = &param_fields[i];
     char o[80];
     snprintf(o, sizeof o, "/parameters %s", pf->name);
     if (pf->is_long) {
       int64_t v = *(const long *)((const char *)p + pf->off);
-      CHK(attr_write(g, pf->name, H5T_STD_I64LE, H5T_NATIVE_INT64, 0, &v), o);
+      CHK(dl__h5_attr_put(g, pf->name, H5T_STD_I64LE, H5T_NATIVE_INT64, 0, &v), o);
     } else {
-      CHK(attr_write(g, pf->name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 0,
+      CHK(dl__h5_attr_put(g, pf->name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 0,
                      (const char *)p + pf->off), o);
     }
   }
   const char *scene = p->scene_text ? p->scene_text : "";
   hid_t st_type = H5I_INVALID_HID;
-  CHK(st_type = str_type(strlen(scene)), "/parameters/scene");
-  herr_t rc = write_fixed(g, "scene", st_type, st_type, 0, NULL, scene);
-  close_id(&st_type);
+  CHK(st_type = dl__h5_str_type(strlen(scene)), "/parameters/scene");
+  herr_t rc = dl__h5_write_fixed(g, "scene", st_type, st_type, 0, NULL, scene);
+  dl__h5_close_id(&st_type);
   CHK(rc, "/parameters/scene");
-  close_id(&g);
+  dl__h5_close_id(&g);
 #undef CHK
 fail:
   free(ids);
-  close_id(&sp);
-  close_id(&g2);
-  close_id(&g);
-  close_id(&lcpl);
+  dl__h5_close_id(&sp);
+  dl__h5_close_id(&g2);
+  dl__h5_close_id(&g);
   return st;
 }
 
@@ -949,8 +654,8 @@ enum dl_status dl_series_create(const char *path, const struct dl_series_params 
     return dl_error_set(err, DL_ERR_IO,
                         "%s: snapshot series already exists; refusing to overwrite it (resume "
                         "appends with dl_series_reopen, or remove the file)", path);
-  struct h5quiet q;
-  quiet_begin(&q);
+  struct dl__h5_quiet q;
+  dl__h5_quiet(&q);
   enum dl_status st = DL_OK;
   struct dl_series_writer *w = writer_new(path);
   if (!w) {
@@ -975,8 +680,8 @@ enum dl_status dl_series_create(const char *path, const struct dl_series_params 
                          4096LL * EL_COUNT * 3 + 65536;
   if ((st = dl__space_check(path, need, err)) != DL_OK) goto fail;
   /* H5F_ACC_EXCL also refuses a file created between the stat() and here. */
-  if ((w->file = H5Fcreate(path, H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT)) < 0) {
-    st = h5_fail(err, path, "file", "cannot create snapshot series");
+  if ((w->file = dl__h5_file_create_new(path)) < 0) {
+    st = dl__h5_fail(err, path, "file", "cannot create snapshot series");
     goto fail;
   }
   if ((st = dl__space_reserve(path, need, err)) != DL_OK) goto fail;
@@ -985,17 +690,17 @@ enum dl_status dl_series_create(const char *path, const struct dl_series_params 
     if (is_profile_el(e) || (e == EL_VEL && !w->with_velocity)) continue;
     if ((st = create_element(w, e, err)) != DL_OK) goto fail;
   }
-  if (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0) {
-    st = h5_fail(err, path, "file", "cannot flush");
+  if (dl__h5_file_flush(w->file) < 0) {
+    st = dl__h5_fail(err, path, "file", "cannot flush");
     goto fail;
   }
   if ((st = write_xdmf(w, err)) != DL_OK) goto fail;
-  quiet_end(&q);
+  dl__h5_loud(&q);
   *out = w;
   return DL_OK;
 fail:
   writer_free(w);
-  quiet_end(&q);
+  dl__h5_loud(&q);
   return st;
 }
 
@@ -1007,8 +712,8 @@ enum dl_status dl_series_reopen(const char *path, long keep_frames, struct dl_se
   if (keep_frames < 0)
     return dl_error_set(err, DL_ERR_ARG, "%s: keep_frames = %ld (must be >= 0)", path,
                         keep_frames);
-  struct h5quiet q;
-  quiet_begin(&q);
+  struct dl__h5_quiet q;
+  dl__h5_quiet(&q);
   enum dl_status st = DL_OK;
   struct dl_series_params p;
   struct dl_series_writer *w = writer_new(path);
@@ -1028,8 +733,8 @@ enum dl_status dl_series_reopen(const char *path, long keep_frames, struct dl_se
   w->slice_height = p.slice_height;
   if ((st = read_radii(w->file, path, p.n, &w->radius, err)) != DL_OK) goto fail;
   if (box_edges_legacy(w->file) &&
-      (w->edges = H5Dopen2(w->file, "/particles/grains/box/edges", H5P_DEFAULT)) < 0) {
-    st = h5_fail(err, path, "/particles/grains/box/edges", "cannot open");
+      (w->edges = dl__h5_dset_open(w->file, "/particles/grains/box/edges")) < 0) {
+    st = dl__h5_fail(err, path, "/particles/grains/box/edges", "cannot open");
     goto fail;
   }
   /* Every element present must hold at least keep_frames frames; then cut to it. */
@@ -1065,8 +770,8 @@ enum dl_status dl_series_reopen(const char *path, long keep_frames, struct dl_se
       int rrank = k == 2 ? el_row(e, w->n, w->nslices, row) : 0;
       ext[0] = (hsize_t)keep_frames;
       for (int j = 0; j < rrank; j++) ext[j + 1] = row[j];
-      if (H5Dset_extent(*ds[k], ext) < 0) {
-        st = h5_fail(err, path, el_defs[e].path, "cannot cut the series back to keep_frames");
+      if (dl__h5_set_extent(*ds[k], ext) < 0) {
+        st = dl__h5_fail(err, path, el_defs[e].path, "cannot cut the series back to keep_frames");
         goto fail;
       }
     }
@@ -1077,33 +782,33 @@ enum dl_status dl_series_reopen(const char *path, long keep_frames, struct dl_se
     st = dl_error_set(err, DL_ERR_NOMEM, "%s: %ld frame times", path, keep_frames);
     goto fail;
   }
-  if (read_rows(w->el[EL_POS].time, H5T_NATIVE_DOUBLE, 0, NULL, 0, (hsize_t)keep_frames,
+  if (dl__h5_read_rows(w->el[EL_POS].time, H5T_NATIVE_DOUBLE, 0, NULL, 0, (hsize_t)keep_frames,
                 w->times) < 0 ||
-      (keep_frames > 0 && read_rows(w->el[EL_POS].step, H5T_NATIVE_INT64, 0, NULL,
+      (keep_frames > 0 && dl__h5_read_rows(w->el[EL_POS].step, H5T_NATIVE_INT64, 0, NULL,
                                     (hsize_t)keep_frames - 1, 1, &last) < 0) ||
-      read_rows(w->el[EL_TOP].value, H5T_NATIVE_DOUBLE, 0, NULL, 0, (hsize_t)keep_frames, tops) <
+      dl__h5_read_rows(w->el[EL_TOP].value, H5T_NATIVE_DOUBLE, 0, NULL, 0, (hsize_t)keep_frames, tops) <
           0) {
-    st = h5_fail(err, path, "/particles/grains/position", "cannot read the kept frames");
+    st = dl__h5_fail(err, path, "/particles/grains/position", "cannot read the kept frames");
     goto fail;
   }
   w->last_step = last;
   w->top = 0;
   for (long k = 0; k < keep_frames; k++) w->top = fmax(w->top, tops[k]);
   if ((st = write_edges(w, err)) != DL_OK) goto fail;
-  if (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0) {
-    st = h5_fail(err, path, "file", "cannot flush");
+  if (dl__h5_file_flush(w->file) < 0) {
+    st = dl__h5_fail(err, path, "file", "cannot flush");
     goto fail;
   }
   if ((st = write_xdmf(w, err)) != DL_OK) goto fail;
   free(tops);
   free((char *)p.scene_text);
-  quiet_end(&q);
+  dl__h5_loud(&q);
   *out = w;
   return DL_OK;
 fail:
   free(tops);
   writer_free(w);
-  quiet_end(&q);
+  dl__h5_loud(&q);
   return st;
 }
 
@@ -1148,14 +853,14 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
    * grows the file by 1.8 kB on average and 9.4 kB at most (B-tree nodes, rewritten chunks) */
   need += need / 10 + 3LL * EL_COUNT * 1024 + 16384;
   hsize_t eoa = 0;
-  if (H5Fget_filesize(w->file, &eoa) < 0) eoa = 0;
+  if (dl__h5_file_size(w->file, &eoa) < 0) eoa = 0;
   enum dl_status st = dl__space_fault_append(w->frames)
                           ? dl_error_set(err, DL_ERR_IO, "no space left on the device of %s (fault injected by "
                                          "DILATO_FAULT_SPACE)", w->path)
                           : dl__space_reserve_at(w->path, (long long)eoa, need, err);
   if (st) return st;
-  struct h5quiet q;
-  quiet_begin(&q);
+  struct dl__h5_quiet q;
+  dl__h5_quiet(&q);
   if (w->frames == w->cap) {
     long cap = w->cap ? 2 * w->cap : 64;
     double *t = realloc(w->times, sizeof *t * (size_t)cap);
@@ -1168,8 +873,8 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
   }
   if (w->stress == -1) {
     if (has) {
-      if (path_exists(w->file, SLICE_EDGES, NULL, 0) == 0 &&
-          path_exists(w->file, SLICE_EDGES_010, NULL, 0) == 0 &&
+      if (dl__h5_path_exists(w->file, SLICE_EDGES, NULL, 0) == 0 &&
+          dl__h5_path_exists(w->file, SLICE_EDGES_010, NULL, 0) == 0 &&
           (st = write_slice_edges(w, err)) != DL_OK)
         goto out;
       for (int e = EL_SXX; e <= EL_SXY; e++)
@@ -1197,12 +902,12 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
     if (w->el[e].value < 0) continue;
     hsize_t row[2];
     int rrank = el_row(e, w->n, w->nslices, row);
-    if (append_row(w->el[e].value, el_mtype(e), rrank, row, f, vals[e]) < 0 ||
-        append_row(w->el[e].step, H5T_NATIVE_INT64, 0, NULL, f, &step64) < 0 ||
-        append_row(w->el[e].time, H5T_NATIVE_DOUBLE, 0, NULL, f, &time) < 0) {
+    if (dl__h5_append_row(w->el[e].value, el_mtype(e), rrank, row, f, vals[e]) < 0 ||
+        dl__h5_append_row(w->el[e].step, H5T_NATIVE_INT64, 0, NULL, f, &step64) < 0 ||
+        dl__h5_append_row(w->el[e].time, H5T_NATIVE_DOUBLE, 0, NULL, f, &time) < 0) {
       char what[80];
       snprintf(what, sizeof what, "cannot append frame %ld", w->frames);
-      st = h5_fail(err, w->path, el_defs[e].path, what);
+      st = dl__h5_fail(err, w->path, el_defs[e].path, what);
       w->broken = 1;
       goto out;
     }
@@ -1214,7 +919,7 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
   w->times[w->frames++] = time;
   w->last_step = step64;
 out:
-  quiet_end(&q);
+  dl__h5_loud(&q);
   return st;
 }
 
@@ -1222,31 +927,31 @@ long dl_series_writer_frames(const struct dl_series_writer *w) { return w ? w->f
 
 enum dl_status dl_series_flush(struct dl_series_writer *w, struct dl_error *err) {
   if (!w) return dl_error_set(err, DL_ERR_ARG, "dl_series_flush: writer is NULL");
-  struct h5quiet q;
-  quiet_begin(&q);
+  struct dl__h5_quiet q;
+  dl__h5_quiet(&q);
   enum dl_status st = DL_OK;
-  if (H5Fflush(w->file, H5F_SCOPE_GLOBAL) < 0) {
-    st = h5_fail(err, w->path, "file", "cannot flush");
+  if (dl__h5_file_flush(w->file) < 0) {
+    st = dl__h5_fail(err, w->path, "file", "cannot flush");
   } else {
     dl__space_release(w->path); /* all on disk now: the next append reserves again */
     st = write_xdmf(w, err);
   }
-  quiet_end(&q);
+  dl__h5_loud(&q);
   return st;
 }
 
 enum dl_status dl_series_close(struct dl_series_writer *w, struct dl_error *err) {
   if (!w) return DL_OK;
-  struct h5quiet q;
-  quiet_begin(&q);
+  struct dl__h5_quiet q;
+  dl__h5_quiet(&q);
   enum dl_status st = write_xdmf(w, err);
   for (int e = 0; e < EL_COUNT; e++) close_element(&w->el[e]);
-  close_id(&w->edges);
-  if (H5Fclose(w->file) < 0 && st == DL_OK) st = h5_fail(err, w->path, "file", "cannot close");
+  dl__h5_close_id(&w->edges);
+  if (dl__h5_file_close(&w->file) < 0 && st == DL_OK) st = dl__h5_fail(err, w->path, "file", "cannot close");
   w->file = H5I_INVALID_HID;
   dl__space_release(w->path); /* the reservation of the last append (dl_space.h) */
   writer_free(w);
-  quiet_end(&q);
+  dl__h5_loud(&q);
   return st;
 }
 
@@ -1268,11 +973,11 @@ struct dl_series {
 
 void dl_series_free(struct dl_series *s) {
   if (!s) return;
-  struct h5quiet q;
-  quiet_begin(&q);
+  struct dl__h5_quiet q;
+  dl__h5_quiet(&q);
   for (int e = 0; e < EL_COUNT; e++) close_element(&s->el[e]);
-  close_id(&s->file);
-  quiet_end(&q);
+  dl__h5_close_id(&s->file);
+  dl__h5_loud(&q);
   free(s->path);
   free(s->scene);
   free(s->radius);
@@ -1323,8 +1028,8 @@ enum dl_status dl_series_open(const char *path, struct dl_series **out, struct d
     return st;
   }
   free(backup);
-  struct h5quiet q;
-  quiet_begin(&q);
+  struct dl__h5_quiet q;
+  dl__h5_quiet(&q);
   enum dl_status st = DL_OK;
   struct dl_series *s = calloc(1, sizeof *s);
   if (!s || !(s->path = dup_str(path))) {
@@ -1343,7 +1048,7 @@ enum dl_status dl_series_open(const char *path, struct dl_series **out, struct d
   }
   s->n = s->p.n;
   s->nslices = s->p.nslices;
-  if ((st = read_string_dataset(s->file, path, "/parameters/scene", &s->scene, err)) != DL_OK)
+  if ((st = dl__h5_read_string(s->file, path, "/parameters/scene", &s->scene, err)) != DL_OK)
     goto fail;
   s->p.scene_text = s->scene;
   if ((st = read_radii(s->file, path, s->n, &s->radius, err)) != DL_OK) goto fail;
@@ -1364,19 +1069,19 @@ enum dl_status dl_series_open(const char *path, struct dl_series **out, struct d
     st = dl_error_set(err, DL_ERR_NOMEM, "%s: steps and times of %ld frames", path, s->nframes);
     goto fail;
   }
-  if (read_rows(s->el[EL_POS].step, H5T_NATIVE_INT64, 0, NULL, 0, (hsize_t)s->nframes, s->steps) <
+  if (dl__h5_read_rows(s->el[EL_POS].step, H5T_NATIVE_INT64, 0, NULL, 0, (hsize_t)s->nframes, s->steps) <
           0 ||
-      read_rows(s->el[EL_POS].time, H5T_NATIVE_DOUBLE, 0, NULL, 0, (hsize_t)s->nframes, s->times) <
+      dl__h5_read_rows(s->el[EL_POS].time, H5T_NATIVE_DOUBLE, 0, NULL, 0, (hsize_t)s->nframes, s->times) <
           0) {
-    st = h5_fail(err, path, "/particles/grains/position/{step,time}", "cannot read");
+    st = dl__h5_fail(err, path, "/particles/grains/position/{step,time}", "cannot read");
     goto fail;
   }
-  quiet_end(&q);
+  dl__h5_loud(&q);
   *out = s;
   return DL_OK;
 fail:
   dl_series_free(s);
-  quiet_end(&q);
+  dl__h5_loud(&q);
   return st;
 }
 
@@ -1411,15 +1116,15 @@ static enum dl_status read_frame(const struct dl_series *s, int e, long frame, d
                                  struct dl_error *err) {
   hsize_t row[2];
   int rrank = el_row(e, s->n, s->nslices, row);
-  struct h5quiet q;
-  quiet_begin(&q);
+  struct dl__h5_quiet q;
+  dl__h5_quiet(&q);
   enum dl_status st = DL_OK;
-  if (read_rows(s->el[e].value, H5T_NATIVE_DOUBLE, rrank, row, (hsize_t)frame, 1, out) < 0) {
+  if (dl__h5_read_rows(s->el[e].value, H5T_NATIVE_DOUBLE, rrank, row, (hsize_t)frame, 1, out) < 0) {
     char what[64];
     snprintf(what, sizeof what, "cannot read frame %ld", frame);
-    st = h5_fail(err, s->path, el_defs[e].path, what);
+    st = dl__h5_fail(err, s->path, el_defs[e].path, what);
   }
-  quiet_end(&q);
+  dl__h5_loud(&q);
   return st;
 }
 
@@ -1455,12 +1160,12 @@ enum dl_status dl_series_read_scalar(const struct dl_series *s, const char *name
                         s->path, name);
   if (s->el[e].value < 0)
     return dl_error_set(err, DL_ERR_NOTFOUND, "%s: %s not stored", s->path, el_defs[e].path);
-  struct h5quiet q;
-  quiet_begin(&q);
+  struct dl__h5_quiet q;
+  dl__h5_quiet(&q);
   enum dl_status st = DL_OK;
-  if (read_rows(s->el[e].value, H5T_NATIVE_DOUBLE, 0, NULL, 0, (hsize_t)s->nframes, out) < 0)
-    st = h5_fail(err, s->path, el_defs[e].path, "cannot read");
-  quiet_end(&q);
+  if (dl__h5_read_rows(s->el[e].value, H5T_NATIVE_DOUBLE, 0, NULL, 0, (hsize_t)s->nframes, out) < 0)
+    st = dl__h5_fail(err, s->path, el_defs[e].path, "cannot read");
+  dl__h5_loud(&q);
   return st;
 }
 

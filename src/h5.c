@@ -1,12 +1,19 @@
-/* h5.c — the HDF5 helper layer of restart files: file open/create/close, checksummed
- * array datasets and scalar attributes.
+/* h5.c — the one HDF5 helper module of the library (STYLE.md convention 7): every HDF5
+ * call of the checkpoints (restart/checkpoint.c) and of the snapshot series
+ * (src/series.c) is made here.
  *
- * This file owns every HDF5 call the checkpoint code makes. Each function checks every
- * id, releases its handles on one cleanup path (`fail:`) and reports problems as
- * "PATH: dataset 'NAME': problem". Arrays are chunked (needed by the filters), shuffled,
- * deflated and Fletcher32-checksummed by HDF5, and carry a CRC32 (zlib) of their raw
- * little-endian bytes in the attribute `crc32`, so a damaged file is caught either by
- * HDF5 while decoding a chunk or by the CRC afterwards. */
+ * Two families. For checkpoints: file open/create/close, checksummed array datasets and
+ * scalar attributes; each function checks every id, releases its handles on one cleanup
+ * path (`fail:`) and reports problems as "PATH: dataset 'NAME': problem". Arrays are
+ * chunked (needed by the filters), shuffled, deflated and Fletcher32-checksummed by
+ * HDF5, and carry a CRC32 (zlib) of their raw little-endian bytes in the attribute
+ * `crc32`, so a damaged file is caught either by HDF5 while decoding a chunk or by the
+ * CRC afterwards. For the series: the H5MD building blocks (UTF-8 string attributes,
+ * rows appended to datasets chunked along the frame axis, hyperslab reads, the error
+ * detail of the HDF5 stack) and thin wrappers of single calls; these return HDF5's
+ * negative values and leave the message to the caller, which names the object. It lives
+ * in src/ and in the series library, which the simulation library links, since both
+ * file kinds use it (docs/DESIGN-notes.md). */
 #include "h5.h"
 
 #include <stdio.h>
@@ -410,4 +417,317 @@ enum dl_status dl__h5_declared_count(hid_t file, const char *path, const char *n
     return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s' has a damaged dataspace", path, name);
   *count = (size_t)dd[0] * (size_t)(r == 2 ? dd[1] : 1);
   return DL_OK;
+}
+
+/* ------------------------------------------------- series building blocks -------- */
+
+static herr_t detail_cb(unsigned n, const H5E_error2_t *e, void *data) {
+  char *buf = data;
+  if (n == 0) {
+    char minor[160] = "";
+    if (H5Eget_msg(e->min_num, NULL, minor, sizeof minor) < 0) minor[0] = '\0';
+    snprintf(buf, DL__H5_DETAIL_MAX, "%s%s%s", e->desc ? e->desc : "", minor[0] ? ": " : "", minor);
+  }
+  return 0;
+}
+
+/* Innermost message of the HDF5 error stack (then clears the stack). */
+const char *dl__h5_detail(char *buf) {
+  buf[0] = '\0';
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, detail_cb, buf);
+  H5Eclear2(H5E_DEFAULT);
+  if (!buf[0]) snprintf(buf, DL__H5_DETAIL_MAX, "no detail from HDF5");
+  return buf;
+}
+
+/* "file: object: what failed (HDF5 detail)". */
+enum dl_status dl__h5_fail(struct dl_error *err, const char *file, const char *obj,
+                              const char *what) {
+  char d[DL__H5_DETAIL_MAX];
+  return dl_error_set(err, DL_ERR_HDF5, "%s: %s: %s (HDF5: %s)", file, obj, what, dl__h5_detail(d));
+}
+
+void dl__h5_close_id(hid_t *id) {
+  if (*id < 0) return;
+  switch (H5Iget_type(*id)) {
+  case H5I_FILE: H5Fclose(*id); break;
+  case H5I_GROUP: H5Gclose(*id); break;
+  case H5I_DATASET: H5Dclose(*id); break;
+  case H5I_DATASPACE: H5Sclose(*id); break;
+  case H5I_DATATYPE: H5Tclose(*id); break;
+  case H5I_ATTR: H5Aclose(*id); break;
+  case H5I_GENPROP_LST: H5Pclose(*id); break;
+  default: break;
+  }
+  *id = H5I_INVALID_HID;
+}
+
+/* Fixed-length, NUL-terminated UTF-8 string type of size len+1 bytes (the scene text
+ * holds UTF-8: ΔT, σ; 0.1.0 wrote the same bytes labelled ASCII, which the reader still
+ * reads: the character set does not change the bytes read). */
+hid_t dl__h5_str_type(size_t len) {
+  hid_t t = H5Tcopy(H5T_C_S1);
+  if (t < 0) return t;
+  if (H5Tset_size(t, len + 1) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0 ||
+      H5Tset_cset(t, H5T_CSET_UTF8) < 0) {
+    H5Tclose(t);
+    return H5I_INVALID_HID;
+  }
+  return t;
+}
+
+/* Attribute holding count values (count 0 = scalar). */
+herr_t dl__h5_attr_put(hid_t obj, const char *name, hid_t ftype, hid_t mtype, hsize_t count,
+                         const void *buf) {
+  herr_t rc = -1;
+  hid_t sp = H5I_INVALID_HID, a = H5I_INVALID_HID;
+  if ((sp = count ? H5Screate_simple(1, &count, NULL) : H5Screate(H5S_SCALAR)) < 0) goto done;
+  if ((a = H5Acreate2(obj, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT)) < 0) goto done;
+  if (H5Awrite(a, mtype, buf) < 0) goto done;
+  rc = 0;
+done:
+  dl__h5_close_id(&a);
+  dl__h5_close_id(&sp);
+  return rc;
+}
+
+/* Read a numeric attribute of exactly count values (count 0: scalar). -2: wrong shape. */
+herr_t dl__h5_attr_get(hid_t obj, const char *name, hid_t mtype, hsize_t count, void *buf) {
+  herr_t rc = -1;
+  hid_t a = H5I_INVALID_HID, sp = H5I_INVALID_HID;
+  if ((a = H5Aopen(obj, name, H5P_DEFAULT)) < 0) goto done;
+  if ((sp = H5Aget_space(a)) < 0) goto done;
+  hssize_t np = H5Sget_simple_extent_npoints(sp);
+  if (np < 0) goto done;
+  if ((hsize_t)np != (count ? count : 1)) {
+    rc = -2;
+    goto done;
+  }
+  if (H5Aread(a, mtype, buf) < 0) goto done;
+  rc = 0;
+done:
+  dl__h5_close_id(&sp);
+  dl__h5_close_id(&a);
+  return rc;
+}
+
+/* Dataset creation property list: chunked along the frame axis, shuffle + deflate. */
+hid_t dl__h5_chunked_dcpl(int rank, const hsize_t *chunk) {
+  hid_t p = H5Pcreate(H5P_DATASET_CREATE);
+  if (p < 0) return p;
+  if (H5Pset_chunk(p, rank, chunk) < 0 || H5Pset_shuffle(p) < 0 || H5Pset_deflate(p, DL__H5_DEFLATE) < 0) {
+    H5Pclose(p);
+    return H5I_INVALID_HID;
+  }
+  return p;
+}
+
+/* A dataset of rank dims, written whole from buf (contiguous, time-independent). */
+herr_t dl__h5_write_fixed(hid_t loc, const char *name, hid_t ftype, hid_t mtype, int rank,
+                          const hsize_t *dims, const void *buf) {
+  herr_t rc = -1;
+  hid_t sp = H5I_INVALID_HID, d = H5I_INVALID_HID;
+  if ((sp = rank ? H5Screate_simple(rank, dims, NULL) : H5Screate(H5S_SCALAR)) < 0) goto done;
+  if ((d = H5Dcreate2(loc, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)) < 0) goto done;
+  if (H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) goto done;
+  rc = 0;
+done:
+  dl__h5_close_id(&d);
+  dl__h5_close_id(&sp);
+  return rc;
+}
+
+/* Size of a dataset's axis 0 (frames) and, optionally, its full shape. */
+herr_t dl__h5_dset_shape(hid_t d, int *rank, hsize_t *dims /* [4] */) {
+  hid_t sp = H5Dget_space(d);
+  if (sp < 0) return -1;
+  int r = H5Sget_simple_extent_ndims(sp);
+  herr_t rc = -1;
+  if (r < 0 || r > 4) goto done;
+  if (r > 0 && H5Sget_simple_extent_dims(sp, dims, NULL) < 0) goto done;
+  *rank = r;
+  rc = 0;
+done:
+  H5Sclose(sp);
+  return rc;
+}
+
+/* Write row f (shape rowdims, rank rrank) of a dataset growing along axis 0. */
+herr_t dl__h5_append_row(hid_t d, hid_t mtype, int rrank, const hsize_t *rowdims, hsize_t f,
+                         const void *buf) {
+  herr_t rc = -1;
+  hid_t fs = H5I_INVALID_HID, ms = H5I_INVALID_HID;
+  hsize_t ext[4], start[4] = {0}, count[4];
+  ext[0] = f + 1;
+  count[0] = 1;
+  start[0] = f;
+  for (int k = 0; k < rrank; k++) ext[k + 1] = count[k + 1] = rowdims[k];
+  if (H5Dset_extent(d, ext) < 0) goto done;
+  if ((fs = H5Dget_space(d)) < 0) goto done;
+  if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0) goto done;
+  if ((ms = H5Screate_simple(rrank + 1, count, NULL)) < 0) goto done;
+  if (H5Dwrite(d, mtype, ms, fs, H5P_DEFAULT, buf) < 0) goto done;
+  rc = 0;
+done:
+  dl__h5_close_id(&ms);
+  dl__h5_close_id(&fs);
+  return rc;
+}
+
+/* Read rows f0 .. f0+nf-1 of a dataset (row shape rowdims). */
+herr_t dl__h5_read_rows(hid_t d, hid_t mtype, int rrank, const hsize_t *rowdims, hsize_t f0,
+                        hsize_t nf, void *buf) {
+  herr_t rc = -1;
+  hid_t fs = H5I_INVALID_HID, ms = H5I_INVALID_HID;
+  hsize_t start[4] = {0}, count[4];
+  start[0] = f0;
+  count[0] = nf;
+  for (int k = 0; k < rrank; k++) count[k + 1] = rowdims[k];
+  if (nf == 0) return 0;
+  if ((fs = H5Dget_space(d)) < 0) goto done;
+  if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0) goto done;
+  if ((ms = H5Screate_simple(rrank + 1, count, NULL)) < 0) goto done;
+  if (H5Dread(d, mtype, ms, fs, H5P_DEFAULT, buf) < 0) goto done;
+  rc = 0;
+done:
+  dl__h5_close_id(&ms);
+  dl__h5_close_id(&fs);
+  return rc;
+}
+
+/* 1: every component of the absolute path p exists; 0: one is missing (its prefix
+ * copied to missing); <0: error. */
+htri_t dl__h5_path_exists(hid_t file, const char *p, char *missing, size_t cap) {
+  char buf[256];
+  size_t len = strlen(p);
+  if (len >= sizeof buf) return -1;
+  for (size_t i = 1; i <= len; i++) {
+    if (p[i] != '/' && p[i] != '\0') continue;
+    memcpy(buf, p, i);
+    buf[i] = '\0';
+    htri_t r = H5Lexists(file, buf, H5P_DEFAULT);
+    if (r <= 0) {
+      if (r == 0 && missing) snprintf(missing, cap, "%s", buf);
+      return r;
+    }
+  }
+  return 1;
+}
+
+/* String attribute (count 0: scalar string; else an array of count strings). */
+herr_t dl__h5_attr_strings(hid_t obj, const char *name, const char *const *s, size_t count) {
+  herr_t rc = -1;
+  size_t len = 0, nstr = count ? count : 1;
+  char *buf = NULL;
+  hid_t t = H5I_INVALID_HID;
+  for (size_t i = 0; i < nstr; i++)
+    if (strlen(s[i]) > len) len = strlen(s[i]);
+  if (!(buf = calloc(nstr, len + 1))) goto done;
+  for (size_t i = 0; i < nstr; i++) memcpy(buf + i * (len + 1), s[i], strlen(s[i]));
+  if ((t = dl__h5_str_type(len)) < 0) goto done;
+  rc = dl__h5_attr_put(obj, name, t, t, count, buf);
+done:
+  dl__h5_close_id(&t);
+  free(buf);
+  return rc;
+}
+
+/* Thin checked wrappers, so that series.c makes no HDF5 call of its own. */
+hid_t dl__h5_dset_open(hid_t loc, const char *name) { return H5Dopen2(loc, name, H5P_DEFAULT); }
+hid_t dl__h5_group_open(hid_t loc, const char *name) { return H5Gopen2(loc, name, H5P_DEFAULT); }
+
+hid_t dl__h5_group_create(hid_t loc, const char *name, int parents) {
+  hid_t lcpl = H5P_DEFAULT, g = H5I_INVALID_HID;
+  if (parents) {
+    if ((lcpl = H5Pcreate(H5P_LINK_CREATE)) < 0) return H5I_INVALID_HID;
+    if (H5Pset_create_intermediate_group(lcpl, 1) < 0) goto done;
+  }
+  g = H5Gcreate2(loc, name, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+done:
+  if (parents) H5Pclose(lcpl);
+  return g;
+}
+
+int dl__h5_dset_opens(hid_t loc, const char *name) {
+  hid_t d = H5Dopen2(loc, name, H5P_DEFAULT);
+  if (d < 0) {
+    H5Eclear2(H5E_DEFAULT);
+    return 0;
+  }
+  H5Dclose(d);
+  return 1;
+}
+
+void dl__h5_clear(void) { H5Eclear2(H5E_DEFAULT); }
+htri_t dl__h5_is_hdf5(const char *path) { return H5Fis_hdf5(path); }
+hid_t dl__h5_file_open_plain(const char *path, unsigned flags) { return H5Fopen(path, flags, H5P_DEFAULT); }
+hid_t dl__h5_file_create_new(const char *path) { return H5Fcreate(path, H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT); }
+herr_t dl__h5_file_flush(hid_t file) { return H5Fflush(file, H5F_SCOPE_GLOBAL); }
+herr_t dl__h5_file_size(hid_t file, hsize_t *size) { return H5Fget_filesize(file, size); }
+
+herr_t dl__h5_file_close(hid_t *file) {
+  herr_t rc = *file >= 0 ? H5Fclose(*file) : 0;
+  *file = H5I_INVALID_HID;
+  return rc;
+}
+
+herr_t dl__h5_read_all(hid_t d, hid_t mtype, void *buf) {
+  return H5Dread(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+}
+herr_t dl__h5_write_all(hid_t d, hid_t mtype, const void *buf) {
+  return H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+}
+herr_t dl__h5_set_extent(hid_t d, const hsize_t *dims) { return H5Dset_extent(d, dims); }
+
+hid_t dl__h5_create_growing(hid_t loc, const char *name, hid_t ftype, int rank, const hsize_t *dims,
+                            const hsize_t *maxd, const hsize_t *chunk) {
+  hid_t sp = H5I_INVALID_HID, dcpl = H5I_INVALID_HID, d = H5I_INVALID_HID;
+  if ((sp = H5Screate_simple(rank, dims, maxd)) < 0) goto done;
+  if ((dcpl = dl__h5_chunked_dcpl(rank, chunk)) < 0) goto done;
+  d = H5Dcreate2(loc, name, ftype, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+done:
+  dl__h5_close_id(&dcpl);
+  dl__h5_close_id(&sp);
+  return d;
+}
+
+/* A fixed-length string dataset (malloc'd, NUL-terminated): the scene text. */
+enum dl_status dl__h5_read_string(hid_t file, const char *path, const char *name,
+                                  char **out, struct dl_error *err) {
+  enum dl_status st = DL_OK;
+  hid_t d = H5I_INVALID_HID, t = H5I_INVALID_HID, mt = H5I_INVALID_HID;
+  char *buf = NULL;
+  *out = NULL;
+  if ((d = dl__h5_dset_open(file, name)) < 0) {
+    st = dl__h5_fail(err, path, name, "cannot open dataset");
+    goto fail;
+  }
+  if ((t = H5Dget_type(d)) < 0) {
+    st = dl__h5_fail(err, path, name, "cannot get type");
+    goto fail;
+  }
+  if (H5Tget_class(t) != H5T_STRING || H5Tis_variable_str(t) != 0) {
+    st = dl_error_set(err, DL_ERR_SERIES, "%s: %s: not a fixed-length string", path, name);
+    goto fail;
+  }
+  size_t sz = H5Tget_size(t);
+  if (sz == 0 || !(buf = calloc(sz + 1, 1))) {
+    st = dl_error_set(err, DL_ERR_NOMEM, "%s: %s: cannot allocate %zu bytes", path, name, sz + 1);
+    goto fail;
+  }
+  /* the memory type takes the file's character set: HDF5 converts no string between
+   * character sets, and a 0.1.0 series labelled its UTF-8 text ASCII */
+  if ((mt = dl__h5_str_type(sz - 1)) < 0 || H5Tset_cset(mt, H5Tget_cset(t)) < 0 ||
+      H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) {
+    st = dl__h5_fail(err, path, name, "cannot read");
+    goto fail;
+  }
+  *out = buf;
+  buf = NULL;
+fail:
+  free(buf);
+  dl__h5_close_id(&mt);
+  dl__h5_close_id(&t);
+  dl__h5_close_id(&d);
+  return st;
 }
