@@ -552,21 +552,24 @@ done:
   return rc;
 }
 
-/* Write row f (shape rowdims, rank rrank) of a dataset growing along axis 0. */
-herr_t dl__h5_append_row(hid_t d, hid_t mtype, int rrank, const hsize_t *rowdims, hsize_t f,
-                         const void *buf) {
+/* Rows f0 .. f0+nf-1 (row shape rowdims, rank rrank) of a dataset along axis 0: read
+ * into buf, or written from it after growing the dataset to f0+nf rows. */
+static herr_t dl__h5_rows(hid_t d, hid_t mtype, int rrank, const hsize_t *rowdims, hsize_t f0,
+                          hsize_t nf, void *buf, int write) {
   herr_t rc = -1;
   hid_t fs = H5I_INVALID_HID, ms = H5I_INVALID_HID;
   hsize_t ext[4], start[4] = {0}, count[4];
-  ext[0] = f + 1;
-  count[0] = 1;
-  start[0] = f;
+  ext[0] = f0 + nf;
+  start[0] = f0;
+  count[0] = nf;
   for (int k = 0; k < rrank; k++) ext[k + 1] = count[k + 1] = rowdims[k];
-  if (H5Dset_extent(d, ext) < 0) goto done;
+  if (nf == 0) return 0;
+  if (write && H5Dset_extent(d, ext) < 0) goto done;
   if ((fs = H5Dget_space(d)) < 0) goto done;
   if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0) goto done;
   if ((ms = H5Screate_simple(rrank + 1, count, NULL)) < 0) goto done;
-  if (H5Dwrite(d, mtype, ms, fs, H5P_DEFAULT, buf) < 0) goto done;
+  if ((write ? H5Dwrite(d, mtype, ms, fs, H5P_DEFAULT, buf) : H5Dread(d, mtype, ms, fs, H5P_DEFAULT, buf)) < 0)
+    goto done;
   rc = 0;
 done:
   dl__h5_close_id(&ms);
@@ -574,25 +577,14 @@ done:
   return rc;
 }
 
-/* Read rows f0 .. f0+nf-1 of a dataset (row shape rowdims). */
+herr_t dl__h5_append_row(hid_t d, hid_t mtype, int rrank, const hsize_t *rowdims, hsize_t f,
+                         const void *buf) {
+  return dl__h5_rows(d, mtype, rrank, rowdims, f, 1, (void *)buf, 1);
+}
+
 herr_t dl__h5_read_rows(hid_t d, hid_t mtype, int rrank, const hsize_t *rowdims, hsize_t f0,
                         hsize_t nf, void *buf) {
-  herr_t rc = -1;
-  hid_t fs = H5I_INVALID_HID, ms = H5I_INVALID_HID;
-  hsize_t start[4] = {0}, count[4];
-  start[0] = f0;
-  count[0] = nf;
-  for (int k = 0; k < rrank; k++) count[k + 1] = rowdims[k];
-  if (nf == 0) return 0;
-  if ((fs = H5Dget_space(d)) < 0) goto done;
-  if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0) goto done;
-  if ((ms = H5Screate_simple(rrank + 1, count, NULL)) < 0) goto done;
-  if (H5Dread(d, mtype, ms, fs, H5P_DEFAULT, buf) < 0) goto done;
-  rc = 0;
-done:
-  dl__h5_close_id(&ms);
-  dl__h5_close_id(&fs);
-  return rc;
+  return dl__h5_rows(d, mtype, rrank, rowdims, f0, nf, buf, 0);
 }
 
 /* 1: every component of the absolute path p exists; 0: one is missing (its prefix
