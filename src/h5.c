@@ -1,4 +1,4 @@
-/* h5.c — the one HDF5 helper module of the library (STYLE.md convention 7): every HDF5
+/* h5.c — the one HDF5 module of the library (STYLE.md convention 7): every HDF5
  * call of the checkpoints (restart/checkpoint.c) and of the snapshot series
  * (src/series.c) is made here.
  *

@@ -1,4 +1,4 @@
-/* h5.h — the one HDF5 helper module of checkpoints and snapshot series (STYLE.md
+/* h5.h — the one HDF5 module of checkpoints and snapshot series (STYLE.md
  * convention 7; src/h5.c says what it holds).
  *
  * Checkpoint functions check every id they get, close their handles on one cleanup path

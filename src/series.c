@@ -1,11 +1,11 @@
 /* series.c — the snapshot series: writer, reader and XDMF sidecar (H5MD 1.1 layout).
  *
- * Every HDF5 call goes through the library's one helper module (src/h5.c). A series is one HDF5 file per run
- * holding, per frame, the positions (and optionally velocities) of all grains in id
- * order and a few observables; docs/series.md documents every object. The writer
- * appends one frame at a time to datasets that grow along an unlimited frame axis
- * (position/velocity chunked one frame per chunk, shuffle + deflate); a resumed run
- * reopens the file and cuts every per-frame dataset back to the frames the checkpoint
+ * Every HDF5 call goes through the library's one HDF5 module (src/h5.c). A series is
+ * one HDF5 file per run holding, per frame, the positions (and optionally velocities)
+ * of all grains in id order and a few observables; docs/series.md documents every
+ * object. The writer appends one frame at a time to datasets that grow along an
+ * unlimited frame axis (position/velocity chunked one frame per chunk, shuffle +
+ * deflate); a resumed run reopens the file and cuts every per-frame dataset back to the frames the checkpoint
  * knew about, so the series has no gap and no duplicate. The reader validates the
  * layout once at open and then reads frames by index.
  *
@@ -20,7 +20,7 @@
 #include "dilato/dilato.h" /* DILATO_VERSION (macro only, no link dependency) */
 #include "dl_space.h"      /* full disk: room reserved before every write */
 
-#include "h5.h" /* the HDF5 helper module of series and checkpoints */
+#include "h5.h" /* the HDF5 module of series and checkpoints */
 
 #include <errno.h>
 #include <math.h>
