@@ -5,9 +5,9 @@
  * of all grains in id order and a few observables; docs/series.md documents every
  * object. The writer appends one frame at a time to datasets that grow along an
  * unlimited frame axis (position/velocity chunked one frame per chunk, shuffle +
- * deflate); a resumed run reopens the file and cuts every per-frame dataset back to the frames the checkpoint
- * knew about, so the series has no gap and no duplicate. The reader validates the
- * layout once at open and then reads frames by index.
+ * deflate); a resumed run reopens the file and cuts every per-frame dataset back to
+ * the frames the checkpoint knew about, so the series has no gap and no duplicate. The
+ * reader validates the layout once at open and then reads frames by index.
  *
  * Conventions: every HDF5 id and status is checked; each function has one cleanup
  * path (`goto fail`); the HDF5 error stack is silenced inside the public functions
