@@ -63,7 +63,7 @@ hid_t dl__h5_create(const char *path, struct dl_error *err) {
   H5Pclose(fapl);
   return file;
 fail:
-  if (fapl >= 0) H5Pclose(fapl);
+  dl__h5_close_id(&fapl);
   dl_error_set(err, DL_ERR_IO, "%s: cannot create the HDF5 file", path);
   return H5I_INVALID_HID;
 }
@@ -82,7 +82,7 @@ hid_t dl__h5_open(const char *path, int writable, struct dl_error *err) {
   }
   hid_t fapl = H5Pcreate(H5P_FILE_ACCESS), file = H5I_INVALID_HID;
   if (fapl < 0 || H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG) < 0) {
-    if (fapl >= 0) H5Pclose(fapl);
+    dl__h5_close_id(&fapl);
     dl_error_set(err, DL_ERR_HDF5, "%s: cannot set up file access", path);
     return H5I_INVALID_HID;
   }
@@ -121,6 +121,7 @@ static enum dl_status dl__attr_write(hid_t file, const char *path, const char *o
                                      const char *name, hid_t ftype, hid_t mtype, const void *v,
                                      struct dl_error *err) {
   hid_t o = H5I_INVALID_HID, sp = H5I_INVALID_HID, a = H5I_INVALID_HID;
+  enum dl_status st = DL_ERR_HDF5;
   if ((o = dl__obj_open(file, obj)) < 0) goto fail;
   if ((sp = H5Screate(H5S_SCALAR)) < 0) goto fail;
   htri_t ex = H5Aexists(o, name);
@@ -128,15 +129,13 @@ static enum dl_status dl__attr_write(hid_t file, const char *path, const char *o
   if (ex > 0 && H5Adelete(o, name) < 0) goto fail;
   if ((a = H5Acreate2(o, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT)) < 0) goto fail;
   if (H5Awrite(a, mtype, v) < 0) goto fail;
-  H5Aclose(a);
-  H5Sclose(sp);
-  H5Oclose(o);
-  return DL_OK;
+  st = DL_OK;
 fail:
-  if (a >= 0) H5Aclose(a);
-  if (sp >= 0) H5Sclose(sp);
-  if (o >= 0) H5Oclose(o);
-  return dl_error_set(err, DL_ERR_HDF5, "%s: %s: cannot write attribute '%s'", path, obj, name);
+  dl__h5_close_id(&a);
+  dl__h5_close_id(&sp);
+  dl__h5_close_id(&o);
+  if (st) dl_error_set(err, st, "%s: %s: cannot write attribute '%s'", path, obj, name);
+  return st;
 }
 
 enum dl_status dl__h5_attr_write_i64(hid_t file, const char *path, const char *obj,
@@ -152,7 +151,7 @@ enum dl_status dl__h5_attr_write_str(hid_t file, const char *path, const char *o
   hid_t t = H5Tcopy(H5T_C_S1);
   size_t len = strlen(v);
   if (t < 0 || H5Tset_size(t, len > 0 ? len : 1) < 0 || H5Tset_strpad(t, H5T_STR_NULLPAD) < 0) {
-    if (t >= 0) H5Tclose(t);
+    dl__h5_close_id(&t);
     return dl_error_set(err, DL_ERR_HDF5, "%s: %s: cannot make a string type for '%s'", path, obj, name);
   }
   char one[1] = {0};
@@ -188,21 +187,19 @@ static enum dl_status dl__attr_read_num(hid_t file, const char *path, const char
   hid_t o, a, t = H5I_INVALID_HID, sp = H5I_INVALID_HID;
   enum dl_status st = dl__attr_open(file, path, obj, name, &o, &a, err);
   if (st) return st;
+  st = DL_ERR_CORRUPT;
   if ((t = H5Aget_type(a)) < 0 || H5Tget_class(t) != cls) goto bad;
   if ((sp = H5Aget_space(a)) < 0 || H5Sget_simple_extent_npoints(sp) != 1) goto bad;
   if (H5Aread(a, mtype, v) < 0) goto bad;
-  H5Sclose(sp);
-  H5Tclose(t);
-  H5Aclose(a);
-  H5Oclose(o);
-  return DL_OK;
+  st = DL_OK;
 bad:
-  if (sp >= 0) H5Sclose(sp);
-  if (t >= 0) H5Tclose(t);
-  H5Aclose(a);
-  H5Oclose(o);
-  return dl_error_set(err, DL_ERR_CORRUPT, "%s: %s: attribute '%s' has the wrong type or shape",
-                      path, obj, name);
+  dl__h5_close_id(&sp);
+  dl__h5_close_id(&t);
+  dl__h5_close_id(&a);
+  dl__h5_close_id(&o);
+  if (st)
+    dl_error_set(err, DL_ERR_CORRUPT, "%s: %s: attribute '%s' has the wrong type or shape", path, obj, name);
+  return st;
 }
 
 enum dl_status dl__h5_attr_read_i64(hid_t file, const char *path, const char *obj,
@@ -237,8 +234,8 @@ enum dl_status dl__h5_attr_read_str(hid_t file, const char *path, const char *ob
   return DL_OK;
 bad:
   free(tmp);
-  if (mt >= 0) H5Tclose(mt);
-  if (t >= 0) H5Tclose(t);
+  dl__h5_close_id(&mt);
+  dl__h5_close_id(&t);
   H5Aclose(a);
   H5Oclose(o);
   return dl_error_set(err, DL_ERR_CORRUPT, "%s: %s: attribute '%s' is not a readable string", path, obj, name);
@@ -266,12 +263,9 @@ enum dl_status dl__h5_write_array(hid_t file, const char *path, const char *name
     goto fail;
   if ((d = H5Dcreate2(file, name, dl__ftype(e), sp, H5P_DEFAULT, dcpl, H5P_DEFAULT)) < 0) goto fail;
   if (count > 0 && H5Dwrite(d, dl__mtype(e), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) goto fail;
-  H5Dclose(d);
-  d = H5I_INVALID_HID;
-  H5Pclose(dcpl);
-  dcpl = H5I_INVALID_HID;
-  H5Sclose(sp);
-  sp = H5I_INVALID_HID;
+  dl__h5_close_id(&d);
+  dl__h5_close_id(&dcpl);
+  dl__h5_close_id(&sp);
   enum dl_status st;
   int64_t crc = (int64_t)dl__h5_crc32(buf, count * dl__h5_elem_size(e));
   if ((st = dl__h5_attr_write_i64(file, path, name, "crc32", crc, err))) return st;
@@ -279,9 +273,9 @@ enum dl_status dl__h5_write_array(hid_t file, const char *path, const char *name
   if ((st = dl__h5_attr_write_str(file, path, name, "doc", doc ? doc : "", err))) return st;
   return DL_OK;
 fail:
-  if (d >= 0) H5Dclose(d);
-  if (dcpl >= 0) H5Pclose(dcpl);
-  if (sp >= 0) H5Sclose(sp);
+  dl__h5_close_id(&d);
+  dl__h5_close_id(&dcpl);
+  dl__h5_close_id(&sp);
   return dl_error_set(err, DL_ERR_HDF5, "%s: cannot write dataset '%s'", path, name);
 }
 
@@ -346,8 +340,7 @@ enum dl_status dl__h5_read_array(hid_t file, const char *path, const char *name,
         (r == 2 && ch[1] != dd[1]))
       goto fail;
   }
-  H5Pclose(dcpl);
-  dcpl = H5I_INVALID_HID;
+  dl__h5_close_id(&dcpl);
   /* deflate cannot shrink data more than 1032:1: a declared size far beyond what the
    * chunks stored in the file can hold is a forgery (and would cost memory for nothing) */
   {
@@ -363,12 +356,9 @@ enum dl_status dl__h5_read_array(hid_t file, const char *path, const char *name,
   if (!(b = malloc(nbytes > 0 ? nbytes : 1))) goto fail;
   why = "cannot be read: Fletcher32 checksum or decompression failed (the data are corrupted)";
   if (n > 0 && H5Dread(d, dl__mtype(e), H5S_ALL, H5S_ALL, H5P_DEFAULT, b) < 0) goto fail;
-  H5Sclose(sp);
-  sp = H5I_INVALID_HID;
-  H5Tclose(t);
-  t = H5I_INVALID_HID;
-  H5Dclose(d);
-  d = H5I_INVALID_HID;
+  dl__h5_close_id(&sp);
+  dl__h5_close_id(&t);
+  dl__h5_close_id(&d);
   int64_t stored = 0;
   struct dl_error e2;
   enum dl_status st = dl__h5_attr_read_i64(file, path, name, "crc32", &stored, &e2);
@@ -391,10 +381,10 @@ enum dl_status dl__h5_read_array(hid_t file, const char *path, const char *name,
   return DL_OK;
 fail:
   free(b);
-  if (dcpl >= 0) H5Pclose(dcpl);
-  if (sp >= 0) H5Sclose(sp);
-  if (t >= 0) H5Tclose(t);
-  if (d >= 0) H5Dclose(d);
+  dl__h5_close_id(&dcpl);
+  dl__h5_close_id(&sp);
+  dl__h5_close_id(&t);
+  dl__h5_close_id(&d);
   return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s' %s", path, name, why);
 }
 
@@ -411,8 +401,8 @@ enum dl_status dl__h5_declared_count(hid_t file, const char *path, const char *n
   if ((d = H5Dopen2(file, name, H5P_DEFAULT)) >= 0 && (sp = H5Dget_space(d)) >= 0)
     r = H5Sget_simple_extent_ndims(sp);
   if (r >= 1 && r <= 2 && H5Sget_simple_extent_dims(sp, dd, NULL) < 0) r = -1;
-  if (sp >= 0) H5Sclose(sp);
-  if (d >= 0) H5Dclose(d);
+  dl__h5_close_id(&sp);
+  dl__h5_close_id(&d);
   if (r < 1 || r > 2 || dd[0] > ((hsize_t)1 << 40) || dd[1] > 64)
     return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s' has a damaged dataspace", path, name);
   *count = (size_t)dd[0] * (size_t)(r == 2 ? dd[1] : 1);
