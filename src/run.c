@@ -69,7 +69,8 @@ struct dl_run {
   int done;
   double t_start, t_last_report, t_last_ckpt;
   int64_t step_last_report;
-  double *pos, *vel, *sxx, *syy, *sxy;
+  double *frame;                      /* one block holding the five buffers below   */
+  double *pos, *vel, *sxx, *syy, *sxy; /* a frame: [n][2], [n][2], 3 × [nslices]      */
   int64_t last_ckpt_step;
   long long last_ckpt_bytes; /* size of the last checkpoint written (0: none yet)   */
   double t_rain0;            /* progress report: first report of the rain-in …       */
@@ -230,14 +231,15 @@ static enum dl_status dl__write_frame(struct dl_run *R, int with_cycle_stress, s
 /* Buffers of one frame: positions, velocities [n][2], stress profiles [nslices]. */
 static enum dl_status dl__frame_buffers(struct dl_run *R, struct dl_error *err) {
   long n = dl_sim_ngrains(R->sim), ns = dl_sim_stress_nslices(R->sim);
-  size_t nsz = (size_t)(ns > 0 ? ns : 1);
-  R->pos = malloc((size_t)(2 * n) * sizeof(double));
-  R->vel = malloc((size_t)(2 * n) * sizeof(double));
-  R->sxx = calloc(nsz, sizeof(double));
-  R->syy = calloc(nsz, sizeof(double));
-  R->sxy = calloc(nsz, sizeof(double));
-  if (R->pos && R->vel && R->sxx && R->syy && R->sxy) return DL_OK;
-  return dl__fail(R, err, DL_ERR_NOMEM, "out of memory");
+  size_t nv = (size_t)(2 * n), nsz = (size_t)(ns > 0 ? ns : 1);
+  free(R->frame);
+  if (!(R->frame = calloc(2 * nv + 3 * nsz, sizeof(double)))) return dl__fail(R, err, DL_ERR_NOMEM, "out of memory");
+  R->pos = R->frame;
+  R->vel = R->pos + nv;
+  R->sxx = R->vel + nv;
+  R->syy = R->sxx + nsz;
+  R->sxy = R->syy + nsz;
+  return DL_OK;
 }
 
 /* Start the series when cycling begins (its first frame = the settled packing, or the
@@ -624,11 +626,7 @@ enum dl_status dl_run_close(struct dl_run *R, struct dl_error *err) {
   enum dl_status st = DL_OK;
   if (R->series) st = dl_series_close(R->series, err);
   dl_sim_free(R->sim);
-  free(R->pos);
-  free(R->vel);
-  free(R->sxx);
-  free(R->syy);
-  free(R->sxy);
+  free(R->frame);
   free(R);
   return st;
 }
