@@ -20,7 +20,7 @@ if [ "$mode" = install ]; then
   cmake --install "$build" --prefix "$p" > "$work/install.log" || fail "cmake --install"
   libdir=$(ls -d "$p"/lib*/ | head -1); libdir=${libdir%/}
   for f in bin/dilato bin/dilato-msd bin/dilato-compaction include/dilato/dilato.h \
-           include/dilato/series.h; do
+           include/dilato/series.h include/dilato/run.h; do
     [ -e "$p/$f" ] || fail "not installed: $f"
   done
   [ -e "$libdir/libdilato.a" ] || fail "not installed: libdilato.a"
@@ -33,6 +33,7 @@ if [ "$mode" = install ]; then
     [ "$soname" = "libdilato.so.0.1" ] || fail "SONAME $soname, expected libdilato.so.0.1"
     nm -D --defined-only "$libdir/libdilato.so" | grep -q ' dl__' && fail "libdilato.so exports internal dl__ symbols"
     nm -D --defined-only "$libdir/libdilato.so" | grep -q ' T dl_sim_create$' || fail "libdilato.so lacks dl_sim_create"
+    nm -D --defined-only "$libdir/libdilato.so" | grep -q ' T dl_run_open$' || fail "libdilato.so lacks dl_run_open"
   fi
   if command -v help2man > /dev/null; then
     for m in dilato dilato-run dilato-status dilato-export dilato-msd; do

@@ -2,7 +2,8 @@
 #   -DDILATO_SOURCE=<dilato source dir>  add_subdirectory(dilato) from a source tree
 #   (otherwise)                          find_package(dilato) from an installed tree
 #                                        (CMAKE_PREFIX_PATH = the install prefix)
-# Its program runs a 60-grain scene through the public API only (main.c).
+# Its program runs a 60-grain scene through the public API only (main.c), also as a
+# run in a run folder (dl_run: stop, reopen).
 cmake_minimum_required(VERSION 3.20)
 project(dilato_user LANGUAGES C)
 if(DILATO_SOURCE)
