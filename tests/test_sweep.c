@@ -2,7 +2,8 @@
  * and values (cross, zip, logspace, linspace), the type rules, refusal of bad sweep
  * files and of invalid points with the point and the scene message, and the rules for
  * writing into an existing sweep folder (identical: untouched; changed: refused, and
- * nothing written; run length only: accepted with update). */
+ * nothing written; run length only: accepted with update); the sweep folder layout
+ * (src/sweep_dir.c): a point's folder, a point's series recognised, a sweep folder. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -189,6 +190,27 @@ static void test_folder(void) {
   dl_sweep_free(&sw);
 }
 
+/* The layout functions the analysis tools and `dilato sweep` use (src/sweep_dir.c). */
+static void test_layout(void) {
+  char buf[64], dir[512];
+  DL_CHECK(dl_sweep_point_dir("S", "p003", buf, sizeof buf) == 0 && !strcmp(buf, "S/points/p003"));
+  DL_CHECK(dl_sweep_point_dir("S", "p003", buf, 8) == -1); /* does not fit */
+  const char *name = NULL;
+  size_t nl = 0, dl = 99;
+  DL_CHECK(dl_sweep_point_of("runs/S/points/p012/series.h5", &name, &nl, &dl) == 1);
+  DL_CHECK(nl == 4 && !strncmp(name, "p012", 4) && dl == 6); /* "runs/S" */
+  DL_CHECK(dl_sweep_point_of("points/p1/series.h5", &name, &nl, &dl) == 1 && dl == 0 && nl == 2);
+  DL_CHECK(dl_sweep_point_of("runs/S/p012/series.h5", &name, &nl, &dl) == 0);   /* no points/ */
+  DL_CHECK(dl_sweep_point_of("S/points/p012/other.h5", &name, &nl, &dl) == 0);   /* not the series */
+  DL_CHECK(dl_sweep_point_of("S/mypoints/p012/series.h5", &name, &nl, &dl) == 0); /* not a component */
+  DL_CHECK(dl_sweep_point_of("series.h5", &name, &nl, &dl) == 0);
+  snprintf(dir, sizeof dir, "%s/out", W); /* written by test_folder */
+  DL_CHECK(dl_sweep_is_folder(dir) == 1);
+  DL_CHECK(dl_sweep_is_folder(W) == 0); /* no index.tsv */
+  snprintf(dir, sizeof dir, "%s/out/index.tsv", W);
+  DL_CHECK(dl_sweep_is_folder(dir) == 0); /* a file */
+}
+
 int main(void) {
   snprintf(W, sizeof W, "/tmp/dl_test_sweep_XXXXXX");
   if (!mkdtemp(W)) return 1;
@@ -197,6 +219,7 @@ int main(void) {
   test_types();
   test_refusals();
   test_folder();
+  test_layout();
   char cmd[300];
   if (!dl_test_fail) {
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", W);
