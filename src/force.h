@@ -4,7 +4,7 @@
 
 #include "sim.h"
 
-/* Kernel flags for the scene's effects (body forces are not the kernels': sim.c). */
+/* Kernel flags for the scene's effects (body forces are not the kernels': integrator.c). */
 unsigned dl__force_flags(const struct dl_sim *s);
 /* The kernel variants compiled for exactly those flags and the instruction-set path isa
  * (isa.h): the wall pass and the pair pass of a block (on the sums in s->f4, started

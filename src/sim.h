@@ -182,6 +182,10 @@ int dl__scene_copy(struct dl_scene *dst, const struct dl_scene *src);
 /* dl_sim_create of a scene with grains.from: the state of the source checkpoint with this
  * scene's physics (src/branch.c). */
 enum dl_status dl__branch_create(const struct dl_scene *sc, struct dl_sim **out, struct dl_error *err);
+/* Put grain `id` into the next memory slot with its state (forces: its weight), used by
+ * create and by the deposition (protocol.c); the caller fills its DERIVED fields. */
+void dl__sim_place(struct dl_sim *s, long id, double x, double y, double r0, double vx,
+                   double vy, double w);
 /* Allocate an empty sim for a scene (no grains inserted), used by create and load. */
 enum dl_status dl__sim_alloc(const struct dl_scene *sc, struct dl_sim **out, struct dl_error *err);
 
