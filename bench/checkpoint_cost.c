@@ -48,42 +48,43 @@ int main(int argc, char **argv) {
   }
   if (dl__sim_reserve(s, N, NP) != DL_OK) return 1;
   gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
-  s->n = s->inserted = N;
-  for (long k = 0; k < N; k++) s->id[k] = k;
+  s->state.n = s->state.inserted = N;
+  for (long k = 0; k < N; k++) s->state.id[k] = k;
   for (long k = N - 1; k > 0; k--) { /* shuffled memory order */
     long j = (long)gsl_rng_uniform_int(g, (unsigned long)k + 1);
-    int64_t t = s->id[k];
-    s->id[k] = s->id[j];
-    s->id[j] = t;
+    int64_t t = s->state.id[k];
+    s->state.id[k] = s->state.id[j];
+    s->state.id[j] = t;
   }
   for (long k = 0; k < N; k++) {
-    long id = s->id[k];
-    s->x[k] = 0.5 + (double)(id % 30) + 0.01 * gsl_rng_uniform(g);
-    s->y[k] = 0.5 + (double)(id / 30) * 0.87 + 0.01 * gsl_rng_uniform(g);
-    s->vx[k] = 1e-3 * (gsl_rng_uniform(g) - 0.5);
-    s->vy[k] = 1e-3 * (gsl_rng_uniform(g) - 0.5);
-    s->w[k] = 1e-2 * (gsl_rng_uniform(g) - 0.5);
-    s->fx[k] = gsl_rng_uniform(g) - 0.5;
-    s->fy[k] = -9.81 + gsl_rng_uniform(g);
-    s->tq[k] = 0.1 * (gsl_rng_uniform(g) - 0.5);
-    s->r0[k] = 0.4 + 0.2 * gsl_rng_uniform(g);
-    s->m[k] = sc.density * 3.141592653589793 * s->r0[k] * s->r0[k];
-    s->xref[k] = s->x[k];
-    s->yref[k] = s->y[k];
-    for (int q = 0; q < 3; q++) s->zw[3 * k + q] = (id % 30 == 0 && q == 1) ? 1e-4 * gsl_rng_uniform(g) : 0.0;
+    long id = s->state.id[k];
+    s->state.x[k] = 0.5 + (double)(id % 30) + 0.01 * gsl_rng_uniform(g);
+    s->state.y[k] = 0.5 + (double)(id / 30) * 0.87 + 0.01 * gsl_rng_uniform(g);
+    s->state.vx[k] = 1e-3 * (gsl_rng_uniform(g) - 0.5);
+    s->state.vy[k] = 1e-3 * (gsl_rng_uniform(g) - 0.5);
+    s->state.w[k] = 1e-2 * (gsl_rng_uniform(g) - 0.5);
+    s->state.fx[k] = gsl_rng_uniform(g) - 0.5;
+    s->state.fy[k] = -9.81 + gsl_rng_uniform(g);
+    s->state.tq[k] = 0.1 * (gsl_rng_uniform(g) - 0.5);
+    s->state.r0[k] = 0.4 + 0.2 * gsl_rng_uniform(g);
+    s->state.m[k] = sc.density * 3.141592653589793 * s->state.r0[k] * s->state.r0[k];
+    s->state.xref[k] = s->state.x[k];
+    s->state.yref[k] = s->state.y[k];
+    for (int q = 0; q < 3; q++)
+      s->state.zw[3 * k + q] = (id % 30 == 0 && q == 1) ? 1e-4 * gsl_rng_uniform(g) : 0.0;
   }
   long p = 0;
   for (long i = 0; i < N && p < NP; i++) /* ~2.5 partners ahead of each slot, i < j */
     for (long j = i + 1; j < N && j <= i + 3 && p < NP; j++) {
       if (j == i + 3 && (i % 2)) continue;
-      s->pi[p] = (int32_t)i;
-      s->pj[p] = (int32_t)j;
-      s->zeta[p] = (p % 3) ? 1e-4 * (gsl_rng_uniform(g) - 0.5) : 0.0;
+      s->state.pi[p] = (int32_t)i;
+      s->state.pj[p] = (int32_t)j;
+      s->state.zeta[p] = (p % 3) ? 1e-4 * (gsl_rng_uniform(g) - 0.5) : 0.0;
       p++;
     }
-  s->npair = p;
-  s->stage = DL_STAGE_CYCLE;
-  s->step = 123456789;
+  s->state.npair = p;
+  s->state.stage = DL_STAGE_CYCLE;
+  s->state.step = 123456789;
   if (dl__sim_derive(s, &err) != DL_OK) {
     fprintf(stderr, "%s\n", err.msg);
     return 1;
@@ -117,11 +118,11 @@ int main(int argc, char **argv) {
   }
   struct stat st;
   stat(path, &st);
-  double raw = (double)N * (14 * 8 + 3 * 8) + (double)s->npair * 24 + 5000;
+  double raw = (double)N * (14 * 8 + 3 * 8) + (double)s->state.npair * 24 + 5000;
   struct utsname u;
   uname(&u);
-  printf("# checkpoint cost: N = %ld grains, %ld pairs (%.2f N), every effect on\n", N, s->npair,
-         (double)s->npair / (double)N);
+  printf("# checkpoint cost: N = %ld grains, %ld pairs (%.2f N), every effect on\n", N,
+         s->state.npair, (double)s->state.npair / (double)N);
   printf("# machine %s %s, dilato %s (%s), median of %d runs, file in %s\n", u.nodename, u.machine,
          dl_version(), dl_git_hash(), NRUN, dir);
   printf("%-28s %12s\n", "quantity", "value");

@@ -67,7 +67,7 @@ struct dl__ckfield {
   const char *doc;
 };
 
-#define OFF(m) offsetof(struct dl_sim, m)
+#define OFF(m) offsetof(struct dl_sim, state.m)
 static const struct dl__ckfield dl__ckfields[] = {
   /* scalars first: the counts of everything else come from them */
   {"n", CK_SCALAR, DL__H5_I64, C_LONG, OFF(n), 1, 0, 0, 1, "1", "1", "grains present now"},
@@ -148,8 +148,8 @@ static void *dl__ck_member(const struct dl_sim *s, const struct dl__ckfield *f) 
 /* File-order buffer of field f (malloc'd, >= 1 byte); count elements. */
 static enum dl_status dl__ck_pack(const struct dl_sim *s, const struct dl__ckfield *f, void **out,
                                   long *count, struct dl_error *err) {
-  struct dl__ckdims d = {s->n, s->npair, s->acc_nslices, s->scene.effects,
-                         (long)gsl_rng_size((const gsl_rng *)s->rng),
+  struct dl__ckdims d = {s->state.n, s->state.npair, s->state.acc_nslices, s->scene.effects,
+                         (long)gsl_rng_size((const gsl_rng *)s->state.rng),
                          s->scene.text ? (long)strlen(s->scene.text) : 0};
   long c = dl__ck_count(f, &d);
   size_t es = dl__h5_elem_size(f->elem);
@@ -166,20 +166,20 @@ static enum dl_status dl__ck_pack(const struct dl_sim *s, const struct dl__ckfie
     }
     break;
   case CK_ORDER:
-    if (c > 0) memcpy(b, s->id, (size_t)c * sizeof(int64_t));
+    if (c > 0) memcpy(b, s->state.id, (size_t)c * sizeof(int64_t));
     break;
   case CK_GRAIN: {
     const double *a = *(double *const *)m;
     double *o = b;
     const int nc = f->ncomp;
-    for (long k = 0; k < s->n; k++)
-      for (int q = 0; q < nc; q++) o[s->id[k] * nc + q] = a[k * nc + q];
+    for (long k = 0; k < s->state.n; k++)
+      for (int q = 0; q < nc; q++) o[s->state.id[k] * nc + q] = a[k * nc + q];
     break;
   }
   case CK_PAIRID: {
     const int32_t *a = *(int32_t *const *)m;
     int64_t *o = b;
-    for (long p = 0; p < s->npair; p++) o[p] = s->id[a[p]];
+    for (long p = 0; p < s->state.npair; p++) o[p] = s->state.id[a[p]];
     break;
   }
   case CK_PAIR:
@@ -187,7 +187,7 @@ static enum dl_status dl__ck_pack(const struct dl_sim *s, const struct dl__ckfie
     if (c > 0) memcpy(b, *(double *const *)m, (size_t)c * sizeof(double));
     break;
   case CK_RNG:
-    memcpy(b, gsl_rng_state((const gsl_rng *)s->rng), (size_t)c);
+    memcpy(b, gsl_rng_state((const gsl_rng *)s->state.rng), (size_t)c);
     break;
   case CK_TEXT:
     if (c > 0) memcpy(b, s->scene.text, (size_t)c);
@@ -229,7 +229,7 @@ static enum dl_status dl__ck_rng_check(const gsl_rng *r, const void *b, const ch
   return DL_OK;
 }
 
-/* Put a verified file-order buffer of field f into s (s->n, s->npair already set). */
+/* Put a verified file-order buffer of field f into s (s->state.n, s->state.npair already set). */
 static enum dl_status dl__ck_unpack(struct dl_sim *s, struct dl__ckload *L, const struct dl__ckfield *f,
                                     const void *b, struct dl_error *err) {
   void *m = dl__ck_member(s, f);
@@ -253,14 +253,14 @@ static enum dl_status dl__ck_unpack(struct dl_sim *s, struct dl__ckload *L, cons
     break;
   case CK_ORDER: {
     const int64_t *a = b;
-    for (long k = 0; k < s->n; k++) L->slot[k] = -1;
-    for (long k = 0; k < s->n; k++) {
-      if (a[k] < 0 || a[k] >= s->n || L->slot[a[k]] != -1)
+    for (long k = 0; k < s->state.n; k++) L->slot[k] = -1;
+    for (long k = 0; k < s->state.n; k++) {
+      if (a[k] < 0 || a[k] >= s->state.n || L->slot[a[k]] != -1)
         return dl_error_set(err, DL_ERR_CORRUPT,
                             "%s: dataset 'memory_order': slot %ld holds grain id %lld, which is out of "
-                            "range [0, %ld) or repeated", L->path, k, (long long)a[k], s->n);
+                            "range [0, %ld) or repeated", L->path, k, (long long)a[k], s->state.n);
       L->slot[a[k]] = k;
-      s->id[k] = a[k];
+      s->state.id[k] = a[k];
     }
     break;
   }
@@ -268,15 +268,15 @@ static enum dl_status dl__ck_unpack(struct dl_sim *s, struct dl__ckload *L, cons
     double *a = *(double **)m;
     const double *in = b;
     const int nc = f->ncomp;
-    for (long k = 0; k < s->n; k++)
-      for (int q = 0; q < nc; q++) a[k * nc + q] = in[s->id[k] * nc + q];
+    for (long k = 0; k < s->state.n; k++)
+      for (int q = 0; q < nc; q++) a[k * nc + q] = in[s->state.id[k] * nc + q];
     break;
   }
   case CK_PAIRID: {
     int32_t *a = *(int32_t **)m;
     const int64_t *in = b;
-    for (long p = 0; p < s->npair; p++) {
-      if (in[p] < 0 || in[p] >= s->n)
+    for (long p = 0; p < s->state.npair; p++) {
+      if (in[p] < 0 || in[p] >= s->state.n)
         return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s': pair %ld names grain %lld, not present",
                             L->path, f->name, p, (long long)in[p]);
       a[p] = (int32_t)L->slot[in[p]];
@@ -284,15 +284,15 @@ static enum dl_status dl__ck_unpack(struct dl_sim *s, struct dl__ckload *L, cons
     break;
   }
   case CK_PAIR:
-    if (s->npair > 0) memcpy(*(double **)m, b, (size_t)s->npair * sizeof(double));
+    if (s->state.npair > 0) memcpy(*(double **)m, b, (size_t)s->state.npair * sizeof(double));
     break;
   case CK_SLICE:
-    if (s->acc_nslices > 0) memcpy(*(double **)m, b, (size_t)s->acc_nslices * sizeof(double));
+    if (s->state.acc_nslices > 0) memcpy(*(double **)m, b, (size_t)s->state.acc_nslices * sizeof(double));
     break;
   case CK_RNG: {
-    enum dl_status st = dl__ck_rng_check((const gsl_rng *)s->rng, b, L->path, err);
+    enum dl_status st = dl__ck_rng_check((const gsl_rng *)s->state.rng, b, L->path, err);
     if (st) return st;
-    memcpy(gsl_rng_state((gsl_rng *)s->rng), b, gsl_rng_size((gsl_rng *)s->rng));
+    memcpy(gsl_rng_state((gsl_rng *)s->state.rng), b, gsl_rng_size((gsl_rng *)s->state.rng));
     break;
   }
   case CK_TEXT: /* read before the sim exists (the scene comes from it) */
@@ -323,7 +323,7 @@ uint64_t dl_sim_state_digest(const struct dl_sim *s, unsigned flags) {
       continue;
     const void *m = dl__ck_member(s, f);
     if (any_order && (f->kind == CK_ORDER || f->kind == CK_PAIR ||
-                      (f->kind == CK_PAIRID && f->off != offsetof(struct dl_sim, pi))))
+                      (f->kind == CK_PAIRID && f->off != offsetof(struct dl_sim, state.pi))))
       continue; /* the memory order is left out; ζ and pair_j go with pair_i below */
     h = dl__fnv(h, f->name, strlen(f->name) + 1);
     switch (f->kind) {
@@ -337,28 +337,28 @@ uint64_t dl_sim_state_digest(const struct dl_sim *s, unsigned flags) {
       }
       break;
     case CK_ORDER:
-      h = dl__fnv(h, s->id, (size_t)s->n * sizeof *s->id);
+      h = dl__fnv(h, s->state.id, (size_t)s->state.n * sizeof *s->state.id);
       break;
     case CK_GRAIN: {
       const double *a = *(double *const *)m;
       const size_t nc = (size_t)f->ncomp;
-      for (long id = 0; id < s->n; id++) h = dl__fnv(h, a + (size_t)s->slot[id] * nc, nc * sizeof *a);
+      for (long id = 0; id < s->state.n; id++) h = dl__fnv(h, a + (size_t)s->derived.slot[id] * nc, nc * sizeof *a);
       break;
     }
     case CK_PAIRID: {
       const int32_t *a = *(int32_t *const *)m;
       if (!any_order) {
-        for (long p = 0; p < s->npair; p++) h = dl__fnv(h, &s->id[a[p]], sizeof *s->id);
+        for (long p = 0; p < s->state.npair; p++) h = dl__fnv(h, &s->state.id[a[p]], sizeof *s->state.id);
         break;
       }
       /* the pairs as a set: the sum of a mixed hash of each (lower id, higher id, ζ) */
       const int fric = (s->scene.effects & DL_EFFECT_FRICTION) != 0;
       uint64_t sum = 0;
-      for (long p = 0; p < s->npair; p++) {
-        const int64_t a0 = s->id[s->pi[p]], a1 = s->id[s->pj[p]];
+      for (long p = 0; p < s->state.npair; p++) {
+        const int64_t a0 = s->state.id[s->state.pi[p]], a1 = s->state.id[s->state.pj[p]];
         const int64_t e[2] = {a0 < a1 ? a0 : a1, a0 < a1 ? a1 : a0};
         uint64_t hp = dl__fnv(DL__FNV_BASIS, e, sizeof e);
-        if (fric) hp = dl__fnv(hp, &s->zeta[p], sizeof *s->zeta);
+        if (fric) hp = dl__fnv(hp, &s->state.zeta[p], sizeof *s->state.zeta);
         sum += dl__mix64(hp);
       }
       h = dl__fnv(h, &sum, sizeof sum);
@@ -366,12 +366,12 @@ uint64_t dl_sim_state_digest(const struct dl_sim *s, unsigned flags) {
     }
     case CK_PAIR:
     case CK_SLICE: {
-      const long c = f->kind == CK_PAIR ? s->npair : s->acc_nslices;
+      const long c = f->kind == CK_PAIR ? s->state.npair : s->state.acc_nslices;
       if (c > 0) h = dl__fnv(h, *(double *const *)m, (size_t)c * sizeof(double));
       break;
     }
     case CK_RNG: {
-      const gsl_rng *r = s->rng;
+      const gsl_rng *r = s->state.rng;
       if (!strcmp(gsl_rng_name(r), "mt19937") && gsl_rng_size(r) == sizeof(struct dl__mt_state)) {
         const struct dl__mt_state *mt = gsl_rng_state(r);
         h = dl__fnv(h, mt->mt, sizeof mt->mt);
@@ -502,8 +502,8 @@ static void dl__dirname(const char *path, char *dir, size_t size) {
 /* Bytes a checkpoint of s can take on disk, generously: the raw data (deflate may not
  * shrink it) plus the metadata of every dataset (object header, attributes, chunk index). */
 long long dl_checkpoint_size_bound(const struct dl_sim *s) {
-  struct dl__ckdims d = {s->n, s->npair, s->acc_nslices, s->scene.effects,
-                         (long)gsl_rng_size((const gsl_rng *)s->rng),
+  struct dl__ckdims d = {s->state.n, s->state.npair, s->state.acc_nslices, s->scene.effects,
+                         (long)gsl_rng_size((const gsl_rng *)s->state.rng),
                          s->scene.text ? (long)strlen(s->scene.text) : 0};
   long long raw = 0;
   for (size_t q = 0; q < DL__NCKFIELDS; q++)
@@ -567,7 +567,7 @@ static enum dl_status dl__ck_write_file(const struct dl_sim *s, const char *tmp,
     if ((st = dl__h5_write_array(f, tmp, fd->name, fd->elem, rank, dims, buf, fd->units, fd->doc, err)))
       goto fail;
     if (fd->kind == CK_RNG &&
-        (st = dl__h5_attr_write_str(f, tmp, fd->name, "gsl_rng_name", gsl_rng_name((const gsl_rng *)s->rng), err)))
+        (st = dl__h5_attr_write_str(f, tmp, fd->name, "gsl_rng_name", gsl_rng_name((const gsl_rng *)s->state.rng), err)))
       goto fail;
     free(buf);
     buf = NULL;
@@ -646,39 +646,39 @@ static enum dl_status dl__ck_read_text(hid_t f, const char *path, char **text, s
  * contacts at most pairs, the pair list and the stress slices bounded by the grains.
  * None of these is ever violated by a state the engine writes. */
 static enum dl_status dl__ck_check_counters(const struct dl_sim *s, const char *path, struct dl_error *err) {
-  if (s->n < 0 || s->n > s->n_total || s->inserted < s->n || s->inserted > s->n_total)
+  if (s->state.n < 0 || s->state.n > s->derived.n_total || s->state.inserted < s->state.n || s->state.inserted > s->derived.n_total)
     return dl_error_set(err, DL_ERR_CORRUPT, "%s: n = %ld, inserted = %ld do not fit the scene's %ld grains",
-                        path, s->n, s->inserted, s->n_total);
-  if (s->npair < 0 || (double)s->npair > 0.5 * (double)s->n * (double)s->n ||
-      s->npair > DL__CK_PAIRS_PER_GRAIN * s->n + DL__CK_PAIRS_PER_GRAIN)
-    return dl_error_set(err, DL_ERR_CORRUPT, "%s: npair = %ld is impossible for n = %ld", path, s->npair, s->n);
-  if (s->stage < DL_STAGE_DEPOSIT || s->stage > DL_STAGE_DONE)
-    return dl_error_set(err, DL_ERR_CORRUPT, "%s: stage = %d is not a protocol stage", path, s->stage);
-  if (s->stage > DL_STAGE_DEPOSIT && s->inserted != s->n_total)
+                        path, s->state.n, s->state.inserted, s->derived.n_total);
+  if (s->state.npair < 0 || (double)s->state.npair > 0.5 * (double)s->state.n * (double)s->state.n ||
+      s->state.npair > DL__CK_PAIRS_PER_GRAIN * s->state.n + DL__CK_PAIRS_PER_GRAIN)
+    return dl_error_set(err, DL_ERR_CORRUPT, "%s: npair = %ld is impossible for n = %ld", path, s->state.npair, s->state.n);
+  if (s->state.stage < DL_STAGE_DEPOSIT || s->state.stage > DL_STAGE_DONE)
+    return dl_error_set(err, DL_ERR_CORRUPT, "%s: stage = %d is not a protocol stage", path, s->state.stage);
+  if (s->state.stage > DL_STAGE_DEPOSIT && s->state.inserted != s->derived.n_total)
     return dl_error_set(err, DL_ERR_CORRUPT,
                         "%s: stage = %d (%s) but only %ld of the scene's %ld grains were inserted", path,
-                        s->stage, dl_sim_stage_name(s->stage), s->inserted, s->n_total);
+                        s->state.stage, dl_sim_stage_name(s->state.stage), s->state.inserted, s->derived.n_total);
   const struct {
     const char *name;
     int64_t v;
-  } st[] = {{"stage_step", s->stage_step}, {"cycle_step0", s->cycle_step0}, {"batch_step", s->batch_step},
-            {"last_build", (int64_t)s->last_build}};
-  if (s->step < 0)
-    return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset 'step' = %lld is negative", path, (long long)s->step);
+  } st[] = {{"stage_step", s->state.stage_step}, {"cycle_step0", s->state.cycle_step0}, {"batch_step", s->state.batch_step},
+            {"last_build", (int64_t)s->state.last_build}};
+  if (s->state.step < 0)
+    return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset 'step' = %lld is negative", path, (long long)s->state.step);
   for (size_t k = 0; k < sizeof st / sizeof st[0]; k++)
-    if (st[k].v < 0 || st[k].v > s->step)
+    if (st[k].v < 0 || st[k].v > s->state.step)
       return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s' = %lld is outside [0, step = %lld]", path,
-                          st[k].name, (long long)st[k].v, (long long)s->step);
-  if (s->ncontact < 0 || s->ncontact > s->npair)
+                          st[k].name, (long long)st[k].v, (long long)s->state.step);
+  if (s->state.ncontact < 0 || s->state.ncontact > s->state.npair)
     return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset 'ncontact' = %ld is outside [0, npair = %ld]", path,
-                        s->ncontact, s->npair);
-  if (s->acc_nslices < 0 || s->acc_nslices > DL__CK_MAX_SLICES || s->acc_samples < 0 ||
-      s->acc_samples > s->step + 1)
+                        s->state.ncontact, s->state.npair);
+  if (s->state.acc_nslices < 0 || s->state.acc_nslices > DL__CK_MAX_SLICES || s->state.acc_samples < 0 ||
+      s->state.acc_samples > s->state.step + 1)
     return dl_error_set(err, DL_ERR_CORRUPT, "%s: acc_nslices = %ld, acc_samples = %ld are impossible", path,
-                        s->acc_nslices, s->acc_samples);
-  if (!(s->s_build > 0.0) || !isfinite(s->s_build))
+                        s->state.acc_nslices, s->state.acc_samples);
+  if (!(s->state.s_build > 0.0) || !isfinite(s->state.s_build))
     return dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset 's_build' = %g is not a dilation factor", path,
-                        s->s_build);
+                        s->state.s_build);
   return DL_OK;
 }
 
@@ -772,7 +772,7 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     st = dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory", path);
     goto fail;
   }
-  sc0->n_total = use->init.n > 0 ? use->init.n : use->n_grains; /* as dl__sim_alloc */
+  sc0->derived.n_total = use->init.n > 0 ? use->init.n : use->n_grains; /* as dl__sim_alloc */
   for (size_t q = 0; q < DL__NCKFIELDS; q++) {
     const struct dl__ckfield *fd = &dl__ckfields[q];
     if (fd->kind != CK_SCALAR || !dl__ck_present(fd, use->effects, version)) continue;
@@ -785,11 +785,11 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     b = NULL;
   }
   if (info) {
-    info->step = sc0->step;
-    info->stage = sc0->stage;
-    info->n = sc0->n;
-    info->npair = sc0->npair;
-    info->ncontact = sc0->ncontact;
+    info->step = sc0->state.step;
+    info->stage = sc0->state.stage;
+    info->n = sc0->state.n;
+    info->npair = sc0->state.npair;
+    info->ncontact = sc0->state.ncontact;
   }
   if ((st = dl__ck_check_counters(sc0, path, err))) goto fail;
   st = dl__sim_alloc(use, &s, err);
@@ -823,12 +823,12 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     size_t sz = fd->ctype == C_INT ? sizeof(int) : fd->ctype == C_LONG ? sizeof(long) : 8;
     memcpy((char *)s + fd->off, (const char *)sc0 + fd->off, sz);
   }
-  if ((int64_t)h.series_frames > s->step + 1) {
+  if ((int64_t)h.series_frames > s->state.step + 1) {
     st = dl_error_set(err, DL_ERR_CORRUPT, "%s: root attribute 'series_frames' = %lld: more frames than steps (%lld)",
-                      path, (long long)h.series_frames, (long long)s->step);
+                      path, (long long)h.series_frames, (long long)s->state.step);
     goto fail;
   }
-  struct dl__ckdims d = {s->n, s->npair, s->acc_nslices, use->effects, (long)gsl_rng_size((gsl_rng *)s->rng), -1};
+  struct dl__ckdims d = {s->state.n, s->state.npair, s->state.acc_nslices, use->effects, (long)gsl_rng_size((gsl_rng *)s->state.rng), -1};
   /* every array's declared size, before anything is allocated from the counters */
   for (size_t q = 0; q < DL__NCKFIELDS; q++) {
     const struct dl__ckfield *fd = &dl__ckfields[q];
@@ -842,18 +842,18 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
       goto fail;
     }
   }
-  if ((st = dl__sim_reserve(s, s->cap, s->npair > 0 ? s->npair : 1)) ||
-      !(L.slot = malloc((size_t)(s->n > 0 ? s->n : 1) * sizeof *L.slot))) {
-    st = dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory for %ld pairs", path, s->npair);
+  if ((st = dl__sim_reserve(s, s->state.cap, s->state.npair > 0 ? s->state.npair : 1)) ||
+      !(L.slot = malloc((size_t)(s->state.n > 0 ? s->state.n : 1) * sizeof *L.slot))) {
+    st = dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory for %ld pairs", path, s->state.npair);
     goto fail;
   }
-  if (s->acc_nslices > 0) { /* allocates the sums (and zeroes the sample count) */
-    long samples = s->acc_samples;
-    if (dl_sim_stress_set_slices(s, s->acc_nslices) != DL_OK) {
-      st = dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory for %ld stress slices", path, s->acc_nslices);
+  if (s->state.acc_nslices > 0) { /* allocates the sums (and zeroes the sample count) */
+    long samples = s->state.acc_samples;
+    if (dl_sim_stress_set_slices(s, s->state.acc_nslices) != DL_OK) {
+      st = dl_error_set(err, DL_ERR_NOMEM, "%s: out of memory for %ld stress slices", path, s->state.acc_nslices);
       goto fail;
     }
-    s->acc_samples = samples;
+    s->state.acc_samples = samples;
   }
   /* pass 2: arrays, in table order (memory order before the arrays that need it) */
   for (size_t q = 0; q < DL__NCKFIELDS; q++) {
@@ -876,9 +876,9 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
         st = err->status = DL_ERR_CORRUPT;
         goto fail;
       }
-      if (strcmp(rn, gsl_rng_name((gsl_rng *)s->rng))) {
+      if (strcmp(rn, gsl_rng_name((gsl_rng *)s->state.rng))) {
         st = dl_error_set(err, DL_ERR_MISMATCH, "%s: dataset 'rng_state': generator '%s', but this dilato uses '%s'",
-                          path, rn, gsl_rng_name((gsl_rng *)s->rng));
+                          path, rn, gsl_rng_name((gsl_rng *)s->state.rng));
         goto fail;
       }
     }
@@ -887,11 +887,11 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     b = NULL;
   }
   /* the pair list must be what the neighbour code builds: sorted by i, i < j */
-  for (long p = 0; p < s->npair; p++) {
-    if (s->pi[p] >= s->pj[p] || (p > 0 && s->pi[p] < s->pi[p - 1])) {
+  for (long p = 0; p < s->state.npair; p++) {
+    if (s->state.pi[p] >= s->state.pj[p] || (p > 0 && s->state.pi[p] < s->state.pi[p - 1])) {
       st = dl_error_set(err, DL_ERR_CORRUPT,
                         "%s: datasets 'pair_i'/'pair_j': pair %ld is out of list order (slots %d, %d)",
-                        path, p, (int)s->pi[p], (int)s->pj[p]);
+                        path, p, (int)s->state.pi[p], (int)s->state.pj[p]);
       goto fail;
     }
   }
@@ -1105,9 +1105,9 @@ static enum dl_status dl__ck_verify(hid_t f, const char *path, const struct dl__
     if (st) return st;
     if (fd->kind == CK_SCALAR) {
       st = dl__ck_unpack(tmp, &L, fd, b, err);
-      d.n = tmp->n;
-      d.npair = tmp->npair;
-      d.nslices = tmp->acc_nslices;
+      d.n = tmp->state.n;
+      d.npair = tmp->state.npair;
+      d.nslices = tmp->state.acc_nslices;
     }
     free(b);
     b = NULL;

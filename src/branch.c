@@ -59,17 +59,17 @@ static enum dl_status dl__branch_refuse(struct dl_error *err, const struct dl_sc
 static enum dl_status dl__branch_check(const struct dl_scene *sc, const struct dl_sim *src,
                                        struct dl_error *err) {
   const struct dl_scene *ss = &src->scene;
-  if (src->stage == DL_STAGE_DEPOSIT)
+  if (src->state.stage == DL_STAGE_DEPOSIT)
     return dl__branch_refuse(err, sc, "grains.from",
                              "the source is still depositing (step %" PRId64 ", %ld of %ld grains "
                              "inserted): branch from a checkpoint written after it settled",
-                             src->step, src->inserted, src->n_total);
-  if (src->n != src->n_total)
-    return dl__branch_refuse(err, sc, "grains.from", "the source holds %ld of its %ld grains", src->n,
-                             src->n_total);
-  if ((sc->grains_set & DL_GRAINS_SET_COUNT) && sc->n_grains != src->n)
+                             src->state.step, src->state.inserted, src->derived.n_total);
+  if (src->state.n != src->derived.n_total)
+    return dl__branch_refuse(err, sc, "grains.from", "the source holds %ld of its %ld grains",
+                             src->state.n, src->derived.n_total);
+  if ((sc->grains_set & DL_GRAINS_SET_COUNT) && sc->n_grains != src->state.n)
     return dl__branch_refuse(err, sc, "grains.count", "%ld here, but the source holds %ld grains",
-                             sc->n_grains, src->n);
+                             sc->n_grains, src->state.n);
   if (!dl__same_double(sc->diameter, ss->diameter))
     return dl__branch_refuse(err, sc, "grains.diameter",
                              "%.17g here%s, %.17g in the source (the contact law scales with it): "
@@ -96,10 +96,10 @@ static enum dl_status dl__branch_check(const struct dl_scene *sc, const struct d
                              "\"friction\" is %s here and %s in the source (the pair springs of the "
                              "state depend on it)", (sc->effects & DL_EFFECT_FRICTION) ? "on" : "off",
                              (ss->effects & DL_EFFECT_FRICTION) ? "on" : "off");
-  for (long k = 0; k < src->n; k++) { /* the limit of the scene was for its nominal radii */
-    if (!(src->r0[k] > 0))
+  for (long k = 0; k < src->state.n; k++) { /* the limit of the scene was for its nominal radii */
+    if (!(src->state.r0[k] > 0))
       return dl__branch_refuse(err, sc, "grains.from", "grain %" PRId64 " has rest radius %g",
-                               src->id[k], src->r0[k]);
+                               src->state.id[k], src->state.r0[k]);
   }
   return DL_OK;
 }
@@ -168,13 +168,13 @@ static char *dl__branch_text(const struct dl_scene *sc, const char *file, const 
     }
   }
   char line[2400];
-  int w = snprintf(line, sizeof line,
-                   "%s" DL__BRANCH_MARK "from \"%.900s\" step %" PRId64 " cycle %ld phase %.6f state "
-                   "hash %016" PRIx64 " (written by dilato %s)\n"
-                   DL__BRANCH_MARK "physics that differs from the source: %.600s\n",
-                   (lb > 0 && base[lb - 1] != '\n') ? "\n" : "", where, src->step,
-                   dl_sim_cycle(src), dl_sim_phase(src), dl_sim_state_hash(src), writer,
-                   changed[0] ? changed : "none");
+  int w = snprintf(
+      line, sizeof line,
+      "%s" DL__BRANCH_MARK "from \"%.900s\" step %" PRId64 " cycle %ld phase %.6f state "
+      "hash %016" PRIx64 " (written by dilato %s)\n" DL__BRANCH_MARK
+      "physics that differs from the source: %.600s\n",
+      (lb > 0 && base[lb - 1] != '\n') ? "\n" : "", where, src->state.step, dl_sim_cycle(src),
+      dl_sim_phase(src), dl_sim_state_hash(src), writer, changed[0] ? changed : "none");
   if (w < 0) {
     free(ancestry);
     return NULL;
@@ -223,8 +223,8 @@ enum dl_status dl__branch_create(const struct dl_scene *sc, struct dl_sim **out,
   if ((st = dl__branch_check(sc, s, err))) goto fail;
   struct dl_scene *ss = &s->scene;
   const int cycle_changes = dl__cycle_changes(ss, sc);
-  if (s->stage == DL_STAGE_CYCLE && cycle_changes) {
-    const int64_t S = ss->steps_per_cycle, into = (s->step - s->cycle_step0) % S;
+  if (s->state.stage == DL_STAGE_CYCLE && cycle_changes) {
+    const int64_t S = ss->steps_per_cycle, into = (s->state.step - s->state.cycle_step0) % S;
     if (into != 0) {
       st = dl__branch_refuse(err, sc, "cycling",
                              "the source is %" PRId64 " steps into cycle %ld (phase %.4f), and this "
@@ -239,12 +239,12 @@ enum dl_status dl__branch_create(const struct dl_scene *sc, struct dl_sim **out,
     st = dl_error_set(err, DL_ERR_NOMEM, "out of memory");
     goto fail;
   }
-  nsc.n_grains = s->n; /* inherited where the branch does not state them */
+  nsc.n_grains = s->state.n; /* inherited where the branch does not state them */
   if (!(sc->grains_set & DL_GRAINS_SET_POLYDISPERSITY)) nsc.polydispersity = ss->polydispersity;
   if (!(sc->grains_set & DL_GRAINS_SET_SEED)) nsc.seed = ss->seed;
   {
     char changed[1024];
-    dl__branch_changed(ss, &nsc, s->stage, changed, sizeof changed);
+    dl__branch_changed(ss, &nsc, s->state.stage, changed, sizeof changed);
     char *text = dl__branch_text(sc, file, s, changed);
     if (!text) {
       dl_scene_free(&nsc);
@@ -256,9 +256,9 @@ enum dl_status dl__branch_create(const struct dl_scene *sc, struct dl_sim **out,
   }
   /* the scene's dt limit was for its nominal smallest grain: check it for the real ones */
   {
-    double rmin = s->r0[0];
-    for (long k = 1; k < s->n; k++)
-      if (s->r0[k] < rmin) rmin = s->r0[k];
+    double rmin = s->state.r0[0];
+    for (long k = 1; k < s->state.n; k++)
+      if (s->state.r0[k] < rmin) rmin = s->state.r0[k];
     const double R = 0.5 * nsc.diameter, m = nsc.density * M_PI * rmin * rmin;
     const double lim = 2.0 / sqrt(2.0 * nsc.kn * rmin / R / m);
     if (!(nsc.dt < lim)) {
@@ -271,15 +271,15 @@ enum dl_status dl__branch_create(const struct dl_scene *sc, struct dl_sim **out,
   }
   const int rebuild = !dl__same_double(ss->skin, sc->skin);
   /* the cycle count carries over: cycle c of the source at phase 0 is cycle c here */
-  if (s->stage == DL_STAGE_CYCLE && cycle_changes) {
+  if (s->state.stage == DL_STAGE_CYCLE && cycle_changes) {
     const long c = dl_sim_cycle(s);
-    s->cycle_step0 = s->step - (int64_t)c * nsc.steps_per_cycle;
+    s->state.cycle_step0 = s->state.step - (int64_t)c * nsc.steps_per_cycle;
   }
   dl_scene_free(ss);
   *ss = nsc;
   /* every grain is present: no radii of grains still to rain in */
-  free(s->pending_r0);
-  s->pending_r0 = NULL;
+  free(s->derived.pending_r0);
+  s->derived.pending_r0 = NULL;
   if ((st = dl__sim_derive(s, err))) goto fail;
   if (rebuild && (st = dl__neighbor_build(s, err))) goto fail;
   *out = s;

@@ -2,7 +2,7 @@
  *
  * The pass is contact-centric and deterministic at any thread count. Memory slots are
  * cut into DL_NBLOCK fixed blocks. Each grain's sum starts with its body forces
- * (gravity, drag), written by the kick-drift sweep (sim.c). For each block, one thread
+ * (gravity, drag), written by the kick-drift sweep (integrator.c). For each block, one thread
  * (a) adds the wall contacts of the block's grains, then (b) walks the block's pairs
  * (i in the block, i < j) in list order, adding each contact force to i and, when j is
  * in the same block, to j; a pair whose j lies in a later block stores its force on j in
@@ -33,18 +33,20 @@ static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim
   const int damp = fl & DL_EFFECT_NORMAL_DAMPING, clamp = fl & DL_EFFECT_CLAMP;
   const int dil = fl & DL_EFFECT_DILATION, wfric = fl & DL_EFFECT_WALL_FRICTION;
   double dmax = 0.0;
-  const double x = s->x[k], y = s->y[k], r = s->r[k];
-  const double rdot = dil ? s->r0[k] * sdot : 0.0;
-  double fx = s->f4[k][0], fy = s->f4[k][1], tq = s->f4[k][2];
-  double *zw = wfric ? s->zw + 3 * k : NULL;
+  const double x = s->state.x[k], y = s->state.y[k], r = s->derived.r[k];
+  const double rdot = dil ? s->state.r0[k] * sdot : 0.0;
+  double fx = s->scratch.f4[k][0], fy = s->scratch.f4[k][1], tq = s->scratch.f4[k][2];
+  double *zw = wfric ? s->state.zw + 3 * k : NULL;
   /* floor y = 0: normal +y, tangent +x, contact point (0, -r) */
   double d = r - y;
   if (d > 0.0) {
     if (d > dmax) dmax = d;
-    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vy[k], damp, clamp);
+    double fn =
+        dl_law_normal(s->derived.kn2R, s->derived.etaR2, r, d, rdot - s->state.vy[k], damp, clamp);
     fy += fn;
     if (wfric) {
-      double ft = dl_law_tangential(s->kt, s->muw, fn, &zw[0], s->vx[k] + s->w[k] * r, s->dt);
+      double ft = dl_law_tangential(s->derived.kt, s->derived.muw, fn, &zw[0],
+                                    s->state.vx[k] + s->state.w[k] * r, s->derived.dt);
       fx += ft;
       tq += r * ft;
     }
@@ -55,10 +57,12 @@ static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim
   d = r - x;
   if (d > 0.0) {
     if (d > dmax) dmax = d;
-    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot - s->vx[k], damp, clamp);
+    double fn =
+        dl_law_normal(s->derived.kn2R, s->derived.etaR2, r, d, rdot - s->state.vx[k], damp, clamp);
     fx += fn;
     if (wfric) {
-      double ft = dl_law_tangential(s->kt, s->muw, fn, &zw[1], s->vy[k] - s->w[k] * r, s->dt);
+      double ft = dl_law_tangential(s->derived.kt, s->derived.muw, fn, &zw[1],
+                                    s->state.vy[k] - s->state.w[k] * r, s->derived.dt);
       fy += ft;
       tq -= r * ft;
     }
@@ -69,17 +73,19 @@ static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim
   d = r - (s->scene.width - x);
   if (d > 0.0) {
     if (d > dmax) dmax = d;
-    double fn = dl_law_normal(s->kn2R, s->etaR2, r, d, rdot + s->vx[k], damp, clamp);
+    double fn =
+        dl_law_normal(s->derived.kn2R, s->derived.etaR2, r, d, rdot + s->state.vx[k], damp, clamp);
     fx -= fn;
     if (wfric) {
-      double ft = dl_law_tangential(s->kt, s->muw, fn, &zw[2], s->vy[k] + s->w[k] * r, s->dt);
+      double ft = dl_law_tangential(s->derived.kt, s->derived.muw, fn, &zw[2],
+                                    s->state.vy[k] + s->state.w[k] * r, s->derived.dt);
       fy += ft;
       tq += r * ft;
     }
   } else if (wfric) {
     zw[2] = 0.0;
   }
-  s->f4[k] = (dl_v4){fx, fy, tq, 0.0};
+  s->scratch.f4[k] = (dl_v4){fx, fy, tq, 0.0};
   return dmax;
 }
 
@@ -174,11 +180,11 @@ static inline __attribute__((always_inline)) void dl__grains(struct dl_sim *rest
                                                              const struct dl__fac *fc,
                                                              const int fl) {
   double dw = 0.0;
-  for (long q = s->wstart[b]; q < s->wstart[b + 1]; q++) {
-    double d = dl__wall_grain(s, s->wl[q], fc->sdot, fl);
+  for (long q = s->nbr.wstart[b]; q < s->nbr.wstart[b + 1]; q++) {
+    double d = dl__wall_grain(s, s->nbr.wl[q], fc->sdot, fl);
     if (d > dw) dw = d;
   }
-  s->bwall[b] = dw;
+  s->scratch.bwall[b] = dw;
 }
 
 typedef double dl_v4u __attribute__((vector_size(32), aligned(8))); /* unaligned loads */
@@ -207,27 +213,29 @@ static inline __attribute__((always_inline)) void dl__accumulate(
 static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restrict s, int b,
                                                             const struct dl__fac *fc,
                                                             const int fl) {
-  const long k0 = s->bstart[b], k1 = s->bstart[b + 1];
+  const long k0 = s->nbr.bstart[b], k1 = s->nbr.bstart[b + 1];
 
-  const double *restrict x = s->x, *restrict y = s->y, *restrict r = s->r;
-  const double *restrict vx = s->vx, *restrict vy = s->vy, *restrict w = s->w;
-  const double *restrict r0 = s->r0;
-  const double *restrict preff = s->preff0, *restrict pireff = s->pireff0;
-  double *restrict zeta = s->zeta;
-  const int32_t *restrict pi = s->pi, *restrict pj = s->pj;
-  const int32_t *restrict pstart = s->pstart, *restrict cslot = s->cslot;
-  double *restrict cfx = s->cfx, *restrict cfy = s->cfy, *restrict ctq = s->ctq;
-  const double kn2R = s->kn2R, etaR2 = s->etaR2, kt = s->kt, mu = s->mu, dt = s->dt;
+  const double *restrict x = s->state.x, *restrict y = s->state.y, *restrict r = s->derived.r;
+  const double *restrict vx = s->state.vx, *restrict vy = s->state.vy, *restrict w = s->state.w;
+  const double *restrict r0 = s->state.r0;
+  const double *restrict preff = s->nbr.preff0, *restrict pireff = s->nbr.pireff0;
+  double *restrict zeta = s->state.zeta;
+  const int32_t *restrict pi = s->state.pi, *restrict pj = s->state.pj;
+  const int32_t *restrict pstart = s->nbr.pstart, *restrict cslot = s->nbr.cslot;
+  double *restrict cfx = s->scratch.cfx, *restrict cfy = s->scratch.cfy,
+                   *restrict ctq = s->scratch.ctq;
+  const double kn2R = s->derived.kn2R, etaR2 = s->derived.etaR2, kt = s->derived.kt,
+               mu = s->derived.mu, dt = s->derived.dt;
   const double sdot = fc->sdot, sf = fc->s, isf = fc->inv_s;
-  const long q0 = (long)b * s->c_cap;
+  const long q0 = (long)b * s->scratch.c_cap;
   /* this block's scratch: the forces of one chunk's pairs */
-  double *restrict ofx = s->c_fx + q0, *restrict ofy = s->c_fy + q0;
-  double *restrict oti = s->c_ti + q0, *restrict otj = s->c_tj + q0;
+  double *restrict ofx = s->scratch.c_fx + q0, *restrict ofy = s->scratch.c_fy + q0;
+  double *restrict oti = s->scratch.c_ti + q0, *restrict otj = s->scratch.c_tj + q0;
 
   /* the block's force sums, packed (fx, fy, tq, 0) per grain: one vector add per pair end
    * instead of three scalar read-modify-writes (lane-wise IEEE adds: the same bits;
    * a - b and a + (-b) are the same operation) */
-  dl_v4 *restrict f4 = s->f4; /* started by dl__grains (body forces and walls) */
+  dl_v4 *restrict f4 = s->scratch.f4; /* started by dl__grains (body forces and walls) */
 
   const int fric = fl & DL_EFFECT_FRICTION;
   int64_t maxbits = 0;
@@ -270,8 +278,8 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
   }
   double maxd;
   memcpy(&maxd, &maxbits, sizeof maxd);
-  s->bcontact[b] = ncontact;
-  s->bmaxd[b] = maxd;
+  s->scratch.bcontact[b] = ncontact;
+  s->scratch.bmaxd[b] = maxd;
 }
 
 /* Kernel variants. The pair passes depend on 4 effects (damping, friction, dilation,
@@ -341,10 +349,11 @@ void dl__force_cross(struct dl_sim *s) {
  * grouped by the block of j (stably), so blocks can be done in parallel and every grain
  * still receives them in the serial order. */
 void dl__force_cross_block(struct dl_sim *s, int b) {
-  const int32_t *restrict xd = s->xdst, *restrict xj = s->xdst_j;
-  const double *restrict cfx = s->cfx, *restrict cfy = s->cfy, *restrict ctq = s->ctq;
-  dl_v4 *restrict f4 = s->f4;
-  for (long q = s->xdst_start[b]; q < s->xdst_start[b + 1]; q++) {
+  const int32_t *restrict xd = s->nbr.xdst, *restrict xj = s->nbr.xdst_j;
+  const double *restrict cfx = s->scratch.cfx, *restrict cfy = s->scratch.cfy,
+                         *restrict ctq = s->scratch.ctq;
+  dl_v4 *restrict f4 = s->scratch.f4;
+  for (long q = s->nbr.xdst_start[b]; q < s->nbr.xdst_start[b + 1]; q++) {
     const long c = xd[q], j = xj[q];
     f4[j] += (dl_v4){cfx[c], cfy[c], ctq[c], 0.0};
   }

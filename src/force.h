@@ -7,7 +7,7 @@
 /* Kernel flags for the scene's effects (body forces are not the kernels': integrator.c). */
 unsigned dl__force_flags(const struct dl_sim *s);
 /* The kernel variants compiled for exactly those flags and the instruction-set path isa
- * (isa.h): the wall pass and the pair pass of a block (on the sums in s->f4, started
+ * (isa.h): the wall pass and the pair pass of a block (on the sums in s->scratch.f4, started
  * with the body forces by the kick-drift sweep); a block runs walls, then pairs. */
 void dl__force_select(unsigned flags, int isa, dl__force_fn *grains, dl__force_fn *pairs);
 /* Add the cross-block pair forces in pair order (after every block ran). */

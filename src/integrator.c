@@ -29,51 +29,58 @@
 /* ---------------------------------------------------------------- the step ------ */
 static enum dl_status dl__unstable(struct dl_sim *s, struct dl_error *err) {
   const double L = s->scene.width;
-  for (long k = 0; k < s->n; k++) {
-    double v[] = {s->x[k], s->y[k], s->vx[k], s->vy[k], s->w[k]};
+  for (long k = 0; k < s->state.n; k++) {
+    double v[] = {s->state.x[k], s->state.y[k], s->state.vx[k], s->state.vy[k], s->state.w[k]};
     const char *nm[] = {"x", "y", "vx", "vy", "omega"};
     for (int a = 0; a < 5; a++)
       if (!isfinite(v[a]))
-        return dl_error_set(err, DL_ERR_UNSTABLE, "step %lld, cycle %ld: grain %lld: %s = %g is not finite",
-                            (long long)s->step, dl_sim_cycle(s), (long long)s->id[k], nm[a], v[a]);
-    if (s->x[k] < -s->r[k] || s->x[k] > L + s->r[k] || s->y[k] < -s->r[k])
+        return dl_error_set(
+            err, DL_ERR_UNSTABLE, "step %lld, cycle %ld: grain %lld: %s = %g is not finite",
+            (long long)s->state.step, dl_sim_cycle(s), (long long)s->state.id[k], nm[a], v[a]);
+    if (s->state.x[k] < -s->derived.r[k] || s->state.x[k] > L + s->derived.r[k] ||
+        s->state.y[k] < -s->derived.r[k])
       return dl_error_set(err, DL_ERR_UNSTABLE,
                           "step %lld, cycle %ld: grain %lld escaped the container at (%g, %g)",
-                          (long long)s->step, dl_sim_cycle(s), (long long)s->id[k], s->x[k], s->y[k]);
+                          (long long)s->state.step, dl_sim_cycle(s), (long long)s->state.id[k],
+                          s->state.x[k], s->state.y[k]);
   }
-  return dl_error_set(err, DL_ERR_UNSTABLE, "step %lld: state became unstable", (long long)s->step);
+  return dl_error_set(err, DL_ERR_UNSTABLE, "step %lld: state became unstable",
+                      (long long)s->state.step);
 }
 
 static enum dl_status dl__wall_overlap_error(struct dl_sim *s, double maxw, struct dl_error *err) {
   const double L = s->scene.width;
-  for (long k = 0; k < s->n; k++) {
-    const double d[3] = {s->r[k] - s->y[k], s->r[k] - s->x[k], s->r[k] - (L - s->x[k])};
+  for (long k = 0; k < s->state.n; k++) {
+    const double d[3] = {s->derived.r[k] - s->state.y[k], s->derived.r[k] - s->state.x[k],
+                         s->derived.r[k] - (L - s->state.x[k])};
     const char *nm[3] = {"floor", "left wall", "right wall"};
     for (int q = 0; q < 3; q++)
       if (d[q] >= maxw)
-        return dl_error_set(err, DL_ERR_UNSTABLE,
-                            "step %lld, cycle %ld: grain %lld overlaps the %s by %.4g d (limit %.2g d)",
-                            (long long)s->step, dl_sim_cycle(s), (long long)s->id[k], nm[q],
-                            d[q] / s->scene.diameter, DL_OVERLAP_LIMIT);
+        return dl_error_set(
+            err, DL_ERR_UNSTABLE,
+            "step %lld, cycle %ld: grain %lld overlaps the %s by %.4g d (limit %.2g d)",
+            (long long)s->state.step, dl_sim_cycle(s), (long long)s->state.id[k], nm[q],
+            d[q] / s->scene.diameter, DL_OVERLAP_LIMIT);
   }
   return dl_error_set(err, DL_ERR_UNSTABLE, "step %lld: wall overlap %.4g d beyond the limit",
-                      (long long)s->step, maxw / s->scene.diameter);
+                      (long long)s->state.step, maxw / s->scene.diameter);
 }
 
 static enum dl_status dl__overlap_error(struct dl_sim *s, double maxd, struct dl_error *err) {
   /* find the pair for the message */
-  for (long p = 0; p < s->npair; p++) {
-    long i = s->pi[p], j = s->pj[p];
-    double dx = s->x[j] - s->x[i], dy = s->y[j] - s->y[i];
-    double d = s->r[i] + s->r[j] - sqrt(dx * dx + dy * dy);
+  for (long p = 0; p < s->state.npair; p++) {
+    long i = s->state.pi[p], j = s->state.pj[p];
+    double dx = s->state.x[j] - s->state.x[i], dy = s->state.y[j] - s->state.y[i];
+    double d = s->derived.r[i] + s->derived.r[j] - sqrt(dx * dx + dy * dy);
     if (d >= maxd)
-      return dl_error_set(err, DL_ERR_UNSTABLE,
-                          "step %lld, cycle %ld: grains %lld and %lld overlap by %.4g d (limit %.2g d)",
-                          (long long)s->step, dl_sim_cycle(s), (long long)s->id[i],
-                          (long long)s->id[j], d / s->scene.diameter, DL_OVERLAP_LIMIT);
+      return dl_error_set(
+          err, DL_ERR_UNSTABLE,
+          "step %lld, cycle %ld: grains %lld and %lld overlap by %.4g d (limit %.2g d)",
+          (long long)s->state.step, dl_sim_cycle(s), (long long)s->state.id[i],
+          (long long)s->state.id[j], d / s->scene.diameter, DL_OVERLAP_LIMIT);
   }
   return dl_error_set(err, DL_ERR_UNSTABLE, "step %lld: overlap %.4g d beyond the limit",
-                      (long long)s->step, maxd / s->scene.diameter);
+                      (long long)s->state.step, maxd / s->scene.diameter);
 }
 
 /* Kick–drift of the grains of block b. With `pending`, the second half kick of the
@@ -143,10 +150,12 @@ static inline __attribute__((always_inline)) void dl__kick_drift(struct dl_sim *
                                                                  const double fs,
                                                                  const int pending,
                                                                  const int dil, const int dr) {
-  dl__kick_drift_g(s->bstart[b], s->bstart[b + 1], s->dt, s->hdt, s->scene.width, fs, s->x,
-                   s->y, s->vx, s->vy, s->w, s->r, (double *)s->f4, s->inv_m, s->inv_I, s->r0,
-                   s->m, s->xref, s->yref, s->gneg, s->drag, s->spin_drag, &s->bdisp2[b],
-                   &s->bbad[b], pending, dil, dr);
+  dl__kick_drift_g(s->nbr.bstart[b], s->nbr.bstart[b + 1], s->derived.dt, s->derived.hdt,
+                   s->scene.width, fs, s->state.x, s->state.y, s->state.vx, s->state.vy, s->state.w,
+                   s->derived.r, (double *)s->scratch.f4, s->derived.inv_m, s->derived.inv_I,
+                   s->state.r0, s->state.m, s->state.xref, s->state.yref, s->derived.gneg,
+                   s->derived.drag, s->derived.spin_drag, &s->scratch.bdisp2[b],
+                   &s->scratch.bbad[b], pending, dil, dr);
 }
 
 /* the variant for the step's flags (pending kick, dilation, drag), compiled once per
@@ -172,11 +181,11 @@ DL__KICK_DRIFT_B(dl__kick_drift_avx512, DL_TARGET_AVX512)
 static void dl__kick_drift_b(struct dl_sim *s, int b, int pending, int dil, int dr,
                              double fs) {
 #if DL_ISA_DISPATCH
-  if (s->isa == DL_ISA_AVX512) {
+  if (s->derived.isa == DL_ISA_AVX512) {
     dl__kick_drift_avx512(s, b, pending, dil, dr, fs);
     return;
   }
-  if (s->isa == DL_ISA_AVX2) {
+  if (s->derived.isa == DL_ISA_AVX2) {
     dl__kick_drift_avx2(s, b, pending, dil, dr, fs);
     return;
   }
@@ -188,19 +197,21 @@ static void dl__kick_drift_b(struct dl_sim *s, int b, int pending, int dil, int 
  * (after a rebuild has reordered the grains, and for the initial forces). */
 void dl__body_init(struct dl_sim *s, long k0, long k1, int dr) {
   for (long k = k0; k < k1; k++)
-    dl__body(s->m[k], s->r0[k], s->vx[k], s->vy[k], s->w[k], s->gneg, s->drag, s->spin_drag, dr,
-             (double *)&s->f4[k]);
+    dl__body(s->state.m[k], s->state.r0[k], s->state.vx[k], s->state.vy[k], s->state.w[k],
+             s->derived.gneg, s->derived.drag, s->derived.spin_drag, dr,
+             (double *)&s->scratch.f4[k]);
 }
 
 /* The force arrays (state) to and from the packed sums the step works on. */
 static void dl__f4_load(struct dl_sim *s) {
-  for (long k = 0; k < s->n; k++) s->f4[k] = (dl_v4){s->fx[k], s->fy[k], s->tq[k], 0.0};
+  for (long k = 0; k < s->state.n; k++)
+    s->scratch.f4[k] = (dl_v4){s->state.fx[k], s->state.fy[k], s->state.tq[k], 0.0};
 }
 void dl__f4_store(struct dl_sim *s) {
-  for (long k = 0; k < s->n; k++) {
-    s->fx[k] = s->f4[k][0];
-    s->fy[k] = s->f4[k][1];
-    s->tq[k] = s->f4[k][2];
+  for (long k = 0; k < s->state.n; k++) {
+    s->state.fx[k] = s->scratch.f4[k][0];
+    s->state.fy[k] = s->scratch.f4[k][1];
+    s->state.tq[k] = s->scratch.f4[k][2];
   }
 }
 
@@ -216,16 +227,16 @@ static inline __attribute__((always_inline)) void dl__kick_g(
   }
 }
 static void dl__kick(struct dl_sim *s, int b) {
-  dl__kick_g(s->bstart[b], s->bstart[b + 1], s->hdt, s->vx, s->vy, s->w, s->fx, s->fy, s->tq,
-             s->inv_m, s->inv_I);
+  dl__kick_g(s->nbr.bstart[b], s->nbr.bstart[b + 1], s->derived.hdt, s->state.vx, s->state.vy,
+             s->state.w, s->state.fx, s->state.fy, s->state.tq, s->derived.inv_m, s->derived.inv_I);
 }
 
 void dl__flush_kick(struct dl_sim *s) {
-  if (!s->kick_pending) return;
-  double t0 = s->prof_on ? dl__clock() : 0.0;
+  if (!s->scratch.kick_pending) return;
+  double t0 = s->prof.on ? dl__clock() : 0.0;
   for (int b = 0; b < DL_NBLOCK; b++) dl__kick(s, b);
-  s->kick_pending = 0;
-  if (s->prof_on) s->prof.seconds[DL_PHASE_KICK] += dl__clock() - t0;
+  s->scratch.kick_pending = 0;
+  if (s->prof.on) s->prof.sum.seconds[DL_PHASE_KICK] += dl__clock() - t0;
 }
 
 /* ---- the step loop: batches of steps in one parallel region ----
@@ -275,7 +286,7 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
     }
     dl__bar(bx->flag, t, nt, &epoch);
   }
-  const dl__force_fn gk = s->grain_force, pk = s->pair_force;
+  const dl__force_fn gk = s->derived.grain_force, pk = s->derived.pair_force;
   const double lim = DL_OVERLAP_LIMIT * s->scene.diameter;
   int stop = 0;
   double t0 = prof && master ? dl__clock() : 0.0, t1;
@@ -293,7 +304,7 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
     dl__bar(bx->flag, t, nt, &epoch);
     if (prof && master) {
       t1 = dl__clock();
-      s->prof.seconds[DL_PHASE_KICK_DRIFT] += t1 - t0;
+      s->prof.sum.seconds[DL_PHASE_KICK_DRIFT] += t1 - t0;
       t0 = t1;
     }
     if (master) {
@@ -305,8 +316,8 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
     double maxd2 = 0.0;
     int bad = 0;
     for (int b = 0; b < DL_NBLOCK; b++) {
-      if (s->bdisp2[b] > maxd2) maxd2 = s->bdisp2[b];
-      bad |= s->bbad[b];
+      if (s->scratch.bdisp2[b] > maxd2) maxd2 = s->scratch.bdisp2[b];
+      bad |= s->scratch.bbad[b];
     }
     if (bad) {
       stop = 1;
@@ -315,13 +326,13 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
     if (dl__neighbor_stale(s, fc->s, maxd2)) {
       dl__bar(bx->flag, t, nt, &epoch); /* everyone has read what the rebuild moves */
       if (master) {
-        s->step = bx->step0 + it + 1;
-        s->s = fc->s;
-        s->inv_s = fc->inv_s;
-        s->sdot = fc->sdot;
+        s->state.step = bx->step0 + it + 1;
+        s->derived.s = fc->s;
+        s->derived.inv_s = fc->inv_s;
+        s->derived.sdot = fc->sdot;
         bx->st = dl__neighbor_build(s, bx->err);
-        if (bx->st == DL_OK) dl__body_init(s, 0, s->n, bx->drag); /* in the new order */
-        s->prof.builds++;
+        if (bx->st == DL_OK) dl__body_init(s, 0, s->state.n, bx->drag); /* in the new order */
+        s->prof.sum.builds++;
       }
       dl__bar(bx->flag, t, nt, &epoch);
       if (bx->st != DL_OK) {
@@ -331,7 +342,7 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
     }
     if (prof && master) {
       t1 = dl__clock();
-      s->prof.seconds[DL_PHASE_NEIGHBOR] += t1 - t0;
+      s->prof.sum.seconds[DL_PHASE_NEIGHBOR] += t1 - t0;
       t0 = t1;
     }
     const double cc = prof ? dl__clock() : 0.0;
@@ -345,32 +356,32 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
         gk(s, b, fc);
         double c = dl__clock();
         pk(s, b, fc);
-        s->prof_block[b][0] += c - a;
-        s->prof_block[b][1] += dl__clock() - c;
+        s->prof.block[b][0] += c - a;
+        s->prof.block[b][1] += dl__clock() - c;
       } else {
         gk(s, b, fc);
         pk(s, b, fc);
       }
       if (meas)
-        atomic_store_explicit(&s->bal_ticks[b],
-                              atomic_load_explicit(&s->bal_ticks[b], memory_order_relaxed) +
+        atomic_store_explicit(&s->team.ticks[b],
+                              atomic_load_explicit(&s->team.ticks[b], memory_order_relaxed) +
                                   (dl__ticks() - ta),
                               memory_order_relaxed);
     }
     if (prof && nt > 1) {
-      s->prof_thread[t][0] += (cb - ca) + (dl__clock() - cc);
-      s->prof_thread[t][1] += b1 - b0;
+      s->prof.thread[t][0] += (cb - ca) + (dl__clock() - cc);
+      s->prof.thread[t][1] += b1 - b0;
     }
     if (prof && master) t0 = dl__clock();
     dl__bar(bx->flag, t, nt, &epoch);
     double maxd = 0.0;
     for (int b = 0; b < DL_NBLOCK; b++) {
-      if (s->bmaxd[b] > maxd) maxd = s->bmaxd[b];
-      if (s->bwall[b] > maxd) maxd = s->bwall[b];
+      if (s->scratch.bmaxd[b] > maxd) maxd = s->scratch.bmaxd[b];
+      if (s->scratch.bwall[b] > maxd) maxd = s->scratch.bwall[b];
     }
     if (prof && master) {
       t1 = dl__clock();
-      s->prof.seconds[DL_PHASE_REDUCE] += t1 - t0;
+      s->prof.sum.seconds[DL_PHASE_REDUCE] += t1 - t0;
       t0 = t1;
     }
     if (maxd > lim) {
@@ -386,23 +397,23 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
 
 enum dl_status dl__steps(struct dl_sim *s, int64_t K, struct dl_error *err) {
   const int nt = dl__team_size(s);
-  if (!s->fac) {
-    s->fac = malloc(DL_BATCH * sizeof *s->fac);
-    if (!s->fac) return dl_error_set(err, DL_ERR_NOMEM, "out of memory for the step batch");
+  if (!s->scratch.fac) {
+    s->scratch.fac = malloc(DL_BATCH * sizeof *s->scratch.fac);
+    if (!s->scratch.fac) return dl_error_set(err, DL_ERR_NOMEM, "out of memory for the step batch");
   }
-  for (int64_t k = 0; k < K; k++) dl__factor_at(s, s->step + 1 + k, &s->fac[k]);
+  for (int64_t k = 0; k < K; k++) dl__factor_at(s, s->state.step + 1 + k, &s->scratch.fac[k]);
   struct dl__batch *bx = aligned_alloc(64, sizeof *bx);
   if (!bx) return dl_error_set(err, DL_ERR_NOMEM, "out of memory for the step batch");
   memset(bx, 0, sizeof *bx);
   bx->K = K;
-  bx->step0 = s->step;
-  bx->pending0 = s->kick_pending;
+  bx->step0 = s->state.step;
+  bx->pending0 = s->scratch.kick_pending;
   bx->dil = (s->scene.effects & DL_EFFECT_DILATION) != 0;
-  bx->prof = s->prof_on;
+  bx->prof = s->prof.on;
   bx->drag = dl__drag_on(s);
   bx->st = DL_OK;
   bx->err = err;
-  bx->fac = s->fac;
+  bx->fac = s->scratch.fac;
   dl__team_begin(s, nt, bx->split[0]);
   bx->nt = bx->team = nt;
   dl__f4_load(s); /* the step works on the packed sums; fx, fy, tq again at the end */
@@ -414,17 +425,17 @@ enum dl_status dl__steps(struct dl_sim *s, int64_t K, struct dl_error *err) {
   }
   dl__team_end(s, bx->split[bx->done & 1], bx->team == nt);
   const int stop = bx->stop;
-  const int64_t done = bx->done, bx_step0 = bx->step0; /* the master's rebuilds set s->step */
+  const int64_t done = bx->done, bx_step0 = bx->step0; /* the master's rebuilds set s->state.step */
   const enum dl_status bst = bx->st;
   free(bx);
-  s->step = bx_step0 + done;
+  s->state.step = bx_step0 + done;
   if (done > 0) {
-    s->s = s->fac[done - 1].s;
-    s->inv_s = s->fac[done - 1].inv_s;
-    s->sdot = s->fac[done - 1].sdot;
+    s->derived.s = s->scratch.fac[done - 1].s;
+    s->derived.inv_s = s->scratch.fac[done - 1].inv_s;
+    s->derived.sdot = s->scratch.fac[done - 1].sdot;
   }
-  s->kick_pending = 0;
-  if (s->prof_on) s->prof.steps += done;
+  s->scratch.kick_pending = 0;
+  if (s->prof.on) s->prof.sum.steps += done;
   /* stopped before its force pass (unstable, failed rebuild): fx, fy, tq keep the forces
    * of the batch's start (the sums hold body forces only); the state is a post-mortem */
   if (stop == 1) return dl__unstable(s, err);
@@ -434,15 +445,15 @@ enum dl_status dl__steps(struct dl_sim *s, int64_t K, struct dl_error *err) {
   double maxd = 0.0, maxw = 0.0;
   long nc = 0;
   for (int b = 0; b < DL_NBLOCK; b++) {
-    if (s->bmaxd[b] > maxd) maxd = s->bmaxd[b];
-    if (s->bwall[b] > maxw) maxw = s->bwall[b];
-    nc += s->bcontact[b];
+    if (s->scratch.bmaxd[b] > maxd) maxd = s->scratch.bmaxd[b];
+    if (s->scratch.bwall[b] > maxw) maxw = s->scratch.bwall[b];
+    nc += s->scratch.bcontact[b];
   }
-  s->ncontact = nc;
-  s->max_overlap = maxd > maxw ? maxd : maxw;
+  s->state.ncontact = nc;
+  s->state.max_overlap = maxd > maxw ? maxd : maxw;
   if (maxd > DL_OVERLAP_LIMIT * s->scene.diameter) return dl__overlap_error(s, maxd, err);
   if (maxw > DL_OVERLAP_LIMIT * s->scene.diameter) return dl__wall_overlap_error(s, maxw, err);
-  s->kick_pending = 1;
+  s->scratch.kick_pending = 1;
   return DL_OK;
 }
 

@@ -1,7 +1,7 @@
 /* isa.h — run-time choice of the vector instruction set of the hot kernels.
  *
  * The default build is portable x86-64 (SSE2). The kernels that carry a step's time —
- * the wall and pair passes (force.c) and the kick-drift sweep (sim.c) — are compiled
+ * the wall and pair passes (force.c) and the kick-drift sweep (integrator.c) — are compiled
  * three times from the same source, for the baseline, for AVX2 and for AVX-512 (with
  * 256-bit vectors preferred, as -mprefer-vector-width=256 did for -march=native), and
  * dl__isa_detect picks the widest one the CPU has once, at set-up. Every path gives the

@@ -24,12 +24,12 @@ static double dl__area_below(double yc, double r, double h) {
  * of the highest top. */
 static double dl__height(const struct dl_sim *s, double *ymax_out) {
   double ymax = 0.0;
-  for (long k = 0; k < s->n; k++)
-    if (s->y[k] + s->r[k] > ymax) ymax = s->y[k] + s->r[k];
+  for (long k = 0; k < s->state.n; k++)
+    if (s->state.y[k] + s->derived.r[k] > ymax) ymax = s->state.y[k] + s->derived.r[k];
   double sum = 0.0;
   long cnt = 0;
-  for (long k = 0; k < s->n; k++) {
-    double t = s->y[k] + s->r[k];
+  for (long k = 0; k < s->state.n; k++) {
+    double t = s->state.y[k] + s->derived.r[k];
     if (t >= ymax - s->scene.diameter) {
       sum += t;
       cnt++;
@@ -45,9 +45,10 @@ double dl_sim_bulk_phi(const struct dl_sim *s) {
   double a = 5.0 * d, b = H - 5.0 * d;
   if (b <= a) return 0.0;
   double area = 0.0;
-  for (long k = 0; k < s->n; k++) {
-    if (s->y[k] + s->r[k] <= a || s->y[k] - s->r[k] >= b) continue;
-    area += dl__area_below(s->y[k], s->r[k], b) - dl__area_below(s->y[k], s->r[k], a);
+  for (long k = 0; k < s->state.n; k++) {
+    if (s->state.y[k] + s->derived.r[k] <= a || s->state.y[k] - s->derived.r[k] >= b) continue;
+    area += dl__area_below(s->state.y[k], s->derived.r[k], b) -
+            dl__area_below(s->state.y[k], s->derived.r[k], a);
   }
   return area / (s->scene.width * (b - a));
 }
@@ -58,21 +59,22 @@ static int dl__pair_force(const struct dl_sim *s, long p, double *fjx, double *f
                           double *nx_o, double *ny_o, double *delta_o, double *fn_o,
                           double *ft_o) {
   const struct dl_scene *sc = &s->scene;
-  long i = s->pi[p], j = s->pj[p];
-  double dx = s->x[j] - s->x[i], dy = s->y[j] - s->y[i];
-  double rs = s->r[i] + s->r[j];
+  long i = s->state.pi[p], j = s->state.pj[p];
+  double dx = s->state.x[j] - s->state.x[i], dy = s->state.y[j] - s->state.y[i];
+  double rs = s->derived.r[i] + s->derived.r[j];
   double d2 = dx * dx + dy * dy;
   if (d2 >= rs * rs) return 0;
   double dist = sqrt(d2), nx = dx / dist, ny = dy / dist;
-  double delta = rs - dist, reff = s->preff0[p] * s->s;
-  double dvx = s->vx[j] - s->vx[i], dvy = s->vy[j] - s->vy[i];
-  double ddelta = -(dvx * nx + dvy * ny) + (s->r0[i] + s->r0[j]) * s->sdot;
+  double delta = rs - dist, reff = s->nbr.preff0[p] * s->derived.s;
+  double dvx = s->state.vx[j] - s->state.vx[i], dvy = s->state.vy[j] - s->state.vy[i];
+  double ddelta = -(dvx * nx + dvy * ny) + (s->state.r0[i] + s->state.r0[j]) * s->derived.sdot;
   const int damp = (sc->effects & DL_EFFECT_NORMAL_DAMPING) != 0;
   const int clamp = (sc->effects & DL_EFFECT_CLAMP) != 0;
-  double fn = dl_law_normal_inv(s->kn2R, s->etaR2, reff, s->pireff0[p] * s->inv_s, delta, ddelta,
-                                damp, clamp);
+  double fn = dl_law_normal_inv(s->derived.kn2R, s->derived.etaR2, reff,
+                                s->nbr.pireff0[p] * s->derived.inv_s, delta, ddelta, damp, clamp);
   double ft = 0.0;
-  if (sc->effects & DL_EFFECT_FRICTION) ft = dl_law_tangential_force(s->kt, s->mu, fn, s->zeta[p]);
+  if (sc->effects & DL_EFFECT_FRICTION)
+    ft = dl_law_tangential_force(s->derived.kt, s->derived.mu, fn, s->state.zeta[p]);
   *fjx = fn * nx - ft * ny;
   *fjy = fn * ny + ft * nx;
   *nx_o = nx;
@@ -91,19 +93,21 @@ struct dl__wall_contact {
 static int dl__wall_contacts(const struct dl_sim *s, long k, struct dl__wall_contact *wc) {
   const struct dl_scene *sc = &s->scene;
   int nw = 0;
-  double x = s->x[k], y = s->y[k], r = s->r[k];
-  double rdot = s->r0[k] * s->sdot;
+  double x = s->state.x[k], y = s->state.y[k], r = s->derived.r[k];
+  double rdot = s->state.r0[k] * s->derived.sdot;
   const int damp = (sc->effects & DL_EFFECT_NORMAL_DAMPING) != 0;
   const int clamp = (sc->effects & DL_EFFECT_CLAMP) != 0;
   const int wf = (sc->effects & DL_EFFECT_WALL_FRICTION) != 0;
-  const double dv[3] = {rdot - s->vy[k], rdot - s->vx[k], rdot + s->vx[k]};
+  const double dv[3] = {rdot - s->state.vy[k], rdot - s->state.vx[k], rdot + s->state.vx[k]};
   const double del[3] = {r - y, r - x, r - (sc->width - x)};
   const double nxs[3] = {0, 1, -1}, nys[3] = {1, 0, 0};
   for (int q = 0; q < 3; q++) {
     if (del[q] <= 0.0) continue;
     /* a wall: r_eff = r */
-    double fn = dl_law_normal(s->kn2R, s->etaR2, r, del[q], dv[q], damp, clamp);
-    double ft = wf ? dl_law_tangential_force(s->kt, s->muw, fn, s->zw[3 * k + q]) : 0.0;
+    double fn = dl_law_normal(s->derived.kn2R, s->derived.etaR2, r, del[q], dv[q], damp, clamp);
+    double ft =
+        wf ? dl_law_tangential_force(s->derived.kt, s->derived.muw, fn, s->state.zw[3 * k + q])
+           : 0.0;
     /* tangents: floor +x, walls +y */
     wc[nw].nx = nxs[q];
     wc[nw].ny = nys[q];
@@ -118,32 +122,37 @@ static int dl__wall_contacts(const struct dl_sim *s, long k, struct dl__wall_con
 void dl_sim_stats(const struct dl_sim *s, struct dl_sim_stats *st) {
   memset(st, 0, sizeof *st);
   const struct dl_scene *sc = &s->scene;
-  for (long k = 0; k < s->n; k++) {
-    double I = 0.5 * s->m[k] * s->r0[k] * s->r0[k];
-    st->ke += 0.5 * s->m[k] * (s->vx[k] * s->vx[k] + s->vy[k] * s->vy[k]) + 0.5 * I * s->w[k] * s->w[k];
-    if (sc->effects & DL_EFFECT_GRAVITY) st->pe_grav += s->m[k] * sc->gravity * s->y[k];
+  for (long k = 0; k < s->state.n; k++) {
+    double I = 0.5 * s->state.m[k] * s->state.r0[k] * s->state.r0[k];
+    st->ke +=
+        0.5 * s->state.m[k] * (s->state.vx[k] * s->state.vx[k] + s->state.vy[k] * s->state.vy[k]) +
+        0.5 * I * s->state.w[k] * s->state.w[k];
+    if (sc->effects & DL_EFFECT_GRAVITY) st->pe_grav += s->state.m[k] * sc->gravity * s->state.y[k];
     struct dl__wall_contact wc[3];
     int nw = dl__wall_contacts(s, k, wc);
     for (int q = 0; q < nw; q++) {
       st->nwall++;
       if (wc[q].delta > st->max_overlap) st->max_overlap = wc[q].delta;
-      st->pe_elastic += 0.5 * s->kn2R * s->r[k] * wc[q].delta * wc[q].delta;
+      st->pe_elastic += 0.5 * s->derived.kn2R * s->derived.r[k] * wc[q].delta * wc[q].delta;
     }
   }
   /* tangential wall springs */
   if (sc->effects & DL_EFFECT_WALL_FRICTION)
-    for (long k = 0; k < 3 * s->n; k++) st->pe_elastic += 0.5 * s->kt * s->zw[k] * s->zw[k];
-  for (long p = 0; p < s->npair; p++) {
+    for (long k = 0; k < 3 * s->state.n; k++)
+      st->pe_elastic += 0.5 * s->derived.kt * s->state.zw[k] * s->state.zw[k];
+  for (long p = 0; p < s->state.npair; p++) {
     double fjx, fjy, nx, ny, delta, fn, ft;
     if (!dl__pair_force(s, p, &fjx, &fjy, &nx, &ny, &delta, &fn, &ft)) continue;
-    double reff = s->preff0[p] * s->s;
+    double reff = s->nbr.preff0[p] * s->derived.s;
     st->ncontact++;
     if (delta > st->max_overlap) st->max_overlap = delta;
-    st->pe_elastic += 0.5 * s->kn2R * reff * delta * delta;
-    if (sc->effects & DL_EFFECT_FRICTION) st->pe_elastic += 0.5 * s->kt * s->zeta[p] * s->zeta[p];
+    st->pe_elastic += 0.5 * s->derived.kn2R * reff * delta * delta;
+    if (sc->effects & DL_EFFECT_FRICTION)
+      st->pe_elastic += 0.5 * s->derived.kt * s->state.zeta[p] * s->state.zeta[p];
   }
   st->max_overlap /= sc->diameter;
-  st->coordination = s->n > 0 ? (2.0 * (double)st->ncontact + (double)st->nwall) / (double)s->n : 0.0;
+  st->coordination =
+      s->state.n > 0 ? (2.0 * (double)st->ncontact + (double)st->nwall) / (double)s->state.n : 0.0;
   st->height = dl__height(s, &st->ymax);
   st->phi = dl_sim_bulk_phi(s);
 }
@@ -155,34 +164,34 @@ void dl_sim_stress_profile(const struct dl_sim *s, double dh, long nslices, doub
   memset(sxy, 0, (size_t)nslices * sizeof *sxy);
   /* σ_ab(slice) = −(1/A) Σ_grains in slice Σ_contacts F_a x_b, F the force on the grain,
    * x the contact point relative to the grain centre (compression positive). */
-#define DL__SLICE(k) ((long)floor(s->y[k] / dh))
-  for (long p = 0; p < s->npair; p++) {
+#define DL__SLICE(k) ((long)floor(s->state.y[k] / dh))
+  for (long p = 0; p < s->state.npair; p++) {
     double fjx, fjy, nx, ny, delta, fn, ft;
     if (!dl__pair_force(s, p, &fjx, &fjy, &nx, &ny, &delta, &fn, &ft)) continue;
-    long i = s->pi[p], j = s->pj[p];
+    long i = s->state.pi[p], j = s->state.pj[p];
     long si = DL__SLICE(i), sj = DL__SLICE(j);
     /* grain i: F = −fj, x = r_i n → −F⊗x = fj ⊗ n r_i ; grain j: F = fj, x = −r_j n */
     if (si >= 0 && si < nslices) {
-      sxx[si] += fjx * nx * s->r[i];
-      syy[si] += fjy * ny * s->r[i];
-      sxy[si] += fjx * ny * s->r[i];
+      sxx[si] += fjx * nx * s->derived.r[i];
+      syy[si] += fjy * ny * s->derived.r[i];
+      sxy[si] += fjx * ny * s->derived.r[i];
     }
     if (sj >= 0 && sj < nslices) {
-      sxx[sj] += fjx * nx * s->r[j];
-      syy[sj] += fjy * ny * s->r[j];
-      sxy[sj] += fjx * ny * s->r[j];
+      sxx[sj] += fjx * nx * s->derived.r[j];
+      syy[sj] += fjy * ny * s->derived.r[j];
+      sxy[sj] += fjx * ny * s->derived.r[j];
     }
   }
-  for (long k = 0; k < s->n; k++) {
+  for (long k = 0; k < s->state.n; k++) {
     long sk = DL__SLICE(k);
     if (sk < 0 || sk >= nslices) continue;
     struct dl__wall_contact wc[3];
     int nw = dl__wall_contacts(s, k, wc);
     for (int q = 0; q < nw; q++) {
       /* contact point x = −r n (n from the wall into the grain): −F⊗x = r F⊗n */
-      sxx[sk] += wc[q].fx * wc[q].nx * s->r[k];
-      syy[sk] += wc[q].fy * wc[q].ny * s->r[k];
-      sxy[sk] += wc[q].fx * wc[q].ny * s->r[k];
+      sxx[sk] += wc[q].fx * wc[q].nx * s->derived.r[k];
+      syy[sk] += wc[q].fy * wc[q].ny * s->derived.r[k];
+      sxy[sk] += wc[q].fx * wc[q].ny * s->derived.r[k];
     }
   }
 #undef DL__SLICE
@@ -204,42 +213,42 @@ enum dl_status dl_sim_stress_set_slices(struct dl_sim *s, long nslices) {
     free(c);
     return DL_ERR_NOMEM;
   }
-  free(s->acc_sxx);
-  free(s->acc_syy);
-  free(s->acc_sxy);
-  s->acc_sxx = a;
-  s->acc_syy = b;
-  s->acc_sxy = c;
-  s->acc_nslices = nslices;
-  s->acc_samples = 0;
+  free(s->state.acc_sxx);
+  free(s->state.acc_syy);
+  free(s->state.acc_sxy);
+  s->state.acc_sxx = a;
+  s->state.acc_syy = b;
+  s->state.acc_sxy = c;
+  s->state.acc_nslices = nslices;
+  s->state.acc_samples = 0;
   return DL_OK;
 }
 
-long dl_sim_stress_nslices(const struct dl_sim *s) { return s->acc_nslices; }
+long dl_sim_stress_nslices(const struct dl_sim *s) { return s->state.acc_nslices; }
 
 void dl_sim_stress_accumulate(struct dl_sim *s) {
-  const long ns = s->acc_nslices;
+  const long ns = s->state.acc_nslices;
   if (ns < 1) return;
   double *t = malloc(3 * (size_t)ns * sizeof *t);
   if (!t) return;
   dl_sim_stress_profile(s, s->scene.diameter, ns, t, t + ns, t + 2 * ns);
   for (long q = 0; q < ns; q++) {
-    s->acc_sxx[q] += t[q];
-    s->acc_syy[q] += t[ns + q];
-    s->acc_sxy[q] += t[2 * ns + q];
+    s->state.acc_sxx[q] += t[q];
+    s->state.acc_syy[q] += t[ns + q];
+    s->state.acc_sxy[q] += t[2 * ns + q];
   }
-  s->acc_samples++;
+  s->state.acc_samples++;
   free(t);
 }
 
 long dl_sim_stress_take(struct dl_sim *s, double *sxx, double *syy, double *sxy) {
-  const long ns = s->acc_nslices, m = s->acc_samples;
+  const long ns = s->state.acc_nslices, m = s->state.acc_samples;
   for (long q = 0; q < ns; q++) {
-    sxx[q] = m ? s->acc_sxx[q] / (double)m : 0.0;
-    syy[q] = m ? s->acc_syy[q] / (double)m : 0.0;
-    sxy[q] = m ? s->acc_sxy[q] / (double)m : 0.0;
-    s->acc_sxx[q] = s->acc_syy[q] = s->acc_sxy[q] = 0.0;
+    sxx[q] = m ? s->state.acc_sxx[q] / (double)m : 0.0;
+    syy[q] = m ? s->state.acc_syy[q] / (double)m : 0.0;
+    sxy[q] = m ? s->state.acc_sxy[q] / (double)m : 0.0;
+    s->state.acc_sxx[q] = s->state.acc_syy[q] = s->state.acc_sxy[q] = 0.0;
   }
-  s->acc_samples = 0;
+  s->state.acc_samples = 0;
   return m;
 }

@@ -1,13 +1,14 @@
 /* sim.h — internal layout of struct dl_sim: the complete simulation state.
  *
  * Everything the next step reads lives here (DESIGN.md §3 rule 1), so a checkpoint
- * that saves every field marked STATE below resumes bit-identically. Arrays are SoA
+ * that saves every field of the state group below resumes bit-identically. Arrays are SoA
  * in *memory order* (grains sorted by cell at each neighbour rebuild); `id[k]` maps a
  * memory slot to the stable grain id, `slot[id]` the reverse. Checkpoints and series
  * are written in id order; the memory order itself is saved (it fixes the order of
  * force summation) so that a resumed run sums in exactly the same order.
  *
- * Fields marked DERIVED are recomputed from STATE + scene by dl__sim_derive(). */
+ * The fields are grouped by what they are (state, derived, neighbour index, scratch,
+ * thread team, profiling); the table below says which file may touch which group. */
 #ifndef DILATO_SIM_H
 #define DILATO_SIM_H
 
@@ -45,126 +46,178 @@ struct dl__fac {
 /* A force kernel variant (force.c): the wall or the pair pass of force block b. */
 typedef void (*dl__force_fn)(struct dl_sim *s, int b, const struct dl__fac *fc);
 
-struct dl_sim {
-  struct dl_scene scene; /* owned copy of the validated scene                      */
+/* ---- the groups of struct dl_sim, each with its owner ----
+ *
+ * The owner decides what a group's fields mean and keeps them consistent; the table says
+ * who else may read (r) or write (w) it. A file not in a group's row does not touch it.
+ * Arrays are grown where their size is decided (per-grain arrays by dl__sim_reserve in
+ * sim.c, the list's arrays at a build in neighbor.c) and all freed by dl_sim_free.
+ *
+ *   group    owner         may touch it
+ *   state    sim.c         every file: w integrator.c (x, v, ω, F, τ), force.c (ζ, zw,
+ *                          through the packed sums F, τ), neighbor.c (memory order, pair
+ *                          list, xref/yref, s_build, last_build), protocol.c (stage
+ *                          counters, deposition, rng), observe.c (acc_*), branch.c and
+ *                          restart/checkpoint.c (load); r series, hash (state_hash.c)
+ *   derived  sim.c         w protocol.c (a rained-in grain's r, 1/m, 1/I, slot; rmax0),
+ *                          integrator.c (r and s, 1/s, ds/dt as the steps go on),
+ *                          neighbor.c (the sort permutes r, 1/m, 1/I, rewrites slot);
+ *                          r force.c, observe.c, branch.c, checkpoint.c
+ *   nbr      neighbor.c    w sim.c (the cell size, in dl__sim_derive);
+ *                          r force.c, integrator.c, observe.c, timing.c
+ *   scratch  integrator.c  w force.c (its block's packed sums, pair scratch and
+ *                          per-block reductions); neighbor.c sizes the pair scratch,
+ *                          sim.c the packed sums (and uses them for the initial forces)
+ *   team     team.c        w integrator.c (the measured block times, ticks), sim.c
+ *                          (one thread by default)
+ *   prof     timing.c      w integrator.c (adds to the counters while they are on)
+ *
+ * Tests and benchmarks may read any group (and set up a state to test).
+ * Groups are members by value, not pointers: s->state.x is one load, as s->x was. */
 
-  /* ---- sizes ---- */
-  long n;        /* grains present now (deposition inserts; <= n_total)       STATE */
-  long n_total;  /* grains of the scene                                          */
-  long cap;      /* allocated slots                                              */
+/* STATE: everything a checkpoint stores (restart/checkpoint.c's field table lists
+ * exactly these fields, restart/SCHEMA.md documents them) and the future depends on. */
+struct dl__state {
+  long n;        /* grains present now (deposition inserts; <= n_total)             */
+  long cap;      /* allocated slots of the per-grain arrays (not saved)              */
+  /* per-grain SoA, memory order */
+  int64_t *id;    /* stable grain id                                                */
+  double *x, *y;  /* position [d]                                                   */
+  double *vx, *vy;/* velocity                                                       */
+  double *w;      /* angular velocity                                               */
+  double *fx, *fy;/* last force (Verlet needs it)                                   */
+  double *tq;     /* last torque                                                    */
+  double *r0;     /* rest radius                                                    */
+  double *m;      /* mass ρ π r0² (constant under dilation)                         */
+  double *zw;     /* wall tangential springs [3n]: floor, left, right (friction)     */
+  double *xref, *yref; /* positions at the last neighbour build                     */
+  /* Verlet pair list (i < j in memory order), CSR by i (the index: nbr) */
+  long npair;      /* pairs in the list                                             */
+  long pair_cap;   /* allocated pairs (not saved)                                   */
+  int32_t *pi, *pj;/* pair ends (memory slots)                                      */
+  double *zeta;    /* tangential spring per pair, 0 when not in contact (friction)  */
+  double s_build;  /* dilation factor at the last build                             */
+  long last_build; /* step of the last build                                        */
+  /* time and protocol */
+  int64_t step;     /* global step counter; time = step · dt                        */
+  int stage;        /* enum dl_stage                                                */
+  int64_t stage_step; /* step at which the current stage began                      */
+  int64_t cycle_step0;/* step at which cycle 0 began (phase θ = (step-cycle_step0) mod S / S) */
+  long inserted;    /* grains inserted so far (deposition)                          */
+  int64_t batch_step; /* step of the last batch insertion                           */
+  /* stress profile accumulated over the current cycle (an observable, saved so that a
+   * resumed run writes the same series frames) */
+  long acc_nslices;   /* slices of one diameter from y = 0 (0 until cycling starts)  */
+  long acc_samples;   /* samples summed since the last frame                         */
+  double *acc_sxx, *acc_syy, *acc_sxy; /* sums [acc_nslices]                         */
+  /* random numbers: GSL mt19937, state saved as bytes */
+  void *rng;        /* gsl_rng *                                                    */
+  /* diagnostics of the last force pass (saved, the future does not read them) */
+  long ncontact;
+  double max_overlap;
+};
 
-  /* ---- per-grain SoA, memory order ---- */
-  int64_t *id;    /* stable grain id                                          STATE */
-  double *x, *y;  /* position [d]                                             STATE */
-  double *vx, *vy;/* velocity                                                 STATE */
-  double *w;      /* angular velocity                                         STATE */
-  double *fx, *fy;/* last force (Verlet needs it)                             STATE */
-  double *tq;     /* last torque                                              STATE */
-  dl_v4 *f4;      /* (fx, fy, tq, ·) during a batch of steps: the forces the kick reads, then
-                     the sums of the next force pass (32-byte aligned); fx, fy, tq hold
-                     them between batches                                  scratch */
-  double *r0;     /* rest radius                                              STATE */
-  double *m;      /* mass ρ π r0² (constant under dilation)                   STATE */
-  double *r;      /* current radius r0 · s(step)                             DERIVED */
-  double *inv_m, *inv_I; /* 1/m, 1/I with I = m r0²/2                        DERIVED */
-  double *zw;     /* wall tangential springs [3n]: floor, left, right (friction)  STATE */
-  double *xref, *yref; /* positions at the last neighbour build               STATE */
-  double *pending_r0; /* rest radii of grains to rain in, by id [n_total] DERIVED */
-  int64_t *slot;  /* id -> memory slot [n_total] (-1 if not inserted yet)    DERIVED */
-
-  /* ---- Verlet pair list (i < j in memory order), CSR by i ---- */
-  long npair;      /* pairs in the list                                       STATE */
-  long pair_cap;
-  int32_t *pi, *pj;/* pair ends (memory slots)                                STATE */
-  double *zeta;    /* tangential spring per pair, 0 when not in contact (friction) STATE */
-  int32_t *pstart; /* [n+1]: pairs of i are pstart[i]..pstart[i+1]-1        DERIVED */
-  double s_build;  /* dilation factor at the last build                       STATE */
-  long last_build; /* step of the last build                                  STATE */
-  /* cross-block pairs (j in a later block than i): their force on j is applied after
-   * the block pass, in pair order                                            DERIVED */
-  long ncross, cross_cap;
-  int32_t *cross;  /* pair indices                                                  */
-  int32_t *cslot;  /* [npair] cross slot of a pair whose j is in a later block, else -1 */
-  int32_t *xdst;   /* [ncross] cross slots grouped by the block of j, in slot order       */
-  int32_t *xdst_j; /* [ncross] the j of each of them                                      */
-  long xdst_start[DL_NBLOCK + 1];
-  double *preff0, *pireff0; /* [npair] r0_i r0_j/(r0_i+r0_j) and its inverse  DERIVED */
-  long pderiv_cap;
-  /* wall list: grains whose reference position is within skin of a wall, by block */
-  int32_t *wl; long wl_cap; long wstart[DL_NBLOCK + 1];
-  /* pair-force scratch of the force pass (force on j, torques on i and j of each
-   * candidate pair): block b uses [b·c_cap, (b+1)·c_cap), one chunk of DL_CHUNK grains
-   * at a time (c_cap: most candidates of any chunk)                          DERIVED */
-  long c_cap;
-  double *c_fx, *c_fy, *c_ti, *c_tj;
-  double *cfx, *cfy, *ctq; /* force / torque on j of each cross pair (scratch)       */
-  long bstart[DL_NBLOCK + 1]; /* block b = memory slots bstart[b]..bstart[b+1]-1 DERIVED */
-  long bcontact[DL_NBLOCK];   /* contacts counted by block b in the last pass (scratch) */
-  double bmaxd[DL_NBLOCK];    /* largest grain–grain overlap of block b (scratch)       */
-  double bwall[DL_NBLOCK];    /* largest grain–wall overlap of block b (scratch)        */
-  double bdisp2[DL_NBLOCK];   /* largest squared displacement since the build (scratch) */
-  int bbad[DL_NBLOCK];        /* a non-finite or escaped grain in block b (scratch)     */
-  int kick_pending;           /* second half kick not applied yet: only inside dl_sim_advance */
-  struct dl__fac *fac;        /* dilation factors of a batch of steps [DL_BATCH] (scratch)   */
-  /* load balance (speed only; the bits do not depend on which thread runs a block):
-   * the blocks of thread t are bsplit[t]..bsplit[t+1]-1, cut so that the blocks' measured
-   * times (on whichever core runs them: cores of a VM differ in speed) are equal */
-  int bal_nt, bal_mode;      /* team size the split is for; enum dl_balance          */
-  uint64_t bal_draw;         /* DL_BALANCE_SHUFFLE: state of its random sequence       */
-  int bsplit[DL_MAX_TEAM + 1];
-  _Atomic double bal_ticks[DL_NBLOCK]; /* force-pass time of each block, summed (its owner adds) */
-  double bal_ticks0[DL_NBLOCK];        /* the same at the last revision                      */
-  double prof_thread[DL_MAX_TEAM][2]; /* profiling: busy seconds, block-steps per thread */
-
-  /* ---- cell grid and sort scratch (DERIVED; rebuilt from positions) ---- */
-  double cell;     /* cell size = 2 r0_max (1 + ΔT) + skin                         */
-  long ncx, ncy, ncell_cap;
-  int32_t *cell_start;        /* [ncell+1] first slot of each cell after the sort */
-  int32_t *gcell; long gscratch_cap;   /* cell of each (old) slot                  */
-  int32_t *order; long order_cap;      /* order[new] = old slot                    */
-  int32_t *newslot; long newslot_cap;  /* newslot[old] = new slot                  */
-  double *dtmp; long dtmp_cap;         /* permutation buffer [3n]                  */
-  int32_t *bk_start; long bk_start_cap;/* contact buckets by first slot [n+1]      */
-  int32_t *bk_b; double *bk_z; long bk_cap; /* bucket partner and ζ               */
-  long pstart_cap, cf_cap;
-
-  /* ---- time and protocol ---- */
-  int64_t step;     /* global step counter; time = step · dt                  STATE */
-  int stage;        /* enum dl_stage                                          STATE */
-  int64_t stage_step; /* step at which the current stage began               STATE */
-  int64_t cycle_step0;/* step at which cycle 0 began (phase θ = (step-cycle_step0) mod S / S) STATE */
-  long inserted;    /* grains inserted so far (deposition)                    STATE */
-  int64_t batch_step; /* step of the last batch insertion                     STATE */
-  double s;         /* dilation factor now                                   DERIVED */
-  double inv_s;     /* 1/s                                                  DERIVED */
-  double sdot;      /* ds/dt now                                              DERIVED */
-  double rmax0;     /* largest rest radius present                           DERIVED */
-
-  /* ---- stress profile accumulated over the current cycle (observable, STATE so that a
-   *      resumed run writes the same series frames) ---- */
-  long acc_nslices;   /* slices of one diameter from y = 0 (0 until cycling starts) STATE */
-  long acc_samples;   /* samples summed since the last frame                     STATE */
-  double *acc_sxx, *acc_syy, *acc_sxy; /* sums [acc_nslices]                    STATE */
-
-  /* ---- random numbers: GSL mt19937, state saved as bytes ---- */
-  void *rng;        /* gsl_rng *                                              STATE */
-
-  /* ---- composition chosen at set-up from scene.effects (DERIVED) ---- */
+/* DERIVED: recomputed from state + scene by dl__sim_derive (after create or load). */
+struct dl__derived {
+  long n_total;   /* grains of the scene                                            */
+  double *r;      /* current radius r0 · s(step)                                    */
+  double *inv_m, *inv_I; /* 1/m, 1/I with I = m r0²/2                               */
+  double *pending_r0; /* rest radii of grains to rain in, by id [n_total] (NULL: none) */
+  int64_t *slot;  /* id -> memory slot [n_total] (-1 if not inserted yet)           */
+  double s;       /* dilation factor now                                            */
+  double inv_s;   /* 1/s                                                            */
+  double sdot;    /* ds/dt now                                                      */
+  double rmax0;   /* largest rest radius present                                    */
+  /* composition chosen at set-up from scene.effects */
   dl__force_fn grain_force;  /* wall kernel variant (body forces: the kick-drift sweep) */
   dl__force_fn pair_force;   /* pair kernel variant                                 */
   int isa;                   /* instruction-set path of the hot kernels (isa.h)     */
   double kn2R, etaR2, kt, mu, muw, dt, hdt, g, drag, spin_drag;
   double gneg; /* −g with gravity, +0 without: the body force m·gneg */
+};
 
+/* The neighbour index: rebuilt from the state's pair list and positions at every build
+ * (dl__neighbor_build) and after a load (dl__neighbor_index), with the cell grid and
+ * the sort's work arrays. */
+struct dl__nbr {
+  int32_t *pstart; /* [n+1]: pairs of i are pstart[i]..pstart[i+1]-1                */
+  long pstart_cap;
+  /* cross-block pairs (j in a later block than i): their force on j is applied after
+   * the block pass, in pair order */
+  long ncross, cross_cap;
+  int32_t *cross;  /* pair indices                                                  */
+  int32_t *cslot;  /* [npair] cross slot of a pair whose j is in a later block, else -1 */
+  int32_t *xdst;   /* [ncross] cross slots grouped by the block of j, in slot order  */
+  int32_t *xdst_j; /* [ncross] the j of each of them                                 */
+  long xdst_start[DL_NBLOCK + 1];
+  double *preff0, *pireff0; /* [npair] r0_i r0_j/(r0_i+r0_j) and its inverse        */
+  long pderiv_cap;
+  /* wall list: grains whose reference position is within skin of a wall, by block */
+  int32_t *wl; long wl_cap; long wstart[DL_NBLOCK + 1];
+  long bstart[DL_NBLOCK + 1]; /* block b = memory slots bstart[b]..bstart[b+1]-1     */
+  /* cell grid and sort work arrays (rebuilt from positions) */
+  double cell;     /* cell size = 2 r0_max (1 + ΔT) + skin                           */
+  long ncx, ncy, ncell_cap;
+  int32_t *cell_start;        /* [ncell+1] first slot of each cell after the sort   */
+  int32_t *gcell; long gscratch_cap;   /* cell of each (old) slot                    */
+  int32_t *order; long order_cap;      /* order[new] = old slot                      */
+  int32_t *newslot; long newslot_cap;  /* newslot[old] = new slot                    */
+  double *dtmp; long dtmp_cap;         /* permutation buffer [3n]                    */
+  int32_t *bk_start; long bk_start_cap;/* contact buckets by first slot [n+1]        */
+  int32_t *bk_b; double *bk_z; long bk_cap; /* bucket partner and ζ                 */
+};
+
+/* Work arrays of the step: they hold nothing from one batch of steps to the next
+ * (fx, fy, tq hold the forces between batches). */
+struct dl__scratch {
+  dl_v4 *f4;      /* (fx, fy, tq, ·) during a batch of steps: the forces the kick reads, then
+                     the sums of the next force pass (32-byte aligned)              */
+  struct dl__fac *fac; /* dilation factors of a batch of steps [DL_BATCH]            */
+  int kick_pending;    /* second half kick not applied yet: only inside dl_sim_advance */
+  /* pair-force scratch of the force pass (force on j, torques on i and j of each
+   * candidate pair): block b uses [b·c_cap, (b+1)·c_cap), one chunk of DL_CHUNK grains
+   * at a time (c_cap: most candidates of any chunk; sized by neighbor.c) */
+  long c_cap, cf_cap;
+  double *c_fx, *c_fy, *c_ti, *c_tj;
+  double *cfx, *cfy, *ctq; /* force / torque on j of each cross pair                 */
+  /* per-block reductions of the last pass */
+  long bcontact[DL_NBLOCK];   /* contacts counted by block b                          */
+  double bmaxd[DL_NBLOCK];    /* largest grain–grain overlap of block b               */
+  double bwall[DL_NBLOCK];    /* largest grain–wall overlap of block b                */
+  double bdisp2[DL_NBLOCK];   /* largest squared displacement since the build         */
+  int bbad[DL_NBLOCK];        /* a non-finite or escaped grain in block b             */
+};
+
+/* The thread team and its load balance (speed only; the bits do not depend on which
+ * thread runs a block): the blocks of thread t are split[t]..split[t+1]-1, cut so that
+ * the blocks' measured times (on whichever core runs them: cores of a VM differ in
+ * speed) are equal. */
+struct dl__team {
   int nthreads;
-  long min_per_thread; /* use fewer threads while n < nthreads · this (0: never) */
-  /* profiling (dl_sim_profile; not state) */
-  int prof_on;
-  struct dl_sim_profile prof;
-  double prof_block[DL_NBLOCK][2]; /* seconds of the grain and pair kernels per block */
-  /* diagnostics of the last force pass (not state) */
-  long ncontact;
-  double max_overlap;
+  long min_per_thread; /* use fewer threads while n < nthreads · this (0: never)      */
+  int nt, mode;        /* team size the split is for; enum dl_balance                 */
+  uint64_t draw;       /* DL_BALANCE_SHUFFLE: state of its random sequence             */
+  int split[DL_MAX_TEAM + 1];
+  _Atomic double ticks[DL_NBLOCK]; /* force-pass time of each block, summed (its owner adds) */
+  double ticks0[DL_NBLOCK];        /* the same at the last revision                    */
+};
+
+/* Profiling (dl_sim_profile; not state). */
+struct dl__prof {
+  int on;
+  struct dl_sim_profile sum;
+  double block[DL_NBLOCK][2];      /* seconds of the grain and pair kernels per block */
+  double thread[DL_MAX_TEAM][2];   /* busy seconds, block-steps per thread             */
+};
+
+struct dl_sim {
+  struct dl_scene scene; /* owned copy of the validated scene                      */
+  struct dl__state state;
+  struct dl__derived derived;
+  struct dl__nbr nbr;
+  struct dl__scratch scratch;
+  struct dl__team team;
+  struct dl__prof prof;
 };
 
 /* FNV-1a (64 bit) of n bytes at p, continuing from h (start: DL__FNV_BASIS); the hash of

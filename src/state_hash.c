@@ -16,18 +16,20 @@ uint64_t dl__fnv(uint64_t h, const void *p, size_t n) {
 
 uint64_t dl_sim_state_hash(const struct dl_sim *s) {
   uint64_t h = DL__FNV_BASIS;
-  const size_t nd = (size_t)s->n * sizeof(double);
-  h = dl__fnv(h, &s->step, sizeof s->step);
-  h = dl__fnv(h, &s->stage, sizeof s->stage);
-  h = dl__fnv(h, &s->n, sizeof s->n);
-  h = dl__fnv(h, s->id, (size_t)s->n * sizeof *s->id);
-  const double *a[] = {s->x, s->y, s->vx, s->vy, s->w, s->fx, s->fy, s->tq, s->r0, s->m};
+  const size_t nd = (size_t)s->state.n * sizeof(double);
+  h = dl__fnv(h, &s->state.step, sizeof s->state.step);
+  h = dl__fnv(h, &s->state.stage, sizeof s->state.stage);
+  h = dl__fnv(h, &s->state.n, sizeof s->state.n);
+  h = dl__fnv(h, s->state.id, (size_t)s->state.n * sizeof *s->state.id);
+  const double *a[] = {s->state.x,  s->state.y,  s->state.vx, s->state.vy, s->state.w,
+                       s->state.fx, s->state.fy, s->state.tq, s->state.r0, s->state.m};
   for (size_t q = 0; q < sizeof a / sizeof a[0]; q++) h = dl__fnv(h, a[q], nd);
-  if (s->scene.effects & DL_EFFECT_WALL_FRICTION) h = dl__fnv(h, s->zw, 3 * nd);
-  h = dl__fnv(h, &s->npair, sizeof s->npair);
-  h = dl__fnv(h, s->pi, (size_t)s->npair * sizeof *s->pi);
-  h = dl__fnv(h, s->pj, (size_t)s->npair * sizeof *s->pj);
-  if (s->scene.effects & DL_EFFECT_FRICTION) h = dl__fnv(h, s->zeta, (size_t)s->npair * sizeof *s->zeta);
+  if (s->scene.effects & DL_EFFECT_WALL_FRICTION) h = dl__fnv(h, s->state.zw, 3 * nd);
+  h = dl__fnv(h, &s->state.npair, sizeof s->state.npair);
+  h = dl__fnv(h, s->state.pi, (size_t)s->state.npair * sizeof *s->state.pi);
+  h = dl__fnv(h, s->state.pj, (size_t)s->state.npair * sizeof *s->state.pj);
+  if (s->scene.effects & DL_EFFECT_FRICTION)
+    h = dl__fnv(h, s->state.zeta, (size_t)s->state.npair * sizeof *s->state.zeta);
   return h;
 }
 

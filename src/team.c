@@ -10,16 +10,16 @@
 #include "team.h"
 
 void dl_sim_set_threads(struct dl_sim *s, int nthreads) {
-  s->nthreads = nthreads < 1 ? 1 : nthreads;
+  s->team.nthreads = nthreads < 1 ? 1 : nthreads;
 }
 
 void dl_sim_set_balance(struct dl_sim *s, enum dl_balance mode) {
-  s->bal_mode = mode;
-  s->bal_nt = 0; /* start again from an even split */
+  s->team.mode = mode;
+  s->team.nt = 0; /* start again from an even split */
 }
 
 void dl_sim_set_min_grains_per_thread(struct dl_sim *s, long grains) {
-  s->min_per_thread = grains > 0 ? grains : 0;
+  s->team.min_per_thread = grains > 0 ? grains : 0;
 }
 
 /* Even split of the blocks among nt threads. */
@@ -35,13 +35,13 @@ void dl__split_even(int *split, int nt) {
  * into the other parity's slot: the threads read it only after the barrier that ends
  * step n, and nobody reads that slot during step n. */
 void dl__rebalance(struct dl_sim *s, int *next, int nt) {
-  if (s->bal_mode == DL_BALANCE_EVEN || nt > DL_NBLOCK) return;
-  if (s->bal_mode == DL_BALANCE_SHUFFLE) { /* any split with a block or more per thread */
+  if (s->team.mode == DL_BALANCE_EVEN || nt > DL_NBLOCK) return;
+  if (s->team.mode == DL_BALANCE_SHUFFLE) { /* any split with a block or more per thread */
     next[0] = 0;
     for (int t = 1; t < nt; t++) {
-      s->bal_draw = s->bal_draw * 6364136223846793005ull + 1442695040888963407ull;
+      s->team.draw = s->team.draw * 6364136223846793005ull + 1442695040888963407ull;
       const int room = DL_NBLOCK - (nt - t) - next[t - 1]; /* blocks this cut may pass */
-      next[t] = next[t - 1] + 1 + (int)((s->bal_draw >> 33) % (uint64_t)room);
+      next[t] = next[t - 1] + 1 + (int)((s->team.draw >> 33) % (uint64_t)room);
     }
     next[nt] = DL_NBLOCK;
     return;
@@ -49,9 +49,9 @@ void dl__rebalance(struct dl_sim *s, int *next, int nt) {
   double m[DL_NBLOCK], pre[DL_NBLOCK + 1];
   pre[0] = 0.0;
   for (int b = 0; b < DL_NBLOCK; b++) {
-    const double v = atomic_load_explicit(&s->bal_ticks[b], memory_order_relaxed);
-    m[b] = v - s->bal_ticks0[b];
-    s->bal_ticks0[b] = v;
+    const double v = atomic_load_explicit(&s->team.ticks[b], memory_order_relaxed);
+    m[b] = v - s->team.ticks0[b];
+    s->team.ticks0[b] = v;
     if (!(m[b] > 0.0)) return; /* a block not measured yet */
     pre[b + 1] = pre[b] + m[b];
   }
@@ -77,24 +77,24 @@ void dl__rebalance(struct dl_sim *s, int *next, int nt) {
 }
 
 int dl__team_size(const struct dl_sim *s) {
-  int nt = s->nthreads;
-  if (nt > 1 && s->min_per_thread > 0 && s->n < (long)nt * s->min_per_thread)
-    nt = s->n / s->min_per_thread > 1 ? (int)(s->n / s->min_per_thread) : 1;
+  int nt = s->team.nthreads;
+  if (nt > 1 && s->team.min_per_thread > 0 && s->state.n < (long)nt * s->team.min_per_thread)
+    nt = s->state.n / s->team.min_per_thread > 1 ? (int)(s->state.n / s->team.min_per_thread) : 1;
   if (nt > DL_MAX_TEAM) nt = DL_MAX_TEAM;
   return nt;
 }
 
 void dl__team_begin(struct dl_sim *s, int nt, int *split) {
-  if (nt != s->bal_nt) { /* a new team: start even */
-    dl__split_even(s->bsplit, nt);
+  if (nt != s->team.nt) { /* a new team: start even */
+    dl__split_even(s->team.split, nt);
     for (int b = 0; b < DL_NBLOCK; b++)
-      s->bal_ticks0[b] = atomic_load_explicit(&s->bal_ticks[b], memory_order_relaxed);
-    s->bal_nt = nt;
+      s->team.ticks0[b] = atomic_load_explicit(&s->team.ticks[b], memory_order_relaxed);
+    s->team.nt = nt;
   }
-  memcpy(split, s->bsplit, sizeof s->bsplit);
+  memcpy(split, s->team.split, sizeof s->team.split);
 }
 
 void dl__team_end(struct dl_sim *s, const int *split, int same_team) {
-  memcpy(s->bsplit, split, sizeof s->bsplit); /* the split of the next step */
-  if (!same_team) s->bal_nt = 0; /* it was for another team: start even next time */
+  memcpy(s->team.split, split, sizeof s->team.split); /* the split of the next step */
+  if (!same_team) s->team.nt = 0; /* it was for another team: start even next time */
 }

@@ -443,7 +443,7 @@ static void t_cellbound(void) {
   pu_grain(&sc, 0, 1, 1, 0.5, 0, 0, 0);
   pu_grain(&sc, 1, 3, 1, 0.5, 0, 0, 0);
   struct dl_sim *probe = pu_create(&sc);
-  double cell = probe->cell;
+  double cell = probe->nbr.cell;
   dl_sim_free(probe);
   dl_scene_free(&sc);
   long nb = 0;

@@ -68,24 +68,25 @@ static void add_count(void *v, int is64, int d) {
 
 static void test_fields(void) {
   struct dl_sim *s = load_fixture();
-  DL_CHECK(s->n == 240 && s->npair > 0 && s->acc_nslices == 16);
+  DL_CHECK(s->state.n == 240 && s->state.npair > 0 && s->state.acc_nslices == 16);
   const struct digests d0 = digests(s);
   DL_CHECK(d0.all != d0.any);
-  const long k = s->n / 2, p = s->npair / 2; /* a grain and a pair in the middle */
+  const long k = s->state.n / 2, p = s->state.npair / 2; /* a grain and a pair in the middle */
 
   /* per-grain arrays (memory slot k: the grain id[k]) and the per-pair, per-slice ones */
+  struct dl__state *g = &s->state;
   struct {
     const char *name;
     double *v;
     int in_hash;
   } dv[] = {
-      {"x", &s->x[k], 1},           {"y", &s->y[k], 1},          {"vx", &s->vx[k], 1},
-      {"vy", &s->vy[k], 1},         {"omega", &s->w[k], 1},      {"fx", &s->fx[k], 1},
-      {"fy", &s->fy[k], 1},         {"torque", &s->tq[k], 1},    {"r0", &s->r0[k], 1},
-      {"mass", &s->m[k], 1},        {"xref", &s->xref[k], 0},    {"yref", &s->yref[k], 0},
-      {"zw", &s->zw[3 * k + 1], 1}, {"zeta", &s->zeta[p], 1},    {"acc_sxx", &s->acc_sxx[3], 0},
-      {"acc_syy", &s->acc_syy[3], 0}, {"acc_sxy", &s->acc_sxy[3], 0},
-      {"s_build", &s->s_build, 0},  {"max_overlap", &s->max_overlap, 0},
+      {"x", &g->x[k], 1},           {"y", &g->y[k], 1},          {"vx", &g->vx[k], 1},
+      {"vy", &g->vy[k], 1},         {"omega", &g->w[k], 1},      {"fx", &g->fx[k], 1},
+      {"fy", &g->fy[k], 1},         {"torque", &g->tq[k], 1},    {"r0", &g->r0[k], 1},
+      {"mass", &g->m[k], 1},        {"xref", &g->xref[k], 0},    {"yref", &g->yref[k], 0},
+      {"zw", &g->zw[3 * k + 1], 1}, {"zeta", &g->zeta[p], 1},    {"acc_sxx", &g->acc_sxx[3], 0},
+      {"acc_syy", &g->acc_syy[3], 0}, {"acc_sxy", &g->acc_sxy[3], 0},
+      {"s_build", &g->s_build, 0},  {"max_overlap", &g->max_overlap, 0},
   };
   for (size_t q = 0; q < sizeof dv / sizeof dv[0]; q++) {
     const double keep = *dv[q].v;
@@ -97,13 +98,13 @@ static void test_fields(void) {
   /* a zero spring made -0.0: one bit */
   {
     long pz = -1;
-    for (long q = 0; q < s->npair && pz < 0; q++)
-      if (s->zeta[q] == 0.0 && !signbit(s->zeta[q])) pz = q;
+    for (long q = 0; q < s->state.npair && pz < 0; q++)
+      if (s->state.zeta[q] == 0.0 && !signbit(s->state.zeta[q])) pz = q;
     DL_CHECK(pz >= 0);
     if (pz >= 0) {
-      s->zeta[pz] = -0.0;
+      s->state.zeta[pz] = -0.0;
       check_changed(s, &d0, "zeta = -0", 1);
-      s->zeta[pz] = 0.0;
+      s->state.zeta[pz] = 0.0;
       check_restored(s, &d0, "zeta = -0");
     }
   }
@@ -113,38 +114,38 @@ static void test_fields(void) {
     void *v;
     int is64; /* int64_t, else long */
     int in_hash;
-  } cv[] = {{"step", &s->step, 1, 1},           {"stage_step", &s->stage_step, 1, 0},
-            {"cycle_step0", &s->cycle_step0, 1, 0}, {"batch_step", &s->batch_step, 1, 0},
-            {"n", &s->n, 0, 1},                 {"npair", &s->npair, 0, 1},
-            {"inserted", &s->inserted, 0, 0},   {"last_build", &s->last_build, 0, 0},
-            {"ncontact", &s->ncontact, 0, 0},   {"acc_nslices", &s->acc_nslices, 0, 0},
-            {"acc_samples", &s->acc_samples, 0, 0}};
+  } cv[] = {{"step", &g->step, 1, 1},           {"stage_step", &g->stage_step, 1, 0},
+            {"cycle_step0", &g->cycle_step0, 1, 0}, {"batch_step", &g->batch_step, 1, 0},
+            {"n", &g->n, 0, 1},                 {"npair", &g->npair, 0, 1},
+            {"inserted", &g->inserted, 0, 0},   {"last_build", &g->last_build, 0, 0},
+            {"ncontact", &g->ncontact, 0, 0},   {"acc_nslices", &g->acc_nslices, 0, 0},
+            {"acc_samples", &g->acc_samples, 0, 0}};
   for (size_t q = 0; q < sizeof cv / sizeof cv[0]; q++) {
     add_count(cv[q].v, cv[q].is64, -1);
     check_changed(s, &d0, cv[q].name, cv[q].in_hash);
     add_count(cv[q].v, cv[q].is64, 1);
     check_restored(s, &d0, cv[q].name);
   }
-  s->stage += 1;
+  s->state.stage += 1;
   check_changed(s, &d0, "stage", 1);
-  s->stage -= 1;
+  s->state.stage -= 1;
   check_restored(s, &d0, "stage");
   /* a pair end moved to another grain */
   {
-    const int32_t keep = s->pj[p];
-    s->pj[p] = keep + 1 < s->n ? keep + 1 : keep - 1;
+    const int32_t keep = s->state.pj[p];
+    s->state.pj[p] = keep + 1 < s->state.n ? keep + 1 : keep - 1;
     check_changed(s, &d0, "pair_j", 1);
-    s->pj[p] = keep;
+    s->state.pj[p] = keep;
     check_restored(s, &d0, "pair_j");
   }
   /* the generator: one bit of one state word, then one draw (it moves the index) */
   {
-    unsigned long *mt = gsl_rng_state(s->rng);
+    unsigned long *mt = gsl_rng_state(s->state.rng);
     mt[100] ^= 1ul;
     check_changed(s, &d0, "rng_state word", 0);
     mt[100] ^= 1ul;
     check_restored(s, &d0, "rng_state word");
-    (void)gsl_rng_get(s->rng);
+    (void)gsl_rng_get(s->state.rng);
     check_changed(s, &d0, "rng_state draw", 0);
   }
   dl_sim_free(s);
@@ -194,46 +195,49 @@ static void test_threads(void) {
  * the pair ends (the list may then break its i < j rule: this state is hashed only,
  * never advanced). */
 static void swap_slots(struct dl_sim *s, long a, long b) {
-  double *arr[] = {s->x, s->y, s->vx, s->vy, s->w, s->fx, s->fy, s->tq, s->r0, s->m, s->r,
-                   s->inv_m, s->inv_I, s->xref, s->yref};
+  struct dl__state *g = &s->state;
+  struct dl__derived *dv = &s->derived;
+  double *arr[] = {g->x, g->y, g->vx, g->vy, g->w, g->fx, g->fy, g->tq, g->r0, g->m, dv->r,
+                   dv->inv_m, dv->inv_I, g->xref, g->yref};
   for (size_t q = 0; q < sizeof arr / sizeof arr[0]; q++) {
     const double t = arr[q][a];
     arr[q][a] = arr[q][b];
     arr[q][b] = t;
   }
   for (int c = 0; c < 3; c++) {
-    const double t = s->zw[3 * a + c];
-    s->zw[3 * a + c] = s->zw[3 * b + c];
-    s->zw[3 * b + c] = t;
+    const double t = g->zw[3 * a + c];
+    g->zw[3 * a + c] = g->zw[3 * b + c];
+    g->zw[3 * b + c] = t;
   }
-  const int64_t t = s->id[a];
-  s->id[a] = s->id[b];
-  s->id[b] = t;
-  s->slot[s->id[a]] = a;
-  s->slot[s->id[b]] = b;
-  for (long p = 0; p < s->npair; p++) {
-    if (s->pi[p] == a) s->pi[p] = (int32_t)b; else if (s->pi[p] == b) s->pi[p] = (int32_t)a;
-    if (s->pj[p] == a) s->pj[p] = (int32_t)b; else if (s->pj[p] == b) s->pj[p] = (int32_t)a;
+  const int64_t t = g->id[a];
+  g->id[a] = g->id[b];
+  g->id[b] = t;
+  dv->slot[g->id[a]] = a;
+  dv->slot[g->id[b]] = b;
+  for (long p = 0; p < g->npair; p++) {
+    if (g->pi[p] == a) g->pi[p] = (int32_t)b; else if (g->pi[p] == b) g->pi[p] = (int32_t)a;
+    if (g->pj[p] == a) g->pj[p] = (int32_t)b; else if (g->pj[p] == b) g->pj[p] = (int32_t)a;
   }
 }
 
 static void test_memory_order(void) {
   struct dl_sim *s = load_fixture();
   const struct digests d0 = digests(s);
-  swap_slots(s, 3, s->n - 5);
+  swap_slots(s, 3, s->state.n - 5);
   const struct digests d = digests(s);
   DL_CHECK_MSG(d.any == d0.any, "another memory order: any-order digest changed");
   DL_CHECK_MSG(d.all != d0.all, "another memory order: full digest unchanged");
   DL_CHECK(d.hash != d0.hash);
-  swap_slots(s, 3, s->n - 5);
+  swap_slots(s, 3, s->state.n - 5);
   check_restored(s, &d0, "memory order");
   /* the order of the pair list alone */
   {
-    const long p = 0, q = s->npair - 1;
-    int32_t ti = s->pi[p], tj = s->pj[p];
-    double tz = s->zeta[p];
-    s->pi[p] = s->pi[q], s->pj[p] = s->pj[q], s->zeta[p] = s->zeta[q];
-    s->pi[q] = ti, s->pj[q] = tj, s->zeta[q] = tz;
+    const long p = 0, q = s->state.npair - 1;
+    int32_t ti = s->state.pi[p], tj = s->state.pj[p];
+    double tz = s->state.zeta[p];
+    s->state.pi[p] = s->state.pi[q], s->state.pj[p] = s->state.pj[q],
+    s->state.zeta[p] = s->state.zeta[q];
+    s->state.pi[q] = ti, s->state.pj[q] = tj, s->state.zeta[q] = tz;
     const struct digests e = digests(s);
     DL_CHECK_MSG(e.any == d0.any, "another pair-list order: any-order digest changed");
     DL_CHECK_MSG(e.all != d0.all, "another pair-list order: full digest unchanged");

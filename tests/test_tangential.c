@@ -28,7 +28,7 @@ static void floor_scene(struct dl_scene *sc, double L, int damping) {
 }
 
 /* zw[0] of grain id 0 (the floor spring) */
-static double floor_zeta(const struct dl_sim *s) { return s->zw[3 * s->slot[0]]; }
+static double floor_zeta(const struct dl_sim *s) { return s->state.zw[3 * s->derived.slot[0]]; }
 
 static void test_slide_roll(void) {
   struct dl_scene sc;
@@ -198,7 +198,7 @@ static void test_pair_history(void) {
     double dist = sqrt(dx * dx + dy * dy);
     int now = dist < r1 + r2;
     double z = 0.0;
-    for (long p = 0; p < s->npair; p++) z += fabs(s->zeta[p]);
+    for (long p = 0; p < s->state.npair; p++) z += fabs(s->state.zeta[p]);
     if (now) {
       contact_steps++;
       if (z != 0.0) nonzero++;
