@@ -221,10 +221,11 @@ struct dl_sim {
 };
 
 /* FNV-1a (64 bit) of n bytes at p, continuing from h (start: DL__FNV_BASIS); the hash of
- * dl_sim_state_hash and dl_sim_state_digest. */
+ * dl_sim_state_hash and dl_sim_state_digest (state_hash.c). */
 #define DL__FNV_BASIS 1469598103934665603ull
 uint64_t dl__fnv(uint64_t h, const void *p, size_t n);
-/* Recompute every DERIVED field from STATE + scene (after create or checkpoint load). */
+/* Recompute the derived group (and the neighbour index: nbr) from the state group and the
+ * scene (after create or checkpoint load). */
 enum dl_status dl__sim_derive(struct dl_sim *s, struct dl_error *err);
 /* Allocate arrays for cap grains and pair_cap pairs (keeps contents). */
 enum dl_status dl__sim_reserve(struct dl_sim *s, long cap, long pair_cap);
@@ -236,7 +237,7 @@ int dl__scene_copy(struct dl_scene *dst, const struct dl_scene *src);
  * scene's physics (src/branch.c). */
 enum dl_status dl__branch_create(const struct dl_scene *sc, struct dl_sim **out, struct dl_error *err);
 /* Put grain `id` into the next memory slot with its state (forces: its weight), used by
- * create and by the deposition (protocol.c); the caller fills its DERIVED fields. */
+ * create and by the deposition (protocol.c); the caller fills its derived fields. */
 void dl__sim_place(struct dl_sim *s, long id, double x, double y, double r0, double vx,
                    double vy, double w);
 /* Allocate an empty sim for a scene (no grains inserted), used by create and load. */
