@@ -11,19 +11,21 @@
 #   examples/paper-campaign/targeted/widths.sh BUILD_DIR [OUT_DIR]
 # WIDTHS (default "25 30 40 60") lists the widths; an entry L:N sets the grain count too (a
 # taller column: "40:15000 60:33000" gives H ~ 9 L, where a column of N = 250 L is only 4-6 L
-# tall at L = 40-60), named L40n15000. CYCLES (default 30) and SKIP (default 10) set the runs.
+# tall at L = 40-60), named L40n15000; L:N:SEED another packing (L30n7500s2). CYCLES (default 30) and SKIP (default 10) set the runs.
 set -e
 b=${1:?usage: widths.sh BUILD_DIR [OUT_DIR]}
 here=$(cd "$(dirname "$0")" && pwd); cfg=$here/..
 out=${2:-out/targeted-widths}; mkdir -p "$out/runs"; out=$(cd "$out" && pwd)
 [ -x "$b/dilato" ] && [ -x "$b/dilato-profile" ] || { echo "widths: $b has no dilato / dilato-profile" >&2; exit 1; }
 WIDTHS=${WIDTHS:-"25 30 40 60"}; CYCLES=${CYCLES:-30}; SKIP=${SKIP:-10}
-name() { case $1 in *:*) echo "L${1%%:*}n${1#*:}";; *) echo "L$1";; esac; }
+# an entry: L, L:N or L:N:SEED (the packing's seed, default 1)
+name() { case $1 in *:*:*) r=${1#*:}; echo "L${1%%:*}n${r%%:*}s${r#*:}";; *:*) echo "L${1%%:*}n${1#*:}";; *) echo "L$1";; esac; }
 scene() { # ENTRY KIND -> the scene file of that width (deposit or cycle)
-  L=${1%%:*}; N=$((250 * L)); case $1 in *:*) N=${1#*:};; esac; B=$((8 * L)); n=$(name "$1")
+  L=${1%%:*}; N=$((250 * L)); S=1; B=$((8 * L)); n=$(name "$1")
+  case $1 in *:*:*) r=${1#*:}; N=${r%%:*}; S=${r#*:};; *:*) N=${1#*:};; esac
   if [ "$2" = deposit ]; then
     sed -e "s/count = 7500;/count = $N;/" -e "s/width = 30.0;/width = $L.0;/" -e "s/batch = 240;/batch = $B;/" \
-        "$cfg/deposit.cfg" > "$out/deposit-$n.cfg"
+        -e "s/seed = 1;/seed = $S;/" "$cfg/deposit.cfg" > "$out/deposit-$n.cfg"
   else
     sed -e "s|from = \"[^\"]*\"|from = \"$out/runs/deposit-$n\"|" -e "s/width = 30.0;/width = $L.0;/" \
         -e "s/cycles = 1000;/cycles = $CYCLES;/" "$cfg/branch.cfg" > "$out/cycle-$n.cfg"
