@@ -2,6 +2,7 @@
 # plot.sh — draw OUT/png/fig1.png … fig5.png from the analysis tables of run.sh.
 #   usage: plot.sh OUT N L S FIG1A FIG1B "FIG2 runs" FIG3 "FIG4 runs" "FIG5 runs"
 #   (Fig. 5: one panel per run, titled by its ΔT / ΔT_c; run.sh gives 3, 1 and 0.1 ΔT_c)
+#   WIDTHS_SUMMARY=FILE adds the runs of another profile_summary.tsv (other widths) to Fig. 2(d).
 # Called by run.sh; rerun it alone to restyle the figures without rerunning anything.
 # Style comes from OUT/analysis/dilato.gp, the preamble the analysis tools write and load
 # (terminal, fonts, colours, key, 1e%T log ticks): one look for the tools and the figures.
@@ -72,18 +73,26 @@ ps="$a/profile_summary.tsv"
   done
   echo "$arrows"; echo "${cmd%,}"; echo "unset arrow; @NOLOG"
   hs=$(val "$F1B" hc_sigma_d "$ps"); echo "set key inside top right vertical maxrows auto font ',9'; set bmargin"
+  lj=$(val "$F1B" janssen_lambda_d "$ps")
   echo "set title '(b) σ_yy at $(lab "$F1B"); dashed: h_c^(σ) = $(printf '%.0f' "$hs") d'"
   echo "set xlabel 'σ_yy [m/τ²] (compressive > 0)'; set ylabel 'h [d]'; set key top right"
   echo "set arrow from graph 0, first $hs to graph 1, first $hs nohead dt 2 lt 2"
-  echo "plot '$a/profile_sigma_$F1B.tsv' using 2:1 with points lt 2 title 'σ_yy', '' using 3:1 with lines lt 2 lw 2 title 'plateau + slope fit'"
+  echo "plot '$a/profile_sigma_$F1B.tsv' using 2:1 with points lt 2 title 'σ_yy', '' using 3:1 with lines lt 2 lw 2 title 'plateau + slope fit', '' using 4:1 with lines lt 11 lw 1.5 dt 4 title 'Janssen, λ = $(printf '%.0f' "${lj:-nan}") d = $(awk -v l="${lj:-nan}" -v L="$L" 'BEGIN { printf "%.2f", l / L }') L'"
   echo "unset arrow"
-  echo "set title '(c) h_c^(ΔT) vs h_c^(σ), runs with ΔT > ΔT_c; bars: fit intervals'; set key top left vertical"
+  echo "set title '(c) h_c^(ΔT) vs h_c^(σ), runs with ΔT > ΔT_c; bars: fit intervals'; set key bottom right vertical"
   Hm=$(awk -F'\t' 'NR > 1 && $5 > m { m = $5 } END { print int(m + 1) }' "$ps")
   echo "set xlabel 'h_c^(σ) [d]'; set ylabel 'h_c^(ΔT) [d]'"
   echo "plot [0:$Hm][0:$Hm] '$ps' using (\$2 > 1.87e-4 && \$17 + \$18 == 0 ? \$7 : NaN):6:14:15:10:11 with xyerrorbars lt 1 pt 7 title 'runs', '' using (\$2 > 1.87e-4 && \$17 + \$18 > 0 ? \$7 : NaN):6:14:15:10:11 with xyerrorbars lt 8 pt 6 title 'an h_c not determined', x with lines lt 11 title 'slope 1'"
-  echo "set title '(d) H − h_c vs L (a single width here); line: 2.5 L (paper)'"
+  # WIDTHS_SUMMARY: a profile_summary.tsv of runs at other widths (the targeted widths runs)
+  wx=""; wt="a single width here"
+  if [ -n "${WIDTHS_SUMMARY:-}" ] && [ -s "$WIDTHS_SUMMARY" ]; then
+    wt="open: other widths, $(basename "$(dirname "$WIDTHS_SUMMARY")")"
+    wx=", '$WIDTHS_SUMMARY' using 3:9 with points lt 2 pt 4 notitle, '' using (\$24 == 0 ? \$3 : NaN):19 with points lt 3 pt 8 notitle"
+    L=$(awk -F'\t' -v L="$L" 'NR > 1 && $3 > L { L = $3 } END { print L }' "$WIDTHS_SUMMARY")
+  fi
+  echo "set title '(d) H − h_c vs L ($wt); line: 2.5 L (paper)'"
   echo "set xlabel 'L [d]'; set ylabel 'H − h_c [d]'"
-  echo "plot [0:$((2 * L))][0:*] '$ps' using (\$2 > 1.87e-4 ? \$3 : NaN):8 with points lt 1 pt 7 title 'H − h_c^(ΔT)', '' using (\$2 > 1.87e-4 ? \$3 : NaN):9 with points lt 2 pt 5 title 'H − h_c^(σ)', 2.5 * x with lines lt 11 title '2.5 L'"
+  echo "plot [0:$((2 * L))][0:*] '$ps' using (\$2 > 1.87e-4 ? \$3 : NaN):8 with points lt 1 pt 7 title 'H − h_c^(ΔT)', '' using (\$2 > 1.87e-4 ? \$3 : NaN):9 with points lt 2 pt 5 title 'H − h_c^(σ)', '' using (\$2 > 1.87e-4 && \$24 == 0 ? \$3 : NaN):19 with points lt 3 pt 9 title 'Janssen λ'$wx, 2.5 * x with lines lt 11 title '2.5 L'"
   echo "unset multiplot"
 } > "$g/fig2.gp"
 
@@ -155,7 +164,10 @@ msd="$a/msd_$F3.tsv"
 # ---- Fig. 5: hot spots --------------------------------------------------------------
 cmax=$(for r in $F5; do awk -F'\t' 'NR > 1 { print $14 }' "$a/hotspots_$r.tsv"; done | sort -g | tail -1)
 {
-  head_ "1100,700" "$p/fig5.png"
+  # a column H/L tall in each panel: taller pictures for taller columns
+  Hm5=$(for r in $F5; do val "$r" H_d "$ps"; done | sort -g | tail -1)
+  h5=$(awk -v H="${Hm5:-50}" -v L="$L" 'BEGIN { r = H / L; print (r > 6 ? 1000 : 700) }')
+  head_ "1100,$h5" "$p/fig5.png"
   echo "set size ratio -1; set key outside bottom center vertical font ',8'; set bmargin 6"
   echo "set xtics $(awk -v L="$L" 'BEGIN { s = L / 4; p = exp(log(10) * int(log(s) / log(10))); m = s / p; print p * (m <= 2 ? 2 : m <= 5 ? 5 : 10) }')"
   echo "set cbrange [0:${cmax:-1}]; set cblabel 'cycle of the window'; unset colorbox"
