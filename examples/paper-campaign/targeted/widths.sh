@@ -40,7 +40,8 @@ pair() { # KIND L... : two at a time
       "$b/dilato" run "$out/$kind-$(name "$e").cfg" --out "$out/runs/$kind-$(name "$e")" --threads 1 --quiet &
     done
     wait
-    shift; [ $# -gt 0 ] && shift
+    shift
+    if [ $# -gt 0 ]; then shift; fi
   done
 }
 pair deposit $WIDTHS
