@@ -84,15 +84,15 @@ ps="$a/profile_summary.tsv"
   echo "set xlabel 'h_c^(σ) [d]'; set ylabel 'h_c^(ΔT) [d]'"
   echo "plot [0:$Hm][0:$Hm] '$ps' using (\$2 > 1.87e-4 && \$17 + \$18 == 0 ? \$7 : NaN):6:14:15:10:11 with xyerrorbars lt 1 pt 7 title 'runs', '' using (\$2 > 1.87e-4 && \$17 + \$18 > 0 ? \$7 : NaN):6:14:15:10:11 with xyerrorbars lt 8 pt 6 title 'an h_c not determined', x with lines lt 11 title 'slope 1'"
   # WIDTHS_SUMMARY: a profile_summary.tsv of runs at other widths (the targeted widths runs)
-  wx=""; wt="a single width here"
+  wx=""; wt="a single width here"; Lx=$L
   if [ -n "${WIDTHS_SUMMARY:-}" ] && [ -s "$WIDTHS_SUMMARY" ]; then
     wt="open: other widths, $(basename "$(dirname "$WIDTHS_SUMMARY")")"
     wx=", '$WIDTHS_SUMMARY' using 3:9 with points lt 2 pt 4 notitle, '' using (\$24 == 0 ? \$3 : NaN):19 with points lt 3 pt 8 notitle"
-    L=$(awk -F'\t' -v L="$L" 'NR > 1 && $3 > L { L = $3 } END { print L }' "$WIDTHS_SUMMARY")
+    Lx=$(awk -F'\t' -v L="$L" 'NR > 1 && $3 > L { L = $3 } END { print L }' "$WIDTHS_SUMMARY")
   fi
   echo "set title '(d) H − h_c vs L ($wt); line: 2.5 L (paper)'"
   echo "set xlabel 'L [d]'; set ylabel 'H − h_c [d]'"
-  echo "plot [0:$((2 * L))][0:*] '$ps' using (\$2 > 1.87e-4 ? \$3 : NaN):8 with points lt 1 pt 7 title 'H − h_c^(ΔT)', '' using (\$2 > 1.87e-4 ? \$3 : NaN):9 with points lt 2 pt 5 title 'H − h_c^(σ)', '' using (\$2 > 1.87e-4 && \$24 == 0 ? \$3 : NaN):19 with points lt 3 pt 9 title 'Janssen λ'$wx, 2.5 * x with lines lt 11 title '2.5 L'"
+  echo "plot [0:$((2 * Lx))][0:*] '$ps' using (\$2 > 1.87e-4 ? \$3 : NaN):8 with points lt 1 pt 7 title 'H − h_c^(ΔT)', '' using (\$2 > 1.87e-4 ? \$3 : NaN):9 with points lt 2 pt 5 title 'H − h_c^(σ)', '' using (\$2 > 1.87e-4 && \$24 == 0 ? \$3 : NaN):19 with points lt 3 pt 9 title 'Janssen λ'$wx, 2.5 * x with lines lt 11 title '2.5 L'"
   echo "unset multiplot"
 } > "$g/fig2.gp"
 
@@ -119,7 +119,12 @@ msd="$a/msd_$F3.tsv"
   echo "plot [0:*][-0.2:2.2] '$a/msd_fits.tsv' using (strcol(1) eq '$F3' ? \$5 : NaN):7:8 with yerrorbars lt 11 pt 7 ps 0.5 title 'α1', '' using (strcol(1) eq '$F3' ? \$5 : NaN):9:10 with yerrorbars lt 8 pt 5 ps 0.5 title 'α2', 1 with lines dt 2 lt 11 notitle"
   tid=$(awk -F'\t' 'NR == 2 { print $1; exit }' "$a/trajectory_$F3.tsv")
   echo "set title '(c) trajectory of grain $tid (mid-column)'; set size ratio -1; unset key"
-  echo "set xlabel 'x − x0 [d]'; set ylabel 'y − y0 [d]'; set xtics 0.1"
+  # two or three x tics over the trajectory's own span (a fixed step overprints at one scale and
+  # squeezes the panel at another)
+  xt=$(awk -F'\t' -v id="$tid" 'NR > 1 && $1 == id { if (n++ == 0 || $6 < lo) lo = $6; if (n == 1 || $6 > hi) hi = $6 }
+        END { s = (hi - lo) / 2; if (!(s > 0)) s = 0.1; p = exp(log(10) * int(log(s) / log(10) - (s < 1))); m = s / p
+              print p * (m <= 2 ? 2 : m <= 5 ? 5 : 10) }' "$a/trajectory_$F3.tsv")
+  echo "set xlabel 'x − x0 [d]'; set ylabel 'y − y0 [d]'; set xtics $xt"
   echo "plot '$a/trajectory_$F3.tsv' using (\$1 == $tid ? \$6 : NaN):(\$1 == $tid ? \$7 : NaN) with lines lt 1 notitle"
   echo "set size noratio; set xtics autofreq"
   echo "set title '(d) σ P(Δx/σ) over one cycle, band k shifted by 10^k'; @LOGY; set key top left font ',8'"
