@@ -5,7 +5,7 @@
 # the public headers, libdilato (static and shared), a CMake package (dilato::dilato)
 # and a pkg-config file (README.md, "Installing and linking").
 cmake_minimum_required(VERSION 3.20)
-project(dilato VERSION 0.1.0 LANGUAGES C)
+project(dilato VERSION 0.2.0 LANGUAGES C)
 
 if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   set(DILATO_TOP_LEVEL ON)

@@ -38,6 +38,7 @@
 #include "dilato/run.h"
 
 #include <errno.h>
+#include <math.h>
 #include <limits.h>
 #include <omp.h>
 #include <signal.h>
@@ -68,6 +69,7 @@ struct dl_run {
   volatile sig_atomic_t stop; /* 0, a signal number, or -1 (a stop that is no signal)   */
   int done;
   double t_start, t_last_report, t_last_ckpt;
+  double ckpt_cost;          /* wall time of the last checkpoint transaction [s]        */
   int64_t step_last_report;
   double *frame;                      /* one block holding the five buffers below   */
   double *pos, *vel, *sxx, *syy, *sxy; /* a frame: [n][2], [n][2], 3 × [nslices]      */
@@ -145,6 +147,7 @@ static void dl__series_backup_path(const struct dl_run *R, char *out, size_t len
  * "signal" or "postmortem" (no series copy, no pruning, its own file name). */
 static enum dl_status dl__checkpoint(struct dl_run *R, const char *kind, struct dl_error *err) {
   struct dl_error e = {0};
+  const double t0 = dl__now();
   char path[PATH_MAX + 64];
   const int postmortem = !strcmp(kind, "postmortem");
   if (R->series && dl_series_flush(R->series, &e) != DL_OK) return dl__fail(R, err, e.status, "%s", e.msg);
@@ -197,6 +200,9 @@ static enum dl_status dl__checkpoint(struct dl_run *R, const char *kind, struct 
   dl__say(R, DL_RUN_INFO, "%s checkpoint %s", kind, path);
   if (!postmortem && dl_checkpoint_prune(R->restart_dir, dl_sim_scene(R->sim)->checkpoint_keep, &e) != DL_OK)
     dl__say(R, DL_RUN_NOTE, "warning: pruning old checkpoints: %s", e.msg);
+  /* the timed schedule counts from the end of the whole transaction (copy, write, prune) */
+  R->t_last_ckpt = dl__now();
+  R->ckpt_cost = R->t_last_ckpt - t0;
   return DL_OK;
 }
 
@@ -614,7 +620,11 @@ enum dl_status dl_run_advance(struct dl_run *R, int64_t max_steps, struct dl_err
         if ((st = dl__write_frame(R, 0, err))) return st;
       }
     }
-    if (sc->checkpoint_minutes > 0 && dl__now() - R->t_last_ckpt > 60.0 * sc->checkpoint_minutes)
+    /* timed checkpoints: every checkpoint_minutes, but never closer than 4 times what the
+     * last one cost, so that a slow disk (or a sanitizer build) with a short interval still
+     * spends most of its time stepping instead of checkpointing after every event */
+    if (sc->checkpoint_minutes > 0 &&
+        dl__now() - R->t_last_ckpt > fmax(60.0 * sc->checkpoint_minutes, 4.0 * R->ckpt_cost))
       if ((st = dl__checkpoint(R, "timed", err))) return st;
     dl__report(R, 0);
   }

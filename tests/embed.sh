@@ -30,7 +30,7 @@ if [ "$mode" = install ]; then
   if [ -e "$libdir/libdilato.so" ]; then
     soname=$(objdump -p "$libdir/libdilato.so" | awk '/SONAME/ {print $2}')
     echo "embed.sh: libdilato.so SONAME $soname"
-    [ "$soname" = "libdilato.so.0.1" ] || fail "SONAME $soname, expected libdilato.so.0.1"
+    [ "$soname" = "libdilato.so.$DL_SOVERSION" ] || fail "SONAME $soname, expected libdilato.so.$DL_SOVERSION"
     nm -D --defined-only "$libdir/libdilato.so" | grep -q ' dl__' && fail "libdilato.so exports internal dl__ symbols"
     nm -D --defined-only "$libdir/libdilato.so" | grep -q ' T dl_sim_create$' || fail "libdilato.so lacks dl_sim_create"
     nm -D --defined-only "$libdir/libdilato.so" | grep -q ' T dl_run_open$' || fail "libdilato.so lacks dl_run_open"
@@ -42,13 +42,13 @@ if [ "$mode" = install ]; then
   fi
   "$p/bin/dilato" --version || fail "installed dilato --version"
   cfg_quiet -S "$src/tests/embed" -B "$work/user" -DCMAKE_PREFIX_PATH="$p"
-  grep "dilato 0.1" "$work/configure.log" || true
+  grep "dilato $DL_VERSION" "$work/configure.log" || true
   cmake --build "$work/user" > "$work/build.log" 2>&1 || { cat "$work/build.log"; fail "build (find_package)"; }
   "$work/user/user" || fail "user program (shared library)"
   "$work/user/user_static" || fail "user program (static library)"
   if command -v pkg-config > /dev/null; then
     PKG_CONFIG_PATH=$libdir/pkgconfig; export PKG_CONFIG_PATH
-    [ "$(pkg-config --modversion dilato)" = 0.1.0 ] || fail "pkg-config --modversion"
+    [ "$(pkg-config --modversion dilato)" = "$DL_VERSION" ] || fail "pkg-config --modversion"
     # shellcheck disable=SC2046
     cc -o "$work/user_pc" "$src/tests/embed/main.c" $(pkg-config --cflags --libs dilato) \
        -Wl,-rpath,"$libdir" || fail "cc with pkg-config"

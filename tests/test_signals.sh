@@ -14,6 +14,19 @@ export OMP_WAIT_POLICY=passive
 T=$(mktemp -d /tmp/dilato-signals.XXXXXX)
 trap 'rm -rf "$T"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
+# Wait until PID has its signal handlers (bit 15, SIGTERM, in /proc/PID/status SigCgt): a
+# signal sent before the program's first instruction (exec, the dynamic loader, a
+# sanitizer's start-up on a loaded machine) meets the default action, which no program can
+# change; the delays below count from there.
+caught() {
+  _ci=0
+  while [ $_ci -lt 500 ]; do
+    _cm=$(awk '/^SigCgt:/ { print $2 }' "/proc/$1/status" 2>/dev/null) || return 0
+    [ -n "$_cm" ] || return 0
+    [ $(( 0x$_cm & 0x4000 )) -ne 0 ] && return 0
+    sleep 0.01; _ci=$((_ci + 1))
+  done
+}
 cat > "$T/big.cfg" <<'CFG'
 effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
 grains = { count = 400000; seed = 3; };
@@ -27,6 +40,7 @@ for sig in TERM INT USR1; do
     rm -rf "$T/big"
     "$BIN" run "$T/big.cfg" --out "$T/big" --threads 1 --quiet 2> "$T/err" &
     pid=$!
+    caught $pid
     sleep $d
     kill -$sig $pid 2>/dev/null
     wait $pid
@@ -53,6 +67,7 @@ for sig in TERM USR1 INT; do
   for d in 0.1 0.2 0.35; do
     "$BIN" run "$T/s.cfg" --out "$T/B" --threads 1 --quiet --until-cycle 3 2> "$T/err" &
     pid=$!
+    caught $pid
     sleep $d
     kill -$sig $pid 2>/dev/null
     wait $pid

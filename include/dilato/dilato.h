@@ -11,7 +11,7 @@
 #include "dilato/status.h"
 #include "dilato/scene.h"
 
-#define DILATO_VERSION "0.1.0"
+#define DILATO_VERSION "0.2.0"
 const char *dl_version(void);  /* "0.1.0" */
 const char *dl_git_hash(void); /* commit the library was built from, or "unknown" */
 /* The instruction set the hot kernels run with in this process: "x86-64", "avx2" or
