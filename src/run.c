@@ -36,6 +36,7 @@
  * passes the open is refused with a message saying what to put back. This is also the
  * protocol of docs/robustness.md ("Checkpoint and series copy"). */
 #include "dilato/run.h"
+#include "timing.h"
 
 #include <errno.h>
 #include <math.h>
@@ -78,12 +79,6 @@ struct dl_run {
   double t_rain0;            /* progress report: first report of the rain-in …       */
   long n_rain0;              /* … and the grains present then (ETA of the rain-in)   */
 };
-
-static double dl__now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* A message to the caller's callback (never printed here). */
 #if defined(__GNUC__)
@@ -147,7 +142,7 @@ static void dl__series_backup_path(const struct dl_run *R, char *out, size_t len
  * "signal" or "postmortem" (no series copy, no pruning, its own file name). */
 static enum dl_status dl__checkpoint(struct dl_run *R, const char *kind, struct dl_error *err) {
   struct dl_error e = {0};
-  const double t0 = dl__now();
+  const double t0 = dl__clock();
   char path[PATH_MAX + 64];
   const int postmortem = !strcmp(kind, "postmortem");
   if (R->series && dl_series_flush(R->series, &e) != DL_OK) return dl__fail(R, err, e.status, "%s", e.msg);
@@ -193,7 +188,7 @@ static enum dl_status dl__checkpoint(struct dl_run *R, const char *kind, struct 
                       "checkpoint and the series are kept (rerun on a roomier disk to resume from them)", e.msg);
     return dl__fail(R, err, e.status, "writing checkpoint %s: %s", path, e.msg);
   }
-  R->t_last_ckpt = dl__now();
+  R->t_last_ckpt = dl__clock();
   R->last_ckpt_step = dl_sim_step(R->sim);
   struct stat cst;
   if (stat(path, &cst) == 0) R->last_ckpt_bytes = (long long)cst.st_size;
@@ -201,7 +196,7 @@ static enum dl_status dl__checkpoint(struct dl_run *R, const char *kind, struct 
   if (!postmortem && dl_checkpoint_prune(R->restart_dir, dl_sim_scene(R->sim)->checkpoint_keep, &e) != DL_OK)
     dl__say(R, DL_RUN_NOTE, "warning: pruning old checkpoints: %s", e.msg);
   /* the timed schedule counts from the end of the whole transaction (copy, write, prune) */
-  R->t_last_ckpt = dl__now();
+  R->t_last_ckpt = dl__clock();
   R->ckpt_cost = R->t_last_ckpt - t0;
   return DL_OK;
 }
@@ -325,7 +320,7 @@ static void dl__status_file(const struct dl_run *R, const struct dl_run_progress
 
 /* Every output.report_seconds (force: now): status.txt and the progress callback. */
 static void dl__report(struct dl_run *R, int force) {
-  double t = dl__now();
+  double t = dl__clock();
   const struct dl_scene *sc = dl_sim_scene(R->sim);
   if (!force && t - R->t_last_report < sc->report_seconds) return;
   struct dl_sim *s = R->sim;
@@ -501,7 +496,7 @@ static enum dl_status dl__open(struct dl_run *R, const char *out_dir, struct dl_
   dl_sim_set_threads(R->sim, R->opt.threads > 0 ? R->opt.threads : omp_get_num_procs());
   /* at most one thread per 2000 grains present (a rain-in starts with few grains) */
   dl_sim_set_min_grains_per_thread(R->sim, DL__RUN_GRAINS_PER_THREAD);
-  R->t_start = R->t_last_report = R->t_last_ckpt = dl__now();
+  R->t_start = R->t_last_report = R->t_last_ckpt = dl__clock();
   R->step_last_report = dl_sim_step(R->sim);
   return DL_OK;
 }
@@ -546,7 +541,7 @@ static enum dl_status dl__finish(struct dl_run *R, struct dl_error *err) {
   }
   R->done = 1;
   dl__say(R, DL_RUN_INFO, "done: %ld cycles, step %lld, %.1f s wall", dl_sim_cycle(s), (long long)dl_sim_step(s),
-          dl__now() - R->t_start);
+          dl__clock() - R->t_start);
   return DL_OK;
 }
 
@@ -624,7 +619,7 @@ enum dl_status dl_run_advance(struct dl_run *R, int64_t max_steps, struct dl_err
      * last one cost, so that a slow disk (or a sanitizer build) with a short interval still
      * spends most of its time stepping instead of checkpointing after every event */
     if (sc->checkpoint_minutes > 0 &&
-        dl__now() - R->t_last_ckpt > fmax(60.0 * sc->checkpoint_minutes, 4.0 * R->ckpt_cost))
+        dl__clock() - R->t_last_ckpt > fmax(60.0 * sc->checkpoint_minutes, 4.0 * R->ckpt_cost))
       if ((st = dl__checkpoint(R, "timed", err))) return st;
     dl__report(R, 0);
   }
