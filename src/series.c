@@ -999,16 +999,32 @@ static int locked_by_writer(const char *path) {
 }
 
 /* DIR/restart/series-backup.h5 for DIR/NAME.h5: the copy `dilato run` makes of the
- * flushed series before every checkpoint (docs/series.md). malloc'd, or NULL. */
-static char *backup_of(const char *path) {
+ * flushed series before every checkpoint (docs/series.md). When there is none next to
+ * the path given, DIR is that of the file the path leads to, so that a symbolic link to
+ * a running run's series (as the campaign scripts make) finds the run's copy.
+ * malloc'd, or NULL. */
+static char *backup_next_to(const char *p) {
   static const char tail[] = "restart/series-backup.h5";
-  const char *slash = strrchr(path, '/');
-  size_t dir = slash ? (size_t)(slash - path) + 1 : 0;
+  const char *slash = strrchr(p, '/');
+  size_t dir = slash ? (size_t)(slash - p) + 1 : 0;
   char *b = malloc(dir + sizeof tail);
-  if (!b) return NULL;
-  memcpy(b, path, dir);
-  memcpy(b + dir, tail, sizeof tail);
+  if (b) {
+    memcpy(b, p, dir);
+    memcpy(b + dir, tail, sizeof tail);
+  }
   return b;
+}
+static char *backup_of(const char *path) {
+  char *b = backup_next_to(path);
+  struct stat sb;
+  if (!b || stat(b, &sb) == 0) return b;
+  char *real = realpath(path, NULL);
+  if (!real) return b;
+  char *r = backup_next_to(real);
+  free(real);
+  if (!r) return b;
+  free(b);
+  return r;
 }
 
 const char *dl_series_path(const struct dl_series *s) { return s ? s->path : NULL; }

@@ -15,7 +15,7 @@ pid=
 
 "$dilato" --version > v.txt || fail "--version"
 grep -q "^dilato [0-9]" v.txt && grep -q "^kernels: " v.txt || fail "--version output: $(cat v.txt)"
-for c in run resume inspect diff check sweep status export; do
+for c in run resume inspect diff check sweep status export mobilisation; do
   "$dilato" help $c > h1.txt || fail "dilato help $c exits $?"
   "$dilato" $c --help > h2.txt || fail "dilato $c --help"
   cmp -s h1.txt h2.txt || fail "dilato help $c differs from dilato $c --help"
@@ -58,6 +58,9 @@ grep -q "checkpoint: run/restart/ckpt-" st.txt || fail "status: checkpoint"
 "$dilato" export run/series.h5 --format xyz --out running.xyz 2> ex.txt || fail "export of a running series: $(cat ex.txt)"
 grep -q "reading the run's copy run/restart/series-backup.h5" ex.txt || fail "export: $(cat ex.txt)"
 [ "$(head -1 running.xyz)" = 400 ] || fail "export: grain count"
+ln -sf run/series.h5 link.h5   # a link to a running run's series finds the run's copy too
+"$dilato" export link.h5 --format xyz --out link.xyz 2> ex.txt || fail "export through a link to a running series: $(cat ex.txt)"
+grep -q "reading the run's copy" ex.txt && [ "$(head -1 link.xyz)" = 400 ] || fail "export through a link: $(cat ex.txt)"
 "$dilato" export run/series.h5 --format lammps --frames -1: --out last.lammpstrj 2> /dev/null ||
   fail "export --frames -1:"
 [ "$(grep -c '^ITEM: TIMESTEP' last.lammpstrj)" = 1 ] || fail "export --frames -1: wrote not one frame"
