@@ -143,8 +143,8 @@ int main(int argc, char **argv) {
     } else if (plot) {
       size_t u = strlen(plotphi);
       snprintf(plotphi + u, sizeof plotphi - u,
-               "%s'%s' using 2:4 with lines title 'ΔT = %g, %.3g ΔT_c (%s)'", u ? ", " : "", name,
-               r->amp, r->x, dl_compaction_regime_str(r->j.regime));
+               "%s'%s' using 2:4 with lines title '%s: ΔT = %g, %.3g ΔT_c (%s)'", u ? ", " : "", name,
+               r->name, r->amp, r->x, dl_compaction_regime_str(r->j.regime));
     }
     ok++;
     free(phi), free(cyc);
