@@ -22,6 +22,7 @@ set(DL_MAN_check "validate scene files")
 set(DL_MAN_sweep "parameter sweeps, run here or as a Slurm job array")
 set(DL_MAN_status "show where a run is, also while it runs")
 set(DL_MAN_export "write series frames as a LAMMPS dump or extended XYZ")
+set(DL_MAN_mobilisation "friction mobilised per height over cycles of a branch")
 foreach(t ${DL_PROGRAMS})
   get_target_property(name ${t} OUTPUT_NAME)
   if(NOT name)
@@ -44,7 +45,7 @@ foreach(t ${DL_PROGRAMS})
 endforeach()
 # `man dilato-run` etc.: one page per sub-command, from `dilato CMD --help`
 if(TARGET dilato_cli)
-  foreach(cmd run resume inspect diff check sweep status export)
+  foreach(cmd run resume inspect diff check sweep status export mobilisation)
     set(page ${DL_MAN_DIR}/dilato-${cmd}.1)
     add_custom_command(OUTPUT ${page}
       COMMAND ${CMAKE_COMMAND} -DHELP2MAN=${DILATO_HELP2MAN} -DPROG=$<TARGET_FILE:dilato_cli>

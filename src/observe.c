@@ -88,7 +88,7 @@ static int dl__pair_force(const struct dl_sim *s, long p, double *fjx, double *f
 /* Wall contacts of grain k: calls back per wall in contact with normal (nx, ny) from the
  * wall into the grain, overlap, normal and tangential force components on the grain. */
 struct dl__wall_contact {
-  double nx, ny, delta, fx, fy;
+  double nx, ny, delta, fx, fy, fn, ft;
 };
 static int dl__wall_contacts(const struct dl_sim *s, long k, struct dl__wall_contact *wc) {
   const struct dl_scene *sc = &s->scene;
@@ -114,6 +114,8 @@ static int dl__wall_contacts(const struct dl_sim *s, long k, struct dl__wall_con
     wc[nw].delta = del[q];
     wc[nw].fx = fn * nxs[q] + (q == 0 ? ft : 0.0);
     wc[nw].fy = fn * nys[q] + (q == 0 ? 0.0 : ft);
+    wc[nw].fn = fn;
+    wc[nw].ft = ft;
     nw++;
   }
   return nw;
@@ -200,6 +202,45 @@ void dl_sim_stress_profile(const struct dl_sim *s, double dh, long nslices, doub
     sxx[q] /= A;
     syy[q] /= A;
     sxy[q] /= A;
+  }
+}
+
+void dl_sim_mobilisation_profile(const struct dl_sim *s, double dh, long nslices, double threshold,
+                                 struct dl_mobilisation *out) {
+  memset(out, 0, (size_t)nslices * sizeof *out);
+  const struct dl_scene *sc = &s->scene;
+  if (sc->effects & DL_EFFECT_FRICTION) {
+    const double mu = s->derived.mu;
+    for (long p = 0; p < s->state.npair; p++) {
+      double fjx, fjy, nx, ny, delta, fn, ft;
+      if (!dl__pair_force(s, p, &fjx, &fjy, &nx, &ny, &delta, &fn, &ft)) continue;
+      const double cap = dl_law_coulomb_cap(mu, fn);
+      if (!(cap > 0.0)) continue;
+      long i = s->state.pi[p];
+      long k = (long)floor((s->state.y[i] + s->derived.r[i] * ny) / dh); /* contact point */
+      if (k < 0 || k >= nslices) continue;
+      const double m = fabs(ft) / cap;
+      out[k].contacts++;
+      out[k].mobilised += m >= threshold;
+      out[k].ratio_sum += m;
+    }
+  }
+  if (sc->effects & DL_EFFECT_WALL_FRICTION) {
+    const double muw = s->derived.muw;
+    for (long g = 0; g < s->state.n; g++) {
+      long k = (long)floor(s->state.y[g] / dh);
+      if (k < 0 || k >= nslices) continue;
+      struct dl__wall_contact wc[3];
+      int nw = dl__wall_contacts(s, g, wc);
+      for (int q = 0; q < nw; q++) {
+        const double cap = dl_law_coulomb_cap(muw, wc[q].fn);
+        if (!(cap > 0.0)) continue;
+        const double m = fabs(wc[q].ft) / cap;
+        out[k].wall_contacts++;
+        out[k].wall_mobilised += m >= threshold;
+        out[k].wall_ratio_sum += m;
+      }
+    }
   }
 }
 

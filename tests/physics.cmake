@@ -13,3 +13,4 @@ dl_add_c_test(test_deposition SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_depositio
 # The compiled library holds no fused multiply-add (bits independent of the build).
 add_test(NAME no_fma COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/no_fma.sh $<TARGET_FILE:dilato>)
 set_tests_properties(no_fma PROPERTIES LABELS physics TIMEOUT 60)
+dl_add_c_test(test_mobilisation SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_mobilisation.c LABELS physics TIMEOUT 60)

@@ -12,7 +12,7 @@
 #include "dilato/scene.h"
 
 #define DILATO_VERSION "0.2.0"
-const char *dl_version(void);  /* "0.1.0" */
+const char *dl_version(void);  /* DILATO_VERSION, e.g. "0.2.0" */
 const char *dl_git_hash(void); /* commit the library was built from, or "unknown" */
 /* The instruction set the hot kernels run with in this process: "x86-64", "avx2" or
  * "avx512" (the widest the CPU has; the environment variable DILATO_ISA chooses a lower
@@ -94,6 +94,29 @@ double dl_sim_bulk_phi(const struct dl_sim *s);
  * arrays of nslices; walls included. Sign: compressive σ_yy is positive. */
 void dl_sim_stress_profile(const struct dl_sim *s, double dh, long nslices, double *sxx,
                            double *syy, double *sxy);
+
+/* Friction mobilisation per horizontal slice of height dh from y = 0: how close each
+ * loaded contact's tangential force is to its Coulomb cap, m = |F_t| / (μ F_n) ∈ [0, 1]
+ * (μ_w for the walls), with the forces recomputed from the state as the stress profile
+ * does. A contact with m >= threshold is fully mobilised (at its cap: it slides, or has
+ * just slid, when the dilation loads it further). The Cundall–Strack spring of a sliding
+ * contact is cut back to the cap by the force pass, but this recomputation differs from
+ * the force pass in rounding, and a contact cut back a few steps ago sits just below the
+ * cap, so the count depends on the threshold (docs/analysis.md: 0.999 by default).
+ * Grain–grain contacts are assigned by their contact point, wall contacts by the grain
+ * centre; contacts with F_n <= 0 (damping pulling) have no cap and are not counted.
+ * Without the friction effect (wall_friction for the walls) every count is 0.
+ * out: nslices rows, overwritten. */
+struct dl_mobilisation {
+  long contacts;         /* grain–grain contacts with F_n > 0                   */
+  long mobilised;        /* of those, m >= threshold                            */
+  double ratio_sum;      /* Σ m over those contacts                             */
+  long wall_contacts;    /* grain–wall contacts (floor and side walls), F_n > 0 */
+  long wall_mobilised;
+  double wall_ratio_sum;
+};
+void dl_sim_mobilisation_profile(const struct dl_sim *s, double dh, long nslices, double threshold,
+                                 struct dl_mobilisation *out);
 
 /* Cycle-averaged stress profile (slices of one mean diameter from y = 0). The driver
  * calls accumulate at fixed phases; take returns the mean of the samples since the

@@ -22,5 +22,6 @@ int dl_cli_check(int argc, char **argv);   /* main.c: validate scene files only 
 int dl_cli_sweep(int argc, char **argv);   /* cmd_sweep.c: parameter sweeps      */
 int dl_cli_status(int argc, char **argv);  /* cmd_status.c: a run's progress    */
 int dl_cli_export(int argc, char **argv);  /* cmd_export.c: LAMMPS dump / XYZ   */
+int dl_cli_mobilisation(int argc, char **argv); /* cmd_mobilisation.c: friction mobilised per height */
 
 #endif

@@ -34,6 +34,9 @@ static const char *dl__usage =
     "                      while it is running\n"
     "  export SERIES.h5 --format lammps|xyz [--frames A:B] --out FILE\n"
     "                      write frames as a LAMMPS dump or extended XYZ (OVITO, VMD)\n"
+    "  mobilisation SCENE.cfg [--cycles N] [--samples K] [--out DIR]\n"
+    "                      friction mobilised per height over cycles of a branch: contacts\n"
+    "                      at their Coulomb cap (sliding), mean |F_t|/(mu F_n)\n"
     "  help COMMAND        explain a command's options (the same as COMMAND --help)\n"
     "  --version           print the version, the git hash and the kernels' instruction set\n"
     "\n"
@@ -116,7 +119,8 @@ int main(int argc, char **argv) {
     int (*fn)(int, char **);
   } cmds[] = {{"run", dl_cli_run},         {"resume", dl_cli_resume}, {"inspect", dl_cli_inspect},
               {"diff", dl_cli_diff},       {"check", dl_cli_check},   {"sweep", dl_cli_sweep},
-              {"status", dl_cli_status},   {"export", dl_cli_export}};
+              {"status", dl_cli_status},   {"export", dl_cli_export},
+              {"mobilisation", dl_cli_mobilisation}};
   const size_t ncmds = sizeof cmds / sizeof cmds[0];
   if (argc >= 3 && !strcmp(argv[1], "help")) { /* dilato help CMD = dilato CMD --help */
     for (size_t k = 0; k < ncmds; k++)
