@@ -147,6 +147,7 @@ msd="$a/msd_$F3.tsv"
   echo "set multiplot title 'Fig. 4 — diffusion coefficient rescaled by the pressure ($scale)'"
   echo "set origin 0, 0; set size 1, 0.95"
   echo "@LOGXY; set key bottom right"
+  echo "set offsets 0, 0, graph 0.7, 0   # room above the data for the inset (upper left)"
   echo "set xlabel '(h ΔT / L)⁴ k_n d'; set ylabel 'D · |σ_yy| [d²/cycle · m/τ²]'"
   cmd="plot"; i=0
   for r in $F4; do
@@ -154,7 +155,7 @@ msd="$a/msd_$F3.tsv"
     cmd="$cmd '$a/msd_fits.tsv' using (strcol(1) eq '$r' && \$17 == 1 ? \$15 : NaN):16 with points lt $i title '$(lab "$r")',"
   done
   echo "${cmd%,}"
-  echo "set origin 0.1, 0.5; set size 0.42, 0.4; unset key; set format x '% h'; unset grid"
+  echo "set origin 0.1, 0.5; set size 0.42, 0.4; unset key; set format x '% h'; unset grid; set offsets 0, 0, 0, 0"
   echo "set logscale y; unset logscale x; set xlabel 'h [d]' offset 0,0.5; set ylabel 'D [d²/cycle]' offset 1,0; set title 'inset: D vs h (resolved slices)' offset 0,-0.7"
   echo "set object 1 rectangle from graph 0, graph 0 to graph 1, graph 1 behind fc rgb 'white' fs solid noborder"
   cmd="plot"; i=0
