@@ -95,6 +95,22 @@ int main(void) {
   de3[0] = 0;
   DL_CHECK(dl_compaction_reference(xs, dp3, de3, 3, 1.5, 5.0, &ref, &err) == DL_ERR_ARG);
   DL_CHECK_STR_CONTAINS(err.msg, "can normalise");
+  /* Δφ of a family at another family's ΔT/ΔT_c: a power law Δφ = 1e-5 x^1.5 is
+   * recovered exactly between runs (log-log interpolation), a run within tol is taken
+   * as it is, outside the range or through a non-positive Δφ there is no value */
+  const double fx[4] = {13, 1, 3, 0.1}; /* unsorted on purpose */
+  double fd[4];
+  for (int i = 0; i < 4; i++) fd[i] = 1e-5 * pow(fx[i], 1.5);
+  DL_CHECK_REL(dl_compaction_at(fx, fd, 4, 5.3, 0.05), 1e-5 * pow(5.3, 1.5), 1e-12);
+  DL_CHECK_REL(dl_compaction_at(fx, fd, 4, 2.0, 0.05), 1e-5 * pow(2.0, 1.5), 1e-12);
+  DL_CHECK(dl_compaction_at(fx, fd, 4, 3.1, 0.05) == fd[2]); /* within 5 %: the run itself */
+  DL_CHECK(isnan(dl_compaction_at(fx, fd, 4, 27, 0.05)));    /* above the family's range */
+  DL_CHECK(isnan(dl_compaction_at(fx, fd, 4, 0.05, 0.05)));  /* below it */
+  fd[3] = -2e-8;                                              /* 0.1: does not compact */
+  DL_CHECK(isnan(dl_compaction_at(fx, fd, 4, 0.3, 0.05)));
+  DL_CHECK(isnan(dl_compaction_at(fx, fd, 4, 0.1, 0.05)));
+  DL_CHECK(isfinite(dl_compaction_at(fx, fd, 4, 1.5, 0.05)));
+  DL_CHECK(isnan(dl_compaction_at(fx, fd, 0, 1, 0.05)) && isnan(dl_compaction_at(fx, fd, 4, 1, -1)));
   gsl_rng_free(r);
   DL_TEST_MAIN_END();
 }

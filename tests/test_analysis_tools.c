@@ -73,9 +73,13 @@ static int count_str(const char *hay, const char *needle) {
  * and rattles +0.03 d per frame in frames 30..35; the 2×2 block of grains 22, 23, 32, 33
  * moves as far, together (each keeps its contacts inside the block): the first is a
  * rattler, the block is hot. packed = 0: the series described at the top. */
+/* the material family and compaction of the series written next (a second family for
+ * the comparison at equal ΔT/ΔT_c of dilato-compaction) */
+static double g_kt = 3.3e4, g_amp = 1e-3, g_jump = 1e-3;
+
 static int write_series_k(const char *path, int packed) {
   struct dl_series_params p = {.n = NG, .width = NX, .dt = 1e-4, .steps_per_cycle = 100,
-                               .amplitude = 1e-3, .kn = 1e5, .kt = 3.3e4, .mu = 0.3, .eta = 100,
+                               .amplitude = g_amp, .kn = 1e5, .kt = g_kt, .mu = 0.3, .eta = 100,
                                .gravity = 9.81, .density = 4 / M_PI, .diameter = 1,
                                .wall_friction = 0.3, .slice_height = 1, .nslices = NSL,
                                .scene_text = "# synthetic series of test_analysis_tools\n"};
@@ -102,7 +106,7 @@ static int write_series_k(const char *path, int packed) {
   gsl_rng_set(r, 99UL);
   double phi = 0.81;
   for (long f = 0; f < NF; f++) {
-    if (f % 10 == 5) phi += 1e-3;
+    if (f % 10 == 5) phi += g_jump;
     struct dl_series_obs o = {.cycle = f, .phase = 0, .phi = phi, .ke = 0, .coordination = 4,
                               .height = NX, .sxx = sxx, .syy = syy, .sxy = sxy};
     if (dl_series_append(w, f * p.steps_per_cycle, (double)f * p.steps_per_cycle * p.dt,
@@ -137,11 +141,29 @@ int main(int argc, char **argv) {
   DL_CHECK(write_series("ana_e2e.h5") == 0);
   mkdir("ana_out", 0777);
 
+  remove("ana_out/compaction_spread.tsv");
   DL_CHECK(run("%s --no-plot --out ana_out ana_e2e.h5 %s", comp, "") == 0);
   DL_CHECK(exists("ana_out/compaction_ana_e2e.tsv"));
   DL_CHECK_NEAR(tsv_value("ana_out/compaction_summary.tsv", "dphi", 0), 8e-3, 1e-12);
   DL_CHECK_REL(tsv_value("ana_out/compaction_summary.tsv", "dTc", 0), 1.87082e-4, 1e-4);
   DL_CHECK_NEAR(tsv_value("ana_out/compaction_summary.tsv", "njumps", 0), 8, 0);
+  /* a second family (k_t 3300: ΔT_c √10 larger) at the same ΔT/ΔT_c that compacts twice
+   * as much: the spread table has both ratios, the summary says neither family's lowest
+   * run is in the low-amplitude limit; one family alone writes no spread table */
+  g_kt = 3300, g_amp = 1e-3 * sqrt(10.0), g_jump = 2e-3;
+  DL_CHECK(write_series("ana_fam.h5") == 0);
+  g_kt = 3.3e4, g_amp = 1e-3, g_jump = 1e-3;
+  DL_CHECK(!exists("ana_out/compaction_spread.tsv"));
+  DL_CHECK(run("%s --no-plot --out ana_out ana_e2e.h5 ana_fam.h5 2> %s", comp, "ana_out/fam.err") == 0);
+  char fmsg[8192];
+  slurp("ana_out/fam.err", fmsg, sizeof fmsg);
+  DL_CHECK_MSG(count_str(fmsg, "not in the low-amplitude limit") == 2, "%s", fmsg);
+  DL_CHECK_MSG(strstr(fmsg, "2 comparison(s), dphi ratio 0.5 to 2") != NULL, "%s", fmsg);
+  DL_CHECK_REL(tsv_value("ana_out/compaction_spread.tsv", "ratio", 0), 2.0, 1e-9);
+  DL_CHECK_REL(tsv_value("ana_out/compaction_spread.tsv", "ratio", 1), 0.5, 1e-9);
+  DL_CHECK_REL(tsv_value("ana_out/compaction_spread.tsv", "dT_over_dTc", 0),
+               tsv_value("ana_out/compaction_summary.tsv", "dT_over_dTc", 0), 1e-9);
+  DL_CHECK_REL(tsv_value("ana_out/compaction_summary.tsv", "family_min_x", 1), 5.345, 1e-3);
 
   DL_CHECK(run("%s --no-plot --skip 0 --out ana_out ana_e2e.h5 %s", prof, "") == 0);
   DL_CHECK(exists("ana_out/profile_dr_ana_e2e.tsv") && exists("ana_out/profile_sigma_ana_e2e.tsv"));

@@ -30,6 +30,21 @@ EOF
 
 # ---- Fig. 1: compaction ---------------------------------------------------------------
 res=$(awk -F'\t' 'NR > 1 && $20 == "noise_bound" { n++ } END { print n + 0 }' "$cs")
+# one curve per material family (k_n, k_t, μ: columns 3-5 of compaction_summary.tsv), in the
+# order of the table; its key gives the family and its ΔT_c. Δφ <= 0 has no place on a log
+# axis: the title of (c) counts those runs (their values are in the table).
+famsel() { echo "(\$3 == $1 && \$4 == $2 && \$5 == $3"; }
+fam_c=""; fam_d=""; i=0
+for f in $(awk -F'\t' 'NR > 1 && !seen[$3 FS $4 FS $5]++ { print $3 ":" $4 ":" $5 ":" $6 }' "$cs"); do
+  kn=${f%%:*}; r=${f#*:}; kt=${r%%:*}; r=${r#*:}; mu=${r%%:*}; dtc=${r#*:}
+  c=$(famsel "$kn" "$kt" "$mu"); lt=$((5 + 2 * i)); pt=$((7 + 2 * i)); i=$((i + 1))
+  t=$(awk -v a="$kn" -v b="$kt" -v m="$mu" -v d="$dtc" 'BEGIN { printf "k_n %g, k_t %g, μ %g (ΔT_c %.3g)", a, b, m, d + 0 }')
+  [ -n "$fam_c" ] && fam_c="$fam_c, " && fam_d="$fam_d, "
+  fam_c="$fam_c'$cs' using 7:($c && \$10 > 0 ? \$10 : NaN)):16 with yerrorlines lt $lt pt $pt title '$t'"
+  fam_d="$fam_d'$cs' using 7:($c && strcol(20) eq 'dphi_p' && \$21 > 0 ? \$21 : NaN)) with linespoints lt $lt pt $pt notitle, '' using 7:($c && strcol(20) eq 'noise_bound' && \$21 > 0 ? \$21 : NaN)) with points lt $lt pt $((pt - 1)) ps 1.2 notitle"
+done
+nonpos=$(awk -F'\t' 'NR > 1 && !($10 > 0) { n++; s = s (s ? ", " : "") sprintf("%.2g", $7) } END {
+  print (n ? n " run(s) with Δφ <= 0 not drawn (ΔT/ΔT_c = " s ")" : "every run compacts") }' "$cs")
 {
   head_ "1000,760" "$p/fig1.png"
   cat <<EOF
@@ -40,20 +55,15 @@ set title '(a) $(lab "$F1A") = $(xdc "$F1A") ΔT_c: $(val "$F1A" regime "$cs")'
 plot '$a/compaction_$F1A.tsv' using 2:4 with steps lt 1 lw 1.5 notitle
 set title '(b) $(lab "$F1B") = $(xdc "$F1B") ΔT_c: $(val "$F1B" regime "$cs")'
 plot '$a/compaction_$F1B.tsv' using 2:4 with lines lt 2 lw 1.5 notitle
-set title "(c) Δφ after $(val "$F1B" n_cycles "$cs") cycles (bars: noise of Δφ)\nΔT_c = 1.87e-4 (k_t = 3.3e4), 5.9e-4 (k_t = 3300); μ = 0.3"
+set title "(c) Δφ after $(val "$F1B" n_cycles "$cs") cycles, per material family (bars: noise of Δφ)\n$nonpos"
 set key top left
-@LOGX; set xlabel 'ΔT / ΔT_c'; set ylabel 'Δφ = φ(n) − φ0'; set xrange [*<0.05:2<*]
-set xzeroaxis lt -1
+@LOGX; @LOGY; set xlabel 'ΔT / ΔT_c'; set ylabel 'Δφ = φ(n) − φ0'; set xrange [*<0.05:2<*]
 set arrow 1 from 1, graph 0 to 1, graph 1 nohead dt 2 lc rgb 'black'
 set label 1 'ΔT_c' at 1, graph 0.06 offset 0.5,0
-plot '$cs' using 7:(\$4 == 33000 ? \$10 : NaN):16 with yerrorlines lt 5 pt 7 title 'k_t = 3.3e4', \
-     '' using 7:(\$4 == 3300 ? \$10 : NaN):16 with yerrorbars lt 3 pt 9 ps 1.2 title 'k_t = 3300'
+plot $fam_c
 set title "(d) Δφ / Δφ_p, Δφ_p: each family's lowest ΔT (paper Fig. 1c)\n$( [ "$res" -gt 0 ] && echo "open: Δφ_p below its noise, Δφ / (3 σ_p) = lower bound" || echo "Δφ_p above its noise in every family")"
-@LOGY; set ylabel 'Δφ / Δφ_p'; unset xzeroaxis; set yrange [*<0.3:*]
-plot '$cs' using 7:(\$4 == 33000 && strcol(20) eq 'dphi_p' && \$21 > 0 ? \$21 : NaN) with linespoints lt 5 pt 7 title 'k_t = 3.3e4', \
-     '' using 7:(\$4 == 33000 && strcol(20) eq 'noise_bound' && \$21 > 0 ? \$21 : NaN) with points lt 5 pt 6 ps 1.2 notitle, \
-     '' using 7:(\$4 == 3300 && strcol(20) eq 'dphi_p' && \$21 > 0 ? \$21 : NaN) with points lt 3 pt 9 ps 1.2 title 'k_t = 3300', \
-     '' using 7:(\$4 == 3300 && strcol(20) eq 'noise_bound' && \$21 > 0 ? \$21 : NaN) with points lt 3 pt 8 ps 1.2 notitle
+unset key; set ylabel 'Δφ / Δφ_p'; set yrange [*<0.3:*]
+plot $fam_d
 unset multiplot
 EOF
 } > "$g/fig1.gp"

@@ -100,6 +100,14 @@ enum dl_status dl_compaction_reference(const double *x, const double *dphi, cons
                                        long nruns, double low_factor, double k,
                                        struct dl_dphi_ref *out, struct dl_error *err);
 
+/* Fig. 1(c) compared without Δφ_p: the Δφ of one material family at ΔT/ΔT_c = xq, from
+ * its n runs (x[i], dphi[i], any order). A run with |ln(x[i]/xq)| <= ln(1 + tol) is taken
+ * as it is (the closest such run); otherwise Δφ is interpolated linearly in (ln x, ln Δφ)
+ * between the nearest runs below and above xq. NaN when neither exists (xq outside the
+ * family's range) or a Δφ used is <= 0 (no logarithm; such a family does not compact
+ * there, which the tables show, and a ratio to it would be meaningless). tol >= 0. */
+double dl_compaction_at(const double *x, const double *dphi, long n, double xq, double tol);
+
 /* ============================================================= profiles (profile.c) */
 
 /* Slice index of height y for slices [h0 + k·dh, h0 + (k+1)·dh), or -1 if outside. */

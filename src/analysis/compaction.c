@@ -165,3 +165,23 @@ enum dl_status dl_compaction_reference(const double *x, const double *dphi, cons
                         "neither Δφ_p nor its noise can normalise", out->dphi_p, out->dphi_p_err, n);
   return DL_OK;
 }
+
+double dl_compaction_at(const double *x, const double *dphi, long n, double xq, double tol) {
+  if (!x || !dphi || n < 1 || !(xq > 0) || !(tol >= 0)) return NAN;
+  long lo = -1, hi = -1, near = -1;
+  double dnear = log1p(tol);
+  for (long i = 0; i < n; i++) {
+    if (!(x[i] > 0) || !isfinite(x[i])) continue;
+    double d = fabs(log(x[i] / xq));
+    if (d <= dnear) {
+      dnear = d;
+      near = i;
+    }
+    if (x[i] < xq && (lo < 0 || x[i] > x[lo])) lo = i;
+    if (x[i] > xq && (hi < 0 || x[i] < x[hi])) hi = i;
+  }
+  if (near >= 0) return dphi[near] > 0 ? dphi[near] : NAN;
+  if (lo < 0 || hi < 0 || !(dphi[lo] > 0) || !(dphi[hi] > 0)) return NAN;
+  double t = log(xq / x[lo]) / log(x[hi] / x[lo]);
+  return exp((1 - t) * log(dphi[lo]) + t * log(dphi[hi]));
+}

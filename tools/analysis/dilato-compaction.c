@@ -30,7 +30,9 @@ static void usage(FILE *f) {
           "                     (default 1.5)\n"
           "  --help             this text\n"
           "  --version          version and commit of this build\n"
-          "Tables: compaction_RUN.tsv, compaction_summary.tsv. Frames are taken as cycles\n"
+          "Tables: compaction_RUN.tsv, compaction_summary.tsv, and with two or more families\n"
+          "compaction_spread.tsv: each run's dphi against every other family's at the same\n"
+          "dT/dT_c (log-log interpolation between that family's runs). Frames are taken as cycles\n"
           "(the 'cycle' observable labels them when stored).\n"
           "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
           "gnuplot on PATH the tables and scripts are written, one warning is printed, exit 0.\n"
@@ -44,6 +46,60 @@ struct run {
   struct dl_jumps j;
   double kn, kt, mu;
 };
+
+/* Below this ΔT/ΔT_c a family's lowest run is taken as the low-amplitude limit of Fig. 1c
+ * (the paper's lowest points are at about 0.05-0.1); from it on the tool says it is not. */
+#define DL_LOW_LIMIT 0.5
+/* Two runs whose ΔT/ΔT_c differ by at most this factor minus 1 are compared as they are. */
+#define DL_SAME_X 0.05
+
+/* The collapse of Fig. 1c measured without Δφ_p: for every run and every other family,
+ * that family's Δφ at the run's ΔT/ΔT_c (dl_compaction_at) and the ratio; then the spread
+ * on stderr. Written whether or not there is any overlap (a header only, and a message). */
+static enum dl_status spread_table(const char *dir, const struct run *runs, const long *fam, long n,
+                                   long nfam, struct dl_error *err) {
+  double *fx = malloc((size_t)n * sizeof *fx), *fd = malloc((size_t)n * sizeof *fd);
+  FILE *f = fx && fd ? dl_tool_open(dir, "compaction_spread.tsv", err) : NULL;
+  if (!f) {
+    free(fx), free(fd);
+    return fx && fd ? err->status : dl_error_set(err, DL_ERR_NOMEM, "out of memory");
+  }
+  fprintf(f, "run\tfamily\tkn\tkt\tmu\tdT_over_dTc\tdphi\tother_family\tother_kn\tother_kt\t"
+             "other_mu\tother_dphi_at_x\tratio\tlog10_ratio\n");
+  long k = 0;
+  double lmax = 0, rlo = INFINITY, rhi = -INFINITY;
+  for (long g = 0; g < nfam; g++) {
+    long m = 0, gi = -1;
+    for (long i = 0; i < n; i++)
+      if (fam[i] == g) {
+        fx[m] = runs[i].x, fd[m] = runs[i].dphi, m++;
+        gi = i;
+      }
+    for (long i = 0; i < n; i++) {
+      if (fam[i] == g || !(runs[i].dphi > 0)) continue;
+      double v = dl_compaction_at(fx, fd, m, runs[i].x, DL_SAME_X);
+      if (!isfinite(v)) continue;
+      double q = runs[i].dphi / v;
+      fprintf(f, "%s\t%ld\t%g\t%g\t%g\t%.6g\t%.6g\t%ld\t%g\t%g\t%g\t%.6g\t%.6g\t%.4f\n", runs[i].name,
+              fam[i], runs[i].kn, runs[i].kt, runs[i].mu, runs[i].x, runs[i].dphi, g, runs[gi].kn,
+              runs[gi].kt, runs[gi].mu, v, q, log10(q));
+      k++;
+      lmax = fmax(lmax, fabs(log10(q)));
+      rlo = fmin(rlo, q), rhi = fmax(rhi, q);
+    }
+  }
+  free(fx), free(fd);
+  enum dl_status st = dl_tool_close(f, dir, "compaction_spread.tsv", err);
+  if (st != DL_OK) return st;
+  if (k)
+    fprintf(stderr, "dilato-compaction: across families at equal dT/dT_c: %ld comparison(s), dphi "
+                    "ratio %.3g to %.3g (largest spread %.2f decades; compaction_spread.tsv)\n", k,
+            rlo, rhi, lmax);
+  else
+    fprintf(stderr, "dilato-compaction: no family compacts inside another's range of dT/dT_c: no "
+                    "comparison at equal dT/dT_c (compaction_spread.tsv has its header only)\n");
+  return DL_OK;
+}
 
 int main(int argc, char **argv) {
   const char *out = NULL;
@@ -157,7 +213,8 @@ int main(int argc, char **argv) {
   double *ratio = malloc((size_t)(ok ? ok : 1) * sizeof *ratio);
   struct dl_dphi_ref *ref = calloc((size_t)(ok ? ok : 1), sizeof *ref);
   long *fam = malloc((size_t)(ok ? ok : 1) * sizeof *fam), nfam = 0;
-  if (!x || !dp || !de || !nm || !ratio || !ref || !fam) {
+  double *fxmin = malloc((size_t)(ok ? ok : 1) * sizeof *fxmin);
+  if (!x || !dp || !de || !nm || !ratio || !ref || !fam || !fxmin) {
     fprintf(stderr, "dilato-compaction: out of memory\n");
     return DL_TOOL_FAIL;
   }
@@ -180,6 +237,16 @@ int main(int argc, char **argv) {
         m++;
       }
     struct dl_dphi_ref rf;
+    double xmin = INFINITY;
+    for (long i = 0; i < m; i++) xmin = fmin(xmin, x[i]);
+    for (long i = 0; i < ok; i++)
+      if (fam[i] == fi) fxmin[i] = xmin;
+    if (xmin >= DL_LOW_LIMIT)
+      fprintf(stderr, "dilato-compaction: family k_n = %g, k_t = %g, mu = %g: its lowest run is at "
+                      "dT/dT_c = %.3g, not in the low-amplitude limit (dT/dT_c < %g): its dphi_p is "
+                      "not the paper's; compare it with the other families at equal dT/dT_c "
+                      "(compaction_spread.tsv)\n", runs[first].kn, runs[first].kt, runs[first].mu,
+              xmin, DL_LOW_LIMIT);
     if (dl_compaction_reference(x, dp, de, m, low, sig, &rf, &err) != DL_OK) {
       fprintf(stderr, "dilato-compaction: family k_n = %g, k_t = %g, mu = %g: %s (normalised "
                       "columns left NaN)\n", runs[first].kn, runs[first].kt, runs[first].mu, err.msg);
@@ -206,25 +273,29 @@ int main(int argc, char **argv) {
   FILE *sf = dl_tool_open(dir, "compaction_summary.tsv", &err);
   if (!sf) {
     fprintf(stderr, "dilato-compaction: %s\n", err.msg);
-    free(runs), free(x), free(dp), free(de), free(nm), free(ratio), free(ref), free(fam);
+    free(runs), free(x), free(dp), free(de), free(nm), free(ratio), free(ref), free(fam), free(fxmin);
     return DL_TOOL_FAIL;
   }
   fprintf(sf, "run\tamplitude\tkn\tkt\tmu\tdTc\tdT_over_dTc\tphi0\tn_cycles\tdphi\tdphi_over_dphi_p\t"
               "top_share\tnjumps\tnoise\tregime\tdphi_err\tfamily\tdphi_p\tdphi_p_err\treference\t"
-              "dphi_over_ref\n");
+              "dphi_over_ref\tfamily_min_x\n");
   for (long i = 0; i < ok; i++) {
     struct run *r = &runs[i];
     fprintf(sf, "%s\t%g\t%g\t%g\t%g\t%.6g\t%.6g\t%.8g\t%ld\t%.6g\t%.6g\t%.4g\t%ld\t%.3g\t%s",
             r->name, r->amp, r->kn, r->kt, r->mu, r->dtc, r->x, r->phi0, r->ncyc, r->dphi, nm[i],
             r->j.top_share, r->j.njumps, r->j.noise, dl_compaction_regime_str(r->j.regime));
-    fprintf(sf, "\t%.3g\t%ld\t%.6g\t%.3g\t%s\t%.6g\n", r->dphi_err, fam[i], ref[i].dphi_p,
-            ref[i].dphi_p_err, ref[i].resolved ? "dphi_p" : "noise_bound", ratio[i]);
+    fprintf(sf, "\t%.3g\t%ld\t%.6g\t%.3g\t%s\t%.6g\t%.6g\n", r->dphi_err, fam[i], ref[i].dphi_p,
+            ref[i].dphi_p_err, ref[i].resolved ? "dphi_p" : "noise_bound", ratio[i], fxmin[i]);
   }
   if (dl_tool_close(sf, dir, "compaction_summary.tsv", &err) != DL_OK) {
     fprintf(stderr, "dilato-compaction: %s\n", err.msg);
     rc = DL_TOOL_FAIL;
   }
   if (ok > 0) fprintf(stderr, "dilato-compaction: %ld run(s) in %ld material famil%s\n", ok, nfam, nfam == 1 ? "y" : "ies");
+  if (nfam > 1 && spread_table(dir, runs, fam, ok, nfam, &err) != DL_OK) {
+    fprintf(stderr, "dilato-compaction: %s\n", err.msg);
+    rc = DL_TOOL_FAIL;
+  }
   if (plot && plotphi[0]) {
     static char body[20000];
     int anyres = 0, anybound = 0;
@@ -265,6 +336,6 @@ int main(int argc, char **argv) {
       rc = DL_TOOL_FAIL;
     }
   }
-  free(runs), free(x), free(dp), free(de), free(nm), free(ratio), free(ref), free(fam);
+  free(runs), free(x), free(dp), free(de), free(nm), free(ratio), free(ref), free(fam), free(fxmin);
   return rc;
 }
