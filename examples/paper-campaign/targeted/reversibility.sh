@@ -12,9 +12,11 @@
 #   scan    the last state of `default` p000 (1000 cycles at 1e-5, elastic, φ unchanged:
 #           the deposited packing) cycled at each amplitude of SCAN: 5 cycles unmeasured
 #           (the branch's transient), then 4 measured: where does a cycle stop coming back?
+#   family  the same for every finished point of the Fig. 1c families (`family-*`), each
+#           continued with its own scene (its contact law), ΔT/ΔT_c from that law
 #   extra   any run folders given in EXTRA ("NAME=RUN_DIR:AMPLITUDE ..."), as `final`
 #           (the targeted loose.sh branches, say)
-# KINDS picks some of "final extra scan" (default: all three); KINDS=plot redraws the
+# KINDS picks some of "final family extra scan" (default: all four); KINDS=plot redraws the
 # plot of an existing OUT/summary.tsv.
 # About 4 s of one core per cycle of the paper scene: 16 s a final state, 36 s an
 # amplitude of the scan (10 by default).
@@ -29,14 +31,23 @@ here=$(cd "$(dirname "$0")" && pwd)
 "$b/dilato" mobilisation --help > /dev/null 2>&1 || { echo "reversibility.sh: $b/dilato has no mobilisation command" >&2; exit 1; }
 mkdir -p "$out"; out=$(cd "$out" && pwd)
 SCAN=${SCAN:-"1e-5 3e-5 6e-5 1e-4 1.87e-4 3e-4 5.6e-4 1e-3 2.5e-3 5e-3"}
-dTc=1.87e-4
 pts="$camp/runs/default/points"
 
-# scene NAME SOURCE AMPLITUDE CYCLES: the campaign's branch.cfg from SOURCE
+# scene NAME SOURCE AMPLITUDE CYCLES [BASE]: BASE (default: the campaign's branch.cfg; a
+# family point's own scene.cfg, for its contact law) from SOURCE at AMPLITUDE for CYCLES
 scene() {
-  sed -e "s|\"../runs/deposit/points/p000\"|\"$2\"|" -e "s/amplitude = 5.6e-4;/amplitude = $3;/" \
-      -e "s/cycles = 1000;/cycles = $4;/" "$here/../branch.cfg" > "$out/$1.cfg"
-  grep -q "\"$2\"" "$out/$1.cfg" || { echo "reversibility.sh: branch.cfg has no grains.from to replace" >&2; exit 1; }
+  base=${5:-$here/../branch.cfg}
+  sed -e "s|from = \"[^\"]*\";|from = \"$2\";|" -e "s/amplitude = [^;]*;/amplitude = $3;/" \
+      -e "s/cycles = [0-9]*;/cycles = $4;/" "$base" > "$out/$1.cfg"
+  grep -q "\"$2\"" "$out/$1.cfg" || { echo "reversibility.sh: $base has no grains.from to replace" >&2; exit 1; }
+}
+# ΔT_c of a scene's contact law, 2 g sqrt(μ / (k_n k_t)) (unit mass, R = 1/2: dl_compaction_dtc)
+dtc_of() {
+  cfg=$(grep -v '^[[:space:]]*#' "$1")
+  kn=$(echo "$cfg" | sed -n 's/.*kn = \([^;]*\);.*/\1/p' | head -1)
+  kt=$(echo "$cfg" | sed -n 's/.*kt = \([^;]*\);.*/\1/p' | head -1)
+  mu=$(echo "$cfg" | sed -n 's/.*[^_]mu = \([^;]*\);.*/\1/p' | head -1)
+  awk -v a="$kn" -v b="$kt" -v m="$mu" 'BEGIN { printf "%.6g", 2 * 9.81 * sqrt(m / (a * b)) }'
 }
 # band NAME LO HI: irreversibility of the grains starting in LO <= h < HI (depth if HI < 0)
 band() {
@@ -49,11 +60,12 @@ nets() { sed -n "s/.*mean distance from the first measured cycle's start: \([0-9
 whole() { sed -n 's/.*largest excursion within it = \([0-9.e+-]*\).*/\1/p' "$out/$1.txt"; }
 mobil() { sed -n 's/.*fully mobilised (m >= [0-9.]*): \([0-9.e+-]*\) of grain-grain.*/\1/p' "$out/$1.txt"; }
 
-KINDS=${KINDS:-final extra scan}
+KINDS=${KINDS:-final family extra scan}
 [ "$KINDS" = plot ] || echo "kind	name	source	amplitude	dT_over_dTc	from_cycle	irreversibility	irr_bottom_0_50d	irr_middle_100_150d	irr_top_20d	mobilised_fraction	net_1_d	net_2_d	net_3_d	net_4_d" > "$out/summary.tsv"
-measure() { # KIND NAME SOURCE AMPLITUDE START_CYCLE SKIP
+measure() { # KIND NAME SOURCE AMPLITUDE START_CYCLE SKIP [BASE]
   n=$2; c0=$5; skip=$6
-  scene "$n" "$3" "$4" $((c0 + skip + 4))
+  scene "$n" "$3" "$4" $((c0 + skip + 4)) ${7:-}
+  dTc=$(dtc_of "$out/$n.cfg")
   "$b/dilato" mobilisation "$out/$n.cfg" --skip "$skip" --cycles 4 --samples 20 --out "$out/$n" > "$out/$n.txt"
   printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$1" "$n" "$3" "$4" "$(awk -v a="$4" -v c="$dTc" 'BEGIN { printf "%.3g", a / c }')" \
     $((c0 + skip)) "$(whole "$n")" "$(band "$n" 0 50)" "$(band "$n" 100 150)" "$(band "$n" 20 -1)" "$(mobil "$n")" \
@@ -68,6 +80,12 @@ for p in "$pts"/p*; do
   has final || break
   [ "$(cut -d' ' -f1 "$p/exit" 2>/dev/null)" = 0 ] || continue
   measure final "final_$(basename "$p")" "$p" "$(amp_of "$p")" 1000 0
+done
+for p in "$camp"/runs/family-*/points/p*; do
+  has family || break
+  [ "$(cut -d' ' -f1 "$p/exit" 2>/dev/null)" = 0 ] || continue
+  sw=$(basename "$(dirname "$(dirname "$p")")")
+  measure family "final_${sw#family-}_$(basename "$p")" "$p" "$(amp_of "$p")" 1000 0 "$p/scene.cfg"
 done
 for e in ${EXTRA:-}; do
   has extra || break
@@ -101,6 +119,7 @@ plot "$out/summary.tsv" using (strcol(1) eq "scan" ? \$5 : 1/0):8 with linespoin
      "" using (strcol(1) eq "scan" ? \$5 : 1/0):10 with linespoints pt 9 lc rgb "#d35fbc" title "scan: top 20 d", \\
      "" using (strcol(1) eq "scan" ? \$5 : 1/0):7 with linespoints pt 13 lw 2 lc rgb "#000000" title "scan: whole column", \\
      "" using (strcol(1) eq "final" ? \$5 : 1/0):7 with points pt 6 ps 3 lw 2 lc rgb "#2471a3" title "after 1000 cycles (default runs)", \\
+     "" using (strcol(1) eq "family" ? \$5 : 1/0):7 with points pt 8 ps 2.5 lw 2 lc rgb "#16a085" title "other families (Fig. 1c), after 1000 cycles", \\
      "" using (strcol(1) eq "extra" ? \$5 : 1/0):7 with points pt 4 ps 2.5 lw 2 lc rgb "#e67e22" title "denser preparations, after 200 cycles"
 set yrange [1e-3:10]
 set xlabel "ΔT / ΔT_c"
@@ -111,6 +130,7 @@ set arrow 2 from graph 0, first 4 to graph 1, first 4 nohead dt 3 lc rgb "#88888
 set arrow 3 from graph 0, first 2 to graph 1, first 2 nohead dt 3 lc rgb "#888888"
 plot "$out/summary.tsv" using (strcol(1) eq "scan" ? \$5 : 1/0):(\$15 / \$12) with linespoints pt 13 lw 2 lc rgb "#000000" title "scan from the elastic state", \\
      "" using (strcol(1) eq "final" ? \$5 : 1/0):(\$15 / \$12) with points pt 6 ps 3 lw 2 lc rgb "#2471a3" title "after 1000 cycles (default runs)", \\
+     "" using (strcol(1) eq "family" ? \$5 : 1/0):(\$15 / \$12) with points pt 8 ps 2.5 lw 2 lc rgb "#16a085" title "other families (Fig. 1c), after 1000 cycles", \\
      "" using (strcol(1) eq "extra" ? \$5 : 1/0):(\$15 / \$12) with points pt 4 ps 2.5 lw 2 lc rgb "#e67e22" title "denser preparations, after 200 cycles"
 unset multiplot
 GP
