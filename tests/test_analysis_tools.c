@@ -152,18 +152,27 @@ int main(int argc, char **argv) {
    * run is in the low-amplitude limit; one family alone writes no spread table */
   g_kt = 3300, g_amp = 1e-3 * sqrt(10.0), g_jump = 2e-3;
   DL_CHECK(write_series("ana_fam.h5") == 0);
+  g_amp = 1e-3, g_jump = 4e-3; /* the same family at the first one's ΔT (not its ΔT/ΔT_c) */
+  DL_CHECK(write_series("ana_fam3.h5") == 0);
   g_kt = 3.3e4, g_amp = 1e-3, g_jump = 1e-3;
   DL_CHECK(!exists("ana_out/compaction_spread.tsv"));
   DL_CHECK(run("%s --no-plot --out ana_out ana_e2e.h5 ana_fam.h5 2> %s", comp, "ana_out/fam.err") == 0);
   char fmsg[8192];
   slurp("ana_out/fam.err", fmsg, sizeof fmsg);
   DL_CHECK_MSG(count_str(fmsg, "not in the low-amplitude limit") == 2, "%s", fmsg);
-  DL_CHECK_MSG(strstr(fmsg, "2 comparison(s), dphi ratio 0.5 to 2") != NULL, "%s", fmsg);
+  DL_CHECK_MSG(strstr(fmsg, "at equal dT/dT_c: 2 comparison(s), dphi ratio 0.5 to 2") != NULL, "%s", fmsg);
+  DL_CHECK_MSG(strstr(fmsg, "at equal dT: no comparison") != NULL, "%s", fmsg);
   DL_CHECK_REL(tsv_value("ana_out/compaction_spread.tsv", "ratio", 0), 2.0, 1e-9);
   DL_CHECK_REL(tsv_value("ana_out/compaction_spread.tsv", "ratio", 1), 0.5, 1e-9);
   DL_CHECK_REL(tsv_value("ana_out/compaction_spread.tsv", "dT_over_dTc", 0),
                tsv_value("ana_out/compaction_summary.tsv", "dT_over_dTc", 0), 1e-9);
   DL_CHECK_REL(tsv_value("ana_out/compaction_summary.tsv", "family_min_x", 1), 5.345, 1e-3);
+  DL_CHECK(isnan(tsv_value("ana_out/compaction_spread.tsv", "ratio_at_dT", 0)));
+  /* with the third run, equal ΔT compares too: 8e-3 against 3.2e-2 at ΔT = 1e-3 */
+  DL_CHECK(run("%s --no-plot --out ana_out ana_e2e.h5 ana_fam.h5 ana_fam3.h5 2> %s", comp, "ana_out/fam.err") == 0);
+  slurp("ana_out/fam.err", fmsg, sizeof fmsg);
+  DL_CHECK_MSG(strstr(fmsg, "at equal dT/dT_c: 2 comparison(s), dphi ratio 0.5 to 2") != NULL, "%s", fmsg);
+  DL_CHECK_MSG(strstr(fmsg, "at equal dT: 2 comparison(s), dphi ratio 0.25 to 4") != NULL, "%s", fmsg);
 
   DL_CHECK(run("%s --no-plot --skip 0 --out ana_out ana_e2e.h5 %s", prof, "") == 0);
   DL_CHECK(exists("ana_out/profile_dr_ana_e2e.tsv") && exists("ana_out/profile_sigma_ana_e2e.tsv"));

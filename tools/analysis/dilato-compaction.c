@@ -32,7 +32,8 @@ static void usage(FILE *f) {
           "  --version          version and commit of this build\n"
           "Tables: compaction_RUN.tsv, compaction_summary.tsv, and with two or more families\n"
           "compaction_spread.tsv: each run's dphi against every other family's at the same\n"
-          "dT/dT_c (log-log interpolation between that family's runs). Frames are taken as cycles\n"
+          "dT/dT_c, and at the same dT (log-log interpolation between that family's runs).\n"
+          "Frames are taken as cycles\n"
           "(the 'cycle' observable labels them when stored).\n"
           "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
           "gnuplot on PATH the tables and scripts are written, one warning is printed, exit 0.\n"
@@ -54,50 +55,62 @@ struct run {
 #define DL_SAME_X 0.05
 
 /* The collapse of Fig. 1c measured without Δφ_p: for every run and every other family,
- * that family's Δφ at the run's ΔT/ΔT_c (dl_compaction_at) and the ratio; then the spread
- * on stderr. Written whether or not there is any overlap (a header only, and a message). */
+ * that family's Δφ at the run's ΔT/ΔT_c (dl_compaction_at) and the ratio, and the same at
+ * the run's ΔT (does ΔT_c collapse the families better than the bare amplitude?); then
+ * the spreads on stderr. Written whether or not there is any overlap (a header only, and a message). */
 static enum dl_status spread_table(const char *dir, const struct run *runs, const long *fam, long n,
                                    long nfam, struct dl_error *err) {
-  double *fx = malloc((size_t)n * sizeof *fx), *fd = malloc((size_t)n * sizeof *fd);
-  FILE *f = fx && fd ? dl_tool_open(dir, "compaction_spread.tsv", err) : NULL;
+  double *fx = malloc((size_t)n * sizeof *fx), *fa = malloc((size_t)n * sizeof *fa);
+  double *fd = malloc((size_t)n * sizeof *fd);
+  FILE *f = fx && fa && fd ? dl_tool_open(dir, "compaction_spread.tsv", err) : NULL;
   if (!f) {
-    free(fx), free(fd);
-    return fx && fd ? err->status : dl_error_set(err, DL_ERR_NOMEM, "out of memory");
+    free(fx), free(fa), free(fd);
+    return fx && fa && fd ? err->status : dl_error_set(err, DL_ERR_NOMEM, "out of memory");
   }
-  fprintf(f, "run\tfamily\tkn\tkt\tmu\tdT_over_dTc\tdphi\tother_family\tother_kn\tother_kt\t"
-             "other_mu\tother_dphi_at_x\tratio\tlog10_ratio\n");
-  long k = 0;
-  double lmax = 0, rlo = INFINITY, rhi = -INFINITY;
+  fprintf(f, "run\tfamily\tkn\tkt\tmu\tamplitude\tdT_over_dTc\tdphi\tother_family\tother_kn\t"
+             "other_kt\tother_mu\tother_dphi_at_x\tratio\tlog10_ratio\tother_dphi_at_dT\t"
+             "ratio_at_dT\tlog10_ratio_at_dT\n");
+  /* [0]: at equal ΔT/ΔT_c (the paper's claim), [1]: at equal ΔT (the alternative) */
+  long k[2] = {0, 0};
+  double lmax[2] = {0, 0}, rlo[2] = {INFINITY, INFINITY}, rhi[2] = {-INFINITY, -INFINITY};
   for (long g = 0; g < nfam; g++) {
     long m = 0, gi = -1;
     for (long i = 0; i < n; i++)
       if (fam[i] == g) {
-        fx[m] = runs[i].x, fd[m] = runs[i].dphi, m++;
+        fx[m] = runs[i].x, fa[m] = runs[i].amp, fd[m] = runs[i].dphi, m++;
         gi = i;
       }
     for (long i = 0; i < n; i++) {
       if (fam[i] == g || !(runs[i].dphi > 0)) continue;
-      double v = dl_compaction_at(fx, fd, m, runs[i].x, DL_SAME_X);
-      if (!isfinite(v)) continue;
-      double q = runs[i].dphi / v;
-      fprintf(f, "%s\t%ld\t%g\t%g\t%g\t%.6g\t%.6g\t%ld\t%g\t%g\t%g\t%.6g\t%.6g\t%.4f\n", runs[i].name,
-              fam[i], runs[i].kn, runs[i].kt, runs[i].mu, runs[i].x, runs[i].dphi, g, runs[gi].kn,
-              runs[gi].kt, runs[gi].mu, v, q, log10(q));
-      k++;
-      lmax = fmax(lmax, fabs(log10(q)));
-      rlo = fmin(rlo, q), rhi = fmax(rhi, q);
+      double v[2] = {dl_compaction_at(fx, fd, m, runs[i].x, DL_SAME_X),
+                     dl_compaction_at(fa, fd, m, runs[i].amp, DL_SAME_X)};
+      if (!isfinite(v[0]) && !isfinite(v[1])) continue;
+      double q[2];
+      for (int b = 0; b < 2; b++) {
+        q[b] = runs[i].dphi / v[b];
+        if (!isfinite(v[b])) continue;
+        k[b]++;
+        lmax[b] = fmax(lmax[b], fabs(log10(q[b])));
+        rlo[b] = fmin(rlo[b], q[b]), rhi[b] = fmax(rhi[b], q[b]);
+      }
+      fprintf(f, "%s\t%ld\t%g\t%g\t%g\t%g\t%.6g\t%.6g\t%ld\t%g\t%g\t%g\t%.6g\t%.6g\t%.4f\t%.6g\t%.6g\t%.4f\n",
+              runs[i].name, fam[i], runs[i].kn, runs[i].kt, runs[i].mu, runs[i].amp, runs[i].x,
+              runs[i].dphi, g, runs[gi].kn, runs[gi].kt, runs[gi].mu, v[0], q[0], log10(q[0]), v[1],
+              q[1], log10(q[1]));
     }
   }
-  free(fx), free(fd);
+  free(fx), free(fa), free(fd);
   enum dl_status st = dl_tool_close(f, dir, "compaction_spread.tsv", err);
   if (st != DL_OK) return st;
-  if (k)
-    fprintf(stderr, "dilato-compaction: across families at equal dT/dT_c: %ld comparison(s), dphi "
-                    "ratio %.3g to %.3g (largest spread %.2f decades; compaction_spread.tsv)\n", k,
-            rlo, rhi, lmax);
-  else
-    fprintf(stderr, "dilato-compaction: no family compacts inside another's range of dT/dT_c: no "
-                    "comparison at equal dT/dT_c (compaction_spread.tsv has its header only)\n");
+  static const char *what[2] = {"dT/dT_c", "dT"};
+  for (int b = 0; b < 2; b++)
+    if (k[b])
+      fprintf(stderr, "dilato-compaction: across families at equal %s: %ld comparison(s), dphi "
+                      "ratio %.3g to %.3g (largest spread %.2f decades; compaction_spread.tsv)\n",
+              what[b], k[b], rlo[b], rhi[b], lmax[b]);
+    else
+      fprintf(stderr, "dilato-compaction: across families at equal %s: no comparison (no family "
+                      "compacts inside another's range of %s)\n", what[b], what[b]);
   return DL_OK;
 }
 
