@@ -173,6 +173,40 @@ int main(int argc, char **argv) {
   slurp("ana_out/fam.err", fmsg, sizeof fmsg);
   DL_CHECK_MSG(strstr(fmsg, "at equal dT/dT_c: 2 comparison(s), dphi ratio 0.5 to 2") != NULL, "%s", fmsg);
   DL_CHECK_MSG(strstr(fmsg, "at equal dT: 2 comparison(s), dphi ratio 0.25 to 4") != NULL, "%s", fmsg);
+  /* an earlier analysis's per-run table in place of its series (series on another
+   * machine): the same numbers, the parameters from the summary next to it; refused
+   * where it would overwrite that summary or cannot find the run's row */
+  mkdir("ana_tab", 0777);
+  remove("ana_tab/compaction_summary.tsv");
+  DL_CHECK(run("%s --no-plot --out ana_tab ana_out/compaction_ana_e2e.tsv ana_fam.h5 ana_fam3.h5 2> %s", comp,
+               "ana_tab/tab.err") == 0);
+  slurp("ana_tab/tab.err", fmsg, sizeof fmsg);
+  DL_CHECK_MSG(strstr(fmsg, "at equal dT: 2 comparison(s), dphi ratio 0.25 to 4") != NULL, "%s", fmsg);
+  static const char *same[] = {"amplitude", "dTc", "dT_over_dTc", "phi0", "dphi", "njumps", "dphi_err", "top_share"};
+  for (int q = 0; q < 8; q++)
+    DL_CHECK_MSG(tsv_value("ana_tab/compaction_summary.tsv", same[q], 0) ==
+                     tsv_value("ana_out/compaction_summary.tsv", same[q], 0),
+                 "%s from the table differs from the series", same[q]);
+  DL_CHECK(run("%s --no-plot ana_out/compaction_ana_e2e.tsv 2> %s", comp, "ana_tab/tab.err") == 2);
+  slurp("ana_tab/tab.err", fmsg, sizeof fmsg);
+  DL_CHECK_MSG(strstr(fmsg, "would overwrite: give --out another folder") != NULL, "%s", fmsg);
+  DL_CHECK(run("%s --no-plot --out ana_out ana_tab/compaction_ana_fam.tsv 2> %s", comp, "ana_tab/tab.err") == 0);
+  DL_CHECK(run("%s --no-plot --out ana_tab ana_out/compaction_summary.tsv 2> %s", comp, "ana_tab/tab.err") == 1);
+  slurp("ana_tab/tab.err", fmsg, sizeof fmsg);
+  DL_CHECK_MSG(strstr(fmsg, "give the per-run table compaction_RUN.tsv") != NULL, "%s", fmsg);
+  FILE *tf = fopen("ana_tab/compaction_lone.tsv", "w"); /* a run the summary has no row for */
+  DL_CHECK(tf != NULL);
+  fprintf(tf, "frame\tcycle\tphi\tphi_minus_phi0\n0\t0\t0.81\t0\n1\t1\t0.82\t0.01\n2\t2\t0.83\t0.02\n");
+  fclose(tf);
+  DL_CHECK(run("%s --no-plot --out ana_out ana_tab/compaction_lone.tsv 2> %s", comp, "ana_tab/tab.err") == 1);
+  slurp("ana_tab/tab.err", fmsg, sizeof fmsg);
+  DL_CHECK_MSG(strstr(fmsg, "ana_tab/compaction_summary.tsv: no row for run lone") != NULL, "%s", fmsg);
+  tf = fopen("ana_tab/compaction_ana_fam3.tsv", "a"); /* a damaged line */
+  fprintf(tf, "81\t81\tx\t0\n");
+  fclose(tf);
+  DL_CHECK(run("%s --no-plot --out ana_out ana_tab/compaction_ana_fam3.tsv 2> %s", comp, "ana_tab/tab.err") == 1);
+  slurp("ana_tab/tab.err", fmsg, sizeof fmsg);
+  DL_CHECK_MSG(strstr(fmsg, "compaction_ana_fam3.tsv:82: cycle or phi is not a number") != NULL, "%s", fmsg);
 
   DL_CHECK(run("%s --no-plot --skip 0 --out ana_out ana_e2e.h5 %s", prof, "") == 0);
   DL_CHECK(exists("ana_out/profile_dr_ana_e2e.tsv") && exists("ana_out/profile_sigma_ana_e2e.tsv"));

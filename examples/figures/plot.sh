@@ -4,6 +4,7 @@
 #   (Fig. 5: one panel per run, titled by its ΔT / ΔT_c; run.sh gives 3, 1 and 0.1 ΔT_c)
 #   WIDTHS_SUMMARY=FILE adds the runs of another profile_summary.tsv (other widths) to Fig. 2(d).
 # Called by run.sh; rerun it alone to restyle the figures without rerunning anything.
+# FIGS (default "1 2 3 4 5") picks the figures drawn.
 # Style comes from OUT/analysis/dilato.gp, the preamble the analysis tools write and load
 # (terminal, fonts, colours, key, 1e%T log ticks): one look for the tools and the figures.
 set -e
@@ -15,6 +16,9 @@ scale="N = $N, L = $L, $S steps/cycle"
 val() { awk -F'\t' -v r="$1" -v c="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == c) k = i; next }
                                          $1 == r { print $k; exit }' "$3"; }
 cs="$a/compaction_summary.tsv"
+# FIGS="1 3" draws only those figures (the others' tables need not exist)
+figs=${FIGS:-1 2 3 4 5}
+want() { case " $figs " in *" $1 "*) return 0;; esac; return 1; }
 # "ΔT = 2.5e-3" (and the family when k_t is not the default) for a run name
 lab() { awk -F'\t' -v r="$1" 'NR > 1 && $1 == r { printf "ΔT = %s%s", $2, ($4 != 33000 ? ", k_t = " $4 : ""); exit }' "$cs"; }
 # ΔT / ΔT_c of a run, 2 significant digits
@@ -68,6 +72,7 @@ unset multiplot
 EOF
 } > "$g/fig1.gp"
 
+if want 2; then
 # ---- Fig. 2: displacement and stress profiles -----------------------------------------
 ps="$a/profile_summary.tsv"
 {
@@ -105,7 +110,9 @@ ps="$a/profile_summary.tsv"
   echo "plot [0:$((2 * Lx))][0:*] '$ps' using (\$2 > 1.87e-4 ? \$3 : NaN):8 with points lt 1 pt 7 title 'H − h_c^(ΔT)', '' using (\$2 > 1.87e-4 ? \$3 : NaN):9 with points lt 2 pt 5 title 'H − h_c^(σ)', '' using (\$2 > 1.87e-4 && \$24 == 0 ? \$3 : NaN):19 with points lt 3 pt 9 title 'Janssen λ'$wx, 2.5 * x with lines lt 11 title '2.5 L'"
   echo "unset multiplot"
 } > "$g/fig2.gp"
+fi
 
+if want 3; then
 # ---- Fig. 3: MSD, exponents, a trajectory, P(Δx) ------------------------------------
 H3=$(val "$F3" H_d "$ps")
 msd="$a/msd_$F3.tsv"
@@ -150,7 +157,9 @@ msd="$a/msd_$F3.tsv"
   echo "$cmd"
   echo "unset multiplot"
 } > "$g/fig3.gp"
+fi
 
+if want 4; then
 # ---- Fig. 4: D sigma_yy vs (h ΔT / L)^4 k_n d --------------------------------------
 {
   head_ "900,700" "$p/fig4.png"
@@ -176,7 +185,9 @@ msd="$a/msd_$F3.tsv"
   echo "${cmd%,}"
   echo "unset multiplot"
 } > "$g/fig4.gp"
+fi
 
+if want 5; then
 # ---- Fig. 5: hot spots --------------------------------------------------------------
 cmax=$(for r in $F5; do awk -F'\t' 'NR > 1 { print $14 }' "$a/hotspots_$r.tsv"; done | sort -g | tail -1)
 {
@@ -204,7 +215,8 @@ cmax=$(for r in $F5; do awk -F'\t' 'NR > 1 { print $14 }' "$a/hotspots_$r.tsv"; 
   done
   echo "unset multiplot"
 } > "$g/fig5.gp"
+fi
 
-for k in 1 2 3 4 5; do
+for k in $figs; do
   gnuplot "$g/fig$k.gp" > "$g/fig$k.log" 2>&1 || { echo "plot.sh: gnuplot failed on fig$k (see $g/fig$k.log)" >&2; cat "$g/fig$k.log" >&2; exit 1; }
 done

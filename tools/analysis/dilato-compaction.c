@@ -1,6 +1,8 @@
 /* dilato-compaction — global dynamics of Fig. 1 across runs: φ(n) − φ0, Δφ after n cycles,
  * jumps vs continuous, ΔT_c from each run's parameters, and Δφ/Δφ_p vs ΔT/ΔT_c. */
+#include <errno.h>
 #include <getopt.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,7 +13,7 @@
 
 static void usage(FILE *f) {
   fprintf(f,
-          "usage: dilato-compaction [options] SERIES.h5 [SERIES.h5 ...]\n"
+          "usage: dilato-compaction [options] SERIES.h5|compaction_RUN.tsv ...\n"
           "Packing fraction vs cycles, compaction regime, dphi/dphi_p vs dT/dT_c across runs.\n"
           "dphi_p (per material family k_n, k_t, mu) is the mean dphi of the family's lowest\n"
           "amplitudes; when it is not above SIG x its noise (noise of a run's dphi: standard\n"
@@ -30,6 +32,9 @@ static void usage(FILE *f) {
           "                     (default 1.5)\n"
           "  --help             this text\n"
           "  --version          version and commit of this build\n"
+          "An input compaction_RUN.tsv (a table of an earlier analysis, series elsewhere)\n"
+          "joins as the run RUN: phi per cycle from it, its parameters from the\n"
+          "compaction_summary.tsv of its folder; everything is recomputed as for a series.\n"
           "Tables: compaction_RUN.tsv, compaction_summary.tsv, and with two or more families\n"
           "compaction_spread.tsv: each run's dphi against every other family's at the same\n"
           "dT/dT_c, and at the same dT (log-log interpolation between that family's runs).\n"
@@ -114,6 +119,150 @@ static enum dl_status spread_table(const char *dir, const struct run *runs, cons
   return DL_OK;
 }
 
+/* ---- an earlier analysis as input ------------------------------------------------------
+ * A compaction_RUN.tsv written by this tool holds φ at every cycle (10 digits), which is all
+ * the per-run analysis needs; the run's parameters are in the compaction_summary.tsv of the
+ * same folder. So runs whose series are on another machine (or were deleted) can join a
+ * comparison of families: everything is recomputed from φ(n) as for a series. */
+
+/* column index of name in a tab-separated header line (modified in place), or -1 */
+static int tsv_col(char *hdr, const char *name) {
+  int k = 0;
+  char *save = NULL;
+  for (char *t = strtok_r(hdr, "\t\r\n", &save); t; t = strtok_r(NULL, "\t\r\n", &save), k++)
+    if (!strcmp(t, name)) return k;
+  return -1;
+}
+
+/* field col of a tab-separated line as a finite number (line is not modified) */
+static int tsv_num(const char *line, int col, double *v) {
+  const char *p = line;
+  for (int k = 0; k < col && p; k++) {
+    p = strchr(p, '\t');
+    if (p) p++;
+  }
+  if (!p) return -1;
+  char *end;
+  *v = strtod(p, &end);
+  return end == p || (*end != '\t' && *end != '\n' && *end != '\r' && *end != 0) ? -1 : 0;
+}
+
+static int is_table(const char *path) {
+  size_t L = strlen(path);
+  return L > 4 && !strcmp(path + L - 4, ".tsv");
+}
+
+/* name: RUN of DIR/compaction_RUN.tsv; phi, cyc: malloc'd, *nf values */
+static enum dl_status read_table_run(const char *path, struct run *r, double **phi, double **cyc,
+                                     long *nf, char *summary, size_t ssize, struct dl_error *err) {
+  const char *base = strrchr(path, '/');
+  base = base ? base + 1 : path;
+  static const char pre[] = "compaction_";
+  size_t bl = strlen(base);
+  if (strncmp(base, pre, sizeof pre - 1) || bl <= sizeof pre - 1 + 4)
+    return dl_error_set(err, DL_ERR_ARG, "%s: a table input must be a compaction_RUN.tsv written by "
+                        "dilato-compaction", path);
+  snprintf(r->name, sizeof r->name, "%.*s", (int)(bl - (sizeof pre - 1) - 4), base + sizeof pre - 1);
+  if (!strcmp(r->name, "summary") || !strcmp(r->name, "spread"))
+    return dl_error_set(err, DL_ERR_ARG, "%s: give the per-run table compaction_RUN.tsv, not the %s",
+                        path, base);
+  int dl = (int)(base - path);
+  if (snprintf(summary, ssize, "%.*scompaction_summary.tsv", dl, path) >= (int)ssize)
+    return dl_error_set(err, DL_ERR_ARG, "%s: path too long", path);
+  static char line[65536];
+  /* the run's parameters */
+  FILE *f = fopen(summary, "r");
+  if (!f) return dl_error_set(err, DL_ERR_IO, "%s: cannot open %s, which holds its parameters: %s", path,
+                              summary, strerror(errno));
+  if (!fgets(line, sizeof line, f)) {
+    fclose(f);
+    return dl_error_set(err, DL_ERR_CSV, "%s: empty", summary);
+  }
+  static const char *need[] = {"run", "amplitude", "kn", "kt", "mu", "dTc"};
+  int col[6];
+  for (int q = 0; q < 6; q++) {
+    char hdr[sizeof line];
+    memcpy(hdr, line, sizeof hdr);
+    if ((col[q] = tsv_col(hdr, need[q])) < 0) {
+      fclose(f);
+      return dl_error_set(err, DL_ERR_CSV, "%s: no column '%s' in its header", summary, need[q]);
+    }
+  }
+  int found = 0;
+  long ln = 1;
+  while (!found && fgets(line, sizeof line, f)) {
+    ln++;
+    const char *p = line;
+    for (int k = 0; k < col[0] && p; k++) {
+      p = strchr(p, '\t');
+      if (p) p++;
+    }
+    size_t nl = strlen(r->name);
+    if (!p || strncmp(p, r->name, nl) || (p[nl] != '\t' && p[nl] != '\n')) continue;
+    double v[5];
+    for (int q = 1; q < 6; q++)
+      if (tsv_num(line, col[q], &v[q - 1])) {
+        fclose(f);
+        return dl_error_set(err, DL_ERR_CSV, "%s:%ld: run %s: %s is not a number", summary, ln, r->name,
+                            need[q]);
+      }
+    r->amp = v[0], r->kn = v[1], r->kt = v[2], r->mu = v[3], r->dtc = v[4];
+    found = 1;
+  }
+  fclose(f);
+  if (!found) return dl_error_set(err, DL_ERR_CSV, "%s: no row for run %s (the table %s)", summary, r->name, path);
+  if (!(r->dtc > 0) || !(r->amp >= 0))
+    return dl_error_set(err, DL_ERR_CSV, "%s: run %s: dTc = %g, amplitude = %g", summary, r->name, r->dtc, r->amp);
+  r->x = r->amp / r->dtc;
+  /* φ per cycle */
+  f = fopen(path, "r");
+  if (!f) return dl_error_set(err, DL_ERR_IO, "%s: %s", path, strerror(errno));
+  int cc = -1, pc = -1;
+  if (fgets(line, sizeof line, f)) {
+    char hdr[sizeof line];
+    memcpy(hdr, line, sizeof hdr);
+    cc = tsv_col(hdr, "cycle");
+    memcpy(hdr, line, sizeof hdr);
+    pc = tsv_col(hdr, "phi");
+  }
+  if (cc < 0 || pc < 0) {
+    fclose(f);
+    return dl_error_set(err, DL_ERR_CSV, "%s: no 'cycle' and 'phi' columns in its header", path);
+  }
+  long cap = 1024, n = 0;
+  double *ph = malloc((size_t)cap * sizeof *ph), *cy = malloc((size_t)cap * sizeof *cy);
+  enum dl_status st = ph && cy ? DL_OK : dl_error_set(err, DL_ERR_NOMEM, "out of memory");
+  ln = 1;
+  while (st == DL_OK && fgets(line, sizeof line, f)) {
+    ln++;
+    if (line[0] == '\n') continue;
+    if (n == cap) {
+      cap *= 2;
+      double *a = realloc(ph, (size_t)cap * sizeof *a);
+      if (a) ph = a;
+      double *b = a ? realloc(cy, (size_t)cap * sizeof *b) : NULL;
+      if (b) cy = b;
+      if (!a || !b) {
+        st = dl_error_set(err, DL_ERR_NOMEM, "out of memory");
+        break;
+      }
+    }
+    if (tsv_num(line, cc, &cy[n]) || tsv_num(line, pc, &ph[n]) || !isfinite(ph[n]))
+      st = dl_error_set(err, DL_ERR_CSV, "%s:%ld: cycle or phi is not a number", path, ln);
+    else if (n > 0 && !(cy[n] > cy[n - 1]))
+      st = dl_error_set(err, DL_ERR_CSV, "%s:%ld: cycle %g does not follow %g", path, ln, cy[n], cy[n - 1]);
+    n++;
+  }
+  fclose(f);
+  if (st == DL_OK && n < 3) st = dl_error_set(err, DL_ERR_CSV, "%s: %ld cycle(s), at least 3 needed", path, n);
+  if (st != DL_OK) {
+    free(ph), free(cy);
+    return st;
+  }
+  *phi = ph, *cyc = cy, *nf = n;
+  return DL_OK;
+}
+
 int main(int argc, char **argv) {
   const char *out = NULL;
   int plot = 1;
@@ -160,17 +309,42 @@ int main(int argc, char **argv) {
     struct dl_series *s = NULL;
     double *phi = NULL, *cyc = NULL;
     struct run *r = &runs[ok];
-    if (dl_tool_open_series(path, 3, &s, &err) != DL_OK ||
-        dl_tool_scalar(s, "phi", 0, &phi, &err) != DL_OK ||
-        dl_tool_scalar(s, "cycle", 1, &cyc, &err) != DL_OK) {
+    long F = 0;
+    char summary[DL_TOOL_PATH_MAX + 32];
+    if (is_table(path)) {
+      char *a1 = NULL, *a2 = NULL;
+      if (read_table_run(path, r, &phi, &cyc, &F, summary, sizeof summary, &err) != DL_OK) {
+        fprintf(stderr, "dilato-compaction: %s\n", err.msg);
+        rc = DL_TOOL_FAIL;
+        continue;
+      }
+      if ((a1 = realpath(summary, NULL)) && (a2 = realpath(dir, NULL)) &&
+          !strncmp(a1, a2, strlen(a2)) && a1[strlen(a2)] == '/' && !strchr(a1 + strlen(a2) + 1, '/')) {
+        fprintf(stderr, "dilato-compaction: %s: its parameters come from %s, which this analysis would "
+                        "overwrite: give --out another folder\n", path, summary);
+        free(a1), free(a2), free(phi), free(cyc);
+        free(runs);
+        return DL_TOOL_USAGE;
+      }
+      free(a1), free(a2);
+    } else if (dl_tool_open_series(path, 3, &s, &err) != DL_OK ||
+               dl_tool_scalar(s, "phi", 0, &phi, &err) != DL_OK ||
+               dl_tool_scalar(s, "cycle", 1, &cyc, &err) != DL_OK) {
       fprintf(stderr, "dilato-compaction: %s\n", err.msg);
       rc = DL_TOOL_FAIL;
       free(phi);
       dl_series_free(s);
       continue;
+    } else {
+      const struct dl_series_params *p = dl_series_get_params(s);
+      F = dl_series_nframes(s);
+      dl_tool_run_name(path, r->name, sizeof r->name);
+      r->amp = p->amplitude;
+      r->kn = p->kn, r->kt = p->kt, r->mu = p->mu;
+      r->dtc = dl_compaction_dtc(p->density, p->diameter, p->gravity, p->kn, p->kt, p->mu);
+      r->x = r->amp / r->dtc;
     }
-    const struct dl_series_params *p = dl_series_get_params(s);
-    long F = dl_series_nframes(s), last = F - 1;
+    long last = F - 1;
     if (cycles > 0) {
       if (cycles > F - 1) {
         fprintf(stderr, "dilato-compaction: %s: --cycles %ld but only %ld cycle(s) stored\n", path,
@@ -182,11 +356,6 @@ int main(int argc, char **argv) {
       }
       last = cycles;
     }
-    dl_tool_run_name(path, r->name, sizeof r->name);
-    r->amp = p->amplitude;
-    r->kn = p->kn, r->kt = p->kt, r->mu = p->mu;
-    r->dtc = dl_compaction_dtc(p->density, p->diameter, p->gravity, p->kn, p->kt, p->mu);
-    r->x = r->amp / r->dtc;
     r->phi0 = phi[0];
     r->dphi = phi[last] - phi[0];
     r->ncyc = last;
@@ -204,7 +373,7 @@ int main(int argc, char **argv) {
     if (f) {
       fprintf(f, "frame\tcycle\tphi\tphi_minus_phi0\n");
       for (long fr = 0; fr < F; fr++)
-        fprintf(f, "%ld\t%.0f\t%.10g\t%.6g\n", fr, cyc[fr], phi[fr], phi[fr] - phi[0]);
+        fprintf(f, "%ld\t%.0f\t%.17g\t%.6g\n", fr, cyc[fr], phi[fr], phi[fr] - phi[0]);
     }
     if (!f || dl_tool_close(f, dir, name, &err) != DL_OK) {
       fprintf(stderr, "dilato-compaction: %s\n", err.msg);
@@ -218,6 +387,11 @@ int main(int argc, char **argv) {
     ok++;
     free(phi), free(cyc);
     dl_series_free(s);
+  }
+  if (ok == 0) { /* nothing usable: the tables of an earlier analysis stay as they were */
+    fprintf(stderr, "dilato-compaction: no run could be read: nothing written\n");
+    free(runs);
+    return DL_TOOL_FAIL;
   }
   /* Δφ_p per material family (k_n, k_t, μ): the paper normalises each family by its own
    * low-amplitude limit */
@@ -294,7 +468,7 @@ int main(int argc, char **argv) {
               "dphi_over_ref\tfamily_min_x\n");
   for (long i = 0; i < ok; i++) {
     struct run *r = &runs[i];
-    fprintf(sf, "%s\t%g\t%g\t%g\t%g\t%.6g\t%.6g\t%.8g\t%ld\t%.6g\t%.6g\t%.4g\t%ld\t%.3g\t%s",
+    fprintf(sf, "%s\t%.10g\t%.10g\t%.10g\t%.10g\t%.10g\t%.6g\t%.8g\t%ld\t%.6g\t%.6g\t%.4g\t%ld\t%.3g\t%s",
             r->name, r->amp, r->kn, r->kt, r->mu, r->dtc, r->x, r->phi0, r->ncyc, r->dphi, nm[i],
             r->j.top_share, r->j.njumps, r->j.noise, dl_compaction_regime_str(r->j.regime));
     fprintf(sf, "\t%.3g\t%ld\t%.6g\t%.3g\t%s\t%.6g\t%.6g\n", r->dphi_err, fam[i], ref[i].dphi_p,
