@@ -33,7 +33,14 @@ EOF
 }
 
 # ---- Fig. 1: compaction ---------------------------------------------------------------
+# the summary sorted by family, then ΔT/ΔT_c, so that each family's line runs left to right
+css="$g/compaction_summary_sorted.tsv"
+{ head -1 "$cs"; tail -n +2 "$cs" | sort -t "$(printf '\t')" -k17,17n -k7,7g; } > "$css"
 res=$(awk -F'\t' 'NR > 1 && $20 == "noise_bound" { n++ } END { print n + 0 }' "$cs")
+# families with no run below 0.5 ΔT_c have no low-amplitude limit: not in panel (d)
+nolow=$(awk -F'\t' 'NR > 1 && $22 != "" && $22 >= 0.5 && !seen[$17]++ { n++ } END { print n + 0 }' "$cs")
+nolow_t=""   # (gnuplot reads \n in the title as a new line)
+[ "$nolow" = 0 ] || nolow_t="\\nnot drawn: $nolow famil$([ "$nolow" = 1 ] && echo y || echo ies) without a run below 0.5 ΔT_c"
 # one curve per material family (k_n, k_t, μ: columns 3-5 of compaction_summary.tsv), in the
 # order of the table; its key gives the family and its ΔT_c. Δφ <= 0 has no place on a log
 # axis: the title of (c) counts those runs (their values are in the table).
@@ -44,8 +51,8 @@ for f in $(awk -F'\t' 'NR > 1 && !seen[$3 FS $4 FS $5]++ { print $3 ":" $4 ":" $
   c=$(famsel "$kn" "$kt" "$mu"); lt=$((5 + 2 * i)); pt=$((7 + 2 * i)); i=$((i + 1))
   t=$(awk -v a="$kn" -v b="$kt" -v m="$mu" -v d="$dtc" 'BEGIN { printf "k_n %g, k_t %g, μ %g (ΔT_c %.3g)", a, b, m, d + 0 }')
   [ -n "$fam_c" ] && fam_c="$fam_c, " && fam_d="$fam_d, "
-  fam_c="$fam_c'$cs' using 7:($c && \$10 > 0 ? \$10 : NaN)):16 with yerrorlines lt $lt pt $pt title '$t'"
-  fam_d="$fam_d'$cs' using 7:($c && strcol(20) eq 'dphi_p' && \$21 > 0 ? \$21 : NaN)) with linespoints lt $lt pt $pt notitle, '' using 7:($c && strcol(20) eq 'noise_bound' && \$21 > 0 ? \$21 : NaN)) with points lt $lt pt $((pt - 1)) ps 1.2 notitle"
+  fam_c="$fam_c'$css' using 7:($c && \$10 > 0 ? \$10 : NaN)):16 with yerrorlines lt $lt pt $pt title '$t'"
+  fam_d="$fam_d'$css' using 7:($c && !(\$22 >= 0.5) && strcol(20) eq 'dphi_p' && \$21 > 0 ? \$21 : NaN)) with linespoints lt $lt pt $pt notitle, '' using 7:($c && !(\$22 >= 0.5) && strcol(20) eq 'noise_bound' && \$21 > 0 ? \$21 : NaN)) with points lt $lt pt $((pt - 1)) ps 1.2 notitle"
 done
 nonpos=$(awk -F'\t' 'NR > 1 && !($10 > 0) { n++; s = s (s ? ", " : "") sprintf("%.2g", $7) } END {
   print (n ? n " run(s) with Δφ <= 0 not drawn (ΔT/ΔT_c = " s ")" : "every run compacts") }' "$cs")
@@ -61,11 +68,12 @@ set title '(b) $(lab "$F1B") = $(xdc "$F1B") ΔT_c: $(val "$F1B" regime "$cs")'
 plot '$a/compaction_$F1B.tsv' using 2:4 with lines lt 2 lw 1.5 notitle
 set title "(c) Δφ after $(val "$F1B" n_cycles "$cs") cycles, per material family (bars: noise of Δφ)\n$nonpos"
 set key top left
-@LOGX; @LOGY; set xlabel 'ΔT / ΔT_c'; set ylabel 'Δφ = φ(n) − φ0'; set xrange [*<0.05:2<*]
+@LOGX; @LOGY; set xlabel 'ΔT / ΔT_c'; set ylabel 'Δφ = φ(n) − φ0'; set xrange [*<0.05:2<*]; set offsets 0, 0, graph 0.3, 0
 set arrow 1 from 1, graph 0 to 1, graph 1 nohead dt 2 lc rgb 'black'
 set label 1 'ΔT_c' at 1, graph 0.06 offset 0.5,0
 plot $fam_c
-set title "(d) Δφ / Δφ_p, Δφ_p: each family's lowest ΔT (paper Fig. 1c)\n$( [ "$res" -gt 0 ] && echo "open: Δφ_p below its noise, Δφ / (3 σ_p) = lower bound" || echo "Δφ_p above its noise in every family")"
+set title "(d) Δφ / Δφ_p, Δφ_p: each family's lowest ΔT (paper Fig. 1c)\n$( [ "$res" -gt 0 ] && echo "open: Δφ_p below its noise, Δφ / (3 σ_p) = lower bound" || echo "Δφ_p above its noise in every family")$nolow_t"
+set offsets 0, 0, graph 0.05, graph 0.05; set autoscale y
 unset key; set ylabel 'Δφ / Δφ_p'; set yrange [*<0.3:*]
 plot $fam_d
 unset multiplot

@@ -20,6 +20,10 @@
 # of its family sweeps, for Fig. 1c) are analysed and drawn the same way; each figure takes
 # the amplitude the paper shows when that run has finished, else the nearest finished one,
 # and says which in its title (docs/paper-scale.md).
+# COMPACTION_TABLES="DIR/compaction_RUN.tsv ..." (--campaign): runs analysed before (their
+# series elsewhere, their parameters in the compaction_summary.tsv beside each table) join
+# Fig. 1 as if they were finished points; FIGS="1" then draws Fig. 1 alone and runs only
+# dilato-compaction (the other figures need the series).
 # Rerunning reuses the packing and every finished run (dilato run resumes, nothing left
 # to do) and redraws the figures. THREADS (default 1) sets the force-pass threads: on a
 # loaded shared machine 2 OpenMP threads ran 14x slower than 1 (docs/figures.md).
@@ -47,7 +51,7 @@ log() { echo "figures: [$(( $(date +%s) - t_start )) s] $*"; }
 # ---- scale --------------------------------------------------------------------------
 # nearest finished run to an amplitude: NAME of the run in $RUNS whose amplitude is closest
 # in log to $1 among the runs of the default sweep (names dT...)
-nearest() { echo "$RUNS" | awk -v a="$1" '$1 ~ /^dT/ { d = log($2 / a); if (d < 0) d = -d
+nearest() { printf '%s\n%s\n' "$RUNS" "${2:-}" | awk -v a="$1" '$1 ~ /^dT/ { d = log($2 / a); if (d < 0) d = -d
                                             if (best == "" || d < bd) { bd = d; best = $1 } } END { print best }'; }
 if [ -n "$campaign" ]; then
   # the finished points of the campaign: name amplitude kt cycles (series linked below)
@@ -71,7 +75,16 @@ if [ -n "$campaign" ]; then
       echo "$n $amp $kt $cyc $p $S"
     done
   done | awk '{ k = ++seen[$1]; if (k > 1 || dup[$1]) $1 = $1 "-" substr($5, length($5) - 3) } 1')
-  [ -n "$RUNS" ] || { echo "figures: no finished point in $campaign/runs/default yet (campaign.sh status $campaign)" >&2; exit 1; }
+  # the tables of COMPACTION_TABLES: name amplitude (from the summary beside each)
+  TRUNS=$(for t in ${COMPACTION_TABLES:-}; do
+    [ -f "$t" ] && [ -f "$(dirname "$t")/compaction_summary.tsv" ] || { echo "figures: $t: no such table, or no compaction_summary.tsv beside it" >&2; exit 1; }
+    n=$(basename "$t" .tsv); n=${n#compaction_}
+    awk -F'\t' -v r="$n" 'NR > 1 && $1 == r { print r, $2; f = 1 } END { exit !f }' "$(dirname "$t")/compaction_summary.tsv" ||
+      { echo "figures: $t: run $n has no row in its compaction_summary.tsv" >&2; exit 1; }
+  done) || exit 1
+  dup=$(printf '%s\n%s\n' "$RUNS" "$TRUNS" | awk 'NF { print $1 }' | sort | uniq -d | head -1)
+  [ -z "$dup" ] || { echo "figures: run $dup is both a finished campaign point and in COMPACTION_TABLES" >&2; exit 1; }
+  [ -n "$RUNS" ] || [ -n "$TRUNS" ] || { echo "figures: no finished point in $campaign/runs/default yet (campaign.sh status $campaign)" >&2; exit 1; }
   S=$(echo "$RUNS" | awk 'NR == 1 { print $6 }')
   # N and L of the title: the first run's width and its deposition's grain count
   p1=$(echo "$RUNS" | awk 'NR == 1 { print $5 }')
@@ -79,8 +92,8 @@ if [ -n "$campaign" ]; then
   src=$(sed -n 's/^[[:space:]]*from[[:space:]]*=[[:space:]]*"\([^"]*\)".*/\1/p' "$p1/scene.cfg" | head -1)
   N=$(grep -v '^[[:space:]]*#' "$src/scene.cfg" 2>/dev/null | sed -n 's/.*count = \([0-9]*\);.*/\1/p' | head -1)
   [ -n "$N" ] || N="?"
-  NCMP=$(echo "$RUNS" | awk '$1 ~ /^dT/ { if (m == "" || $4 < m) m = $4 } END { print m }')
-  FIG1A=$(nearest 1e-5); FIG1B=$(nearest 2.5e-3); FIG3=$(nearest 5e-3)
+  NCMP=$(echo "$RUNS" | awk '$1 ~ /^dT/ { if (m == "" || $4 < m) m = $4 } END { print (m == "" ? 1000 : m) }')
+  FIG1A=$(nearest 1e-5 "$TRUNS"); FIG1B=$(nearest 2.5e-3 "$TRUNS"); FIG3=$(nearest 5e-3)
   FIG2=$(echo "$RUNS" | awk '$1 ~ /^dT/ && $2 > 1.87e-4 { printf "%s ", $1 }' | sed 's/ $//')
   [ -n "$FIG2" ] || FIG2=$FIG1B
   FIG4=$FIG2
@@ -163,10 +176,11 @@ fi
 # ---- 3. analysis ------------------------------------------------------------------------
 a="$out/analysis"; s="$out/series"
 sl() { for r in "$@"; do printf '%s ' "$s/$r.h5"; done; }
-all=$(echo "$RUNS" | while read -r name rest; do printf '%s ' "$s/$name.h5"; done)
+all=$(echo "$RUNS" | while read -r name rest; do if [ -n "$name" ]; then printf '%s ' "$s/$name.h5"; fi; done)
 lw=""; [ -n "$long" ] && lw="--long $long"
 # Fig. 1: all runs, dphi after the same number of cycles
-"$build/dilato-compaction" --out "$a" --cycles "$NCMP" $all > "$a/compaction.out"
+"$build/dilato-compaction" --out "$a" --cycles "$NCMP" $all ${COMPACTION_TABLES:-} > "$a/compaction.out"
+if [ "${FIGS:-}" != 1 ]; then
 # Fig. 2: profiles of every run (h_c per run), the figure shows four
 "$build/dilato-profile" --out "$a" --skip "$skip" $all > "$a/profile.out"
 # Figs. 3, 4: MSD and its fits
@@ -185,6 +199,7 @@ for r in $FIG5; do
   awk -F'\t' -v f="$skip" 'NR == 1 || $2 == f' "$a/all/trajectory_$r.tsv" > "$a/all/frame_$r.tsv"
   rm -f "$a/all/trajectory_$r.tsv"
 done
+fi
 log "analysis done"
 
 # ---- 4. figures -------------------------------------------------------------------------

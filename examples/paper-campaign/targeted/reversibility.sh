@@ -73,7 +73,7 @@ measure() { # KIND NAME SOURCE AMPLITUDE START_CYCLE SKIP [BASE]
   tail -1 "$out/summary.tsv"
 }
 last_cycle() { "$b/dilato" status "$1" 2>/dev/null | sed -n 's/.*cycle \([0-9]*\)\/.*/\1/p' | head -1; }
-amp_of() { sed -n 's/^# dilato sweep point p[0-9]*: cycling.amplitude = \([0-9.e+-]*\).*/\1/p' "$1/scene.cfg"; }
+amp_of() { grep -v '^[[:space:]]*#' "$1/scene.cfg" | sed -n 's/.*amplitude = \([^;]*\);.*/\1/p' | head -1; }
 
 has() { case " $KINDS " in *" $1 "*) return 0;; esac; return 1; }
 for p in "$pts"/p*; do

@@ -1,0 +1,73 @@
+#!/bin/sh
+# equal-dT.sh — targeted runs of docs/paper-scale.md (claim 4, Fig. 1c): do the material
+# families compact alike at equal ΔT/ΔT_c, as the paper says, or at equal ΔT? Each family
+# of the campaign is deposited with its own law exactly as deposit.sweep does (the
+# campaign's deposition is reused when it has finished), then cycled from that packing with
+# its own law at one bare amplitude ΔT (default 2.291e-3 = 3 ΔT_c of the k_t 3300 family)
+# for CYCLES cycles (default 20: the first look; Δφ(20) of the two campaign runs at this
+# ΔT, k_t 3300 and the default law at 2.5e-3, was 9.7e-4 and 7.7e-4, and Δφ(1000) of the
+# two differs by 11 %). Per family: ΔT_c, ΔT/ΔT_c, Δφ after 5, 10 and CYCLES cycles, and
+# the mean kinetic energy at phase 0 of the cycles after the fifth (how agitated the
+# column stays between cycles).
+#   examples/paper-campaign/targeted/equal-dT.sh CAMPAIGN_DIR BUILD_DIR [OUT_DIR]
+# About 1 min of one core per family and cycle count 20, plus 2 min per deposition that the
+# campaign has not done yet. Writes OUT/summary.tsv, OUT/NAME/ (the runs) and OUT/NAME.tsv
+# (φ and KE per cycle).
+set -eu
+camp=${1:?usage: equal-dT.sh CAMPAIGN_DIR BUILD_DIR [OUT_DIR]}
+b=${2:?usage: equal-dT.sh CAMPAIGN_DIR BUILD_DIR [OUT_DIR]}
+out=${3:-out/equal-dT}
+here=$(cd "$(dirname "$0")" && pwd)
+DT=${DT:-2.291e-3}
+CYCLES=${CYCLES:-20}
+[ -x "$b/dilato" ] || { echo "equal-dT.sh: $b/dilato not found" >&2; exit 1; }
+# h5py reads the series: the first python3 that has it (a pyenv python3 may not)
+py=""
+for c in ${PYTHON:-} python3 /usr/bin/python3; do
+  "$c" -c "import h5py" 2> /dev/null && { py=$c; break; }
+done
+[ -n "$py" ] || { echo "equal-dT.sh: no python3 with h5py (Debian: apt-get install python3-h5py)" >&2; exit 1; }
+mkdir -p "$out"; out=$(cd "$out" && pwd)
+# name deposit-point kn kt mu: the campaign's families (deposit.sweep's point order)
+FAMILIES=${FAMILIES:-"default:p000:1e5:3.3e4:0.3 kt3300:p003:1e5:3300:0.5 kt100:p004:1e5:100:0.5 kn1e4:p005:1e4:3.3e4:0.5"}
+# the deposition of point P: the campaign's when finished, else run here from its scene
+deposition() {
+  d="$camp/runs/deposit/points/$1"
+  if [ "$(cut -d' ' -f1 "$d/exit" 2>/dev/null)" = 0 ]; then echo "$d"; return; fi
+  [ -f "$d/scene.cfg" ] || { echo "equal-dT.sh: $d/scene.cfg missing: start the campaign once (it expands deposit.sweep)" >&2; exit 1; }
+  echo "equal-dT.sh: deposition $1 here (the campaign has not finished it)" >&2
+  # a finished deposition is resumed with nothing left to do
+  "$b/dilato" run "$d/scene.cfg" --out "$out/deposit-$1" --threads 1 --quiet >&2
+  echo "$out/deposit-$1"
+}
+echo "family	kn	kt	mu	dTc	dT	dT_over_dTc	source	dphi_5	dphi_10	dphi_end	cycles	ke_phase0_mean" > "$out/summary.tsv"
+for f in $FAMILIES; do
+  IFS=: read -r name pt kn kt mu <<EOF
+$f
+EOF
+  src=$(deposition "$pt")
+  sed -e "s|from = \"[^\"]*\";|from = \"$src\";|" -e "s/amplitude = [^;]*;/amplitude = $DT;/" \
+      -e "s/cycles = 1000;/cycles = $CYCLES;/" \
+      -e "s/kn = 1e5; eta = 100.0; kt = 3.3e4; mu = 0.3;/kn = $kn; eta = 100.0; kt = $kt; mu = $mu;/" \
+      "$here/../branch.cfg" > "$out/$name.cfg"
+  grep -q "kt = $kt; mu = $mu;" "$out/$name.cfg" || { echo "equal-dT.sh: branch.cfg's contact line changed" >&2; exit 1; }
+  "$b/dilato" run "$out/$name.cfg" --out "$out/$name" --threads 1 --quiet
+  dtc=$(awk -v a="$kn" -v c="$kt" -v m="$mu" 'BEGIN { printf "%.6g", 2 * 9.81 * sqrt(m / (a * c)) }')
+  "$py" - "$out/$name/series.h5" "$out/$name.tsv" <<'PY' > "$out/$name.row"
+import sys, h5py
+f = h5py.File(sys.argv[1], "r")
+phi = f["observables/phi/value"][:]
+ke = f["observables/ke/value"][:]
+with open(sys.argv[2], "w") as t:
+    t.write("cycle\tphi\tke\n")
+    for i, (p, k) in enumerate(zip(phi, ke)):
+        t.write("%d\t%.17g\t%.6g\n" % (i, p, k))
+n = len(phi) - 1
+print("%.4g\t%.4g\t%.4g\t%d\t%.4g" % (phi[min(5, n)] - phi[0], phi[min(10, n)] - phi[0], phi[n] - phi[0], n,
+                                      sum(ke[6:]) / max(1, len(ke[6:]))))
+PY
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$kn" "$kt" "$mu" "$dtc" "$DT" \
+    "$(awk -v a="$DT" -v c="$dtc" 'BEGIN { printf "%.3g", a / c }')" "$src" "$(cat "$out/$name.row")" >> "$out/summary.tsv"
+  rm -f "$out/$name.row"
+  tail -1 "$out/summary.tsv"
+done
