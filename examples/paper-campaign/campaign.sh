@@ -12,7 +12,8 @@
 # up). The sweep files of this folder are copied to DIR/config the same way.
 # Points run two at a time with one thread each (JOBS, THREADS override), in the order of
 # PLAN below: the depositions, the accuracy study, the default family, the Fig. 1c families,
-# the widths. A branch waits until the deposition it starts from is done. Each point is a
+# the widths. One point that runs long (the k_t 100 family: S = 75000) finishes sooner on
+# both cores: JOBS=1 THREADS=2. A branch waits until the deposition it starts from is done. Each point is a
 # sweep point folder (docs/sweep.md): `dilato sweep status DIR/runs/NAME` works on it too.
 # SIGTERM (stop) makes every running point checkpoint and exit 75; `start` again continues
 # every point from its newest checkpoint, bit-identically.
@@ -28,7 +29,11 @@ NICE=${NICE:-10}   # the campaign yields to interactive work on a shared machine
 # the order points are taken in: SWEEP, or SWEEP:A-B for its points A..B (index rows)
 # (the accuracy study one amplitude at a time: reference, S = 75000, the two other packings,
 # dt = t_c/20 at 3 Delta T_c first, so that its comparison is complete as early as possible)
-PLAN=${PLAN:-"deposit:0-2 accuracy-S:0-1 accuracy-packings:0-0 accuracy-packings:2-2 accuracy-dt:0-0 accuracy-S:2-3 accuracy-packings:1-1 accuracy-packings:3-3 accuracy-dt:1-1 default deposit:3-7 family-kt3300 family-kt100 family-kn1e4 deposit-widths widths family-mu"}
+PLAN=${PLAN:-"deposit:0-2 accuracy-S:0-1 accuracy-packings:0-0 accuracy-packings:2-2 accuracy-dt:0-0 accuracy-S:2-3 accuracy-packings:1-1 accuracy-packings:3-3 accuracy-dt:1-1 default deposit:3-4 deposit:6-7 family-kt3300 family-kt100 deposit-widths widths family-mu"}
+# (not in the default plan: `deposit` p005 and `family-kn1e4`. With k_n = 1e4 the column's
+# own weight presses floor contacts past the simulator's overlap limit of 0.25 d during the
+# deposition — max overlap 0.028 d at k_n = 1e5, ten times that here — and the run stops
+# there; docs/paper-scale.md, claim 4. PLAN="deposit:5-5 family-kn1e4" runs them anyway.)
 
 die() { echo "campaign: $*" >&2; exit 1; }
 

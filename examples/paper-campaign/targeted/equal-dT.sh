@@ -7,8 +7,11 @@
 # for CYCLES cycles (default 20: the first look; Δφ(20) of the two campaign runs at this
 # ΔT, k_t 3300 and the default law at 2.5e-3, was 9.7e-4 and 7.7e-4, and Δφ(1000) of the
 # two differs by 11 %). Per family: ΔT_c, ΔT/ΔT_c, Δφ after 5, 10 and CYCLES cycles, and
-# the mean kinetic energy at phase 0 of the cycles after the fifth (how agitated the
-# column stays between cycles).
+# the mean kinetic energy at phase 0 over the second half of the cycles (how agitated the
+# column stays between cycles). S (default 25000, the campaign's) sets the steps per cycle:
+# `S=75000 CYCLES=5` is the accuracy check of the families (the accuracy study of the
+# campaign was made on the default family); rows are added to OUT/summary.tsv, runs named
+# NAME_S75000. FAMILIES="name:deposit-point:kn:kt:mu ..." picks the families.
 #   examples/paper-campaign/targeted/equal-dT.sh CAMPAIGN_DIR BUILD_DIR [OUT_DIR]
 # About 1 min of one core per family and cycle count 20, plus 2 min per deposition that the
 # campaign has not done yet. Writes OUT/summary.tsv, OUT/NAME/ (the runs) and OUT/NAME.tsv
@@ -20,6 +23,8 @@ out=${3:-out/equal-dT}
 here=$(cd "$(dirname "$0")" && pwd)
 DT=${DT:-2.291e-3}
 CYCLES=${CYCLES:-20}
+S=${S:-25000}   # steps per cycle (the campaign's); S=75000 is the paper's
+sfx=""; [ "$S" = 25000 ] || sfx="_S$S"
 [ -x "$b/dilato" ] || { echo "equal-dT.sh: $b/dilato not found" >&2; exit 1; }
 # h5py reads the series: the first python3 that has it (a pyenv python3 may not)
 py=""
@@ -37,22 +42,34 @@ deposition() {
   [ -f "$d/scene.cfg" ] || { echo "equal-dT.sh: $d/scene.cfg missing: start the campaign once (it expands deposit.sweep)" >&2; exit 1; }
   echo "equal-dT.sh: deposition $1 here (the campaign has not finished it)" >&2
   # a finished deposition is resumed with nothing left to do
-  "$b/dilato" run "$d/scene.cfg" --out "$out/deposit-$1" --threads 1 --quiet >&2
+  "$b/dilato" run "$d/scene.cfg" --out "$out/deposit-$1" --threads 1 --quiet >&2 || return 1
   echo "$out/deposit-$1"
 }
-echo "family	kn	kt	mu	dTc	dT	dT_over_dTc	source	dphi_5	dphi_10	dphi_end	cycles	ke_phase0_mean" > "$out/summary.tsv"
+[ -s "$out/summary.tsv" ] || echo "family	kn	kt	mu	dTc	dT	dT_over_dTc	source	steps_per_cycle	dphi_5	dphi_10	dphi_end	cycles	ke_phase0_second_half" > "$out/summary.tsv"
 for f in $FAMILIES; do
   IFS=: read -r name pt kn kt mu <<EOF
 $f
 EOF
-  src=$(deposition "$pt")
+  dtc=$(awk -v a="$kn" -v c="$kt" -v m="$mu" 'BEGIN { printf "%.6g", 2 * 9.81 * sqrt(m / (a * c)) }')
+  row="$name$sfx	$kn	$kt	$mu	$dtc	$DT	$(awk -v a="$DT" -v c="$dtc" 'BEGIN { printf "%.3g", a / c }')"
+  # a deposition or run that fails (the simulator's overlap limit, say) gives a row with
+  # its message, and the others go on
+  if ! src=$(deposition "$pt" 2> "$out/$name$sfx.err"); then
+    cat "$out/$name$sfx.err" >&2
+    printf '%s\tdeposition failed: %s\n' "$row" "$(grep -v '^equal-dT.sh: deposition' "$out/$name$sfx.err" | tail -1)" >> "$out/summary.tsv"
+    tail -1 "$out/summary.tsv"; continue
+  fi
+  name=$name$sfx
   sed -e "s|from = \"[^\"]*\";|from = \"$src\";|" -e "s/amplitude = [^;]*;/amplitude = $DT;/" \
-      -e "s/cycles = 1000;/cycles = $CYCLES;/" \
+      -e "s/cycles = 1000;/cycles = $CYCLES;/" -e "s/steps_per_cycle = 25000;/steps_per_cycle = $S;/" \
       -e "s/kn = 1e5; eta = 100.0; kt = 3.3e4; mu = 0.3;/kn = $kn; eta = 100.0; kt = $kt; mu = $mu;/" \
       "$here/../branch.cfg" > "$out/$name.cfg"
   grep -q "kt = $kt; mu = $mu;" "$out/$name.cfg" || { echo "equal-dT.sh: branch.cfg's contact line changed" >&2; exit 1; }
-  "$b/dilato" run "$out/$name.cfg" --out "$out/$name" --threads 1 --quiet
-  dtc=$(awk -v a="$kn" -v c="$kt" -v m="$mu" 'BEGIN { printf "%.6g", 2 * 9.81 * sqrt(m / (a * c)) }')
+  if ! "$b/dilato" run "$out/$name.cfg" --out "$out/$name" --threads 1 --quiet 2> "$out/$name.err"; then
+    cat "$out/$name.err" >&2
+    printf '%s\trun failed: %s\n' "$row" "$(tail -1 "$out/$name.err")" >> "$out/summary.tsv"
+    tail -1 "$out/summary.tsv"; continue
+  fi
   "$py" - "$out/$name/series.h5" "$out/$name.tsv" <<'PY' > "$out/$name.row"
 import sys, h5py
 f = h5py.File(sys.argv[1], "r")
@@ -63,11 +80,11 @@ with open(sys.argv[2], "w") as t:
     for i, (p, k) in enumerate(zip(phi, ke)):
         t.write("%d\t%.17g\t%.6g\n" % (i, p, k))
 n = len(phi) - 1
-print("%.4g\t%.4g\t%.4g\t%d\t%.4g" % (phi[min(5, n)] - phi[0], phi[min(10, n)] - phi[0], phi[n] - phi[0], n,
-                                      sum(ke[6:]) / max(1, len(ke[6:]))))
+at = lambda c: "%.4g" % (phi[c] - phi[0]) if c <= n else "nan"
+late = ke[n // 2 + 1:]  # the second half of the cycles
+print("%s\t%s\t%s\t%d\t%.4g" % (at(5), at(10), at(n), n, sum(late) / len(late)))
 PY
-  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$kn" "$kt" "$mu" "$dtc" "$DT" \
-    "$(awk -v a="$DT" -v c="$dtc" 'BEGIN { printf "%.3g", a / c }')" "$src" "$(cat "$out/$name.row")" >> "$out/summary.tsv"
-  rm -f "$out/$name.row"
+  printf '%s\t%s\t%s\t%s\n' "$row" "$src" "$S" "$(cat "$out/$name.row")" >> "$out/summary.tsv"
+  rm -f "$out/$name.row" "$out/$name.err"
   tail -1 "$out/summary.tsv"
 done
