@@ -39,6 +39,13 @@ css="$g/compaction_summary_sorted.tsv"
 res=$(awk -F'\t' 'NR > 1 && $20 == "noise_bound" { n++ } END { print n + 0 }' "$cs")
 # families with no run below 0.5 ΔT_c have no low-amplitude limit: not in panel (d)
 nolow=$(awk -F'\t' 'NR > 1 && $22 != "" && $22 >= 0.5 && !seen[$17]++ { n++ } END { print n + 0 }' "$cs")
+# gnuplot refuses a log plot with no point at all: count what (c) and (d) will draw
+n_c=$(awk -F'\t' 'NR > 1 && $10 > 0 { n++ } END { print n + 0 }' "$cs")
+n_d=$(awk -F'\t' 'NR > 1 && !($22 >= 0.5) && $21 > 0 { n++ } END { print n + 0 }' "$cs")
+[ "$n_c" -gt 0 ] || fam_c="NaN notitle"
+[ "$n_d" -gt 0 ] || fam_d="NaN notitle"
+yr_c=""; [ "$n_c" -gt 0 ] || yr_c="set yrange [1e-6:1e-2]; set label 2 'no run compacts' at graph 0.5, graph 0.5 center"
+yr_d=""; [ "$n_d" -gt 0 ] || yr_d="set yrange [0.1:10]; set label 2 'nothing to normalise' at graph 0.5, graph 0.5 center"
 nolow_t=""   # (gnuplot reads \n in the title as a new line)
 [ "$nolow" = 0 ] || nolow_t="\\nnot drawn: $nolow famil$([ "$nolow" = 1 ] && echo y || echo ies) without a run below 0.5 ΔT_c"
 # one curve per material family (k_n, k_t, μ: columns 3-5 of compaction_summary.tsv), in the
@@ -71,10 +78,13 @@ set key top left
 @LOGX; @LOGY; set xlabel 'ΔT / ΔT_c'; set ylabel 'Δφ = φ(n) − φ0'; set xrange [*<0.05:2<*]; set offsets 0, 0, graph 0.3, 0
 set arrow 1 from 1, graph 0 to 1, graph 1 nohead dt 2 lc rgb 'black'
 set label 1 'ΔT_c' at 1, graph 0.06 offset 0.5,0
+$yr_c
 plot $fam_c
+unset label 2
 set title "(d) Δφ / Δφ_p, Δφ_p: each family's lowest ΔT (paper Fig. 1c)\n$( [ "$res" -gt 0 ] && echo "open: Δφ_p below its noise, Δφ / (3 σ_p) = lower bound" || echo "Δφ_p above its noise in every family")$nolow_t"
 set offsets 0, 0, graph 0.05, graph 0.05; set autoscale y
 unset key; set ylabel 'Δφ / Δφ_p'; set yrange [*<0.3:*]
+$yr_d
 plot $fam_d
 unset multiplot
 EOF
