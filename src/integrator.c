@@ -10,6 +10,7 @@
  * escaped grain, an overlap beyond the limit). Forces come from force.c, the list from
  * neighbor.c, the dilation factors from the protocol (protocol.c). */
 #include <math.h>
+#include <stdio.h>
 #include <omp.h>
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -48,19 +49,43 @@ static enum dl_status dl__unstable(struct dl_sim *s, struct dl_error *err) {
                       (long long)s->state.step);
 }
 
+/* What an overlap beyond the limit is, for its message: the elastic normal force in units
+ * of the mean grain's weight (m g, mass 1 for the mean disk) and whether the bodies still
+ * close fast (an impact, a grain thrown) or are nearly at rest against each other, loaded
+ * slowly past the limit (a static overload: the contact law too soft for the stress it
+ * carries). The test: the kinetic energy of the approach, m_red vn² / 2, is below a tenth
+ * of the elastic energy k δ² / 2 stored at this overlap (so momentum did not make it).
+ * vn > 0: approaching. */
+static void dl__overlap_why(const struct dl_sim *s, double reff, double m_red, double delta,
+                            double vn, char *buf, size_t size) {
+  const double k = s->derived.kn2R * reff, f = k * delta, g = s->derived.g;
+  const char *kind = m_red * vn * vn < 0.1 * k * delta * delta
+                         ? "nearly at rest against each other: a static overload, k_n too soft "
+                           "for the stress carried here"
+                         : "an impact";
+  if (g > 0)
+    snprintf(buf, size, "; elastic force %.3g m g, closing at %.3g d per unit time: %s", f / g, vn, kind);
+  else
+    snprintf(buf, size, "; elastic force %.3g, closing at %.3g d per unit time: %s", f, vn, kind);
+}
+
 static enum dl_status dl__wall_overlap_error(struct dl_sim *s, double maxw, struct dl_error *err) {
   const double L = s->scene.width;
   for (long k = 0; k < s->state.n; k++) {
     const double d[3] = {s->derived.r[k] - s->state.y[k], s->derived.r[k] - s->state.x[k],
                          s->derived.r[k] - (L - s->state.x[k])};
     const char *nm[3] = {"floor", "left wall", "right wall"};
+    const double vin[3] = {-s->state.vy[k], -s->state.vx[k], s->state.vx[k]}; /* into the wall */
     for (int q = 0; q < 3; q++)
-      if (d[q] >= maxw)
+      if (d[q] >= maxw) {
+        char why[256];
+        dl__overlap_why(s, s->derived.r[k], 1.0 / s->derived.inv_m[k], d[q], vin[q], why, sizeof why);
         return dl_error_set(
             err, DL_ERR_UNSTABLE,
-            "step %lld, cycle %ld: grain %lld overlaps the %s by %.4g d (limit %.2g d)",
+            "step %lld, cycle %ld: grain %lld overlaps the %s by %.4g d (limit %.2g d)%s",
             (long long)s->state.step, dl_sim_cycle(s), (long long)s->state.id[k], nm[q],
-            d[q] / s->scene.diameter, DL_OVERLAP_LIMIT);
+            d[q] / s->scene.diameter, DL_OVERLAP_LIMIT, why);
+      }
   }
   return dl_error_set(err, DL_ERR_UNSTABLE, "step %lld: wall overlap %.4g d beyond the limit",
                       (long long)s->state.step, maxw / s->scene.diameter);
@@ -72,12 +97,19 @@ static enum dl_status dl__overlap_error(struct dl_sim *s, double maxd, struct dl
     long i = s->state.pi[p], j = s->state.pj[p];
     double dx = s->state.x[j] - s->state.x[i], dy = s->state.y[j] - s->state.y[i];
     double d = s->derived.r[i] + s->derived.r[j] - sqrt(dx * dx + dy * dy);
-    if (d >= maxd)
+    if (d >= maxd) {
+      const double dist = sqrt(dx * dx + dy * dy), nx = dist > 0 ? dx / dist : 0, ny = dist > 0 ? dy / dist : 1;
+      const double vn = -((s->state.vx[j] - s->state.vx[i]) * nx + (s->state.vy[j] - s->state.vy[i]) * ny);
+      const double ri = s->derived.r[i], rj = s->derived.r[j];
+      char why[256];
+      dl__overlap_why(s, ri * rj / (ri + rj), 1.0 / (s->derived.inv_m[i] + s->derived.inv_m[j]), d, vn,
+                      why, sizeof why);
       return dl_error_set(
           err, DL_ERR_UNSTABLE,
-          "step %lld, cycle %ld: grains %lld and %lld overlap by %.4g d (limit %.2g d)",
+          "step %lld, cycle %ld: grains %lld and %lld overlap by %.4g d (limit %.2g d)%s",
           (long long)s->state.step, dl_sim_cycle(s), (long long)s->state.id[i],
-          (long long)s->state.id[j], d / s->scene.diameter, DL_OVERLAP_LIMIT);
+          (long long)s->state.id[j], d / s->scene.diameter, DL_OVERLAP_LIMIT, why);
+    }
   }
   return dl_error_set(err, DL_ERR_UNSTABLE, "step %lld: overlap %.4g d beyond the limit",
                       (long long)s->state.step, maxd / s->scene.diameter);

@@ -117,6 +117,13 @@ for f in $good "$T/o_fly/restart/postmortem-000000002190.h5"; do
 done
 # rerunning fails the same way, from the same good checkpoint (deterministic evidence)
 expect 3 "step 2190, cycle 4: grains 0 and 1 overlap by 0.2528 d" -- "$B" run "$T/fly.cfg" --out "$T/o_fly" --quiet
+grep -qF "closing at" "$T/err" && grep -qF ": an impact" "$T/err" && ok || bad "the thrown grain's overlap is not called an impact: $(cat "$T/err")"
+# an overlap reached by a slow creep under a weight the contact law is too soft for: the
+# message says static overload (k_n = 10, overdamped: two stacked grains sink at 0.1 d/t)
+printf 'id,x,y,r,vx,vy,omega\n0,2.5,0.5,0.5,0,0,0\n1,2.5,1.5,0.5,0,0,0\n' > "$T/creep.csv"
+scene creep creep.csv 10 '"gravity", "normal_damping", "dilation"' ""
+sed -i 's/eta = 1; };/eta = 1000; }; integration = { dt = 1e-3; };/; s/cycles = 10;/cycles = 60;/' "$T/creep.cfg"
+expect 3 "overlaps the floor by 0.2501 d (limit 0.25 d); elastic force 0.51 m g, closing at 0.0999 d per unit time: nearly at rest against each other: a static overload, k_n too soft" -- "$B" run "$T/creep.cfg" --out "$T/o_creep" --quiet
 [ "$(sum $good)" = "$before" ] && ok || bad "a good checkpoint changed after the second failure"
 
 # ---- full disk: 300 KiB tmpfs
