@@ -11,7 +11,8 @@
 # column stays between cycles). S (default 25000, the campaign's) sets the steps per cycle:
 # `S=75000 CYCLES=5` is the accuracy check of the families (the accuracy study of the
 # campaign was made on the default family); rows are added to OUT/summary.tsv, runs named
-# NAME_S75000. FAMILIES="name:deposit-point:kn:kt:mu ..." picks the families.
+# NAME_S75000. FAMILIES="name:deposit-point:kn:kt:mu ..." picks the families (deposit-point
+# "-": deposited here from deposit.cfg with that law, for a family outside the campaign).
 #   examples/paper-campaign/targeted/equal-dT.sh CAMPAIGN_DIR BUILD_DIR [OUT_DIR]
 # About 1 min of one core per family and cycle count 20, plus 2 min per deposition that the
 # campaign has not done yet. Writes OUT/summary.tsv, OUT/NAME/ (the runs) and OUT/NAME.tsv
@@ -35,8 +36,17 @@ done
 mkdir -p "$out"; out=$(cd "$out" && pwd)
 # name deposit-point kn kt mu: the campaign's families (deposit.sweep's point order)
 FAMILIES=${FAMILIES:-"default:p000:1e5:3.3e4:0.3 kt3300:p003:1e5:3300:0.5 kt100:p004:1e5:100:0.5 kn1e4:p005:1e4:3.3e4:0.5"}
-# the deposition of point P: the campaign's when finished, else run here from its scene
+# the deposition of point P: the campaign's when finished, else run here from its scene;
+# P = "-": a family outside the campaign, deposited here from deposit.cfg with its own law
 deposition() {
+  if [ "$1" = - ]; then
+    sed -e "s/kn = 1e5; eta = 100.0; kt = 3.3e4; mu = 0.3;/kn = $kn; eta = 100.0; kt = $kt; mu = $mu;/" \
+      "$here/../deposit.cfg" > "$out/deposit-$name.cfg"
+    grep -q "kt = $kt; mu = $mu;" "$out/deposit-$name.cfg" || { echo "equal-dT.sh: deposit.cfg's contact line changed" >&2; return 1; }
+    echo "equal-dT.sh: deposition of $name here (not a campaign family)" >&2
+    "$b/dilato" run "$out/deposit-$name.cfg" --out "$out/deposit-$name" --threads 1 --quiet >&2 || return 1
+    echo "$out/deposit-$name"; return
+  fi
   d="$camp/runs/deposit/points/$1"
   if [ "$(cut -d' ' -f1 "$d/exit" 2>/dev/null)" = 0 ]; then echo "$d"; return; fi
   [ -f "$d/scene.cfg" ] || { echo "equal-dT.sh: $d/scene.cfg missing: start the campaign once (it expands deposit.sweep)" >&2; exit 1; }
