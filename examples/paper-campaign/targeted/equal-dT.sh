@@ -40,12 +40,15 @@ FAMILIES=${FAMILIES:-"default:p000:1e5:3.3e4:0.3 kt3300:p003:1e5:3300:0.5 kt100:
 # P = "-": a family outside the campaign, deposited here from deposit.cfg with its own law
 deposition() {
   if [ "$1" = - ]; then
+    # one deposition per law, shared by every run of that law (a finished one is resumed
+    # with nothing left to do)
+    law="deposit-kn$kn-kt$kt-mu$mu"
     sed -e "s/kn = 1e5; eta = 100.0; kt = 3.3e4; mu = 0.3;/kn = $kn; eta = 100.0; kt = $kt; mu = $mu;/" \
-      "$here/../deposit.cfg" > "$out/deposit-$name.cfg"
-    grep -q "kt = $kt; mu = $mu;" "$out/deposit-$name.cfg" || { echo "equal-dT.sh: deposit.cfg's contact line changed" >&2; return 1; }
+      "$here/../deposit.cfg" > "$out/$law.cfg"
+    grep -q "kt = $kt; mu = $mu;" "$out/$law.cfg" || { echo "equal-dT.sh: deposit.cfg's contact line changed" >&2; return 1; }
     echo "equal-dT.sh: deposition of $name here (not a campaign family)" >&2
-    "$b/dilato" run "$out/deposit-$name.cfg" --out "$out/deposit-$name" --threads 1 --quiet >&2 || return 1
-    echo "$out/deposit-$name"; return
+    "$b/dilato" run "$out/$law.cfg" --out "$out/$law" --threads 1 --quiet >&2 || return 1
+    echo "$out/$law"; return
   fi
   d="$camp/runs/deposit/points/$1"
   if [ "$(cut -d' ' -f1 "$d/exit" 2>/dev/null)" = 0 ]; then echo "$d"; return; fi
