@@ -18,3 +18,9 @@ if(TARGET dilato_analysis)
   target_include_directories(bench_msd_speed PRIVATE ${DILATO_GEN_DIR})
   target_link_libraries(bench_msd_speed PRIVATE dilato_analysis)
 endif()
+# the targeted Fig. 4 analysis of docs/paper-scale.md (claim 11) on tables that obey the
+# paper's master curve exactly; skipped (77) without numpy (.ci/run has it with h5py)
+add_test(NAME targeted_diffusion
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/targeted_diffusion.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/targeted-diffusion)
+set_tests_properties(targeted_diffusion PROPERTIES LABELS "analysis" TIMEOUT 60 SKIP_RETURN_CODE 77)
