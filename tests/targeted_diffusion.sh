@@ -42,9 +42,16 @@ for r in rows:
 if len(pairs) != 6: bad.append("%d pair rows, not 6" % len(pairs))
 for p in pairs:
     if abs(float(p["n_D_vs_dT"]) - 4) > 0.01: bad.append("h %s: n = %s, not 4" % (p["h_d"], p["n_D_vs_dT"]))
+sl = [l.split("\t") for l in open("out/diffusion_slices.tsv") if l.strip() and not l.startswith("#")]
+for lab in ("lo", "hi"):
+    n = sum(1 for f in sl if f[0] == lab)
+    if n != 239: bad.append("diffusion_slices.tsv: %d rows of %s, not 239" % (n, lab))
 if bad:
     print("FAIL: " + "; ".join(bad)); sys.exit(1)
 PY
+if command -v gnuplot > /dev/null 2>&1; then
+  [ -s out/diffusion.png ] || { cat log; echo "FAIL: gnuplot is here but no diffusion.png"; exit 1; }
+fi
 # bad input: a missing file and a run that is not in the table are named
 sh "$src/examples/paper-campaign/targeted/diffusion.sh" out2 x=nothere.tsv:lo 2> err && { echo "FAIL: a missing table was accepted"; exit 1; }
 grep -q "nothere.tsv" err || { cat err; echo "FAIL: the message does not name the file"; exit 1; }

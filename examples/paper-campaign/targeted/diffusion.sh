@@ -12,7 +12,8 @@
 # after the compaction transient or not) is the caller's choice and goes in its label.
 #   examples/paper-campaign/targeted/diffusion.sh OUT_DIR LABEL=MSD_FITS.tsv:RUN ...
 # RUN is the `run` column of that table (dT5e-3, say). Writes OUT/diffusion.tsv (one row
-# per run) and OUT/diffusion_pairs.tsv (one row per pair and band); seconds.
+# per run), OUT/diffusion_pairs.tsv (one row per pair and band), OUT/diffusion_slices.tsv
+# and, with gnuplot, OUT/diffusion.png (D(h) of every run against h^4); seconds.
 set -eu
 out=${1:?usage: diffusion.sh OUT_DIR LABEL=MSD_FITS.tsv:RUN ...}
 shift
@@ -56,7 +57,7 @@ for spec in specs:
     bh, nh = slope(h, D, (h >= 5) & (h <= 100))
     bx, nx = slope(x, Ds, (h >= 5) & (x > 0) & (Ds > 0))
     runs.append(dict(label=label, run=run, amp=float(rows[0]["amplitude"]), nslices=len(rows),
-                     nres=len(res), band=band, bh=bh, nh=nh, bx=bx, nx=nx))
+                     nres=len(res), band=band, bh=bh, nh=nh, bx=bx, nx=nx, h=h, D=D))
 with open(out + "/diffusion.tsv", "w") as t:
     t.write("label\trun\tamplitude\tslices\tresolved\t" +
             "\t".join("D_h%d" % b for b in BANDS) +
@@ -74,5 +75,39 @@ with open(out + "/diffusion_pairs.tsv", "w") as t:
             da, db = a["band"][h], b["band"][h]
             n = math.log10(db / da) / math.log10(b["amp"] / a["amp"]) if da > 0 and db > 0 else float("nan")
             t.write("%s\t%s\t%g\t%g\t%d\t%.3g\t%.3g\t%.2f\n" % (a["label"], b["label"], a["amp"], b["amp"], h, da, db, n))
+with open(out + "/diffusion_slices.tsv", "w") as t:
+    # one gnuplot data block per run (two blank lines between), for diffusion.png
+    t.write("# label\th_d\tD_d2_per_frame (resolved slices with D > 0)\n")
+    for r in runs:
+        t.write("# %s\n" % r["label"])
+        for hh, dd in zip(r["h"], r["D"]):
+            t.write("%s\t%g\t%.6g\n" % (r["label"], hh, dd))
+        t.write("\n\n")
 print(open(out + "/diffusion.tsv").read(), end="")
 PY
+# D(h) of every run on log axes with the paper's h^4 as a guide (claim 11): diffusion.png
+command -v gnuplot > /dev/null 2>&1 || { echo "diffusion.sh: no gnuplot: tables only"; exit 0; }
+labels=$(awk -F '\t' 'NR > 1 { print $1 }' "$out/diffusion.tsv" | tr '\n' ' ')
+{
+  echo 'set terminal pngcairo size 900,650 font "DejaVu Sans,12" enhanced'
+  echo "set output \"$out/diffusion.png\""
+  echo 'set logscale xy; set format y "10^{%L}"; set key left top font ",10"'
+  # y range: the data's, a decade below its least D (the guides would reach far lower)
+  awk -F '\t' '!/^#/ && NF == 3 { if (m == "" || $3 < m) m = $3; if ($3 > M) M = $3 }
+    END { printf "set yrange [%g:%g]\n", 10 ^ int(log(m) / log(10) - 1.5), 10 ^ int(log(M) / log(10) + 1.5) }' "$out/diffusion_slices.tsv"
+  echo 'set linetype 1 lc rgb "#7b2cbf"; set linetype 2 lc rgb "#009e73"; set linetype 3 lc rgb "#0072b2"'
+  echo 'set linetype 4 lc rgb "#e69f00"; set linetype 5 lc rgb "#d55e00"; set linetype 6 lc rgb "#555555"'
+  echo 'set xlabel "height h [d]"; set ylabel "D [d^2 per cycle]"; set xrange [2:250]'
+  echo 'set title "D(h) per slice of 1 d; dashed: the paper'"'"'s D ∝ h^4 (saturated σ_{yy}), through each run at 50 d"'
+  printf 'plot '
+  i=0
+  for l in $labels; do
+    d50=$(awk -F '\t' -v l="$l" '$1 == l { print $7 }' "$out/diffusion.tsv")
+    [ $i -gt 0 ] && printf ', '
+    printf '"%s" index %d using 2:3 with points pt 7 ps 0.35 lc %d title "%s"' "$out/diffusion_slices.tsv" $i $((i + 1)) "$l"
+    case $d50 in nan|"") ;; *) printf ', (x >= 5 && x <= 110 ? %s * (x / 50.0)**4 : 1/0) with lines dt 2 lc %d notitle' "$d50" $((i + 1)) ;; esac
+    i=$((i + 1))
+  done
+  echo
+} > "$out/diffusion.gp"
+gnuplot "$out/diffusion.gp" && echo "diffusion.sh: $out/diffusion.png"
