@@ -75,7 +75,7 @@ set title '(b) $(lab "$F1B") = $(xdc "$F1B") ΔT_c: $(val "$F1B" regime "$cs")'
 plot '$a/compaction_$F1B.tsv' using 2:4 with lines lt 2 lw 1.5 notitle
 set title "(c) Δφ after $(val "$F1B" n_cycles "$cs") cycles, per material family (bars: noise of Δφ)\n$nonpos"
 set key top left
-@LOGX; @LOGY; set xlabel 'ΔT / ΔT_c'; set ylabel 'Δφ = φ(n) − φ0'; set xrange [*<0.05:2<*]; set offsets 0, 0, graph 0.3, 0
+@LOGX; @LOGY; set xlabel 'ΔT / ΔT_c'; set ylabel 'Δφ = φ(n) − φ0'; set xrange [*<0.05:2<*]; set autoscale yfix; set offsets 0, 0, graph 0.3, graph 0.05
 set arrow 1 from 1, graph 0 to 1, graph 1 nohead dt 2 lc rgb 'black'
 set label 1 'ΔT_c' at 1, graph 0.06 offset 0.5,0
 $yr_c

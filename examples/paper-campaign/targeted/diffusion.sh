@@ -96,7 +96,8 @@ labels=$(awk -F '\t' 'NR > 1 { print $1 }' "$out/diffusion.tsv" | tr '\n' ' ')
   awk -F '\t' '!/^#/ && NF == 3 { if (m == "" || $3 < m) m = $3; if ($3 > M) M = $3 }
     END { printf "set yrange [%g:%g]\n", 10 ^ int(log(m) / log(10) - 1.5), 10 ^ int(log(M) / log(10) + 1.5) }' "$out/diffusion_slices.tsv"
   echo 'set linetype 1 lc rgb "#7b2cbf"; set linetype 2 lc rgb "#009e73"; set linetype 3 lc rgb "#0072b2"'
-  echo 'set linetype 4 lc rgb "#e69f00"; set linetype 5 lc rgb "#d55e00"; set linetype 6 lc rgb "#555555"'
+  echo 'set linetype 4 lc rgb "#e69f00"; set linetype 5 lc rgb "#d55e00"; set linetype 6 lc rgb "#56b4e9"'
+  echo 'set linetype 7 lc rgb "#000000"; set linetype 8 lc rgb "#cc79a7"'
   echo 'set xlabel "height h [d]"; set ylabel "D [d^2 per cycle]"; set xrange [2:250]'
   echo 'set title "D(h) per slice of 1 d; dashed: the paper'"'"'s D ∝ h^4 (saturated σ_{yy}), through each run at 50 d"'
   printf 'plot '

@@ -107,7 +107,7 @@ set datafile separator "\t"
 set multiplot layout 2,1 title "How much of a cycle does not come back (paper scene, N = 7500, L = 30)"
 set logscale xy
 set format x "10^{%T}"; set format y "10^{%T}"
-set xrange [0.03:40]
+set xrange [0.03:100]
 set grid
 set arrow 1 from 1, graph 0 to 1, graph 1 nohead dt 2 lc rgb "#888888"
 set key bottom right box opaque font ",10"
