@@ -13,7 +13,8 @@
 #   examples/paper-campaign/targeted/diffusion.sh OUT_DIR LABEL=MSD_FITS.tsv:RUN ...
 # RUN is the `run` column of that table (dT5e-3, say). Writes OUT/diffusion.tsv (one row
 # per run), OUT/diffusion_pairs.tsv (one row per pair and band), OUT/diffusion_slices.tsv
-# and, with gnuplot, OUT/diffusion.png (D(h) of every run against h^4); seconds.
+# and OUT/diffusion.gp, drawn by gnuplot when it is here into OUT/diffusion.png (D(h) of
+# every run against h^4); seconds.
 set -eu
 out=${1:?usage: diffusion.sh OUT_DIR LABEL=MSD_FITS.tsv:RUN ...}
 shift
@@ -83,32 +84,29 @@ with open(out + "/diffusion_slices.tsv", "w") as t:
         for hh, dd in zip(r["h"], r["D"]):
             t.write("%s\t%g\t%.6g\n" % (r["label"], hh, dd))
         t.write("\n\n")
+# D(h) of every run on log axes with the paper's h^4 through its D at 50 d as a guide
+# (claim 11): the gnuplot script is written always, as the analysis tools do
+lt = ('"#7b2cbf"', '"#009e73"', '"#0072b2"', '"#e69f00"', '"#d55e00"', '"#56b4e9"', '"#000000"', '"#cc79a7"')
+allD = np.concatenate([r["D"] for r in runs])
+with open(out + "/diffusion.gp", "w") as g:
+    g.write('set terminal pngcairo size 900,650 font "DejaVu Sans,12" enhanced\n')
+    g.write('set output "%s/diffusion.png"\n' % out)
+    g.write('set logscale xy; set format y "10^{%L}"; set key left top font ",10"\n')
+    # y range: the data's, a decade below its least D (the guides would reach far lower)
+    g.write("set yrange [%g:%g]\n" % (10.0 ** int(math.log10(allD.min()) - 1.5),
+                                      10.0 ** int(math.log10(allD.max()) + 1.5)))
+    g.write("".join("set linetype %d lc rgb %s\n" % (i + 1, c) for i, c in enumerate(lt)))
+    g.write('set xlabel "height h [d]"; set ylabel "D [d^2 per cycle]"; set xrange [2:250]\n')
+    g.write("set title \"D(h) per slice of 1 d; dashed: the paper's D \u221d h^4 (saturated \u03c3_{yy}), through each run at 50 d\"\n")
+    items = []
+    for i, r in enumerate(runs):
+        items.append('"%s/diffusion_slices.tsv" index %d using 2:3 with points pt 7 ps 0.35 lc %d title "%s"'
+                     % (out, i, i + 1, r["label"]))
+        if not math.isnan(r["band"][50]):
+            items.append("(x >= 5 && x <= 110 ? %.3g * (x / 50.0)**4 : 1/0) with lines dt 2 lc %d notitle"
+                         % (r["band"][50], i + 1))
+    g.write("plot " + ", ".join(items) + "\n")
 print(open(out + "/diffusion.tsv").read(), end="")
 PY
-# D(h) of every run on log axes with the paper's h^4 as a guide (claim 11): diffusion.png
-command -v gnuplot > /dev/null 2>&1 || { echo "diffusion.sh: no gnuplot: tables only"; exit 0; }
-labels=$(awk -F '\t' 'NR > 1 { print $1 }' "$out/diffusion.tsv" | tr '\n' ' ')
-{
-  echo 'set terminal pngcairo size 900,650 font "DejaVu Sans,12" enhanced'
-  echo "set output \"$out/diffusion.png\""
-  echo 'set logscale xy; set format y "10^{%L}"; set key left top font ",10"'
-  # y range: the data's, a decade below its least D (the guides would reach far lower)
-  awk -F '\t' '!/^#/ && NF == 3 { if (m == "" || $3 < m) m = $3; if ($3 > M) M = $3 }
-    END { printf "set yrange [%g:%g]\n", 10 ^ int(log(m) / log(10) - 1.5), 10 ^ int(log(M) / log(10) + 1.5) }' "$out/diffusion_slices.tsv"
-  echo 'set linetype 1 lc rgb "#7b2cbf"; set linetype 2 lc rgb "#009e73"; set linetype 3 lc rgb "#0072b2"'
-  echo 'set linetype 4 lc rgb "#e69f00"; set linetype 5 lc rgb "#d55e00"; set linetype 6 lc rgb "#56b4e9"'
-  echo 'set linetype 7 lc rgb "#000000"; set linetype 8 lc rgb "#cc79a7"'
-  echo 'set xlabel "height h [d]"; set ylabel "D [d^2 per cycle]"; set xrange [2:250]'
-  echo 'set title "D(h) per slice of 1 d; dashed: the paper'"'"'s D ∝ h^4 (saturated σ_{yy}), through each run at 50 d"'
-  printf 'plot '
-  i=0
-  for l in $labels; do
-    d50=$(awk -F '\t' -v l="$l" '$1 == l { print $7 }' "$out/diffusion.tsv")
-    [ $i -gt 0 ] && printf ', '
-    printf '"%s" index %d using 2:3 with points pt 7 ps 0.35 lc %d title "%s"' "$out/diffusion_slices.tsv" $i $((i + 1)) "$l"
-    case $d50 in nan|"") ;; *) printf ', (x >= 5 && x <= 110 ? %s * (x / 50.0)**4 : 1/0) with lines dt 2 lc %d notitle' "$d50" $((i + 1)) ;; esac
-    i=$((i + 1))
-  done
-  echo
-} > "$out/diffusion.gp"
+command -v gnuplot > /dev/null 2>&1 || { echo "diffusion.sh: no gnuplot: tables and $out/diffusion.gp only"; exit 0; }
 gnuplot "$out/diffusion.gp" && echo "diffusion.sh: $out/diffusion.png"
