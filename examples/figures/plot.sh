@@ -19,8 +19,9 @@ cs="$a/compaction_summary.tsv"
 # FIGS="1 3" draws only those figures (the others' tables need not exist)
 figs=${FIGS:-1 2 3 4 5}
 want() { case " $figs " in *" $1 "*) return 0;; esac; return 1; }
-# "ΔT = 2.5e-3" (and the family when k_t is not the default) for a run name
-lab() { awk -F'\t' -v r="$1" 'NR > 1 && $1 == r { printf "ΔT = %s%s", $2, ($4 != 33000 ? ", k_t = " $4 : ""); exit }' "$cs"; }
+# "ΔT = 2.5e-3" (and k_t, μ when they are not the default family's) for a run name
+lab() { awk -F'\t' -v r="$1" 'NR > 1 && $1 == r { printf "ΔT = %s%s%s", $2, ($4 != 33000 ? ", k_t = " $4 : ""),
+                                                   ($5 != 0.3 ? ", μ = " $5 : ""); exit }' "$cs"; }
 # ΔT / ΔT_c of a run, 2 significant digits
 xdc() { awk -F'\t' -v r="$1" 'NR > 1 && $1 == r { printf "%.2g", $7; exit }' "$cs"; }
 head_() {
