@@ -57,7 +57,10 @@ fam_c=""; fam_d=""; i=0
 for f in $(awk -F'\t' 'NR > 1 && !seen[$3 FS $4 FS $5]++ { print $3 ":" $4 ":" $5 ":" $6 }' "$cs"); do
   kn=${f%%:*}; r=${f#*:}; kt=${r%%:*}; r=${r#*:}; mu=${r%%:*}; dtc=${r#*:}
   c=$(famsel "$kn" "$kt" "$mu"); lt=$((5 + 2 * i)); pt=$((7 + 2 * i)); i=$((i + 1))
-  t=$(awk -v a="$kn" -v b="$kt" -v m="$mu" -v d="$dtc" 'BEGIN { printf "k_n %g, k_t %g, μ %g (ΔT_c %.3g)", a, b, m, d + 0 }')
+  t=$(awk -v a="$kn" -v b="$kt" -v m="$mu" -v d="$dtc" 'function c(v,  s) { s = sprintf("%g", v); if (length(s) > 5) s = sprintf("%.2g", v)
+                                                              sub(/e\+0*/, "e", s); sub(/e-0*/, "e-", s); return s }
+                                                            function e(v,  s) { s = sprintf("%.2e", v); sub(/e-0*/, "e-", s); return s }
+    BEGIN { printf "k_n %s, k_t %s, μ %s: ΔT_c %s", c(a), c(b), c(m), e(d) }')
   [ -n "$fam_c" ] && fam_c="$fam_c, " && fam_d="$fam_d, "
   fam_c="$fam_c'$css' using 7:($c && \$10 > 0 ? \$10 : NaN)):16 with yerrorlines lt $lt pt $pt title '$t'"
   fam_d="$fam_d'$css' using 7:($c && !(\$22 >= 0.5) && strcol(20) eq 'dphi_p' && \$21 > 0 ? \$21 : NaN)) with linespoints lt $lt pt $pt notitle, '' using 7:($c && !(\$22 >= 0.5) && strcol(20) eq 'noise_bound' && \$21 > 0 ? \$21 : NaN)) with points lt $lt pt $((pt - 1)) ps 1.2 notitle"
@@ -75,8 +78,8 @@ plot '$a/compaction_$F1A.tsv' using 2:4 with steps lt 1 lw 1.5 notitle
 set title '(b) $(lab "$F1B") = $(xdc "$F1B") ΔT_c: $(val "$F1B" regime "$cs")'
 plot '$a/compaction_$F1B.tsv' using 2:4 with lines lt 2 lw 1.5 notitle
 set title "(c) Δφ after $(val "$F1B" n_cycles "$cs") cycles, per material family (bars: noise of Δφ)\n$nonpos"
-set key top left
-@LOGX; @LOGY; set xlabel 'ΔT / ΔT_c'; set ylabel 'Δφ = φ(n) − φ0'; set xrange [*<0.05:2<*]; set autoscale yfix; set offsets 0, 0, graph 0.3, graph 0.05
+set key bottom right font ',8' samplen 2
+@LOGX; @LOGY; set xlabel 'ΔT / ΔT_c'; set ylabel 'Δφ = φ(n) − φ0'; set xrange [*<0.05:2<*]; set autoscale yfix; set offsets 0, 0, graph 0.05, graph 0.3
 set arrow 1 from 1, graph 0 to 1, graph 1 nohead dt 2 lc rgb 'black'
 set label 1 'ΔT_c' at 1, graph 0.06 offset 0.5,0
 $yr_c
