@@ -11,8 +11,9 @@
 # column stays between cycles). S (default 25000, the campaign's) sets the steps per cycle:
 # `S=75000 CYCLES=5` is the accuracy check of the families (the accuracy study of the
 # campaign was made on the default family); rows are added to OUT/summary.tsv, runs named
-# NAME_S75000. FAMILIES="name:deposit-point:kn:kt:mu ..." picks the families (deposit-point
-# "-": deposited here from deposit.cfg with that law, for a family outside the campaign).
+# NAME_S75000. FAMILIES="name:deposit-point:kn:kt:mu[:seed] ..." picks the families
+# (deposit-point "-": deposited here from deposit.cfg with that law and grains.seed (default
+# 1), for a family or a packing outside the campaign).
 #   examples/paper-campaign/targeted/equal-dT.sh CAMPAIGN_DIR BUILD_DIR [OUT_DIR]
 # About 1 min of one core per family and cycle count 20, plus 2 min per deposition that the
 # campaign has not done yet. Writes OUT/summary.tsv, OUT/NAME/ (the runs) and OUT/NAME.tsv
@@ -42,10 +43,11 @@ deposition() {
   if [ "$1" = - ]; then
     # one deposition per law, shared by every run of that law (a finished one is resumed
     # with nothing left to do)
-    law="deposit-kn$kn-kt$kt-mu$mu"
+    law="deposit-kn$kn-kt$kt-mu$mu"; [ "$seed" = 1 ] || law="$law-seed$seed"
     sed -e "s/kn = 1e5; eta = 100.0; kt = 3.3e4; mu = 0.3;/kn = $kn; eta = 100.0; kt = $kt; mu = $mu;/" \
-      "$here/../deposit.cfg" > "$out/$law.cfg"
-    grep -q "kt = $kt; mu = $mu;" "$out/$law.cfg" || { echo "equal-dT.sh: deposit.cfg's contact line changed" >&2; return 1; }
+        -e "s/seed = 1;/seed = $seed;/" "$here/../deposit.cfg" > "$out/$law.cfg"
+    grep -q "kt = $kt; mu = $mu;" "$out/$law.cfg" && grep -q "seed = $seed;" "$out/$law.cfg" ||
+      { echo "equal-dT.sh: deposit.cfg's contact or grains line changed" >&2; return 1; }
     echo "equal-dT.sh: deposition of $name here (not a campaign family)" >&2
     "$b/dilato" run "$out/$law.cfg" --out "$out/$law" --threads 1 --quiet >&2 || return 1
     echo "$out/$law"; return
@@ -60,9 +62,11 @@ deposition() {
 }
 [ -s "$out/summary.tsv" ] || echo "family	kn	kt	mu	dTc	dT	dT_over_dTc	source	steps_per_cycle	dphi_5	dphi_10	dphi_end	cycles	ke_phase0_second_half" > "$out/summary.tsv"
 for f in $FAMILIES; do
-  IFS=: read -r name pt kn kt mu <<EOF
+  IFS=: read -r name pt kn kt mu seed <<EOF
 $f
 EOF
+  seed=${seed:-1}
+  [ "$seed" = 1 ] || [ "$pt" = - ] || { echo "equal-dT.sh: $name: a seed is for a deposition here (deposit-point -), not for $pt" >&2; exit 2; }
   dtc=$(awk -v a="$kn" -v c="$kt" -v m="$mu" 'BEGIN { printf "%.6g", 2 * 9.81 * sqrt(m / (a * c)) }')
   row="$name$sfx	$kn	$kt	$mu	$dtc	$DT	$(awk -v a="$DT" -v c="$dtc" 'BEGIN { printf "%.3g", a / c }')"
   # a deposition or run that fails (the simulator's overlap limit, say) gives a row with
