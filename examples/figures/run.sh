@@ -56,7 +56,9 @@ nearest() { printf '%s\n%s\n' "$RUNS" "${2:-}" | awk -v a="$1" '$1 ~ /^dT/ { d =
 if [ -n "$campaign" ]; then
   # the finished points of the campaign: name amplitude kt cycles (series linked below)
   skip=20; short=1:10; long=""
-  RUNS=$(for sw in default family-kt3300 family-kt100 family-kn1e4 family-mu; do
+  # the default sweep and every family sweep the campaign has (`family-*`), so that a new
+  # family joins Fig. 1c without a change here
+  RUNS=$(for sw in default $(cd "$campaign/runs" && for d in family-*; do [ -d "$d" ] && echo "$d"; done); do
     [ -f "$campaign/runs/$sw/index.tsv" ] || continue
     for p in "$campaign/runs/$sw/points"/p*; do
       [ "$(cut -d' ' -f1 "$p/exit" 2>/dev/null)" = 0 ] || continue
