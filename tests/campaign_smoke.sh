@@ -1,6 +1,7 @@
 #!/bin/sh
 # campaign_smoke.sh — examples/paper-campaign/campaign.sh on tiny stand-in sweeps
-# (tests/campaign/: two 100-grain depositions, four branches of them).
+# (tests/campaign/: two 100-grain depositions, four branches of them; one deposition and
+# one branch at another width).
 # start → stop while branches run (every running point checkpoints, exit 75) → start again
 # → every point done; the branches waited for their deposition and name it in their
 # provenance; a branch stopped and resumed by the campaign ends bit-identical to the same
@@ -12,7 +13,7 @@ SRC=${2:?usage: campaign_smoke.sh BUILD_DIR SOURCE_DIR}
 W=$(mktemp -d /tmp/dl_campaign_XXXXXX)
 C="$W/campaign"
 fail() { echo "FAIL: $*" >&2; echo "files kept in $W" >&2; exit 1; }
-export PLAN="deposit default" CONFIG="$SRC/tests/campaign" PREBUILT="$B" NICE=0
+export PLAN="deposit default deposit-widths widths" CONFIG="$SRC/tests/campaign" PREBUILT="$B" NICE=0
 drv="$SRC/examples/paper-campaign/campaign.sh"
 sh "$drv" start "$C" > "$W/start1.txt" 2>&1 || fail "start: $(cat "$W/start1.txt")"
 # wait until a branch has written a checkpoint, then stop
@@ -29,7 +30,7 @@ while [ -s "$C/campaign.pid" ] && kill -0 "$(cat "$C/campaign.pid")" 2>/dev/null
   sleep 0.5; i=$((i + 1)); [ $i -lt 600 ] || fail "campaign not done after 300 s"
 done
 sh "$drv" status "$C" > "$W/status.txt" 2>&1 || fail "status: $(cat "$W/status.txt")"
-[ "$(grep -c ' done$' "$W/status.txt")" = 6 ] || fail "not every point done: $(cat "$W/status.txt")"
+[ "$(grep -c ' done$' "$W/status.txt")" = 8 ] || fail "not every point done: $(cat "$W/status.txt")"
 grep -q "^left: 0 particle-steps" "$W/status.txt" || fail "status: work left: $(tail -1 "$W/status.txt")"
 for p in 0 1 2 3; do
   pd="$C/runs/default/points/p00$p"
@@ -44,15 +45,20 @@ p0="$C/runs/default/points/p000"
 "$B/dilato" run "$p0/scene.cfg" --out "$W/straight" --threads 1 --quiet || fail "straight run exited $?"
 a=$(ls "$p0"/restart/ckpt-*.h5 | tail -n 1); b=$(ls "$W"/straight/restart/ckpt-*.h5 | tail -n 1)
 "$B/dilato" diff "$a" "$b" > "$W/diff.txt" || fail "campaign point differs from a straight run: $(cat "$W/diff.txt")"
-echo "campaign: 6 points done ($stopped stopped by SIGTERM and resumed), branches name their source, p000 equals a straight run"
+echo "campaign: 8 points done ($stopped stopped by SIGTERM and resumed), branches name their source, p000 equals a straight run"
 # the figures of a campaign (examples/figures/run.sh --campaign): every finished point of the
-# default sweep analysed, two of the same amplitude kept apart, five PNGs
+# default sweep analysed, two of the same amplitude kept apart, the width run in Fig. 2(d),
+# five PNGs
 if command -v gnuplot > /dev/null; then
   sh "$SRC/examples/figures/run.sh" --campaign "$C" "$B" "$W/fig" > "$W/fig.txt" 2>&1 || fail "figures --campaign: $(tail -20 "$W/fig.txt")"
   grep -q "4 finished runs: dT1e-3 dT4e-3 dT1e-3-p002 dT4e-3-p003" "$W/fig.txt" || fail "figures --campaign: runs: $(grep finished "$W/fig.txt")"
   for k in 1 2 3 4 5; do
     [ "$(head -c 4 "$W/fig/png/fig$k.png" 2>/dev/null | od -An -c | tr -d ' ')" = "211PNG" ] || fail "figures --campaign: fig$k.png missing"
   done
+  grep -q "finished width runs: L8 " "$W/fig.txt" || fail "figures --campaign: width runs: $(grep width "$W/fig.txt")"
+  awk -F'\t' '$1 == "L8" && $3 == 8 && $4 == 130 { f = 1 } END { exit !f }' "$W/fig/analysis/widths/profile_summary.tsv" ||
+    fail "figures --campaign: the width run is not profiled: $(cat "$W/fig/analysis/widths/profile_summary.tsv")"
+  grep -q "other widths, the campaign widths sweep" "$W/fig/gp/fig2.gp" || fail "figures --campaign: Fig. 2(d) lacks the widths sweep"
   grep -q "N = 100, L = 6" "$W/fig/gp/fig1.gp" || fail "figures --campaign: scale not read from the campaign: $(grep -m1 multiplot "$W/fig/gp/fig1.gp")"
   echo "campaign: figures of the campaign drawn"
 else

@@ -2,7 +2,8 @@
 # plot.sh — draw OUT/png/fig1.png … fig5.png from the analysis tables of run.sh.
 #   usage: plot.sh OUT N L S FIG1A FIG1B "FIG2 runs" FIG3 "FIG4 runs" "FIG5 runs"
 #   (Fig. 5: one panel per run, titled by its ΔT / ΔT_c; run.sh gives 3, 1 and 0.1 ΔT_c)
-#   WIDTHS_SUMMARY=FILE adds the runs of another profile_summary.tsv (other widths) to Fig. 2(d).
+#   WIDTHS_SUMMARY=FILE adds the runs of another profile_summary.tsv (other widths) to Fig. 2(d);
+#   WIDTHS_LABEL names them in its title (default: the folder of FILE).
 # Called by run.sh; rerun it alone to restyle the figures without rerunning anything.
 # FIGS (default "1 2 3 4 5") picks the figures drawn.
 # Style comes from OUT/analysis/dilato.gp, the preamble the analysis tools write and load
@@ -123,7 +124,7 @@ ps="$a/profile_summary.tsv"
   # WIDTHS_SUMMARY: a profile_summary.tsv of runs at other widths (the targeted widths runs)
   wx=""; wt="a single width here"; Lx=$L
   if [ -n "${WIDTHS_SUMMARY:-}" ] && [ -s "$WIDTHS_SUMMARY" ]; then
-    wt="open: other widths, $(basename "$(dirname "$WIDTHS_SUMMARY")")"
+    wt="open: other widths, ${WIDTHS_LABEL:-$(basename "$(dirname "$WIDTHS_SUMMARY")")}"
     wx=", '$WIDTHS_SUMMARY' using 3:9 with points lt 2 pt 4 notitle, '' using (\$24 == 0 ? \$3 : NaN):19 with points lt 3 pt 8 notitle"
     Lx=$(awk -F'\t' -v L="$L" 'NR > 1 && $3 > L { L = $3 } END { print L }' "$WIDTHS_SUMMARY")
   fi

@@ -19,7 +19,8 @@
 # (examples/paper-campaign/campaign.sh): the finished points of its `default` sweep (and
 # of its family sweeps, for Fig. 1c) are analysed and drawn the same way; each figure takes
 # the amplitude the paper shows when that run has finished, else the nearest finished one,
-# and says which in its title (docs/paper-scale.md).
+# and says which in its title (docs/paper-scale.md). The finished points of its `widths`
+# sweep join Fig. 2(d) as the other widths (profiles in OUT/analysis/widths/).
 # COMPACTION_TABLES="DIR/compaction_RUN.tsv ..." (--campaign): runs analysed before (their
 # series elsewhere, their parameters in the compaction_summary.tsv beside each table) join
 # Fig. 1 as if they were finished points; FIGS="1" then draws Fig. 1 alone and runs only
@@ -100,6 +101,12 @@ if [ -n "$campaign" ]; then
   [ -n "$FIG2" ] || FIG2=$FIG1B
   FIG4=$FIG2
   FIG5=$(for a in 5.6e-4 1.87e-4 1.87e-5; do nearest $a; done | awk '!seen[$0]++' | tr '\n' ' ' | sed 's/ $//')
+  # the finished points of the `widths` sweep (other column widths, Fig. 2d): L<width> folder
+  WRUNS=$(for p in "$campaign/runs/widths/points"/p*; do
+    [ "$(cut -d' ' -f1 "$p/exit" 2>/dev/null)" = 0 ] || continue
+    w=$(grep -v '^[[:space:]]*#' "$p/scene.cfg" | sed -n 's/.*width = \([0-9.]*\);.*/\1/p' | head -1 | sed 's/\.0*$//')
+    echo "L$w $p"
+  done)
 elif [ $quick = 1 ]; then
   N=300; L=8; S=2500; batch=64; skip=5; short=1:4; long=6:14
   # name amplitude kt cycles
@@ -152,6 +159,11 @@ EOF
 if [ -n "$campaign" ]; then
   echo "$RUNS" | while read -r name amp kt cycles p rest; do ln -sf "$p/series.h5" "$out/series/$name.h5"; done
   log "campaign $campaign: $(echo "$RUNS" | wc -l) finished runs: $(echo "$RUNS" | awk '{ printf "%s ", $1 }')"
+  if [ -n "$WRUNS" ]; then
+    mkdir -p "$out/series-widths"
+    echo "$WRUNS" | while read -r name p; do ln -sf "$p/series.h5" "$out/series-widths/$name.h5"; done
+    log "campaign $campaign: finished width runs: $(echo "$WRUNS" | awk '{ printf "%s ", $1 }')"
+  fi
 else
 for kt in $(echo "$RUNS" | awk '{ print $3 }' | sort -u); do deposit "kt$kt" "$kt"; done
 
@@ -185,6 +197,14 @@ lw=""; [ -n "$long" ] && lw="--long $long"
 if [ "${FIGS:-}" != 1 ]; then
 # Fig. 2: profiles of every run (h_c per run), the figure shows four
 "$build/dilato-profile" --out "$a" --skip "$skip" $all > "$a/profile.out"
+# Fig. 2(d): the campaign's width runs, unless WIDTHS_SUMMARY names other ones
+if [ -n "${WRUNS:-}" ] && [ -z "${WIDTHS_SUMMARY:-}" ]; then
+  mkdir -p "$a/widths"
+  "$build/dilato-profile" --out "$a/widths" --skip "$skip" \
+    $(echo "$WRUNS" | while read -r name p; do printf '%s ' "$out/series-widths/$name.h5"; done) > "$a/widths/profile.out"
+  WIDTHS_SUMMARY="$a/widths/profile_summary.tsv"; WIDTHS_LABEL="the campaign widths sweep"
+  export WIDTHS_SUMMARY WIDTHS_LABEL
+fi
 # Figs. 3, 4: MSD and its fits
 "$build/dilato-msd" --out "$a" --skip "$skip" --short "$short" $lw $(sl $FIG4 $FIG3 | tr ' ' '\n' | sort -u) > "$a/msd.out"
 "$build/dilato-pdf" --out "$a" --skip "$skip" $(sl $FIG3) > "$a/pdf.out"
