@@ -301,12 +301,14 @@ int main(int argc, char **argv) {
                      "with xyerrorbars lt 8 pt 6 title 'an h_c not determined', x with lines lt 11 "
                      "title 'slope 1'\nset size noratio\n"
                      "set autoscale\n"
-                     "set output 'profile_Hhc.png'\nset xlabel 'L [d]'\nset ylabel 'H − h_c [d]'\n"
+                     "set output 'profile_Hhc.png'\nset xlabel 'L [d]'\nset ylabel 'H − h_c, Janssen λ [d]'\n"
                      "set title 'Fig. 2d: extent of the unscreened top'\n"
                      "stats 'profile_summary.tsv' using 3 nooutput\nset xrange [0:1.4 * STATS_max]\n"
                      "set yrange [0:*]\nset size noratio\n"
                      "plot 'profile_summary.tsv' using 3:8 with points pt 7 title 'H − h_c^(ΔT)', "
-                     "'' using 3:9 with points pt 5 title 'H − h_c^(σ)', 2.5*x with lines lt 11 title "
+                     "'' using 3:9 with points pt 5 title 'H − h_c^(σ)', "
+                     "'' using 3:($24 == 0 ? $19 : NaN):20:21 with yerrorbars lt 3 pt 9 "
+                     "title 'Janssen λ (bars: interval)', 2.5*x with lines lt 11 title "
                      "'2.5 L (paper)'\nset autoscale\n",
                      arrows_dr, pdr);
     if (psg[0] && k > 0 && (size_t)k < sizeof body)
