@@ -14,9 +14,11 @@
 #           (the branch's transient), then 4 measured: where does a cycle stop coming back?
 #   family  the same for every finished point of the Fig. 1c families (`family-*`), each
 #           continued with its own scene (its contact law), ΔT/ΔT_c from that law
+#   widths  the same for every finished point of the `widths` sweep (other column widths,
+#           each continued with its own scene)
 #   extra   any run folders given in EXTRA ("NAME=RUN_DIR:AMPLITUDE ..."), as `final`
 #           (the targeted loose.sh branches, say)
-# KINDS picks some of "final family extra scan" (default: all four); KINDS=plot redraws the
+# KINDS picks some of "final family widths extra scan" (default: all five); KINDS=plot redraws the
 # plot of an existing OUT/summary.tsv.
 # About 4 s of one core per cycle of the paper scene: 16 s a final state, 36 s an
 # amplitude of the scan (10 by default).
@@ -60,7 +62,7 @@ nets() { sed -n "s/.*mean distance from the first measured cycle's start: \([0-9
 whole() { sed -n 's/.*largest excursion within it = \([0-9.e+-]*\).*/\1/p' "$out/$1.txt"; }
 mobil() { sed -n 's/.*fully mobilised (m >= [0-9.]*): \([0-9.e+-]*\) of grain-grain.*/\1/p' "$out/$1.txt"; }
 
-KINDS=${KINDS:-final family extra scan}
+KINDS=${KINDS:-final family widths extra scan}
 [ "$KINDS" = plot ] || echo "kind	name	source	amplitude	dT_over_dTc	from_cycle	irreversibility	irr_bottom_0_50d	irr_middle_100_150d	irr_top_20d	mobilised_fraction	net_1_d	net_2_d	net_3_d	net_4_d" > "$out/summary.tsv"
 measure() { # KIND NAME SOURCE AMPLITUDE START_CYCLE SKIP [BASE]
   n=$2; c0=$5; skip=$6
@@ -87,6 +89,11 @@ for p in "$camp"/runs/family-*/points/p*; do
   sw=$(basename "$(dirname "$(dirname "$p")")")
   measure family "final_${sw#family-}_$(basename "$p")" "$p" "$(amp_of "$p")" 1000 0 "$p/scene.cfg"
 done
+for p in "$camp"/runs/widths/points/p*; do
+  has widths || break
+  [ "$(cut -d' ' -f1 "$p/exit" 2>/dev/null)" = 0 ] || continue
+  measure widths "final_widths_$(basename "$p")" "$p" "$(amp_of "$p")" 1000 0 "$p/scene.cfg"
+done
 for e in ${EXTRA:-}; do
   has extra || break
   name=${e%%=*}; rest=${e#*=}; dir=${rest%:*}; amp=${rest##*:}
@@ -100,6 +107,19 @@ fi
 
 # the plot: irreversibility vs ΔT/ΔT_c, the scan per band and the final states
 command -v gnuplot > /dev/null 2>&1 || { echo "reversibility.sh: no gnuplot: $out/summary.tsv only"; exit 0; }
+# points Y: the plot clauses of the measured states, one per kind the table holds (a kind
+# with no row gets no key entry); Y a column, or `ratio` (distance after 4 / after 1 cycle)
+points() {
+  y=$1; [ "$y" = ratio ] && y='($15 / $12)'
+  for k in "final|6|3|#2471a3|after 1000 cycles (default runs)" \
+           "family|8|2.5|#16a085|other families (Fig. 1c), after 1000 cycles" \
+           "extra|4|2.5|#e67e22|denser preparations, after 200 cycles" \
+           "widths|12|2.5|#8e44ad|other widths (L = 25-60), after 1000 cycles"; do
+    cut -f1 "$out/summary.tsv" | grep -qx "${k%%|*}" || continue
+    echo "$k" | awk -F'|' -v y="$y" '{ printf ", \"\" using (strcol(1) eq \"%s\" ? $5 : 1/0):%s with points pt %s ps %s lw 2 lc rgb \"%s\" title \"%s\"",
+                                        $1, y, $2, $3, $4, $5 }'
+  done
+}
 cat > "$out/reversibility.gp" <<GP
 set terminal pngcairo size 900,1000 font "DejaVu Sans,12" enhanced
 set output "$out/reversibility.png"
@@ -117,10 +137,7 @@ set title "(a) irreversibility of a cycle"
 plot "$out/summary.tsv" using (strcol(1) eq "scan" ? \$5 : 1/0):8 with linespoints pt 7 lc rgb "#c0392b" title "scan from the elastic state: bottom 0-50 d", \\
      "" using (strcol(1) eq "scan" ? \$5 : 1/0):9 with linespoints pt 5 lc rgb "#27ae60" title "scan: middle 100-150 d", \\
      "" using (strcol(1) eq "scan" ? \$5 : 1/0):10 with linespoints pt 9 lc rgb "#d35fbc" title "scan: top 20 d", \\
-     "" using (strcol(1) eq "scan" ? \$5 : 1/0):7 with linespoints pt 13 lw 2 lc rgb "#000000" title "scan: whole column", \\
-     "" using (strcol(1) eq "final" ? \$5 : 1/0):7 with points pt 6 ps 3 lw 2 lc rgb "#2471a3" title "after 1000 cycles (default runs)", \\
-     "" using (strcol(1) eq "family" ? \$5 : 1/0):7 with points pt 8 ps 2.5 lw 2 lc rgb "#16a085" title "other families (Fig. 1c), after 1000 cycles", \\
-     "" using (strcol(1) eq "extra" ? \$5 : 1/0):7 with points pt 4 ps 2.5 lw 2 lc rgb "#e67e22" title "denser preparations, after 200 cycles"
+     "" using (strcol(1) eq "scan" ? \$5 : 1/0):7 with linespoints pt 13 lw 2 lc rgb "#000000" title "scan: whole column"$(points 7)
 set yrange [1e-3:10]
 set xlabel "ΔT / ΔT_c"
 set ylabel "distance after 4 cycles / after 1 cycle"
@@ -128,10 +145,7 @@ set title "(b) drift (4), random walk (2) or return every other cycle (<< 1)"
 set key bottom left box opaque font ",10"
 set arrow 2 from graph 0, first 4 to graph 1, first 4 nohead dt 3 lc rgb "#888888"
 set arrow 3 from graph 0, first 2 to graph 1, first 2 nohead dt 3 lc rgb "#888888"
-plot "$out/summary.tsv" using (strcol(1) eq "scan" ? \$5 : 1/0):(\$15 / \$12) with linespoints pt 13 lw 2 lc rgb "#000000" title "scan from the elastic state", \\
-     "" using (strcol(1) eq "final" ? \$5 : 1/0):(\$15 / \$12) with points pt 6 ps 3 lw 2 lc rgb "#2471a3" title "after 1000 cycles (default runs)", \\
-     "" using (strcol(1) eq "family" ? \$5 : 1/0):(\$15 / \$12) with points pt 8 ps 2.5 lw 2 lc rgb "#16a085" title "other families (Fig. 1c), after 1000 cycles", \\
-     "" using (strcol(1) eq "extra" ? \$5 : 1/0):(\$15 / \$12) with points pt 4 ps 2.5 lw 2 lc rgb "#e67e22" title "denser preparations, after 200 cycles"
+plot "$out/summary.tsv" using (strcol(1) eq "scan" ? \$5 : 1/0):(\$15 / \$12) with linespoints pt 13 lw 2 lc rgb "#000000" title "scan from the elastic state"$(points ratio)
 unset multiplot
 GP
 gnuplot "$out/reversibility.gp" && echo "reversibility.sh: $out/reversibility.png"
