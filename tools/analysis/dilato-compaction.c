@@ -502,7 +502,7 @@ int main(int argc, char **argv) {
              "'compaction_summary.tsv' using 7:(strcol(20) eq 'noise_bound' ? $21 : NaN) with points "
              "pt 8 ps 1.4 title 'Δφ_p below its noise σ_p: Δφ / (%g σ_p), a lower bound'", sig);
     snprintf(body, sizeof body,
-             "set output 'compaction_phi.png'\nset key top left\nset xlabel 'n [cycles]'\n"
+             "set output 'compaction_phi.png'\nset key outside below center vertical maxcols 3 noopaque nobox\nset xlabel 'n [cycles]'\n"
              "set ylabel 'φ − φ0'\nset title 'packing fraction change per cycle (φ at phase 0)'\n"
              "plot %s\n"
              "set output 'compaction_master.png'\n@LOGX\nset xlabel 'ΔT / ΔT_c'\n"
