@@ -101,7 +101,7 @@ if [ -n "$campaign" ]; then
   [ -n "$FIG2" ] || FIG2=$FIG1B
   FIG4=$FIG2
   FIG5=$(for a in 5.6e-4 1.87e-4 1.87e-5; do nearest $a; done | awk '!seen[$0]++' | tr '\n' ' ' | sed 's/ $//')
-  # the finished points of the `widths` sweep (other column widths, Fig. 2d): L<width> folder
+  # the finished points of the `widths` sweep (other column widths, Fig. 2d): name L<width>, folder
   WRUNS=$(for p in "$campaign/runs/widths/points"/p*; do
     [ "$(cut -d' ' -f1 "$p/exit" 2>/dev/null)" = 0 ] || continue
     w=$(grep -v '^[[:space:]]*#' "$p/scene.cfg" | sed -n 's/.*width = \([0-9.]*\);.*/\1/p' | head -1 | sed 's/\.0*$//')

@@ -124,7 +124,7 @@ cat > "$out/reversibility.gp" <<GP
 set terminal pngcairo size 900,1000 font "DejaVu Sans,12" enhanced
 set output "$out/reversibility.png"
 set datafile separator "\t"
-set multiplot layout 2,1 title "How much of a cycle does not come back (paper scene, N = 7500, L = 30)"
+set multiplot layout 2,1 title "How much of a cycle does not come back (paper scene: N = 7500, L = 30 unless keyed)"
 set logscale xy
 set format x "10^{%T}"; set format y "10^{%T}"
 set xrange [0.03:100]
