@@ -54,6 +54,9 @@ log() { echo "figures: [$(( $(date +%s) - t_start )) s] $*"; }
 # in log to $1 among the runs of the default sweep (names dT...)
 nearest() { printf '%s\n%s\n' "$RUNS" "${2:-}" | awk -v a="$1" '$1 ~ /^dT/ { d = log($2 / a); if (d < 0) d = -d
                                             if (best == "" || d < bd) { bd = d; best = $1 } } END { print best }'; }
+# a campaign point that has finished; the container width of a scene file (33.0 -> 33)
+finished() { [ "$(cut -d' ' -f1 "$1/exit" 2>/dev/null)" = 0 ]; }
+width_of() { grep -v '^[[:space:]]*#' "$1" | sed -n 's/.*width = \([0-9.]*\);.*/\1/p' | head -1 | sed 's/\.0*$//'; }
 if [ -n "$campaign" ]; then
   # the finished points of the campaign: name amplitude kt cycles (series linked below)
   skip=20; short=1:10; long=""
@@ -62,7 +65,7 @@ if [ -n "$campaign" ]; then
   RUNS=$(for sw in default $(cd "$campaign/runs" && for d in family-*; do [ -d "$d" ] && echo "$d"; done); do
     [ -f "$campaign/runs/$sw/index.tsv" ] || continue
     for p in "$campaign/runs/$sw/points"/p*; do
-      [ "$(cut -d' ' -f1 "$p/exit" 2>/dev/null)" = 0 ] || continue
+      finished "$p" || continue
       cfg=$(grep -v '^[[:space:]]*#' "$p/scene.cfg")
       amp=$(echo "$cfg" | sed -n 's/.*amplitude = \([^;]*\);.*/\1/p' | head -1)
       kt=$(echo "$cfg" | sed -n 's/.*kt = \([^;]*\);.*/\1/p' | head -1)
@@ -91,7 +94,7 @@ if [ -n "$campaign" ]; then
   S=$(echo "$RUNS" | awk 'NR == 1 { print $6 }')
   # N and L of the title: the first run's width and its deposition's grain count
   p1=$(echo "$RUNS" | awk 'NR == 1 { print $5 }')
-  L=$(grep -v '^[[:space:]]*#' "$p1/scene.cfg" | sed -n 's/.*width = \([0-9.]*\);.*/\1/p' | head -1 | sed 's/\.0*$//')
+  L=$(width_of "$p1/scene.cfg")
   src=$(sed -n 's/^[[:space:]]*from[[:space:]]*=[[:space:]]*"\([^"]*\)".*/\1/p' "$p1/scene.cfg" | head -1)
   N=$(grep -v '^[[:space:]]*#' "$src/scene.cfg" 2>/dev/null | sed -n 's/.*count = \([0-9]*\);.*/\1/p' | head -1)
   [ -n "$N" ] || N="?"
@@ -103,9 +106,8 @@ if [ -n "$campaign" ]; then
   FIG5=$(for a in 5.6e-4 1.87e-4 1.87e-5; do nearest $a; done | awk '!seen[$0]++' | tr '\n' ' ' | sed 's/ $//')
   # the finished points of the `widths` sweep (other column widths, Fig. 2d): name L<width>, folder
   WRUNS=$(for p in "$campaign/runs/widths/points"/p*; do
-    [ "$(cut -d' ' -f1 "$p/exit" 2>/dev/null)" = 0 ] || continue
-    w=$(grep -v '^[[:space:]]*#' "$p/scene.cfg" | sed -n 's/.*width = \([0-9.]*\);.*/\1/p' | head -1 | sed 's/\.0*$//')
-    echo "L$w $p"
+    finished "$p" || continue
+    echo "L$(width_of "$p/scene.cfg") $p"
   done)
 elif [ $quick = 1 ]; then
   N=300; L=8; S=2500; batch=64; skip=5; short=1:4; long=6:14

@@ -78,21 +78,18 @@ last_cycle() { "$b/dilato" status "$1" 2>/dev/null | sed -n 's/.*cycle \([0-9]*\
 amp_of() { grep -v '^[[:space:]]*#' "$1/scene.cfg" | sed -n 's/.*amplitude = \([^;]*\);.*/\1/p' | head -1; }
 
 has() { case " $KINDS " in *" $1 "*) return 0;; esac; return 1; }
+finished() { [ "$(cut -d' ' -f1 "$1/exit" 2>/dev/null)" = 0 ]; }
 for p in "$pts"/p*; do
   has final || break
-  [ "$(cut -d' ' -f1 "$p/exit" 2>/dev/null)" = 0 ] || continue
+  finished "$p" || continue
   measure final "final_$(basename "$p")" "$p" "$(amp_of "$p")" 1000 0
 done
-for p in "$camp"/runs/family-*/points/p*; do
-  has family || break
-  [ "$(cut -d' ' -f1 "$p/exit" 2>/dev/null)" = 0 ] || continue
+# the family and widths points, each continued with its own scene
+for p in "$camp"/runs/family-*/points/p* "$camp"/runs/widths/points/p*; do
   sw=$(basename "$(dirname "$(dirname "$p")")")
-  measure family "final_${sw#family-}_$(basename "$p")" "$p" "$(amp_of "$p")" 1000 0 "$p/scene.cfg"
-done
-for p in "$camp"/runs/widths/points/p*; do
-  has widths || break
-  [ "$(cut -d' ' -f1 "$p/exit" 2>/dev/null)" = 0 ] || continue
-  measure widths "final_widths_$(basename "$p")" "$p" "$(amp_of "$p")" 1000 0 "$p/scene.cfg"
+  kind=family; [ "$sw" = widths ] && kind=widths
+  has $kind && finished "$p" || continue
+  measure $kind "final_${sw#family-}_$(basename "$p")" "$p" "$(amp_of "$p")" 1000 0 "$p/scene.cfg"
 done
 for e in ${EXTRA:-}; do
   has extra || break
@@ -101,7 +98,7 @@ for e in ${EXTRA:-}; do
   measure extra "$name" "$dir" "$amp" "$c" 0
 done
 src="$pts/p000"
-if has scan && [ "$(cut -d' ' -f1 "$src/exit" 2>/dev/null)" = 0 ]; then
+if has scan && finished "$src"; then
   for a in $SCAN; do measure scan "scan_$a" "$src" "$a" 1000 5; done
 fi
 
