@@ -95,6 +95,14 @@ int main(void) {
   de3[0] = 0;
   DL_CHECK(dl_compaction_reference(xs, dp3, de3, 3, 1.5, 5.0, &ref, &err) == DL_ERR_ARG);
   DL_CHECK_STR_CONTAINS(err.msg, "can normalise");
+  DL_CHECK(!ref.resolved && isnan(ref.norm));
+  /* a family whose lowest run is at ΔT = 0 (an aging control) has no limit to form: every
+   * field is written, NaN, never left as it was (the tool printed 2.2e-319 for dphi_p) */
+  ref = (struct dl_dphi_ref){.dphi_p = 1, .dphi_p_err = 1, .nlow = 7, .resolved = 1, .norm = 1};
+  const double x0[3] = {0, 3, 13};
+  DL_CHECK(dl_compaction_reference(x0, dp3, de3, 3, 1.5, 5.0, &ref, &err) == DL_ERR_ARG);
+  DL_CHECK_STR_CONTAINS(err.msg, "smallest");
+  DL_CHECK(isnan(ref.dphi_p) && isnan(ref.dphi_p_err) && isnan(ref.norm) && ref.nlow == 0 && !ref.resolved);
   /* Δφ of a family at another family's ΔT/ΔT_c: a power law Δφ = 1e-5 x^1.5 is
    * recovered exactly between runs (log-log interpolation), a run within tol is taken
    * as it is, outside the range or through a non-positive Δφ there is no value */

@@ -207,6 +207,24 @@ int main(int argc, char **argv) {
   DL_CHECK(run("%s --no-plot --out ana_out ana_tab/compaction_ana_fam3.tsv 2> %s", comp, "ana_tab/tab.err") == 1);
   slurp("ana_tab/tab.err", fmsg, sizeof fmsg);
   DL_CHECK_MSG(strstr(fmsg, "compaction_ana_fam3.tsv:82: cycle or phi is not a number") != NULL, "%s", fmsg);
+  /* an aging control at ΔT = 0 alone: no low-amplitude limit can be formed; the summary
+   * says so with NaN and reference `none` (it printed a denormal dphi_p), and the
+   * Fig. 1c plot is drawn empty with a label instead of failing in gnuplot */
+  g_amp = 0;
+  DL_CHECK(write_series("ana_zero.h5") == 0);
+  g_amp = 1e-3;
+  mkdir("ana_zero", 0777);
+  const int gp = system("gnuplot --version >/dev/null 2>&1") == 0;
+  DL_CHECK(run(gp ? "%s --out ana_zero ana_zero.h5 2> %s" : "%s --no-plot --out ana_zero ana_zero.h5 2> %s",
+               comp, "ana_zero/err.txt") == 0);
+  slurp("ana_zero/err.txt", fmsg, sizeof fmsg);
+  DL_CHECK_MSG(strstr(fmsg, "smallest ΔT/ΔT_c = 0 (normalised columns left NaN)") != NULL, "%s", fmsg);
+  DL_CHECK(isnan(tsv_value("ana_zero/compaction_summary.tsv", "dphi_p", 0)));
+  DL_CHECK(isnan(tsv_value("ana_zero/compaction_summary.tsv", "dphi_p_err", 0)));
+  DL_CHECK(isnan(tsv_value("ana_zero/compaction_summary.tsv", "dphi_over_ref", 0)));
+  slurp("ana_zero/compaction_summary.tsv", fmsg, sizeof fmsg);
+  DL_CHECK_MSG(strstr(fmsg, "\tnan\tnan\tnone\tnan\t") != NULL, "%s", fmsg);
+  if (gp) DL_CHECK(exists("ana_zero/compaction_master.png") && exists("ana_zero/compaction_phi.png"));
 
   DL_CHECK(run("%s --no-plot --skip 0 --out ana_out ana_e2e.h5 %s", prof, "") == 0);
   DL_CHECK(exists("ana_out/profile_dr_ana_e2e.tsv") && exists("ana_out/profile_sigma_ana_e2e.tsv"));

@@ -89,7 +89,8 @@ enum dl_status dl_compaction_normalize(const double *x, const double *dphi, long
  * default k = 3). Then norm = Δφ_p and Δφ/norm is the paper's Δφ/Δφ_p. Otherwise Δφ_p is
  * compatible with 0 (or negative) and the ratio is meaningless; norm = k·dphi_p_err,
  * the largest Δφ_p the data allow, so |Δφ|/norm is a lower bound of |Δφ/Δφ_p|.
- * Fails when neither is usable (Δφ_p not above a zero noise). */
+ * Fails when neither is usable (Δφ_p not above a zero noise); *out is always written,
+ * and on failure its norm is NaN (dphi_p, dphi_p_err NaN too when no Δφ_p was formed). */
 struct dl_dphi_ref {
   double dphi_p, dphi_p_err; /* mean Δφ of the lowest-amplitude runs and its noise   */
   long nlow;                 /* runs averaged                                         */

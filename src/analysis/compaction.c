@@ -136,6 +136,7 @@ enum dl_status dl_compaction_normalize(const double *x, const double *dphi, long
 enum dl_status dl_compaction_reference(const double *x, const double *dphi, const double *dphi_err,
                                        long nruns, double low_factor, double k,
                                        struct dl_dphi_ref *out, struct dl_error *err) {
+  if (out) *out = (struct dl_dphi_ref){.dphi_p = NAN, .dphi_p_err = NAN, .nlow = 0, .resolved = 0, .norm = NAN};
   if (!x || !dphi || !dphi_err || !out || nruns < 1)
     return dl_error_set(err, DL_ERR_ARG, "compaction reference: no runs");
   if (!(low_factor >= 1) || !(k > 0))
@@ -159,10 +160,12 @@ enum dl_status dl_compaction_reference(const double *x, const double *dphi, cons
   out->dphi_p_err = sqrt(v) / (double)n;
   out->resolved = out->dphi_p > k * out->dphi_p_err && isfinite(out->dphi_p_err);
   out->norm = out->resolved ? out->dphi_p : k * out->dphi_p_err;
-  if (!(out->norm > 0) || !isfinite(out->norm))
+  if (!(out->norm > 0) || !isfinite(out->norm)) {
+    out->norm = NAN;
     return dl_error_set(err, DL_ERR_ARG,
                         "compaction reference: Δφ_p = %g ± %g (%ld lowest-amplitude run(s)): "
                         "neither Δφ_p nor its noise can normalise", out->dphi_p, out->dphi_p_err, n);
+  }
   return DL_OK;
 }
 

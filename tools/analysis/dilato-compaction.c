@@ -437,8 +437,6 @@ int main(int argc, char **argv) {
     if (dl_compaction_reference(x, dp, de, m, low, sig, &rf, &err) != DL_OK) {
       fprintf(stderr, "dilato-compaction: family k_n = %g, k_t = %g, mu = %g: %s (normalised "
                       "columns left NaN)\n", runs[first].kn, runs[first].kt, runs[first].mu, err.msg);
-      rf.norm = NAN;
-      rf.resolved = 0;
     } else if (rf.resolved) {
       fprintf(stderr, "dilato-compaction: family k_n = %g, k_t = %g, mu = %g: dphi_p = %.3g +- %.2g "
                       "from %ld lowest-amplitude run(s): resolved (> %g x noise)\n", runs[first].kn,
@@ -472,7 +470,7 @@ int main(int argc, char **argv) {
             r->name, r->amp, r->kn, r->kt, r->mu, r->dtc, r->x, r->phi0, r->ncyc, r->dphi, nm[i],
             r->j.top_share, r->j.njumps, r->j.noise, dl_compaction_regime_str(r->j.regime));
     fprintf(sf, "\t%.3g\t%ld\t%.6g\t%.3g\t%s\t%.6g\t%.6g\n", r->dphi_err, fam[i], ref[i].dphi_p,
-            ref[i].dphi_p_err, ref[i].resolved ? "dphi_p" : "noise_bound", ratio[i], fxmin[i]);
+            ref[i].dphi_p_err, ref[i].resolved ? "dphi_p" : isfinite(ref[i].norm) ? "noise_bound" : "none", ratio[i], fxmin[i]);
   }
   if (dl_tool_close(sf, dir, "compaction_summary.tsv", &err) != DL_OK) {
     fprintf(stderr, "dilato-compaction: %s\n", err.msg);
@@ -508,16 +506,18 @@ int main(int argc, char **argv) {
              "set output 'compaction_master.png'\n@LOGX\nset xlabel 'ΔT / ΔT_c'\n"
              "set ylabel 'Δφ / Δφ_p  (open: Δφ / (%g σ_p))'\nset xrange [%g:%g]\n"
              "set title 'Fig. 1c: compaction after n cycles, normalised by the low-amplitude limit'\n"
-             "set key top left\nset xzeroaxis lt -1\n"
+             "set key inside top left\nset xzeroaxis lt -1\n%s"
              "set arrow 1 from 1, graph 0 to 1, graph 1 nohead dt 2 lc rgb 'black'\n"
              "set label 1 'ΔT_c' at 1, graph 0.95 offset 0.5,0\n"
              "plot %s%s%s%s\n",
              plotphi, sig, xlo, xhi,
+             anyres || anybound ? "" : "set yrange [-1:1]\nset label 2 'no family has a Δφ_p or a noise bound to "
+                                       "normalise by (stderr says why)' at graph 0.5, graph 0.7 center\n",
              anyres ? "'compaction_summary.tsv' using 7:(strcol(20) eq 'dphi_p' ? $21 : NaN) "
                       "with points pt 7 ps 1.2 title 'Δφ / Δφ_p'" : "",
              anyres && anybound ? ", " : "",
              anybound ? boundplot : "",
-             anyres || anybound ? "" : "NaN notitle");
+             anyres || anybound ? "" : "0 notitle lt 0");
     if (dl_tool_gnuplot(dir, "compaction", body, &err) != DL_OK) {
       fprintf(stderr, "dilato-compaction: %s\n", err.msg);
       rc = DL_TOOL_FAIL;
