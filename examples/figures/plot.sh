@@ -79,8 +79,8 @@ plot '$a/compaction_$F1A.tsv' using 2:4 with steps lt 1 lw 1.5 notitle
 set title '(b) $(lab "$F1B") = $(xdc "$F1B") ΔT_c: $(val "$F1B" regime "$cs")'
 plot '$a/compaction_$F1B.tsv' using 2:4 with lines lt 2 lw 1.5 notitle
 set title "(c) Δφ after $(val "$F1B" n_cycles "$cs") cycles, per material family (bars: noise of Δφ)\n$nonpos"
-set key bottom right font ',8' samplen 2
-@LOGX; @LOGY; set xlabel 'ΔT / ΔT_c'; set ylabel 'Δφ = φ(n) − φ0'; set xrange [*<0.05:2<*]; set autoscale yfix; set offsets 0, 0, graph 0.05, graph 0.3
+set key top left reverse Left font ',8' samplen 2
+@LOGX; @LOGY; set xlabel 'ΔT / ΔT_c'; set ylabel 'Δφ = φ(n) − φ0'; set xrange [*<0.05:2<*]; set autoscale yfix; set offsets 0, 0, graph 0.55, graph 0.05
 set arrow 1 from 1, graph 0 to 1, graph 1 nohead dt 2 lc rgb 'black'
 set label 1 'ΔT_c' at 1, graph 0.06 offset 0.5,0
 $yr_c
