@@ -312,7 +312,7 @@ int main(int argc, char **argv) {
   DL_CHECK_STR_CONTAINS(msg, "missing_series.h5");
   DL_CHECK(run("%s --no-plot --skip 100 --out ana_out ana_e2e.h5 2>ana_out/err.txt %s", msd, "") == 1);
   /* with plots: the PNGs appear (gnuplot is a dependency of the tools) */
-  if (system("gnuplot --version >/dev/null 2>&1") == 0) {
+  if (gp) {
     DL_CHECK(run("%s --out ana_out ana_e2e.h5 %s", msd, "") == 0);
     DL_CHECK(exists("ana_out/msd_ana_e2e.png") && exists("ana_out/msd_master.png"));
     DL_CHECK(run("%s --out ana_out ana_e2e.h5 %s", hot, "") == 0);

@@ -488,6 +488,7 @@ int main(int argc, char **argv) {
       if (ref[i].resolved) anyres = 1;
       else if (isfinite(ratio[i])) anybound = 1;
     }
+    const int nothing = !anyres && !anybound; /* no family to normalise: an empty, labelled plot */
     /* x range: the runs and ΔT_c = 1 with room on both sides */
     double xlo = 0.5, xhi = 2;
     for (long i = 0; i < ok; i++)
@@ -511,13 +512,13 @@ int main(int argc, char **argv) {
              "set label 1 'ΔT_c' at 1, graph 0.95 offset 0.5,0\n"
              "plot %s%s%s%s\n",
              plotphi, sig, xlo, xhi,
-             anyres || anybound ? "" : "set yrange [-1:1]\nset label 2 'no family has a Δφ_p or a noise bound to "
-                                       "normalise by (stderr says why)' at graph 0.5, graph 0.7 center\n",
+             nothing ? "set yrange [-1:1]\nset label 2 'no family has a Δφ_p or a noise bound to "
+                       "normalise by (stderr says why)' at graph 0.5, graph 0.7 center\n" : "",
              anyres ? "'compaction_summary.tsv' using 7:(strcol(20) eq 'dphi_p' ? $21 : NaN) "
                       "with points pt 7 ps 1.2 title 'Δφ / Δφ_p'" : "",
              anyres && anybound ? ", " : "",
              anybound ? boundplot : "",
-             anyres || anybound ? "" : "0 notitle lt 0");
+             nothing ? "0 notitle lt 0" : "");
     if (dl_tool_gnuplot(dir, "compaction", body, &err) != DL_OK) {
       fprintf(stderr, "dilato-compaction: %s\n", err.msg);
       rc = DL_TOOL_FAIL;
