@@ -1,7 +1,7 @@
 #!/bin/sh
 # campaign_smoke.sh — examples/paper-campaign/campaign.sh on tiny stand-in sweeps
 # (tests/campaign/: two 100-grain depositions, four branches of them; one deposition and
-# one branch at another width).
+# one branch at another width; a variant of them).
 # start → stop while branches run (every running point checkpoints, exit 75) → start again
 # → every point done; the branches waited for their deposition and name it in their
 # provenance; a branch stopped and resumed by the campaign ends bit-identical to the same
@@ -64,5 +64,19 @@ if command -v gnuplot > /dev/null; then
 else
   echo "campaign: gnuplot not found: figures --campaign not checked"
 fi
+# a variant (VARIANT at the first start): its sweep files replace the folder's, its plan is
+# the default plan, and a later start cannot switch it
+V="$W/variant"
+env -u PLAN VARIANT=variant sh "$drv" prepare "$V" > "$W/variant.txt" 2>&1 || fail "variant prepare: $(cat "$W/variant.txt")"
+env -u PLAN sh "$drv" status "$V" > "$W/vstatus.txt" 2>&1 || fail "variant status: $(cat "$W/vstatus.txt")"
+grep -q "^variant: variant (plan: deposit-widths widths" "$W/vstatus.txt" || fail "variant status: $(head -3 "$W/vstatus.txt")"
+[ "$(grep -c ' pending$' "$W/vstatus.txt")" = 2 ] && ! grep -q '^default/' "$W/vstatus.txt" ||
+  fail "variant: not the variant plan's two points: $(cat "$W/vstatus.txt")"
+grep -q "^deposit-widths/p000 *110 " "$W/vstatus.txt" || fail "variant: deposition not the variant's: $(cat "$W/vstatus.txt")"
+grep -q "width = 7.0;" "$V/runs/widths/points/p000/scene.cfg" || fail "variant: branch not the variant's"
+if env -u PLAN VARIANT=other sh "$drv" prepare "$V" > "$W/vother.txt" 2>&1; then fail "variant switched at a later start"; fi
+grep -q "set up as variant 'variant', not VARIANT=other" "$W/vother.txt" || fail "variant switch: $(cat "$W/vother.txt")"
+grep -q "^variant:" "$W/status.txt" && fail "status names a variant the campaign does not have"
+echo "campaign: a variant's sweeps and plan laid out; switching it refused"
 rm -rf "$W"
 echo "campaign_smoke: all passed"

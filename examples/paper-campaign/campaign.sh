@@ -17,6 +17,9 @@
 # sweep point folder (docs/sweep.md): `dilato sweep status DIR/runs/NAME` works on it too.
 # SIGTERM (stop) makes every running point checkpoint and exit 75; `start` again continues
 # every point from its newest checkpoint, bit-identically.
+# VARIANT (first start only) runs the campaign at another, stated scale: the sweep files of
+# the subfolder VARIANT of this folder (narrow/: the k_n 1e4 family, which cannot be deposited
+# at L = 30) replace or add to these in DIR/config, and its file `plan` is the default PLAN.
 # For tests: PLAN (the order, below), CONFIG (a folder of sweep files instead of this one)
 # and PREBUILT (a build folder to use instead of building HEAD) may be set at the first start.
 set -u
@@ -29,13 +32,30 @@ NICE=${NICE:-10}   # the campaign yields to interactive work on a shared machine
 # the order points are taken in: SWEEP, or SWEEP:A-B for its points A..B (index rows)
 # (the accuracy study one amplitude at a time: reference, S = 75000, the two other packings,
 # dt = t_c/20 at 3 Delta T_c first, so that its comparison is complete as early as possible)
-PLAN=${PLAN:-"deposit:0-2 accuracy-S:0-1 accuracy-packings:0-0 accuracy-packings:2-2 accuracy-dt:0-0 accuracy-S:2-3 accuracy-packings:1-1 accuracy-packings:3-3 accuracy-dt:1-1 default deposit:3-4 deposit:6-7 family-kt3300 family-kt100 deposit-widths widths family-mu"}
+DEFAULT_PLAN="deposit:0-2 accuracy-S:0-1 accuracy-packings:0-0 accuracy-packings:2-2 accuracy-dt:0-0 accuracy-S:2-3 accuracy-packings:1-1 accuracy-packings:3-3 accuracy-dt:1-1 default deposit:3-4 deposit:6-7 family-kt3300 family-kt100 deposit-widths widths family-mu"
 # (not in the default plan: `deposit` p005 and `family-kn1e4`. With k_n = 1e4 the column's
 # own weight presses floor contacts past the simulator's overlap limit of 0.25 d during the
 # deposition — max overlap 0.028 d at k_n = 1e5, ten times that here — and the run stops
-# there; docs/paper-scale.md, claim 4. PLAN="deposit:5-5 family-kn1e4" runs them anyway.)
+# there; docs/paper-scale.md, claim 4. PLAN="deposit:5-5 family-kn1e4" runs them anyway;
+# VARIANT=narrow in another folder runs the family at half the width, with a control.)
 
 die() { echo "campaign: $*" >&2; exit 1; }
+
+# PLAN if set, else the plan of the campaign's variant (DIR/config/plan), else DEFAULT_PLAN
+plan() {
+  if [ -n "${PLAN:-}" ]; then echo "$PLAN"
+  elif [ -f "$dir/config/plan" ]; then grep -v '^[[:space:]]*#' "$dir/config/plan"
+  else echo "$DEFAULT_PLAN"; fi
+}
+
+# DIR/config: the sweep files of $1, then those of its subfolder VARIANT over them
+copy_config() {
+  rm -rf "$dir/config" && cp -r "$1" "$dir/config" || die "cannot copy $1 to $dir/config"
+  [ -n "${VARIANT:-}" ] || return 0
+  [ -d "$1/$VARIANT" ] || die "VARIANT=$VARIANT: no folder $1/$VARIANT"
+  cp "$1/$VARIANT"/* "$dir/config/" && echo "$VARIANT" > "$dir/VARIANT" ||
+    die "cannot copy $1/$VARIANT to $dir/config"
+}
 
 setup() {
   mkdir -p "$dir" || die "cannot create $dir"
@@ -45,7 +65,7 @@ setup() {
     [ -x "$PREBUILT/dilato" ] || die "PREBUILT=$PREBUILT has no dilato"
     mkdir -p "$dir/build" && ln -sf "$(cd "$PREBUILT" && pwd)/dilato" "$dir/build/dilato"
     echo "prebuilt $("$PREBUILT/dilato" --version | cut -d' ' -f2-) $(date -u '+%F %T') UTC" > "$dir/COMMIT"
-    rm -rf "$dir/config" && cp -r "${CONFIG:-$here}" "$dir/config"
+    copy_config "${CONFIG:-$here}"
   fi
   if [ ! -x "$dir/build/dilato" ]; then
     repo=$(git -C "$here" rev-parse --show-toplevel 2>/dev/null) || die "$here is not in a git checkout"
@@ -59,13 +79,17 @@ setup() {
       die "build failed: see $dir/build.log"
     git -C "$repo" status --porcelain | grep -q . && dirty=" (the work tree had uncommitted changes, not included)" || dirty=""
     echo "$commit $(date -u '+%F %T') UTC$dirty" > "$dir/COMMIT"
-    rm -rf "$dir/config" && cp -r "${CONFIG:-$dir/src/examples/paper-campaign}" "$dir/config"
+    copy_config "${CONFIG:-$dir/src/examples/paper-campaign}"
   fi
+  # a later start cannot change the variant: its points and plan are laid out already
+  was=$(cat "$dir/VARIANT" 2>/dev/null)
+  [ -z "${VARIANT:-}" ] || [ "$VARIANT" = "$was" ] ||
+    die "$dir was set up as variant '${was:-none}', not VARIANT=$VARIANT: use another folder"
   bin="$dir/build/dilato"
   mkdir -p "$dir/runs"
 }
 
-sweeps() { for s in $PLAN; do echo "${s%%:*}"; done | awk '!seen[$0]++'; }
+sweeps() { for s in $(plan); do echo "${s%%:*}"; done | awk '!seen[$0]++'; }
 
 expand_all() {
   for s in $(sweeps); do
@@ -75,7 +99,7 @@ expand_all() {
 
 # The point folders in plan order.
 points() {
-  for e in $PLAN; do
+  for e in $(plan); do
     s=${e%%:*}; r=${e#"$s"}; r=${r#:}
     lo=${r%-*}; hi=${r#*-}; [ -z "$r" ] && lo=0 && hi=1000000000
     tail -n +2 "$dir/runs/$s/index.tsv" | awk -F'\t' -v lo="$lo" -v hi="$hi" -v d="$dir/runs/$s" \
@@ -183,6 +207,7 @@ status)
   [ -x "$dir/build/dilato" ] || die "no campaign in $dir (start one with '$0 start $dir')"
   bin="$dir/build/dilato"
   echo "campaign $dir: commit $(cat "$dir/COMMIT")"
+  [ -s "$dir/VARIANT" ] && echo "variant: $(cat "$dir/VARIANT") (plan: $(plan | tr '\n' ' '))"
   if [ -s "$dir/campaign.pid" ] && kill -0 "$(cat "$dir/campaign.pid")" 2>/dev/null; then
     echo "scheduler: running (pid $(cat "$dir/campaign.pid"))"
   else
