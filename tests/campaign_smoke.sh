@@ -76,6 +76,8 @@ grep -q "^deposit-widths/p000 *110 " "$W/vstatus.txt" || fail "variant: depositi
 grep -q "width = 7.0;" "$V/runs/widths/points/p000/scene.cfg" || fail "variant: branch not the variant's"
 if env -u PLAN VARIANT=other sh "$drv" prepare "$V" > "$W/vother.txt" 2>&1; then fail "variant switched at a later start"; fi
 grep -q "set up as variant 'variant', not VARIANT=other" "$W/vother.txt" || fail "variant switch: $(cat "$W/vother.txt")"
+PLAN="deposit-widths widths default" sh "$drv" status "$V" > "$W/vplan.txt" 2>&1 || fail "status, sweep not laid out: $(cat "$W/vplan.txt")"
+grep -q "^default/\* *not laid out yet" "$W/vplan.txt" || fail "status: a sweep not laid out is not named: $(cat "$W/vplan.txt")"
 grep -q "^variant:" "$W/status.txt" && fail "status names a variant the campaign does not have"
 echo "campaign: a variant's sweeps and plan laid out; switching it refused"
 rm -rf "$W"

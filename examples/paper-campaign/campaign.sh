@@ -102,6 +102,7 @@ points() {
   for e in $(plan); do
     s=${e%%:*}; r=${e#"$s"}; r=${r#:}
     lo=${r%-*}; hi=${r#*-}; [ -z "$r" ] && lo=0 && hi=1000000000
+    [ -f "$dir/runs/$s/index.tsv" ] || continue   # not laid out yet (status before a start)
     tail -n +2 "$dir/runs/$s/index.tsv" | awk -F'\t' -v lo="$lo" -v hi="$hi" -v d="$dir/runs/$s" \
       'NR - 1 >= lo && NR - 1 <= hi { print d "/" $2 }'
   done
@@ -207,7 +208,7 @@ status)
   [ -x "$dir/build/dilato" ] || die "no campaign in $dir (start one with '$0 start $dir')"
   bin="$dir/build/dilato"
   echo "campaign $dir: commit $(cat "$dir/COMMIT")"
-  [ -s "$dir/VARIANT" ] && echo "variant: $(cat "$dir/VARIANT") (plan: $(plan | tr '\n' ' '))"
+  [ -s "$dir/VARIANT" ] && echo "variant: $(cat "$dir/VARIANT") (plan: $(plan | tr '\n' ' ' | sed 's/ *$//'))"
   if [ -s "$dir/campaign.pid" ] && kill -0 "$(cat "$dir/campaign.pid")" 2>/dev/null; then
     echo "scheduler: running (pid $(cat "$dir/campaign.pid"))"
   else
@@ -217,6 +218,9 @@ status)
   # particle-steps left and the rate of the last progress lines of the running points
   left=0
   printf '%-28s %7s %6s %6s %10s  %s\n' point grains S cycles wall state
+  for s in $(sweeps); do
+    [ -f "$dir/runs/$s/index.tsv" ] || printf '%-28s %s\n' "$s/*" "not laid out yet: the next start lays it out (not in the ETA)"
+  done
   for p in $(points); do
     name=${p#$dir/runs/}; name=${name%/points/*}/${p##*/}
     S=$(setting "$p" steps_per_cycle)
