@@ -24,3 +24,9 @@ add_test(NAME targeted_diffusion
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/targeted_diffusion.sh ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/targeted-diffusion)
 set_tests_properties(targeted_diffusion PROPERTIES LABELS "analysis" TIMEOUT 60 SKIP_RETURN_CODE 77)
+# claim 4's table of docs/paper-scale.md (examples/paper-campaign/family-table.sh) on
+# hand-made dilato-compaction tables
+add_test(NAME family_table
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/family_table.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/family-table)
+set_tests_properties(family_table PROPERTIES LABELS "analysis" TIMEOUT 60)
