@@ -35,16 +35,16 @@ awk -F'\t' -v ref="${REF:-0}" -v sum="$sum" -v spr="$spr" '
   END {
     if (bad) exit 1
     if (!(ref in law)) { printf "family-table: %s: no family %s\n", sum, ref > "/dev/stderr"; exit 1 }
-    # rows by family, then amplitude (insertion sort: a few dozen rows)
-    for (i = 2; i <= n; i++) for (j = i; j > 1 && (fam[j-1] > fam[j] || (fam[j-1] == fam[j] && amp[j-1] + 0 > amp[j] + 0)); j--) {
-      split(fam[j] SUBSEP run[j] SUBSEP amp[j] SUBSEP xx[j] SUBSEP phi0[j] SUBSEP cyc[j] SUBSEP dphi[j] SUBSEP err[j], t, SUBSEP)
-      fam[j] = fam[j-1]; run[j] = run[j-1]; amp[j] = amp[j-1]; xx[j] = xx[j-1]; phi0[j] = phi0[j-1]
-      cyc[j] = cyc[j-1]; dphi[j] = dphi[j-1]; err[j] = err[j-1]
-      fam[j-1] = t[1]; run[j-1] = t[2]; amp[j-1] = t[3]; xx[j-1] = t[4]; phi0[j-1] = t[5]; cyc[j-1] = t[6]; dphi[j-1] = t[7]; err[j-1] = t[8]
-    }
+    # rows by family, then amplitude: an insertion sort of the row numbers (a few dozen rows)
+    for (i = 1; i <= n; i++) o[i] = i
+    for (i = 2; i <= n; i++)
+      for (j = i; j > 1 && (fam[o[j-1]] > fam[o[j]] || (fam[o[j-1]] == fam[o[j]] && amp[o[j-1]] + 0 > amp[o[j]] + 0)); j--) {
+        k = o[j]; o[j] = o[j-1]; o[j-1] = k
+      }
     printf "| family (k_n, k_t, μ) | run | ΔT | ΔT/ΔT_c | φ0 | cycles | Δφ ± noise | (%s) at equal ΔT/ΔT_c | (%s) at equal ΔT |\n", law[ref], law[ref]
     print "|---|---|---|---|---|---|---|---|---|"
-    for (i = 1; i <= n; i++) {
+    for (q = 1; q <= n; q++) {
+      i = o[q]
       small = (dphi[i] + 0 <= 2 * err[i]) ? " (≤ 2σ)" : ""
       other = (fam[i] == ref) ? "| | " : sprintf("| %s | %s ", (run[i] in atx) ? atx[run[i]] : "—", (run[i] in att) ? att[run[i]] : "—")
       printf "| %s | %s | %s | %.3g | %.4f | %d | %s ± %s%s %s|\n", law[fam[i]], run[i], e(amp[i]), xx[i],
