@@ -13,7 +13,10 @@
 # campaign was made on the default family); rows are added to OUT/summary.tsv, runs named
 # NAME_S75000. FAMILIES="name:deposit-point:kn:kt:mu[:seed] ..." picks the families
 # (deposit-point "-": deposited here from deposit.cfg with that law and grains.seed (default
-# 1), for a family or a packing outside the campaign).
+# 1), for a family or a packing outside the campaign). WIDTH (default 30, the paper's L)
+# deposits and cycles a column of that width at the paper's height: N = 250 WIDTH grains,
+# rained in batches of 8 WIDTH (the narrow/ variant is WIDTH=15: pass its campaign folder,
+# whose deposit points are at L = 15); runs named NAME_L<WIDTH>.
 #   examples/paper-campaign/targeted/equal-dT.sh CAMPAIGN_DIR BUILD_DIR [OUT_DIR]
 # About 1 min of one core per family and cycle count 20, plus 2 min per deposition that the
 # campaign has not done yet. Writes OUT/summary.tsv, OUT/NAME/ (the runs) and OUT/NAME.tsv
@@ -26,7 +29,11 @@ here=$(cd "$(dirname "$0")" && pwd)
 DT=${DT:-2.291e-3}
 CYCLES=${CYCLES:-20}
 S=${S:-25000}   # steps per cycle (the campaign's); S=75000 is the paper's
+WIDTH=${WIDTH:-30}
 sfx=""; [ "$S" = 25000 ] || sfx="_S$S"
+[ "$WIDTH" = 30 ] || sfx="${sfx}_L$WIDTH"
+case $WIDTH in ''|*[!0-9]*|0) echo "equal-dT.sh: WIDTH=$WIDTH: a whole number of diameters, at least 1" >&2; exit 2;; esac
+count=$((250 * WIDTH)); batch=$((8 * WIDTH))
 [ -x "$b/dilato" ] || { echo "equal-dT.sh: $b/dilato not found" >&2; exit 1; }
 # h5py reads the series: the first python3 that has it (a pyenv python3 may not)
 py=""
@@ -44,10 +51,15 @@ deposition() {
     # one deposition per law, shared by every run of that law (a finished one is resumed
     # with nothing left to do)
     law="deposit-kn$kn-kt$kt-mu$mu"; [ "$seed" = 1 ] || law="$law-seed$seed"
+    [ "$WIDTH" = 30 ] || law="$law-L$WIDTH"
     sed -e "s/kn = 1e5; eta = 100.0; kt = 3.3e4; mu = 0.3;/kn = $kn; eta = 100.0; kt = $kt; mu = $mu;/" \
-        -e "s/seed = 1;/seed = $seed;/" "$here/../deposit.cfg" > "$out/$law.cfg"
-    grep -q "kt = $kt; mu = $mu;" "$out/$law.cfg" && grep -q "seed = $seed;" "$out/$law.cfg" ||
-      { echo "equal-dT.sh: deposit.cfg's contact or grains line changed" >&2; return 1; }
+        -e "s/seed = 1;/seed = $seed;/" -e "s/count = 7500;/count = $count;/" \
+        -e "s/width = 30.0;/width = $WIDTH.0;/" -e "s/batch = 240;/batch = $batch;/" \
+        "$here/../deposit.cfg" > "$out/$law.cfg"
+    grep -q "kt = $kt; mu = $mu;" "$out/$law.cfg" && grep -q "seed = $seed;" "$out/$law.cfg" &&
+      grep -q "count = $count;" "$out/$law.cfg" && grep -q "width = $WIDTH.0;" "$out/$law.cfg" &&
+      grep -q "batch = $batch;" "$out/$law.cfg" ||
+      { echo "equal-dT.sh: deposit.cfg's contact, grains, container or deposition line changed" >&2; return 1; }
     echo "equal-dT.sh: deposition of $name here (not a campaign family)" >&2
     "$b/dilato" run "$out/$law.cfg" --out "$out/$law" --threads 1 --quiet >&2 || return 1
     echo "$out/$law"; return
@@ -80,8 +92,9 @@ EOF
   sed -e "s|from = \"[^\"]*\";|from = \"$src\";|" -e "s/amplitude = [^;]*;/amplitude = $DT;/" \
       -e "s/cycles = 1000;/cycles = $CYCLES;/" -e "s/steps_per_cycle = 25000;/steps_per_cycle = $S;/" \
       -e "s/kn = 1e5; eta = 100.0; kt = 3.3e4; mu = 0.3;/kn = $kn; eta = 100.0; kt = $kt; mu = $mu;/" \
-      "$here/../branch.cfg" > "$out/$name.cfg"
-  grep -q "kt = $kt; mu = $mu;" "$out/$name.cfg" || { echo "equal-dT.sh: branch.cfg's contact line changed" >&2; exit 1; }
+      -e "s/width = 30.0;/width = $WIDTH.0;/" "$here/../branch.cfg" > "$out/$name.cfg"
+  grep -q "kt = $kt; mu = $mu;" "$out/$name.cfg" && grep -q "width = $WIDTH.0;" "$out/$name.cfg" ||
+    { echo "equal-dT.sh: branch.cfg's contact or container line changed" >&2; exit 1; }
   if ! "$b/dilato" run "$out/$name.cfg" --out "$out/$name" --threads 1 --quiet 2> "$out/$name.err"; then
     cat "$out/$name.err" >&2
     printf '%s\trun failed: %s\n' "$row" "$(tail -1 "$out/$name.err")" >> "$out/summary.tsv"
