@@ -30,3 +30,7 @@ add_test(NAME family_table
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/family_table.sh ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/family-table)
 set_tests_properties(family_table PROPERTIES LABELS "analysis" TIMEOUT 60)
+add_test(NAME packings
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/packings.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/packings)
+set_tests_properties(packings PROPERTIES LABELS "analysis" TIMEOUT 60)
