@@ -30,7 +30,15 @@ add_test(NAME family_table
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/family_table.sh ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/family-table)
 set_tests_properties(family_table PROPERTIES LABELS "analysis" TIMEOUT 60)
+# the packing statistics of targeted/equal-dT.sh sets (targeted/packings.sh) on hand-made
+# summaries
 add_test(NAME packings
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/packings.sh ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/packings)
 set_tests_properties(packings PROPERTIES LABELS "analysis" TIMEOUT 60)
+# where a collapse happens in the column (examples/paper-campaign/targeted/slices.sh) on a
+# hand-made series; skipped (77) without h5py (.ci/run has it)
+add_test(NAME targeted_slices
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/targeted_slices.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/targeted-slices)
+set_tests_properties(targeted_slices PROPERTIES LABELS "analysis" TIMEOUT 60 SKIP_RETURN_CODE 77)
