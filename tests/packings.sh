@@ -16,11 +16,11 @@ row() { printf '%s|1e4|3.3e4|0.5|0.0007637|%s|3|/x|25000|0|0|%s|100|1e-6\n' "$1"
 { echo "$hdr"; row s1 0 4e-9; row s2 0 -1e-9; } | tr '|' '\t' > z/summary.tsv
 PAIRS="a:b a:z" sh "$t" a b z > out.tsv 2> err.txt || fail "packings.sh failed: $(cat err.txt)"
 # a: log10 = -3, -5, -4: mean -4, sd 1, se 1/√3
-grep -qF "$(printf 'a\t1e4/3.3e4/0.5\t2.291e-3\t3\t100\t3\t1\t0.001,1e-5,0.0001\t-4.000\t1.000\t0.577')" out.tsv ||
+grep -qF "$(printf 'a\t1e4/3.3e4/0.5\t2.291e-3\t3\t100\t3\t1\t0.001,1e-5,0.0001\t0.0001\t-4.000\t1.000\t0.577')" out.tsv ||
   fail "set a: $(grep '^a' out.tsv)"
-grep -qF "$(printf 'b\t1e4/3.3e4/0.5\t5.6e-4\t3\t100\t2\t0\t0.0001,0.0001\t-4.000\t0.000\t0.000')" out.tsv ||
+grep -qF "$(printf 'b\t1e4/3.3e4/0.5\t5.6e-4\t3\t100\t2\t0\t0.0001,0.0001\t0.0001\t-4.000\t0.000\t0.000')" out.tsv ||
   fail "set b: $(grep '^b' out.tsv)"
-grep -qF "$(printf 'z\t1e4/3.3e4/0.5\t0\t3\t100\t2\t0\t4e-9,-1e-9\tnan\tnan\tnan')" out.tsv ||
+grep -qF "$(printf 'z\t1e4/3.3e4/0.5\t0\t3\t100\t2\t0\t4e-9,-1e-9\t1.5e-09\tnan\tnan\tnan')" out.tsv ||
   fail "set z (a Δφ ≤ 0): $(grep '^z' out.tsv)"
 grep -qF "$(printf 'a-b\t+0.00\t0.58')" out.tsv || fail "pair a:b: $(grep '^a-b' out.tsv)"
 grep -qF "$(printf 'a-z\tnan\tnan')" out.tsv || fail "pair a:z: $(grep '^a-z' out.tsv)"

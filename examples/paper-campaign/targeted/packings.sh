@@ -4,8 +4,8 @@
 # family scatter by half a decade, so a comparison of two families at equal ΔT/ΔT_c or at
 # equal bare ΔT needs several packings of each. Each SET is the OUT_DIR of one equal-dT.sh
 # call: one family at one ΔT over several seeds (its summary.tsv, every row one packing).
-# Per set: the packings' Δφ after the last cycle, the mean m and the standard deviation s of
-# log10 Δφ, and the standard error s/√n of m. PAIRS="A:B ..." (set names, the folders'
+# Per set: the packings' Δφ after the last cycle, their median (defined with a Δφ ≤ 0 too),
+# the mean m and the standard deviation s of log10 Δφ, and the standard error s/√n of m. PAIRS="A:B ..." (set names, the folders'
 # base names) adds the distance m_A − m_B in decades with its standard error
 # √(se_A² + se_B²). A set with a Δφ ≤ 0 (no compaction at all, as at ΔT = 0) gets no log
 # statistics ("nan"); a failed run's row is left out and counted.
@@ -29,26 +29,28 @@ for d in "$@"; do
       if (n == 0) { print "packings.sh: " file ": no finished run" > "/dev/stderr"; exit 1 }
       nc = 0; for (c in cyc) { nc++; cycles = c }
       if (nc > 1) { print "packings.sh: " file ": runs of different lengths" > "/dev/stderr"; exit 1 }
-      pos = 1; for (i = 1; i <= n; i++) if (v[i] <= 0) pos = 0
+      pos = 1; for (i = 1; i <= n; i++) { if (v[i] <= 0) pos = 0; w[i] = v[i] }
+      for (i = 2; i <= n; i++) for (j = i; j > 1 && w[j - 1] > w[j]; j--) { x = w[j]; w[j] = w[j - 1]; w[j - 1] = x }
+      med = sprintf("%.4g", n % 2 ? w[(n + 1) / 2] : (w[n / 2] + w[n / 2 + 1]) / 2)
       if (pos) {
         for (i = 1; i <= n; i++) { l[i] = log(v[i]) / log(10); m += l[i] / n }
         for (i = 1; i <= n; i++) ss += (l[i] - m) ^ 2
         s = n > 1 ? sqrt(ss / (n - 1)) : "nan"; se = n > 1 ? s / sqrt(n) : "nan"
-        printf "%s\t%s\t%s\t%s\t%s\t%d\t%d\t%s\t%.3f\t%s\t%s\n", set, law, dt, ratio, cycles, n, failed, vals, m,
+        printf "%s\t%s\t%s\t%s\t%s\t%d\t%d\t%s\t%s\t%.3f\t%s\t%s\n", set, law, dt, ratio, cycles, n, failed, vals, med, m,
           (n > 1 ? sprintf("%.3f", s) : s), (n > 1 ? sprintf("%.3f", se) : se)
       } else
-        printf "%s\t%s\t%s\t%s\t%s\t%d\t%d\t%s\tnan\tnan\tnan\n", set, law, dt, ratio, cycles, n, failed, vals
+        printf "%s\t%s\t%s\t%s\t%s\t%d\t%d\t%s\t%s\tnan\tnan\tnan\n", set, law, dt, ratio, cycles, n, failed, vals, med
     }' "$d/summary.tsv"
 done > "${TMPDIR:-/tmp}/packings.$$"
 trap 'rm -f "${TMPDIR:-/tmp}/packings.$$"' EXIT
-printf 'set\tkn/kt/mu\tdT\tdT_over_dTc\tcycles\tpackings\tfailed\tdphi\tmean_log10\tsd_log10\tse_log10\n'
+printf 'set\tkn/kt/mu\tdT\tdT_over_dTc\tcycles\tpackings\tfailed\tdphi\tmedian\tmean_log10\tsd_log10\tse_log10\n'
 cat "${TMPDIR:-/tmp}/packings.$$"
 [ -n "${PAIRS:-}" ] || exit 0
 printf '\npair\tdecades\tse\n'
 for p in $PAIRS; do
   a=${p%%:*}; b=${p#*:}
   awk -F'\t' -v a="$a" -v b="$b" '
-    $1 == a { ma = $9; sa = $11; fa = 1 } $1 == b { mb = $9; sb = $11; fb = 1 }
+    $1 == a { ma = $10; sa = $12; fa = 1 } $1 == b { mb = $10; sb = $12; fb = 1 }
     END { if (!fa || !fb) { print "packings.sh: PAIRS: " (fa ? b : a) ": no such set" > "/dev/stderr"; exit 1 }
           if (ma == "nan" || mb == "nan") { printf "%s-%s\tnan\tnan\n", a, b; exit }
           printf "%s-%s\t%+.2f\t%s\n", a, b, ma - mb, (sa == "nan" || sb == "nan") ? "nan" : sprintf("%.2f", sqrt(sa ^ 2 + sb ^ 2)) }' \
