@@ -15,15 +15,14 @@ row() { printf '%s|1e4|3.3e4|0.5|0.0007637|%s|3|/x|25000|0|0|%s|100|1e-6\n' "$1"
 { echo "$hdr"; row s1 5.6e-4 0.0001; row s2 5.6e-4 0.0001; } | tr '|' '\t' > b/summary.tsv
 { echo "$hdr"; row s1 0 4e-9; row s2 0 -1e-9; } | tr '|' '\t' > z/summary.tsv
 PAIRS="a:b a:z" sh "$t" a b z > out.tsv 2> err.txt || fail "packings.sh failed: $(cat err.txt)"
-# a: log10 = -3, -5, -4: mean -4, sd 1, se 1/√3
-grep -qF "$(printf 'a\t1e4/3.3e4/0.5\t2.291e-3\t3\t100\t3\t1\t0.001,1e-5,0.0001\t0.0001\t-4.000\t1.000\t0.577')" out.tsv ||
-  fail "set a: $(grep '^a' out.tsv)"
-grep -qF "$(printf 'b\t1e4/3.3e4/0.5\t5.6e-4\t3\t100\t2\t0\t0.0001,0.0001\t0.0001\t-4.000\t0.000\t0.000')" out.tsv ||
-  fail "set b: $(grep '^b' out.tsv)"
-grep -qF "$(printf 'z\t1e4/3.3e4/0.5\t0\t3\t100\t2\t0\t4e-9,-1e-9\t1.5e-09\tnan\tnan\tnan')" out.tsv ||
-  fail "set z (a Δφ ≤ 0): $(grep '^z' out.tsv)"
-grep -qF "$(printf 'a-b\t+0.00\t0.58')" out.tsv || fail "pair a:b: $(grep '^a-b' out.tsv)"
-grep -qF "$(printf 'a-z\tnan\tnan')" out.tsv || fail "pair a:z: $(grep '^a-z' out.tsv)"
+# has LINE WHAT: out.tsv holds the tab-separated LINE ('|' for the tabs)
+has() { grep -qxF "$(printf '%s' "$1" | tr '|' '\t')" out.tsv || fail "$2: $(grep "^${1%%|*}" out.tsv)"; }
+# a: log10 = -3, -5, -4: mean -4, sd 1, se 1/√3; its failed row counted
+has 'a|1e4/3.3e4/0.5|2.291e-3|3|100|3|1|0.001,1e-5,0.0001|0.0001|-4.000|1.000|0.577' "set a"
+has 'b|1e4/3.3e4/0.5|5.6e-4|3|100|2|0|0.0001,0.0001|0.0001|-4.000|0.000|0.000' "set b"
+has 'z|1e4/3.3e4/0.5|0|3|100|2|0|4e-9,-1e-9|1.5e-09|nan|nan|nan' "set z (a Δφ ≤ 0)"
+has 'a-b|+0.00|0.58' "pair a:b"
+has 'a-z|nan|nan' "pair a:z"
 if PAIRS="a:q" sh "$t" a b > /dev/null 2> err.txt; then fail "a pair with an unknown set accepted"; fi
 grep -q "PAIRS: q: no such set" err.txt || fail "unknown set: $(cat err.txt)"
 if sh "$t" a nowhere > /dev/null 2> err.txt; then fail "a missing set accepted"; fi
