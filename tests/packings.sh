@@ -1,7 +1,7 @@
 #!/bin/sh
 # packings.sh SOURCE WORK — examples/paper-campaign/targeted/packings.sh on hand-made
-# equal-dT.sh summaries: the mean, standard deviation and standard error of log10 Δφ over
-# a set's packings, a failed run's row left out and counted, no log statistics for a set
+# equal-dT.sh summaries: the median, and the mean, standard deviation and standard error
+# of log10 Δφ over a set's packings, a failed run's row left out and counted, no log statistics for a set
 # with a Δφ ≤ 0, the distance of two sets in decades with its standard error, and errors
 # that name the file or the set.
 src=$1 work=$2

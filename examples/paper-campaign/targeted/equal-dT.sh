@@ -44,6 +44,11 @@ done
 mkdir -p "$out"; out=$(cd "$out" && pwd)
 # name deposit-point kn kt mu: the campaign's families (deposit.sweep's point order)
 FAMILIES=${FAMILIES:-"default:p000:1e5:3.3e4:0.3 kt3300:p003:1e5:3300:0.5 kt100:p004:1e5:100:0.5 kn1e4:p005:1e4:3.3e4:0.5"}
+# holds FILE TEXT...: FILE (a scene edited by sed) holds every TEXT, so every edit took
+holds() {
+  _file=$1; shift
+  for _text in "$@"; do grep -q "$_text" "$_file" || return 1; done
+}
 # the deposition of point P: the campaign's when finished, else run here from its scene;
 # P = "-": a family outside the campaign, deposited here from deposit.cfg with its own law
 deposition() {
@@ -56,9 +61,7 @@ deposition() {
         -e "s/seed = 1;/seed = $seed;/" -e "s/count = 7500;/count = $count;/" \
         -e "s/width = 30.0;/width = $WIDTH.0;/" -e "s/batch = 240;/batch = $batch;/" \
         "$here/../deposit.cfg" > "$out/$law.cfg"
-    grep -q "kt = $kt; mu = $mu;" "$out/$law.cfg" && grep -q "seed = $seed;" "$out/$law.cfg" &&
-      grep -q "count = $count;" "$out/$law.cfg" && grep -q "width = $WIDTH.0;" "$out/$law.cfg" &&
-      grep -q "batch = $batch;" "$out/$law.cfg" ||
+    holds "$out/$law.cfg" "kt = $kt; mu = $mu;" "seed = $seed;" "count = $count;" "width = $WIDTH.0;" "batch = $batch;" ||
       { echo "equal-dT.sh: deposit.cfg's contact, grains, container or deposition line changed" >&2; return 1; }
     echo "equal-dT.sh: deposition of $name here (not a campaign family)" >&2
     "$b/dilato" run "$out/$law.cfg" --out "$out/$law" --threads 1 --quiet >&2 || return 1
@@ -93,7 +96,7 @@ EOF
       -e "s/cycles = 1000;/cycles = $CYCLES;/" -e "s/steps_per_cycle = 25000;/steps_per_cycle = $S;/" \
       -e "s/kn = 1e5; eta = 100.0; kt = 3.3e4; mu = 0.3;/kn = $kn; eta = 100.0; kt = $kt; mu = $mu;/" \
       -e "s/width = 30.0;/width = $WIDTH.0;/" "$here/../branch.cfg" > "$out/$name.cfg"
-  grep -q "kt = $kt; mu = $mu;" "$out/$name.cfg" && grep -q "width = $WIDTH.0;" "$out/$name.cfg" ||
+  holds "$out/$name.cfg" "kt = $kt; mu = $mu;" "width = $WIDTH.0;" ||
     { echo "equal-dT.sh: branch.cfg's contact or container line changed" >&2; exit 1; }
   if ! "$b/dilato" run "$out/$name.cfg" --out "$out/$name" --threads 1 --quiet 2> "$out/$name.err"; then
     cat "$out/$name.err" >&2

@@ -5,8 +5,9 @@
 # equal bare ΔT needs several packings of each. Each SET is the OUT_DIR of one equal-dT.sh
 # call: one family at one ΔT over several seeds (its summary.tsv, every row one packing).
 # Per set: the packings' Δφ after the last cycle, their median (defined with a Δφ ≤ 0 too),
-# the mean m and the standard deviation s of log10 Δφ, and the standard error s/√n of m. PAIRS="A:B ..." (set names, the folders'
-# base names) adds the distance m_A − m_B in decades with its standard error
+# the mean m and the standard deviation s of log10 Δφ, and the standard error s/√n of m.
+# PAIRS="A:B ..." (set names, the folders' base names) adds the distance m_A − m_B in
+# decades with its standard error
 # √(se_A² + se_B²). A set with a Δφ ≤ 0 (no compaction at all, as at ΔT = 0) gets no log
 # statistics ("nan"); a failed run's row is left out and counted.
 #   examples/paper-campaign/targeted/packings.sh SET_DIR...
@@ -15,6 +16,8 @@ set -eu
 for d in "$@"; do
   [ -s "$d/summary.tsv" ] || { echo "packings.sh: $d/summary.tsv: no such file, or empty" >&2; exit 1; }
 done
+tab=$(mktemp "${TMPDIR:-/tmp}/packings.XXXXXX")
+trap 'rm -f "$tab"' EXIT
 for d in "$@"; do
   awk -F'\t' -v set="$(basename "$d")" -v file="$d/summary.tsv" '
     NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i
@@ -32,19 +35,20 @@ for d in "$@"; do
       pos = 1; for (i = 1; i <= n; i++) { if (v[i] <= 0) pos = 0; w[i] = v[i] }
       for (i = 2; i <= n; i++) for (j = i; j > 1 && w[j - 1] > w[j]; j--) { x = w[j]; w[j] = w[j - 1]; w[j - 1] = x }
       med = sprintf("%.4g", n % 2 ? w[(n + 1) / 2] : (w[n / 2] + w[n / 2 + 1]) / 2)
+      ms = sd = se = "nan"
       if (pos) {
         for (i = 1; i <= n; i++) { l[i] = log(v[i]) / log(10); m += l[i] / n }
-        for (i = 1; i <= n; i++) ss += (l[i] - m) ^ 2
-        s = n > 1 ? sqrt(ss / (n - 1)) : "nan"; se = n > 1 ? s / sqrt(n) : "nan"
-        printf "%s\t%s\t%s\t%s\t%s\t%d\t%d\t%s\t%s\t%.3f\t%s\t%s\n", set, law, dt, ratio, cycles, n, failed, vals, med, m,
-          (n > 1 ? sprintf("%.3f", s) : s), (n > 1 ? sprintf("%.3f", se) : se)
-      } else
-        printf "%s\t%s\t%s\t%s\t%s\t%d\t%d\t%s\t%s\tnan\tnan\tnan\n", set, law, dt, ratio, cycles, n, failed, vals, med
+        ms = sprintf("%.3f", m)
+        if (n > 1) {
+          for (i = 1; i <= n; i++) ss += (l[i] - m) ^ 2
+          s = sqrt(ss / (n - 1)); sd = sprintf("%.3f", s); se = sprintf("%.3f", s / sqrt(n))
+        }
+      }
+      printf "%s\t%s\t%s\t%s\t%s\t%d\t%d\t%s\t%s\t%s\t%s\t%s\n", set, law, dt, ratio, cycles, n, failed, vals, med, ms, sd, se
     }' "$d/summary.tsv"
-done > "${TMPDIR:-/tmp}/packings.$$"
-trap 'rm -f "${TMPDIR:-/tmp}/packings.$$"' EXIT
+done > "$tab"
 printf 'set\tkn/kt/mu\tdT\tdT_over_dTc\tcycles\tpackings\tfailed\tdphi\tmedian\tmean_log10\tsd_log10\tse_log10\n'
-cat "${TMPDIR:-/tmp}/packings.$$"
+cat "$tab"
 [ -n "${PAIRS:-}" ] || exit 0
 printf '\npair\tdecades\tse\n'
 for p in $PAIRS; do
@@ -54,5 +58,5 @@ for p in $PAIRS; do
     END { if (!fa || !fb) { print "packings.sh: PAIRS: " (fa ? b : a) ": no such set" > "/dev/stderr"; exit 1 }
           if (ma == "nan" || mb == "nan") { printf "%s-%s\tnan\tnan\n", a, b; exit }
           printf "%s-%s\t%+.2f\t%s\n", a, b, ma - mb, (sa == "nan" || sb == "nan") ? "nan" : sprintf("%.2f", sqrt(sa ^ 2 + sb ^ 2)) }' \
-    "${TMPDIR:-/tmp}/packings.$$"
+    "$tab"
 done
