@@ -12,6 +12,10 @@
 
 #include "dilato/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* ===================================================================== fits (fit.c) */
 
 /* A straight-line least-squares fit y = intercept + slope·x (gsl_fit_linear). The
@@ -305,5 +309,9 @@ enum dl_status dl_rattlers_outliers(const double *pos, const double *radius, lon
 /* Defaults of the tools: the hot-spot factor and half a diameter of shell. */
 #define DL_RATTLER_FACTOR 5.0
 #define DL_RATTLER_SHELL 0.5
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -14,6 +14,10 @@
 
 #include "dilato/dilato.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define DL_CHECKPOINT_SCHEMA_VERSION 2
 
 /* What `dilato inspect` shows; filled by dl_checkpoint_inspect. */
@@ -101,5 +105,9 @@ enum dl_status dl_checkpoint_series_check(const char *path, long frames, int64_t
 /* Keep the newest `keep` valid checkpoints in dir and delete older ones (and stale
  * *.h5.tmp files); the newest valid one is never deleted. */
 enum dl_status dl_checkpoint_prune(const char *dir, int keep, struct dl_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -11,6 +11,10 @@
 #include "dilato/status.h"
 #include "dilato/scene.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define DILATO_VERSION "0.2.0"
 const char *dl_version(void);  /* DILATO_VERSION, e.g. "0.2.0" */
 const char *dl_git_hash(void); /* commit the library was built from, or "unknown" */
@@ -189,5 +193,9 @@ uint64_t dl_sim_state_hash(const struct dl_sim *s);
  * memory order give the same digest (the pairs count as a set of (id, id, ζ)). */
 enum { DL_DIGEST_ANY_ORDER = 1 };
 uint64_t dl_sim_state_digest(const struct dl_sim *s, unsigned flags);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

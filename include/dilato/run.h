@@ -36,6 +36,10 @@
 #include "dilato/scene.h"
 #include "dilato/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 struct dl_run;
 
 enum dl_run_level {
@@ -113,5 +117,9 @@ void dl_run_checkpoint_folder(const char *ckpt, char *buf, size_t size);
 /* Close the series and free everything; NULL is fine. A run that was not finished can be
  * reopened from its checkpoints. Returns the status of closing the series. */
 enum dl_status dl_run_close(struct dl_run *run, struct dl_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

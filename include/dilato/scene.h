@@ -12,6 +12,10 @@
 #include <stdint.h>
 #include "dilato/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Effects a scene can name in `effects = [ ... ]`. An effect that is not named costs
  * nothing in the hot loop: the step is composed from the named effects at set-up. */
 enum dl_effect {
@@ -143,5 +147,9 @@ void dl_scene_free(struct dl_scene *sc);
 double dl_scene_collision_time(const struct dl_scene *sc);     /* t_c = π/ω            */
 double dl_scene_dt_limit(const struct dl_scene *sc);           /* Verlet limit, stiffest contact */
 double dl_scene_critical_amplitude(const struct dl_scene *sc); /* ΔT_c = (m g/R)√(μ/(k_n k_t)) */
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

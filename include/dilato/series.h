@@ -25,6 +25,10 @@
 #include <stdint.h>
 #include "dilato/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* ---- run parameters stored with the series (what the analysis needs) ---- */
 struct dl_series_params {
   long n;               /* number of grains                               */
@@ -118,5 +122,9 @@ enum dl_status dl_series_read_scalar(const struct dl_series *s, const char *name
  * [nslices]; DL_ERR_NOTFOUND when not stored. */
 enum dl_status dl_series_read_profile(const struct dl_series *s, const char *name, long frame,
                                       double *out, struct dl_error *err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

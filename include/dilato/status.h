@@ -9,6 +9,10 @@
 
 #include <stdarg.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define DL_STATUS_TABLE(X)                                                     \
   X(DL_OK, 0, "ok")                                                            \
   X(DL_ERR_NOMEM, -1, "out of memory")                                         \
@@ -54,5 +58,9 @@ void dl_error_prefix(struct dl_error *err, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)))
 #endif
     ;
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -25,6 +25,10 @@
 
 #include "dilato/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define DL_SWEEP_MAX_POINTS 100000
 
 enum dl_sweep_mode { DL_SWEEP_CROSS = 0, DL_SWEEP_ZIP = 1 };
@@ -89,5 +93,9 @@ struct dl_sweep_index {
 /* DL_ERR_NOTFOUND when DIR/index.tsv does not exist. */
 enum dl_status dl_sweep_index_read(const char *dir, struct dl_sweep_index *ix, struct dl_error *err);
 void dl_sweep_index_free(struct dl_sweep_index *ix);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif
