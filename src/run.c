@@ -55,6 +55,7 @@
 #include "dilato/checkpoint.h"
 #include "dilato/series.h"
 #include "dl_fs.h"
+#include "lock.h"
 
 #define DL__RUN_STRESS_SAMPLES 50 /* stress samples per cycle (fixed phases)            */
 #define DL__RUN_CHUNK 2000        /* most steps per dl_sim_advance between event checks */
@@ -67,6 +68,7 @@ struct dl_run {
                             read only by dl_run_open (the simulation keeps a deep one)  */
   struct dl_sim *sim;
   struct dl_series_writer *series;
+  struct dl_lock *lock; /* one writer per run folder (src/lock.h), from open to close */
   volatile sig_atomic_t stop; /* 0, a signal number, or -1 (a stop that is no signal)   */
   int done;
   double t_start, t_last_report, t_last_ckpt;
@@ -127,6 +129,7 @@ void dl_run_options_init(struct dl_run_options *o) {
 
 void dl_run_request_stop(struct dl_run *run, int sig) {
   if (run) run->stop = sig ? sig : -1;
+  if (run) dl__lock_stopping(run->lock); /* a new writer waits for our last checkpoint */
 }
 
 int dl_run_done(const struct dl_run *run) { return run && run->done; }
@@ -466,6 +469,9 @@ static enum dl_status dl__open(struct dl_run *R, const char *out_dir, struct dl_
   snprintf(R->out, sizeof R->out, "%s", out_dir);
   snprintf(R->restart_dir, sizeof R->restart_dir, "%.*s/restart", PATH_MAX - 64, out_dir);
   snprintf(R->series_path, sizeof R->series_path, "%.*s/series.h5", PATH_MAX - 64, out_dir);
+  char note[DL_ERROR_MSG_MAX]; /* the folder's lock before anything in it is touched */
+  if ((st = dl__lock_take(out_dir, &R->lock, note, sizeof note, &e))) return dl__fail(R, err, st, "%s", e.msg);
+  if (note[0]) dl__say(R, DL_RUN_NOTE, "%s", note);
   if (ckpt && R->opt.carry_series && (st = dl__carry_series(R, ckpt, err))) return st;
   if (dl__mkdir_p(R->restart_dir, NULL))
     return dl__fail(R, err, DL_ERR_IO, "cannot create output folder %s: %s", R->restart_dir, strerror(errno));
@@ -631,6 +637,7 @@ enum dl_status dl_run_close(struct dl_run *R, struct dl_error *err) {
   enum dl_status st = DL_OK;
   if (R->series) st = dl_series_close(R->series, err);
   dl_sim_free(R->sim);
+  dl__lock_release(R->lock);
   free(R->frame);
   free(R);
   return st;
