@@ -1,7 +1,10 @@
-/* test_analysis_compaction.c — jump classifier (staircase vs ramp vs flat noise), ΔT_c,
- * and the Δφ/Δφ_p normalisation of Fig. 1(c). */
+/* test_analysis_compaction.c — jump classifier (staircase, Poisson steps, smooth ramp,
+ * a smooth compaction that slows down, ramp plus steps, flat noise), ΔT_c, and the
+ * Δφ/Δφ_p normalisation of Fig. 1(c). */
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
+#include <math.h>
+#include <string.h>
 
 #include "dilato/analysis.h"
 #include "dl_test.h"
@@ -42,13 +45,82 @@ int main(void) {
   DL_CHECK(dl_compaction_classify(ramp, N, NULL, &jr, &err) == DL_OK);
   DL_CHECK(jr.regime == DL_COMPACTION_CONTINUOUS);
   DL_CHECK_NEAR(jr.top_share, 0.05, 1e-9);
+  /* the decisive statistic on the same series: the staircase's 8 steps carry nearly all
+   * of the increase, the ramp has no step; the waiting times between the steps are the
+   * gaps between their cycles (steps at increments at[j] − 1) */
+  DL_CHECK_MSG(js.nsteps == 8 && js.step_share > 0.95, "staircase: %ld steps, share %.3f", js.nsteps,
+               js.step_share);
+  {
+    double w[7], mw = 0, vw = 0;
+    for (int j = 0; j < 7; j++) mw += (w[j] = (double)(at[j + 1] - at[j])) / 7.0;
+    for (int j = 0; j < 7; j++) vw += (w[j] - mw) * (w[j] - mw) / 6.0;
+    DL_CHECK(js.wait_median == 147.0); /* 10 70 120 147 160 173 220 */
+    DL_CHECK_REL(js.wait_cv, sqrt(vw) / mw, 1e-12);
+  }
+  /* a compaction that is smooth but slows down (an exponential approach to a plateau
+   * over 20 cycles, the shape of the paper-scale runs at 27 and 53 ΔT_c): its largest
+   * 5 % of increments are its first cycles and carry nearly all of the increase, so the
+   * top share, which used to decide, says "jumps"; no increment stands out from its
+   * neighbours, so it is continuous */
+  static double relax[N], logc[N], pois[N], mixed[N];
+  for (long n = 0; n < N; n++) {
+    relax[n] = 0.81 + 2e-3 * (1 - exp(-(double)n / 20.0)) + gsl_ran_gaussian(r, 1e-6);
+    logc[n] = 0.81 + 4e-4 * log1p((double)n / 5.0) + gsl_ran_gaussian(r, 1e-7);
+    mixed[n] = 0.81 + 1.2e-5 * (double)n + gsl_ran_gaussian(r, 1e-6);
+    pois[n] = 0.81 + gsl_ran_gaussian(r, 1e-7);
+  }
+  struct dl_jumps jx;
+  DL_CHECK(dl_compaction_classify(relax, N, NULL, &jx, &err) == DL_OK);
+  DL_CHECK_MSG(jx.top_share >= 0.5, "relaxation: top share %.3f (the old rule's jumps)", jx.top_share);
+  DL_CHECK_MSG(jx.regime == DL_COMPACTION_CONTINUOUS, "relaxation: %s, %ld steps carry %.3f",
+               dl_compaction_regime_str(jx.regime), jx.nsteps, jx.step_share);
+  DL_CHECK(dl_compaction_classify(logc, N, NULL, &jx, &err) == DL_OK);
+  DL_CHECK_MSG(jx.regime == DL_COMPACTION_CONTINUOUS, "logarithmic: %s, %ld steps carry %.3f",
+               dl_compaction_regime_str(jx.regime), jx.nsteps, jx.step_share);
+  /* rare steps at random cycles (a Poisson sequence, sizes 5e-5 + exponential) over a
+   * still column: jumps, every step found (the positive noise increments are the rest
+   * of the positive sum: a few %), waiting times of a Poisson sequence */
+  long tstep[12];
+  for (int j = 0; j < 12; j++) {
+    tstep[j] = 1 + (long)gsl_rng_uniform_int(r, N - 1);
+    double size = 5e-5 + gsl_ran_exponential(r, 5e-5);
+    for (long n = tstep[j]; n < N; n++) pois[n] += size;
+  }
+  long distinct = 0;
+  for (int j = 0; j < 12; j++) {
+    int dup = 0;
+    for (int q = 0; q < j; q++) dup |= tstep[q] == tstep[j];
+    distinct += !dup;
+  }
+  DL_CHECK(dl_compaction_classify(pois, N, NULL, &jx, &err) == DL_OK);
+  DL_CHECK_MSG(jx.regime == DL_COMPACTION_JUMPS && jx.nsteps == distinct && jx.step_share > 0.9,
+               "Poisson steps: %s, %ld of %ld steps, share %.3f", dl_compaction_regime_str(jx.regime),
+               jx.nsteps, distinct, jx.step_share);
+  DL_CHECK_MSG(jx.wait_cv > 0.4 && jx.wait_cv < 2.0, "Poisson waiting times: cv %.2f", jx.wait_cv);
+  /* a ramp carrying 60 % and four steps 40 %: neither description carries it */
+  for (long n = 0; n < N; n++)
+    for (int j = 0; j < 4; j++)
+      if (n >= 100 + 250 * j) mixed[n] += 2e-3;
+  DL_CHECK(dl_compaction_classify(mixed, N, NULL, &jx, &err) == DL_OK);
+  DL_CHECK_MSG(jx.regime == DL_COMPACTION_UNDECIDED && jx.nsteps == 4, "ramp + steps: %s, %ld steps, share %.3f",
+               dl_compaction_regime_str(jx.regime), jx.nsteps, jx.step_share);
+  DL_CHECK_NEAR(jx.step_share, 0.4, 0.01);
+  DL_CHECK(!strcmp(dl_compaction_regime_str(jx.regime), "undecided"));
   struct dl_jump_opts bad = dl_jump_opts_default();
+  bad.step_k = 1;
+  DL_CHECK(dl_compaction_classify(ramp, N, &bad, &jr, &err) == DL_ERR_ARG);
+  DL_CHECK_STR_CONTAINS(err.msg, "step_k = 1");
+  bad = dl_jump_opts_default();
+  bad.continuous_threshold = 0.6;
+  DL_CHECK(dl_compaction_classify(ramp, N, &bad, &jr, &err) == DL_ERR_ARG);
+  DL_CHECK_STR_CONTAINS(err.msg, "continuous_threshold = 0.6");
+  bad = dl_jump_opts_default();
   bad.top_frac = 0;
   DL_CHECK(dl_compaction_classify(ramp, N, &bad, &jr, &err) == DL_ERR_ARG);
   DL_CHECK_STR_CONTAINS(err.msg, "top_frac");
   DL_CHECK(dl_compaction_classify(ramp, 2, NULL, &jr, &err) == DL_ERR_ARG);
 
-  /* ΔT_c for the default grains (DESIGN.md §1): m = 1, R = 0.5, g = 9.81 -> 1.87e-4 */
+  /* ΔT_c for the default grains (docs/model.md): m = 1, R = 0.5, g = 9.81 -> 1.87e-4 */
   double dtc = dl_compaction_dtc(4.0 / M_PI, 1.0, 9.81, 1e5, 3.3e4, 0.3);
   DL_CHECK_REL(dtc, 2 * 9.81 * sqrt(0.3 / (1e5 * 3.3e4)), 1e-14);
   DL_CHECK_NEAR(dtc, 1.871e-4, 0.001e-4);

@@ -38,15 +38,25 @@ enum dl_status dl_fit_line_window(const double *x, const double *y, long n, doub
 
 enum dl_compaction_regime {
   DL_COMPACTION_NONE = 0,   /* no significant increase of φ                      */
-  DL_COMPACTION_JUMPS,      /* increase carried by a few large per-cycle jumps   */
-  DL_COMPACTION_CONTINUOUS  /* increase spread over many cycles                  */
+  DL_COMPACTION_JUMPS,      /* increase carried by isolated steps (step_share >=
+                             * jump_threshold)                                   */
+  DL_COMPACTION_CONTINUOUS, /* increase spread over many cycles (step_share <
+                             * continuous_threshold)                             */
+  DL_COMPACTION_UNDECIDED   /* between the two thresholds: neither description
+                             * carries the increase ("cannot tell")              */
 };
 const char *dl_compaction_regime_str(enum dl_compaction_regime r);
 
 struct dl_jump_opts {
-  double top_frac;       /* fraction of the increments counted as "largest" (0.05)  */
-  double jump_threshold; /* top share of the positive increase above which: jumps (0.5) */
-  double noise_k;        /* jump = increment > median + noise_k·noise (5)           */
+  double top_frac;       /* fraction of the increments counted as "largest" (0.05);
+                          * top_share is reported, it decides nothing               */
+  double jump_threshold; /* step_share at or above which: jumps (0.5)              */
+  double noise_k;        /* jump = increment > median + noise_k·noise (5); also the
+                          * "none" test                                             */
+  double step_k;         /* step = increment > step_k × its local scale (10)       */
+  long step_window;      /* local scale: median |increment| of the step_window
+                          * cycles on each side, the cycle itself left out (10)     */
+  double continuous_threshold; /* step_share below which: continuous (0.25)        */
 };
 /* Defaults listed above. */
 struct dl_jump_opts dl_jump_opts_default(void);
@@ -65,12 +75,26 @@ struct dl_jumps {
                         * k jumps of one size give total/total_err ≈ sqrt(k), the
                         * counting error of k events                                  */
   enum dl_compaction_regime regime;
+  /* the statistic that decides the regime (docs/analysis.md §1): a *step* is an
+   * increment d_i > step_k · max(ℓ_i, noise), ℓ_i the median |d_j| over the step_window
+   * cycles on each side of i (i itself left out): an increment that stands out from
+   * its own neighbourhood. A decelerating but smooth compaction has large early
+   * increments whose neighbours are large too, so they are not steps (the top share
+   * above calls such a run "jumps": it decides nothing any more)                  */
+  long nsteps;         /* steps found                                               */
+  double step_share;   /* (sum of the steps) / positive                             */
+  double largest_share;/* (largest single increment) / positive                     */
+  double wait_median;  /* median number of cycles between consecutive steps (NaN
+                        * with < 2 steps)                                           */
+  double wait_cv;      /* standard deviation / mean of those waiting times (1 for a
+                        * Poisson sequence of steps, > 1 bursty; NaN with < 3 steps) */
 };
 
 /* Classify the compaction of one run from φ at consecutive cycles (n >= 3).
  * NONE when total <= noise_k·noise·sqrt(n−1) (not above a random walk of the
- * per-cycle noise) or positive == 0; else JUMPS when top_share >= jump_threshold,
- * else CONTINUOUS. opts NULL: defaults. */
+ * per-cycle noise) or positive == 0; else JUMPS when step_share >= jump_threshold,
+ * CONTINUOUS when step_share < continuous_threshold, UNDECIDED between.
+ * opts NULL: defaults. */
 enum dl_status dl_compaction_classify(const double *phi, long n, const struct dl_jump_opts *opts,
                                       struct dl_jumps *out, struct dl_error *err);
 
@@ -231,7 +255,44 @@ struct dl_pdf_stats {
   double l1_gauss;   /* ∫|σP(u) − g(u)| du over the histogram range                */
   double l1_expo;    /* ∫|σP(u) − e(u)| du                                         */
   long outside;      /* samples with |u| > umax (counted in n, not in a bin)       */
+  /* standard errors from dl_pdf_bootstrap (NaN until it has run)                      */
+  double l1_gauss_err, l1_expo_err;
+  double l1_diff_err;  /* of l1_gauss − l1_expo, the statistic the shape call uses     */
+  double kurtosis_err;
+  long nboot;          /* bootstrap replicates behind the errors (0: none)           */
 };
+
+/* The shape of σP(u) as the tools call it (docs/analysis.md §4). */
+enum dl_pdf_shape {
+  DL_PDF_UNDECIDED = 0, /* neither distance smaller by the margin, or no error known   */
+  DL_PDF_GAUSSIAN,      /* l1_gauss smaller by the margin, and itself < max_dist       */
+  DL_PDF_EXPONENTIAL,   /* l1_expo likewise                                            */
+  DL_PDF_NEITHER        /* one wins by the margin but is still >= max_dist from it     */
+};
+const char *dl_pdf_shape_str(enum dl_pdf_shape s);
+/* Margin of the shape call: the winning distance must be smaller than the other by more
+ * than DL_PDF_MARGIN_SE standard errors of their difference. */
+#define DL_PDF_MARGIN_SE 2.0
+/* L1 distance between the two unit-variance references over the histogram's bins
+ * (0.276 for 60 bins over [−6, 6]); the tools' max_dist is half of it: a histogram
+ * farther than that from its nearer reference is not called that reference's shape. */
+double dl_pdf_ref_distance(long nbins, double umax);
+/* The call from st's distances and l1_diff_err: UNDECIDED when |l1_gauss − l1_expo| <=
+ * margin_se·l1_diff_err or that error is not finite; else the nearer reference, or
+ * NEITHER when its distance is >= max_dist. */
+enum dl_pdf_shape dl_pdf_shape_call(const struct dl_pdf_stats *st, double margin_se, double max_dist);
+/* Standard errors of st's kurtosis and distances by a moving-block bootstrap: the n
+ * samples form ngroups consecutive groups (group g: indices start[g] … start[g+1] − 1,
+ * start[ngroups] = n; the tools group by frame, so that the samples of one frame pair,
+ * and of `block` consecutive frames, which are correlated, are drawn together); each of
+ * nboot replicates draws ceil(ngroups/block) runs of `block` consecutive groups with
+ * replacement and recomputes σ, the histogram, both distances and the kurtosis. start
+ * NULL: every sample its own group (independent samples). Deterministic for a seed
+ * (mt19937). Fills the *_err fields and nboot of st (the other fields are left as
+ * dl_pdf_scaled set them). nboot >= 2, 1 <= block <= ngroups. */
+enum dl_status dl_pdf_bootstrap(const double *dx, long n, const long *start, long ngroups,
+                                long block, long nboot, unsigned long seed, long nbins,
+                                double umax, struct dl_pdf_stats *st, struct dl_error *err);
 
 /* Reference densities of unit variance: Gaussian and two-sided exponential (Laplace). */
 double dl_pdf_gauss(double u);
@@ -243,8 +304,6 @@ double dl_pdf_expo(double u);
 enum dl_status dl_pdf_scaled(const double *dx, long n, long nbins, double umax, double *u,
                              double *p, struct dl_pdf_stats *st, struct dl_error *err);
 
-/* Kurtosis threshold between "Gaussian" (3) and "exponential" (6) used by the tools. */
-#define DL_PDF_KURTOSIS_SPLIT 4.5
 
 /* ================================================================ hot spots (hotspots.c) */
 

@@ -1,10 +1,14 @@
 /* compaction.c — the global dynamics of Fig. 1: φ(n), jumps vs continuous, ΔT_c.
  *
- * The regime criterion (docs/analysis.md): of the positive per-cycle increments of φ,
- * the largest top_frac of them carry a share top_share of the positive increase; a
- * staircase puts almost all of it in a few cycles (share -> 1), a smooth ramp spreads
- * it evenly (share ≈ top_frac). A run whose increase does not beat a random walk of
- * its own per-cycle noise is "none". */
+ * The regime criterion (docs/analysis.md §1): a step is a per-cycle increment of φ
+ * that stands out from its own neighbourhood (step_k times the median |increment| of
+ * the step_window cycles on either side); the share of the positive increase the steps
+ * carry decides: jumps at or above jump_threshold, continuous below
+ * continuous_threshold, undecided between. A run whose increase does not beat a random
+ * walk of its own per-cycle noise is "none". The older statistic, the share of the
+ * largest top_frac of the increments, is still reported but decides nothing: a smooth
+ * compaction that slows down puts most of its increase in its first cycles and scored
+ * as "jumps" on it. */
 #include "dilato/analysis.h"
 
 #include <gsl/gsl_sort.h>
@@ -22,12 +26,14 @@ const char *dl_compaction_regime_str(enum dl_compaction_regime r) {
     case DL_COMPACTION_NONE: return "none";
     case DL_COMPACTION_JUMPS: return "jumps";
     case DL_COMPACTION_CONTINUOUS: return "continuous";
+    case DL_COMPACTION_UNDECIDED: return "undecided";
   }
   return "unknown";
 }
 
 struct dl_jump_opts dl_jump_opts_default(void) {
-  return (struct dl_jump_opts){.top_frac = 0.05, .jump_threshold = 0.5, .noise_k = 5.0};
+  return (struct dl_jump_opts){.top_frac = 0.05, .jump_threshold = 0.5, .noise_k = 5.0,
+                               .step_k = 10.0, .step_window = 10, .continuous_threshold = 0.25};
 }
 
 enum dl_status dl_compaction_classify(const double *phi, long n, const struct dl_jump_opts *opts,
@@ -40,19 +46,26 @@ enum dl_status dl_compaction_classify(const double *phi, long n, const struct dl
     return dl_error_set(err, DL_ERR_ARG,
                         "compaction: top_frac = %g, jump_threshold = %g must be in (0,1], "
                         "noise_k = %g >= 0", o.top_frac, o.jump_threshold, o.noise_k);
+  if (!(o.step_k > 1) || o.step_window < 1 ||
+      !(o.continuous_threshold > 0 && o.continuous_threshold <= o.jump_threshold))
+    return dl_error_set(err, DL_ERR_ARG,
+                        "compaction: step_k = %g must be > 1, step_window = %ld >= 1, "
+                        "continuous_threshold = %g in (0, jump_threshold = %g]", o.step_k,
+                        o.step_window, o.continuous_threshold, o.jump_threshold);
   long m = n - 1;
   double *d = malloc((size_t)m * sizeof *d), *a = malloc((size_t)m * sizeof *a);
-  if (!d || !a) {
-    free(d);
-    free(a);
+  double *raw = malloc((size_t)m * sizeof *raw), *loc = malloc((size_t)(2 * o.step_window) * sizeof *loc);
+  long *at = malloc((size_t)m * sizeof *at);
+  if (!d || !a || !raw || !loc || !at) {
+    free(d), free(a), free(raw), free(loc), free(at);
     return dl_error_set(err, DL_ERR_NOMEM, "compaction: out of memory");
   }
   double positive = 0;
   for (long i = 0; i < m; i++) {
     d[i] = phi[i + 1] - phi[i];
+    raw[i] = d[i];
     if (!isfinite(d[i])) {
-      free(d);
-      free(a);
+      free(d), free(a), free(raw), free(loc), free(at);
       return dl_error_set(err, DL_ERR_ARG, "compaction: phi[%ld] or phi[%ld] is not finite", i,
                           i + 1);
     }
@@ -83,14 +96,52 @@ enum dl_status dl_compaction_classify(const double *phi, long n, const struct dl
     for (long i = 0; i < m; i++) v += (d[i] - mu) * (d[i] - mu);
     out->total_err = m > 1 ? sqrt(v / (double)(m - 1)) * sqrt((double)m) : NAN;
   }
+  /* steps: increments that stand out from their neighbourhood, in cycle order */
+  long nsteps = 0;
+  double steps = 0, largest = 0;
+  for (long i = 0; i < m; i++) {
+    if (raw[i] > largest) largest = raw[i];
+    if (!(raw[i] > 0)) continue;
+    long k = 0;
+    for (long j = i - o.step_window; j <= i + o.step_window; j++)
+      if (j >= 0 && j < m && j != i) loc[k++] = fabs(raw[j]);
+    double scale = noise;
+    if (k > 0) {
+      gsl_sort(loc, 1, (size_t)k);
+      double lm = gsl_stats_median_from_sorted_data(loc, 1, (size_t)k);
+      if (lm > scale) scale = lm;
+    }
+    if (raw[i] > o.step_k * scale) {
+      at[nsteps++] = i;
+      steps += raw[i];
+    }
+  }
+  out->nsteps = nsteps;
+  out->step_share = positive > 0 ? steps / positive : 0.0;
+  out->largest_share = positive > 0 ? largest / positive : 0.0;
+  out->wait_median = NAN;
+  out->wait_cv = NAN;
+  if (nsteps >= 2) { /* waiting times between consecutive steps, in cycles (into a[]) */
+    long nw = nsteps - 1;
+    double mw = 0, vw = 0;
+    for (long q = 0; q < nw; q++) {
+      a[q] = (double)(at[q + 1] - at[q]);
+      mw += a[q] / (double)nw;
+    }
+    for (long q = 0; q < nw; q++) vw += (a[q] - mw) * (a[q] - mw);
+    gsl_sort(a, 1, (size_t)nw);
+    out->wait_median = gsl_stats_median_from_sorted_data(a, 1, (size_t)nw);
+    if (nw >= 2 && mw > 0) out->wait_cv = sqrt(vw / (double)(nw - 1)) / mw;
+  }
   if (positive <= 0 || out->total <= o.noise_k * noise * sqrt((double)m))
     out->regime = DL_COMPACTION_NONE;
-  else if (out->top_share >= o.jump_threshold)
+  else if (out->step_share >= o.jump_threshold)
     out->regime = DL_COMPACTION_JUMPS;
-  else
+  else if (out->step_share < o.continuous_threshold)
     out->regime = DL_COMPACTION_CONTINUOUS;
-  free(d);
-  free(a);
+  else
+    out->regime = DL_COMPACTION_UNDECIDED;
+  free(d), free(a), free(raw), free(loc), free(at);
   return DL_OK;
 }
 

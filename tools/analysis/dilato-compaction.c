@@ -23,10 +23,18 @@ static void usage(FILE *f) {
           "  --out DIR          output folder (default: folder of the first series)\n"
           "  --no-plot          write tables only\n"
           "  --cycles N         dphi after N cycles from the first frame (default: last frame)\n"
-          "  --top-frac F       share of increments counted as the largest (default 0.05)\n"
-          "  --jump-threshold S jumps when the largest carry >= S of the increase (default 0.5)\n"
-          "  --noise-k K        jump = increment > median + K x noise; also the K of 'none'\n"
-          "                     (default 5)\n"
+          "  Regime (docs/analysis.md 1): a step is an increment > STEP-K x the median\n"
+          "  |increment| of the WINDOW cycles on each side (itself left out); jumps when the\n"
+          "  steps carry >= S of the positive increase, continuous below C, undecided between;\n"
+          "  none when the increase is not above a random walk of K x the per-cycle noise.\n"
+          "  --step-k F         (default 10)\n"
+          "  --step-window N    (default 10)\n"
+          "  --jump-threshold S (default 0.5)\n"
+          "  --continuous-threshold C (default 0.25)\n"
+          "  --top-frac F       share of increments whose share top_share is reported\n"
+          "                     (default 0.05; it decides nothing)\n"
+          "  --noise-k K        njumps counts increments > median + K x noise; the K of\n"
+          "                     'none' (default 5)\n"
           "  --sig SIG          dphi_p is resolved when > SIG x its noise (default 3)\n"
           "  --low-factor X     dphi_p = mean dphi of runs with dT/dT_c <= X x the smallest\n"
           "                     (default 1.5)\n"
@@ -273,6 +281,7 @@ int main(int argc, char **argv) {
                                      {"cycles", 1, 0, 'c'},     {"top-frac", 1, 0, 't'},
                                      {"jump-threshold", 1, 0, 'j'}, {"noise-k", 1, 0, 'k'},
                                      {"low-factor", 1, 0, 'l'}, {"sig", 1, 0, 'g'}, {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},
+                                     {"step-k", 1, 0, 'K'}, {"step-window", 1, 0, 'W'}, {"continuous-threshold", 1, 0, 'C'},
                                      {0, 0, 0, 0}};
   int c, li = 0;
   while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
@@ -284,6 +293,9 @@ int main(int argc, char **argv) {
       case 't': bad = dl_tool_parse_double(optarg, &jo.top_frac) || !(jo.top_frac > 0 && jo.top_frac <= 1); break;
       case 'j': bad = dl_tool_parse_double(optarg, &jo.jump_threshold) || !(jo.jump_threshold > 0 && jo.jump_threshold <= 1); break;
       case 'k': bad = dl_tool_parse_double(optarg, &jo.noise_k) || !(jo.noise_k >= 0); break;
+      case 'K': bad = dl_tool_parse_double(optarg, &jo.step_k) || !(jo.step_k > 1); break;
+      case 'W': bad = dl_tool_parse_long(optarg, &jo.step_window) || jo.step_window < 1; break;
+      case 'C': bad = dl_tool_parse_double(optarg, &jo.continuous_threshold) || !(jo.continuous_threshold > 0 && jo.continuous_threshold <= 1); break;
       case 'l': bad = dl_tool_parse_double(optarg, &low) || !(low >= 1); break;
       case 'g': bad = dl_tool_parse_double(optarg, &sig) || !(sig > 0); break;
       case 'H': usage(stdout); return DL_TOOL_OK;
@@ -367,6 +379,11 @@ int main(int argc, char **argv) {
       continue;
     }
     r->dphi_err = r->j.total_err;
+    fprintf(stderr, "dilato-compaction: %s: %s: %ld step(s) carry %.2f of the positive increase "
+                    "(jumps >= %.2f, continuous < %.2f), largest increment %.2f, median wait %.3g "
+                    "cycles\n", r->name, dl_compaction_regime_str(r->j.regime), r->j.nsteps,
+            r->j.step_share, jo.jump_threshold, jo.continuous_threshold, r->j.largest_share,
+            r->j.wait_median);
     char name[512];
     snprintf(name, sizeof name, "compaction_%s.tsv", r->name);
     FILE *f = dl_tool_open(dir, name, &err);
@@ -463,14 +480,16 @@ int main(int argc, char **argv) {
   }
   fprintf(sf, "run\tamplitude\tkn\tkt\tmu\tdTc\tdT_over_dTc\tphi0\tn_cycles\tdphi\tdphi_over_dphi_p\t"
               "top_share\tnjumps\tnoise\tregime\tdphi_err\tfamily\tdphi_p\tdphi_p_err\treference\t"
-              "dphi_over_ref\tfamily_min_x\n");
+              "dphi_over_ref\tfamily_min_x\tnsteps\tstep_share\tlargest_share\twait_median\twait_cv\n");
   for (long i = 0; i < ok; i++) {
     struct run *r = &runs[i];
     fprintf(sf, "%s\t%.10g\t%.10g\t%.10g\t%.10g\t%.10g\t%.6g\t%.8g\t%ld\t%.6g\t%.6g\t%.4g\t%ld\t%.3g\t%s",
             r->name, r->amp, r->kn, r->kt, r->mu, r->dtc, r->x, r->phi0, r->ncyc, r->dphi, nm[i],
             r->j.top_share, r->j.njumps, r->j.noise, dl_compaction_regime_str(r->j.regime));
-    fprintf(sf, "\t%.3g\t%ld\t%.6g\t%.3g\t%s\t%.6g\t%.6g\n", r->dphi_err, fam[i], ref[i].dphi_p,
+    fprintf(sf, "\t%.3g\t%ld\t%.6g\t%.3g\t%s\t%.6g\t%.6g", r->dphi_err, fam[i], ref[i].dphi_p,
             ref[i].dphi_p_err, ref[i].resolved ? "dphi_p" : isfinite(ref[i].norm) ? "noise_bound" : "none", ratio[i], fxmin[i]);
+    fprintf(sf, "\t%ld\t%.4g\t%.4g\t%.4g\t%.3g\n", r->j.nsteps, r->j.step_share, r->j.largest_share,
+            r->j.wait_median, r->j.wait_cv);
   }
   if (dl_tool_close(sf, dir, "compaction_summary.tsv", &err) != DL_OK) {
     fprintf(stderr, "dilato-compaction: %s\n", err.msg);
