@@ -1,7 +1,8 @@
 /* dilato-pdf — σ·P(Δx/σ) of horizontal displacements between frames, per height band
  * (Fig. 3d), with Gaussian and exponential references and the kurtosis of each band.
  * A grain contributes Δx = x(f+lag) − x(f) to a band when its height at frame f lies in
- * [h − w/2, h + w/2); frames f >= --skip. */
+ * [h − w/2, h + w/2); frames f >= --skip. The shape of each band is called from the L1
+ * distances to the two references and their bootstrap error (docs/analysis.md §4). */
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -26,24 +27,33 @@ static void usage(FILE *f) {
           "  --skip N         ignore the first N frames (default 20)\n"
           "  --bins N         histogram bins over [-umax, umax] (default 60)\n"
           "  --umax U         histogram half-range in units of sigma (default 6)\n"
+          "  --boot N         bootstrap replicates for the errors of the distances and the\n"
+          "                   kurtosis (default 200; 0: no errors, every shape undecided)\n"
+          "  --boot-block F   frames drawn together by the bootstrap (default 10)\n"
+          "  --seed S         bootstrap seed (default 1)\n"
           "  --keep-rattlers  keep the displacements of rattlers (loose and moving > 5 x\n"
           "                   their neighbours over the pair of frames, docs/analysis.md)\n"
           "                   in the bands; by default they are counted apart\n"
           "  --help           this text\n"
           "  --version        version and commit of this build\n"
           "Tables: pdf_RUN.tsv (u, one sigmaP column per band, gauss, expo), pdf_summary.tsv\n"
-          "(kurtosis: 3 Gaussian, 6 exponential; shape split at %.1f; rattler_samples and\n"
+          "(L1 distances to the Gaussian and the exponential of unit variance with bootstrap\n"
+          "errors; shape: the nearer reference when nearer by more than %.0f standard errors\n"
+          "of the difference and nearer than %.3f (half the distance between the two\n"
+          "references), else 'undecided' or 'neither'; the kurtosis (3 Gaussian, 6\n"
+          "exponential) is reported beside it and decides nothing; rattler_samples and\n"
           "kurtosis_with_rattlers say what the rattlers set apart would change).\n"
           "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
           "gnuplot on PATH the tables and scripts are written, one warning is printed, exit 0.\n"
-          "Exit: 0 ok, 1 error, 2 bad arguments.\n", DL_PDF_KURTOSIS_SPLIT);
+          "Exit: 0 ok, 1 error, 2 bad arguments.\n", DL_PDF_MARGIN_SE, 0.5 * dl_pdf_ref_distance(60, 6.0));
 }
 
 struct opts {
   const char *out;
   int plot;
   double heights[MAXB], band, umax;
-  long nh, lag, skip, bins;
+  long nh, lag, skip, bins, boot, boot_block;
+  unsigned long seed;
   int keep_rattlers;
 };
 
@@ -51,7 +61,8 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
   struct dl_error err = {0};
   struct dl_series *s = NULL;
   double *p0 = NULL, *p1 = NULL, *dx[MAXB] = {0}, *u = NULL, *pb = NULL, kurt[MAXB], *disp = NULL;
-  long nd[MAXB] = {0}, nrs[MAXB] = {0}, cap = 0;
+  long nd[MAXB] = {0}, nrs[MAXB] = {0}, cap = 0, *gst[MAXB] = {0}, ngr[MAXB] = {0};
+  const char *shp[MAXB];
   int *nc0 = NULL, *nc1 = NULL, use_r = !o->keep_rattlers;
   unsigned char *cand = NULL, *ratt = NULL;
   int rc = DL_TOOL_FAIL;
@@ -81,7 +92,8 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
   cap = (F - o->skip - o->lag) * n;
   for (long b = 0; b < nh; b++) {
     dx[b] = malloc((size_t)(cap > 0 ? cap : 1) * sizeof *dx[b]);
-    if (!dx[b]) goto nomem;
+    gst[b] = malloc((size_t)(F + 1) * sizeof *gst[b]);
+    if (!dx[b] || !gst[b]) goto nomem;
   }
   for (long f = o->skip; f + o->lag < F; f++) {
     if (dl_series_read_positions(s, f, p0, &err) != DL_OK) goto fail;
@@ -106,7 +118,9 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
         goto fail;
       }
     }
-    /* band samples from the front of dx[b], rattler samples from its back */
+    /* band samples from the front of dx[b], rattler samples from its back; each frame
+     * pair's samples are one group of the bootstrap */
+    for (long b = 0; b < nh; b++) gst[b][ngr[b]++] = nd[b];
     for (long i = 0; i < n; i++)
       for (long b = 0; b < nh; b++)
         if (fabs(p0[2 * i + 1] - hts[b]) * 2 < o->band || p0[2 * i + 1] == hts[b] - 0.5 * o->band) {
@@ -119,19 +133,29 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
   if (!u || !pb) goto nomem;
   char run[256], name[512];
   dl_tool_run_name(path, run, sizeof run);
+  for (long b = 0; b < nh; b++) gst[b][ngr[b]] = nd[b];
+  const double maxd = 0.5 * dl_pdf_ref_distance(o->bins, o->umax);
   if (first)
     fprintf(sf, "run\tamplitude\th_d\tsamples\tsigma_d\tkurtosis\tl1_gauss\tl1_expo\tshape\t"
-                "rattler_samples\tkurtosis_with_rattlers\n");
+                "rattler_samples\tkurtosis_with_rattlers\tkurtosis_err\tl1_gauss_err\tl1_expo_err\t"
+                "l1_diff\tl1_diff_err\tboot\tboot_block_frames\tmax_dist\n");
   for (long b = 0; b < nh; b++) {
     struct dl_pdf_stats st;
     struct dl_error e2 = {0};
     if (dl_pdf_scaled(dx[b], nd[b], o->bins, o->umax, u, pb + b * o->bins, &st, &e2) != DL_OK) {
       fprintf(stderr, "dilato-pdf: %s: band h = %g: %s\n", path, hts[b], e2.msg);
       for (long k = 0; k < o->bins; k++) pb[b * o->bins + k] = NAN;
-      fprintf(sf, "%s\t%g\t%g\t%ld\tnan\tnan\tnan\tnan\tnone\t%ld\tnan\n", run, p->amplitude, hts[b],
-              nd[b], nrs[b]);
+      fprintf(sf, "%s\t%g\t%g\t%ld\tnan\tnan\tnan\tnan\tnone\t%ld\tnan\tnan\tnan\tnan\tnan\tnan\t0\t%ld\t%.4g\n",
+              run, p->amplitude, hts[b], nd[b], nrs[b], o->boot_block, maxd);
       kurt[b] = NAN;
+      shp[b] = "none";
       continue;
+    }
+    long blk = o->boot_block < ngr[b] ? o->boot_block : ngr[b];
+    if (o->boot >= 2 &&
+        dl_pdf_bootstrap(dx[b], nd[b], gst[b], ngr[b], blk, o->boot, o->seed, o->bins, o->umax, &st,
+                         &e2) != DL_OK) {
+      fprintf(stderr, "dilato-pdf: %s: band h = %g: %s (shape left undecided)\n", path, hts[b], e2.msg);
     }
     /* kurtosis of all samples, rattlers included: how much they weigh in the tails */
     double mu = 0, m2 = 0, m4 = 0;
@@ -147,9 +171,16 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
     /* as gsl_stats_kurtosis + 3: fourth moment over n, variance over n − 1 */
     double var = na > 1 ? m2 / (double)(na - 1) : 0;
     double kall = var > 0 ? (m4 / (double)na) / (var * var) : NAN;
-    fprintf(sf, "%s\t%g\t%g\t%ld\t%.6g\t%.5g\t%.4g\t%.4g\t%s\t%ld\t%.5g\n", run, p->amplitude, hts[b],
-            st.n, st.sd, st.kurtosis, st.l1_gauss, st.l1_expo,
-            st.kurtosis < DL_PDF_KURTOSIS_SPLIT ? "gaussian" : "exponential", nrs[b], kall);
+    enum dl_pdf_shape sc = dl_pdf_shape_call(&st, DL_PDF_MARGIN_SE, maxd);
+    shp[b] = dl_pdf_shape_str(sc);
+    fprintf(sf, "%s\t%g\t%g\t%ld\t%.6g\t%.5g\t%.4g\t%.4g\t%s\t%ld\t%.5g", run, p->amplitude, hts[b],
+            st.n, st.sd, st.kurtosis, st.l1_gauss, st.l1_expo, shp[b], nrs[b], kall);
+    fprintf(sf, "\t%.3g\t%.3g\t%.3g\t%.4g\t%.3g\t%ld\t%ld\t%.4g\n", st.kurtosis_err, st.l1_gauss_err,
+            st.l1_expo_err, st.l1_gauss - st.l1_expo, st.l1_diff_err, st.nboot, blk, maxd);
+    fprintf(stderr, "dilato-pdf: %s: h = %g d: L1 to Gaussian %.3f ± %.3f, to exponential %.3f ± %.3f, "
+                    "difference %.3f ± %.3f: %s (kurtosis %.2f ± %.2f)\n", run, hts[b], st.l1_gauss,
+            st.l1_gauss_err, st.l1_expo, st.l1_expo_err, st.l1_gauss - st.l1_expo, st.l1_diff_err, shp[b],
+            st.kurtosis, st.kurtosis_err);
     kurt[b] = st.kurtosis;
   }
   snprintf(name, sizeof name, "pdf_%s.tsv", run);
@@ -178,10 +209,10 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
     for (long b = 0; b < nh && k0 > 0 && (size_t)k0 < sizeof body; b++)
       k0 += snprintf(body + k0, sizeof body - (size_t)k0,
                      "'pdf_%s.tsv' using 1:($%ld > 0 ? $%ld * 10**%ld : NaN) with points lt %ld "
-                     "title sprintf('h = %g d, kurtosis %%.2f', %.4g), "
+                     "title sprintf('h = %g d, kurtosis %%.2f, %s', %.4g), "
                      "'' using 1:($%ld * 10**%ld) with lines lt %ld lw 1 notitle, "
                      "'' using 1:($%ld * 10**%ld) with lines lt %ld lw 1 dt 2 notitle, ",
-                     run, b + 2, b + 2, b, b + 1, hts[b], kurt[b], nh + 2, b, b + 1, nh + 3, b, b + 1);
+                     run, b + 2, b + 2, b, b + 1, hts[b], shp[b], kurt[b], nh + 2, b, b + 1, nh + 3, b, b + 1);
     if (k0 > 0 && (size_t)k0 < sizeof body)
       snprintf(body + k0, sizeof body - (size_t)k0,
                "NaN with lines lt 11 title 'Gaussian (kurtosis 3)', "
@@ -195,17 +226,19 @@ nomem:
   dl_error_set(&err, DL_ERR_NOMEM, "%s: out of memory", path);
 fail:
   if (rc != DL_TOOL_OK) fprintf(stderr, "dilato-pdf: %s\n", err.msg);
-  for (int b = 0; b < MAXB; b++) free(dx[b]);
+  for (int b = 0; b < MAXB; b++) free(dx[b]), free(gst[b]);
   free(p0), free(p1), free(u), free(pb), free(disp), free(nc0), free(nc1), free(cand), free(ratt);
   dl_series_free(s);
   return rc;
 }
 
 int main(int argc, char **argv) {
-  struct opts o = {.plot = 1, .band = 1, .umax = 6, .lag = 1, .skip = 20, .bins = 60};
+  struct opts o = {.plot = 1, .band = 1, .umax = 6, .lag = 1, .skip = 20, .bins = 60, .boot = 200,
+                   .boot_block = 10, .seed = 1};
   static const struct option lo[] = {{"out", 1, 0, 'o'},  {"no-plot", 0, 0, 'n'}, {"heights", 1, 0, 'z'},
                                      {"band", 1, 0, 'w'}, {"lag", 1, 0, 'l'},     {"skip", 1, 0, 's'},
-                                     {"bins", 1, 0, 'b'}, {"umax", 1, 0, 'u'}, {"keep-rattlers", 0, 0, 'K'},    {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},
+                                     {"bins", 1, 0, 'b'}, {"umax", 1, 0, 'u'}, {"keep-rattlers", 0, 0, 'K'},
+                                     {"boot", 1, 0, 'B'}, {"boot-block", 1, 0, 'L'}, {"seed", 1, 0, 'S'},    {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},
                                      {0, 0, 0, 0}};
   int c, li = 0;
   while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
@@ -220,6 +253,14 @@ int main(int argc, char **argv) {
       case 'b': bad = dl_tool_parse_long(optarg, &o.bins) || o.bins < 2; break;
       case 'u': bad = dl_tool_parse_double(optarg, &o.umax) || !(o.umax > 0); break;
       case 'K': o.keep_rattlers = 1; break;
+      case 'B': bad = dl_tool_parse_long(optarg, &o.boot) || o.boot < 0 || o.boot == 1; break;
+      case 'L': bad = dl_tool_parse_long(optarg, &o.boot_block) || o.boot_block < 1; break;
+      case 'S': {
+        long sd;
+        bad = dl_tool_parse_long(optarg, &sd) || sd < 0;
+        o.seed = (unsigned long)sd;
+        break;
+      }
       case 'H': usage(stdout); return DL_TOOL_OK;
       case 'V': dl_tool_version("dilato-pdf", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;
