@@ -287,10 +287,11 @@ void dl__flush_kick(struct dl_sim *s) {
  *   -- barrier --
  *      every thread reads all blocks' overlaps and takes the same decision.
  * The blocks are fixed and each loop over them is independent, so the bits do not
- * depend on the thread count. The barriers are our own (two 64-byte flags per thread,
- * release/acquire): libgomp's cost 1.5 µs each on the 2-core benchmark host, a fork
- * 3 µs, i.e. 9 µs of a 77 µs step with four barriers and a region per step
- * (docs/DESIGN-notes.md, "The step loop"). Dilation factors of the batch's steps are
+ * depend on the thread count. The barriers are our own (a 64-byte flag per thread,
+ * release/acquire; a short spin, then a futex sleep: team.h): libgomp's cost 1.5 µs each
+ * on the 2-core benchmark host, a fork 3 µs, i.e. 9 µs of a 77 µs step with four
+ * barriers and a region per step (docs/DESIGN-notes.md, "The step loop", "The
+ * barrier"). Dilation factors of the batch's steps are
  * computed before the region and passed to the kernels, so no thread reads a factor
  * that another one is moving on. */
 
@@ -304,7 +305,7 @@ struct dl__batch {
   struct dl_error *err;
   const struct dl__fac *fac;
   int split[2][DL_MAX_TEAM + 1]; /* block split of even and odd steps (see dl__rebalance) */
-  struct dl__flag flag[DL_MAX_TEAM];
+  struct dl__barrier bar;
 };
 
 static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, const int nt) {
@@ -316,7 +317,7 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
       dl__split_even(bx->split[1], nt);
       bx->team = nt;
     }
-    dl__bar(bx->flag, t, nt, &epoch);
+    dl__bar(&bx->bar, t, nt, &epoch);
   }
   const dl__force_fn gk = s->derived.grain_force, pk = s->derived.pair_force;
   const double lim = DL_OVERLAP_LIMIT * s->scene.diameter;
@@ -333,7 +334,7 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
       dl__kick_drift_b(s, b, pending, dil, bx->drag, fc->s);
     }
     const double cb = prof ? dl__clock() : 0.0;
-    dl__bar(bx->flag, t, nt, &epoch);
+    dl__bar(&bx->bar, t, nt, &epoch);
     if (prof && master) {
       t1 = dl__clock();
       s->prof.sum.seconds[DL_PHASE_KICK_DRIFT] += t1 - t0;
@@ -356,7 +357,7 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
       break;
     }
     if (dl__neighbor_stale(s, fc->s, maxd2)) {
-      dl__bar(bx->flag, t, nt, &epoch); /* everyone has read what the rebuild moves */
+      dl__bar(&bx->bar, t, nt, &epoch); /* everyone has read what the rebuild moves */
       if (master) {
         s->state.step = bx->step0 + it + 1;
         s->derived.s = fc->s;
@@ -366,7 +367,7 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
         if (bx->st == DL_OK) dl__body_init(s, 0, s->state.n, bx->drag); /* in the new order */
         s->prof.sum.builds++;
       }
-      dl__bar(bx->flag, t, nt, &epoch);
+      dl__bar(&bx->bar, t, nt, &epoch);
       if (bx->st != DL_OK) {
         stop = 2;
         break;
@@ -405,7 +406,7 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
       s->prof.thread[t][1] += b1 - b0;
     }
     if (prof && master) t0 = dl__clock();
-    dl__bar(bx->flag, t, nt, &epoch);
+    dl__bar(&bx->bar, t, nt, &epoch);
     double maxd = 0.0;
     for (int b = 0; b < DL_NBLOCK; b++) {
       if (s->scratch.bmaxd[b] > maxd) maxd = s->scratch.bmaxd[b];
@@ -447,6 +448,7 @@ enum dl_status dl__steps(struct dl_sim *s, int64_t K, struct dl_error *err) {
   bx->err = err;
   bx->fac = s->scratch.fac;
   dl__team_begin(s, nt, bx->split[0]);
+  dl__bar_init(&bx->bar, s, nt);
   bx->nt = bx->team = nt;
   dl__f4_load(s); /* the step works on the packed sums; fx, fy, tq again at the end */
   if (nt > 1) {
@@ -456,6 +458,7 @@ enum dl_status dl__steps(struct dl_sim *s, int64_t K, struct dl_error *err) {
     dl__batch_run(s, bx, 0, 1);
   }
   dl__team_end(s, bx->split[bx->done & 1], bx->team == nt);
+  dl__bar_fini(&bx->bar);
   const int stop = bx->stop;
   const int64_t done = bx->done, bx_step0 = bx->step0; /* the master's rebuilds set s->state.step */
   const enum dl_status bst = bx->st;

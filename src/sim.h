@@ -200,6 +200,10 @@ struct dl__team {
   int split[DL_MAX_TEAM + 1];
   _Atomic double ticks[DL_NBLOCK]; /* force-pass time of each block, summed (its owner adds) */
   double ticks0[DL_NBLOCK];        /* the same at the last revision                    */
+  int cpus;                        /* CPUs this process may use (0: not counted yet)   */
+  long spin_ns;                    /* barrier spin + 1 (0: not read yet), ns          */
+  int spin_env;                    /* spin_ns came from DILATO_BARRIER_SPIN_NS        */
+  long bar_spin_ns;                /* the spin of the batch that starts               */
 };
 
 /* Profiling (dl_sim_profile; not state). */

@@ -2,12 +2,194 @@
  * count, fewer for a small system), and which of the fixed force blocks each of them runs
  * (the load balance). None of it changes a bit: the blocks are fixed and each one sums
  * its forces in the same order whichever thread runs it (DESIGN.md §3 rule 2), so the
- * balance is free to follow the measured speed of the cores. The barrier is inline, in
- * team.h. */
-#include <stdatomic.h>
-#include <string.h>
-
+ * balance is free to follow the measured speed of the cores. The barrier's fast path is
+ * inline, in team.h; its sleep (a Linux futex, else a condition variable) is here, with
+ * the count of CPUs this process may use (affinity mask, cgroup CPU quota). */
 #include "team.h"
+
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <omp.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#if DL__HAVE_FUTEX
+#include <linux/futex.h>
+#include <sys/syscall.h>
+#endif
+
+/* ---------------------------------------------------------------- barrier -------- */
+
+/* The spin length of the teams of s: DILATO_BARRIER_SPIN_NS (ns, >= 0) when set, else
+ * DL_BAR_SPIN_NS; a team larger than the usable CPUs spins DL_BAR_SPIN_OVER_NS at most. */
+static long dl__spin_ns(struct dl_sim *s, int nt) {
+  if (s->team.spin_ns == 0) {
+    const char *v = getenv("DILATO_BARRIER_SPIN_NS");
+    char *end = NULL;
+    long x = v && *v ? strtol(v, &end, 10) : -1;
+    s->team.spin_ns = (x >= 0 && end && *end == '\0') ? x + 1 : DL_BAR_SPIN_NS + 1; /* +1: set */
+    s->team.spin_env = x >= 0 && end && *end == '\0';
+  }
+  long ns = s->team.spin_ns - 1;
+  if (!s->team.spin_env && nt > dl__team_cpus(s) && ns > DL_BAR_SPIN_OVER_NS) ns = DL_BAR_SPIN_OVER_NS;
+  return ns;
+}
+
+void dl__bar_init(struct dl__barrier *b, const struct dl_sim *s, int nt) {
+  (void)nt;
+  for (int t = 0; t < DL_MAX_TEAM; t++) {
+    atomic_init(&b->flag[t].e, 0);
+    atomic_init(&b->flag[t].sleepers, 0);
+  }
+  b->spin_ns = s->team.bar_spin_ns;
+  b->sleeps = 0;
+#if !DL__HAVE_FUTEX
+  pthread_mutex_init(&b->mu, NULL);
+  pthread_cond_init(&b->cv, NULL);
+#endif
+}
+
+void dl__bar_fini(struct dl__barrier *b) {
+#if !DL__HAVE_FUTEX
+  pthread_mutex_destroy(&b->mu);
+  pthread_cond_destroy(&b->cv);
+#else
+  (void)b;
+#endif
+}
+
+void dl__bar_sleep(struct dl__barrier *b, int k, int32_t e) {
+  struct dl__flag *f = &b->flag[k];
+#if DL__HAVE_FUTEX
+  atomic_fetch_add_explicit(&f->sleepers, 1, memory_order_seq_cst);
+  for (;;) {
+    const int32_t cur = atomic_load_explicit(&f->e, memory_order_seq_cst);
+    if (cur >= e) break;
+    /* returns at once (EAGAIN) when the flag moved on since the load */
+    syscall(SYS_futex, (int32_t *)&f->e, FUTEX_WAIT_PRIVATE, cur, NULL, NULL, 0);
+  }
+  atomic_fetch_sub_explicit(&f->sleepers, 1, memory_order_relaxed);
+#else
+  pthread_mutex_lock(&b->mu);
+  atomic_fetch_add_explicit(&f->sleepers, 1, memory_order_seq_cst);
+  while (atomic_load_explicit(&f->e, memory_order_seq_cst) < e) pthread_cond_wait(&b->cv, &b->mu);
+  atomic_fetch_sub_explicit(&f->sleepers, 1, memory_order_relaxed);
+  pthread_mutex_unlock(&b->mu);
+#endif
+  __atomic_fetch_add(&b->sleeps, 1, __ATOMIC_RELAXED);
+}
+
+void dl__bar_wake(struct dl__barrier *b, int t) {
+#if DL__HAVE_FUTEX
+  syscall(SYS_futex, (int32_t *)&b->flag[t].e, FUTEX_WAKE_PRIVATE, INT_MAX, NULL, NULL, 0);
+#else
+  (void)t;
+  pthread_mutex_lock(&b->mu); /* a sleeper between its count and its wait holds it */
+  pthread_cond_broadcast(&b->cv);
+  pthread_mutex_unlock(&b->mu);
+#endif
+}
+
+/* ---------------------------------------------------------------- CPUs ----------- */
+
+/* The CPU quota of one cgroup folder: cpu.max (v2: "QUOTA PERIOD" or "max PERIOD") or
+ * cpu.cfs_quota_us / cpu.cfs_period_us (v1; -1: none), as CPUs; 0 where there is none. */
+static double dl__cgroup_quota_at(const char *dir, int v2) {
+  char path[2 * PATH_MAX + 32];
+  double q = -1.0, p = 0.0;
+  if (v2) {
+    snprintf(path, sizeof path, "%s/cpu.max", dir);
+    FILE *f = fopen(path, "r");
+    if (!f) return 0.0;
+    char qs[32] = "";
+    if (fscanf(f, "%31s %lf", qs, &p) == 2 && strcmp(qs, "max") != 0) q = strtod(qs, NULL);
+    fclose(f);
+  } else {
+    snprintf(path, sizeof path, "%s/cpu.cfs_quota_us", dir);
+    FILE *f = fopen(path, "r");
+    if (!f) return 0.0;
+    if (fscanf(f, "%lf", &q) != 1) q = -1.0;
+    fclose(f);
+    snprintf(path, sizeof path, "%s/cpu.cfs_period_us", dir);
+    if (!(f = fopen(path, "r"))) return 0.0;
+    if (fscanf(f, "%lf", &p) != 1) p = 0.0;
+    fclose(f);
+  }
+  return q > 0.0 && p > 0.0 ? q / p : 0.0;
+}
+
+double dl__cgroup_cpus(const char *proc_cgroup, const char *root, char *where, size_t len) {
+  FILE *f = fopen(proc_cgroup, "r");
+  if (!f) return 0.0;
+  char line[PATH_MAX + 128];
+  double best = 0.0;
+  while (fgets(line, sizeof line, f)) {
+    line[strcspn(line, "\n")] = '\0';
+    char *c1 = strchr(line, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
+    if (!c2) continue;
+    *c1 = *c2 = '\0';
+    const char *ctl = c1 + 1, *cg = c2 + 1;
+    int v2 = ctl[0] == '\0', v1 = 0;
+    if (!v2) /* v1: a hierarchy whose controllers include "cpu" */
+      for (const char *q = ctl; *q;) {
+        size_t n = strcspn(q, ",");
+        if (n == 3 && !strncmp(q, "cpu", 3)) v1 = 1;
+        q += n + (q[n] == ',');
+      }
+    if (!v2 && !v1) continue;
+    /* the cgroup's own folder and each ancestor's: the tightest quota binds */
+    char mount[PATH_MAX + 16];
+    if (v2) { /* the unified mount: the root itself, or root/unified on a hybrid system */
+      snprintf(mount, sizeof mount, "%s/unified/cgroup.controllers", root);
+      if (access(mount, F_OK) == 0) snprintf(mount, sizeof mount, "%s/unified", root);
+      else snprintf(mount, sizeof mount, "%s", root);
+    } else { /* root/<its controllers> ("cpu,cpuacct"), else root/cpu */
+      snprintf(mount, sizeof mount, "%s/%s", root, ctl);
+      if (access(mount, F_OK) != 0) snprintf(mount, sizeof mount, "%s/cpu", root);
+    }
+    char dir[2 * PATH_MAX + 8];
+    snprintf(dir, sizeof dir, "%s%s", mount, strcmp(cg, "/") ? cg : "");
+    for (;;) {
+      const double q = dl__cgroup_quota_at(dir, v2);
+      if (q > 0.0 && (best == 0.0 || q < best)) {
+        best = q;
+        if (where) snprintf(where, len, "%s", dir);
+      }
+      char *slash = strrchr(dir, '/');
+      if (!slash || (size_t)(slash - dir) < strlen(mount)) break;
+      *slash = '\0';
+    }
+  }
+  fclose(f);
+  return best;
+}
+
+int dl__cpus_usable(char *why, size_t len) {
+  const int mask = omp_get_num_procs(); /* the affinity mask's CPUs (libgomp reads it) */
+  char where[2 * PATH_MAX + 8] = "";
+  const char *root = getenv("DILATO_CGROUP_ROOT"); /* tests point it at a made-up tree */
+  const double quota = dl__cgroup_cpus("/proc/self/cgroup", root && *root ? root : "/sys/fs/cgroup",
+                                       where, sizeof where);
+  int n = mask > 0 ? mask : 1;
+  /* a quota of 1.5 CPUs lets 2 threads run 75 % of the time each: round up */
+  const int qn = quota > 0.0 ? (int)ceil(quota - 1e-9) : 0;
+  if (qn > 0 && qn < n) n = qn;
+  if (why) {
+    if (qn > 0)
+      snprintf(why, len, "%d in the affinity mask, a CPU quota of %.3g (%s)", mask, quota, where);
+    else
+      snprintf(why, len, "%d in the affinity mask, no CPU quota", mask);
+  }
+  return n;
+}
+
+int dl__team_cpus(struct dl_sim *s) {
+  if (s->team.cpus <= 0) s->team.cpus = dl__cpus_usable(NULL, 0);
+  return s->team.cpus;
+}
 
 void dl_sim_set_threads(struct dl_sim *s, int nthreads) {
   s->team.nthreads = nthreads < 1 ? 1 : nthreads;
@@ -85,6 +267,7 @@ int dl__team_size(const struct dl_sim *s) {
 }
 
 void dl__team_begin(struct dl_sim *s, int nt, int *split) {
+  s->team.bar_spin_ns = nt > 1 ? dl__spin_ns(s, nt) : 0;
   if (nt != s->team.nt) { /* a new team: start even */
     dl__split_even(s->team.split, nt);
     for (int b = 0; b < DL_NBLOCK; b++)

@@ -1,12 +1,20 @@
 /* team.h — the thread team of a batch of steps (team.c): its size, its barrier and the
- * split of the fixed force blocks between its threads. The barrier and the balance's tick
- * are inline: the step loop (integrator.c) calls them several times a step. */
+ * split of the fixed force blocks between its threads, and the CPUs this process may use.
+ * The barrier's fast path and the balance's tick are inline: the step loop (integrator.c)
+ * calls them several times a step. */
 #ifndef DILATO_TEAM_H
 #define DILATO_TEAM_H
 
-#include <sched.h>
 #include <stdatomic.h>
+#include <stddef.h>
 #include <stdint.h>
+
+#if defined(__linux__) && !defined(DL_BAR_NO_FUTEX)
+#define DL__HAVE_FUTEX 1
+#else
+#define DL__HAVE_FUTEX 0
+#include <pthread.h>
+#endif
 
 #include "sim.h"
 #include "timing.h"
@@ -14,33 +22,73 @@
 /* the split between threads is revised every this many steps */
 #define DL_BALANCE_EVERY 64
 
-/* One thread's barrier flag, on its own cache line. */
+/* How long a barrier spins before it sleeps, in ns, unless DILATO_BARRIER_SPIN_NS says
+ * otherwise (0: sleep at once). Measured on the 2-core host (docs/DESIGN-notes.md, "The
+ * barrier"): a quiet 2-thread wait at the paper scene ends within it, a futex sleep and
+ * wake-up costs about as much again, and a thread whose peer lost its core sleeps after
+ * it instead of spinning through the peer's time slice. */
+#define DL_BAR_SPIN_NS 50000
+/* A team larger than the CPUs it may use spins this long (its peers are mostly off-CPU). */
+#define DL_BAR_SPIN_OVER_NS 2000
+
+/* One thread's barrier flag, on its own cache line: the epoch it reached (a 32-bit futex
+ * word; a batch has far fewer than 2^31 barriers) and how many threads sleep on it. */
 struct dl__flag {
-  _Alignas(64) _Atomic int64_t e;
+  _Alignas(64) _Atomic int32_t e;
+  _Atomic int32_t sleepers;
 };
+
+/* The barrier of one batch's team: a flag per thread, the spin length, and (where there
+ * is no futex) the mutex and condition variable the sleepers wait on. */
+struct dl__barrier {
+  struct dl__flag flag[DL_MAX_TEAM];
+  long spin_ns;   /* spin this long before sleeping (dl__bar_init)                  */
+  long sleeps;    /* waits that ended asleep, all threads (relaxed; reporting only)  */
+#if !DL__HAVE_FUTEX
+  pthread_mutex_t mu;
+  pthread_cond_t cv;
+#endif
+};
+
+/* Set up the barrier of a team of nt threads for a batch (zeroed flags, the spin length of
+ * s, the fallback's mutex); dl__bar_fini releases what it set up. */
+void dl__bar_init(struct dl__barrier *b, const struct dl_sim *s, int nt);
+void dl__bar_fini(struct dl__barrier *b);
+/* The slow path of dl__bar: sleep until flag k reaches e (team.c). */
+void dl__bar_sleep(struct dl__barrier *b, int k, int32_t e);
+/* Wake whoever sleeps on flag t (team.c). */
+void dl__bar_wake(struct dl__barrier *b, int t);
 
 /* Barrier of a team of nt threads: publish the new epoch, wait for everyone's (a
  * release store and acquire loads: writes before it happen before reads after it).
- * Spins, then yields when the wait is long (an oversubscribed machine). */
-static inline void dl__bar(struct dl__flag *flag, int t, int nt, int64_t *epoch) {
+ * Spins up to b->spin_ns, then sleeps (futex, or the condition variable) until woken by
+ * the thread it waits for: a thread that lost its core costs its own time, not the
+ * team's. The store of the flag and the load of its sleepers are sequentially
+ * consistent, as are a sleeper's count and its load of the flag: either the waker sees
+ * the sleeper or the sleeper sees the new epoch (no lost wake-up). */
+static inline void dl__bar(struct dl__barrier *b, int t, int nt, int64_t *epoch) {
   if (nt == 1) return;
-  const int64_t e = ++*epoch;
-  atomic_store_explicit(&flag[t].e, e, memory_order_release);
+  const int32_t e = (int32_t)++*epoch;
+  atomic_store_explicit(&b->flag[t].e, e, memory_order_seq_cst);
+  if (atomic_load_explicit(&b->flag[t].sleepers, memory_order_seq_cst) > 0) dl__bar_wake(b, t);
+  double t_end = -1.0; /* the spin's deadline, taken at the first wait */
   for (int k = 0; k < nt; k++) {
     if (k == t) continue;
-    long spins = 0;
-    while (atomic_load_explicit(&flag[k].e, memory_order_acquire) < e) {
-      if (++spins < 1000) { /* about 20 µs; then give the core away (oversubscribed) */
+    unsigned spins = 0;
+    while (atomic_load_explicit(&b->flag[k].e, memory_order_acquire) < e) {
 #if defined(__x86_64__) || defined(__i386__)
-        __builtin_ia32_pause();
+      __builtin_ia32_pause();
 #endif
-      } else {
-        sched_yield();
+      if ((++spins & 15) != 0) continue; /* the clock every 16 pauses (tens of ns) */
+      const double now = dl__clock();
+      if (t_end < 0.0) t_end = now + 1e-9 * (double)b->spin_ns;
+      if (now >= t_end) {
+        dl__bar_sleep(b, k, e);
+        break;
       }
     }
   }
 }
-
 /* A cheap clock for the load balance (any unit). */
 static inline double dl__ticks(void) {
 #if defined(__x86_64__) || defined(__i386__)
@@ -59,6 +107,16 @@ void dl__team_begin(struct dl_sim *s, int nt, int *split);
 /* Keep the split of the step after a batch; `same_team`: the batch ran with the team it
  * asked for (otherwise the next batch starts even). */
 void dl__team_end(struct dl_sim *s, const int *split, int same_team);
+/* The CPUs this process may use: the affinity mask's (omp_get_num_procs), capped by the
+ * tightest cgroup CPU quota of its cgroup and their ancestors (v2 cpu.max, v1
+ * cpu.cfs_quota_us; rounded up). why (may be NULL) gets a line saying what decided it.
+ * DILATO_CGROUP_ROOT replaces /sys/fs/cgroup (tests). */
+int dl__cpus_usable(char *why, size_t len);
+/* The quota (CPUs, 0: none) that the cgroup file proc_cgroup (as /proc/self/cgroup)
+ * names under the cgroup mount root; where (may be NULL) gets the folder that sets it. */
+double dl__cgroup_cpus(const char *proc_cgroup, const char *root, char *where, size_t len);
+/* dl__cpus_usable of s, counted once. */
+int dl__team_cpus(struct dl_sim *s);
 /* Even split of the blocks among nt threads. */
 void dl__split_even(int *split, int nt);
 /* The master's revision of the split `next` of a team of nt threads (team.c). */
