@@ -36,6 +36,7 @@
  * passes the open is refused with a message saying what to put back. This is also the
  * protocol of docs/robustness.md ("Checkpoint and series copy"). */
 #include "dilato/run.h"
+#include "team.h"
 #include "timing.h"
 
 #include <errno.h>
@@ -499,7 +500,14 @@ static enum dl_status dl__open(struct dl_run *R, const char *out_dir, struct dl_
     if ((st = dl_sim_create(&R->scene, &R->sim, &e)) != DL_OK) return dl__fail(R, err, st, "%s", e.msg);
     R->last_ckpt_step = -1;
   }
-  dl_sim_set_threads(R->sim, R->opt.threads > 0 ? R->opt.threads : omp_get_num_procs());
+  char why[2 * PATH_MAX + 96]; /* the default: the CPUs this process may use (team.c) */
+  const int cpus = dl__cpus_usable(why, sizeof why);
+  dl_sim_set_threads(R->sim, R->opt.threads > 0 ? R->opt.threads : cpus);
+  if (R->opt.threads > cpus) /* said once, when the run opens */
+    dl__say(R, DL_RUN_NOTE,
+            "%d threads, but this process may use %d CPU%s (%s): the team waits for its "
+            "descheduled threads; --threads %d is faster, with the same results",
+            R->opt.threads, cpus, cpus == 1 ? "" : "s", why, cpus);
   /* at most one thread per 2000 grains present (a rain-in starts with few grains) */
   dl_sim_set_min_grains_per_thread(R->sim, DL__RUN_GRAINS_PER_THREAD);
   R->t_start = R->t_last_report = R->t_last_ckpt = dl__clock();

@@ -68,8 +68,9 @@ struct dl_run_options {
                              the checkpoint covers from the run folder it belongs to
                              (`dilato resume CKPT --out NEWDIR`)                       (0) */
   long until_cycle;       /* stop after this cycle instead of the scene's cycling.cycles (-1) */
-  int threads;            /* threads of the force pass; 0: every core (at most one per 2000
-                             grains present); the bits are the same for every count   (0) */
+  int threads;            /* threads of the force pass; 0: the CPUs this process may use
+                             (affinity mask, cgroup CPU quota; at most one per 2000 grains
+                             present); the bits are the same for every count          (0) */
   void (*message)(void *user, enum dl_run_level level, const char *text); /* (NULL) */
   void (*progress)(void *user, const struct dl_run_progress *p);           /* (NULL) */
   void *user;             /* passed to message and progress                       (NULL) */
