@@ -614,6 +614,25 @@ done:
   return rc;
 }
 
+/* A scalar variable-length UTF-8 string attribute (readers such as MDAnalysis compare an
+ * attribute with a Python str, which h5py gives for variable-length strings only). */
+herr_t dl__h5_attr_vlstring(hid_t obj, const char *name, const char *s) {
+  herr_t rc = -1;
+  hid_t t = H5I_INVALID_HID, sp = H5I_INVALID_HID, a = H5I_INVALID_HID;
+  if ((t = H5Tcopy(H5T_C_S1)) < 0 || H5Tset_size(t, H5T_VARIABLE) < 0 ||
+      H5Tset_cset(t, H5T_CSET_UTF8) < 0)
+    goto done;
+  if ((sp = H5Screate(H5S_SCALAR)) < 0) goto done;
+  if ((a = H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT)) < 0) goto done;
+  if (H5Awrite(a, t, &s) < 0) goto done;
+  rc = 0;
+done:
+  dl__h5_close_id(&a);
+  dl__h5_close_id(&sp);
+  dl__h5_close_id(&t);
+  return rc;
+}
+
 /* Thin checked wrappers, so that series.c makes no HDF5 call of its own. */
 hid_t dl__h5_dset_open(hid_t loc, const char *name) { return H5Dopen2(loc, name, H5P_DEFAULT); }
 hid_t dl__h5_group_open(hid_t loc, const char *name) { return H5Gopen2(loc, name, H5P_DEFAULT); }

@@ -102,6 +102,8 @@ herr_t dl__h5_attr_put(hid_t obj, const char *name, hid_t ftype, hid_t mtype, hs
                        const void *buf);
 /* UTF-8 string attribute: count 0 a scalar string s[0], else an array of count strings. */
 herr_t dl__h5_attr_strings(hid_t obj, const char *name, const char *const *s, size_t count);
+/* A scalar variable-length UTF-8 string attribute (h5py reads it as str, not bytes). */
+herr_t dl__h5_attr_vlstring(hid_t obj, const char *name, const char *s);
 /* Read a numeric attribute of exactly count values (0: scalar); -2: another shape. */
 herr_t dl__h5_attr_get(hid_t obj, const char *name, hid_t mtype, hsize_t count, void *buf);
 

@@ -65,7 +65,7 @@ grep -q "reading the run's copy" ex.txt && [ "$(head -1 link.xyz)" = 400 ] || fa
   fail "export --frames -1:"
 [ "$(grep -c '^ITEM: TIMESTEP' last.lammpstrj)" = 1 ] || fail "export --frames -1: wrote not one frame"
 "$dilato" export run/series.h5 --format pdb --out x 2> e.txt; [ $? -eq 2 ] || fail "export --format pdb: exit 2"
-grep -q "must be lammps or xyz" e.txt || fail "export --format pdb: $(cat e.txt)"
+grep -q "must be lammps, xyz or h5md3" e.txt || fail "export --format pdb: $(cat e.txt)"
 "$dilato" export run/series.h5 --format xyz --frames 1:x --out x 2> /dev/null; [ $? -eq 2 ] || fail "export --frames 1:x: exit 2"
 "$dilato" export missing.h5 --format xyz --out x 2> e.txt; [ $? -eq 1 ] || fail "export of a missing file: exit 1"
 "$compaction" --out an run/series.h5 > an.txt 2>&1 || fail "dilato-compaction on a running series: $(tail -3 an.txt)"

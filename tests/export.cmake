@@ -6,3 +6,8 @@ add_test(NAME outside_readers
           ${CMAKE_CURRENT_BINARY_DIR}/outside-readers)
 set_tests_properties(outside_readers PROPERTIES LABELS "series;export" TIMEOUT 300
   SKIP_RETURN_CODE 77 ENVIRONMENT "DILATO_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_WAIT_POLICY=passive")
+# --frames: ranges inside the series, and refusals of ranges outside it
+add_test(NAME export_frames
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/export_frames.sh $<TARGET_FILE:dilato_cli>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/export-frames)
+set_tests_properties(export_frames PROPERTIES LABELS "export;cli" TIMEOUT 60)

@@ -64,6 +64,7 @@ with h5py.File(series, "r") as f:
     xy = pos[()]
     radius = g["radius"][()]
     step = g["position/step"][()]
+    times = g["position/time"][()]
     diameter = float(f["parameters"].attrs["diameter"])
 
 lmp = os.path.join(run, "export.lammpstrj")
@@ -80,6 +81,31 @@ rows = [l.split() for l in lines[2:2 + n]]
 check(all(float(r[1]) == xy[0, i, 0] and float(r[2]) == xy[0, i, 1] and int(r[5]) == i + 1
           for i, r in enumerate(rows)), "extended XYZ: frame 0 positions exact, ids = id + 1")
 check(len(lines) == nf * (n + 2), "extended XYZ: %d frames" % nf)
+
+# ASE reads the extended XYZ as it is (0.2.0's species "G" raised KeyError: 'G')
+try:
+    import ase.io
+except ImportError:
+    ase = None
+    print("outside_readers: ASE not installed (Debian: python3-ase): its checks skipped")
+if ase is not None:
+    frames = ase.io.read(xyz, index=":", format="extxyz")
+    check(len(frames) == nf and len(frames[0]) == n,
+          "ASE extxyz: %d frames of %d atoms" % (len(frames), len(frames[0])))
+    last = frames[-1]
+    check(np.array_equal(last.positions[:, :2], xy[nf - 1]) and np.all(last.positions[:, 2] == 0.0),
+          "ASE extxyz: positions of the last frame exact, z = 0")
+    check(abs(last.cell[0, 0] - edges[-1, 0]) == 0 and abs(last.cell[1, 1] - edges[-1, 1]) == 0
+          and abs(last.cell[2, 2] - diameter) < 1e-15,
+          "ASE extxyz: cell = diag(L, H, d): %s" % (np.diag(last.cell),))
+    check("radius" in last.arrays and np.all(last.arrays["radius"] >= radius)
+          and np.all(last.arrays["radius"] <= radius * (1 + 0.01)),
+          "ASE extxyz: per-grain radius array (current radius)")
+    check(list(last.arrays["id"][:3]) == [1, 2, 3] and last.info.get("Step") == int(step[-1]),
+          "ASE extxyz: ids and the frame's Step in info")
+    lf = ase.io.read(lmp, index=":", format="lammps-dump-text")
+    check(len(lf) == nf and np.allclose(lf[-1].positions[:, :2], xy[nf - 1], atol=1e-12),
+          "ASE lammps-dump-text: %d frames, positions" % len(lf))
 
 try:
     import MDAnalysis as mda
@@ -131,6 +157,33 @@ check(abs(ts.dimensions[1] - edges[-1, 1]) < 1e-4 and "phi" in ts.data
       and np.allclose(ts.positions[:, :2], xy[nf - 1], atol=1e-4),
       "MDAnalysis H5MD: per-frame box from box/edges, observables in ts.data, positions")
 r.close()
+
+# `dilato export --format h5md3`: a 3-D H5MD copy that MDAnalysis opens as it is, with
+# the default unit conversion (0.2.0 had no such export: Universe(series.h5) fails)
+h5md = os.path.join(run, "export.h5md")
+subprocess.run([dilato, "export", series, "--format", "h5md3", "--out", h5md], check=True)
+u = mda.Universe(h5md)
+check(u.atoms.n_atoms == n and u.trajectory.n_frames == nf,
+      "MDAnalysis Universe(export.h5md): %d atoms, %d frames" % (u.atoms.n_atoms, u.trajectory.n_frames))
+worst = 0.0
+for k, ts in enumerate(u.trajectory):
+    worst = max(worst, float(np.max(np.abs(ts.positions[:, :2] - xy[k]))),
+                float(np.max(np.abs(ts.positions[:, 2]))))
+check(worst < 1e-5 * max(1.0, float(np.max(np.abs(xy)))),
+      "MDAnalysis Universe(export.h5md): positions of every frame (float32: max |diff| %.2g), z = 0" % worst)
+u.trajectory[nf - 1]
+ts = u.trajectory.ts
+check(abs(ts.dimensions[0] - edges[-1, 0]) < 1e-5 and abs(ts.dimensions[1] - edges[-1, 1]) < 1e-4
+      and abs(ts.dimensions[2] - diameter) < 1e-6 and abs(ts.time - times[-1]) < 1e-6 * max(1.0, times[-1]),
+      "MDAnalysis Universe(export.h5md): box %s and time of the frame" % (ts.dimensions[:3],))
+check(ts.has_velocities and "phi" in ts.data and "ke" in ts.data,
+      "MDAnalysis Universe(export.h5md): velocities, observables in ts.data (%s)" % sorted(ts.data))
+u.trajectory.close()
+with h5py.File(h5md, "r") as f:
+    check(f["particles/trajectory/box"].attrs["dimension"] == 3
+          and f["particles/trajectory/radius/value"].shape == (nf, n)
+          and b"Angstrom stands for" in f["parameters"].attrs["units"],
+          "h5py: export.h5md has a 3-D box, radius per frame, /parameters units note")
 
 # the LAMMPS dump: MDAnalysis reads it as topology and trajectory
 u = mda.Universe(lmp, format="LAMMPSDUMP", lammps_coordinate_convention="unscaled")

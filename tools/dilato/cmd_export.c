@@ -15,15 +15,21 @@
 
 #include "cli.h"
 #include "dilato/series.h"
+#include "export_h5md.h"
 
 static const char *dl__export_help =
-    "usage: dilato export SERIES.h5 --format lammps|xyz --out FILE [--frames A:B]\n"
+    "usage: dilato export SERIES.h5 --format lammps|xyz|h5md3 --out FILE [--frames A:B]\n"
     "\n"
     "Writes frames of a snapshot series as text for particle viewers:\n"
     "  lammps  a LAMMPS dump (ITEM: TIMESTEP / NUMBER OF ATOMS / BOX BOUNDS ff ff pp /\n"
     "          ATOMS id type x y z radius [vx vy vz]): OVITO, VMD, MDAnalysis\n"
     "  xyz     extended XYZ (Lattice, Properties=species:S:1:pos:R:3:radius:R:1:id:I:1\n"
-    "          [:velo:R:3], Time, Step): OVITO, ASE; VMD reads the first four columns\n"
+    "          [:velo:R:3], Time, Step): OVITO, ASE; VMD reads the first four columns;\n"
+    "          the species is X (ASE's dummy element: any grain)\n"
+    "  h5md3   a 3-D H5MD 1.1 copy (z = 0, box edges [[L,0,0],[0,H,0],[0,0,d]], the current\n"
+    "          radius per frame, the scalar observables) that MDAnalysis opens as it is:\n"
+    "          mda.Universe(\"run.h5md\"); lengths in d and time in the scene's unit are\n"
+    "          labelled Angstrom and ps, MDAnalysis's own units, so it converts nothing\n"
     "\n"
     "The column is 2-D: every grain is at z = 0, the box is [0, L] x [0, H] x [-d/2, d/2]\n"
     "with H the series' bound on the grain tops; ids are grain id + 1; radius is the\n"
@@ -31,14 +37,18 @@ static const char *dl__export_help =
     "units of the series (docs/series.md).\n"
     "\n"
     "options:\n"
-    "  --format lammps|xyz    output format (required)\n"
-    "  --out FILE             output file; - for standard output (required)\n"
+    "  --format lammps|xyz|h5md3\n"
+    "                         output format (required)\n"
+    "  --out FILE             output file; - for standard output (text formats;\n"
+    "                         required); name an h5md3 file *.h5md for MDAnalysis\n"
     "  --frames A:B           frames A <= k < B (negative: counted from the end; an\n"
     "                         empty side is the start or the end); --frames K: frame K\n"
-    "                         only (default: every frame)\n"
+    "                         only (default: every frame); a range that selects no\n"
+    "                         frame of the series is refused\n"
     "  --help                 this text\n"
     "\n"
-    "Exit status: 0 written, 1 error (unreadable series, unwritable file), 2 usage.\n";
+    "Exit status: 0 written, 1 error (unreadable or empty series, unwritable file), 2 usage\n"
+    "(also --frames outside the series; nothing is written then).\n";
 
 static int dl__export_usage(const char *msg, const char *arg) {
   fprintf(stderr, "dilato export: ");
@@ -47,8 +57,10 @@ static int dl__export_usage(const char *msg, const char *arg) {
   return DL_EXIT_USAGE;
 }
 
-/* "A:B", "A:", ":B", "K" → [*a, *b) within nframes; 0 when malformed. */
-static int dl__parse_range(const char *s, long nframes, long *a, long *b) {
+/* "A:B", "A:", ":B", "K" → [*a, *b) within nframes (negative: from the end). Returns 1
+ * on success; 0 when malformed; -1 when the range does not fit the series (a frame past
+ * either end, or no frame selected): msg then says why. */
+static int dl__parse_range(const char *s, long nframes, long *a, long *b, char *msg, size_t size) {
   char *end;
   const char *colon = strchr(s, ':');
   long lo = 0, hi = nframes;
@@ -56,6 +68,10 @@ static int dl__parse_range(const char *s, long nframes, long *a, long *b) {
     lo = strtol(s, &end, 10);
     if (end == s || *end) return 0;
     if (lo < 0) lo += nframes;
+    if (lo < 0 || lo >= nframes) {
+      snprintf(msg, size, "frame %s is outside the series", s);
+      return -1;
+    }
     hi = lo + 1;
   } else {
     if (colon != s) {
@@ -68,9 +84,19 @@ static int dl__parse_range(const char *s, long nframes, long *a, long *b) {
       if (*end) return 0;
       if (hi < 0) hi += nframes;
     }
+    if (lo < 0 || lo >= nframes) {
+      snprintf(msg, size, "its first frame %.*s is outside the series", (int)(colon - s), s);
+      return -1;
+    }
+    if (hi > nframes) {
+      snprintf(msg, size, "its end %s is past the last frame", colon + 1);
+      return -1;
+    }
+    if (hi <= lo) {
+      snprintf(msg, size, "it selects no frame (frames A <= k < B, and here B <= A)");
+      return -1;
+    }
   }
-  if (lo < 0) lo = 0;
-  if (hi > nframes) hi = nframes;
   *a = lo;
   *b = hi;
   return 1;
@@ -96,11 +122,13 @@ int dl_cli_export(int argc, char **argv) {
     }
   }
   if (optind != argc - 1) return dl__export_usage("%s", "needs exactly one SERIES.h5");
-  if (!format) return dl__export_usage("%s", "--format lammps|xyz is required");
-  int lammps = !strcmp(format, "lammps");
-  if (!lammps && strcmp(format, "xyz"))
-    return dl__export_usage("--format %s: must be lammps or xyz", format);
+  if (!format) return dl__export_usage("%s", "--format lammps|xyz|h5md3 is required");
+  int lammps = !strcmp(format, "lammps"), h5md = !strcmp(format, "h5md3");
+  if (!lammps && !h5md && strcmp(format, "xyz"))
+    return dl__export_usage("--format %s: must be lammps, xyz or h5md3", format);
   if (!out) return dl__export_usage("%s", "--out FILE is required");
+  if (h5md && !strcmp(out, "-"))
+    return dl__export_usage("%s", "--format h5md3 writes a file: --out - (standard output) is for the text formats");
   const char *path = argv[optind];
 
   struct dl_series *s = NULL;
@@ -115,9 +143,30 @@ int dl_cli_export(int argc, char **argv) {
   const long n = dl_series_ngrains(s), nf = dl_series_nframes(s);
   const struct dl_series_params *p = dl_series_get_params(s);
   long a = 0, b = nf;
-  if (frames && !dl__parse_range(frames, nf, &a, &b)) {
+  if (nf == 0) {
+    fprintf(stderr, "dilato export: %s: the series holds no frame yet\n", dl_series_path(s));
     dl_series_free(s);
-    return dl__export_usage("--frames %s: expected A:B, A:, :B or K (frame indices)", frames);
+    return DL_EXIT_FAIL;
+  }
+  if (frames) {
+    char why[160];
+    int ok = dl__parse_range(frames, nf, &a, &b, why, sizeof why);
+    if (ok <= 0) {
+      dl_series_free(s);
+      if (!ok) return dl__export_usage("--frames %s: expected A:B, A:, :B or K (frame indices)", frames);
+      fprintf(stderr, "dilato export: --frames %s: %s: %s has %ld frames, 0..%ld (negative "
+              "indices count from the end)\n(see `dilato help export`)\n", frames, why, path, nf, nf - 1);
+      return DL_EXIT_USAGE;
+    }
+  }
+  if (h5md) {
+    enum dl_status hs = dl__export_h5md(out, s, a, b, &err);
+    if (hs != DL_OK) fprintf(stderr, "dilato export: %s\n", err.msg);
+    else
+      fprintf(stderr, "dilato export: %s: frames %ld..%ld of %ld (%ld grains, H5MD 3-D)\n", out, a,
+              b - 1, nf, n);
+    dl_series_free(s);
+    return hs == DL_OK ? DL_EXIT_OK : DL_EXIT_FAIL;
   }
   int rc = DL_EXIT_FAIL;
   double *pos = malloc(sizeof *pos * 2 * (size_t)n), *vel = malloc(sizeof *vel * 2 * (size_t)n);
@@ -170,7 +219,7 @@ int dl_cli_export(int argc, char **argv) {
               "pbc=\"F F F\"\n",
               p->width, H, zhi - zlo, zlo, with_v ? ":velo:R:3" : "", time, step);
       for (long i = 0; i < n; i++) {
-        fprintf(f, "G %.17g %.17g 0 %.17g %ld", pos[2 * i], pos[2 * i + 1], r0[i] * sf, i + 1);
+        fprintf(f, "X %.17g %.17g 0 %.17g %ld", pos[2 * i], pos[2 * i + 1], r0[i] * sf, i + 1);
         if (with_v) fprintf(f, " %.17g %.17g 0", vel[2 * i], vel[2 * i + 1]);
         fputc('\n', f);
       }
