@@ -7,7 +7,7 @@
  * (after a warm-up of 2000 steps) and the median is printed, with the speed-up of 2
  * threads and the bit-identity check of the two thread counts.
  *
- * usage: throughput PACKING.csv SCENE.cfg [--steps K] [--reps R] [--threads 1|1,2] [--profile]
+ * usage: throughput PACKING.csv SCENE.cfg [--steps K] [--reps R] [--threads 1|2|1,2] [--profile]
  *                   [--scale]      N = 1e3 … 1e5 built from the packing (see below)
  * --scale: N ≈ 1e3 takes the lowest 1000 grains; larger N place copies of the packing
  * side by side in a container of k·L (the seam overlaps are those of a wall). */
@@ -191,14 +191,18 @@ static void profile_once(const struct dl_scene *sc, int threads, long steps) {
 
 int main(int argc, char **argv) {
   if (argc < 3) {
-    fprintf(stderr, "usage: throughput PACKING.csv SCENE.cfg [--steps K] [--reps R] [--threads 1|1,2] [--profile] [--scale]\n");
+    fprintf(stderr, "usage: throughput PACKING.csv SCENE.cfg [--steps K] [--reps R] [--threads 1|2|1,2] [--profile] [--scale]\n");
     return 2;
   }
   long steps = 20000;
-  int reps = 3, scale = 0, tmax = 2, prof = 0;
+  int reps = 3, scale = 0, tmin = 1, tmax = 2, prof = 0;
   for (int a = 3; a < argc; a++) {
     if (!strcmp(argv[a], "--steps") && a + 1 < argc) steps = atol(argv[++a]);
-    else if (!strcmp(argv[a], "--threads") && a + 1 < argc) tmax = strcmp(argv[++a], "1") ? 2 : 1;
+    else if (!strcmp(argv[a], "--threads") && a + 1 < argc) { /* 1, 2 (alone: bench/contention) or 1,2 */
+      a++;
+      tmin = strcmp(argv[a], "2") ? 1 : 2;
+      tmax = strcmp(argv[a], "1") ? 2 : 1;
+    }
     else if (!strcmp(argv[a], "--reps") && a + 1 < argc) reps = atoi(argv[++a]);
     else if (!strcmp(argv[a], "--scale")) scale = 1;
     else if (!strcmp(argv[a], "--profile")) prof = 1;
@@ -218,7 +222,7 @@ int main(int argc, char **argv) {
     printf("%-8s %-8s %-14s %-10s %s\n", "N", "threads", "p-steps/s", "z", "state hash");
     double med[3] = {0};
     uint64_t h[3] = {0};
-    for (int t = 1; t <= tmax; t++) {
+    for (int t = tmin; t <= tmax; t++) {
       double v[32], z = 0;
       for (int r = 0; r < reps && r < 32; r++) v[r] = run_once(&sc, t, steps, &h[t], &z);
       qsort(v, (size_t)reps, sizeof v[0], bench_cmpd);
@@ -226,8 +230,8 @@ int main(int argc, char **argv) {
       printf("%-8ld %-8d %-14.4g %-10.3f %016llx\n", sc.init.n, t, med[t], z, (unsigned long long)h[t]);
     }
     if (prof)
-      for (int t = 1; t <= tmax; t++) profile_once(&sc, t, steps);
-    if (tmax < 2) {
+      for (int t = tmin; t <= tmax; t++) profile_once(&sc, t, steps);
+    if (tmin == tmax) {
       dl_scene_free(&sc);
       return 0;
     }
