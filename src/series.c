@@ -447,14 +447,15 @@ static enum dl_status write_xdmf(const struct dl_series_writer *w, struct dl_err
     fprintf(f, "    <Time Value=\"%.17g\"/>\n", w->times[k]);
     fprintf(f, "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%ld\" "
                "NodesPerElement=\"1\"/>\n", n);
+    /* frame k of position/value as an HDF5 selection in the data item itself
+     * ("file:/path|start:stride:count:dataspace"), which ParaView's default reader (Xdmf3)
+     * reads; it cannot read a HyperSlab item (crashed 5.11 in vtkXdmf3DataSet::CopyShape) */
     fprintf(f, "    <Geometry GeometryType=\"XY\">\n"
-               "     <DataItem ItemType=\"HyperSlab\" Dimensions=\"1 %ld 2\" Type=\"HyperSlab\">\n"
-               "      <DataItem Dimensions=\"3 3\" NumberType=\"Int\" Format=\"XML\">%ld 0 0 1 1 1 "
-               "1 %ld 2</DataItem>\n"
-               "      <DataItem Dimensions=\"%ld %ld 2\" NumberType=\"Float\" Precision=\"8\" "
-               "Format=\"HDF\">", n, k, n, nf, n);
+               "     <DataItem Dimensions=\"%ld 2\" NumberType=\"Float\" Precision=\"8\" "
+               "Format=\"HDF\">", n);
     xml_escaped(f, base);
-    fputs(":/particles/grains/position/value</DataItem>\n     </DataItem>\n    </Geometry>\n", f);
+    fprintf(f, ":/particles/grains/position/value|%ld 0 0:1 1 1:1 %ld 2:%ld %ld 2</DataItem>\n"
+               "    </Geometry>\n", k, n, nf, n);
     fprintf(f, "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
                "     <DataItem Dimensions=\"%ld\" NumberType=\"Float\" Precision=\"8\" "
                "Format=\"HDF\">", n);

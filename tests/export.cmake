@@ -1,6 +1,7 @@
-# `dilato export` and outside readers (docs/series.md): Debian's h5py and MDAnalysis
-# read a run's series, MDAnalysis reads the LAMMPS dump export (skipped without h5py;
-# the MDAnalysis part without MDAnalysis; .ci/run installs both).
+# `dilato export` and outside readers (docs/series.md): Debian's h5py reads a run's
+# series, ASE and MDAnalysis the exports, ParaView's pvbatch the XDMF sidecar (skipped
+# without h5py; each reader's part skipped, with a message, without it; .ci/run installs
+# them).
 add_test(NAME outside_readers
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/outside_readers.sh $<TARGET_FILE:dilato_cli>
           ${CMAKE_CURRENT_BINARY_DIR}/outside-readers)

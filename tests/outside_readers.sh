@@ -1,7 +1,8 @@
 #!/bin/sh
 # outside_readers.sh DILATO WORK — a 60-grain run's series read by Debian's h5py and
-# MDAnalysis, and its `dilato export` files by MDAnalysis (LAMMPS dump) and by hand
-# (extended XYZ): tests/outside_readers.py. /usr/bin/python3 is Debian's (the python3 on
+# MDAnalysis, its `dilato export` files by ASE (extended XYZ, LAMMPS dump), MDAnalysis
+# (LAMMPS dump, H5MD 3-D) and by hand: tests/outside_readers.py; its XDMF sidecar by
+# ParaView's pvbatch: tests/paraview_xdmf.py. /usr/bin/python3 is Debian's (the python3 on
 # PATH may be another build that does not see python3-h5py). Skipped (77) without h5py.
 dilato=$1 work=$2
 py=/usr/bin/python3
@@ -19,4 +20,18 @@ cycling = { amplitude = 5e-3; steps_per_cycle = 1000; cycles = 3; };
 output = { snapshot_every = 1; snapshot_velocities = true; checkpoint_every = 3; };
 CFG
 env -u USER "$dilato" run tiny.cfg --out run --quiet || { echo "outside_readers.sh: FAIL: run"; exit 1; }
-"$py" "$DILATO_SOURCE_DIR/tests/outside_readers.py" run "$dilato"
+"$py" "$DILATO_SOURCE_DIR/tests/outside_readers.py" run "$dilato" || exit $?
+# ParaView (Debian: paraview python3-paraview): its default reader on the XDMF sidecar and
+# the disks drawn by a Glyph (tests/paraview_xdmf.py), headless under xvfb-run when there
+if command -v pvbatch > /dev/null 2>&1; then
+  xvfb=
+  command -v xvfb-run > /dev/null 2>&1 && xvfb="xvfb-run -a"
+  $xvfb pvbatch "$DILATO_SOURCE_DIR/tests/paraview_xdmf.py" run/series.xdmf > pv.log 2>&1
+  rc=$?
+  grep -E '^(ok|FAIL|paraview_xdmf)' pv.log
+  [ $rc -eq 0 ] && grep -q '^paraview_xdmf: ok' pv.log ||
+    { echo "outside_readers.sh: FAIL: pvbatch exit $rc:"; tail -5 pv.log; exit 1; }
+else
+  echo "outside_readers.sh: pvbatch not installed (Debian: paraview python3-paraview): ParaView checks skipped"
+fi
+echo "outside_readers.sh: ok"

@@ -3,7 +3,8 @@
  * The sidecar must be well-formed XML (checked by tests/series/xml_check.h, and by
  * `xmllint --noout` when it is installed), hold one grid per frame with the frame's
  * time, and every HDF5 data item it names must exist with exactly the dimensions it
- * states; hyperslabs must select frame k of position/value. It is rewritten at flush,
+ * states; the geometry's selection ("file:/path|start:stride:count:dataspace", the form
+ * ParaView's default Xdmf3 reader reads) must pick frame k of position/value. It is rewritten at flush,
  * close and reopen, so after a resume it names the kept frames only. */
 #include <hdf5.h>
 #include <stdlib.h>
@@ -18,7 +19,6 @@ struct walk {
   long grids, times_ok, topo_ok, hdf_items, hdf_ok, slabs, slab_ok;
   long frame;             /* frame of the current grid       */
   double want_time[16];
-  char slab_dims[XML_VALUE_MAX];     /* Dimensions of the open HyperSlab */
 };
 
 static int parse_dims(const char *s, hsize_t *d) {
@@ -47,28 +47,7 @@ static void on_element(const char *name, const struct xml_attr *a, int na, const
     if (t && ne && !strcmp(t, "Polyvertex") && atol(ne) == FX_N) w->topo_ok++;
   } else if (!strcmp(name, "DataItem")) {
     const char *dims = xml_attr_get(a, na, "Dimensions"), *fmt = xml_attr_get(a, na, "Format");
-    const char *it = xml_attr_get(a, na, "ItemType");
-    if (it && !strcmp(it, "HyperSlab")) {
-      snprintf(w->slab_dims, sizeof w->slab_dims, "%s", dims ? dims : "");
-      w->slabs++;
-    } else if (fmt && !strcmp(fmt, "XML")) {
-      /* start / stride / count of the hyperslab: frame k, all grains, x and y. */
-      hsize_t v[9] = {0}, sd[4];
-      int nv = 0;
-      char *end;
-      const char *s = text;
-      while (nv < 9) {
-        unsigned long long x = strtoull(s, &end, 10);
-        if (end == s) break;
-        v[nv++] = x;
-        s = end;
-      }
-      int ns = parse_dims(w->slab_dims, sd);
-      if (nv == 9 && (long)v[0] == w->frame && v[1] == 0 && v[2] == 0 && v[3] == 1 && v[4] == 1 &&
-          v[5] == 1 && ns == 3 && v[6] == sd[0] && v[7] == sd[1] && v[8] == sd[2] && sd[0] == 1 &&
-          sd[1] == FX_N && sd[2] == 2)
-        w->slab_ok++;
-    } else if (fmt && !strcmp(fmt, "HDF")) {
+    if (fmt && !strcmp(fmt, "HDF")) {
       /* "file.h5:/path" — dims must match the dataset. */
       w->hdf_items++;
       char buf[512];
@@ -78,8 +57,31 @@ static void on_element(const char *name, const struct xml_attr *a, int na, const
       *colon = '\0';
       /* text holds the escaped form; the file name must be the series's own. */
       if (strcmp(buf, w->h5base) != 0) return;
+      /* a selection "|start:stride:count:dataspace" (Xdmf3's form, which ParaView's
+       * default reader reads; a HyperSlab item crashed it) must pick frame k of
+       * position/value, all grains, x and y: start k 0 0, stride 1 1 1, count 1 N 2 = the
+       * item's Dimensions N 2, dataspace = the dataset's shape */
+      char *bar = strchr(colon + 1, '|');
       hsize_t want[4], got[4];
       int nw = parse_dims(dims ? dims : "", want);
+      if (bar) {
+        *bar = '\0';
+        w->slabs++;
+        hsize_t st[4], sd[4], ct[4];
+        char *p1 = strchr(bar + 1, ':'), *p2 = p1 ? strchr(p1 + 1, ':') : NULL;
+        char *p3 = p2 ? strchr(p2 + 1, ':') : NULL;
+        if (!p3) return;
+        *p1 = *p2 = *p3 = '\0';
+        int ns = parse_dims(bar + 1, st), nd = parse_dims(p1 + 1, sd), nc = parse_dims(p2 + 1, ct);
+        int item_ok = nw == 2 && want[0] == FX_N && want[1] == 2; /* Dimensions "N 2" */
+        int nspace = parse_dims(p3 + 1, want);
+        if (item_ok && ns == 3 && nd == 3 && nc == 3 && nspace == 3 && (long)st[0] == w->frame &&
+            st[1] == 0 && st[2] == 0 && sd[0] == 1 && sd[1] == 1 && sd[2] == 1 && ct[0] == 1 &&
+            ct[1] == FX_N && ct[2] == 2 && want[1] == FX_N && want[2] == 2 &&
+            !strcmp(colon + 1, "/particles/grains/position/value"))
+          w->slab_ok++;
+        nw = nspace;
+      }
       hid_t d = H5Dopen2(w->file, colon + 1, H5P_DEFAULT);
       if (d < 0) return;
       hid_t sp = H5Dget_space(d);
