@@ -228,6 +228,13 @@ log "analysis done"
 
 # ---- 4. figures -------------------------------------------------------------------------
 here=$(cd "$(dirname "$0")" && pwd)
+# Fig. 1(a): every run of FIG1B's family at or below ΔT_c, lowest first (the paper's 1e-5
+# alone is flat to 1e-9 at the paper's scale: it shows no regime)
+F1=$(awk -F'\t' -v b="$FIG1B" 'NR == 1 { next } { fam[$1] = $17; x[$1] = $7; r[NR] = $1 }
+       END { for (i in r) if (fam[r[i]] == fam[b] && x[r[i]] <= 1.05) print x[r[i]], r[i] }' "$a/compaction_summary.tsv" |
+     sort -g | awk '{ printf "%s ", $2 }' | sed 's/ $//')
+[ -n "$F1" ] && FIG1A=$F1
+SKIP=$skip; export SKIP
 sh "$here/plot.sh" "$out" "$N" "$L" "$S" "$FIG1A" "$FIG1B" "$FIG2" "$FIG3" "$FIG4" "$FIG5"
 log "figures in $out/png:"
 ls -l "$out"/png/*.png
