@@ -10,6 +10,8 @@ enum {
   DL_EXIT_USAGE = 2,       /* bad command line                                    */
   DL_EXIT_UNSTABLE = 3,    /* run stopped: NaN / overlap / escape; post-mortem kept */
   DL_EXIT_DIFFERENT = 4,   /* `diff`: states differ                               */
+  DL_EXIT_BUSY = 5,        /* run/resume: another process writes the run folder;
+                              nothing was touched (do not requeue blindly)        */
   DL_EXIT_SIGNALLED = 75   /* stopped by SIGTERM/SIGINT/SIGUSR1 after a checkpoint
                               (EX_TEMPFAIL: requeue and rerun the same command)   */
 };

@@ -12,7 +12,11 @@
  * Every attempt at a point, local or under Slurm, is the same command
  * `dilato run POINT/scene.cfg --out POINT`, which resumes from POINT/restart/. Each
  * attempt appends to POINT/run.log; POINT/running says who runs it (removed at the end)
- * and POINT/exit holds the exit status of the last attempt ("STATUS EPOCH WHERE"). */
+ * and POINT/exit holds the exit status of the last attempt ("STATUS EPOCH WHERE"). A
+ * point folder is a run folder, so the one writer of a point is the holder of its lock
+ * and lease (src/lock.h): `status` asks the lease first, `local` skips a point whose
+ * lease is held, and an attempt refused because another process writes the point (exit
+ * 5) records nothing. The runner names itself to the lease through DILATO_RUNNER. */
 #include <dirent.h>
 #include <errno.h>
 #include <getopt.h>
@@ -32,6 +36,7 @@
 #include "dilato/dilato.h"
 #include "dilato/sweep.h"
 #include "dl_fs.h"
+#include "lock.h"
 
 static const char *dl__sweep_help =
     "usage: dilato sweep <expand|slurm|local|status> ...\n"
@@ -58,6 +63,7 @@ static const char *dl__sweep_help =
     "\n"
     "Sweep file format, cluster recipe: docs/sweep.md.\n"
     "Exit status: 0 ok (local: every point done), 1 error or a point failed, 2 usage,\n"
+    "5 local: the points not done are being run by another process (their lease is held),\n"
     "75 local run stopped by a signal (points checkpointed).\n";
 
 static int dl__usage_err(const char *fmt, const char *arg) {
@@ -234,6 +240,7 @@ static int dl__slurm(const char *sweep, struct dl__sopt *o) {
           "pid=''\n"
           "trap 'got=USR1; [ -n \"$pid\" ] && kill -USR1 $pid 2>/dev/null' USR1\n"
           "trap 'got=TERM; [ -n \"$pid\" ] && kill -TERM $pid 2>/dev/null' TERM\n"
+          "export DILATO_RUNNER=\"slurm $SLURM_JOB_ID $task\"\n"
           "echo \"slurm $SLURM_JOB_ID $task $(hostname) $(date +%%s)\" > \"$P/running\"\n"
           "echo \"=== $(date '+%%F %%T') slurm job $SLURM_JOB_ID (task $task, restart "
           "${SLURM_RESTART_COUNT:-0}) on $(hostname)\" >> \"$P/run.log\"\n"
@@ -243,6 +250,10 @@ static int dl__slurm(const char *sweep, struct dl__sopt *o) {
           "while kill -0 $pid 2>/dev/null; do wait $pid; done\n"
           "wait $pid\n"
           "rc=$?\n"
+          "if [ $rc -eq 5 ]; then\n"
+          "  echo \"=== another process writes $P (exit 5): this attempt touched nothing\" >> \"$P/run.log\"\n"
+          "  exit 5\n"
+          "fi\n"
           "rm -f \"$P/running\"\n"
           "echo \"$rc $(date +%%s) slurm $SLURM_JOB_ID\" > \"$P/exit\"\n"
           "if [ $rc -eq 75 ] && [ \"$got\" != TERM ]; then\n"
@@ -310,7 +321,7 @@ static int dl__local(const char *sweep, struct dl__sopt *o) {
     dl_sweep_free(&sw);
     return DL_EXIT_FAIL;
   }
-  long next = 0, running = 0, ndone = 0, nfail = 0, nstop = 0, nskip = 0;
+  long next = 0, running = 0, ndone = 0, nfail = 0, nstop = 0, nskip = 0, nbusy = 0;
   int forwarded = 0;
   char path[PATH_MAX + 64], line[256];
   for (;;) {
@@ -332,6 +343,15 @@ static int dl__local(const char *sweep, struct dl__sopt *o) {
       }
       char scene[PATH_MAX + 64], pdir[PATH_MAX + 64], log[PATH_MAX + 64], th[16];
       dl_sweep_point_dir(o->out, nm, pdir, sizeof pdir);
+      struct dl_lease holder;
+      if (dl__lock_probe(pdir, &holder)) { /* another runner has it: leave it alone */
+        char who[1200];
+        dl__lease_describe(&holder, who, sizeof who);
+        printf("%s: being run by another process (%s): skipped\n", nm, who);
+        fflush(stdout);
+        nbusy++;
+        continue;
+      }
       snprintf(scene, sizeof scene, "%s/scene.cfg", pdir);
       snprintf(log, sizeof log, "%s/run.log", pdir);
       snprintf(th, sizeof th, "%d", o->threads);
@@ -347,6 +367,9 @@ static int dl__local(const char *sweep, struct dl__sopt *o) {
       pid_t pid = fork();
       if (pid == 0) {
         signal(SIGINT, SIG_DFL);
+        char runner[300];
+        snprintf(runner, sizeof runner, "local sweep %ld on %s", (long)getppid(), host);
+        setenv("DILATO_RUNNER", runner, 1);
         FILE *l = freopen(log, "a", stdout);
         if (l) dup2(fileno(stdout), 2);
         execl(self, "dilato", "run", scene, "--out", pdir, "--threads", th, (char *)NULL);
@@ -386,6 +409,12 @@ static int dl__local(const char *sweep, struct dl__sopt *o) {
     running--;
     int code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
     const char *nm = sw.points[p].name;
+    if (code == DL_EXIT_BUSY) { /* another runner took the point first: its record, not ours */
+      nbusy++;
+      printf("%s: being run by another process (its run refused this one): skipped\n", nm);
+      fflush(stdout);
+      continue;
+    }
     snprintf(path, sizeof path, "%s/" DL_SWEEP_POINTS "/%s/running", o->out, nm);
     unlink(path);
     snprintf(path, sizeof path, "%s/" DL_SWEEP_POINTS "/%s/exit", o->out, nm);
@@ -420,14 +449,14 @@ static int dl__local(const char *sweep, struct dl__sopt *o) {
     fflush(stdout);
   }
   long left = sw.npoints - next;
-  printf("sweep %s: %ld done now, %ld done before, %ld stopped, %ld failed, %ld not started\n",
-         o->out, ndone, nskip, nstop, nfail, left);
+  printf("sweep %s: %ld done now, %ld done before, %ld stopped, %ld failed, %ld run elsewhere, "
+         "%ld not started\n", o->out, ndone, nskip, nstop, nfail, nbusy, left);
   free(pids);
   free(t0);
   dl_sweep_free(&sw);
   if (nfail) return DL_EXIT_FAIL;
   if (dl__sweep_signal || nstop || left) return DL_EXIT_SIGNALLED;
-  return DL_EXIT_OK;
+  return nbusy ? DL_EXIT_BUSY : DL_EXIT_OK;
 }
 
 /* ------------------------------------------------------------------ status */
@@ -490,7 +519,12 @@ static int dl__status(const char *dir) {
     snprintf(path, sizeof path, "%s/running", pdir);
     dl__read_line(path, runline, sizeof runline);
     buf[0] = 0;
-    if (runline[0]) {
+    struct dl_lease holder;
+    if (dl__lock_probe(pdir, &holder)) { /* the point's writer, whoever started it */
+      s = 1;
+      snprintf(buf, sizeof buf, "running (pid %ld on %s%s%s)", holder.pid, holder.host,
+               holder.runner[0] ? ", " : "", holder.runner);
+    } else if (runline[0]) {
       char kind[16] = "", where[256] = "", id[64] = "";
       long pid = 0;
       if (sscanf(runline, "local %ld %255s", &pid, where) == 2) {

@@ -45,7 +45,8 @@ static const char *dl__usage =
     "options; `man dilato` after `cmake --install`.\n"
     "\n"
     "exit status: 0 done, 1 error, 2 bad command line, 3 run became unstable (post-mortem\n"
-    "checkpoint kept), 4 diff: states differ, 75 stopped by SIGTERM/SIGINT/SIGUSR1 after\n"
+    "checkpoint kept), 4 diff: states differ, 5 run/resume: another process writes the run\n"
+    "folder (nothing touched), 75 stopped by SIGTERM/SIGINT/SIGUSR1 after\n"
     "writing a checkpoint (rerun the same command to continue).\n";
 
 static void dl__startup_signal(int sig) {

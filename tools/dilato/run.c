@@ -65,7 +65,8 @@ static void dl__on_progress(void *user, const struct dl_run_progress *p) {
 static int dl__run(const struct dl_scene *sc, const char *out, const struct dl_run_options *o) {
   struct dl_run *run = NULL;
   struct dl_error err = {0};
-  if (dl_run_open(sc, out, o, &run, &err) != DL_OK) return DL_EXIT_FAIL; /* message printed */
+  enum dl_status ost = dl_run_open(sc, out, o, &run, &err); /* message printed */
+  if (ost != DL_OK) return ost == DL_ERR_BUSY ? DL_EXIT_BUSY : DL_EXIT_FAIL;
   dl__signal_run = run;
   struct sigaction sa;
   memset(&sa, 0, sizeof sa);
@@ -108,8 +109,13 @@ static const char *dl__run_help =
     "bulk packing fraction, kinetic energy, max overlap/d, mean contacts per grain,\n"
     "particle-steps per second and the estimated time to finish.\n"
     "SIGTERM, SIGINT, SIGUSR1: finish the step, write a checkpoint, exit 75.\n"
+    "One writer per run folder: DIR/lock and DIR/lease (host, pid, start, heartbeat) keep a\n"
+    "second run out; it exits 5 naming the holder, or, when the holder is writing its last\n"
+    "checkpoint after a signal (a requeue racing the old job), waits for it up to\n"
+    "DILATO_LOCK_WAIT seconds (default 120) and continues from that checkpoint.\n"
     "Exit status: 0 done, 1 error, 2 usage, 3 unstable (post-mortem checkpoint kept in\n"
-    "DIR/restart/postmortem-STEP.h5; the last good checkpoint is untouched), 75 signalled.\n";
+    "DIR/restart/postmortem-STEP.h5; the last good checkpoint is untouched), 5 another\n"
+    "process writes DIR (nothing touched), 75 signalled.\n";
 
 static const char *dl__resume_help =
     "usage: dilato resume CHECKPOINT.h5 [options]\n"
