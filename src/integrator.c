@@ -458,7 +458,7 @@ enum dl_status dl__steps(struct dl_sim *s, int64_t K, struct dl_error *err) {
     dl__batch_run(s, bx, 0, 1);
   }
   dl__team_end(s, bx->split[bx->done & 1], bx->team == nt);
-  dl__bar_fini(&bx->bar);
+  dl__bar_fini(&bx->bar, s);
   const int stop = bx->stop;
   const int64_t done = bx->done, bx_step0 = bx->step0; /* the master's rebuilds set s->state.step */
   const enum dl_status bst = bx->st;

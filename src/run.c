@@ -333,6 +333,7 @@ static void dl__report(struct dl_run *R, int force) {
                               .grains_total = sc->grains_file ? sc->init.n : sc->n_grains,
                               .eta_seconds = -1.0, .eta_of = ""};
   dl_sim_stats(s, &P.stats);
+  dl_sim_team_get(s, &P.team);
   P.rate = (double)(P.step - R->step_last_report) * (double)P.grains /
            (t - R->t_last_report > 0 ? t - R->t_last_report : 1e-9);
   if (P.stage == 2 && P.rate > 0) {

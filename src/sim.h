@@ -204,6 +204,8 @@ struct dl__team {
   long spin_ns;                    /* barrier spin + 1 (0: not read yet), ns          */
   int spin_env;                    /* spin_ns came from DILATO_BARRIER_SPIN_NS        */
   long bar_spin_ns;                /* the spin of the batch that starts               */
+  int last_nt;                     /* threads of the last batch                       */
+  long moves, sleeps;              /* split revisions adopted; barrier waits asleep   */
 };
 
 /* Profiling (dl_sim_profile; not state). */

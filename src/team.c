@@ -52,12 +52,11 @@ void dl__bar_init(struct dl__barrier *b, const struct dl_sim *s, int nt) {
 #endif
 }
 
-void dl__bar_fini(struct dl__barrier *b) {
+void dl__bar_fini(struct dl__barrier *b, struct dl_sim *s) {
+  if (s) s->team.sleeps += b->sleeps;
 #if !DL__HAVE_FUTEX
   pthread_mutex_destroy(&b->mu);
   pthread_cond_destroy(&b->cv);
-#else
-  (void)b;
 #endif
 }
 
@@ -255,7 +254,21 @@ void dl__rebalance(struct dl_sim *s, int *next, int nt) {
     if (a > now) now = a;
     if (b > then) then = b;
   }
-  if (then < 0.97 * now) memcpy(next, cand, (size_t)(nt + 1) * sizeof *next);
+  if (then < 0.97 * now) {
+    memcpy(next, cand, (size_t)(nt + 1) * sizeof *next);
+    s->team.moves++;
+  }
+}
+
+void dl_sim_team_get(const struct dl_sim *s, struct dl_sim_team *t) {
+  memset(t, 0, sizeof *t);
+  const int nt = s->team.last_nt > 0 ? s->team.last_nt : 1;
+  t->threads = nt;
+  t->cpus = s->team.cpus > 0 ? s->team.cpus : dl__cpus_usable(NULL, 0);
+  for (int k = 0; k < nt && k < DL_PROFILE_MAXTHREAD; k++)
+    t->blocks[k] = s->team.nt == nt ? s->team.split[k + 1] - s->team.split[k] : -1;
+  t->moves = s->team.moves;
+  t->sleeps = s->team.sleeps;
 }
 
 int dl__team_size(const struct dl_sim *s) {
@@ -268,6 +281,7 @@ int dl__team_size(const struct dl_sim *s) {
 
 void dl__team_begin(struct dl_sim *s, int nt, int *split) {
   s->team.bar_spin_ns = nt > 1 ? dl__spin_ns(s, nt) : 0;
+  s->team.last_nt = nt;
   if (nt != s->team.nt) { /* a new team: start even */
     dl__split_even(s->team.split, nt);
     for (int b = 0; b < DL_NBLOCK; b++)

@@ -53,7 +53,7 @@ struct dl__barrier {
 /* Set up the barrier of a team of nt threads for a batch (zeroed flags, the spin length of
  * s, the fallback's mutex); dl__bar_fini releases what it set up. */
 void dl__bar_init(struct dl__barrier *b, const struct dl_sim *s, int nt);
-void dl__bar_fini(struct dl__barrier *b);
+void dl__bar_fini(struct dl__barrier *b, struct dl_sim *s); /* s (may be NULL) counts the sleeps */
 /* The slow path of dl__bar: sleep until flag k reaches e (team.c). */
 void dl__bar_sleep(struct dl__barrier *b, int k, int32_t e);
 /* Wake whoever sleeps on flag t (team.c). */

@@ -42,7 +42,7 @@ static long bar_rounds(int nt, long spin_ns, long *sleeps) {
     }
   }
   *sleeps = b->sleeps;
-  dl__bar_fini(b);
+  dl__bar_fini(b, NULL);
   free(b);
   free(s);
   return bad;

@@ -169,6 +169,18 @@ const char *dl_phase_name(int phase);
 void dl_sim_profile(struct dl_sim *s, int on);
 void dl_sim_profile_get(const struct dl_sim *s, struct dl_sim_profile *p);
 
+/* The thread team of the last batch of steps (speed only: what a progress line shows).
+ * The split of the force blocks between the threads follows their measured speed, so a
+ * thread that keeps losing its core to another process runs fewer blocks. */
+struct dl_sim_team {
+  int threads; /* threads of the last batch (1: serial)                               */
+  int cpus;    /* CPUs this process may use (affinity mask, cgroup CPU quota)         */
+  int blocks[DL_PROFILE_MAXTHREAD]; /* force blocks of each thread in the split now    */
+  long moves;  /* revisions of the split adopted so far                               */
+  long sleeps; /* barrier waits that ended asleep so far (a peer had lost its core)   */
+};
+void dl_sim_team_get(const struct dl_sim *s, struct dl_sim_team *t);
+
 /* The state hash of 0.1.0, kept bit for bit because fixtures, goldens and recorded runs
  * store its values. It covers part of the state only, in MEMORY order: FNV-1a (64 bit)
  * over the bytes of step, stage and n (their C types, host byte order), the grain ids in

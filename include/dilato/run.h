@@ -59,6 +59,7 @@ struct dl_run_progress {
   double eta_seconds;        /* estimated seconds to the end of eta_of; -1: no estimate    */
   const char *eta_of;        /* "cycles", "rain-in", or "" (no estimate)                   */
   int settling;              /* 1: rain-in over, the deposition settles (no estimate)      */
+  struct dl_sim_team team;   /* threads, their split of the force blocks, moves of the split */
 };
 
 struct dl_run_options {

@@ -54,11 +54,21 @@ static void dl__on_progress(void *user, const struct dl_run_progress *p) {
   } else if (p->settling) {
     snprintf(eta, sizeof eta, " settling");
   }
+  /* the team: its split of the force blocks follows the threads' measured speed, so a
+   * thread that keeps losing its core to another process shows fewer blocks */
+  char team[160] = "";
+  if (p->team.threads > 1 && p->team.blocks[0] >= 0) {
+    int n = snprintf(team, sizeof team, " team %d", p->team.threads);
+    for (int k = 0; k < p->team.threads && k < 8 && n < (int)sizeof team - 8; k++)
+      n += snprintf(team + n, sizeof team - (size_t)n, "%c%d", k ? '+' : ' ', p->team.blocks[k]);
+    snprintf(team + n, sizeof team - (size_t)n, "%s blocks, %ld moves, %ld sleeps", p->team.threads > 8 ? "…" : "",
+             p->team.moves, p->team.sleeps);
+  }
   fprintf(stderr,
           "%-7s step %lld cycle %ld/%ld phase %.3f grains %ld phi %.4f KE %.3e overlap/d %.4f "
-          "z %.2f %.3g p-steps/s%s\n",
+          "z %.2f %.3g p-steps/s%s%s\n",
           dl_sim_stage_name(p->stage), (long long)p->step, p->cycle, p->cycles, p->phase, p->grains,
-          p->stats.phi, p->stats.ke, p->stats.max_overlap, p->stats.coordination, p->rate, eta);
+          p->stats.phi, p->stats.ke, p->stats.max_overlap, p->stats.coordination, p->rate, team, eta);
 }
 
 /* Open, run to the end or to a stop, close: the exit status. */
