@@ -21,7 +21,8 @@
  * A live holder refuses the new writer (DL_ERR_BUSY, naming pid, host and start time),
  * except when it is "stopping" (writing its last checkpoint after a signal, which is
  * what a Slurm requeue races): then the new writer waits up to DILATO_LOCK_WAIT seconds
- * (default 120) for it to finish. A dead holder's lease is moved to DIR/lease.stale and
+ * (default 120) for it to finish. A holder still "running" is watched for a second
+ * first (a signal sent a moment ago has not reached its lease yet). A dead holder's lease is moved to DIR/lease.stale and
  * the folder taken over. At release the lease is removed and the lock dropped. */
 #include "lock.h"
 
@@ -292,7 +293,7 @@ enum dl_status dl__lock_take(const char *dir, struct dl_lock **out, char *note, 
     if (*p == '\n') *p = ' ';
   const double wait = dl__env_seconds("DILATO_LOCK_WAIT", 120.0, 0.0, 1e6);
   const double t0 = dl__now();
-  char who[1024], kernel_why[256] = "";
+  char who[1024], kernel_why[256] = "", waited[1024] = "";
   double unnamed_since = -1; /* the kernel lock is held but no lease names its holder yet */
   for (;;) {
     /* 1. the kernel lock */
@@ -342,8 +343,15 @@ enum dl_status dl__lock_take(const char *dir, struct dl_lock **out, char *note, 
     if (alive || held) {
       if (lk->kernel_lock) flock(lk->fd, LOCK_UN);
       lk->kernel_lock = 0;
+      /* a holder that got its signal a moment ago has not said "stopping" yet: give it
+       * a second before refusing */
+      if (r == 1 && strcmp(l.state, "stopping") && dl__now() - t0 < 1.0 && wait > 0) {
+        dl__nap(0.05);
+        continue;
+      }
       if (r == 1 && !strcmp(l.state, "stopping") && dl__now() - t0 < wait) {
         dl__nap(0.1); /* the holder is writing its last checkpoint: wait for it */
+        snprintf(waited, sizeof waited, "%s", who);
         continue;
       }
       enum dl_status st =
@@ -404,6 +412,9 @@ enum dl_status dl__lock_take(const char *dir, struct dl_lock **out, char *note, 
     }
     break;
   }
+  if (waited[0] && note && note_size && !note[0])
+    snprintf(note, note_size, "waited %.1f s for the previous writer of %s (%s) to write its last checkpoint",
+             dl__now() - t0, dir, waited);
   if (kernel_why[0] && note && note_size && !note[0])
     snprintf(note, note_size, "warning: no kernel lock on %s (flock: %s): the lease alone keeps a second "
              "writer out (docs/robustness.md)", lk->lock_path, kernel_why);
