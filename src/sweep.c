@@ -55,10 +55,11 @@ static char *dl__strdup(const char *s) {
   return d;
 }
 
-/* Write path atomically (path.tmp, fsync, rename). */
+/* Write path atomically (path.tmp-PID, fsync, rename): two runners expanding the same
+ * sweep at once each rename a whole file of their own. */
 static enum dl_status dl__write_atomic(const char *path, const char *text, struct dl_error *err) {
-  char tmp[PATH_MAX + 8];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  char tmp[PATH_MAX + 32];
+  snprintf(tmp, sizeof tmp, "%s.tmp-%ld", path, (long)getpid());
   FILE *f = fopen(tmp, "w");
   if (!f) return dl_error_set(err, DL_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
   int bad = fputs(text, f) < 0;

@@ -36,3 +36,7 @@ set_tests_properties(test_resume_out PROPERTIES TIMEOUT 300 LABELS "restart;robu
 add_test(NAME test_lock COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_lock.sh $<TARGET_FILE:dilato_cli>
   $<TARGET_FILE:series_compare> WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(test_lock PROPERTIES TIMEOUT 300 LABELS "restart;robust")
+# A sweep whose points are started twice: two `sweep local` on one folder, each point run once.
+add_test(NAME test_lock_sweep COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_lock_sweep.sh $<TARGET_FILE:dilato_cli>
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(test_lock_sweep PROPERTIES TIMEOUT 300 LABELS "sweep;robust")
