@@ -705,6 +705,7 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     info->series_frames = (long)h.series_frames;
     info->cycle = (long)h.cycle;
     info->phase = h.phase;
+    info->effects = h.effects;
   }
   if ((st = dl__ck_read_text(f, path, &text, err))) goto fail;
   if (info) info->scene_text = strdup(text);

@@ -8,7 +8,11 @@
  * with R the mean radius; a wall is a body of infinite radius (r_eff = r_i).
  * Tangential force of Cundall & Strack (Géotechnique 29, 1979), scalar in 2D:
  *     ζ ← ζ + v_t dt,   F_t = −sgn(ζ) min(k_t |ζ|, μ max(F_n, 0)),
- * and when the Coulomb cap is reached ζ is cut back to μ F_n / k_t (sign kept).
+ * and when the Coulomb cap is reached ζ is cut back to μ F_n / k_t (sign kept): the slip
+ * rule "cut". Under the rule "never" (contact.slip, dilato/scene.h) ζ keeps the whole
+ * tangential displacement since the contact began, as the seed defines it ("the net
+ * tangential displacement after contact is first established"), and only the force is
+ * capped; the two agree until a contact first reaches the cap.
  *
  * These functions hold no state. The flags `damping` and `clamp` are compile-time
  * constants at the hot call sites, so the compiler removes the terms an effect-free scene
@@ -52,20 +56,25 @@ static inline double dl_law_coulomb_cap(double mu, double fn) { return fn > 0.0 
 
 /* Advance the tangential spring by v_t dt, apply the Coulomb cap, and return the
  * tangential force (along the tangent whose relative velocity is v_t; the force on the
- * body whose contact point moves with +v_t is returned). */
+ * body whose contact point moves with +v_t is returned). `cut` (a compile-time constant
+ * at the hot call sites) is the slip rule: 1 cuts ζ back to the cap ("cut"), 0 keeps it
+ * ("never"); the force is the same function of the advanced ζ under both. */
 static inline double dl_law_tangential(double kt, double mu, double fn, double *zeta,
-                                       double vt, double dt) {
+                                       double vt, double dt, const int cut) {
   /* written with selects, not branches, so that the vectorised contact pass can use it;
    * when the cap is not reached copysign(|z|, z) == z, so ζ is unchanged bit for bit */
   const double z = *zeta + vt * dt;
   const double cap = dl_law_coulomb_cap(mu, fn);
   const double az = fabs(z), f = kt * az;
   const int slide = f > cap;
-  const double zc = slide ? cap / kt : az;
   const double fm = slide ? cap : f;
-  const double zs = copysign(zc, z);
   const double ft = -copysign(fm, z);
-  *zeta = zs;
+  if (cut) {
+    const double zc = slide ? cap / kt : az;
+    *zeta = copysign(zc, z);
+  } else {
+    *zeta = z;
+  }
   return ft;
 }
 

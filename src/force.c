@@ -32,6 +32,7 @@ static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim
   /* the variant's effects (compile-time constants once inlined) */
   const int damp = fl & DL_EFFECT_NORMAL_DAMPING, clamp = fl & DL_EFFECT_CLAMP;
   const int dil = fl & DL_EFFECT_DILATION, wfric = fl & DL_EFFECT_WALL_FRICTION;
+  const int cut = !(fl & DL_EFFECT_SLIP_NEVER);
   double dmax = 0.0;
   const double x = s->state.x[k], y = s->state.y[k], r = s->derived.r[k];
   const double rdot = dil ? s->state.r0[k] * sdot : 0.0;
@@ -46,7 +47,7 @@ static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim
     fy += fn;
     if (wfric) {
       double ft = dl_law_tangential(s->derived.kt, s->derived.muw, fn, &zw[0],
-                                    s->state.vx[k] + s->state.w[k] * r, s->derived.dt);
+                                    s->state.vx[k] + s->state.w[k] * r, s->derived.dt, cut);
       fx += ft;
       tq += r * ft;
     }
@@ -62,7 +63,7 @@ static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim
     fx += fn;
     if (wfric) {
       double ft = dl_law_tangential(s->derived.kt, s->derived.muw, fn, &zw[1],
-                                    s->state.vy[k] - s->state.w[k] * r, s->derived.dt);
+                                    s->state.vy[k] - s->state.w[k] * r, s->derived.dt, cut);
       fy += ft;
       tq -= r * ft;
     }
@@ -78,7 +79,7 @@ static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim
     fx -= fn;
     if (wfric) {
       double ft = dl_law_tangential(s->derived.kt, s->derived.muw, fn, &zw[2],
-                                    s->state.vy[k] + s->state.w[k] * r, s->derived.dt);
+                                    s->state.vy[k] + s->state.w[k] * r, s->derived.dt, cut);
       fy += ft;
       tq += r * ft;
     }
@@ -116,6 +117,7 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
     const double dt, const int fl) {
   const int damp = fl & DL_EFFECT_NORMAL_DAMPING, clamp = fl & DL_EFFECT_CLAMP;
   const int dil = fl & DL_EFFECT_DILATION, fric = fl & DL_EFFECT_FRICTION;
+  const int cut = !(fl & DL_EFFECT_SLIP_NEVER);
   int64_t m = 0; /* largest overlap, as the bits of a positive double (monotone) */
   long nc = 0;
   for (long p = p0; p < p1; p++) {
@@ -147,7 +149,7 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
     if (fric) {
       const double vt = -dvx * ny + dvy * nx - (w[i] * ri + w[j] * rj);
       double z = zeta[p]; /* a local: a pointer into zeta would cost the vectorisation */
-      const double ft = dl_law_tangential(kt, mu, fn, &z, vt, dt);
+      const double ft = dl_law_tangential(kt, mu, fn, &z, vt, dt, cut);
       zeta[p] = in ? z : 0.0;
       fjx -= ft * ny;
       fjy += ft * nx;
@@ -282,15 +284,17 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
   s->scratch.bmaxd[b] = maxd;
 }
 
-/* Kernel variants. The pair passes depend on 4 effects (damping, friction, dilation,
- * clamp), the wall passes on 4 (damping, wall friction, dilation, clamp): 16 variants
- * each, variant k having the flags DL__KFL(k, its friction effect). This macro is the one
- * mapping between variant numbers and flags: the variants are compiled from it and
- * dl__force_select looks the scene's flags up in it. A block runs its wall variant, then
- * its pair variant: the summation order of DESIGN-notes.md. */
+/* Kernel variants. The pair passes depend on 5 effects (damping, friction, dilation,
+ * clamp, slip rule), the wall passes on 5 (damping, wall friction, dilation, clamp, slip
+ * rule): 32 variants each, variant k having the flags DL__KFL(k, its friction effect).
+ * This macro is the one mapping between variant numbers and flags: the variants are
+ * compiled from it and dl__force_select looks the scene's flags up in it (the slip bit is
+ * dropped where the pass has no friction, so those variants are never chosen). A block
+ * runs its wall variant, then its pair variant: the summation order of DESIGN-notes.md. */
 #define DL__KFL(k, fric)                                                                   \
   (((k)&1 ? DL_EFFECT_NORMAL_DAMPING : 0u) | ((k)&2 ? (fric) : 0u) |                       \
-   ((k)&4 ? DL_EFFECT_DILATION : 0u) | ((k)&8 ? DL_EFFECT_CLAMP : 0u))
+   ((k)&4 ? DL_EFFECT_DILATION : 0u) | ((k)&8 ? DL_EFFECT_CLAMP : 0u) |                    \
+   ((k)&16 ? DL_EFFECT_SLIP_NEVER : 0u))
 #define DL__PV(k, I, T)                                                                    \
   T static void dl__pairs_##I##k(struct dl_sim *s, int b, const struct dl__fac *fc) {       \
     dl__pairs(s, b, fc, DL__KFL(k, DL_EFFECT_FRICTION));                                   \
@@ -302,24 +306,25 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
 #define DL__X4(M, a, I, T) M(a##0, I, T) M(a##1, I, T) M(a##2, I, T) M(a##3, I, T)
 #define DL__X8(M, a, I, T) DL__X4(M, a, I, T) M(a##4, I, T) M(a##5, I, T) M(a##6, I, T) M(a##7, I, T)
 #define DL__X16(M, I, T) DL__X8(M, 0, I, T) DL__X8(M, 01, I, T)
-/* names are octal literals: 00..017, after the instruction-set path (isa.h) */
+#define DL__X32(M, I, T) DL__X8(M, 0, I, T) DL__X8(M, 01, I, T) DL__X8(M, 02, I, T) DL__X8(M, 03, I, T)
+/* names are octal literals: 00..037, after the instruction-set path (isa.h) */
 #define DL__PE(k, I, T) dl__pairs_##I##k,
 #define DL__GE(k, I, T) dl__grains_##I##k,
-DL__X16(DL__PV, base_, ) DL__X16(DL__GV, base_, )
+DL__X32(DL__PV, base_, ) DL__X32(DL__GV, base_, )
 #if DL_ISA_DISPATCH
-DL__X16(DL__PV, avx2_, DL_TARGET_AVX2) DL__X16(DL__GV, avx2_, DL_TARGET_AVX2)
-DL__X16(DL__PV, avx512_, DL_TARGET_AVX512) DL__X16(DL__GV, avx512_, DL_TARGET_AVX512)
-static const dl__force_fn dl__pair_variants[DL_NISA][16] = {
-    {DL__X16(DL__PE, base_, )}, {DL__X16(DL__PE, avx2_, )}, {DL__X16(DL__PE, avx512_, )}};
-static const dl__force_fn dl__grain_variants[DL_NISA][16] = {
-    {DL__X16(DL__GE, base_, )}, {DL__X16(DL__GE, avx2_, )}, {DL__X16(DL__GE, avx512_, )}};
+DL__X32(DL__PV, avx2_, DL_TARGET_AVX2) DL__X32(DL__GV, avx2_, DL_TARGET_AVX2)
+DL__X32(DL__PV, avx512_, DL_TARGET_AVX512) DL__X32(DL__GV, avx512_, DL_TARGET_AVX512)
+static const dl__force_fn dl__pair_variants[DL_NISA][32] = {
+    {DL__X32(DL__PE, base_, )}, {DL__X32(DL__PE, avx2_, )}, {DL__X32(DL__PE, avx512_, )}};
+static const dl__force_fn dl__grain_variants[DL_NISA][32] = {
+    {DL__X32(DL__GE, base_, )}, {DL__X32(DL__GE, avx2_, )}, {DL__X32(DL__GE, avx512_, )}};
 #else
-static const dl__force_fn dl__pair_variants[1][16] = {{DL__X16(DL__PE, base_, )}};
-static const dl__force_fn dl__grain_variants[1][16] = {{DL__X16(DL__GE, base_, )}};
+static const dl__force_fn dl__pair_variants[1][32] = {{DL__X32(DL__PE, base_, )}};
+static const dl__force_fn dl__grain_variants[1][32] = {{DL__X32(DL__GE, base_, )}};
 #endif
 
 unsigned dl__force_flags(const struct dl_sim *s) {
-  const unsigned read = DL__KFL(15u, DL_EFFECT_FRICTION) | DL_EFFECT_WALL_FRICTION;
+  const unsigned read = DL__KFL(31u, DL_EFFECT_FRICTION) | DL_EFFECT_WALL_FRICTION;
   unsigned fl = s->scene.effects & read;
   if (!(s->scene.eta > 0.0)) fl &= ~(unsigned)DL_EFFECT_NORMAL_DAMPING; /* η = 0: no term */
   return fl;
@@ -327,9 +332,10 @@ unsigned dl__force_flags(const struct dl_sim *s) {
 
 /* The variant whose flags are fl's, among those made with friction effect fric. */
 static unsigned dl__kernel_index(unsigned fl, unsigned fric) {
-  const unsigned want = fl & DL__KFL(15u, fric);
+  unsigned want = fl & DL__KFL(31u, fric);
+  if (!(want & fric)) want &= ~(unsigned)DL_EFFECT_SLIP_NEVER; /* no spring: no slip rule */
   unsigned k = 0;
-  while (k < 15u && DL__KFL(k, fric) != want) k++;
+  while (k < 31u && DL__KFL(k, fric) != want) k++;
   return k;
 }
 

@@ -30,7 +30,7 @@
 
 /* ------------------------------------------------------------------ field table */
 
-enum dl__ftype { F_DOUBLE, F_LONG, F_INT, F_BOOL, F_U64, F_STRING, F_EFFECTS };
+enum dl__ftype { F_DOUBLE, F_LONG, F_INT, F_BOOL, F_U64, F_STRING, F_EFFECTS, F_SLIP };
 
 /* Range flags: which bounds apply, and whether they are open. */
 #define R_NONE 0u
@@ -64,6 +64,7 @@ static const struct dl__field dl__fields[] = {
     {"contact.kt", F_DOUBLE, OFF(kt), R_LO | R_LO_OPEN, 0, 0, 1},
     {"contact.mu", F_DOUBLE, OFF(mu), R_LO, 0, 0, 1},
     {"contact.clamp_normal", F_BOOL, OFF(clamp_normal), R_NONE, 0, 0, 1},
+    {"contact.slip", F_SLIP, OFF(slip), R_NONE, 0, 0, 1},
     {"effects", F_EFFECTS, OFF(effects), R_NONE, 0, 0, 1},
     {"gravity", F_DOUBLE, OFF(gravity), R_LO, 0, 0, 1},
     {"integration.dt", F_DOUBLE, OFF(dt), R_LO | R_LO_OPEN, 0, 0, 1},
@@ -103,6 +104,17 @@ const char *dl_effect_name(unsigned bit) {
   for (int k = 0; k < DL_EFFECT_COUNT; k++)
     if (bit == (1u << k)) return dl__effect_names[k];
   if (bit == DL_EFFECT_CLAMP) return "clamp_normal";
+  if (bit == DL_EFFECT_SLIP_NEVER) return "slip_never";
+  return NULL;
+}
+
+const char *dl_slip_name(int slip) {
+  switch (slip) {
+  case DL_SLIP_CUT:
+    return "cut";
+  case DL_SLIP_NEVER:
+    return "never";
+  }
   return NULL;
 }
 
@@ -290,6 +302,14 @@ static void fmt_field(char *buf, size_t n, const struct dl_scene *sc, const stru
       snprintf(buf, n, "\"%.200s\"", s);
     else
       snprintf(buf, n, "(none)");
+    break;
+  }
+  case F_SLIP: {
+    const char *nm = dl_slip_name(*CFLD(sc, f, int));
+    if (nm)
+      snprintf(buf, n, "\"%s\"", nm);
+    else
+      snprintf(buf, n, "%d", *CFLD(sc, f, int));
     break;
   }
   case F_EFFECTS: {
@@ -615,6 +635,21 @@ static enum dl_status parse_value(struct dl_error *err, const struct dl__ctx *c,
   }
   case F_EFFECTS:
     return parse_effects(err, c, s, FLD(sc, f, unsigned));
+  case F_SLIP: {
+    if (t != CONFIG_TYPE_STRING)
+      return err_setting(err, c, s, f->name, "must be a string: \"cut\" or \"never\"");
+    const char *v = config_setting_get_string(s);
+    if (!strcmp(v, "cut"))
+      *FLD(sc, f, int) = DL_SLIP_CUT;
+    else if (!strcmp(v, "never"))
+      *FLD(sc, f, int) = DL_SLIP_NEVER;
+    else
+      return err_setting(err, c, s, f->name,
+                         "unknown slip rule (known: \"cut\": the spring is cut back to the "
+                         "Coulomb cap, the default; \"never\": the spring is never cut, only "
+                         "the force is capped)");
+    return DL_OK;
+  }
   }
   return DL_OK;
 }
@@ -950,10 +985,14 @@ static enum dl_status check_ranges(struct dl_error *err, const struct dl__ctx *c
     if (!prob && f->type == F_DOUBLE && !isfinite(v)) prob = "must be finite";
     if (prob) return err_field(err, c, f->name, "%s", prob);
   }
-  if (c->sc->effects & ~(unsigned)((1u << (DL_EFFECT_COUNT + 1)) - 1))
+  if (c->sc->effects & ~(unsigned)DL_EFFECT_ALL)
     return err_field(err, c, "effects", "unknown effect bits");
   if (!!(c->sc->effects & DL_EFFECT_CLAMP) != !!c->sc->clamp_normal)
     return err_field(err, c, "contact.clamp_normal", "disagrees with the clamp bit of effects");
+  if (!dl_slip_name(c->sc->slip))
+    return err_field(err, c, "contact.slip", "not a slip rule (known: \"cut\", \"never\")");
+  if (!!(c->sc->effects & DL_EFFECT_SLIP_NEVER) != (c->sc->slip == DL_SLIP_NEVER))
+    return err_field(err, c, "contact.slip", "disagrees with the slip bit of effects");
   return DL_OK;
 }
 
@@ -1183,6 +1222,7 @@ enum dl_status dl_scene_parse(const char *text, const char *name, const char *ba
     if (!set[field_index("deposition.enabled")]) sc->deposit = 0;
   }
   if (sc->clamp_normal) sc->effects |= DL_EFFECT_CLAMP;
+  if (sc->slip == DL_SLIP_NEVER) sc->effects |= DL_EFFECT_SLIP_NEVER;
 
   /* grains from a file: resolve the path, read and check the rows */
   if (sc->grains_file) {
@@ -1315,6 +1355,7 @@ int dl_scene_physics_diff(const struct dl_scene *a, const struct dl_scene *b, ch
       break;
     case F_INT:
     case F_BOOL:
+    case F_SLIP:
       differ = *CFLD(a, f, int) != *CFLD(b, f, int);
       break;
     case F_U64:
@@ -1327,8 +1368,11 @@ int dl_scene_physics_diff(const struct dl_scene *a, const struct dl_scene *b, ch
       else /* grains.file: the grains it gave, not where the file lies */
         differ = !init_equal(&a->init, &b->init);
       break;
-    case F_EFFECTS: /* the clamp bit is reported as contact.clamp_normal */
-      differ = (a->effects & ~(unsigned)DL_EFFECT_CLAMP) != (b->effects & ~(unsigned)DL_EFFECT_CLAMP);
+    case F_EFFECTS: { /* the clamp and slip bits are reported as contact.clamp_normal, .slip */
+      const unsigned own = DL_EFFECT_CLAMP | DL_EFFECT_SLIP_NEVER;
+      differ = (a->effects & ~own) != (b->effects & ~own);
+      break;
+    }
       break;
     }
     if (!differ) continue;

@@ -2,7 +2,8 @@
  * force pass, the walls and the observables take the law from) against the formulas of
  * DESIGN.md §1, written out independently here:
  *   F_n = 2 k_n (r_eff/R) δ + η (R/(2 r_eff)) dδ/dt   (optionally clamped at 0)
- *   ζ ← ζ + v_t dt,  F_t = −sgn(ζ) min(k_t|ζ|, μ max(F_n, 0)),  ζ cut to μF_n/k_t at the cap. */
+ *   ζ ← ζ + v_t dt,  F_t = −sgn(ζ) min(k_t|ζ|, μ max(F_n, 0)),  ζ cut to μF_n/k_t at the cap
+ * (slip rule "cut"), or never cut (slip rule "never"). */
 #include "contact_law.h"
 #include "dl_test.h"
 
@@ -68,13 +69,13 @@ static void test_tangential(void) {
   /* stick: below the cap the spring is the accumulated displacement, F = −k_t ζ */
   {
     double z = 0.0, fn = 10.0;
-    double f = dl_law_tangential(kt, mu, fn, &z, 0.5, dt);
+    double f = dl_law_tangential(kt, mu, fn, &z, 0.5, dt, 1);
     DL_CHECK_NEAR(z, 0.5 * dt, 1e-20);
     DL_CHECK_NEAR(f, -kt * 0.5 * dt, 1e-12);
-    f = dl_law_tangential(kt, mu, fn, &z, 0.25, dt); /* accumulates */
+    f = dl_law_tangential(kt, mu, fn, &z, 0.25, dt, 1); /* accumulates */
     DL_CHECK_NEAR(z, 0.75 * dt, 1e-20);
     DL_CHECK_NEAR(f, -kt * 0.75 * dt, 1e-12);
-    f = dl_law_tangential(kt, mu, fn, &z, -1.0, dt); /* reverses through zero */
+    f = dl_law_tangential(kt, mu, fn, &z, -1.0, dt, 1); /* reverses through zero */
     DL_CHECK_NEAR(z, -0.25 * dt, 1e-20);
     DL_CHECK_NEAR(f, kt * 0.25 * dt, 1e-12);
   }
@@ -82,20 +83,20 @@ static void test_tangential(void) {
   for (int sgn = -1; sgn <= 1; sgn += 2) {
     double z = 0.0, fn = 2.0;
     double vt = sgn * 3.0; /* k_t v dt = 9.9 > μ F_n = 0.6 */
-    double f = dl_law_tangential(kt, mu, fn, &z, vt, dt);
+    double f = dl_law_tangential(kt, mu, fn, &z, vt, dt, 1);
     DL_CHECK_NEAR(f, -sgn * mu * fn, 1e-15);
     DL_CHECK_NEAR(z, sgn * mu * fn / kt, 1e-20);
     /* keep sliding the same way: stays at the cap */
-    f = dl_law_tangential(kt, mu, fn, &z, vt, dt);
+    f = dl_law_tangential(kt, mu, fn, &z, vt, dt, 1);
     DL_CHECK_NEAR(f, -sgn * mu * fn, 1e-15);
     DL_CHECK_NEAR(z, sgn * mu * fn / kt, 1e-20);
     /* a smaller F_n lowers the cap: ζ follows it down */
-    f = dl_law_tangential(kt, mu, 1.0, &z, 0.0, dt);
+    f = dl_law_tangential(kt, mu, 1.0, &z, 0.0, dt, 1);
     DL_CHECK_NEAR(f, -sgn * mu * 1.0, 1e-15);
     DL_CHECK_NEAR(z, sgn * mu * 1.0 / kt, 1e-20);
     /* reverse a little: back below the cap, the spring unloads elastically */
     double z0 = z;
-    f = dl_law_tangential(kt, mu, 1.0, &z, -sgn * 0.1, dt);
+    f = dl_law_tangential(kt, mu, 1.0, &z, -sgn * 0.1, dt, 1);
     DL_CHECK_NEAR(z, z0 - sgn * 0.1 * dt, 1e-20);
     DL_CHECK_NEAR(f, -kt * z, 1e-12);
     DL_CHECK(fabs(f) < mu * 1.0);
@@ -103,7 +104,7 @@ static void test_tangential(void) {
   /* exactly at the cap boundary: F = μ F_n either way */
   {
     double fn = 1.0, z = mu * fn / kt;
-    double f = dl_law_tangential(kt, mu, fn, &z, 0.0, dt);
+    double f = dl_law_tangential(kt, mu, fn, &z, 0.0, dt, 1);
     DL_CHECK_NEAR(fabs(f), mu * fn, 1e-15);
   }
   /* F_n <= 0 (unclamped tension or no load): zero tangential force and ζ cut to 0 */
@@ -111,7 +112,7 @@ static void test_tangential(void) {
     const double fns[] = {0.0, -1.0, -1e-12};
     for (int q = 0; q < 3; q++) {
       double z = 1e-5;
-      double f = dl_law_tangential(kt, mu, fns[q], &z, 1.0, dt);
+      double f = dl_law_tangential(kt, mu, fns[q], &z, 1.0, dt, 1);
       DL_CHECK(f == 0.0);
       DL_CHECK(z == 0.0);
     }
@@ -119,7 +120,7 @@ static void test_tangential(void) {
   /* μ = 0: frictionless, no force */
   {
     double z = 0.0;
-    double f = dl_law_tangential(kt, 0.0, 5.0, &z, 1.0, dt);
+    double f = dl_law_tangential(kt, 0.0, 5.0, &z, 1.0, dt, 1);
     DL_CHECK(f == 0.0);
     DL_CHECK(z == 0.0);
   }
@@ -129,7 +130,7 @@ static void test_tangential(void) {
     for (int k = 0; k < 100; k++) {
       double vt = 0.01 * sin(0.1 * k);
       sum += vt * dt;
-      double f = dl_law_tangential(kt, mu, 100.0, &z, vt, dt);
+      double f = dl_law_tangential(kt, mu, 100.0, &z, vt, dt, 1);
       DL_CHECK_NEAR(f, -kt * z, 1e-12);
     }
     DL_CHECK_NEAR(z, sum, 1e-18);
@@ -152,8 +153,97 @@ static void test_cap_and_standing_force(void) {
   const double vts[] = {1e-3, -0.2, 3.0, -5.0};
   for (int q = 0; q < 4; q++) {
     double z = 2e-6;
-    const double f = dl_law_tangential(kt, mu, 4.0, &z, vts[q], 1e-4);
+    const double f = dl_law_tangential(kt, mu, 4.0, &z, vts[q], 1e-4, 1);
     DL_CHECK_NEAR(dl_law_tangential_force(kt, mu, 4.0, z), f, 1e-15 * fabs(f) + 1e-300);
+  }
+}
+
+/* The analytic force of one contact whose tangential displacement u follows a prescribed
+ * path, under each slip rule, at a constant cap c = μ F_n (u_c = c / k_t):
+ *   "never": ζ = u, so F(u) = −sgn(u) min(k_t |u|, c): one curve, no hysteresis;
+ *   "cut":   the elastic–perfectly-plastic loop: from the last turning point u_p, where the
+ *            spring stood at ζ_p, ζ = clamp(ζ_p + (u − u_p), −u_c, u_c) and F = −k_t ζ. */
+static double ref_cut_force(double kt, double c, double zp, double du) {
+  const double uc = c / kt;
+  double z = zp + du;
+  if (z > uc) z = uc;
+  if (z < -uc) z = -uc;
+  return -kt * z;
+}
+static double ref_never_force(double kt, double c, double u) {
+  const double f = kt * fabs(u);
+  return -copysign(f < c ? f : c, u);
+}
+
+/* One contact driven past the cap and back, several times (0 → +A → −A → +A → 0 with
+ * A = 3 u_c), in steps of exact binary size so that the sum of v_t dt is exact: the kernel
+ * against the analytic loop of each rule at every step, and the work of the loop: the cut
+ * spring dissipates 4 c (A − u_c) per full loop, the uncut one nothing (its force is a
+ * function of u). Then the same closed path with a cap that is low on the way out and high
+ * on the way back (what a dilation cycle does to a contact's F_n): the uncut spring does
+ * positive net work on the grains, the cut one still dissipates. */
+static void test_slip_loop(void) {
+  const double kt = 4096.0, mu = 0.5, fn = 2.0, c = mu * fn, uc = c / kt; /* u_c = 2^-12 */
+  const double A = 3.0 * uc, dt = 1.0 / 1024.0, v = uc / 16.0 / dt; /* 16 steps per u_c */
+  const int nleg = (int)(A / (v * dt) + 0.5);                        /* steps per A */
+  const int legs[] = {+1, -1, -1, +1, +1, -1}; /* 0→A, A→0→−A, −A→0→A, A→0 */
+  for (int cut = 0; cut <= 1; cut++) {
+    double zeta = 0.0, u = 0.0, up = 0.0, zp = 0.0, work = 0.0, fprev = 0.0;
+    int dirprev = +1, bad = 0;
+    for (size_t L = 0; L < sizeof legs / sizeof *legs; L++) {
+      const int dir = legs[L];
+      if (dir != dirprev) { /* a turning point: the cut loop restarts from here */
+        up = u;
+        zp = cut ? -fprev / kt : u;
+        dirprev = dir;
+      }
+      for (int k = 0; k < nleg; k++) {
+        const double vt = dir * v;
+        const double f = dl_law_tangential(kt, mu, fn, &zeta, vt, dt, cut);
+        u += vt * dt;
+        const double ref = cut ? ref_cut_force(kt, c, zp, u - up) : ref_never_force(kt, c, u);
+        if (fabs(f - ref) > 1e-12 * c) bad++;
+        if (!cut && zeta != u) bad++; /* "never" keeps the whole displacement */
+        if (cut && fabs(zeta) > uc * (1 + 1e-15)) bad++;
+        work += 0.5 * (f + fprev) * vt * dt; /* power F v_t on the grains, trapezoid */
+        fprev = f;
+      }
+    }
+    DL_CHECK_MSG(bad == 0, "slip rule %s: %d steps off the analytic loop", cut ? "cut" : "never", bad);
+    DL_CHECK_NEAR(u, 0.0, 1e-18);
+    /* the work of the loop on the grains, from the analytic loop: with A = 3 u_c the cut
+     * spring stores c u_c / 2 on the first u_c, slides A − u_c, then on each of the legs
+     * A→−A and −A→A crosses back elastically over 2 u_c (no net work) and slides
+     * 2A − 2 u_c, and on A→0 slides A − 2 u_c, ending at ζ = −u_c: W = −c u_c/2 −
+     * c (6A − 7 u_c). The kinks fall on step boundaries (u_c is 16 steps), so the
+     * trapezoid is exact up to rounding. The uncut spring's force is a function of u: a
+     * closed path does no work. */
+    const double want = cut ? -0.5 * c * uc - c * (6.0 * A - 7.0 * uc) : 0.0;
+    DL_CHECK_MSG(fabs(work - want) < 1e-9 * c * A, "slip rule %s: loop work %.17g, analytic %.17g",
+                 cut ? "cut" : "never", work, want);
+  }
+  /* the same contact out to A under a cap c/2 and back to 0 under the cap c: the uncut
+   * spring gives back more than it took (W = c (A − u_c/2) − c1 (A − u1/2) > 0, with c1 = c/2,
+   * u1 = c1/k_t); the cut one dissipates (W = −c1 (A − u1/2) + c1 u1/2 − c u_c/2 −
+   * c (A − u1 − u_c) < 0) */
+  for (int cut = 0; cut <= 1; cut++) {
+    const double fn1 = 0.5 * fn, c1 = mu * fn1, u1 = c1 / kt;
+    double zeta = 0.0, work = 0.0, fprev = 0.0;
+    for (int leg = 0; leg < 2; leg++) {
+      const double vt = leg ? -v : v, f_n = leg ? fn : fn1;
+      for (int k = 0; k < nleg; k++) {
+        double f = dl_law_tangential(kt, mu, f_n, &zeta, vt, dt, cut);
+        /* the force at the start of the leg under the new cap (the cap changes at the turn) */
+        const double f0 = k == 0 && leg ? dl_law_tangential_force(kt, mu, f_n, zeta - vt * dt) : fprev;
+        work += 0.5 * (f + f0) * vt * dt;
+        fprev = f;
+      }
+    }
+    const double want = cut ? -c1 * (A - u1 / 2) + c1 * u1 / 2 - c * uc / 2 - c * (A - u1 - uc)
+                            : c * (A - uc / 2) - c1 * (A - u1 / 2);
+    DL_CHECK_MSG(fabs(work - want) < 1e-9 * c * A, "slip rule %s, cap raised at the turn: work %.17g, "
+                 "analytic %.17g", cut ? "cut" : "never", work, want);
+    DL_CHECK(cut ? work < 0.0 : work > 0.0);
   }
 }
 
@@ -161,5 +251,6 @@ int main(void) {
   test_normal();
   test_tangential();
   test_cap_and_standing_force();
+  test_slip_loop();
   DL_TEST_MAIN_END();
 }

@@ -323,7 +323,7 @@ static void t_unknown_key(void) {
   /* nested groups are unknown keys too */
   expect_parse(BASE "contact = { law = { kn = 1; }; };\n", "q.cfg", NULL, DL_ERR_SCENE,
                "q.cfg:4: contact.law = { ... }: unknown key (known in contact: kn, eta, kt, mu, "
-               "clamp_normal)");
+               "clamp_normal, slip)");
 }
 
 static void t_misspelled(void) {
@@ -632,6 +632,44 @@ static void t_misc(void) {
                "\"normal_damping\", \"friction\", \"wall_friction\", \"drag\", \"dilation\"];");
 }
 
+/* contact.slip: the default, both rules, refusals with the line, the effect bit and the
+ * physics diff (a branch names it as the physics it changes). */
+static void t_slip(void) {
+  struct dl_scene a, b;
+  char buf[256];
+  DL_CHECK(parse_ok(BASE, &a) == DL_OK);
+  DL_CHECK(a.slip == DL_SLIP_CUT && !(a.effects & DL_EFFECT_SLIP_NEVER));
+  DL_CHECK(parse_ok(BASE "contact = { slip = \"cut\"; };\n", &b) == DL_OK);
+  DL_CHECK(b.slip == DL_SLIP_CUT && !(b.effects & DL_EFFECT_SLIP_NEVER));
+  DL_CHECK(dl_scene_physics_diff(&a, &b, buf, sizeof buf) == 0);
+  dl_scene_free(&b);
+  DL_CHECK(parse_ok(BASE "contact = { slip = \"never\"; };\n", &b) == DL_OK);
+  DL_CHECK(b.slip == DL_SLIP_NEVER && (b.effects & DL_EFFECT_SLIP_NEVER));
+  DL_CHECK(dl_scene_physics_diff(&a, &b, buf, sizeof buf) == 1);
+  DL_CHECK_MSG(strcmp(buf, "contact.slip") == 0, "%s", buf);
+  /* the bit and the field must agree in a hand-built struct */
+  struct dl_error err;
+  b.effects &= ~(unsigned)DL_EFFECT_SLIP_NEVER;
+  DL_CHECK(dl_scene_validate(&b, &err) == DL_ERR_SCENE);
+  DL_CHECK_STR_CONTAINS(err.msg, "contact.slip = \"never\": disagrees with the slip bit of effects");
+  b.effects |= DL_EFFECT_SLIP_NEVER;
+  b.slip = 7;
+  DL_CHECK(dl_scene_validate(&b, &err) == DL_ERR_SCENE);
+  DL_CHECK_STR_CONTAINS(err.msg, "contact.slip = 7: not a slip rule");
+  b.slip = DL_SLIP_NEVER;
+  dl_scene_free(&b);
+  dl_scene_free(&a);
+  expect_parse(BASE "contact = { slip = \"paper\"; };\n", "q.cfg", NULL, DL_ERR_SCENE,
+               "q.cfg:4: contact.slip = \"paper\": unknown slip rule (known: \"cut\": the spring is "
+               "cut back to the Coulomb cap, the default; \"never\": the spring is never cut, only "
+               "the force is capped)");
+  expect_parse(BASE "contact = { slip = 1; };\n", "q.cfg", NULL, DL_ERR_SCENE,
+               "q.cfg:4: contact.slip = 1: must be a string: \"cut\" or \"never\"");
+  DL_CHECK(strcmp(dl_slip_name(DL_SLIP_CUT), "cut") == 0 && strcmp(dl_slip_name(DL_SLIP_NEVER), "never") == 0);
+  DL_CHECK(dl_slip_name(2) == NULL);
+  DL_CHECK(strcmp(dl_effect_name(DL_EFFECT_SLIP_NEVER), "slip_never") == 0);
+}
+
 static const struct {
   const char *name;
   void (*fn)(void);
@@ -641,7 +679,7 @@ static const struct {
     {"misspelled", t_misspelled}, {"wrong_type", t_wrong_type},   {"range", t_range},
     {"missing", t_missing},       {"inconsistent", t_inconsistent}, {"dt_limit", t_dt_limit},
     {"csv", t_csv},               {"duplicates", t_duplicates},   {"diff", t_diff},
-    {"misc", t_misc},
+    {"misc", t_misc},             {"slip", t_slip},
 };
 
 int main(int argc, char **argv) {

@@ -25,9 +25,22 @@ enum dl_effect {
   DL_EFFECT_WALL_FRICTION = 1u << 3,  /* "wall_friction": same law on the walls    */
   DL_EFFECT_DRAG = 1u << 4,           /* "drag": fluid drag while depositing       */
   DL_EFFECT_DILATION = 1u << 5,       /* "dilation": thermal cycling of radii      */
-  DL_EFFECT_CLAMP = 1u << 6           /* set by contact.clamp_normal (F_n >= 0)    */
+  DL_EFFECT_CLAMP = 1u << 6,          /* set by contact.clamp_normal (F_n >= 0)    */
+  DL_EFFECT_SLIP_NEVER = 1u << 7      /* set by contact.slip = "never" (ζ not cut) */
 };
-#define DL_EFFECT_COUNT 6 /* named effects (CLAMP is not a name in `effects`) */
+#define DL_EFFECT_COUNT 6 /* named effects (CLAMP and SLIP_NEVER are not names in `effects`) */
+/* Every effect bit a scene or a checkpoint may hold. */
+#define DL_EFFECT_ALL ((1u << (DL_EFFECT_COUNT + 2)) - 1u)
+
+/* The slip rule of the tangential spring at the Coulomb cap (contact.slip). Both keep
+ * F_t = −sgn(ζ) min(k_t |ζ|, μ F_n); they differ in what happens to ζ at the cap:
+ *   DL_SLIP_CUT    "cut"   ζ is cut back to μ F_n / k_t (Cundall & Strack 1979; default);
+ *   DL_SLIP_NEVER  "never" ζ keeps the whole tangential displacement since the contact
+ *                  began (the seed's definition of ζ read literally); only the force is capped.
+ * They agree for a contact that never reaches the cap. */
+enum dl_slip { DL_SLIP_CUT = 0, DL_SLIP_NEVER = 1 };
+/* "cut" / "never", or NULL. */
+const char *dl_slip_name(int slip);
 
 /* Name of a single effect bit ("gravity"), or NULL. */
 const char *dl_effect_name(unsigned bit);
@@ -82,6 +95,7 @@ struct dl_scene {
   double kt;              /* tangential stiffness k_t; default 3.3e4; > 0            */
   double mu;              /* friction coefficient μ; default 0.3; >= 0               */
   int clamp_normal;       /* clamp F_n >= 0; default false                           */
+  int slip;               /* enum dl_slip: the spring at the Coulomb cap; default "cut" */
 
   unsigned effects;       /* OR of enum dl_effect; `effects` list is required         */
   double gravity;         /* g; default 9.81; >= 0                                   */

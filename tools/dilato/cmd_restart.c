@@ -34,6 +34,12 @@ int dl_cli_inspect(int argc, char **argv) {
     printf("cycle:          %ld\n", info.cycle);
     printf("phase:          %.6f\n", info.phase);
     printf("stage:          %d (%s)\n", info.stage, dl__stage_text(info.stage));
+    printf("slip rule:      %s\n", (info.effects & DL_EFFECT_FRICTION) || (info.effects & DL_EFFECT_WALL_FRICTION)
+                                       ? ((info.effects & DL_EFFECT_SLIP_NEVER) ? "never (the spring is never cut; "
+                                                                                 "only the force is capped)"
+                                                                               : "cut (the spring is cut back to the "
+                                                                                 "Coulomb cap)")
+                                       : "none (no friction)");
     printf("grains (N):     %ld\n", info.n);
     printf("pairs:          %ld\n", info.npair);
     printf("contacts:       %ld\n", info.ncontact);

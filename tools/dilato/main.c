@@ -105,11 +105,13 @@ int dl_cli_check(int argc, char **argv) {
       dl_sim_free(b);
     }
     printf("%s: ok: %ld grains, L = %g, t_c = %.4g, dt = %.4g (t_c/%.1f, limit %.4g), "
-           "ΔT = %g = %.3g ΔT_c\n",
+           "ΔT = %g = %.3g ΔT_c, slip rule %s\n",
            argv[a], ngrains, sc.width,
            dl_scene_collision_time(&sc), sc.dt, dl_scene_collision_time(&sc) / sc.dt,
            dl_scene_dt_limit(&sc), sc.amplitude,
-           sc.amplitude / dl_scene_critical_amplitude(&sc));
+           sc.amplitude / dl_scene_critical_amplitude(&sc),
+           (sc.effects & (DL_EFFECT_FRICTION | DL_EFFECT_WALL_FRICTION)) ? dl_slip_name(sc.slip)
+                                                                         : "none (no friction)");
     dl_scene_free(&sc);
   }
   return bad ? DL_EXIT_FAIL : DL_EXIT_OK;
