@@ -278,6 +278,7 @@ int main(int argc, char **argv) {
   const char *tools[6] = {comp, prof, msd, pdf, hot, traj};
   for (int t = 0; t < 6; t++) {
     DL_CHECK(run("%s --help >/dev/null %s", tools[t], "") == 0);
+    DL_CHECK(run("%s -h >/dev/null %s", tools[t], "") == 0); /* as dilato -h */
     DL_CHECK(run("%s --no-such-option ana_e2e.h5 2>/dev/null %s", tools[t], "") == 2);
     DL_CHECK(run("%s 2>/dev/null %s", tools[t], "") == 2);
   }
@@ -286,7 +287,8 @@ int main(int argc, char **argv) {
   for (int t = 0; t < 6; t++) {
     DL_CHECK(run("%s --version >ana_out/version.txt %s", tools[t], "") == 0);
     slurp("ana_out/version.txt", vbuf, sizeof vbuf);
-    DL_CHECK_STR_CONTAINS(vbuf, "(dilato) " DILATO_VERSION ", commit ");
+    DL_CHECK_STR_CONTAINS(vbuf, " " DILATO_VERSION " ("); /* as dilato --version */
+    DL_CHECK(run("%s -V >/dev/null %s", tools[t], "") == 0);
   }
   /* without gnuplot on PATH: tables and scripts written, one warning, exit 0 */
   mkdir("ana_nognu", 0777);

@@ -171,7 +171,8 @@ enum dl_status dl_tool_gnuplot(const char *dir, const char *name, const char *bo
 }
 
 void dl_tool_version(const char *tool, FILE *f) {
-  fprintf(f, "%s (dilato) %s, commit %s\n", tool, DILATO_VERSION, DILATO_GIT_HASH);
+  /* the first line of `dilato --version`: NAME VERSION (COMMIT) */
+  fprintf(f, "%s %s (%s)\n", tool, DILATO_VERSION, DILATO_GIT_HASH);
 }
 
 int dl_tool_parse_double(const char *s, double *out) {

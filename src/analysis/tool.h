@@ -39,8 +39,9 @@ enum dl_status dl_tool_gnuplot(const char *dir, const char *name, const char *bo
 const char *dl_tool_gnuplot_preamble(void);
 /* 1 when an executable gnuplot is on PATH (looked up once). */
 int dl_tool_have_gnuplot(void);
-/* `TOOL --version`: "TOOL (dilato) VERSION, commit HASH" (what dl_version() and
- * dl_git_hash() return, without linking the simulation library). */
+/* `TOOL --version` (-V): "TOOL VERSION (HASH)", the form of the first line of
+ * `dilato --version` (what dl_version() and dl_git_hash() return, without linking the
+ * simulation library). */
 void dl_tool_version(const char *tool, FILE *f);
 
 /* Numbers from the command line: whole string must parse; returns 0 on success. */

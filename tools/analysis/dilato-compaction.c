@@ -38,8 +38,8 @@ static void usage(FILE *f) {
           "  --sig SIG          dphi_p is resolved when > SIG x its noise (default 3)\n"
           "  --low-factor X     dphi_p = mean dphi of runs with dT/dT_c <= X x the smallest\n"
           "                     (default 1.5)\n"
-          "  --help             this text\n"
-          "  --version          version and commit of this build\n"
+          "  -h, --help         this text\n"
+          "  -V, --version      version and commit of this build\n"
           "An input compaction_RUN.tsv (a table of an earlier analysis, series elsewhere)\n"
           "joins as the run RUN: phi per cycle from it, its parameters from the\n"
           "compaction_summary.tsv of its folder; everything is recomputed as for a series.\n"
@@ -284,7 +284,7 @@ int main(int argc, char **argv) {
                                      {"step-k", 1, 0, 'K'}, {"step-window", 1, 0, 'W'}, {"continuous-threshold", 1, 0, 'C'},
                                      {0, 0, 0, 0}};
   int c, li = 0;
-  while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
+  while ((c = getopt_long(argc, argv, "hV", lo, &li)) != -1) {
     int bad = 0;
     switch (c) {
       case 'o': out = optarg; break;
@@ -298,6 +298,7 @@ int main(int argc, char **argv) {
       case 'C': bad = dl_tool_parse_double(optarg, &jo.continuous_threshold) || !(jo.continuous_threshold > 0 && jo.continuous_threshold <= 1); break;
       case 'l': bad = dl_tool_parse_double(optarg, &low) || !(low >= 1); break;
       case 'g': bad = dl_tool_parse_double(optarg, &sig) || !(sig > 0); break;
+      case 'h': /* -h as dilato -h */
       case 'H': usage(stdout); return DL_TOOL_OK;
       case 'V': dl_tool_version("dilato-compaction", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;

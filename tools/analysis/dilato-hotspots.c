@@ -31,8 +31,8 @@ static void usage(FILE *f) {
           "                   first or last frame, contacts from the stored positions and rest\n"
           "                   radii, walls included, and a displacement > %g x the mean of its\n"
           "                   neighbours within r_i + r_j + %g d)\n"
-          "  --help           this text\n"
-          "  --version        version and commit of this build\n"
+          "  -h, --help       this text\n"
+          "  -V, --version    version and commit of this build\n"
           "Tables: hotspots_RUN.tsv (one line per window), hot_RUN.tsv (the hot grains, class\n"
           "'hot', and the rattlers that moved as far, class 'rattler').\n"
           "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
@@ -231,7 +231,7 @@ int main(int argc, char **argv) {
                                      {0, 0, 0, 0}};
   int c, li = 0;
   long seed = 1;
-  while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
+  while ((c = getopt_long(argc, argv, "hV", lo, &li)) != -1) {
     int bad = 0;
     switch (c) {
       case 'o': o.out = optarg; break;
@@ -243,6 +243,7 @@ int main(int argc, char **argv) {
       case 'S': bad = dl_tool_parse_long(optarg, &seed) || seed < 0; o.seed = (unsigned long)seed; break;
       case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
       case 'K': o.keep_rattlers = 1; break;
+      case 'h': /* -h as dilato -h */
       case 'H': usage(stdout); return DL_TOOL_OK;
       case 'V': dl_tool_version("dilato-hotspots", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;

@@ -32,8 +32,8 @@ static void usage(FILE *f) {
           "                   and a path length > 5 x the mean of its neighbours (within\n"
           "                   r_i + r_j + 0.5 d); its MSD goes to msd_rattlers_RUN.tsv\n"
           "  --keep-rattlers  keep rattlers in the slice MSD\n"
-          "  --help           this text\n"
-          "  --version        version and commit of this build\n"
+          "  -h, --help       this text\n"
+          "  -V, --version    version and commit of this build\n"
           "Tables: msd_RUN.tsv (tau and one MSD column per slice), msd_rattlers_RUN.tsv,\n"
           "msd_fits.tsv (D_resolved = 1 when D > 2 x its standard error).\n"
           "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
@@ -320,20 +320,20 @@ int main(int argc, char **argv) {
   struct opts o = {.plot = 1, .skip = 20, .min_grains = 5, .dh = 1, .s0 = 1, .s1 = 10,
                    .rattler_frac = 0.1};
   static const struct option lo[] = {{"out", 1, 0, 'o'},       {"no-plot", 0, 0, 'n'},
-                                     {"skip", 1, 0, 's'},      {"slice", 1, 0, 'h'},
+                                     {"skip", 1, 0, 's'},      {"slice", 1, 0, 'D'},
                                      {"assign", 1, 0, 'a'},    {"short", 1, 0, 'S'},
                                      {"long", 1, 0, 'L'},      {"min-grains", 1, 0, 'm'},
                                      {"help", 0, 0, '?' + 256}, {"version", 0, 0, 'V'},
                                      {"rattler-frac", 1, 0, 'R'}, {"keep-rattlers", 0, 0, 'K'},
                                      {0, 0, 0, 0}};
   int c, li = 0;
-  while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
+  while ((c = getopt_long(argc, argv, "hV", lo, &li)) != -1) {
     int bad = 0;
     switch (c) {
       case 'o': o.out = optarg; break;
       case 'n': o.plot = 0; break;
       case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
-      case 'h': bad = dl_tool_parse_double(optarg, &o.dh) || !(o.dh > 0); break;
+      case 'D': bad = dl_tool_parse_double(optarg, &o.dh) || !(o.dh > 0); break;
       case 'a':
         if (!strcmp(optarg, "first")) o.assign_first = 1;
         else if (!strcmp(optarg, "mean")) o.assign_first = 0;
@@ -347,6 +347,7 @@ int main(int argc, char **argv) {
       case 'm': bad = dl_tool_parse_long(optarg, &o.min_grains) || o.min_grains < 1; break;
       case 'R': bad = dl_tool_parse_double(optarg, &o.rattler_frac) || !(o.rattler_frac > 0 && o.rattler_frac <= 1); break;
       case 'K': o.keep_rattlers = 1; break;
+      case 'h': /* -h as dilato -h */
       case '?' + 256: usage(stdout); return DL_TOOL_OK;
       case 'V': dl_tool_version("dilato-msd", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;

@@ -34,8 +34,8 @@ static void usage(FILE *f) {
           "  --keep-rattlers  keep the displacements of rattlers (loose and moving > 5 x\n"
           "                   their neighbours over the pair of frames, docs/analysis.md)\n"
           "                   in the bands; by default they are counted apart\n"
-          "  --help           this text\n"
-          "  --version        version and commit of this build\n"
+          "  -h, --help       this text\n"
+          "  -V, --version    version and commit of this build\n"
           "Tables: pdf_RUN.tsv (u, one sigmaP column per band, gauss, expo), pdf_summary.tsv\n"
           "(L1 distances to the Gaussian and the exponential of unit variance with bootstrap\n"
           "errors; shape: the nearer reference when nearer by more than %.0f standard errors\n"
@@ -241,7 +241,7 @@ int main(int argc, char **argv) {
                                      {"boot", 1, 0, 'B'}, {"boot-block", 1, 0, 'L'}, {"seed", 1, 0, 'S'},    {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},
                                      {0, 0, 0, 0}};
   int c, li = 0;
-  while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
+  while ((c = getopt_long(argc, argv, "hV", lo, &li)) != -1) {
     int bad = 0;
     switch (c) {
       case 'o': o.out = optarg; break;
@@ -261,6 +261,7 @@ int main(int argc, char **argv) {
         o.seed = (unsigned long)sd;
         break;
       }
+      case 'h': /* -h as dilato -h */
       case 'H': usage(stdout); return DL_TOOL_OK;
       case 'V': dl_tool_version("dilato-pdf", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;

@@ -27,8 +27,8 @@ static void usage(FILE *f) {
           "  --dr-model M     lower regime of the delta_r fit: 'power' (default: log delta_r =\n"
           "                   a + b log h, b reported, fitted in log space) or 'sqrt'\n"
           "                   (delta_r = a + b sqrt(h), fitted in linear space)\n"
-          "  --help           this text\n"
-          "  --version        version and commit of this build\n"
+          "  -h, --help       this text\n"
+          "  -V, --version    version and commit of this build\n"
           "Tables: profile_dr_RUN.tsv, profile_sigma_RUN.tsv (data and fitted curve),\n"
           "profile_summary.tsv (h_c with its profile interval, exponent of delta_r below h_c,\n"
           "Janssen screening length lambda of sigma_yy = s_inf (1 - exp(-(H - h)/lambda))).\n"
@@ -240,18 +240,18 @@ int main(int argc, char **argv) {
   struct opts o = {.plot = 1, .skip = 20, .min_grains = 5, .min_points = 3, .dh = 1,
                    .dr_model = DL_HINGE_POWER};
   static const struct option lo[] = {{"out", 1, 0, 'o'},        {"no-plot", 0, 0, 'n'},
-                                     {"skip", 1, 0, 's'},       {"slice", 1, 0, 'h'},
+                                     {"skip", 1, 0, 's'},       {"slice", 1, 0, 'D'},
                                      {"min-grains", 1, 0, 'm'}, {"min-points", 1, 0, 'p'},
                                      {"dr-model", 1, 0, 'M'},
                                      {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},       {0, 0, 0, 0}};
   int c, li = 0;
-  while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
+  while ((c = getopt_long(argc, argv, "hV", lo, &li)) != -1) {
     int bad = 0;
     switch (c) {
       case 'o': o.out = optarg; break;
       case 'n': o.plot = 0; break;
       case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
-      case 'h': bad = dl_tool_parse_double(optarg, &o.dh) || !(o.dh > 0); break;
+      case 'D': bad = dl_tool_parse_double(optarg, &o.dh) || !(o.dh > 0); break;
       case 'm': bad = dl_tool_parse_long(optarg, &o.min_grains) || o.min_grains < 1; break;
       case 'p': bad = dl_tool_parse_long(optarg, &o.min_points) || o.min_points < 2; break;
       case 'M':
@@ -259,6 +259,7 @@ int main(int argc, char **argv) {
         else if (!strcmp(optarg, "sqrt")) o.dr_model = DL_HINGE_SQRT;
         else bad = 1;
         break;
+      case 'h': /* -h as dilato -h */
       case 'H': usage(stdout); return DL_TOOL_OK;
       case 'V': dl_tool_version("dilato-profile", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;

@@ -21,8 +21,8 @@ static void usage(FILE *f) {
           "  --height H       grains whose height at the first frame used is in [H-W/2, H+W/2)\n"
           "  --band W         band width [d] (default 1)\n"
           "  --skip N         first frame used (default 0)\n"
-          "  --help           this text\n"
-          "  --version        version and commit of this build\n"
+          "  -h, --help       this text\n"
+          "  -V, --version    version and commit of this build\n"
           "Table: trajectory_RUN.tsv (id, frame, cycle, x, y, x-x0, y-y0 in d).\n"
           "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
           "gnuplot on PATH the tables and scripts are written, one warning is printed, exit 0.\n"
@@ -147,7 +147,7 @@ int main(int argc, char **argv) {
                                      {"height", 1, 0, 'z'}, {"band", 1, 0, 'w'}, {"skip", 1, 0, 's'},
                                      {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'}, {0, 0, 0, 0}};
   int c, li = 0, have_sel = 0;
-  while ((c = getopt_long(argc, argv, "", lo, &li)) != -1) {
+  while ((c = getopt_long(argc, argv, "hV", lo, &li)) != -1) {
     int bad = 0;
     switch (c) {
       case 'o': o.out = optarg; break;
@@ -156,6 +156,7 @@ int main(int argc, char **argv) {
       case 'z': bad = dl_tool_parse_double(optarg, &o.height); o.by_height = 1; have_sel++; break;
       case 'w': bad = dl_tool_parse_double(optarg, &o.band) || !(o.band > 0); break;
       case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
+      case 'h': /* -h as dilato -h */
       case 'H': usage(stdout); return DL_TOOL_OK;
       case 'V': dl_tool_version("dilato-trajectory", stdout); return DL_TOOL_OK;
       default: usage(stderr); return DL_TOOL_USAGE;

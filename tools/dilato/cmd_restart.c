@@ -11,6 +11,7 @@
 
 #include "cli.h"
 #include "dilato/checkpoint.h"
+#include "dilato/series.h"
 
 static const char *dl__stage_text(int stage) { return dl_sim_stage_name(stage); }
 
@@ -52,8 +53,20 @@ int dl_cli_inspect(int argc, char **argv) {
   if (st == DL_OK) {
     printf("checksums:      ok (every checksum and every check of the loader pass)\n");
   } else {
-    printf("checksums:      BAD\n");
+    /* "BAD" only for a checkpoint whose header was read: a missing file, a file that is
+     * no HDF5 or no checkpoint has no checksums to speak of, only the error */
+    if (info.schema_version > 0) printf("checksums:      BAD\n");
     fprintf(stderr, "dilato inspect: %s\n", err.msg);
+    struct dl_series *s = NULL;
+    struct dl_error serr = {0};
+    if (info.schema_version <= 0 && dl_series_open(argv[1], &s, &serr) == DL_OK) {
+      fprintf(stderr,
+              "dilato inspect: %s is a snapshot series (%ld frames of %ld grains), not a "
+              "checkpoint: read it with the analysis tools (dilato-msd …), `dilato export` "
+              "or h5py (docs/series.md)\n",
+              argv[1], dl_series_nframes(s), dl_series_ngrains(s));
+      dl_series_free(s);
+    }
   }
   dl_ckpt_info_free(&info);
   return st == DL_OK ? DL_EXIT_OK : DL_EXIT_FAIL;

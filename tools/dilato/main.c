@@ -8,6 +8,7 @@
  * that point is written kill-safely (atomic renames), as for a kill -9. */
 #include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -117,6 +118,29 @@ int dl_cli_check(int argc, char **argv) {
   return bad ? DL_EXIT_FAIL : DL_EXIT_OK;
 }
 
+/* DILATO_ISA picks a lower kernel path than the CPU's widest (README.md). A value that
+ * names no path is an error (it was ignored silently before); one above what this CPU
+ * runs, or any value in a build compiled for this CPU only, is said and then ignored. */
+static int dl__check_isa_env(void) {
+  const char *want = getenv("DILATO_ISA");
+  if (!want || !*want) return 0;
+  static const char *const names[] = {"x86-64", "sse2", "avx2", "avx512"};
+  int known = 0;
+  for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) known |= !strcmp(want, names[k]);
+  if (!known) {
+    fprintf(stderr, "dilato: DILATO_ISA=%s: not a kernel path: x86-64 (or sse2), avx2 or avx512; "
+            "unset it to use the widest one this CPU has\n", want);
+    return -1;
+  }
+  const char *got = dl_kernel_isa();
+  if (!strcmp(got, "native"))
+    fprintf(stderr, "dilato: DILATO_ISA=%s ignored: this build is compiled for its build "
+            "machine only (-DDILATO_NATIVE=ON) and has one kernel path\n", want);
+  else if (strcmp(got, want) && !(!strcmp(want, "sse2") && !strcmp(got, "x86-64")))
+    fprintf(stderr, "dilato: DILATO_ISA=%s: this CPU does not run it; using %s\n", want, got);
+  return 0;
+}
+
 int main(int argc, char **argv) {
   struct {
     const char *name;
@@ -127,6 +151,10 @@ int main(int argc, char **argv) {
               {"mobilisation", dl_cli_mobilisation}};
   const size_t ncmds = sizeof cmds / sizeof cmds[0];
   if (argc >= 3 && !strcmp(argv[1], "help")) { /* dilato help CMD = dilato CMD --help */
+    if (!strcmp(argv[2], "help")) { /* help on help: the list of commands */
+      fputs(dl__usage, stdout);
+      return DL_EXIT_OK;
+    }
     for (size_t k = 0; k < ncmds; k++)
       if (!strcmp(argv[2], cmds[k].name)) {
         char *sub[] = {argv[2], "--help", NULL};
@@ -139,6 +167,7 @@ int main(int argc, char **argv) {
     fputs(dl__usage, argc < 2 ? stderr : stdout);
     return argc < 2 ? DL_EXIT_USAGE : DL_EXIT_OK;
   }
+  if (dl__check_isa_env() != 0) return DL_EXIT_USAGE;
   if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "-V")) {
     printf("dilato %s (%s)\nkernels: %s\n", dl_version(), dl_git_hash(), dl_kernel_isa());
     return DL_EXIT_OK;
