@@ -5,8 +5,11 @@
 # a page after the executable). The version comes from the project, so the program needs
 # no --version. If help2man fails (a program whose --help misbehaves), the page says to
 # run --help instead and the build goes on, with a warning.
+# --locale=C.UTF-8: help2man's default locale C turned every non-ASCII character of the
+# help text (ΔT_c, φ) into "??"; in C.UTF-8 (in every Debian libc) the page keeps its
+# UTF-8, which man shows as is in a UTF-8 terminal and spells out (<Delta>) in others.
 set(args --no-info --no-discard-stderr --version-string=${VERSION} "--name=${WHAT}" --section=1
-    --source=dilato --manual=dilato --output=${PAGE})
+    --source=dilato --manual=dilato --locale=C.UTF-8 --output=${PAGE})
 if(CMD)
   list(APPEND args "--help-option=${CMD} --help")
 endif()
