@@ -1,7 +1,7 @@
 #!/bin/sh
 # run.sh — the default example end to end: run the quick scene (rain-in, settling,
 # relaxation, 16 thermal cycles; checkpoints and a snapshot series), then every
-# analysis tool on the series (tables and PNG plots).
+# analysis tool on the series (tables, and PNG plots where gnuplot is installed).
 #   usage: examples/quick/run.sh [BUILD_DIR] [OUT_DIR]     (defaults: build out/quick)
 # Rerunning resumes from the newest checkpoint in OUT_DIR/restart (nothing to do when the
 # run is complete) and redraws the plots.
@@ -22,5 +22,11 @@ mkdir -p "$a"
 "$build/dilato-pdf" --out "$a" --skip 2 "$s"
 "$build/dilato-hotspots" --out "$a" "$s"
 "$build/dilato-trajectory" --out "$a" --height 25 "$s"
-echo "run.sh: outputs in $out: series.h5 (+ series.xdmf for ParaView), restart/ckpt-*.h5, analysis/*.tsv and *.png"
-ls "$a"/*.png
+if ls "$a"/*.png > /dev/null 2>&1; then
+  echo "run.sh: outputs in $out: series.h5 (+ series.xdmf for ParaView), restart/ckpt-*.h5, analysis/*.tsv and *.png"
+  ls "$a"/*.png
+else
+  # the tools write their tables (and gnuplot scripts) without gnuplot: that is a result
+  echo "run.sh: outputs in $out: series.h5 (+ series.xdmf for ParaView), restart/ckpt-*.h5, analysis/*.tsv;"
+  echo "run.sh: no PNG plots: gnuplot is not on PATH (Debian: gnuplot-nox); run this again after installing it to draw them"
+fi
