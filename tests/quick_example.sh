@@ -4,6 +4,7 @@
 # 0.2.0, right after saying the tables were written): exit 0, the tables, a message that
 # names gnuplot and no PNG; then again with gnuplot where it is installed (the run is
 # complete, so only the tools run): the PNGs. Prints the wall time of the first pass.
+# tests/plots.sh checks what the gnuplot scripts of the first pass draw.
 b=$1 src=$2 work=$3
 fail() { echo "quick_example.sh: FAIL: $*"; exit 1; }
 rm -rf "$work" && mkdir -p "$work/bin" || exit 1
@@ -19,6 +20,7 @@ grep -q "no PNG plots: gnuplot is not on PATH" "$work/log1" || fail "no gnuplot 
 ls "$work/out/analysis/"*.tsv > /dev/null 2>&1 || fail "no tables in $work/out/analysis"
 ! ls "$work/out/analysis/"*.png > /dev/null 2>&1 || fail "PNGs without gnuplot?"
 echo "quick_example.sh: without gnuplot: exit 0, $(ls "$work/out/analysis/"*.tsv | wc -l) tables, $((t1 - t0)) s"
+sh "$src/tests/plots.sh" "$work/out/analysis" "$src" || fail "the plots' scripts (tests/plots.sh)"
 if command -v gnuplot > /dev/null 2>&1; then
   sh "$src/examples/quick/run.sh" "$b" "$work/out" > "$work/log2" 2>&1 || fail "run.sh with gnuplot: $(tail -3 "$work/log2")"
   ls "$work/out/analysis/"*.png > /dev/null 2>&1 || fail "no PNGs with gnuplot"

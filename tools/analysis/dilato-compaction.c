@@ -516,6 +516,25 @@ int main(int argc, char **argv) {
         xlo = fmin(xlo, runs[i].x / 2);
         xhi = fmax(xhi, runs[i].x * 2);
       }
+    /* y range from the plotted ratios, with 0 and 1 in it: gnuplot's own range around a
+     * single value (one run: its own reference, so exactly 1) is a meaningless
+     * 0.99..1.01 axis. A family whose only resolved ratio is its reference says so. */
+    double ylo = 0, yhi = 1;
+    long nplotted = 0, nself = 0;
+    for (long i = 0; i < ok; i++)
+      if (isfinite(ratio[i])) {
+        ylo = fmin(ylo, ratio[i]);
+        yhi = fmax(yhi, ratio[i]);
+        nplotted++;
+        if (ref[i].resolved && ref[i].nlow == 1 && runs[i].x == fxmin[i]) nself++;
+      }
+    const double ypad = 0.1 * (yhi - ylo);
+    char yset[400] = "";
+    if (nplotted > 0)
+      snprintf(yset, sizeof yset, "set yrange [%g:%g]\n%s", ylo - ypad, yhi + ypad,
+               nplotted == nself ? "set label 3 'every run shown is its family''s own lowest-amplitude "
+                                   "run: Δφ_p is its Δφ, so the ratio is 1 by construction' at graph "
+                                   "0.5, graph 0.5 center\n" : "");
     char boundplot[512];
     snprintf(boundplot, sizeof boundplot,
              "'compaction_summary.tsv' using 7:(strcol(20) eq 'noise_bound' ? $21 : NaN) with points "
@@ -527,11 +546,11 @@ int main(int argc, char **argv) {
              "set output 'compaction_master.png'\n@LOGX\nset xlabel 'ΔT / ΔT_c'\n"
              "set ylabel 'Δφ / Δφ_p  (open: Δφ / (%g σ_p))'\nset xrange [%g:%g]\n"
              "set title 'Fig. 1c: compaction after n cycles, normalised by the low-amplitude limit'\n"
-             "set key inside top left\nset xzeroaxis lt -1\n%s"
+             "set key inside top left\nset xzeroaxis lt -1\n%s%s"
              "set arrow 1 from 1, graph 0 to 1, graph 1 nohead dt 2 lc rgb 'black'\n"
              "set label 1 'ΔT_c' at 1, graph 0.95 offset 0.5,0\n"
              "plot %s%s%s%s\n",
-             plotphi, sig, xlo, xhi,
+             plotphi, sig, xlo, xhi, nothing ? "" : yset,
              nothing ? "set yrange [-1:1]\nset label 2 'no family has a Δφ_p or a noise bound to "
                        "normalise by (stderr says why)' at graph 0.5, graph 0.7 center\n" : "",
              anyres ? "'compaction_summary.tsv' using 7:(strcol(20) eq 'dphi_p' ? $21 : NaN) "

@@ -171,7 +171,7 @@ static int analyse(const char *path, const struct opts *o, const char *dir) {
   }
   fw = NULL;
   if (o->plot) {
-    char body[8192], name[512];
+    char body[12288], name[512];
     if (w > 0 && !measured && !exists_hot(dir, nhn)) {
       fprintf(stderr, "dilato-hotspots: %s: no hot grain in any window; no plot\n", path);
       rc = DL_TOOL_OK;
@@ -187,27 +187,51 @@ static int analyse(const char *path, const struct opts *o, const char *dir) {
     }
     if (xstep >= Lw) xstep = Lw / 2;
     if (w > 1 && w <= 12) snprintf(xt, sizeof xt, "set xtics %g", (c1 - c0) / (double)(w - 1));
+    /* the hot grains' colour: with a few windows one key entry (and colour) per window, a
+     * colour bar of cycles only for many; the key below the map, not above its title */
+    char hotplot[2400], hotcb[256];
+    const long wdisc = 8;
+    if (w >= 1 && w <= wdisc) {
+      int nn = 0;
+      for (long k = 0; k < w && nn < (int)sizeof hotplot - 300; k++) {
+        const double ck = cyc[o->skip + k * o->window];
+        nn += snprintf(hotplot + nn, sizeof hotplot - (size_t)nn,
+                       "%s'hot_%s.tsv' using (strcol(7) eq 'hot' && $1 == %ld ? $3 : NaN):4:(0.5) "
+                       "with circles lt %ld fs solid 0.9 noborder title 'hot, window from cycle %.0f'",
+                       k ? ", " : "", run, k, k + 1, ck);
+      }
+      snprintf(hotcb, sizeof hotcb, "unset colorbox\n");
+    } else {
+      snprintf(hotplot, sizeof hotplot,
+               "'hot_%s.tsv' using (strcol(7) eq 'hot' ? $3 : NaN):4:(0.5):6 with circles lc palette "
+               "fs solid 0.9 noborder title 'hot grains (colour: cycle)'", run);
+      snprintf(hotcb, sizeof hotcb,
+               "set colorbox user origin graph 1.15, graph 0.05 size graph 0.08, graph 0.5\n"
+               "set cblabel 'cycle at the window start'\nset cbrange [%g:%g]\n", c0, c1 > c0 ? c1 : c0 + 1);
+    }
+    /* rattlers that moved as far: a curve at 0 in every window lies on the x axis and
+     * reads as no curve; then the key says none */
+    const char *rattcurve = tot_rh ? "'' using 14:16 with linespoints lt 11 title 'rattlers as mobile'"
+                                   : "NaN with linespoints lt 11 title 'rattlers as mobile: none in any window'";
     snprintf(body, sizeof body,
              "dl_size = '700,900'\nload 'dilato.gp'\n"
              "set output 'hot_%s.png'\nset size ratio -1\nset xrange [0:%g]\nset yrange [0:%g]\n"
-             "set xtics %g\nset colorbox user origin graph 1.15, graph 0.25 size graph 0.08, graph 0.5\n"
-             "set xlabel 'x [d]'\nset ylabel 'h [d]'\nset cblabel 'cycle at the window start'\n"
-             "set cbrange [%g:%g]\nset key outside top center horizontal\n"
-             "set title 'ΔT = %g: hot grains (displacement over %ld frames > %g × mean)'\n"
-             "plot 'hot_%s.tsv' using (strcol(7) eq 'hot' ? $3 : NaN):4:(0.5):6 with circles lc palette "
-             "fs solid 0.9 noborder title 'hot grains (colour: cycle)', "
-             "'' using (strcol(7) eq 'rattler' ? $3 : NaN):4:(0.5) with circles lc rgb 'black' lw 1.5 "
+             "set xtics %g\n%s"
+             "set xlabel 'x [d]'\nset ylabel 'h [d]'\n"
+             "set key outside right top vertical Left reverse width -4 font ',9'\n"
+             "set title \"ΔT = %g: hot grains\\n(displacement over %ld frames > %g × mean)\"\n"
+             "plot %s, "
+             "'hot_%s.tsv' using (strcol(7) eq 'rattler' ? $3 : NaN):4:(0.5) with circles lc rgb 'black' lw 1.5 "
              "title 'rattlers (≤ 1 contact) that moved as far'\n"
              "dl_size = '900,650'\nload 'dilato.gp'\n"
              "set output 'hotspots_%s.png'\nset size noratio\nset autoscale\nset xlabel 'cycle at the window start'\n"
              "%s\nset format x '%%.0f'\nset key outside bottom center horizontal\nset bmargin 7\nset yrange [0:*]\n"
              "set ylabel 'grains'\nset y2label 'clustering (ratio, fraction)'\nset y2tics\nset y2range [0:*]\n"
              "set title 'ΔT = %g: hot grains per window of %ld frames'\n"
-             "plot 'hotspots_%s.tsv' using 14:4 with linespoints title 'hot grains', "
-             "'' using 14:16 with linespoints lt 11 title 'rattlers as mobile'%s\n",
-             run, Lw, ceil(ymax + 1), xstep, c0, c1 > c0 ? c1 : c0 + 1,
-             prm->amplitude, o->window, o->factor, run, run, xt, prm->amplitude,
-             o->window, run,
+             "plot 'hotspots_%s.tsv' using 14:4 with linespoints title 'hot grains', %s%s\n",
+             run, Lw, ceil(ymax + 1), xstep, hotcb,
+             prm->amplitude, o->window, o->factor, hotplot, run, run, xt, prm->amplitude,
+             o->window, run, rattcurve,
              measured ? ", '' using 14:10 axes x1y2 with linespoints title 'nn ratio (< 1: clustered)', "
                         "'' using 14:13 axes x1y2 with linespoints title 'largest cluster fraction'" : "");
     snprintf(name, sizeof name, "hotspots_%s", run);

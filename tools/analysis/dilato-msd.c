@@ -387,7 +387,7 @@ int main(int argc, char **argv) {
              "set title 'Fig. 4 inset: D per slice (resolved slices: D > 2 × its error)'\n"
              "plot %s\n"
              "set output 'msd_master.png'\n@LOGXY\nset key top left\n"
-             "set xlabel '(h ΔT / L)⁴ k_n d'\nset ylabel 'D · |σ_yy| [d²/cycle · m/τ²]'\n"
+             "set xlabel '(h ΔT / L)⁴ k_n d [m d/τ²]'\nset ylabel 'D · |σ_yy| [d²/cycle · m/τ²]'\n"
              "set title 'Fig. 4: diffusion rescaled by the pressure'\nplot %s\n",
              plot_alpha, plot_D, master);
     if (dl_tool_gnuplot(dir, "msd_fits", body, &err) != DL_OK) {

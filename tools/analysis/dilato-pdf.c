@@ -201,7 +201,7 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
     static char body[32768];
     int k0 = snprintf(body, sizeof body,
                       "set output 'pdf_%s.png'\n@LOGY\nset xlabel 'Δx / σ'\n"
-                      "set ylabel 'σ P(Δx/σ), band k shifted by 10^k'\nset key top left\n"
+                      "set ylabel 'σ P(Δx/σ), band k shifted up by k decades'\nset key top left\n"
                       "set xrange [%g:%g]\nset yrange [1e-4:*]\n"
                       "set title 'ΔT = %g: horizontal displacement over %ld frame(s), bands of %g d'\n"
                       "plot ",

@@ -39,6 +39,10 @@ static void usage(FILE *f) {
 
 /* "set arrow" lines of h_c for the two profile plots, one per run (filled by analyse) */
 static char arrows_dr[16384], arrows_sg[16384];
+/* over all runs, for the summary plots: runs with both h_c determined and not; the
+ * largest plotted value of Fig. 2d (its y range: set by the values, not by one error bar) */
+static long nhc_det, nhc_und;
+static double hhc_ymax, hhc_lmax;
 
 struct opts {
   const char *out;
@@ -152,9 +156,12 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
       f = dl_tool_open(dir, name, &err);
       if (!f) goto fail;
       fprintf(f, "h_d\tsigma_yy\tsigma_yy_fit\tsigma_yy_janssen\n");
+      /* the fit's plateau (h < h_c^(σ)) only where h_c^(σ) is determined: else the plateau
+       * is one or two slices and draws a vertical tail below the slope */
+      const int sg_und = !isfinite(fsg.hc) || fsg.at_edge;
       for (long k = 0; k < nsl; k++)
         fprintf(f, "%g\t%.10g\t%.6g\t%.6g\n", hs[k], syy[k],
-                k < nin ? dl_hinge_eval(&fsg, hs[k]) : NAN,
+                k < nin && !(sg_und && hs[k] < fsg.hc) ? dl_hinge_eval(&fsg, hs[k]) : NAN,
                 k < nin && isfinite(fj.lambda) ? dl_janssen_eval(&fj, hs[k]) : NAN);
       if (dl_tool_close(f, dir, name, &err) != DL_OK) goto fail;
     }
@@ -167,6 +174,12 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
                    "janssen_lambda_over_L\tjanssen_undetermined\n");
   int und_dr = !isfinite(fdr.hc) || fdr.at_edge, und_sg = !isfinite(fsg.hc) || fsg.at_edge;
   int und_j = !isfinite(fj.lambda) || fj.at_edge;
+  if (!und_dr && !und_sg) nhc_det++;
+  else nhc_und++;
+  hhc_lmax = fmax(hhc_lmax, p->width);
+  const double hv[3] = {Hm - fdr.hc, Hm - fsg.hc, und_j ? NAN : fj.lambda};
+  for (int k = 0; k < 3; k++)
+    if (isfinite(hv[k])) hhc_ymax = fmax(hhc_ymax, hv[k]);
   fprintf(sum_f, "%s\t%g\t%g\t%ld\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.4g\t%s\t%.6g\t%.6g\t%ld\t%d\t%d"
                  "\t%.5g\t%.5g\t%.5g\t%.6g\t%.4g\t%d\n",
           run, p->amplitude, p->width, n, Hm, fdr.hc, fsg.hc, Hm - fdr.hc, Hm - fsg.hc, fdr.hc_lo,
@@ -214,7 +227,7 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
                "NaN with lines lt %ld dt 2 title 'h_c^(σ) = %.0f d [%.0f, %.0f]%s', "
                "'' using 4:1 with lines lt %ld lw 1 dt 4 title 'Janssen: λ = %.0f d = %.3g L%s'",
                u ? ", " : "", run, lt, p->amplitude, p->width, lt, lt, fsg.hc, fsg.hc_lo, fsg.hc_hi,
-               und_sg ? ", not determined" : "", lt, fj.lambda,
+               und_sg ? ", not determined: no plateau drawn" : "", lt, fj.lambda,
                p->width > 0 ? fj.lambda / p->width : NAN, und_j ? ", not determined" : "");
       if (isfinite(fsg.hc)) {
         u = strlen(arrows_sg);
@@ -297,21 +310,28 @@ int main(int argc, char **argv) {
                      "set ylabel 'h_c^(ΔT) [d]'\nset title 'Fig. 2c: the two characteristic heights'\nset key top left\n"
                      "stats 'profile_summary.tsv' using 5 nooutput\n"
                      "set xrange [0:STATS_max]\nset yrange [0:STATS_max]\nset size ratio -1\n"
-                     "plot 'profile_summary.tsv' using 7:($17 + $18 == 0 ? $6 : NaN):14:15:10:11 with xyerrorbars "
-                     "pt 7 title 'runs (bars: intervals of h_c)', '' using 7:($17 + $18 > 0 ? $6 : NaN):14:15:10:11 "
-                     "with xyerrorbars lt 8 pt 6 title 'an h_c not determined', x with lines lt 11 "
-                     "title 'slope 1'\nset size noratio\n"
+                     "plot %s%s%sx with lines lt 11 title 'slope 1'\nset size noratio\n"
                      "set autoscale\n"
                      "set output 'profile_Hhc.png'\nset xlabel 'L [d]'\nset ylabel 'H − h_c, Janssen λ [d]'\n"
                      "set title 'Fig. 2d: extent of the unscreened top'\n"
                      "stats 'profile_summary.tsv' using 3 nooutput\nset xrange [0:1.4 * STATS_max]\n"
-                     "set yrange [0:*]\nset size noratio\n"
+                     "set yrange [0:%g]\nset size noratio\n"
                      "plot 'profile_summary.tsv' using 3:8 with points pt 7 title 'H − h_c^(ΔT)', "
                      "'' using 3:9 with points pt 5 title 'H − h_c^(σ)', "
                      "'' using 3:($24 == 0 ? $19 : NaN):20:21 with yerrorbars lt 3 pt 9 "
                      "title 'Janssen λ (bars: interval)', 2.5*x with lines lt 11 title "
                      "'2.5 L (paper)'\nset autoscale\n",
-                     arrows_dr, pdr);
+                     arrows_dr, pdr,
+                     /* a key entry only for a kind of run that is there */
+                     nhc_det ? "'profile_summary.tsv' using 7:($17 + $18 == 0 ? $6 : NaN):14:15:10:11 "
+                               "with xyerrorbars pt 7 title 'runs (bars: intervals of h_c)', " : "",
+                     nhc_und ? "'profile_summary.tsv' using 7:($17 + $18 > 0 ? $6 : NaN):14:15:10:11 "
+                               "with xyerrorbars lt 8 pt 6 title 'an h_c not determined (bars: its "
+                               "interval)', " : "",
+                     "",
+                     /* the values and the 2.5 L line over the x range, with room; an error
+                      * bar beyond it is cut at the border */
+                     1.25 * fmax(hhc_ymax, 2.5 * 1.4 * hhc_lmax));
     if (psg[0] && k > 0 && (size_t)k < sizeof body)
       snprintf(body + k, sizeof body - (size_t)k,
                "set output 'profile_sigma.png'\nset xlabel 'σ_yy [m/τ²] (compressive > 0)'\n"

@@ -111,6 +111,9 @@ static int analyse(const char *path, const struct opts *o, const char *dir) {
     char body[4096];
     const struct dl_series_params *p = dl_series_get_params(s);
     long shown = nsel < 50 ? nsel : 50;
+    char lc[64];
+    if (shown > 12) snprintf(lc, sizeof lc, "lc palette frac k / %ld.0", shown - 1);
+    else snprintf(lc, sizeof lc, "lt (k %% 12) + 1");
     snprintf(body, sizeof body,
              "dl_size = '800,800'\nload 'dilato.gp'\n"
              "set output 'trajectory_%s.png'\nset size ratio -1\nset xlabel 'x − x0 [d]'\n"
@@ -124,11 +127,17 @@ static int analyse(const char *path, const struct opts *o, const char *dir) {
              "dl_n = dl_ry > 0 ? dl_r / dl_ry * 6 : 5\ndl_n = dl_n < 1.5 ? 1.5 : dl_n > 5 ? 5 : dl_n\n"
              "if (dl_r > 0) { dl_p = 10**floor(log10(dl_r / dl_n)); dl_m = dl_r / dl_n / dl_p; "
              "set xtics dl_p * (dl_m < 2 ? 2 : dl_m < 5 ? 5 : 10) }\n"
-             "plot for [k=0:%ld] 'trajectory_%s.tsv' index k using 6:7 with lines lt (k %% 12) + 1 notitle, "
+             "%s"
+             "plot for [k=0:%ld] 'trajectory_%s.tsv' index k using 6:7 with lines %s notitle, "
              "'' using ($2 == %ld ? $6 : NaN):7 with points pt 7 ps 1 lc rgb 'black' title 'start', "
              "'' using ($2 == %ld ? $6 : NaN):7 with points pt 6 ps 1.2 lc rgb 'black' title 'end'\n",
              run, p->amplitude, nsel, o->skip, F - 1, nsel > 50 ? " (first 50 drawn)" : "", run,
-             shown - 1, run, o->skip, F - 1);
+             /* the 12 line colours for up to 12 grains; more would repeat them (20 grains: 8
+              * pairs alike), so then one hue each from a rainbow palette, in grain order */
+             shown > 12 ? "set palette model HSV defined (0 0 0.85 0.85, 1 0.85 0.85 0.85)\n"
+                          "unset colorbox\n" : "",
+             shown - 1, run, lc,
+             o->skip, F - 1);
     snprintf(name, sizeof name, "trajectory_%s", run);
     if (dl_tool_gnuplot(dir, name, body, &err) != DL_OK) goto fail;
   }
