@@ -58,7 +58,7 @@ if command -v gnuplot > /dev/null; then
   grep -q "finished width runs: L8 " "$W/fig.txt" || fail "figures --campaign: width runs: $(grep width "$W/fig.txt")"
   awk -F'\t' '$1 == "L8" && $3 == 8 && $4 == 130 { f = 1 } END { exit !f }' "$W/fig/analysis/widths/profile_summary.tsv" ||
     fail "figures --campaign: the width run is not profiled: $(cat "$W/fig/analysis/widths/profile_summary.tsv")"
-  grep -q "other widths, the campaign widths sweep" "$W/fig/gp/fig2.gp" || fail "figures --campaign: Fig. 2(d) lacks the widths sweep"
+  grep -q "title 'the campaign widths sweep'" "$W/fig/gp/fig2.gp" || fail "figures --campaign: Fig. 2(d) lacks the widths sweep"
   grep -q "N = 100, L = 6" "$W/fig/gp/fig1.gp" || fail "figures --campaign: scale not read from the campaign: $(grep -m1 multiplot "$W/fig/gp/fig1.gp")"
   echo "campaign: figures of the campaign drawn"
 else
