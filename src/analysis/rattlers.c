@@ -3,7 +3,7 @@
  * A series stores positions and rest radii, not the contact table. At a frame taken at
  * cycle phase 0 every radius is its rest radius, so the contacts the simulation had at
  * that instant are exactly the pairs with overlap δ = r_i + r_j − |x_j − x_i| > 0 and the
- * walls with δ = r_i − (distance to the wall) > 0 (DESIGN.md §1). A grain with at most one
+ * walls with δ = r_i − (distance to the wall) > 0 (docs/model.md §2). A grain with at most one
  * contact carries no load: it is a rattler, its motion is not slaved to its neighbours',
  * and a few of them can dominate a mean displacement (docs/analysis.md). Contact alone is
  * not enough where the packing is fluidised at phase 0 (well above ΔT_c the top of the
