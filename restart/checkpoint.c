@@ -32,6 +32,7 @@
 #include "h5.h"
 #include "isolate.h"
 #include "sim.h"
+#include "validate.h"
 
 #define DL__CK_FORMAT "dilato-checkpoint"
 #define DL__CK_TEXT_MAX ((size_t)16 << 20) /* largest scene text read (bytes)         */
@@ -896,6 +897,7 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
       goto fail;
     }
   }
+  if ((st = dl__validate_state(s, path, err))) goto fail; /* what the physics allows */
   if ((st = dl__sim_derive(s, err))) {
     dl_error_prefix(err, "%s", path);
     goto fail;

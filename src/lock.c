@@ -279,8 +279,9 @@ enum dl_status dl__lock_take(const char *dir, struct dl_lock **out, char *note, 
   lk->created = !dl__path_exists(dir);
   struct dl_error e = {0};
   if (dl__mkdir_p(dir, &e) != DL_OK) {
+    int e2 = errno;
     free(lk);
-    return dl_error_set(err, DL_ERR_IO, "cannot create the output folder: %s", e.msg);
+    return dl_error_set(err, DL_ERR_IO, "cannot create output folder %s: %s", dir, strerror(e2));
   }
   dl__hostname(lk->me.host, sizeof lk->me.host);
   lk->me.pid = (long)getpid();
