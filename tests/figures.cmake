@@ -11,5 +11,10 @@ if(TARGET dilato-compaction)
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(figures_quick PROPERTIES TIMEOUT 600 LABELS "figures;slow"
       ENVIRONMENT "THREADS=1")
+    # the committed paper-scale tables redrawn without their series (a few seconds)
+    add_test(NAME figures_committed
+      COMMAND sh ${CMAKE_SOURCE_DIR}/tests/figures_committed.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+              ${CMAKE_CURRENT_BINARY_DIR}/figures-committed)
+    set_tests_properties(figures_committed PROPERTIES TIMEOUT 120 LABELS "figures;analysis")
   endif()
 endif()

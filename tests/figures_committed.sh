@@ -1,0 +1,26 @@
+#!/bin/sh
+# figures_committed.sh — examples/figures/redraw-committed.sh on the committed paper-scale
+# tables: its compaction summaries must repeat the committed ones byte for byte (the
+# regime, the step share and every other column: a change of dilato-compaction that moves
+# a committed verdict fails here), and it must draw the four PNGs.
+#   usage: figures_committed.sh SOURCE_DIR BUILD_DIR OUT_DIR
+src=${1:?usage: figures_committed.sh SOURCE_DIR BUILD_DIR OUT_DIR}; build=${2:?}; out=${3:?}
+R="$src/examples/paper-campaign/results/paper-scale"
+fail=0
+bad() { echo "figures_committed: FAIL $*"; fail=1; }
+rm -rf "$out"
+sh "$src/examples/figures/redraw-committed.sh" "$build" "$out" || { echo "figures_committed: FAIL redraw-committed.sh"; exit 1; }
+cmp "$out/analysis/compaction_summary.tsv" "$R/compaction_summary.tsv" || bad "paper-scale compaction_summary.tsv differs from the committed one"
+cmp "$out/narrow/analysis/compaction_summary.tsv" "$R/narrow/compaction_summary.tsv" || bad "narrow compaction_summary.tsv differs from the committed one"
+cmp "$out/analysis/compaction_spread.tsv" "$R/compaction_spread.tsv" || bad "paper-scale compaction_spread.tsv differs from the committed one"
+for f in png/fig1.png png/fig2.png png/fig4.png narrow/png/fig1.png; do
+  [ "$(head -c 4 "$out/$f" 2>/dev/null | od -An -c | tr -d ' ')" = "211PNG" ] || bad "$out/$f missing or not a PNG"
+done
+# the verdicts docs/paper-scale.md reads off the summary (claims 2 and 3)
+reg() { awk -F'\t' -v r="$1" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next } $1 == r { print $(c["regime"]) }' "$out/analysis/compaction_summary.tsv"; }
+[ "$(reg dT1.87e-4)" = undecided ] || bad "dT1.87e-4: regime $(reg dT1.87e-4), the docs say undecided"
+for r in dT5.6e-4 dT1e-3 dT2.5e-3 dT5e-3 dT1e-2; do
+  [ "$(reg "$r")" = continuous ] || bad "$r: regime $(reg "$r"), the docs say continuous"
+done
+[ $fail = 0 ] && echo "figures_committed: ok"
+exit $fail
