@@ -42,3 +42,8 @@ add_test(NAME targeted_slices
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/targeted_slices.sh ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/targeted-slices)
 set_tests_properties(targeted_slices PROPERTIES LABELS "analysis" TIMEOUT 60 SKIP_RETURN_CODE 77)
+# dilato-observables on the stored 0.1.0 series: its table, window summary and refusals
+add_test(NAME observables_tool
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/observables_tool.sh $<TARGET_FILE:dilato-observables>
+          ${CMAKE_CURRENT_SOURCE_DIR}/series/v0.1.0.h5 ${CMAKE_CURRENT_BINARY_DIR}/observables-tool)
+set_tests_properties(observables_tool PROPERTIES LABELS analysis TIMEOUT 60)
