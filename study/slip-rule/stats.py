@@ -1,0 +1,166 @@
+#!/usr/bin/python3
+"""stats.py RESULTS — the statistics of the slip-rule study over packings (README.md).
+
+Reads the tables analyse.sh wrote per point (RESULTS/<sweep>/<point>/: scene.cfg,
+compaction_<point>.tsv, observables_summary.tsv, msd_<point>.tsv) and writes
+  RESULTS/points.tsv       one row per point: sweep, point, rule, amplitude, dt, S,
+                           packing seed, cycles, the figures of merit of README.md;
+  RESULTS/accuracy.tsv     the accuracy comparison of accuracy.sweep;
+  RESULTS/decisive.tsv     per rule and amplitude: mean and standard error over the
+                           packings (sample sd / sqrt(n)), and the paired difference
+                           never - cut per packing with its standard error;
+  RESULTS/verdicts.tsv     the verdict rule of README.md applied per rule and amplitude.
+Only numpy (Debian's python3-numpy) is used."""
+import math
+import os
+import re
+import sys
+
+import numpy as np
+
+FOM = ["dphi_100", "dphi_200", "late_dphi", "ke_median", "msd1_bulk"]
+
+
+def scene_value(text, key):
+    """A value of a libconfig scene written by `dilato sweep` (key = value; inside groups)."""
+    group, name = key.split(".") if "." in key else ("", key)
+    m = re.search(r"\b%s\s*[:=]\s*\{(.*?)\};" % group, text, re.S) if group else None
+    body = m.group(1) if m else text
+    m = re.search(r"\b%s\s*=\s*(\"[^\"]*\"|[^;]+);" % name, body)
+    return m.group(1).strip().strip('"') if m else None
+
+
+def read_tsv(path):
+    with open(path) as f:
+        rows = [l.rstrip("\n").split("\t") for l in f if l.strip()]
+    return rows[0], rows[1:]
+
+
+def point_row(sweep, d):
+    name = os.path.basename(d)
+    text = open(os.path.join(d, "scene.cfg")).read()
+    rule = scene_value(text, "contact.slip") or "cut"
+    amp = float(scene_value(text, "cycling.amplitude"))
+    dt = float(scene_value(text, "integration.dt"))
+    S = int(scene_value(text, "cycling.steps_per_cycle"))
+    src = scene_value(text, "grains.from") or ""
+    seed = {"p000": 1, "p001": 2, "p002": 3}.get(os.path.basename(src.rstrip("/")), -1)
+    h, rows = read_tsv(os.path.join(d, "compaction_%s.tsv" % name))
+    cyc = np.array([float(r[h.index("cycle")]) for r in rows])
+    phi = np.array([float(r[h.index("phi")]) for r in rows])
+
+    def at(c):
+        k = np.where(cyc == c)[0]
+        return phi[k[0]] - phi[0] if len(k) else float("nan")
+
+    last = int(cyc[-1])
+    row = {"sweep": sweep, "point": name, "rule": rule, "amplitude": amp, "dt": dt, "S": S,
+           "seed": seed, "cycles": last, "dphi_100": at(100), "dphi_200": at(200)}
+    row["late_dphi"] = at(200) - at(150) if last >= 200 else float("nan")
+    h, rows = read_tsv(os.path.join(d, "observables_summary.tsv"))
+    row["ke_median"] = float(rows[0][h.index("ke_median")])
+    row["window"] = "%s-%s" % (rows[0][h.index("from")], rows[0][h.index("to")])
+    # MSD at lag 1 cycle, mean over the bulk slices whose centre lies in [10, 200] d
+    row["msd1_bulk"] = float("nan")
+    mp = os.path.join(d, "msd_%s.tsv" % name)
+    if os.path.exists(mp):
+        h, rows = read_tsv(mp)
+        one = [r for r in rows if r and r[0] not in ("",) and abs(float(r[0]) - 1.0) < 1e-9]
+        if one:
+            vals = []
+            for k, col in enumerate(h[1:], start=1):
+                m = re.search(r"([0-9]+(\.[0-9]+)?)", col)
+                if m and 10.0 <= float(m.group(1)) <= 200.0 and one[0][k] not in ("", "nan", "NaN"):
+                    vals.append(float(one[0][k]))
+            if vals:
+                row["msd1_bulk"] = float(np.mean(vals))
+    return row
+
+
+def mean_se(v):
+    v = np.array([x for x in v if not math.isnan(x)])
+    if len(v) == 0:
+        return float("nan"), float("nan"), 0
+    se = float(np.std(v, ddof=1) / math.sqrt(len(v))) if len(v) > 1 else float("nan")
+    return float(np.mean(v)), se, len(v)
+
+
+def fmt(x):
+    return "nan" if isinstance(x, float) and math.isnan(x) else ("%.4g" % x if isinstance(x, float) else str(x))
+
+
+def main():
+    res = sys.argv[1]
+    rows = []
+    for sweep in ("accuracy", "decisive"):
+        sd = os.path.join(res, sweep)
+        if not os.path.isdir(sd):
+            continue
+        for p in sorted(os.listdir(sd)):
+            d = os.path.join(sd, p)
+            if os.path.exists(os.path.join(d, "compaction_%s.tsv" % p)):
+                rows.append(point_row(sweep, d))
+    cols = ["sweep", "point", "rule", "amplitude", "dt", "S", "seed", "cycles", "window"] + FOM
+    with open(os.path.join(res, "points.tsv"), "w") as f:
+        f.write("\t".join(cols) + "\n")
+        for r in rows:
+            f.write("\t".join(fmt(r[c]) for c in cols) + "\n")
+    # accuracy: dphi(100) at the two settings, per amplitude
+    acc = [r for r in rows if r["sweep"] == "accuracy"]
+    with open(os.path.join(res, "accuracy.tsv"), "w") as f:
+        f.write("rule\tamplitude\tdphi100_tc50_S25000\tdphi100_tc20_S10000\tdifference\n")
+        for a in sorted({r["amplitude"] for r in acc}):
+            fine = [r["dphi_100"] for r in acc if r["amplitude"] == a and r["S"] == 25000]
+            cheap = [r["dphi_100"] for r in acc if r["amplitude"] == a and r["S"] == 10000]
+            if fine and cheap:
+                f.write("never\t%s\t%s\t%s\t%s\n" % (fmt(a), fmt(fine[0]), fmt(cheap[0]), fmt(cheap[0] - fine[0])))
+    # decisive: per rule and amplitude over packings; paired never - cut
+    dec = [r for r in rows if r["sweep"] == "decisive"]
+    with open(os.path.join(res, "decisive.tsv"), "w") as f:
+        f.write("amplitude\trule\tpackings\t" + "\t".join("%s_mean\t%s_se" % (m, m) for m in FOM) + "\n")
+        for a in sorted({r["amplitude"] for r in dec}):
+            for rule in ("cut", "never"):
+                g = [r for r in dec if r["amplitude"] == a and r["rule"] == rule]
+                if not g:
+                    continue
+                out = [fmt(a), rule, str(len(g))]
+                for m in FOM:
+                    mu, se, _ = mean_se([r[m] for r in g])
+                    out += [fmt(mu), fmt(se)]
+                f.write("\t".join(out) + "\n")
+            pairs = []
+            for s in sorted({r["seed"] for r in dec if r["amplitude"] == a}):
+                c = [r for r in dec if r["amplitude"] == a and r["seed"] == s and r["rule"] == "cut"]
+                n = [r for r in dec if r["amplitude"] == a and r["seed"] == s and r["rule"] == "never"]
+                if c and n:
+                    pairs.append((c[0], n[0]))
+            if pairs:
+                out = [fmt(a), "never-cut", str(len(pairs))]
+                for m in FOM:
+                    mu, se, _ = mean_se([n[m] - c[m] for c, n in pairs])
+                    out += [fmt(mu), fmt(se)]
+                f.write("\t".join(out) + "\n")
+    # the verdict rule of README.md
+    with open(os.path.join(res, "verdicts.tsv"), "w") as f:
+        f.write("amplitude\trule\tpackings\tlate_dphi_mean\tlate_dphi_se\tmsd1_bulk_mean\tke_median_mean\tverdict\n")
+        for a in sorted({r["amplitude"] for r in dec}):
+            for rule in ("cut", "never"):
+                g = [r for r in dec if r["amplitude"] == a and r["rule"] == rule and r["cycles"] >= 200]
+                if len(g) < 2:
+                    continue
+                late = [r["late_dphi"] for r in g]
+                mu, se, n = mean_se(late)
+                msd, _, _ = mean_se([r["msd1_bulk"] for r in g])
+                ke, _, _ = mean_se([r["ke_median"] for r in g])
+                if abs(mu) < 2 * se and (math.isnan(msd) or msd < 1e-6):
+                    v = "arrests"
+                elif all(x > 2 * se for x in late):
+                    v = "flows"
+                else:
+                    v = "cannot tell"
+                f.write("\t".join([fmt(a), rule, str(n), fmt(mu), fmt(se), fmt(msd), fmt(ke), v]) + "\n")
+    print("stats.py: %d points (%d accuracy, %d decisive); tables in %s" % (len(rows), len(acc), len(dec), res))
+
+
+if __name__ == "__main__":
+    main()
