@@ -428,8 +428,21 @@ static void dl__batch_run(struct dl_sim *s, struct dl__batch *bx, const int t, c
   }
 }
 
+static enum dl_status dl__steps_team(struct dl_sim *s, int64_t K, int nt, struct dl_error *err);
+
+/* K steps with the team dl__team_pick chooses; a probe of the other team size runs the
+ * first steps only, the rest with the size in use (where a batch is cut changes no bit:
+ * dl_sim_advance cuts batches at every protocol event). */
 enum dl_status dl__steps(struct dl_sim *s, int64_t K, struct dl_error *err) {
-  const int nt = dl__team_size(s);
+  int64_t k = K;
+  const int nt = dl__team_pick(s, dl__team_size(s), &k);
+  enum dl_status st = dl__steps_team(s, k, nt, err);
+  if (st != DL_OK || k == K) return st;
+  k = K - k;
+  return dl__steps_team(s, k, dl__team_pick(s, dl__team_size(s), &k), err);
+}
+
+static enum dl_status dl__steps_team(struct dl_sim *s, int64_t K, const int nt, struct dl_error *err) {
   if (!s->scratch.fac) {
     s->scratch.fac = malloc(DL_BATCH * sizeof *s->scratch.fac);
     if (!s->scratch.fac) return dl_error_set(err, DL_ERR_NOMEM, "out of memory for the step batch");
@@ -459,6 +472,7 @@ enum dl_status dl__steps(struct dl_sim *s, int64_t K, struct dl_error *err) {
   }
   dl__team_end(s, bx->split[bx->done & 1], bx->team == nt);
   dl__bar_fini(&bx->bar, s);
+  dl__team_account(s, nt, bx->done);
   const int stop = bx->stop;
   const int64_t done = bx->done, bx_step0 = bx->step0; /* the master's rebuilds set s->state.step */
   const enum dl_status bst = bx->st;

@@ -206,6 +206,15 @@ struct dl__team {
   long bar_spin_ns;                /* the spin of the batch that starts               */
   int last_nt;                     /* threads of the last batch                       */
   long moves, sleeps;              /* split revisions adopted; barrier waits asleep   */
+  /* the measured shrink (team.c, dl__team_pick): rates of the whole team and of one
+   * thread, particle-steps/s of recent batches (0: not measured), and the probe plan */
+  int shrink;                      /* 1 on, 2 off (DILATO_TEAM_SHRINK=0), 0 not read   */
+  int one;                         /* batches now run with one thread                 */
+  double rate_team, rate_one;      /* their last measured rates                       */
+  long probe_in, probe_every;      /* batches to the next probe of the other size     */
+  long shrunk;                     /* batches run with one thread so far (reporting)  */
+  double t_batch;                  /* clock at the start of the batch                 */
+  int pick_nt;                     /* the team size the batch was picked from         */
 };
 
 /* Profiling (dl_sim_profile; not state). */

@@ -40,11 +40,13 @@ static long dl__spin_ns(struct dl_sim *s, int nt) {
 
 void dl__bar_init(struct dl__barrier *b, const struct dl_sim *s, int nt) {
   (void)nt;
+  b->spin_ns = s->team.bar_spin_ns;
+  b->adapt = !s->team.spin_env;
   for (int t = 0; t < DL_MAX_TEAM; t++) {
     atomic_init(&b->flag[t].e, 0);
     atomic_init(&b->flag[t].sleepers, 0);
+    b->flag[t].spin = b->spin_ns;
   }
-  b->spin_ns = s->team.bar_spin_ns;
   b->sleeps = 0;
 #if !DL__HAVE_FUTEX
   pthread_mutex_init(&b->mu, NULL);
@@ -260,6 +262,69 @@ void dl__rebalance(struct dl_sim *s, int *next, int nt) {
   }
 }
 
+/* ---------------------------------------------------------------- shrink --------- */
+
+/* A batch shorter than this is not timed (its fork and barriers dominate). */
+#define DL__PICK_MIN_STEPS 256
+/* A probe of the other team size runs this many steps (about 50 ms of the paper scene on
+ * one thread: many time slices of a busy machine). */
+#define DL__PROBE_STEPS 512
+/* The first probe comes after this many timed batches; each probe that confirms the
+ * size in use doubles the interval (up to DL__PROBE_MAX), a switch resets it. On a quiet
+ * machine a probe costs about 230 two-thread steps: 1 % of a 20000-step benchmark, 0.05 %
+ * of a long run once the interval is DL__PROBE_MAX batches of 2048 steps. */
+#define DL__PROBE_FIRST 4
+#define DL__PROBE_MAX 256
+/* One thread takes over only when it is this much faster than the whole team. */
+#define DL__PICK_MARGIN 1.05
+
+int dl__team_pick(struct dl_sim *s, int nt, int64_t *K) {
+  struct dl__team *T = &s->team;
+  T->pick_nt = nt;
+  T->t_batch = dl__clock();
+  if (T->shrink == 0) {
+    const char *v = getenv("DILATO_TEAM_SHRINK");
+    T->shrink = v && !strcmp(v, "0") ? 2 : 1;
+  }
+  if (nt < 2 || T->shrink != 1 || T->mode != DL_BALANCE_MEASURED) return nt;
+  if (*K < DL__PICK_MIN_STEPS) return T->one ? 1 : nt; /* too short to time: no probe */
+  if (T->probe_every == 0) T->probe_every = T->probe_in = DL__PROBE_FIRST;
+  int one = T->one;
+  if (T->probe_in <= 0) { /* a probe of the other size, DL__PROBE_STEPS long */
+    one = !one;
+    if (*K > DL__PROBE_STEPS) *K = DL__PROBE_STEPS;
+  }
+  return one ? 1 : nt;
+}
+
+void dl__team_account(struct dl_sim *s, int ran, int64_t done) {
+  struct dl__team *T = &s->team;
+  const int nt = T->pick_nt;
+  if (nt < 2 || T->shrink != 1 || T->mode != DL_BALANCE_MEASURED || done < DL__PICK_MIN_STEPS) return;
+  const double dt = dl__clock() - T->t_batch;
+  if (!(dt > 0.0)) return;
+  const double rate = (double)done * (double)s->state.n / dt;
+  const int probe = T->probe_in <= 0;
+  if (ran == 1) {
+    T->rate_one = rate;
+    T->shrunk++;
+  } else {
+    T->rate_team = rate;
+  }
+  if (probe) { /* compare the two sizes, measured a batch apart */
+    const int one = T->rate_team > 0.0 && T->rate_one > DL__PICK_MARGIN * T->rate_team;
+    if (one == T->one) {
+      T->probe_every = T->probe_every * 2 < DL__PROBE_MAX ? T->probe_every * 2 : DL__PROBE_MAX;
+    } else {
+      T->one = one;
+      T->probe_every = DL__PROBE_FIRST;
+    }
+    T->probe_in = T->probe_every;
+  } else {
+    T->probe_in--;
+  }
+}
+
 void dl_sim_team_get(const struct dl_sim *s, struct dl_sim_team *t) {
   memset(t, 0, sizeof *t);
   const int nt = s->team.last_nt > 0 ? s->team.last_nt : 1;
@@ -269,6 +334,11 @@ void dl_sim_team_get(const struct dl_sim *s, struct dl_sim_team *t) {
     t->blocks[k] = s->team.nt == nt ? s->team.split[k + 1] - s->team.split[k] : -1;
   t->moves = s->team.moves;
   t->sleeps = s->team.sleeps;
+  t->one = s->team.one && s->team.pick_nt > 1;
+  t->team = s->team.pick_nt > 1 ? s->team.pick_nt : nt;
+  t->one_batches = s->team.shrunk;
+  t->rate_team = s->team.rate_team;
+  t->rate_one = s->team.rate_one;
 }
 
 int dl__team_size(const struct dl_sim *s) {
@@ -282,6 +352,10 @@ int dl__team_size(const struct dl_sim *s) {
 void dl__team_begin(struct dl_sim *s, int nt, int *split) {
   s->team.bar_spin_ns = nt > 1 ? dl__spin_ns(s, nt) : 0;
   s->team.last_nt = nt;
+  if (nt == 1 && s->team.nt > 1) { /* one thread for a while: the team's split is kept */
+    dl__split_even(split, 1);
+    return;
+  }
   if (nt != s->team.nt) { /* a new team: start even */
     dl__split_even(s->team.split, nt);
     for (int b = 0; b < DL_NBLOCK; b++)
@@ -292,6 +366,7 @@ void dl__team_begin(struct dl_sim *s, int nt, int *split) {
 }
 
 void dl__team_end(struct dl_sim *s, const int *split, int same_team) {
+  if (s->team.last_nt == 1 && s->team.nt > 1) return; /* the team's split stays */
   memcpy(s->team.split, split, sizeof s->team.split); /* the split of the next step */
   if (!same_team) s->team.nt = 0; /* it was for another team: start even next time */
 }

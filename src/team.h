@@ -22,13 +22,18 @@
 /* the split between threads is revised every this many steps */
 #define DL_BALANCE_EVERY 64
 
-/* How long a barrier spins before it sleeps, in ns, unless DILATO_BARRIER_SPIN_NS says
- * otherwise (0: sleep at once). Measured on the 2-core host (docs/DESIGN-notes.md, "The
- * barrier"): a quiet 2-thread wait at the paper scene ends within it, a futex sleep and
- * wake-up costs about as much again, and a thread whose peer lost its core sleeps after
- * it instead of spinning through the peer's time slice. */
+/* How long a barrier spins before it sleeps, in ns: at most DL_BAR_SPIN_NS, halved (down
+ * to DL_BAR_SPIN_MIN_NS) after each wait that ended asleep, grown back by a sixteenth of
+ * the maximum after each wait that did not. Measured on the 2-core host
+ * (docs/DESIGN-notes.md, "The barrier"): a quiet 2-thread wait at the paper scene ends
+ * well within the maximum, so a quiet team never sleeps; beside busy processes a spin
+ * burns the time slice the scheduler would otherwise give back at the wake-up, and the
+ * shortest spin was the fastest there. DILATO_BARRIER_SPIN_NS fixes the spin (no
+ * adaptation; 0: sleep at once) for such measurements. */
 #define DL_BAR_SPIN_NS 50000
-/* A team larger than the CPUs it may use spins this long (its peers are mostly off-CPU). */
+#define DL_BAR_SPIN_MIN_NS 1000
+/* A team larger than the CPUs it may use spins this long at most (its peers are mostly
+ * off-CPU). */
 #define DL_BAR_SPIN_OVER_NS 2000
 
 /* One thread's barrier flag, on its own cache line: the epoch it reached (a 32-bit futex
@@ -36,13 +41,15 @@
 struct dl__flag {
   _Alignas(64) _Atomic int32_t e;
   _Atomic int32_t sleepers;
+  long spin; /* this thread's current spin, ns (only it reads and writes it) */
 };
 
 /* The barrier of one batch's team: a flag per thread, the spin length, and (where there
  * is no futex) the mutex and condition variable the sleepers wait on. */
 struct dl__barrier {
   struct dl__flag flag[DL_MAX_TEAM];
-  long spin_ns;   /* spin this long before sleeping (dl__bar_init)                  */
+  long spin_ns;   /* the longest spin before sleeping (dl__bar_init)                */
+  int adapt;      /* 1: each thread's spin adapts (halved when it slept); 0: fixed   */
   long sleeps;    /* waits that ended asleep, all threads (relaxed; reporting only)  */
 #if !DL__HAVE_FUTEX
   pthread_mutex_t mu;
@@ -61,9 +68,9 @@ void dl__bar_wake(struct dl__barrier *b, int t);
 
 /* Barrier of a team of nt threads: publish the new epoch, wait for everyone's (a
  * release store and acquire loads: writes before it happen before reads after it).
- * Spins up to b->spin_ns, then sleeps (futex, or the condition variable) until woken by
- * the thread it waits for: a thread that lost its core costs its own time, not the
- * team's. The store of the flag and the load of its sleepers are sequentially
+ * Spins up to its current spin (DL_BAR_SPIN_NS), then sleeps (futex, or the condition
+ * variable) until woken by the thread it waits for: a thread that lost its core costs
+ * its own time, not the team's. The store of the flag and the load of its sleepers are sequentially
  * consistent, as are a sleeper's count and its load of the flag: either the waker sees
  * the sleeper or the sleeper sees the new epoch (no lost wake-up). */
 static inline void dl__bar(struct dl__barrier *b, int t, int nt, int64_t *epoch) {
@@ -72,6 +79,8 @@ static inline void dl__bar(struct dl__barrier *b, int t, int nt, int64_t *epoch)
   atomic_store_explicit(&b->flag[t].e, e, memory_order_seq_cst);
   if (atomic_load_explicit(&b->flag[t].sleepers, memory_order_seq_cst) > 0) dl__bar_wake(b, t);
   double t_end = -1.0; /* the spin's deadline, taken at the first wait */
+  const long spin = b->flag[t].spin;
+  int slept = 0;
   for (int k = 0; k < nt; k++) {
     if (k == t) continue;
     unsigned spins = 0;
@@ -81,12 +90,19 @@ static inline void dl__bar(struct dl__barrier *b, int t, int nt, int64_t *epoch)
 #endif
       if ((++spins & 15) != 0) continue; /* the clock every 16 pauses (tens of ns) */
       const double now = dl__clock();
-      if (t_end < 0.0) t_end = now + 1e-9 * (double)b->spin_ns;
+      if (t_end < 0.0) t_end = now + 1e-9 * (double)spin;
       if (now >= t_end) {
         dl__bar_sleep(b, k, e);
+        slept = 1;
         break;
       }
     }
+  }
+  if (b->adapt) {
+    if (slept)
+      b->flag[t].spin = spin / 2 > DL_BAR_SPIN_MIN_NS ? spin / 2 : DL_BAR_SPIN_MIN_NS;
+    else if (spin < b->spin_ns)
+      b->flag[t].spin = spin + b->spin_ns / 16 < b->spin_ns ? spin + b->spin_ns / 16 : b->spin_ns;
   }
 }
 /* A cheap clock for the load balance (any unit). */
@@ -117,6 +133,12 @@ int dl__cpus_usable(char *why, size_t len);
 double dl__cgroup_cpus(const char *proc_cgroup, const char *root, char *where, size_t len);
 /* dl__cpus_usable of s, counted once. */
 int dl__team_cpus(struct dl_sim *s);
+/* The team a batch of *K steps runs, of the nt that dl__team_size asks for: nt, or one
+ * thread while one thread is measured to be faster (a busy machine; team.c). A probe of
+ * the other size lowers *K to its own length (the caller runs the rest after it). */
+int dl__team_pick(struct dl_sim *s, int nt, int64_t *K);
+/* After a batch of `done` steps picked by dl__team_pick: its measured rate. */
+void dl__team_account(struct dl_sim *s, int ran, int64_t done);
 /* Even split of the blocks among nt threads. */
 void dl__split_even(int *split, int nt);
 /* The master's revision of the split `next` of a team of nt threads (team.c). */

@@ -1,8 +1,8 @@
 /* test_team.c — the thread team's barrier and its CPU count (src/team.c, team.h).
  *   * The barrier orders memory: every thread writes its round number into its slot, crosses
  *     the barrier, checks that every slot holds the round, crosses again; 2, 3 and 4
- *     threads (more than this machine's cores), with the normal spin and with no spin at
- *     all (every wait sleeps: the futex path, or the condition variable where there is
+ *     threads (more than this machine's cores), with the longest spin, the adaptive one,
+ *     and no spin at all (every wait sleeps: the futex path, or the condition variable where there is
  *     none). The no-spin team must have slept (the slow path ran), and no round may be
  *     lost or seen early.
  *   * The cgroup CPU quota is read from a made-up tree: cgroup v2 cpu.max ("150000
@@ -22,10 +22,11 @@
 static _Atomic int slot[8];
 
 /* nt threads, ROUNDS rounds; returns the rounds where a thread saw a wrong slot. */
-static long bar_rounds(int nt, long spin_ns, long *sleeps) {
+static long bar_rounds(int nt, long spin_ns, int adapt, long *sleeps) {
   struct dl__barrier *b = aligned_alloc(64, sizeof *b);
   struct dl_sim *s = calloc(1, sizeof *s);
   s->team.bar_spin_ns = spin_ns;
+  s->team.spin_env = !adapt; /* a fixed spin, as DILATO_BARRIER_SPIN_NS sets */
   dl__bar_init(b, s, nt);
   long bad = 0;
   for (int t = 0; t < 8; t++) atomic_store(&slot[t], -1);
@@ -50,12 +51,14 @@ static long bar_rounds(int nt, long spin_ns, long *sleeps) {
 
 static void test_barrier(void) {
   for (int nt = 2; nt <= 4; nt++) {
-    long sl0 = 0, sl1 = 0;
-    const long bad1 = bar_rounds(nt, DL_BAR_SPIN_NS, &sl1);
-    const long bad0 = bar_rounds(nt, 0, &sl0);
-    printf("barrier, %d threads: spin %d ns: %ld sleeps; no spin: %ld sleeps in %d crossings\n", nt,
-           DL_BAR_SPIN_NS, sl1, sl0, 2 * ROUNDS * nt);
+    long sl0 = 0, sl1 = 0, sla = 0;
+    const long bad1 = bar_rounds(nt, DL_BAR_SPIN_NS, 0, &sl1);
+    const long bad0 = bar_rounds(nt, 0, 0, &sl0);
+    const long bada = bar_rounds(nt, DL_BAR_SPIN_NS, 1, &sla);
+    printf("barrier, %d threads, %d crossings: spin %d ns: %ld sleeps; adaptive: %ld; no spin: %ld\n", nt,
+           2 * ROUNDS * nt, DL_BAR_SPIN_NS, sl1, sla, sl0);
     DL_CHECK_MSG(bad1 == 0, "%d threads, spin: %ld wrong slots", nt, bad1);
+    DL_CHECK_MSG(bada == 0, "%d threads, adaptive spin: %ld wrong slots", nt, bada);
     DL_CHECK_MSG(bad0 == 0, "%d threads, no spin: %ld wrong slots", nt, bad0);
     DL_CHECK_MSG(sl0 > 0, "%d threads, no spin: the sleeping path never ran", nt);
   }

@@ -171,13 +171,22 @@ void dl_sim_profile_get(const struct dl_sim *s, struct dl_sim_profile *p);
 
 /* The thread team of the last batch of steps (speed only: what a progress line shows).
  * The split of the force blocks between the threads follows their measured speed, so a
- * thread that keeps losing its core to another process runs fewer blocks. */
+ * thread that keeps losing its core to another process runs fewer blocks; and a team
+ * that is measured slower than one thread (a machine full of other work) runs one thread
+ * until a probe measures it faster again (DILATO_TEAM_SHRINK=0: never). Neither changes
+ * a bit. */
 struct dl_sim_team {
   int threads; /* threads of the last batch (1: serial)                               */
   int cpus;    /* CPUs this process may use (affinity mask, cgroup CPU quota)         */
   int blocks[DL_PROFILE_MAXTHREAD]; /* force blocks of each thread in the split now    */
   long moves;  /* revisions of the split adopted so far                               */
   long sleeps; /* barrier waits that ended asleep so far (a peer had lost its core)   */
+  /* the measured shrink: a team of `team` threads runs one thread while one thread is
+   * measured to be faster (other processes hold the cores); probes keep both measured */
+  int team;         /* the team asked for                                             */
+  int one;          /* 1: one thread now, measured faster than the team               */
+  long one_batches; /* batches run with one thread so far (probes included)           */
+  double rate_team, rate_one; /* their last measured rates, particle-steps/s (0: none) */
 };
 void dl_sim_team_get(const struct dl_sim *s, struct dl_sim_team *t);
 

@@ -56,8 +56,11 @@ static void dl__on_progress(void *user, const struct dl_run_progress *p) {
   }
   /* the team: its split of the force blocks follows the threads' measured speed, so a
    * thread that keeps losing its core to another process shows fewer blocks */
-  char team[160] = "";
-  if (p->team.threads > 1 && p->team.blocks[0] >= 0) {
+  char team[200] = "";
+  if (p->team.one) {
+    snprintf(team, sizeof team, " team %d: 1 thread now (%.3g vs %.3g p-steps/s measured)", p->team.team,
+             p->team.rate_one, p->team.rate_team);
+  } else if (p->team.threads > 1 && p->team.blocks[0] >= 0) {
     int n = snprintf(team, sizeof team, " team %d", p->team.threads);
     for (int k = 0; k < p->team.threads && k < 8 && n < (int)sizeof team - 8; k++)
       n += snprintf(team + n, sizeof team - (size_t)n, "%c%d", k ? '+' : ' ', p->team.blocks[k]);
