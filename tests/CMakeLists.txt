@@ -27,3 +27,10 @@ file(GLOB DL_TEST_AREAS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(area ${DL_TEST_AREAS})
   include(${area})
 endforeach()
+# DILATO_TEAM_SHRINK=0: a test that asks for a team runs that team also on a busy machine
+# (the library would otherwise run one thread while one thread is measured faster;
+# bits unchanged either way, but a 2-thread test must test two threads).
+get_property(dl__tests DIRECTORY PROPERTY TESTS)
+foreach(t ${dl__tests})
+  set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "DILATO_TEAM_SHRINK=0")
+endforeach()
