@@ -180,6 +180,9 @@ enum dl_status dl__neighbor_build(struct dl_sim *s, struct dl_error *err) {
   const double cw = L / (double)ncx;
   long ncy = (long)floor((ymax - ymin) / cell) + 1;
   long ncell = ncx * ncy;
+  if (ncy > INT32_MAX / ncx - 1) /* cell indices are int32: a grid that tall would overflow them */
+    return dl_error_set(err, DL_ERR_UNSTABLE, "neighbour build: grain height %g needs a grid of %ld x %ld cells, "
+                        "more than it can index", ymax, ncx, ncy);
   if (dl__grow((void **)&s->nbr.cell_start, &s->nbr.ncell_cap, ncell + 1,
                sizeof *s->nbr.cell_start))
     return dl_error_set(err, DL_ERR_NOMEM, "neighbour build: out of memory (%ld cells)", ncell);

@@ -73,8 +73,9 @@ __attribute__((constructor)) static void dl__startup_signals(void) {
 int dl_cli_check(int argc, char **argv) {
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
     printf("usage: dilato check SCENE.cfg [SCENE.cfg ...]\n\n"
-           "Parses and validates each scene file completely (nothing runs, nothing is\n"
-           "written) and prints t_c, the time step, its stability limit and ΔT_c.\n"
+           "Parses and validates each scene file completely and sets it up as a run would\n"
+           "(one step in memory, nothing is written: it refuses what `dilato run` refuses\n"
+           "at set-up and at its first step), and prints t_c, the time step, its stability limit and ΔT_c.\n"
            "Exit status 0 when every file is valid, 1 otherwise.\n");
     return argc < 2 ? DL_EXIT_USAGE : DL_EXIT_OK;
   }
@@ -88,14 +89,16 @@ int dl_cli_check(int argc, char **argv) {
       continue;
     }
     long ngrains = sc.grains_file ? sc.init.n : sc.n_grains;
-    if (sc.grains_from) { /* a branch: validate it against its source as a run would */
-      struct dl_sim *b = NULL;
-      if (dl_sim_create(&sc, &b, &err) != DL_OK) {
-        fprintf(stderr, "dilato: %s\n", err.msg);
-        dl_scene_free(&sc);
-        bad = 1;
-        continue;
-      }
+    /* set the scene up as a fresh run would (grains placed, the neighbour grid built; a
+     * branch validated against its source), so that check refuses what run refuses */
+    struct dl_sim *b = NULL;
+    if (dl_sim_create(&sc, &b, &err) != DL_OK) {
+      fprintf(stderr, "dilato: %s\n", err.msg);
+      dl_scene_free(&sc);
+      bad = 1;
+      continue;
+    }
+    if (sc.grains_from) {
       ngrains = dl_sim_ngrains(b);
       /* the checkpoint it resolved to is the first quoted path of its provenance line */
       const char *t = dl_sim_scene(b)->text, *mark = "# dilato branch: from \"";
@@ -103,8 +106,17 @@ int dl_cli_check(int argc, char **argv) {
       printf("%s: branches from %.*s at step %lld, cycle %ld\n", argv[a],
              p && q ? (int)(q - p - strlen(mark)) : (int)strlen(sc.grains_from),
              p && q ? p + strlen(mark) : sc.grains_from, (long long)dl_sim_step(b), dl_sim_cycle(b));
-      dl_sim_free(b);
     }
+    /* one step, in memory: a state the step loop stops at once (grains a file places
+     * overlapping beyond the limit) is refused here as `dilato run` refuses it */
+    if (dl_sim_advance(b, 1, &err) != DL_OK) {
+      fprintf(stderr, "dilato: %s: a run stops at its first step: %s\n", argv[a], err.msg);
+      dl_sim_free(b);
+      dl_scene_free(&sc);
+      bad = 1;
+      continue;
+    }
+    dl_sim_free(b);
     printf("%s: ok: %ld grains, L = %g, t_c = %.4g, dt = %.4g (t_c/%.1f, limit %.4g), "
            "ΔT = %g = %.3g ΔT_c, slip rule %s\n",
            argv[a], ngrains, sc.width,
