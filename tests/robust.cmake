@@ -40,3 +40,6 @@ set_tests_properties(test_lock PROPERTIES TIMEOUT 300 LABELS "restart;robust")
 add_test(NAME test_lock_sweep COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_lock_sweep.sh $<TARGET_FILE:dilato_cli>
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(test_lock_sweep PROPERTIES TIMEOUT 300 LABELS "sweep;robust")
+# Physically impossible states with consistent checksums (restart/validate.c): refused,
+# naming dataset and grain; genuine states under both slip rules verify.
+dl_add_c_test(test_validate SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_validate.c LABELS "restart;robust")
