@@ -43,3 +43,7 @@ set_tests_properties(test_lock_sweep PROPERTIES TIMEOUT 300 LABELS "sweep;robust
 # Physically impossible states with consistent checksums (restart/validate.c): refused,
 # naming dataset and grain; genuine states under both slip rules verify.
 dl_add_c_test(test_validate SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_validate.c LABELS "restart;robust")
+# `dilato check` and `dilato run` agree on every refusal of a grain file.
+add_test(NAME test_check_run COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_check_run.sh $<TARGET_FILE:dilato_cli>
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(test_check_run PROPERTIES TIMEOUT 300 LABELS "scene;robust")
