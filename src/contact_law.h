@@ -86,4 +86,27 @@ static inline double dl_law_tangential_force(double kt, double mu, double fn, do
   return -copysign(f > cap ? cap : f, zeta);
 }
 
+/* The energy budget of one contact (docs/analysis.md, "The energy budget"; observe.c):
+ * stiffness k = 2 k_n r_eff / R = kn2R r_eff, k̇ = kn2R r0_eff ds/dt, the growth of the
+ * rest overlap ġ = (r0_i + r0_j) ds/dt (a wall: r0_i ds/dt), the overlap rate
+ * δ̇ = −(v_j − v_i)·n + ġ. Then d(½ k δ²)/dt = ½ k̇ δ² + k δ δ̇, and the power of the
+ * normal force on the grains, −F_n (δ̇ − ġ), splits into −d(½ k δ²)/dt, the drive and
+ * the damping: */
+/* P_drive = F_n ġ + ½ k̇ δ²: the work rate of the dilation on the contact. */
+static inline double dl_law_drive_power(double fn, double gdot, double kdot, double delta) {
+  return fn * gdot + 0.5 * kdot * delta * delta;
+}
+/* D_damp = (F_n − k δ) δ̇: the dissipation rate of the normal force's non-elastic part
+ * (the damping term, and what the clamp takes away). */
+static inline double dl_law_damping_rate(double fn, double k, double delta, double ddelta) {
+  return (fn - k * delta) * ddelta;
+}
+/* ½ k δ²: the elastic energy of the normal spring. */
+static inline double dl_law_normal_energy(double k, double delta) { return 0.5 * k * delta * delta; }
+/* F_t² / (2 k_t): the energy a tangential spring gives back when its force is released
+ * (= ½ k_t ζ² below the cap; under "never" the part of ζ beyond the cap holds none). */
+static inline double dl_law_tangential_energy(double kt, double ft) {
+  return kt > 0.0 ? ft * ft / (2.0 * kt) : 0.0;
+}
+
 #endif

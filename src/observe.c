@@ -1,5 +1,5 @@
 /* observe.c — observables computed from the state: energies, contacts, overlaps, packing
- * fraction, column height and the Love–Weber stress profile.
+ * fraction, column height, the Love–Weber stress profile and the energy budget.
  *
  * None of this runs in the step loop: the run driver calls it when it reports or writes
  * a frame, so a scene that asks for no stress profile never pays for one. Contact forces
@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "contact_law.h"
+#include "protocol.h"
 #include "sim.h"
 
 /* Area of a disk (centre height yc, radius r) below the line y = h. */
@@ -292,4 +293,156 @@ long dl_sim_stress_take(struct dl_sim *s, double *sxx, double *syy, double *sxy)
   }
   s->state.acc_samples = 0;
   return m;
+}
+
+/* ---------------------------------------------------------------- the energy budget */
+/* Powers and spring energies of the state now (docs/analysis.md, "The energy budget"):
+ * every contact of the force pass, recomputed as dl__pair_force and dl__wall_contacts do
+ * (positions, velocities, ω and springs of the full step, the step's s and ds/dt), in
+ * memory and list order, so a pure function of the state's bits. */
+struct dl__budget {
+  double drive, damp, tpair, twall, drag; /* powers                                 */
+  double un, utpair, utwall;              /* spring energies                        */
+};
+
+static void dl__budget_eval(const struct dl_sim *s, struct dl__budget *b) {
+  memset(b, 0, sizeof *b);
+  const struct dl_scene *sc = &s->scene;
+  const struct dl__state *g = &s->state;
+  const int damp = (sc->effects & DL_EFFECT_NORMAL_DAMPING) != 0;
+  const int clamp = (sc->effects & DL_EFFECT_CLAMP) != 0;
+  const int fric = (sc->effects & DL_EFFECT_FRICTION) != 0;
+  const int wf = (sc->effects & DL_EFFECT_WALL_FRICTION) != 0;
+  const double kn2R = s->derived.kn2R, etaR2 = s->derived.etaR2, kt = s->derived.kt;
+  const double sf = s->derived.s, isf = s->derived.inv_s, sdot = s->derived.sdot;
+  const double *r = s->derived.r;
+  /* the force pass of step n read the half-step velocities v(n−½) = v(n) − (dt/2) F(n)/m
+   * (integrator.c): the normal force the grains felt is the law at those, recomputed
+   * here from the state's v(n) and F(n); the powers on the grains take v(n) */
+  const double hdt = s->derived.hdt, *im = s->derived.inv_m;
+#define DL__VH(v, f, k) ((v)[k] - hdt * (f)[k] * im[k])
+  for (long p = 0; p < g->npair; p++) {
+    const long i = g->pi[p], j = g->pj[p];
+    const double dx = g->x[j] - g->x[i], dy = g->y[j] - g->y[i], rs = r[i] + r[j];
+    const double d2 = dx * dx + dy * dy;
+    if (d2 >= rs * rs) continue;
+    const double dist = sqrt(d2), nx = dx / dist, ny = dy / dist, delta = rs - dist;
+    const double r0eff = s->nbr.preff0[p], reff = r0eff * sf;
+    const double dvx = g->vx[j] - g->vx[i], dvy = g->vy[j] - g->vy[i];
+    const double gdot = (g->r0[i] + g->r0[j]) * sdot;
+    const double ddelta = -(dvx * nx + dvy * ny) + gdot;
+    const double hx = DL__VH(g->vx, g->fx, j) - DL__VH(g->vx, g->fx, i);
+    const double hy = DL__VH(g->vy, g->fy, j) - DL__VH(g->vy, g->fy, i);
+    const double fn = dl_law_normal_inv(kn2R, etaR2, reff, s->nbr.pireff0[p] * isf, delta,
+                                        -(hx * nx + hy * ny) + gdot, damp, clamp);
+    const double k = kn2R * reff, kdot = kn2R * r0eff * sdot;
+    b->drive += dl_law_drive_power(fn, gdot, kdot, delta);
+    b->damp += dl_law_damping_rate(fn, k, delta, ddelta);
+    b->un += dl_law_normal_energy(k, delta);
+    if (fric) {
+      const double ft = dl_law_tangential_force(kt, s->derived.mu, fn, g->zeta[p]);
+      const double vt = -dvx * ny + dvy * nx - (g->w[i] * r[i] + g->w[j] * r[j]);
+      b->tpair += ft * vt;
+      b->utpair += dl_law_tangential_energy(kt, ft);
+    }
+  }
+  const double L = sc->width;
+  for (long q = 0; q < g->n; q++) {
+    const double x = g->x[q], y = g->y[q], rq = r[q], r0 = g->r0[q];
+    const double gdot = r0 * sdot, k = kn2R * rq, kdot = kn2R * r0 * sdot;
+    /* floor, left wall, right wall: overlap, its rate and the tangential velocity of the
+     * contact point as the wall pass (force.c) has them */
+    const double del[3] = {rq - y, rq - x, rq - (L - x)};
+    const double dd[3] = {gdot - g->vy[q], gdot - g->vx[q], gdot + g->vx[q]};
+    const double hx = DL__VH(g->vx, g->fx, q), hy = DL__VH(g->vy, g->fy, q);
+    const double dh[3] = {gdot - hy, gdot - hx, gdot + hx};
+    const double vt[3] = {g->vx[q] + g->w[q] * rq, g->vy[q] - g->w[q] * rq, g->vy[q] + g->w[q] * rq};
+    for (int c = 0; c < 3; c++) {
+      if (!(del[c] > 0.0)) continue;
+      const double fn = dl_law_normal(kn2R, etaR2, rq, del[c], dh[c], damp, clamp);
+      b->drive += dl_law_drive_power(fn, gdot, kdot, del[c]);
+      b->damp += dl_law_damping_rate(fn, k, del[c], dd[c]);
+      b->un += dl_law_normal_energy(k, del[c]);
+      if (wf) {
+        const double ft = dl_law_tangential_force(kt, s->derived.muw, fn, g->zw[3 * q + c]);
+        b->twall += ft * vt[c];
+        b->utwall += dl_law_tangential_energy(kt, ft);
+      }
+    }
+  }
+#undef DL__VH
+  if (dl__drag_on(s)) /* the body forces of integrator.c: −drag m v, −spin_drag I ω */
+    for (long q = 0; q < g->n; q++) {
+      const double m = g->m[q], I = 0.5 * m * g->r0[q] * g->r0[q];
+      b->drag -= s->derived.drag * m * (g->vx[q] * g->vx[q] + g->vy[q] * g->vy[q]) +
+                 s->derived.spin_drag * I * g->w[q] * g->w[q];
+    }
+}
+
+void dl_sim_energy(const struct dl_sim *s, struct dl_sim_energy *e) {
+  memset(e, 0, sizeof *e);
+  const struct dl__state *g = &s->state;
+  e->on = g->energy_on;
+  e->step0 = g->energy_step0;
+  e->w_drive = g->energy_drive;
+  e->d_damp = g->energy_damp;
+  e->w_t_pairs = g->energy_tpair;
+  e->w_t_walls = g->energy_twall;
+  e->w_drag = g->energy_drag;
+  struct dl__budget b;
+  dl__budget_eval(s, &b);
+  e->u_n = b.un;
+  e->u_t_pairs = b.utpair;
+  e->u_t_walls = b.utwall;
+  const int grav = (s->scene.effects & DL_EFFECT_GRAVITY) != 0;
+  for (long k = 0; k < g->n; k++) {
+    const double m = g->m[k], I = 0.5 * m * g->r0[k] * g->r0[k];
+    e->ke += 0.5 * m * (g->vx[k] * g->vx[k] + g->vy[k] * g->vy[k]) + 0.5 * I * g->w[k] * g->w[k];
+    if (grav) e->u_g += m * s->scene.gravity * g->y[k];
+  }
+}
+
+void dl_sim_energy_start(struct dl_sim *s, int on) {
+  struct dl__state *g = &s->state;
+  g->energy_on = on != 0;
+  g->energy_step0 = g->step;
+  g->energy_drive = g->energy_damp = g->energy_tpair = g->energy_twall = g->energy_drag = 0.0;
+}
+
+enum dl_status dl_sim_energy_advance(struct dl_sim *s, int64_t nsteps, struct dl_error *err) {
+  int64_t it = 0;
+  while (it < nsteps) {
+    if (!s->state.energy_on || dl_sim_stage(s) != DL_STAGE_CYCLE) {
+      /* no budget here: the steps to the next protocol event in one call */
+      if (!s->state.energy_on || dl_sim_stage(s) == DL_STAGE_DONE) return dl_sim_advance(s, nsteps - it, err);
+      int64_t k = dl_sim_steps_to_cycle_end(s);
+      if (k < 1 || k > nsteps - it) k = nsteps - it;
+      const int64_t step = s->state.step;
+      enum dl_status st = dl_sim_advance(s, k, err);
+      if (st != DL_OK) return st;
+      if (s->state.step == step) return DL_OK;
+      it += s->state.step - step;
+      continue;
+    }
+    struct dl__budget p0, p1;
+    dl__budget_eval(s, &p0); /* a pure function of the state: the same bits as carried */
+    const double h = 0.5 * s->scene.dt;
+    while (it < nsteps && dl_sim_stage(s) == DL_STAGE_CYCLE) {
+      const int64_t step = s->state.step;
+      enum dl_status st = dl_sim_advance(s, 1, err);
+      if (st != DL_OK) return st; /* a failed step adds nothing (its state is a post-mortem) */
+      if (s->state.step == step) return DL_OK;
+      dl__budget_eval(s, &p1);
+      struct dl__state *g = &s->state;
+      g->energy_drive += h * (p0.drive + p1.drive);
+      g->energy_damp += h * (p0.damp + p1.damp);
+      g->energy_tpair += h * (p0.tpair + p1.tpair);
+      g->energy_twall += h * (p0.twall + p1.twall);
+      g->energy_drag += h * (p0.drag + p1.drag);
+      p0 = p1;
+      it++;
+    }
+    if (dl_sim_stage(s) == DL_STAGE_DONE) return DL_OK;
+  }
+  return DL_OK;
 }

@@ -217,6 +217,16 @@ static enum dl_status dl__write_frame(struct dl_run *R, int with_cycle_stress, s
   if (sc->snapshot_velocities) dl_sim_get_velocities(s, R->vel);
   struct dl_series_obs obs = {.cycle = dl_sim_cycle(s), .phase = dl_sim_phase(s), .phi = st.phi,
                               .ke = st.ke, .coordination = st.coordination, .height = st.height};
+  struct dl_sim_energy en;
+  struct dl_series_energy sen;
+  dl_sim_energy(s, &en);
+  if (en.on) { /* the budget started with this series (dl__open_series) */
+    sen = (struct dl_series_energy){.w_drive = en.w_drive, .d_damp = en.d_damp,
+                                    .w_t_pairs = en.w_t_pairs, .w_t_walls = en.w_t_walls,
+                                    .w_drag = en.w_drag, .u_g = en.u_g, .u_n = en.u_n,
+                                    .u_t_pairs = en.u_t_pairs, .u_t_walls = en.u_t_walls};
+    obs.energy = &sen;
+  }
   if (sc->stress_profile) {
     long ns = dl_sim_stress_nslices(s);
     if (with_cycle_stress)
@@ -286,6 +296,8 @@ static enum dl_status dl__open_series(struct dl_run *R, struct dl_error *err) {
   st = dl_series_create(R->series_path, &p, r0, sc->snapshot_velocities, &R->series, &e);
   free(r0);
   if (st != DL_OK) return dl__fail(R, err, st, "%s", e.msg);
+  /* the energy budget starts with the series (a branch's too, whatever its source's) */
+  dl_sim_energy_start(s, sc->energy_budget);
   return DL_OK;
 }
 
@@ -496,6 +508,13 @@ static enum dl_status dl__open(struct dl_run *R, const char *out_dir, struct dl_
     dl__say(R, DL_RUN_INFO, "resuming from %s (step %lld, cycle %ld, %ld frames)", ckpt,
             (long long)dl_sim_step(R->sim), dl_sim_cycle(R->sim), frames);
     if (frames > 0 && (st = dl__resume_series(R, ckpt, frames, err))) return st;
+    struct dl_sim_energy en;
+    dl_sim_energy(R->sim, &en);
+    if (frames > 0 && !en.on != !dl_sim_scene(R->sim)->energy_budget)
+      dl__say(R, DL_RUN_NOTE, "output.energy_budget = %s, but the series was started %s it: the "
+              "series goes on %s (a new series, or a branch, starts the budget as asked)",
+              dl_sim_scene(R->sim)->energy_budget ? "true" : "false", en.on ? "with" : "without",
+              en.on ? "with it" : "without");
     R->last_ckpt_step = dl_sim_step(R->sim);
   } else {
     if ((st = dl_sim_create(&R->scene, &R->sim, &e)) != DL_OK) return dl__fail(R, err, st, "%s", e.msg);
@@ -604,7 +623,9 @@ enum dl_status dl_run_advance(struct dl_run *R, int64_t max_steps, struct dl_err
         if (to_sub < chunk) chunk = to_sub;
       }
     }
-    st = dl_sim_advance(s, chunk, &e);
+    /* with the energy budget on, one step per dl_sim_advance while cycling (the same
+     * bits); otherwise dl_sim_advance itself */
+    st = dl_sim_energy_advance(s, chunk, &e);
     if (st == DL_ERR_UNSTABLE) {
       struct dl_error e2 = {0};
       dl__say(R, DL_RUN_NOTE, "run stopped: %s", e.msg);

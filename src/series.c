@@ -66,7 +66,18 @@ enum {
   EL_SYY,
   EL_SXY,
   EL_EDGES, /* box edge vectors per frame; 0.1.0 wrote one dataset [L, H] instead */
-  EL_COUNT
+  /* the energy budget (output.energy_budget): present from the first frame or never */
+  EL_EN_DRIVE,
+  EL_EN_DAMP,
+  EL_EN_TPAIRS,
+  EL_EN_TWALLS,
+  EL_EN_DRAG,
+  EL_EN_UG,
+  EL_EN_UN,
+  EL_EN_UTPAIRS,
+  EL_EN_UTWALLS,
+  EL_COUNT,
+  EL_BASE = EL_EDGES + 1 /* the elements before the energy budget's (the space reservations) */
 };
 
 struct el_def {
@@ -90,10 +101,22 @@ static const struct el_def el_defs[EL_COUNT] = {
     [EL_SYY] = {"/observables/stress_yy", "stress_yy", K_PROFILE, "mass time-2"},
     [EL_SXY] = {"/observables/stress_xy", "stress_xy", K_PROFILE, "mass time-2"},
     [EL_EDGES] = {"/particles/grains/box/edges", "box_edges", K_EDGES, "d"},
+#define DL__EN_UNIT "mass d+2 time-2"
+    [EL_EN_DRIVE] = {"/observables/energy/drive", "energy_drive", K_SCALAR_D, DL__EN_UNIT},
+    [EL_EN_DAMP] = {"/observables/energy/damping", "energy_damping", K_SCALAR_D, DL__EN_UNIT},
+    [EL_EN_TPAIRS] = {"/observables/energy/tangential_pairs", "energy_tangential_pairs", K_SCALAR_D, DL__EN_UNIT},
+    [EL_EN_TWALLS] = {"/observables/energy/tangential_walls", "energy_tangential_walls", K_SCALAR_D, DL__EN_UNIT},
+    [EL_EN_DRAG] = {"/observables/energy/drag", "energy_drag", K_SCALAR_D, DL__EN_UNIT},
+    [EL_EN_UG] = {"/observables/energy/gravity", "energy_gravity", K_SCALAR_D, DL__EN_UNIT},
+    [EL_EN_UN] = {"/observables/energy/normal_springs", "energy_normal_springs", K_SCALAR_D, DL__EN_UNIT},
+    [EL_EN_UTPAIRS] = {"/observables/energy/tangential_springs_pairs", "energy_tangential_springs_pairs", K_SCALAR_D, DL__EN_UNIT},
+    [EL_EN_UTWALLS] = {"/observables/energy/tangential_springs_walls", "energy_tangential_springs_walls", K_SCALAR_D, DL__EN_UNIT},
+#undef DL__EN_UNIT
 };
 
 /* Scalars readable through dl_series_read_scalar (a subset of the table). */
-static int is_scalar_el(int e) { return e >= EL_PHI && e <= EL_TOP; }
+static int is_energy_el(int e) { return e >= EL_EN_DRIVE && e <= EL_EN_UTWALLS; }
+static int is_scalar_el(int e) { return (e >= EL_PHI && e <= EL_TOP) || is_energy_el(e); }
 static int is_profile_el(int e) { return e >= EL_SXX && e <= EL_SXY; }
 
 /* Row shape of an element's value dataset (rank returned). */
@@ -355,6 +378,7 @@ struct dl_series_writer {
   int64_t last_step;      /* step of the last frame                              */
   int with_velocity;
   int stress;             /* -1 not decided yet (no frame), 0 off, 1 on          */
+  int energy;             /* the energy budget's elements: as stress             */
   int broken;             /* a failed append left datasets of unequal length     */
   double *radius;         /* rest radii [n]                                      */
   double *times;          /* time of every frame (for the XDMF sidecar)          */
@@ -670,6 +694,7 @@ enum dl_status dl_series_create(const char *path, const struct dl_series_params 
   w->slice_height = p->slice_height;
   w->with_velocity = with_velocity != 0;
   w->stress = -1;
+  w->energy = -1;
   if (!(w->radius = malloc(sizeof *w->radius * (size_t)p->n))) {
     st = dl_error_set(err, DL_ERR_NOMEM, "%s: radii", path);
     goto fail;
@@ -678,7 +703,7 @@ enum dl_status dl_series_create(const char *path, const struct dl_series_params 
   /* full disk: the header's bytes (radii, scene text, every dataset's metadata) must be
    * free before HDF5 writes any of them (dl_space.h) */
   const long long need = 8LL * p->n + (p->scene_text ? (long long)strlen(p->scene_text) : 0) +
-                         4096LL * EL_COUNT * 3 + 65536;
+                         4096LL * EL_BASE * 3 + 65536;
   if ((st = dl__space_check(path, need, err)) != DL_OK) goto fail;
   /* H5F_ACC_EXCL also refuses a file created between the stat() and here. */
   if ((w->file = dl__h5_file_create_new(path)) < 0) {
@@ -688,7 +713,7 @@ enum dl_status dl_series_create(const char *path, const struct dl_series_params 
   if ((st = dl__space_reserve(path, need, err)) != DL_OK) goto fail;
   if ((st = write_header(w, p, radius, err)) != DL_OK) goto fail;
   for (int e = 0; e < EL_COUNT; e++) {
-    if (is_profile_el(e) || (e == EL_VEL && !w->with_velocity)) continue;
+    if (is_profile_el(e) || is_energy_el(e) || (e == EL_VEL && !w->with_velocity)) continue;
     if ((st = create_element(w, e, err)) != DL_OK) goto fail;
   }
   if (dl__h5_file_flush(w->file) < 0) {
@@ -746,13 +771,15 @@ enum dl_status dl_series_reopen(const char *path, long keep_frames, struct dl_se
         DL_OK)
       goto fail;
     if (!present) {
-      if (e == EL_VEL || is_profile_el(e) || (e == EL_EDGES && w->edges >= 0)) continue;
+      if (e == EL_VEL || is_profile_el(e) || is_energy_el(e) || (e == EL_EDGES && w->edges >= 0))
+        continue;
       st = dl_error_set(err, DL_ERR_SERIES, "%s: not a dilato snapshot series: missing %s", path,
                         el_defs[e].path);
       goto fail;
     }
     if (e == EL_VEL) w->with_velocity = 1;
     if (is_profile_el(e)) w->stress = 1;
+    if (is_energy_el(e)) w->energy = 1;
     if (nf < keep_frames) {
       st = dl_error_set(err, DL_ERR_SERIES,
                         "%s: cannot resume at frame %ld: the series holds only %ld complete "
@@ -763,6 +790,7 @@ enum dl_status dl_series_reopen(const char *path, long keep_frames, struct dl_se
     }
   }
   if (w->stress != 1) w->stress = keep_frames > 0 ? 0 : -1;
+  if (w->energy != 1) w->energy = keep_frames > 0 ? 0 : -1;
   for (int e = 0; e < EL_COUNT; e++) {
     if (w->el[e].value < 0) continue;
     hid_t *ds[3] = {&w->el[e].step, &w->el[e].time, &w->el[e].value};
@@ -843,6 +871,13 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
   if (w->stress == 0 && has)
     return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: stress profiles given, but the series "
                                          "has none from its first frame", w->path, w->frames);
+  const int has_en = obs->energy != NULL;
+  if (w->energy == 1 && !has_en)
+    return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: the series stores the energy budget, so "
+                                         "every frame needs it (energy is NULL)", w->path, w->frames);
+  if (w->energy == 0 && has_en)
+    return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: an energy budget given, but the series "
+                                         "has none from its first frame", w->path, w->frames);
   /* Full disk: reserve the frame's bytes first (raw data, a chunk-index share of every
    * dataset, slack) past HDF5's end of allocated space, so HDF5 never meets ENOSPC
    * half-way through a frame or at the next flush (metadata is written then, below that
@@ -852,7 +887,8 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
   long long need = (long long)(w->with_velocity ? 4 : 2) * w->n * 8 + 3LL * w->nslices * 8;
   /* + 1 kB a dataset (value, step, time) and 16 kB: measured, a frame of a 3-grain series
    * grows the file by 1.8 kB on average and 9.4 kB at most (B-tree nodes, rewritten chunks) */
-  need += need / 10 + 3LL * EL_COUNT * 1024 + 16384;
+  const int nel = EL_BASE + (w->energy == 1 || has_en ? EL_COUNT - EL_BASE : 0); /* budget: with it */
+  need += need / 10 + 3LL * nel * 1024 + 16384;
   hsize_t eoa = 0;
   if (dl__h5_file_size(w->file, &eoa) < 0) eoa = 0;
   enum dl_status st = dl__space_fault_append(w->frames)
@@ -883,6 +919,12 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
     }
     w->stress = has;
   }
+  if (w->energy == -1) {
+    if (has_en)
+      for (int e = EL_EN_DRIVE; e <= EL_EN_UTWALLS; e++)
+        if (w->el[e].value < 0 && (st = create_element(w, e, err)) != DL_OK) goto out;
+    w->energy = has_en;
+  }
   /* Highest possible grain top in this frame (NaN positions are skipped by fmax). */
   double top = 0, grow = 1 + fabs(w->amplitude);
   for (long i = 0; i < w->n; i++) top = fmax(top, pos[2 * i + 1] + w->radius[i] * grow);
@@ -898,6 +940,18 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
       [EL_TOP] = &top,          [EL_SXX] = obs->sxx,     [EL_SYY] = obs->syy,
       [EL_SXY] = obs->sxy,      [EL_EDGES] = edges,
   };
+  if (has_en) {
+    const struct dl_series_energy *en = obs->energy;
+    vals[EL_EN_DRIVE] = &en->w_drive;
+    vals[EL_EN_DAMP] = &en->d_damp;
+    vals[EL_EN_TPAIRS] = &en->w_t_pairs;
+    vals[EL_EN_TWALLS] = &en->w_t_walls;
+    vals[EL_EN_DRAG] = &en->w_drag;
+    vals[EL_EN_UG] = &en->u_g;
+    vals[EL_EN_UN] = &en->u_n;
+    vals[EL_EN_UTPAIRS] = &en->u_t_pairs;
+    vals[EL_EN_UTWALLS] = &en->u_t_walls;
+  }
   hsize_t f = (hsize_t)w->frames;
   for (int e = 0; e < EL_COUNT; e++) {
     if (w->el[e].value < 0) continue;
@@ -1173,10 +1227,16 @@ enum dl_status dl_series_read_scalar(const struct dl_series *s, const char *name
   int e = find_el(name, is_scalar_el);
   if (e < 0)
     return dl_error_set(err, DL_ERR_ARG, "%s: unknown scalar observable '%s' (known: phi, ke, "
-                                         "coordination, height, cycle, phase, top_bound)",
+                                         "coordination, height, cycle, phase, top_bound, and with "
+                                         "an energy budget energy_drive, energy_damping, "
+                                         "energy_tangential_pairs, energy_tangential_walls, "
+                                         "energy_drag, energy_gravity, energy_normal_springs, "
+                                         "energy_tangential_springs_pairs, "
+                                         "energy_tangential_springs_walls)",
                         s->path, name);
   if (s->el[e].value < 0)
-    return dl_error_set(err, DL_ERR_NOTFOUND, "%s: %s not stored", s->path, el_defs[e].path);
+    return dl_error_set(err, DL_ERR_NOTFOUND, "%s: %s not stored%s", s->path, el_defs[e].path,
+                        is_energy_el(e) ? " (the run had no energy budget: output.energy_budget)" : "");
   struct dl__h5_quiet q;
   dl__h5_quiet(&q);
   enum dl_status st = DL_OK;

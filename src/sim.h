@@ -57,7 +57,7 @@ typedef void (*dl__force_fn)(struct dl_sim *s, int b, const struct dl__fac *fc);
  *   state    sim.c         every file: w integrator.c (x, v, ω, F, τ), force.c (ζ, zw,
  *                          through the packed sums F, τ), neighbor.c (memory order, pair
  *                          list, xref/yref, s_build, last_build), protocol.c (stage
- *                          counters, deposition, rng), observe.c (acc_*), branch.c and
+ *                          counters, deposition, rng), observe.c (acc_*, energy_*), branch.c and
  *                          restart/checkpoint.c (load); r series, hash (state_hash.c)
  *   derived  sim.c         w protocol.c (a rained-in grain's r, 1/m, 1/I, slot; rmax0),
  *                          integrator.c (r and s, 1/s, ds/dt as the steps go on),
@@ -110,6 +110,16 @@ struct dl__state {
   long acc_nslices;   /* slices of one diameter from y = 0 (0 until cycling starts)  */
   long acc_samples;   /* samples summed since the last frame                         */
   double *acc_sxx, *acc_syy, *acc_sxy; /* sums [acc_nslices]                         */
+  /* the energy budget (output.energy_budget; owner observe.c, docs/analysis.md): works
+   * summed by the trapezoid rule over the steps since energy_step0, saved so that a
+   * resumed run continues them with the same bits; the next step reads none of them */
+  int energy_on;          /* 1 once the budget has started (with the series)          */
+  int64_t energy_step0;   /* step at which it started                                */
+  double energy_drive;    /* W_drive: work of the dilation on the contacts            */
+  double energy_damp;     /* D_damp: dissipated by the normal damping                 */
+  double energy_tpair;    /* W_t of the grain–grain tangential forces on the grains   */
+  double energy_twall;    /* W_t of the wall tangential forces on the grains          */
+  double energy_drag;     /* W_drag: work of the drag (zero while cycling)            */
   /* random numbers: GSL mt19937, state saved as bytes */
   void *rng;        /* gsl_rng *                                                    */
   /* diagnostics of the last force pass (saved, the future does not read them) */

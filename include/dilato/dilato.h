@@ -131,6 +131,40 @@ long dl_sim_stress_nslices(const struct dl_sim *s);
 void dl_sim_stress_accumulate(struct dl_sim *s);
 long dl_sim_stress_take(struct dl_sim *s, double *sxx, double *syy, double *sxy);
 
+/* The energy budget (output.energy_budget; the discrete definitions are in
+ * docs/analysis.md, "The energy budget"). Works are summed by the trapezoid rule over
+ * single steps, W += dt/2 (P(n-1) + P(n)), with the powers P(n) recomputed from the
+ * state at full step n by the contact laws of the force pass; energies are those of the
+ * state now. Balance: ΔKE + ΔU_n + ΔU_g = W_drive − D_damp + W_t,pairs + W_t,walls +
+ * W_drag + residual; friction dissipation D_fric = −W_t − ΔU_t (pairs, walls apart). */
+struct dl_sim_energy {
+  int on;            /* 1: the budget has started (the sums below are meaningful)     */
+  int64_t step0;     /* step at which it started                                      */
+  /* cumulative works since step0 (energy units: mass d² / time²) */
+  double w_drive;    /* of the dilation on the contacts: Σ F_n ġ + ½ k̇ δ²             */
+  double d_damp;     /* dissipated by normal damping: Σ (F_n − k δ) δ̇ (≥ 0 unclamped)  */
+  double w_t_pairs;  /* of the grain–grain tangential forces on the grains: Σ F_t v_t  */
+  double w_t_walls;  /* of the wall tangential forces on the grains                   */
+  double w_drag;     /* of the drag (0 while cycling: drag acts while depositing)     */
+  /* energies of the state now */
+  double ke;         /* kinetic, translation + rotation                               */
+  double u_g;        /* gravitational, g Σ m y                                        */
+  double u_n;        /* normal springs, Σ ½ k δ² over pairs and walls                 */
+  double u_t_pairs;  /* grain–grain tangential springs, Σ F_t² / (2 k_t)              */
+  double u_t_walls;  /* wall tangential springs                                       */
+};
+void dl_sim_energy(const struct dl_sim *s, struct dl_sim_energy *e);
+/* Start (on = 1) or stop (on = 0) the budget at the current step, the sums zeroed: the
+ * run driver calls it with output.energy_budget when it starts a new series (a branch
+ * starts its own budget, whatever its source's). */
+void dl_sim_energy_start(struct dl_sim *s, int on);
+/* Advance nsteps as dl_sim_advance does, one step per call of it, adding each step's
+ * works to the sums while the budget is on and the stage is cycling (elsewhere it is
+ * dl_sim_advance itself). dl_sim_advance(N) and N calls of dl_sim_advance(1) give the
+ * same bits in the cycling stage, so the state does not depend on the budget. The
+ * power at the start is recomputed from the state (a pure function of it). */
+enum dl_status dl_sim_energy_advance(struct dl_sim *s, int64_t nsteps, struct dl_error *err);
+
 /* Where the time of a step goes (for benchmarks; off by default, costs about 1 % when
  * on). Seconds are summed over threads: with more than one thread the force phases
  * count CPU time of all threads, the others wall time of the calling thread. */
@@ -203,7 +237,8 @@ void dl_sim_team_get(const struct dl_sim *s, struct dl_sim_team *t);
 uint64_t dl_sim_state_hash(const struct dl_sim *s);
 
 /* A digest of everything a checkpoint stores that the future depends on: every dataset
- * of the checkpoint's field table (restart/SCHEMA.md) but the scene text, the very
+ * of the checkpoint's field table (restart/SCHEMA.md) but the scene text and the energy
+ * budget's sums (an output: a run with the budget has the digest of one without), the
  * fields `dilato diff` compares, each under its name; per-grain arrays in grain-id
  * order, pair ends as grain ids, the generator's state words (not its padding). Two
  * simulations of one scene with equal digests continue bit-identically (in practice: a

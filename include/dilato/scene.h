@@ -132,6 +132,9 @@ struct dl_scene {
   int checkpoint_keep;       /* keep the newest K checkpoints; default 3; >= 1        */
   double report_seconds;     /* progress line at most every s seconds; default 2      */
   int stress_profile;        /* accumulate σ per slice for the series; default true   */
+  int energy_budget;         /* integrate the energy budget while cycling (one step per
+                                call of the step loop; the bits do not change); default
+                                false (docs/analysis.md, "The energy budget")            */
 };
 
 /* Fill *sc with defaults (no grains, no effects). */

@@ -12,6 +12,7 @@
  *                                            (H: bound on every grain top so far)
  *   /particles/grains/id                     ids [N] = 0..N-1 (for the XDMF sidecar)
  *   /observables/<name>/{step,time,value}    per frame scalars or profiles
+ *   /observables/energy/<channel>/{step,time,value}  the energy budget (optional)
  *   /parameters                              attributes (dt, width, kn, …), scene text
  *                                            (UTF-8), slice_edges [nslices+1] with profiles
  * Datasets with a dimension carry an H5MD `unit` attribute (d, time, mass: docs/series.md).
@@ -42,6 +43,21 @@ struct dl_series_params {
   const char *scene_text; /* full scene file text (writer: borrowed)      */
 };
 
+/* ---- the energy budget of a frame (output.energy_budget; docs/analysis.md) ---- */
+struct dl_series_energy {
+  /* works since the budget started (the series' first frame), trapezoid sums */
+  double w_drive;   /* of the dilation on the contacts                         */
+  double d_damp;    /* dissipated by normal damping                            */
+  double w_t_pairs; /* of the grain–grain tangential forces on the grains      */
+  double w_t_walls; /* of the wall tangential forces                           */
+  double w_drag;    /* of the drag                                             */
+  /* energies at the frame (the kinetic energy is the observable "ke") */
+  double u_g;       /* gravitational g Σ m y                                   */
+  double u_n;       /* normal springs Σ ½ k δ² (pairs and walls)               */
+  double u_t_pairs; /* tangential springs Σ F_t² / (2 k_t), pairs              */
+  double u_t_walls; /* the same, walls                                         */
+};
+
 /* ---- per-frame observables written by the simulation ---- */
 struct dl_series_obs {
   long cycle;           /* cycle index of this frame (frames at phase 0: cycles done) */
@@ -53,6 +69,9 @@ struct dl_series_obs {
   /* stress profile averaged over the cycle that ends at this frame:
    * arrays [nslices] or NULL when the scene asked for no stress profile   */
   const double *sxx, *syy, *sxy;
+  /* the energy budget, or NULL; given at every frame or at none (decided by the first
+   * frame), as the stress profiles */
+  const struct dl_series_energy *energy;
 };
 
 struct dl_series_writer;
@@ -115,7 +134,11 @@ enum dl_status dl_series_read_velocities(const struct dl_series *s, long frame, 
                                          struct dl_error *err);
 
 /* Scalar observable ("phi", "ke", "coordination", "height", "cycle", "phase", or
- * "top_bound" written by the series itself) for all frames into out [nframes]. */
+ * "top_bound" written by the series itself; with an energy budget "energy_drive",
+ * "energy_damping", "energy_tangential_pairs", "energy_tangential_walls", "energy_drag",
+ * "energy_gravity", "energy_normal_springs", "energy_tangential_springs_pairs",
+ * "energy_tangential_springs_walls": DL_ERR_NOTFOUND without) for all frames into out
+ * [nframes]. */
 enum dl_status dl_series_read_scalar(const struct dl_series *s, const char *name, double *out,
                                      struct dl_error *err);
 /* Profile observable ("stress_xx", "stress_yy", "stress_xy") of one frame into out
