@@ -5,6 +5,7 @@ dl_add_c_test(test_collision SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_collision.
 dl_add_c_test(test_tangential SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_tangential.c LABELS physics TIMEOUT 120)
 dl_add_c_test(test_energy SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_energy.c LABELS physics TIMEOUT 120)
 dl_add_c_test(test_slip SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_slip.c LABELS physics TIMEOUT 300)
+dl_add_c_test(test_budget SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_budget.c LABELS physics TIMEOUT 120)
 dl_add_c_test(test_walls SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_walls.c ARGS main LABELS physics TIMEOUT 120)
 add_test(NAME test_walls.initial_force COMMAND test_walls initial_force WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(test_walls.initial_force PROPERTIES TIMEOUT 60 LABELS physics)
