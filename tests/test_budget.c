@@ -14,7 +14,9 @@
  *     stopped mid-cycle and resumed writes the straight run's energy series bit for bit,
  *     and a run without the budget writes none (DL_ERR_NOTFOUND);
  *   * checkpoints of schemas 1 and 2 (restart/fixtures) load with the budget off and zero.
- * Usage: test_budget (run in a scratch folder; DILATO_SOURCE_DIR for the fixtures). */
+ *   * dilato-energy makes its table of those runs (a row per cycle, a summary) and refuses
+ *     a series without the budget.
+ * Usage: test_budget [DILATO_ENERGY] (in a scratch folder; DILATO_SOURCE_DIR: fixtures). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -317,7 +319,44 @@ static void test_old_fixtures(void) {
   }
 }
 
-int main(void) {
+/* dilato-energy on the runs of test_run_series: a row per cycle whose residual is small,
+ * a summary line; a series without the budget is refused naming output.energy_budget. */
+static void test_tool(const char *tool) {
+  char cmd[8192];
+  snprintf(cmd, sizeof cmd, "'%s' budget_test/A/series.h5 --out budget_test/tool > budget_test/tool.txt "
+           "2> budget_test/tool.err", tool);
+  DL_CHECK_MSG(system(cmd) == 0, "%s failed", cmd);
+  FILE *f = fopen("budget_test/tool/energy_series.tsv", "r");
+  DL_CHECK(f != NULL);
+  if (!f) return;
+  char line[4096];
+  int rows = 0;
+  DL_CHECK(fgets(line, sizeof line, f) && !strncmp(line, "cycle\tncycles\tW_drive\tW_g\tD_damp\t", 33));
+  while (fgets(line, sizeof line, f)) {
+    double v[15];
+    int n = 0;
+    for (char *p = line, *e; n < 15; p = e, n++) {
+      v[n] = strtod(p, &e);
+      if (e == p) break;
+    }
+    DL_CHECK_MSG(n == 15 && v[0] == rows && v[1] == 1.0, "row %d: %d columns", rows, n);
+    DL_CHECK_MSG(n == 15 && fabs(v[14]) < 1e-3 && v[2] > 0.0 && v[4] > 0.0, "row %d: residual/W_drive %g",
+                 rows, v[14]);
+    rows++;
+  }
+  fclose(f);
+  DL_CHECK_MSG(rows == 3, "%d rows (want 3)", rows);
+  f = fopen("budget_test/tool.txt", "r");
+  int summary = 0;
+  while (f && fgets(line, sizeof line, f)) summary += !strncmp(line, "summary cycles 0-3\t3\t", 21);
+  if (f) fclose(f);
+  DL_CHECK(summary == 1);
+  snprintf(cmd, sizeof cmd, "'%s' budget_test/C/series.h5 --out budget_test/tool 2> budget_test/tool.err "
+           "> /dev/null; test $? = 1 && grep -q 'output.energy_budget = true' budget_test/tool.err", tool);
+  DL_CHECK_MSG(system(cmd) == 0, "a series without the budget: not refused as documented");
+}
+
+int main(int argc, char **argv) {
   DL_CHECK(system("rm -rf budget_test") == 0); /* a scratch folder of its own */
   make_start();
   test_closes("cut");
@@ -330,5 +369,6 @@ int main(void) {
   test_checkpoint("never");
   test_run_series();
   test_old_fixtures();
+  if (argc > 1) test_tool(argv[1]);
   DL_TEST_MAIN_END();
 }
