@@ -299,13 +299,14 @@ long dl_sim_stress_take(struct dl_sim *s, double *sxx, double *syy, double *sxy)
 /* Powers and spring energies of the state now (docs/analysis.md, "The energy budget"):
  * every contact of the force pass, recomputed as dl__pair_force and dl__wall_contacts do
  * (positions, velocities, ω and springs of the full step, the step's s and ds/dt), in
- * memory and list order, so a pure function of the state's bits. */
+ * memory and list order, so a pure function of the state's bits. The spring energies
+ * only when `energies` (a frame), not at every step. */
 struct dl__budget {
   double drive, damp, tpair, twall, drag; /* powers                                 */
   double un, utpair, utwall;              /* spring energies                        */
 };
 
-static void dl__budget_eval(const struct dl_sim *s, struct dl__budget *b) {
+static void dl__budget_eval(const struct dl_sim *s, struct dl__budget *b, const int energies) {
   memset(b, 0, sizeof *b);
   const struct dl_scene *sc = &s->scene;
   const struct dl__state *g = &s->state;
@@ -326,7 +327,7 @@ static void dl__budget_eval(const struct dl_sim *s, struct dl__budget *b) {
     const double dx = g->x[j] - g->x[i], dy = g->y[j] - g->y[i], rs = r[i] + r[j];
     const double d2 = dx * dx + dy * dy;
     if (d2 >= rs * rs) continue;
-    const double dist = sqrt(d2), nx = dx / dist, ny = dy / dist, delta = rs - dist;
+    const double dist = sqrt(d2), inv = 1.0 / dist, nx = dx * inv, ny = dy * inv, delta = rs - dist;
     const double r0eff = s->nbr.preff0[p], reff = r0eff * sf;
     const double dvx = g->vx[j] - g->vx[i], dvy = g->vy[j] - g->vy[i];
     const double gdot = (g->r0[i] + g->r0[j]) * sdot;
@@ -338,12 +339,12 @@ static void dl__budget_eval(const struct dl_sim *s, struct dl__budget *b) {
     const double k = kn2R * reff, kdot = kn2R * r0eff * sdot;
     b->drive += dl_law_drive_power(fn, gdot, kdot, delta);
     b->damp += dl_law_damping_rate(fn, k, delta, ddelta);
-    b->un += dl_law_normal_energy(k, delta);
+    if (energies) b->un += dl_law_normal_energy(k, delta);
     if (fric) {
       const double ft = dl_law_tangential_force(kt, s->derived.mu, fn, g->zeta[p]);
       const double vt = -dvx * ny + dvy * nx - (g->w[i] * r[i] + g->w[j] * r[j]);
       b->tpair += ft * vt;
-      b->utpair += dl_law_tangential_energy(kt, ft);
+      if (energies) b->utpair += dl_law_tangential_energy(kt, ft);
     }
   }
   const double L = sc->width;
@@ -362,11 +363,11 @@ static void dl__budget_eval(const struct dl_sim *s, struct dl__budget *b) {
       const double fn = dl_law_normal(kn2R, etaR2, rq, del[c], dh[c], damp, clamp);
       b->drive += dl_law_drive_power(fn, gdot, kdot, del[c]);
       b->damp += dl_law_damping_rate(fn, k, del[c], dd[c]);
-      b->un += dl_law_normal_energy(k, del[c]);
+      if (energies) b->un += dl_law_normal_energy(k, del[c]);
       if (wf) {
         const double ft = dl_law_tangential_force(kt, s->derived.muw, fn, g->zw[3 * q + c]);
         b->twall += ft * vt[c];
-        b->utwall += dl_law_tangential_energy(kt, ft);
+        if (energies) b->utwall += dl_law_tangential_energy(kt, ft);
       }
     }
   }
@@ -390,7 +391,7 @@ void dl_sim_energy(const struct dl_sim *s, struct dl_sim_energy *e) {
   e->w_t_walls = g->energy_twall;
   e->w_drag = g->energy_drag;
   struct dl__budget b;
-  dl__budget_eval(s, &b);
+  dl__budget_eval(s, &b, 1);
   e->u_n = b.un;
   e->u_t_pairs = b.utpair;
   e->u_t_walls = b.utwall;
@@ -425,14 +426,14 @@ enum dl_status dl_sim_energy_advance(struct dl_sim *s, int64_t nsteps, struct dl
       continue;
     }
     struct dl__budget p0, p1;
-    dl__budget_eval(s, &p0); /* a pure function of the state: the same bits as carried */
+    dl__budget_eval(s, &p0, 0); /* a pure function of the state: the same bits as carried */
     const double h = 0.5 * s->scene.dt;
     while (it < nsteps && dl_sim_stage(s) == DL_STAGE_CYCLE) {
       const int64_t step = s->state.step;
       enum dl_status st = dl_sim_advance(s, 1, err);
       if (st != DL_OK) return st; /* a failed step adds nothing (its state is a post-mortem) */
       if (s->state.step == step) return DL_OK;
-      dl__budget_eval(s, &p1);
+      dl__budget_eval(s, &p1, 0);
       struct dl__state *g = &s->state;
       g->energy_drive += h * (p0.drive + p1.drive);
       g->energy_damp += h * (p0.damp + p1.damp);
