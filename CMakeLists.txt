@@ -166,10 +166,23 @@ endif()
 set(DL_PROGRAMS)
 if(DILATO_PROGRAMS)
   file(GLOB DILATO_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/dilato/*.c)
-  add_executable(dilato_cli ${DILATO_CLI_SOURCES})
+  # the program itself lives in libexec/; `dilato` (dilato_cli) is the small static
+  # launcher of tools/launcher/launcher.c, which blocks SIGTERM/SIGINT/SIGUSR1 before it
+  # execs it, so that a signal during the dynamic loader's work is caught (exit 75)
+  add_executable(dilato_main ${DILATO_CLI_SOURCES})
+  set_target_properties(dilato_main PROPERTIES OUTPUT_NAME dilato
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/libexec)
+  target_include_directories(dilato_main PRIVATE ${DL_SRC} ${CMAKE_CURRENT_SOURCE_DIR}/restart)
+  target_link_libraries(dilato_main PRIVATE dilato)
+  install(TARGETS dilato_main RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/dilato)
+  add_executable(dilato_cli ${CMAKE_CURRENT_SOURCE_DIR}/tools/launcher/launcher.c)
   set_target_properties(dilato_cli PROPERTIES OUTPUT_NAME dilato)
-  target_include_directories(dilato_cli PRIVATE ${DL_SRC} ${CMAKE_CURRENT_SOURCE_DIR}/restart)
-  target_link_libraries(dilato_cli PRIVATE dilato)
+  file(RELATIVE_PATH DL_LAUNCHER_REL ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBEXECDIR}/dilato/dilato)
+  target_compile_definitions(dilato_cli PRIVATE DL_LAUNCHER_INSTALLED="${DL_LAUNCHER_REL}")
+  if(NOT DILATO_SANITIZE) # the sanitizers' run-time cannot be linked statically
+    target_link_options(dilato_cli PRIVATE -static)
+  endif()
+  add_dependencies(dilato_cli dilato_main)
   list(APPEND DL_PROGRAMS dilato_cli)
 
   file(GLOB DILATO_ANALYSIS_TOOLS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/analysis/dilato-*.c)

@@ -56,6 +56,34 @@ struct dl_lock {
   pthread_t thread;
 };
 
+/* A forked child (the verifier of restart/isolate.c, a sweep's point before its exec)
+ * shares the lock file's open description, and with it the flock: a child that outlived
+ * a killed parent would keep the folder locked. So children close the lock files at
+ * fork (the parent's descriptor keeps the lock). The one piece of process-wide state
+ * here: the descriptors to close, registered under a mutex. */
+#define DL__LOCK_MAX_OPEN 64
+static int dl__lock_fds[DL__LOCK_MAX_OPEN];
+static int dl__lock_nfds = 0, dl__lock_atfork = 0;
+static pthread_mutex_t dl__lock_mu = PTHREAD_MUTEX_INITIALIZER;
+
+static void dl__lock_in_child(void) {
+  for (int k = 0; k < dl__lock_nfds; k++)
+    if (dl__lock_fds[k] >= 0) close(dl__lock_fds[k]);
+  dl__lock_nfds = 0;
+}
+
+static void dl__lock_register(int fd, int add) {
+  pthread_mutex_lock(&dl__lock_mu);
+  if (!dl__lock_atfork) dl__lock_atfork = pthread_atfork(NULL, NULL, dl__lock_in_child) == 0;
+  if (add && dl__lock_nfds < DL__LOCK_MAX_OPEN) {
+    dl__lock_fds[dl__lock_nfds++] = fd;
+  } else if (!add) {
+    for (int k = 0; k < dl__lock_nfds; k++)
+      if (dl__lock_fds[k] == fd) dl__lock_fds[k] = dl__lock_fds[--dl__lock_nfds];
+  }
+  pthread_mutex_unlock(&dl__lock_mu);
+}
+
 static double dl__now(void) {
   struct timespec ts;
   clock_gettime(CLOCK_REALTIME, &ts);
@@ -259,7 +287,10 @@ static int dl__holder_alive(struct dl_lock *lk, struct dl_lease *l) {
 }
 
 static void dl__lock_free(struct dl_lock *lk) {
-  if (lk->fd >= 0) close(lk->fd);
+  if (lk->fd >= 0) {
+    dl__lock_register(lk->fd, 0);
+    close(lk->fd);
+  }
   free(lk);
 }
 
@@ -298,7 +329,9 @@ enum dl_status dl__lock_take(const char *dir, struct dl_lock **out, char *note, 
   double unnamed_since = -1; /* the kernel lock is held but no lease names its holder yet */
   for (;;) {
     /* 1. the kernel lock */
-    if (lk->fd < 0 && (lk->fd = open(lk->lock_path, O_RDWR | O_CREAT | O_CLOEXEC, 0644)) < 0) {
+    if (lk->fd < 0 && (lk->fd = open(lk->lock_path, O_RDWR | O_CREAT | O_CLOEXEC, 0644)) >= 0)
+      dl__lock_register(lk->fd, 1);
+    if (lk->fd < 0) {
       enum dl_status st = dl_error_set(err, DL_ERR_IO, "%s: cannot open the run folder's lock file: %s",
                                        lk->lock_path, strerror(errno));
       dl__lock_release(lk);
@@ -311,6 +344,7 @@ enum dl_status dl__lock_take(const char *dir, struct dl_lock **out, char *note, 
         struct stat a, b; /* the file we locked must still be DIR/lock */
         if (fstat(lk->fd, &a) != 0 || stat(lk->lock_path, &b) != 0 || a.st_ino != b.st_ino ||
             a.st_dev != b.st_dev) {
+          dl__lock_register(lk->fd, 0);
           close(lk->fd);
           lk->fd = -1;
           continue;

@@ -47,3 +47,8 @@ dl_add_c_test(test_validate SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_validate.c 
 add_test(NAME test_check_run COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_check_run.sh $<TARGET_FILE:dilato_cli>
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(test_check_run PROPERTIES TIMEOUT 300 LABELS "scene;robust")
+# Signals at 10..160 ms after exec (the static launcher covers the dynamic loader), during
+# scene set-up, a grains file's parsing and a resume's loading: exit 75, folder resumable.
+add_test(NAME test_lock_signals COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_lock_signals.sh $<TARGET_FILE:dilato_cli>
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(test_lock_signals PROPERTIES TIMEOUT 300 LABELS "restart;robust")

@@ -184,12 +184,20 @@ static int dl__shell_safe(const char *s) {
   return !strpbrk(s, "'\n");
 }
 
+/* The program a point runs: the launcher that started us (it blocks the stop signals
+ * before the dynamic loader runs: tools/launcher/launcher.c), else this binary. */
+static char *dl__self(char *buf) {
+  const char *l = getenv("DILATO_LAUNCHER");
+  if (l && *l && access(l, X_OK) == 0 && realpath(l, buf)) return buf;
+  return realpath("/proc/self/exe", buf);
+}
+
 static int dl__slurm(const char *sweep, struct dl__sopt *o) {
   struct dl_sweep sw;
   int rc = dl__expand(sweep, o->out, o->update, 0, &sw);
   if (rc) return rc;
   char dir[PATH_MAX], self[PATH_MAX], path[PATH_MAX + 32];
-  if (!realpath(o->out, dir) || !realpath("/proc/self/exe", self)) {
+  if (!realpath(o->out, dir) || !dl__self(self)) {
     fprintf(stderr, "dilato sweep: cannot resolve %s or the dilato binary: %s\n", o->out, strerror(errno));
     dl_sweep_free(&sw);
     return DL_EXIT_FAIL;
@@ -300,7 +308,7 @@ static int dl__local(const char *sweep, struct dl__sopt *o) {
   int rc = dl__expand(sweep, o->out, o->update, 0, &sw);
   if (rc) return rc;
   char self[PATH_MAX], host[256] = "localhost";
-  if (!realpath("/proc/self/exe", self)) {
+  if (!dl__self(self)) {
     fprintf(stderr, "dilato sweep: cannot find the dilato binary: %s\n", strerror(errno));
     dl_sweep_free(&sw);
     return DL_EXIT_FAIL;
@@ -364,7 +372,16 @@ static int dl__local(const char *sweep, struct dl__sopt *o) {
         fclose(lf);
       }
       fflush(NULL);
+      /* the child starts with the stop signals blocked (its program unblocks them once
+       * its handler is in place), so one we pass on at once is not lost or fatal */
+      sigset_t stopset, oldset;
+      sigemptyset(&stopset);
+      sigaddset(&stopset, SIGTERM);
+      sigaddset(&stopset, SIGINT);
+      sigaddset(&stopset, SIGUSR1);
+      sigprocmask(SIG_BLOCK, &stopset, &oldset);
       pid_t pid = fork();
+      if (pid != 0) sigprocmask(SIG_SETMASK, &oldset, NULL);
       if (pid == 0) {
         signal(SIGINT, SIG_DFL);
         char runner[300];

@@ -1,7 +1,8 @@
 /* main.c — the `dilato` program: dispatches sub-commands and prints top-level help.
  *
  * Signals from the first instruction: SIGTERM, SIGINT and SIGUSR1 are caught before
- * main runs (a constructor). Until the step loop takes them over (run.c: finish the
+ * main runs (a constructor); the static launcher `dilato` blocks them before it execs
+ * this program, so that the dynamic loader's few milliseconds are covered too. Until the step loop takes them over (run.c: finish the
  * step, write a checkpoint, exit 75), a signal means there is nothing new to save: the
  * handler says so and exits 75 at once, so a Slurm requeue reruns the same command,
  * which starts afresh or resumes from the last checkpoint. Everything written before
@@ -68,6 +69,15 @@ __attribute__((constructor)) static void dl__startup_signals(void) {
   sigaction(SIGTERM, &sa, NULL);
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGUSR1, &sa, NULL);
+  /* the launcher (tools/launcher/launcher.c) and `dilato sweep` start this program with
+   * the three blocked, so that one sent while the dynamic loader worked is pending, not
+   * fatal: with the handler in place it is delivered now (exit 75) */
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGUSR1);
+  sigprocmask(SIG_UNBLOCK, &set, NULL);
 }
 
 int dl_cli_check(int argc, char **argv) {
