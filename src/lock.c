@@ -268,7 +268,8 @@ void dl__lock_stopping(struct dl_lock *lk) {
  * another host, watch its heartbeat for two beats. */
 static int dl__holder_alive(struct dl_lock *lk, struct dl_lease *l) {
   if (!strcmp(l->host, lk->me.host)) {
-    if (l->pid == lk->me.pid) return 0; /* our own pid in an old lease: a reused pid */
+    if (l->pid == lk->me.pid) /* this process (another run of a program that embeds dl_run), or a reused pid */
+      return l->pid_start > 0 && l->pid_start == lk->me.pid_start;
     return dl__local_alive(l);
   }
   if (!dl__remote_fresh(l)) return 0;
