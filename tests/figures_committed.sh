@@ -2,7 +2,8 @@
 # figures_committed.sh — examples/figures/redraw-committed.sh on the committed paper-scale
 # tables: its compaction summaries must repeat the committed ones byte for byte (the
 # regime, the step share and every other column: a change of dilato-compaction that moves
-# a committed verdict fails here), and it must draw the four PNGs.
+# a committed verdict fails here), and it must draw the four PNGs; claims-from-tables.sh
+# must give the arrested bottom of claim 9 and the slopes of claim 13 the docs state.
 #   usage: figures_committed.sh SOURCE_DIR BUILD_DIR OUT_DIR
 src=${1:?usage: figures_committed.sh SOURCE_DIR BUILD_DIR OUT_DIR}; build=${2:?}; out=${3:?}
 R="$src/examples/paper-campaign/results/paper-scale"
@@ -22,5 +23,11 @@ reg() { awk -F'\t' -v r="$1" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; nex
 for r in dT5.6e-4 dT1e-3 dT2.5e-3 dT5e-3 dT1e-2; do
   [ "$(reg "$r")" = continuous ] || bad "$r: regime $(reg "$r"), the docs say continuous"
 done
+# the arithmetic figures of merit of the table of claims (claims 3, 9, 13) from the same tables
+cl=$(sh "$src/examples/figures/claims-from-tables.sh") || bad "claims-from-tables.sh failed"
+echo "$cl" | awk -F'\t' '$1 == "steady-dT5e-3/msd_fits.tsv" && $3 == "0-50" { f = ($5 < 0.3 && $7 < 0.5) } END { exit !f }' ||
+  bad "claim 9: the steady 27 dT_c bottom band is not arrested (alpha1 < 0.3, alpha2 < 0.5) as the docs say"
+echo "$cl" | awk -F'\t' '$1 == "msd_fits.tsv" && $2 ~ /^dT/ && NF == 4 { n++; if ($4 < -1.5) k++ } END { exit !(n == 4 && k == 4) }' ||
+  bad "claim 13: a slope of log D vs log sigma_yy is not below -1.5, as the docs say"
 [ $fail = 0 ] && echo "figures_committed: ok"
 exit $fail
