@@ -22,12 +22,16 @@ CFG
 env -u USER "$dilato" run tiny.cfg --out run --quiet || { echo "outside_readers.sh: FAIL: run"; exit 1; }
 "$py" "$DILATO_SOURCE_DIR/tests/outside_readers.py" run "$dilato" || exit $?
 # ParaView (Debian: paraview python3-paraview): its default reader on the XDMF sidecar and
-# the disks drawn by a Glyph (tests/paraview_xdmf.py), headless under xvfb-run when there
+# the disks drawn by a Glyph (tests/paraview_xdmf.py). The script renders nothing, so
+# pvbatch runs without a display; where it cannot, again under xvfb-run.
 if command -v pvbatch > /dev/null 2>&1; then
-  xvfb=
-  command -v xvfb-run > /dev/null 2>&1 && xvfb="xvfb-run -a"
-  $xvfb pvbatch "$DILATO_SOURCE_DIR/tests/paraview_xdmf.py" run/series.xdmf > pv.log 2>&1
+  env -u DISPLAY pvbatch "$DILATO_SOURCE_DIR/tests/paraview_xdmf.py" run/series.xdmf > pv.log 2>&1
   rc=$?
+  if [ $rc -ne 0 ] && command -v xvfb-run > /dev/null 2>&1; then
+    echo "outside_readers.sh: pvbatch without a display: exit $rc; again under xvfb-run"
+    xvfb-run -a pvbatch "$DILATO_SOURCE_DIR/tests/paraview_xdmf.py" run/series.xdmf > pv.log 2>&1
+    rc=$?
+  fi
   grep -E '^(ok|FAIL|paraview_xdmf)' pv.log
   [ $rc -eq 0 ] && grep -q '^paraview_xdmf: ok' pv.log ||
     { echo "outside_readers.sh: FAIL: pvbatch exit $rc:"; tail -5 pv.log; exit 1; }
