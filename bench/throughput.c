@@ -147,6 +147,12 @@ static double run_once(const struct dl_scene *sc, int threads, long steps, uint6
     *z = st.coordination;
   }
   double psps = (double)steps * (double)dl_sim_ngrains(s) / t;
+  if (threads > 1) { /* what the team did (bench/contention reads it) */
+    struct dl_sim_team tm;
+    dl_sim_team_get(s, &tm);
+    printf("# team %d: %ld one-thread batches, %s now; %ld split moves, %ld barrier sleeps\n", threads,
+           tm.one_batches, tm.one ? "one thread" : "the team", tm.moves, tm.sleeps);
+  }
   dl_sim_free(s);
   return psps;
 }
