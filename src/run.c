@@ -75,6 +75,7 @@ struct dl_run {
   double t_start, t_last_report, t_last_ckpt;
   double ckpt_cost;          /* wall time of the last checkpoint transaction [s]        */
   int64_t step_last_report;
+  double rate_last;          /* the last rate measured over at least 1 s (0: none yet) */
   double *frame;                      /* one block holding the five buffers below   */
   double *pos, *vel, *sxx, *syy, *sxy; /* a frame: [n][2], [n][2], 3 × [nslices]      */
   int64_t last_ckpt_step;
@@ -346,8 +347,16 @@ static void dl__report(struct dl_run *R, int force) {
                               .eta_seconds = -1.0, .eta_of = ""};
   dl_sim_stats(s, &P.stats);
   dl_sim_team_get(s, &P.team);
-  P.rate = (double)(P.step - R->step_last_report) * (double)P.grains /
-           (t - R->t_last_report > 0 ? t - R->t_last_report : 1e-9);
+  /* the rate over the interval since the last report; a forced report right after another
+   * (a checkpoint's, the final one) has too short an interval to measure anything (the
+   * steps of one batch over microseconds gave an ETA of 00:00:00 with cycles left): it
+   * keeps the last rate measured over at least a second */
+  const double span = t - R->t_last_report;
+  P.rate = (double)(P.step - R->step_last_report) * (double)P.grains / (span > 0 ? span : 1e-9);
+  if (span >= 1.0 || R->rate_last <= 0)
+    R->rate_last = span >= 1.0 ? P.rate : 0.0;
+  else
+    P.rate = R->rate_last;
   if (P.stage == 2 && P.rate > 0) {
     P.eta_seconds = ((double)P.cycles - P.cycle - P.phase) * (double)sc->steps_per_cycle * (double)P.grains / P.rate;
     P.eta_of = "cycles";

@@ -27,7 +27,7 @@ extern "C" {
   X(DL_ERR_UNSTABLE, -10, "simulation became unstable")                        \
   X(DL_ERR_SERIES, -11, "invalid snapshot series")                             \
   X(DL_ERR_NOTFOUND, -12, "not found")                                         \
-  X(DL_INTERRUPTED, -13, "interrupted by signal")                             \
+  X(DL_INTERRUPTED, -13, "interrupted (a signal or a stop request)")          \
   X(DL_ERR_BUSY, -14, "run folder is being written by another process")
 
 enum dl_status {
