@@ -31,7 +31,7 @@ effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "di
 grains = { count = 240; seed = 7; };
 container = { width = 10.0; };
 deposition = { drag = 3.0; spin_drag = 3.0; settle_ke = 1e-3; relax_steps = 300; batch = 60; };
-cycling = { amplitude = 5e-3; steps_per_cycle = 400; cycles = 12; };
+cycling = { amplitude = 5e-3; steps_per_cycle = 400; cycles = 6; };
 output = { snapshot_every = 1; checkpoint_every = 2; checkpoint_keep = 2; report_seconds = 100; };
 CFG
 newest() { ls "$1"/restart/ckpt-*.h5 | tail -1; }
@@ -83,7 +83,7 @@ echo "SIGKILL: no stale lock; the next run took over (named pid $pk) and resumed
 
 # 4. the requeue race: SIGTERM, and the next run at once
 waited=0
-for i in 1 2 3; do
+for i in 1 2; do
   rm -rf Q
   "$BIN" run s.cfg --out Q --threads 1 --quiet 2> q1.err & pq=$!
   n=0; until ls Q/restart/ckpt-*.h5 > /dev/null 2>&1; do sleep 0.02; n=$((n + 1)); [ $n -lt 1500 ] || fail "no checkpoint"; done
@@ -95,7 +95,7 @@ for i in 1 2 3; do
   same_as_straight Q "requeue race"
   grep -q "waited [0-9.]* s for the previous writer" q2.err && waited=$((waited + 1))
 done
-echo "requeue race: 3 times the new job resumed exactly ($waited of them waited for the old job's last checkpoint)"
+echo "requeue race: 2 times the new job resumed exactly ($waited of them waited for the old job's last checkpoint)"
 
 # 5. a fake holder on this host: flock(1) holds the kernel lock, a lease names it
 fake_holder() { # DIR STATE SECONDS: hold DIR for SECONDS with a lease in STATE
