@@ -89,13 +89,13 @@ static const struct dl__ckfield dl__ckfields[] = {
   {"acc_samples", CK_SCALAR, DL__H5_I64, C_LONG, OFF(acc_samples), 1, 0, 0, 1, "1", "1", "stress samples summed since the last frame"},
   {"max_overlap", CK_SCALAR, DL__H5_F64, C_DBL, OFF(max_overlap), 1, 0, 0, 1, "1", "d", "largest grain-grain overlap of the last force pass (diagnostic)"},
   /* the energy budget (output.energy_budget, docs/analysis.md): 0 until it starts */
-  {"energy_on", CK_SCALAR, DL__H5_I64, C_INT, OFF(energy_on), 1, 0, CKF_BUDGET, 3, "1", "1", "1 once the energy budget has started"},
-  {"energy_step0", CK_SCALAR, DL__H5_I64, C_I64, OFF(energy_step0), 1, 0, CKF_BUDGET, 3, "1", "steps", "step at which the energy budget started"},
-  {"energy_drive", CK_SCALAR, DL__H5_F64, C_DBL, OFF(energy_drive), 1, 0, CKF_BUDGET, 3, "1", "m d^2/t^2", "work of the dilation on the contacts since energy_step0 (trapezoid rule)"},
-  {"energy_damp", CK_SCALAR, DL__H5_F64, C_DBL, OFF(energy_damp), 1, 0, CKF_BUDGET, 3, "1", "m d^2/t^2", "energy dissipated by normal damping since energy_step0"},
-  {"energy_tpair", CK_SCALAR, DL__H5_F64, C_DBL, OFF(energy_tpair), 1, 0, CKF_BUDGET, 3, "1", "m d^2/t^2", "work of the grain-grain tangential forces since energy_step0"},
-  {"energy_twall", CK_SCALAR, DL__H5_F64, C_DBL, OFF(energy_twall), 1, 0, CKF_BUDGET, 3, "1", "m d^2/t^2", "work of the wall tangential forces since energy_step0"},
-  {"energy_drag", CK_SCALAR, DL__H5_F64, C_DBL, OFF(energy_drag), 1, 0, CKF_BUDGET, 3, "1", "m d^2/t^2", "work of the drag since energy_step0"},
+  {"energy_on", CK_SCALAR, DL__H5_I64, C_INT, OFF(energy_on), 1, 0, CKF_BUDGET, 4, "1", "1", "1 once the energy budget has started"},
+  {"energy_step0", CK_SCALAR, DL__H5_I64, C_I64, OFF(energy_step0), 1, 0, CKF_BUDGET, 4, "1", "steps", "step at which the energy budget started"},
+  {"energy_drive", CK_SCALAR, DL__H5_F64, C_DBL, OFF(energy_drive), 1, 0, CKF_BUDGET, 4, "1", "m d^2/t^2", "work of the dilation on the contacts since energy_step0 (trapezoid rule)"},
+  {"energy_damp", CK_SCALAR, DL__H5_F64, C_DBL, OFF(energy_damp), 1, 0, CKF_BUDGET, 4, "1", "m d^2/t^2", "energy dissipated by normal damping since energy_step0"},
+  {"energy_tpair", CK_SCALAR, DL__H5_F64, C_DBL, OFF(energy_tpair), 1, 0, CKF_BUDGET, 4, "1", "m d^2/t^2", "work of the grain-grain tangential forces since energy_step0"},
+  {"energy_twall", CK_SCALAR, DL__H5_F64, C_DBL, OFF(energy_twall), 1, 0, CKF_BUDGET, 4, "1", "m d^2/t^2", "work of the wall tangential forces since energy_step0"},
+  {"energy_drag", CK_SCALAR, DL__H5_F64, C_DBL, OFF(energy_drag), 1, 0, CKF_BUDGET, 4, "1", "m d^2/t^2", "work of the drag since energy_step0"},
   /* the memory order: slot k holds grain memory_order[k] */
   {"memory_order", CK_ORDER, DL__H5_I64, C_I64, OFF(id), 1, 0, 0, 1, "n", "1", "grain id of each memory slot (fixes the force summation order)"},
   /* per-grain arrays, id order */

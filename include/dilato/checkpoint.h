@@ -18,7 +18,7 @@
 extern "C" {
 #endif
 
-#define DL_CHECKPOINT_SCHEMA_VERSION 3
+#define DL_CHECKPOINT_SCHEMA_VERSION 4
 
 /* What `dilato inspect` shows; filled by dl_checkpoint_inspect. */
 struct dl_ckpt_info {
