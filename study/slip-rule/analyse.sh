@@ -5,7 +5,8 @@
 # build/ of this checkout). Each point is analysed with the product's tools only:
 #   dilato-compaction  phi per cycle;
 #   dilato-observables phase-0 phi and KE, medians over the window of README.md (150-200);
-#   dilato-msd         horizontal MSD per slice in the window (frames 150 on, lag 1 cycle).
+#   dilato-msd         horizontal MSD per slice in the window (frames 150 on, lag 1 cycle);
+#   dilato-energy      the energy budget per cycle of the windows of energy.sweep.
 # Tables land in study/slip-rule/results/<sweep>/<point>/, the statistics in
 # study/slip-rule/results/ (stats.py). A point whose run is not done is skipped.
 set -eu
@@ -33,4 +34,18 @@ for sweep in accuracy decisive; do
     echo "analyse.sh: $sweep/$name: $last cycles, window $from-$to"
   done
 done
+# the energy windows (energy.sweep): the budget per cycle
+if [ -d "$runs/energy/points" ]; then
+  for p in "$runs/energy"/points/p*; do
+    name=$(basename "$p")
+    [ -f "$p/exit" ] && [ "$(cut -d' ' -f1 "$p/exit")" = 0 ] || continue
+    d=$out/energy/$name
+    mkdir -p "$d"
+    grep -v '^#' "$p/scene.cfg" > "$d/scene.cfg"
+    grep '^# dilato' "$p/scene.cfg" >> "$d/scene.cfg" || true
+    "$bin/dilato-energy" --out "$d" "$p/series.h5" > /dev/null 2>&1
+    "$bin/dilato-observables" --out "$d" "$p/series.h5" > /dev/null 2>&1
+    echo "analyse.sh: energy/$name"
+  done
+fi
 /usr/bin/python3 "$here/stats.py" "$out"

@@ -159,6 +159,39 @@ def main():
                 else:
                     v = "cannot tell"
                 f.write("\t".join([fmt(a), rule, str(n), fmt(mu), fmt(se), fmt(msd), fmt(ke), v]) + "\n")
+    # the energy windows: per cycle means over the window of each point
+    ed = os.path.join(res, "energy")
+    if os.path.isdir(ed):
+        with open(os.path.join(res, "energy.tsv"), "w") as f:
+            f.write("point\trule\tamplitude\tsource\tcycles\tW_drive\tD_damp\tW_t_pairs\tW_t_walls\t"
+                    "D_fric_pairs\tD_fric_walls\tdKE\tresidual_over_W_drive\tfriction_over_drive\tke_median\n")
+            for p in sorted(os.listdir(ed)):
+                d = os.path.join(ed, p)
+                tp = os.path.join(d, "energy_%s.tsv" % p)
+                if not os.path.exists(tp):
+                    continue
+                text = open(os.path.join(d, "scene.cfg")).read()
+                rule = scene_value(text, "contact.slip") or "cut"
+                amp = float(scene_value(text, "cycling.amplitude"))
+                src = (scene_value(text, "grains.from") or "").split("/runs/")[-1]
+                lines = [l.rstrip("\n").split("\t") for l in open(tp) if l.strip() and not l.startswith("#")]
+                h = lines[0]
+                summ = [l for l in lines if l[0].startswith("summary")]
+                rows = [l for l in lines[1:] if not l[0].startswith("summary")]
+                n = len(rows)
+                val = lambda c: sum(float(r[h.index(c)]) for r in rows) / n
+                wd = val("W_drive")
+                res_ = sum(float(r[h.index("residual")]) for r in rows) / sum(float(r[h.index("W_drive")]) for r in rows)
+                wt = val("W_t_pairs") + val("W_t_walls")
+                ke = float("nan")
+                os_ = os.path.join(d, "observables_summary.tsv")
+                if os.path.exists(os_):
+                    hh, rr = read_tsv(os_)
+                    ke = float(rr[0][hh.index("ke_median")])
+                f.write("\t".join([p, rule, fmt(amp), src, "%s-%s" % (rows[0][0], int(rows[-1][0]) + 1)] +
+                                   [fmt(val(c)) for c in ("W_drive", "D_damp", "W_t_pairs", "W_t_walls",
+                                                          "D_fric_pairs", "D_fric_walls", "dKE")] +
+                                   [fmt(res_), fmt(wt / wd), fmt(ke)]) + "\n")
     print("stats.py: %d points (%d accuracy, %d decisive); tables in %s" % (len(rows), len(acc), len(dec), res))
 
 
