@@ -92,7 +92,7 @@ def fmt(x):
 def main():
     res = sys.argv[1]
     rows = []
-    for sweep in ("accuracy", "decisive"):
+    for sweep in ("accuracy", "decisive", "decisive13"):
         sd = os.path.join(res, sweep)
         if not os.path.isdir(sd):
             continue
