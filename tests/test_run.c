@@ -92,6 +92,9 @@ static void stop_here(struct dl_run *run, struct seen *seen, const char *dir) {
   DL_CHECK(dl_run_advance(run, 0, &err) == DL_INTERRUPTED);
   DL_CHECK(dl_sim_step(dl_run_sim(run)) == step); /* no step after the request */
   DL_CHECK(seen->stopped == before + 1);
+  /* a stop asked through the API is no signal: the status says either */
+  DL_CHECK_MSG(strstr(dl_status_str(DL_INTERRUPTED), "stop request") != NULL, "DL_INTERRUPTED reads \"%s\"",
+               dl_status_str(DL_INTERRUPTED));
   char ck[512], rd[512];
   snprintf(rd, sizeof rd, "%s/restart", dir);
   dl_checkpoint_name(rd, step, ck, sizeof ck);
