@@ -14,7 +14,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 runs=$1
 bin=${2:-$here/../../build}
 out=$here/results
-for sweep in accuracy decisive decisive13; do
+for sweep in accuracy decisive decisive13 readings; do
   [ -d "$runs/$sweep/points" ] || continue
   for p in "$runs/$sweep"/points/p*; do
     name=$(basename "$p")

@@ -43,6 +43,7 @@ def point_row(sweep, d):
     amp = float(scene_value(text, "cycling.amplitude"))
     dt = float(scene_value(text, "integration.dt"))
     S = int(scene_value(text, "cycling.steps_per_cycle"))
+    eta = float(scene_value(text, "contact.eta") or 100.0)
     src = scene_value(text, "grains.from") or ""
     seed = {"p000": 1, "p001": 2, "p002": 3}.get(os.path.basename(src.rstrip("/")), -1)
     h, rows = read_tsv(os.path.join(d, "compaction_%s.tsv" % name))
@@ -54,7 +55,7 @@ def point_row(sweep, d):
         return phi[k[0]] - phi[0] if len(k) else float("nan")
 
     last = int(cyc[-1])
-    row = {"sweep": sweep, "point": name, "rule": rule, "amplitude": amp, "dt": dt, "S": S,
+    row = {"sweep": sweep, "point": name, "rule": rule, "amplitude": amp, "dt": dt, "S": S, "eta": eta,
            "seed": seed, "cycles": last, "dphi_100": at(100), "dphi_200": at(200)}
     row["late_dphi"] = at(200) - at(150) if last >= 200 else float("nan")
     h, rows = read_tsv(os.path.join(d, "observables_summary.tsv"))
@@ -92,7 +93,7 @@ def fmt(x):
 def main():
     res = sys.argv[1]
     rows = []
-    for sweep in ("accuracy", "decisive", "decisive13"):
+    for sweep in ("accuracy", "decisive", "decisive13", "readings"):
         sd = os.path.join(res, sweep)
         if not os.path.isdir(sd):
             continue
@@ -100,7 +101,7 @@ def main():
             d = os.path.join(sd, p)
             if os.path.exists(os.path.join(d, "compaction_%s.tsv" % p)):
                 rows.append(point_row(sweep, d))
-    cols = ["sweep", "point", "rule", "amplitude", "dt", "S", "seed", "cycles", "window"] + FOM
+    cols = ["sweep", "point", "rule", "amplitude", "dt", "S", "eta", "seed", "cycles", "window"] + FOM
     with open(os.path.join(res, "points.tsv"), "w") as f:
         f.write("\t".join(cols) + "\n")
         for r in rows:
@@ -177,18 +178,18 @@ def main():
                 lines = [l.rstrip("\n").split("\t") for l in open(tp) if l.strip() and not l.startswith("#")]
                 h = lines[0]
                 summ = [l for l in lines if l[0].startswith("summary")]
-                rows = [l for l in lines[1:] if not l[0].startswith("summary")]
-                n = len(rows)
-                val = lambda c: sum(float(r[h.index(c)]) for r in rows) / n
+                erows = [l for l in lines[1:] if not l[0].startswith("summary")]
+                n = len(erows)
+                val = lambda c: sum(float(r[h.index(c)]) for r in erows) / n
                 wd = val("W_drive")
-                res_ = sum(float(r[h.index("residual")]) for r in rows) / sum(float(r[h.index("W_drive")]) for r in rows)
+                res_ = sum(float(r[h.index("residual")]) for r in erows) / sum(float(r[h.index("W_drive")]) for r in erows)
                 wt = val("W_t_pairs") + val("W_t_walls")
                 ke = float("nan")
                 os_ = os.path.join(d, "observables_summary.tsv")
                 if os.path.exists(os_):
                     hh, rr = read_tsv(os_)
                     ke = float(rr[0][hh.index("ke_median")])
-                f.write("\t".join([p, rule, fmt(amp), src, "%s-%s" % (rows[0][0], int(rows[-1][0]) + 1)] +
+                f.write("\t".join([p, rule, fmt(amp), src, "%s-%s" % (erows[0][0], int(erows[-1][0]) + 1)] +
                                    [fmt(val(c)) for c in ("W_drive", "D_damp", "W_t_pairs", "W_t_walls",
                                                           "D_fric_pairs", "D_fric_walls", "dKE")] +
                                    [fmt(res_), fmt(wt / wd), fmt(ke)]) + "\n")
