@@ -56,6 +56,7 @@
 #include "dilato/checkpoint.h"
 #include "dilato/series.h"
 #include "dl_fs.h"
+#include "run_rate.h"
 #include "lock.h"
 
 #define DL__RUN_STRESS_SAMPLES 50 /* stress samples per cycle (fixed phases)            */
@@ -347,16 +348,9 @@ static void dl__report(struct dl_run *R, int force) {
                               .eta_seconds = -1.0, .eta_of = ""};
   dl_sim_stats(s, &P.stats);
   dl_sim_team_get(s, &P.team);
-  /* the rate over the interval since the last report; a forced report right after another
-   * (a checkpoint's, the final one) has too short an interval to measure anything (the
-   * steps of one batch over microseconds gave an ETA of 00:00:00 with cycles left): it
-   * keeps the last rate measured over at least a second */
-  const double span = t - R->t_last_report;
-  P.rate = (double)(P.step - R->step_last_report) * (double)P.grains / (span > 0 ? span : 1e-9);
-  if (span >= 1.0 || R->rate_last <= 0)
-    R->rate_last = span >= 1.0 ? P.rate : 0.0;
-  else
-    P.rate = R->rate_last;
+  /* over the interval since the last report, or the last rate measured over at least a
+   * second when the interval is shorter (run_rate.h) */
+  P.rate = dl__run_rate(P.step - R->step_last_report, P.grains, t - R->t_last_report, &R->rate_last);
   if (P.stage == 2 && P.rate > 0) {
     P.eta_seconds = ((double)P.cycles - P.cycle - P.phase) * (double)sc->steps_per_cycle * (double)P.grains / P.rate;
     P.eta_of = "cycles";

@@ -39,6 +39,7 @@ target_link_libraries(series_compare PRIVATE dilato)
 # every series frame).
 dl_add_c_test(test_run SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_run.c ARGS $<TARGET_FILE:series_compare>
   LABELS restart)
+dl_add_c_test(test_run_rate SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_run_rate.c LABELS restart TIMEOUT 30)
 
 # Process-level: `dilato run` killed (SIGTERM, kill -9) and resumed gives the same state.
 file(GLOB DL_RESTART_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/restart_*.sh)
