@@ -9,8 +9,10 @@ foreach(isa x86-64 avx2 avx512)
     SKIP_RETURN_CODE 77
     ENVIRONMENT "DILATO_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_WAIT_POLICY=passive")
 endforeach()
+# the program itself, not the `dilato` launcher: qemu-user emulates the launcher but runs
+# the program it execs natively (no binfmt here), which would report this CPU's path
 add_test(NAME qemu_nehalem
-  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/qemu_nehalem.sh $<TARGET_FILE:dilato_cli>
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/qemu_nehalem.sh $<TARGET_FILE:dilato_main>
           ${CMAKE_CURRENT_BINARY_DIR}/qemu-nehalem)
 set_tests_properties(qemu_nehalem PROPERTIES LABELS isa TIMEOUT 300 SKIP_RETURN_CODE 77
   ENVIRONMENT "OMP_WAIT_POLICY=passive;DILATO_SANITIZED=${DILATO_SANITIZE}")

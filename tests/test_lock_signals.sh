@@ -75,7 +75,10 @@ for what in big file resume; do
       fi
       # resumable: the stopped process holds no lock (the next writer gets the folder)
       f=O; [ $what = resume ] && f=B
-      if [ -e $f/lock ]; then flock -n $f/lock true || fail "$what: SIG$sig at ${d} s: the lock is still held"; fi
+      # (a forked checkpoint verifier of a stopped resume may outlive it by a moment on a
+      # loaded machine: wait for the lock a few seconds, as the next writer would, rather
+      # than demand it at once)
+      if [ -e $f/lock ]; then flock -w 10 $f/lock true || fail "$what: SIG$sig at ${d} s: the lock is still held 10 s after the exit"; fi
       n=$((n + 1))
     done
   done
