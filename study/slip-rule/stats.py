@@ -141,6 +141,29 @@ def main():
                     mu, se, _ = mean_se([n[m] - c[m] for c, n in pairs])
                     out += [fmt(mu), fmt(se)]
                 f.write("\t".join(out) + "\n")
+    # 13 dT_c, 100 cycles: decisive13 and accuracy p001 (never, seed 1, the same setting)
+    d13 = [r for r in rows if r["sweep"] == "decisive13" or
+           (r["sweep"] == "accuracy" and r["amplitude"] == 2.5e-3 and r["S"] == 25000)]
+    if d13:
+        with open(os.path.join(res, "decisive13.tsv"), "w") as f:
+            f.write("amplitude\trule\tpackings\tdphi_100_mean\tdphi_100_se\tke_median_mean\tke_median_se\t"
+                    "msd1_bulk_mean\tmsd1_bulk_se\n")
+            for rule in ("cut", "never"):
+                g = [r for r in d13 if r["rule"] == rule]
+                if not g:
+                    continue
+                out = ["2.5e-3", rule, str(len(g))]
+                for m in ("dphi_100", "ke_median", "msd1_bulk"):
+                    mu, se, _ = mean_se([r[m] for r in g])
+                    out += [fmt(mu), fmt(se)]
+                f.write("\t".join(out) + "\n")
+            pairs = [(c, n) for c in d13 for n in d13 if c["rule"] == "cut" and n["rule"] == "never" and c["seed"] == n["seed"]]
+            if pairs:
+                out = ["2.5e-3", "never-cut", str(len(pairs))]
+                for m in ("dphi_100", "ke_median", "msd1_bulk"):
+                    mu, se, _ = mean_se([n[m] - c[m] for c, n in pairs])
+                    out += [fmt(mu), fmt(se)]
+                f.write("\t".join(out) + "\n")
     # the verdict rule of README.md
     with open(os.path.join(res, "verdicts.tsv"), "w") as f:
         f.write("amplitude\trule\tpackings\tlate_dphi_mean\tlate_dphi_se\tmsd1_bulk_mean\tke_median_mean\tverdict\n")
