@@ -1,8 +1,11 @@
 # Damaged, forged and half-written inputs (issue 13; docs/robustness.md): the corruption
 # matrix and the forged checkpoints (test_corrupt), and process-level tests of the CLI
 # (start-up signals, full disk, resume into a new folder).
+# TIMEOUT 900: the matrix grew with schema 4's datasets and the verifier's physical
+# checks; 89 s in a release build on a loaded 2-core machine, past 300 s under the
+# sanitizers there (2026-12-25)
 dl_add_c_test(test_corrupt SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_corrupt.c ARGS matrix
-  LABELS "restart;robust")
+  LABELS "restart;robust" TIMEOUT 900)
 add_test(NAME test_corrupt.forged COMMAND test_corrupt forged WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(test_corrupt.forged PROPERTIES TIMEOUT 300 LABELS "restart;robust"
   ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR};DILATO_BIN=$<TARGET_FILE:dilato_cli>")
