@@ -54,4 +54,7 @@ set_tests_properties(test_check_run PROPERTIES TIMEOUT 300 LABELS "scene;robust"
 # scene set-up, a grains file's parsing and a resume's loading: exit 75, folder resumable.
 add_test(NAME test_lock_signals COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_lock_signals.sh $<TARGET_FILE:dilato_cli>
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(test_lock_signals PROPERTIES TIMEOUT 300 LABELS "restart;robust")
+# "slow": left out of the sanitizer pass of .ci/run, where the launcher cannot be linked
+# statically (the sanitizers' run-time), so the dynamic loader's window this test
+# measures is open there by construction
+set_tests_properties(test_lock_signals PROPERTIES TIMEOUT 300 LABELS "restart;robust;slow")
