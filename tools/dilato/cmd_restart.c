@@ -59,7 +59,11 @@ int dl_cli_inspect(int argc, char **argv) {
     fprintf(stderr, "dilato inspect: %s\n", err.msg);
     struct dl_series *s = NULL;
     struct dl_error serr = {0};
-    if (info.schema_version <= 0 && dl_series_open(argv[1], &s, &serr) == DL_OK) {
+    /* is it a series? asked first in a forked child (dl_checkpoint_series_check), like
+     * every read of a file that may be damaged: HDF5 may crash on it, and inspect must not */
+    long nfr = 0;
+    if (info.schema_version <= 0 && dl_checkpoint_series_check(argv[1], 0, -1, &nfr, &serr) == DL_OK &&
+        dl_series_open(argv[1], &s, &serr) == DL_OK) {
       fprintf(stderr,
               "dilato inspect: %s is a snapshot series (%ld frames of %ld grains), not a "
               "checkpoint: read it with the analysis tools (dilato-msd …), `dilato export` "
