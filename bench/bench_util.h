@@ -1,6 +1,7 @@
 /* bench_util.h — timing and statistics shared by the benchmarks (header-only). */
 #ifndef DILATO_BENCH_UTIL_H
 #define DILATO_BENCH_UTIL_H
+#include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 
@@ -28,4 +29,40 @@ static inline double bench_median(double *v, int n) {
   qsort(v, (size_t)n, sizeof *v, bench_cmpd);
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
+/* A cached packing (bench/make_packing's CSV: id,x,y,r,…, one header line): the grains'
+ * positions and rest radii, grown as the file is read. */
+struct pack {
+  long n;
+  double *x, *y, *r;
+};
+
+static inline int read_pack(const char *path, struct pack *p) {
+  FILE *f = fopen(path, "r");
+  if (!f) return -1;
+  char line[1024];
+  long cap = 1024;
+  p->n = 0;
+  p->x = malloc(cap * sizeof(double));
+  p->y = malloc(cap * sizeof(double));
+  p->r = malloc(cap * sizeof(double));
+  if (!fgets(line, sizeof line, f)) return -1;
+  while (fgets(line, sizeof line, f)) {
+    long id;
+    double x, y, r;
+    if (sscanf(line, "%ld,%lf,%lf,%lf", &id, &x, &y, &r) != 4) continue;
+    if (p->n == cap) {
+      cap *= 2;
+      p->x = realloc(p->x, cap * sizeof(double));
+      p->y = realloc(p->y, cap * sizeof(double));
+      p->r = realloc(p->r, cap * sizeof(double));
+    }
+    p->x[p->n] = x;
+    p->y[p->n] = y;
+    p->r[p->n] = r;
+    p->n++;
+  }
+  fclose(f);
+  return 0;
+}
+
 #endif

@@ -18,39 +18,6 @@
 #include "dilato/dilato.h"
 #include "bench_util.h"
 
-struct pack {
-  long n;
-  double *x, *y, *r;
-};
-
-static int read_pack(const char *path, struct pack *p) {
-  FILE *f = fopen(path, "r");
-  if (!f) return -1;
-  char line[1024];
-  long cap = 1024;
-  p->n = 0;
-  p->x = malloc(cap * sizeof(double));
-  p->y = malloc(cap * sizeof(double));
-  p->r = malloc(cap * sizeof(double));
-  if (!fgets(line, sizeof line, f)) return -1;
-  while (fgets(line, sizeof line, f)) {
-    long id;
-    double x, y, r;
-    if (sscanf(line, "%ld,%lf,%lf,%lf", &id, &x, &y, &r) != 4) continue;
-    if (p->n == cap) {
-      cap *= 2;
-      p->x = realloc(p->x, cap * sizeof(double));
-      p->y = realloc(p->y, cap * sizeof(double));
-      p->r = realloc(p->r, cap * sizeof(double));
-    }
-    p->x[p->n] = x;
-    p->y[p->n] = y;
-    p->r[p->n] = r;
-    p->n++;
-  }
-  fclose(f);
-  return 0;
-}
 
 static int make_scene(const char *scene_path, const struct pack *p, long n, struct dl_scene *sc) {
   struct dl_error err = {0};
