@@ -35,19 +35,25 @@ cycling = { amplitude = 5e-3; steps_per_cycle = 400; cycles = 6; };
 output = { snapshot_every = 1; checkpoint_every = 2; checkpoint_keep = 2; report_seconds = 100; };
 CFG
 newest() { ls "$1"/restart/ckpt-*.h5 | tail -1; }
-same_as_straight() { # FOLDER WHAT
-  "$BIN" diff "$(newest R)" "$(newest "$1")" > /dev/null || fail "$2: final checkpoint differs from the straight run's"
-  "$CMP" R/series.h5 "$1"/series.h5 > cmp.out 2>&1 || { cat cmp.out >&2; fail "$2: series differs from the straight run's"; }
-  ls "$1" | grep -q "\.old-" && fail "$2: a series was moved aside: $(ls "$1")"
-  [ -e "$1/lease" ] && fail "$2: lease left behind after a clean end"
+same_as_straight_of() { # REFERENCE FOLDER WHAT
+  "$BIN" diff "$(newest "$1")" "$(newest "$2")" > /dev/null || fail "$3: final checkpoint differs from the straight run's"
+  "$CMP" "$1"/series.h5 "$2"/series.h5 > cmp.out 2>&1 || { cat cmp.out >&2; fail "$3: series differs from the straight run's"; }
+  ls "$2" | grep -q "\.old-" && fail "$3: a series was moved aside: $(ls "$2")"
+  [ -e "$2/lease" ] && fail "$3: lease left behind after a clean end"
   return 0
 }
+same_as_straight() { same_as_straight_of R "$1" "$2"; } # FOLDER WHAT
 "$BIN" run s.cfg --out R --threads 1 --quiet || fail "straight run exited $?"
 [ -e R/lease ] && fail "lease left after a clean end"
 
-# 1. two runs started together
-"$BIN" run s.cfg --out A --threads 1 --quiet 2> a.err & pa=$!
-"$BIN" run s.cfg --out A --threads 1 --quiet 2> b.err & pb=$!
+# 1. two runs started together, on a scene long enough (40 cycles, a few seconds) that the
+# first still runs when the second has waited out its one second of grace: on an idle
+# machine s.cfg's 6 cycles take less than that, and the second then rightly finds the
+# folder free and continues it
+sed 's/cycles = 6;/cycles = 40;/' s.cfg > long.cfg
+"$BIN" run long.cfg --out RL --threads 1 --quiet || fail "straight run of long.cfg exited $?"
+"$BIN" run long.cfg --out A --threads 1 --quiet 2> a.err & pa=$!
+"$BIN" run long.cfg --out A --threads 1 --quiet 2> b.err & pb=$!
 wait $pa; ra=$?
 wait $pb; rb=$?
 if [ $ra -eq 0 ] && [ $rb -eq 5 ]; then won=$pa; lost=b.err
@@ -56,7 +62,7 @@ else cat a.err b.err >&2; fail "two runs started together: exits $ra and $rb, ex
 grep -q "A is being written by another run (pid $won on $HOST, started 20[0-9-]* [0-9:]* UTC" $lost ||
   { cat $lost >&2; fail "the refusal does not name the holder (pid $won on $HOST, start time)"; }
 grep -q "nothing was touched" $lost || fail "the refusal does not say nothing was touched"
-same_as_straight A "two runs started together"
+same_as_straight_of RL A "two runs started together"
 echo "two runs together: one refused (exit 5, holder pid $won on $HOST named), the other exact"
 
 # 2. readers while a run holds the folder
