@@ -477,6 +477,17 @@ static enum dl_status dl__resume_series(struct dl_run *R, const char *ckpt, long
   return dl__frame_buffers(R, err);
 }
 
+/* Does the run's series.h5 (and its XDMF sidecar) hold exactly what a finished run wrote:
+ * the `frames` frames the checkpoint counts, up to its step? */
+static int dl__series_complete(const struct dl_run *R, long frames) {
+  char x[PATH_MAX + 32];
+  snprintf(x, sizeof x, "%.*s.xdmf", (int)(strlen(R->series_path) - 3), R->series_path);
+  struct dl_error e = {0};
+  long n = 0;
+  return dl__path_exists(x) && dl__path_exists(R->series_path) &&
+         dl_checkpoint_series_check(R->series_path, frames, dl_sim_step(R->sim), &n, &e) == DL_OK && n == frames;
+}
+
 static enum dl_status dl__open(struct dl_run *R, const char *out_dir, struct dl_error *err) {
   struct dl_error e = {0};
   enum dl_status st;
@@ -508,6 +519,17 @@ static enum dl_status dl__open(struct dl_run *R, const char *out_dir, struct dl_
   if (ckpt) {
     if ((st = dl_checkpoint_load(ckpt, &R->scene, &R->sim, &frames, &e)) != DL_OK)
       return dl__fail(R, err, st, "%s", e.msg);
+    /* A checkpoint at the end of the run (a second runner that came after the first one
+     * finished, a requeue of a finished job): nothing to do, and nothing is touched as
+     * long as the series holds the frames the checkpoint counts; a missing or damaged
+     * series goes the recovery way below. */
+    if (dl_sim_stage(R->sim) == 3 && (frames == 0 || dl__series_complete(R, frames))) {
+      R->done = 1;
+      R->last_ckpt_step = dl_sim_step(R->sim);
+      dl__say(R, DL_RUN_INFO, "%s is complete: %s is at its end (step %lld, cycle %ld, %ld frames); nothing to do",
+              R->out, ckpt, (long long)dl_sim_step(R->sim), dl_sim_cycle(R->sim), frames);
+      return DL_OK;
+    }
     dl__say(R, DL_RUN_INFO, "resuming from %s (step %lld, cycle %ld, %ld frames)", ckpt,
             (long long)dl_sim_step(R->sim), dl_sim_cycle(R->sim), frames);
     if (frames > 0 && (st = dl__resume_series(R, ckpt, frames, err))) return st;

@@ -34,6 +34,12 @@ add_test(NAME test_resume_out COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_resume
   $<TARGET_FILE:series_compare> WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(test_resume_out PROPERTIES TIMEOUT 300 LABELS "restart;robust")
 
+# The same command on a complete run folder touches nothing; without its series.h5 it
+# puts the series back from the final checkpoint's copy.
+add_test(NAME test_complete COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_complete.sh $<TARGET_FILE:dilato_cli>
+  $<TARGET_FILE:series_compare> WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(test_complete PROPERTIES TIMEOUT 300 LABELS "restart;robust")
+
 # One writer per run folder (src/lock.c): two runs together, readers, SIGKILL, the
 # requeue race, fake holders, the lease alone; HDF5_USE_FILE_LOCKING=FALSE throughout.
 add_test(NAME test_lock COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_lock.sh $<TARGET_FILE:dilato_cli>
