@@ -53,4 +53,10 @@ done <<'CASES'
 2.0000001|0.5|0.5|grains 0 and 2 overlap by 0.9979 d (limit 0.25 d)
 2.3|0.5|0.5|grains 0 and 2 overlap by 0.6985 d (limit 0.25 d)
 CASES
+# a frictionless scene has no ΔT_c: check says so instead of printing ΔT/ΔT_c as NaN
+printf 'id,x,y,r,vx,vy,omega\n0,2,0.5,0.5,0,0,0\n1,4,0.5,0.5,0,0,0\n' > g.csv
+sed 's/^container = .*/container = { width = 10.0; };\ncontact = { mu = 0.0; };/' s.cfg > mu0.cfg
+"$BIN" check mu0.cfg > c.out 2> c.err || { cat c.err >&2; fail "check of the mu = 0 scene exited $?"; }
+grep -q "ΔT = 0.005 = no ΔT_c (ΔT_c = 0: μ = 0, k_t = " c.out || { cat c.out >&2; fail "check of the mu = 0 scene does not say there is no ΔT_c"; }
+grep -qi "nan" c.out && { cat c.out >&2; fail "check prints a NaN"; }
 echo "check and run agree on $n grain files (1 good, $((n - 1)) refused by both with the same reason); ok"

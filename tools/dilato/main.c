@@ -8,6 +8,7 @@
  * which starts afresh or resumes from the last checkpoint. Everything written before
  * that point is written kill-safely (atomic renames), as for a kill -9. */
 #include <signal.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -127,12 +128,18 @@ int dl_cli_check(int argc, char **argv) {
       continue;
     }
     dl_sim_free(b);
+    /* ΔT/ΔT_c, or why there is no ΔT_c (μ = 0 or no gravity make it 0) */
+    char rel[96];
+    const double dtc = dl_scene_critical_amplitude(&sc);
+    if (dtc > 0 && isfinite(dtc))
+      snprintf(rel, sizeof rel, "%.3g ΔT_c", sc.amplitude / dtc);
+    else
+      snprintf(rel, sizeof rel, "no ΔT_c (ΔT_c = %g: μ = %g, k_t = %g, g = %g)", dtc, sc.mu, sc.kt, sc.gravity);
     printf("%s: ok: %ld grains, L = %g, t_c = %.4g, dt = %.4g (t_c/%.1f, limit %.4g), "
-           "ΔT = %g = %.3g ΔT_c, slip rule %s\n",
+           "ΔT = %g = %s, slip rule %s\n",
            argv[a], ngrains, sc.width,
            dl_scene_collision_time(&sc), sc.dt, dl_scene_collision_time(&sc) / sc.dt,
-           dl_scene_dt_limit(&sc), sc.amplitude,
-           sc.amplitude / dl_scene_critical_amplitude(&sc),
+           dl_scene_dt_limit(&sc), sc.amplitude, rel,
            (sc.effects & (DL_EFFECT_FRICTION | DL_EFFECT_WALL_FRICTION)) ? dl_slip_name(sc.slip)
                                                                          : "none (no friction)");
     dl_scene_free(&sc);
