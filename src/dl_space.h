@@ -41,7 +41,7 @@ static inline int dl__space_fault_append(long frame) {
 
 /* Reserve `bytes` from offset `from` (-1: the current end) of the existing file `path`
  * (HDF5 writes up to its end of allocated space, which can be past the end of the file:
- * pass that as `from`). DL_ERR_IO with "no space left on the device of DIR: need about N
+ * pass that as `from`). DL_ERR_NOSPACE with "no space left on the device of DIR: need about N
  * MB, M MB free" when they are not there; the file is not changed. */
 static inline enum dl_status dl__space_reserve_at(const char *path, long long from, long long bytes,
                                                   struct dl_error *err) {
@@ -78,7 +78,7 @@ static inline enum dl_status dl__space_reserve_at(const char *path, long long fr
   snprintf(dir, sizeof dir, "%s", path);
   char *sl = strrchr(dir, '/');
   if (sl) *sl = '\0'; else snprintf(dir, sizeof dir, ".");
-  return dl_error_set(err, DL_ERR_IO, "no space left on the device of %s: need about %.2f MB, %.2f MB free "
+  return dl_error_set(err, DL_ERR_NOSPACE, "no space left on the device of %s: need about %.2f MB, %.2f MB free "
                       "(writing %s)", dir, (double)bytes / 1e6, avail >= 0 ? (double)avail / 1e6 : 0.0, path);
 }
 
@@ -96,7 +96,7 @@ static inline enum dl_status dl__space_check(const char *path, long long bytes, 
   long long avail = statvfs(dir, &vfs) == 0 ? (long long)vfs.f_bavail * (long long)vfs.f_frsize : -1;
   long long lim = dl__space_fault_limit();
   if ((lim >= 0 && bytes > lim) || (avail >= 0 && avail < bytes))
-    return dl_error_set(err, DL_ERR_IO, "no space left on the device of %s: need about %.2f MB, %.2f MB free "
+    return dl_error_set(err, DL_ERR_NOSPACE, "no space left on the device of %s: need about %.2f MB, %.2f MB free "
                         "(writing %s)", dir, (double)bytes / 1e6, avail >= 0 ? (double)avail / 1e6 : 0.0, path);
   return DL_OK;
 }

@@ -80,6 +80,7 @@ struct dl_run {
   double *frame;                      /* one block holding the five buffers below   */
   double *pos, *vel, *sxx, *syy, *sxy; /* a frame: [n][2], [n][2], 3 × [nslices]      */
   int64_t last_ckpt_step;
+  char last_ckpt[PATH_MAX + 64]; /* the last good checkpoint: loaded or written ("" none) */
   long long last_ckpt_bytes; /* size of the last checkpoint written (0: none yet)   */
   double t_rain0;            /* progress report: first report of the rain-in …       */
   long n_rain0;              /* … and the grains present then (ETA of the rain-in)   */
@@ -110,6 +111,18 @@ static enum dl_status dl__fail(const struct dl_run *R, struct dl_error *err, enu
   va_start(ap, fmt);
   vsnprintf(buf, sizeof buf, fmt, ap);
   va_end(ap);
+  if (st == DL_ERR_NOSPACE) { /* what is safe, and what to do */
+    size_t n = strlen(buf);
+    if (R->last_ckpt[0]) {
+      snprintf(buf + n, sizeof buf - n, ". The run stopped; nothing is lost: the last good checkpoint is %.1500s "
+               "and the series holds every frame it counts; rerun the same command where the disk has "
+               "room, and the run resumes from it", R->last_ckpt);
+    } else {
+      snprintf(buf + n, sizeof buf - n, ". The run stopped before its first checkpoint: no checkpoint to "
+               "resume from, and nothing written before is touched; rerun the same command where the disk "
+               "has room, and the run starts again");
+    }
+  }
   dl_error_set(err, st, "%s", buf);
   if (R->opt.message) R->opt.message(R->opt.user, DL_RUN_NOTE, buf);
   return st;
@@ -167,10 +180,9 @@ static enum dl_status dl__checkpoint(struct dl_run *R, const char *kind, struct 
   const long long ck = R->last_ckpt_bytes;
   const long long need = ck > 0 ? ck + ck / 4 + 65536 : dl_checkpoint_size_bound(R->sim);
   if (ck > 0 && avail >= 0 && avail < need)
-    return dl__fail(R, err, DL_ERR_IO,
+    return dl__fail(R, err, DL_ERR_NOSPACE,
                     "no space for a checkpoint in %s: %lld bytes free, about %lld needed "
-                    "(the last one took %lld); the last good checkpoint and the series are kept",
-                    R->restart_dir, avail, need, ck);
+                    "(the last one took %lld)", R->restart_dir, avail, need, ck);
   /* The flushed series is a complete HDF5 file: keep a copy of it before the checkpoint
    * that counts its frames. A checkpoint matters more than the copy: without room for
    * both, the copy is skipped (a resume then continues from series.h5 itself, which a
@@ -189,13 +201,14 @@ static enum dl_status dl__checkpoint(struct dl_run *R, const char *kind, struct 
       dl__say(R, DL_RUN_NOTE, "warning: cannot copy the series to %s: %s (%s)", bpath, strerror(errno), kept);
   }
   if (dl_checkpoint_write(R->sim, path, frames, &e) != DL_OK) {
-    if (strstr(e.msg, "no space left"))
-      return dl__fail(R, err, e.status, "no space for a checkpoint: %s; nothing was written: the last good "
-                      "checkpoint and the series are kept (rerun on a roomier disk to resume from them)", e.msg);
+    if (e.status == DL_ERR_NOSPACE || strstr(e.msg, "no space left"))
+      return dl__fail(R, err, DL_ERR_NOSPACE, "no space for the checkpoint %s: %s; nothing of it was written",
+                      path, e.msg);
     return dl__fail(R, err, e.status, "writing checkpoint %s: %s", path, e.msg);
   }
   R->t_last_ckpt = dl__clock();
   R->last_ckpt_step = dl_sim_step(R->sim);
+  if (!postmortem) snprintf(R->last_ckpt, sizeof R->last_ckpt, "%s", path);
   struct stat cst;
   if (stat(path, &cst) == 0) R->last_ckpt_bytes = (long long)cst.st_size;
   dl__say(R, DL_RUN_INFO, "%s checkpoint %s", kind, path);
@@ -519,6 +532,8 @@ static enum dl_status dl__open(struct dl_run *R, const char *out_dir, struct dl_
   if (ckpt) {
     if ((st = dl_checkpoint_load(ckpt, &R->scene, &R->sim, &frames, &e)) != DL_OK)
       return dl__fail(R, err, st, "%s", e.msg);
+    R->last_ckpt_step = dl_sim_step(R->sim);
+    snprintf(R->last_ckpt, sizeof R->last_ckpt, "%s", ckpt);
     /* A checkpoint at the end of the run (a second runner that came after the first one
      * finished, a requeue of a finished job): nothing to do, and nothing is touched as
      * long as the series holds the frames the checkpoint counts; a missing or damaged

@@ -892,7 +892,7 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
   hsize_t eoa = 0;
   if (dl__h5_file_size(w->file, &eoa) < 0) eoa = 0;
   enum dl_status st = dl__space_fault_append(w->frames)
-                          ? dl_error_set(err, DL_ERR_IO, "no space left on the device of %s (fault injected by "
+                          ? dl_error_set(err, DL_ERR_NOSPACE, "no space left on the device of %s (fault injected by "
                                          "DILATO_FAULT_SPACE)", w->path)
                           : dl__space_reserve_at(w->path, (long long)eoa, need, err);
   if (st) return st;

@@ -130,7 +130,7 @@ expect 3 "overlaps the floor by 0.2501 d (limit 0.25 d); elastic force 0.51 m g,
 if mkdir -p "$T/full" && mount -t tmpfs -o size=300k tmpfs "$T/full" 2>/dev/null; then
   MNT="$T/full"
   sed 's/checkpoint_every = 1;/checkpoint_every = 1; checkpoint_keep = 2;/; s/cycles = 10;/cycles = 400;/; s/steps_per_cycle = 500;/steps_per_cycle = 100;/' "$T/rest.cfg" > "$T/full.cfg"
-  expect 1 "no space for a checkpoint" -- "$B" run "$T/full.cfg" --out "$T/full/o" --quiet
+  expect 6 "nothing is lost: the last good checkpoint is $T/full/o/restart/ckpt-" -- "$B" run "$T/full.cfg" --out "$T/full/o" --quiet
   last=$(ls "$T"/full/o/restart/ckpt-*.h5 2>/dev/null | tail -1)
   if [ -n "$last" ] && "$B" inspect "$last" > "$T/insp" 2>&1 && grep -q "checksums: *ok" "$T/insp"; then ok; else bad "no valid checkpoint left on the full disk"; fi
   ls "$T"/full/o/restart/*.tmp >/dev/null 2>&1 && bad "a .tmp file was left on the full disk" || ok

@@ -28,7 +28,8 @@ extern "C" {
   X(DL_ERR_SERIES, -11, "invalid snapshot series")                             \
   X(DL_ERR_NOTFOUND, -12, "not found")                                         \
   X(DL_INTERRUPTED, -13, "interrupted (a signal or a stop request)")          \
-  X(DL_ERR_BUSY, -14, "run folder is being written by another process")
+  X(DL_ERR_BUSY, -14, "run folder is being written by another process")         \
+  X(DL_ERR_NOSPACE, -15, "no space left on the device")
 
 enum dl_status {
 #define DL__STATUS_ENUM(name, value, text) name = value,

@@ -12,6 +12,9 @@ enum {
   DL_EXIT_DIFFERENT = 4,   /* `diff`: states differ                               */
   DL_EXIT_BUSY = 5,        /* run/resume: another process writes the run folder;
                               nothing was touched (do not requeue blindly)        */
+  DL_EXIT_NOSPACE = 6,     /* run/resume: no space left on the disk; the last good
+                              checkpoint and the series are kept (rerun where
+                              there is room: it resumes from them)                */
   DL_EXIT_SIGNALLED = 75   /* stopped by SIGTERM/SIGINT/SIGUSR1 after a checkpoint
                               (EX_TEMPFAIL: requeue and rerun the same command)   */
 };

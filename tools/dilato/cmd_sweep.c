@@ -456,6 +456,11 @@ static int dl__local(const char *sweep, struct dl__sopt *o) {
       nstop++;
       printf("%s: stopped by signal %d before it could checkpoint (%.1f s): rerun to continue\n",
              nm, forwarded, secs);
+    } else if (code == DL_EXIT_NOSPACE) { /* counted as failed: a rerun needs room first */
+      nfail++;
+      printf("%s: stopped: no space left on the disk (exit 6, %.1f s); its last good checkpoint and "
+             "series are kept: make room and rerun to continue (log %s/" DL_SWEEP_POINTS "/%s/run.log)\n",
+             nm, secs, o->out, nm);
     } else {
       nfail++;
       char msg[1024], log[PATH_MAX + 64];

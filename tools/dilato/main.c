@@ -49,7 +49,9 @@ static const char *dl__usage =
     "\n"
     "exit status: 0 done, 1 error, 2 bad command line, 3 run became unstable (post-mortem\n"
     "checkpoint kept), 4 diff: states differ, 5 run/resume: another process writes the run\n"
-    "folder (nothing touched), 75 stopped by SIGTERM/SIGINT/SIGUSR1 after\n"
+    "folder (nothing touched), 6 run/resume: no space left on the disk (the last good\n"
+    "checkpoint and the series are kept; rerun where there is room), 75 stopped by\n"
+    "SIGTERM/SIGINT/SIGUSR1 after\n"
     "writing a checkpoint (rerun the same command to continue).\n";
 
 static void dl__startup_signal(int sig) {

@@ -79,7 +79,8 @@ static int dl__run(const struct dl_scene *sc, const char *out, const struct dl_r
   struct dl_run *run = NULL;
   struct dl_error err = {0};
   enum dl_status ost = dl_run_open(sc, out, o, &run, &err); /* message printed */
-  if (ost != DL_OK) return ost == DL_ERR_BUSY ? DL_EXIT_BUSY : DL_EXIT_FAIL;
+  if (ost != DL_OK)
+    return ost == DL_ERR_BUSY ? DL_EXIT_BUSY : ost == DL_ERR_NOSPACE ? DL_EXIT_NOSPACE : DL_EXIT_FAIL;
   dl__signal_run = run;
   struct sigaction sa;
   memset(&sa, 0, sizeof sa);
@@ -94,6 +95,7 @@ static int dl__run(const struct dl_scene *sc, const char *out, const struct dl_r
   if (st == DL_OK) return DL_EXIT_OK;
   if (st == DL_INTERRUPTED) return DL_EXIT_SIGNALLED;
   if (st == DL_ERR_UNSTABLE) return DL_EXIT_UNSTABLE;
+  if (st == DL_ERR_NOSPACE) return DL_EXIT_NOSPACE;
   return DL_EXIT_FAIL;
 }
 
