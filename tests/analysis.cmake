@@ -24,7 +24,7 @@ add_test(NAME targeted_diffusion
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/targeted_diffusion.sh ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/targeted-diffusion)
 set_tests_properties(targeted_diffusion PROPERTIES LABELS "analysis" TIMEOUT 60 SKIP_RETURN_CODE 77)
-# claim 4's table of docs/paper-scale.md (examples/paper-campaign/family-table.sh) on
+# claim 4's table of docs/paper-scale.md (study/paper-scale/family-table.sh) on
 # hand-made dilato-compaction tables
 add_test(NAME family_table
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/family_table.sh ${PROJECT_SOURCE_DIR}
@@ -36,7 +36,7 @@ add_test(NAME packings
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/packings.sh ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/packings)
 set_tests_properties(packings PROPERTIES LABELS "analysis" TIMEOUT 60)
-# where a collapse happens in the column (examples/paper-campaign/targeted/slices.sh) on a
+# where a collapse happens in the column (study/paper-scale/targeted/slices.sh) on a
 # hand-made series; skipped (77) without h5py (.ci/run has it)
 add_test(NAME targeted_slices
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/targeted_slices.sh ${PROJECT_SOURCE_DIR}

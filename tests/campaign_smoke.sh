@@ -1,5 +1,5 @@
 #!/bin/sh
-# campaign_smoke.sh — examples/paper-campaign/campaign.sh on tiny stand-in sweeps
+# campaign_smoke.sh — study/paper-scale/campaign.sh on tiny stand-in sweeps
 # (tests/campaign/: two 100-grain depositions, four branches of them; one deposition and
 # one branch at another width; a variant of them).
 # start → stop while branches run (every running point checkpoints, exit 75) → start again
@@ -14,7 +14,7 @@ W=$(mktemp -d /tmp/dl_campaign_XXXXXX)
 C="$W/campaign"
 fail() { echo "FAIL: $*" >&2; echo "files kept in $W" >&2; exit 1; }
 export PLAN="deposit default deposit-widths widths" CONFIG="$SRC/tests/campaign" PREBUILT="$B" NICE=0
-drv="$SRC/examples/paper-campaign/campaign.sh"
+drv="$SRC/study/paper-scale/campaign.sh"
 sh "$drv" start "$C" > "$W/start1.txt" 2>&1 || fail "start: $(cat "$W/start1.txt")"
 # wait until a branch has written a checkpoint, then stop
 i=0
@@ -46,11 +46,11 @@ p0="$C/runs/default/points/p000"
 a=$(ls "$p0"/restart/ckpt-*.h5 | tail -n 1); b=$(ls "$W"/straight/restart/ckpt-*.h5 | tail -n 1)
 "$B/dilato" diff "$a" "$b" > "$W/diff.txt" || fail "campaign point differs from a straight run: $(cat "$W/diff.txt")"
 echo "campaign: 8 points done ($stopped stopped by SIGTERM and resumed), branches name their source, p000 equals a straight run"
-# the figures of a campaign (examples/figures/run.sh --campaign): every finished point of the
+# the figures of a campaign (study/paper-scale/figures/run.sh --campaign): every finished point of the
 # default sweep analysed, two of the same amplitude kept apart, the width run in Fig. 2(d),
 # five PNGs
 if command -v gnuplot > /dev/null; then
-  sh "$SRC/examples/figures/run.sh" --campaign "$C" "$B" "$W/fig" > "$W/fig.txt" 2>&1 || fail "figures --campaign: $(tail -20 "$W/fig.txt")"
+  sh "$SRC/study/paper-scale/figures/run.sh" --campaign "$C" "$B" "$W/fig" > "$W/fig.txt" 2>&1 || fail "figures --campaign: $(tail -20 "$W/fig.txt")"
   grep -q "4 finished runs: dT1e-3 dT4e-3 dT1e-3-p002 dT4e-3-p003" "$W/fig.txt" || fail "figures --campaign: runs: $(grep finished "$W/fig.txt")"
   for k in 1 2 3 4 5; do
     [ "$(head -c 4 "$W/fig/png/fig$k.png" 2>/dev/null | od -An -c | tr -d ' ')" = "211PNG" ] || fail "figures --campaign: fig$k.png missing"

@@ -1,12 +1,12 @@
 #!/bin/sh
-# family_table.sh SOURCE WORK — examples/paper-campaign/family-table.sh on a hand-made
+# family_table.sh SOURCE WORK — study/paper-scale/family-table.sh on a hand-made
 # compaction_summary.tsv and compaction_spread.tsv: rows sorted by family then ΔT, the
 # reference family's Δφ at equal ΔT/ΔT_c and at equal ΔT beside the other families' runs
 # (— where the spread table has none), "≤ 2σ" where Δφ is not above twice its noise, the
 # columns found by name (an extra column in front moves nothing), and errors that name
 # the file and the missing column or family.
 src=$1 work=$2
-t="$src/examples/paper-campaign/family-table.sh"
+t="$src/study/paper-scale/family-table.sh"
 fail() { echo "FAIL: $*"; exit 1; }
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 tab() { printf '%s' "$1" | tr '|' '\t'; }

@@ -1,4 +1,4 @@
-# Figures (owner: figures): examples/figures/run.sh --quick deposits a small packing, branches
+# Figures (owner: figures): study/paper-scale/figures/run.sh --quick deposits a small packing, branches
 # five short scenes from it and every analysis tool, draws Figs. 1–5, then check.sh asserts that
 # each PNG and TSV exists and that the robust numbers are sane (docs/figures.md).
 # About 1 minute on 2 cores (THREADS=1: the scenes run one after the other).
@@ -6,7 +6,7 @@ if(TARGET dilato-compaction)
   find_program(DL_GNUPLOT gnuplot)
   if(DL_GNUPLOT)
     add_test(NAME figures_quick
-      COMMAND sh -c "rm -rf \"$1\" && sh \"$0/examples/figures/run.sh\" --quick \"$2\" \"$1\" && sh \"$0/examples/figures/check.sh\" \"$1\""
+      COMMAND sh -c "rm -rf \"$1\" && sh \"$0/study/paper-scale/figures/run.sh\" --quick \"$2\" \"$1\" && sh \"$0/study/paper-scale/figures/check.sh\" \"$1\""
               ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/figures-quick ${CMAKE_BINARY_DIR}
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(figures_quick PROPERTIES TIMEOUT 600 LABELS "figures;slow"

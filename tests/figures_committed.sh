@@ -1,16 +1,16 @@
 #!/bin/sh
-# figures_committed.sh — examples/figures/redraw-committed.sh on the committed paper-scale
+# figures_committed.sh — study/paper-scale/figures/redraw-committed.sh on the committed paper-scale
 # tables: its compaction summaries must repeat the committed ones byte for byte (the
 # regime, the step share and every other column: a change of dilato-compaction that moves
 # a committed verdict fails here), and it must draw the four PNGs; claims-from-tables.sh
 # must give the arrested bottom of claim 9 and the slopes of claim 13 the docs state.
 #   usage: figures_committed.sh SOURCE_DIR BUILD_DIR OUT_DIR
 src=${1:?usage: figures_committed.sh SOURCE_DIR BUILD_DIR OUT_DIR}; build=${2:?}; out=${3:?}
-R="$src/examples/paper-campaign/results/paper-scale"
+R="$src/study/paper-scale/results/paper-scale"
 fail=0
 bad() { echo "figures_committed: FAIL $*"; fail=1; }
 rm -rf "$out"
-sh "$src/examples/figures/redraw-committed.sh" "$build" "$out" || { echo "figures_committed: FAIL redraw-committed.sh"; exit 1; }
+sh "$src/study/paper-scale/figures/redraw-committed.sh" "$build" "$out" || { echo "figures_committed: FAIL redraw-committed.sh"; exit 1; }
 cmp "$out/analysis/compaction_summary.tsv" "$R/compaction_summary.tsv" || bad "paper-scale compaction_summary.tsv differs from the committed one"
 cmp "$out/narrow/analysis/compaction_summary.tsv" "$R/narrow/compaction_summary.tsv" || bad "narrow compaction_summary.tsv differs from the committed one"
 cmp "$out/analysis/compaction_spread.tsv" "$R/compaction_spread.tsv" || bad "paper-scale compaction_spread.tsv differs from the committed one"
@@ -24,7 +24,7 @@ for r in dT5.6e-4 dT1e-3 dT2.5e-3 dT5e-3 dT1e-2; do
   [ "$(reg "$r")" = continuous ] || bad "$r: regime $(reg "$r"), the docs say continuous"
 done
 # the arithmetic figures of merit of the table of claims (claims 3, 9, 13) from the same tables
-cl=$(sh "$src/examples/figures/claims-from-tables.sh") || bad "claims-from-tables.sh failed"
+cl=$(sh "$src/study/paper-scale/figures/claims-from-tables.sh") || bad "claims-from-tables.sh failed"
 echo "$cl" | awk -F'\t' '$1 == "steady-dT5e-3/msd_fits.tsv" && $3 == "0-50" { f = ($5 < 0.3 && $7 < 0.5) } END { exit !f }' ||
   bad "claim 9: the steady 27 dT_c bottom band is not arrested (alpha1 < 0.3, alpha2 < 0.5) as the docs say"
 echo "$cl" | awk -F'\t' '$1 == "msd_fits.tsv" && $2 ~ /^dT/ && NF == 4 { n++; if ($4 < -1.5) k++ } END { exit !(n == 4 && k == 4) }' ||

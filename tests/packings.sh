@@ -1,11 +1,11 @@
 #!/bin/sh
-# packings.sh SOURCE WORK — examples/paper-campaign/targeted/packings.sh on hand-made
+# packings.sh SOURCE WORK — study/paper-scale/targeted/packings.sh on hand-made
 # equal-dT.sh summaries: the median, and the mean, standard deviation and standard error
 # of log10 Δφ over a set's packings, a failed run's row left out and counted, no log statistics for a set
 # with a Δφ ≤ 0, the distance of two sets in decades with its standard error, and errors
 # that name the file or the set.
 src=$1 work=$2
-t="$src/examples/paper-campaign/targeted/packings.sh"
+t="$src/study/paper-scale/targeted/packings.sh"
 fail() { echo "FAIL: $*"; exit 1; }
 rm -rf "$work" && mkdir -p "$work/a" "$work/b" "$work/z" && cd "$work" || exit 1
 hdr='family|kn|kt|mu|dTc|dT|dT_over_dTc|source|steps_per_cycle|dphi_5|dphi_10|dphi_end|cycles|ke_phase0_second_half'

@@ -27,7 +27,7 @@ if [ -z "$(awk -F'\t' 'NR > 1 && $16 > 0' hotspots_series.tsv)" ]; then
 fi
 # msd_master (Fig. 4): the x axis has its unit
 sect msd_fits.gp msd_master.png | grep -q "^set xlabel '(h ΔT / L)⁴ k_n d \[m d/τ²\]'" || fail "msd_master: x label without unit"
-grep -q "k_n d \[m d/τ²\]" "$src/examples/figures/plot.sh" || fail "Fig. 4 (examples/figures/plot.sh): x label without unit"
+grep -q "k_n d \[m d/τ²\]" "$src/study/paper-scale/figures/plot.sh" || fail "Fig. 4 (study/paper-scale/figures/plot.sh): x label without unit"
 # profile_Hhc: the y range is the values' (an explicit number), not one error bar's
 sect profile.gp profile_Hhc.png | grep -q "^set yrange \[0:[0-9.e+]*\]" || fail "profile_Hhc: y range: $(sect profile.gp profile_Hhc.png | grep yrange)"
 # profile_hc: no key entry for a kind of run that is not there
@@ -51,5 +51,5 @@ for g in trajectory_*.gp; do
 done
 # pdf: the terminal is noenhanced: no "10^k" printed as is
 ! grep -q "10^" pdf_*.gp || fail "pdf: '10^' printed literally: $(grep -o "[^']*10^[^']*" pdf_*.gp | head -1)"
-grep -q "10^k" "$src/examples/figures/plot.sh" && fail "examples/figures/plot.sh: '10^k' in a label (noenhanced terminal)"
+grep -q "10^k" "$src/study/paper-scale/figures/plot.sh" && fail "study/paper-scale/figures/plot.sh: '10^k' in a label (noenhanced terminal)"
 echo "plots.sh: ok"

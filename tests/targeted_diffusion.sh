@@ -1,5 +1,5 @@
 #!/bin/sh
-# targeted_diffusion.sh SOURCE WORK — examples/paper-campaign/targeted/diffusion.sh on
+# targeted_diffusion.sh SOURCE WORK — study/paper-scale/targeted/diffusion.sh on
 # synthetic msd_fits.tsv tables that obey the paper's master curve exactly,
 # D = (h ΔT / L)^4 k_n d / σ_yy with a Janssen σ_yy: the script must find D ∝ h^4 where
 # σ_yy has saturated, D ∝ ΔT^4 at every band, and a slope 1 of D σ_yy against the
@@ -26,7 +26,7 @@ with open("msd_fits.tsv", "w") as t:
             t.write("%s\t%g\t30\t%d\t%g\t30\t0.5\t0\t1\t0\t%.17g\t0\t0\t%.17g\t%.17g\t%.17g\t%d\t0\tnan\t0\n"
                     % (run, a, i, h, D, sig, x, D * sig, res))
 PY
-sh "$src/examples/paper-campaign/targeted/diffusion.sh" out lo=msd_fits.tsv:lo hi=msd_fits.tsv:hi > log 2>&1 ||
+sh "$src/study/paper-scale/targeted/diffusion.sh" out lo=msd_fits.tsv:lo hi=msd_fits.tsv:hi > log 2>&1 ||
   { cat log; echo "FAIL: diffusion.sh failed"; exit 1; }
 "$py" - <<'PY' || exit 1
 import csv, sys
@@ -53,10 +53,10 @@ if command -v gnuplot > /dev/null 2>&1; then
   [ -s out/diffusion.png ] || { cat log; echo "FAIL: gnuplot is here but no diffusion.png"; exit 1; }
 fi
 # bad input: a missing file and a run that is not in the table are named
-sh "$src/examples/paper-campaign/targeted/diffusion.sh" out2 x=nothere.tsv:lo 2> err && { echo "FAIL: a missing table was accepted"; exit 1; }
+sh "$src/study/paper-scale/targeted/diffusion.sh" out2 x=nothere.tsv:lo 2> err && { echo "FAIL: a missing table was accepted"; exit 1; }
 grep -q "nothere.tsv" err || { cat err; echo "FAIL: the message does not name the file"; exit 1; }
-sh "$src/examples/paper-campaign/targeted/diffusion.sh" out2 x=msd_fits.tsv:mid 2> err && { echo "FAIL: an absent run was accepted"; exit 1; }
+sh "$src/study/paper-scale/targeted/diffusion.sh" out2 x=msd_fits.tsv:mid 2> err && { echo "FAIL: an absent run was accepted"; exit 1; }
 grep -q "no rows of run 'mid'" err || { cat err; echo "FAIL: the message does not name the run"; exit 1; }
-sh "$src/examples/paper-campaign/targeted/diffusion.sh" out2 msd_fits.tsv 2> err && { echo "FAIL: a spec without LABEL= was accepted"; exit 1; }
+sh "$src/study/paper-scale/targeted/diffusion.sh" out2 msd_fits.tsv 2> err && { echo "FAIL: a spec without LABEL= was accepted"; exit 1; }
 grep -q "is not LABEL=MSD_FITS.tsv:RUN" err || { cat err; echo "FAIL: no usage message"; exit 1; }
 echo "targeted_diffusion: ok"

@@ -1,11 +1,11 @@
 #!/bin/sh
-# targeted_slices.sh SOURCE WORK — examples/paper-campaign/targeted/slices.sh on a
+# targeted_slices.sh SOURCE WORK — study/paper-scale/targeted/slices.sh on a
 # hand-made series: 40 grains on a vertical line, those above 20 d lowered by 0.5 d between
 # cycles 1 and 2 (a frame at phase 0.5 between them is not a cycle's frame): per 10 d slice
 # the grain count, the grains moved over 0.1 d and the median displacements; a cycle the
 # series lacks and a file that is not a series are named. Skipped (77) without h5py.
 src=$1 work=$2
-t="$src/examples/paper-campaign/targeted/slices.sh"
+t="$src/study/paper-scale/targeted/slices.sh"
 py=/usr/bin/python3
 [ -x $py ] || py=$(command -v python3)
 [ -n "$py" ] && "$py" -c "import h5py, numpy" 2> /dev/null || { echo "targeted_slices: skipped: no h5py"; exit 77; }

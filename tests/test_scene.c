@@ -186,6 +186,10 @@ static void t_examples(void) {
   snprintf(dir, sizeof dir, "%s/examples", src_dir());
   int n = load_all(dir);
   DL_CHECK_MSG(n >= 2, "only %d example scenes found under %s", n, dir);
+  /* the paper-scale study's scenes (deposit.cfg, branch.cfg, targeted/) parse too */
+  snprintf(dir, sizeof dir, "%s/study/paper-scale", src_dir());
+  n = load_all(dir);
+  DL_CHECK_MSG(n >= 6, "only %d study scenes found under %s", n, dir);
   snprintf(dir, sizeof dir, "%s/tests/scenes/good", src_dir());
   DL_CHECK(load_all(dir) >= 3);
 

@@ -10,7 +10,7 @@
 # and, per pair of runs at different amplitudes, the exponent n of D ∝ ΔT^n at each band
 # (the paper's law: 4). Which frames a table averaged (its --skip, the part of the run
 # after the compaction transient or not) is the caller's choice and goes in its label.
-#   examples/paper-campaign/targeted/diffusion.sh OUT_DIR LABEL=MSD_FITS.tsv:RUN ...
+#   study/paper-scale/targeted/diffusion.sh OUT_DIR LABEL=MSD_FITS.tsv:RUN ...
 # RUN is the `run` column of that table (dT5e-3, say). Writes OUT/diffusion.tsv (one row
 # per run), OUT/diffusion_pairs.tsv (one row per pair and band), OUT/diffusion_slices.tsv
 # and OUT/diffusion.gp, drawn by gnuplot when it is here into OUT/diffusion.png (D(h) of

@@ -8,11 +8,11 @@
 #     cycles 20–1000, of the steady part 400–1000 at 27 ΔT_c and at 53 ΔT_c);
 #   claim 13: slope of log10 D against log10 |σ_yy| over the slices above h_c^(σ) with a
 #     resolved D (msd_fits.tsv, h_c^(σ) from profile_summary.tsv).
-#   usage: examples/figures/claims-from-tables.sh [RESULTS_DIR]
-#          (default: examples/paper-campaign/results/paper-scale of this checkout)
+#   usage: study/paper-scale/figures/claims-from-tables.sh [RESULTS_DIR]
+#          (default: study/paper-scale/results/paper-scale of this checkout)
 set -e
 here=$(cd "$(dirname "$0")" && pwd)
-R=${1:-$here/../paper-campaign/results/paper-scale}
+R=${1:-$here/../results/paper-scale}
 [ -s "$R/compaction_summary.tsv" ] || { echo "claims-from-tables: $R/compaction_summary.tsv not found" >&2; exit 1; }
 
 echo "# claim 3 (ii): run, dphi(800 -> 1000), noise, ratio"

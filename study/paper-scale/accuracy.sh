@@ -1,6 +1,6 @@
 #!/bin/sh
 # accuracy.sh — what accuracy costs, on the paper's observables (issue 12 item 3).
-#   examples/paper-campaign/accuracy.sh [CAMPAIGN_DIR] [OUT_DIR]
+#   study/paper-scale/accuracy.sh [CAMPAIGN_DIR] [OUT_DIR]
 # Reads the finished points of the accuracy sweeps of a campaign (campaign.sh): 100 cycles
 # at 3 and 13 Delta T_c from the default packing (seed 1) with S = 25000 (the reference),
 # S = 75000 (the paper's) and dt = t_c/20 at the same cycle period (S = 10000), and from

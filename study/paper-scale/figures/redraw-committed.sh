@@ -1,8 +1,8 @@
 #!/bin/sh
 # redraw-committed.sh — redraw the paper-scale figures that the committed tables allow,
 # without the series (they are not in the repository): Figs. 1, 2 and 4 of
-# examples/paper-campaign/results/png/ and the Fig. 1 of results/paper-scale/narrow/.
-#   usage: examples/figures/redraw-committed.sh [BUILD_DIR] [OUT_DIR]
+# study/paper-scale/results/png/ and the Fig. 1 of results/paper-scale/narrow/.
+#   usage: study/paper-scale/figures/redraw-committed.sh [BUILD_DIR] [OUT_DIR]
 #          (defaults: build, out/figures-committed; the PNGs land in OUT/png/ and
 #          OUT/narrow/png/: copy them over the committed ones to update those)
 # 1. dilato-compaction recomputes every compaction statistic from the committed
@@ -20,7 +20,7 @@ set -e
 build=${1:-build}
 out=${2:-out/figures-committed}
 here=$(cd "$(dirname "$0")" && pwd)
-R="$here/../paper-campaign/results"
+R="$here/../results"
 [ -x "$build/dilato-compaction" ] || { echo "redraw-committed: $build/dilato-compaction not found: build first" >&2; exit 1; }
 command -v gnuplot >/dev/null || { echo "redraw-committed: gnuplot not found" >&2; exit 1; }
 tables() { awk -F'\t' -v d="$1" 'NR > 1 { printf "%s/compaction_%s.tsv ", d, $1 }' "$1/compaction_summary.tsv"; }

@@ -3,7 +3,7 @@
 # wall friction, which the paper does not state? Deposits the default family with μ_w = 0.6
 # and 1.0 and cycles each for 30 cycles at 3 ΔT_c (about 20 min of CPU in all), then the
 # profile tool. The μ_w = 0.3 reference is the campaign's accuracy-S p000.
-#   examples/paper-campaign/targeted/run.sh BUILD_DIR [OUT_DIR]
+#   study/paper-scale/targeted/run.sh BUILD_DIR [OUT_DIR]
 set -e
 b=${1:?usage: run.sh BUILD_DIR [OUT_DIR]}; here=$(cd "$(dirname "$0")" && pwd)
 out=${2:-out/targeted}; mkdir -p "$out/runs"

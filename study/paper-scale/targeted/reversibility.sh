@@ -22,7 +22,7 @@
 # plot of an existing OUT/summary.tsv.
 # About 4 s of one core per cycle of the paper scene: 16 s a final state, 36 s an
 # amplitude of the scan (10 by default).
-#   examples/paper-campaign/targeted/reversibility.sh CAMPAIGN_DIR BUILD_DIR [OUT_DIR]
+#   study/paper-scale/targeted/reversibility.sh CAMPAIGN_DIR BUILD_DIR [OUT_DIR]
 # BUILD_DIR holds a dilato with the mobilisation command (0.3 or later). Writes
 # OUT/summary.tsv (one row per measurement) and OUT/NAME/ the command's tables.
 set -eu

@@ -12,7 +12,7 @@
 # VARIANTS picks some (default: nodrag mu, which bracket the paper's range: φ0 = 0.829 and
 # 0.791 against 0.8167 for deposit.cfg; batch packs as deposit.cfg does, 0.8156). About 1-3 min of one core per deposition and
 # 9 min per 200 cycles. Then dilato-compaction on the branches (φ0 is the first frame's φ).
-#   examples/paper-campaign/targeted/loose.sh BUILD_DIR [OUT_DIR]
+#   study/paper-scale/targeted/loose.sh BUILD_DIR [OUT_DIR]
 # BUILD_DIR holds dilato (the campaign's DIR/build, so the physics is the campaign's); TOOLS
 # (default BUILD_DIR) the analysis tools.
 set -eu

@@ -10,7 +10,7 @@
 # decades with its standard error
 # √(se_A² + se_B²). A set with a Δφ ≤ 0 (no compaction at all, as at ΔT = 0) gets no log
 # statistics ("nan"); a failed run's row is left out and counted.
-#   examples/paper-campaign/targeted/packings.sh SET_DIR...
+#   study/paper-scale/targeted/packings.sh SET_DIR...
 set -eu
 [ $# -ge 1 ] || { echo "usage: packings.sh SET_DIR... (PAIRS=\"A:B ...\" adds distances)" >&2; exit 2; }
 for d in "$@"; do

@@ -17,7 +17,7 @@
 # deposits and cycles a column of that width at the paper's height: N = 250 WIDTH grains,
 # rained in batches of 8 WIDTH (the narrow/ variant is WIDTH=15: pass its campaign folder,
 # whose deposit points are at L = 15); runs named NAME_L<WIDTH>.
-#   examples/paper-campaign/targeted/equal-dT.sh CAMPAIGN_DIR BUILD_DIR [OUT_DIR]
+#   study/paper-scale/targeted/equal-dT.sh CAMPAIGN_DIR BUILD_DIR [OUT_DIR]
 # About 1 min of one core per family and cycle count 20, plus 2 min per deposition that the
 # campaign has not done yet. Writes OUT/summary.tsv, OUT/NAME/ (the runs) and OUT/NAME.tsv
 # (φ and KE per cycle).

@@ -1,10 +1,10 @@
 #!/bin/sh
 # campaign.sh — every paper-scale run behind Figs. 1-5 (docs/paper-scale.md), as one campaign
 # that survives interruptions.
-#   examples/paper-campaign/campaign.sh start  [DIR]   build (first start), then run in the background
-#   examples/paper-campaign/campaign.sh status [DIR]   each point's cycles, state; ETA of the whole
-#   examples/paper-campaign/campaign.sh stop   [DIR]   SIGTERM: every running point checkpoints
-#   examples/paper-campaign/campaign.sh run    [DIR]   the scheduler in the foreground (start uses it)
+#   study/paper-scale/campaign.sh start  [DIR]   build (first start), then run in the background
+#   study/paper-scale/campaign.sh status [DIR]   each point's cycles, state; ETA of the whole
+#   study/paper-scale/campaign.sh stop   [DIR]   SIGTERM: every running point checkpoints
+#   study/paper-scale/campaign.sh run    [DIR]   the scheduler in the foreground (start uses it)
 # DIR defaults to $DILATO_CAMPAIGN, else $HOME/dilato-campaign: a folder outside the work tree.
 # At its first start the campaign copies the committed sources of this checkout (git archive
 # HEAD) to DIR/src, builds them into DIR/build and records the commit in DIR/COMMIT: later
@@ -79,7 +79,7 @@ setup() {
       die "build failed: see $dir/build.log"
     git -C "$repo" status --porcelain | grep -q . && dirty=" (the work tree had uncommitted changes, not included)" || dirty=""
     echo "$commit $(date -u '+%F %T') UTC$dirty" > "$dir/COMMIT"
-    copy_config "${CONFIG:-$dir/src/examples/paper-campaign}"
+    copy_config "${CONFIG:-$dir/src/study/paper-scale}"
   fi
   # a later start cannot change the variant: its points and plan are laid out already
   was=$(cat "$dir/VARIANT" 2>/dev/null)

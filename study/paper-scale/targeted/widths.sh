@@ -8,7 +8,7 @@
 # profile tool gives H − h_c^(σ) (breakpoint) and the Janssen length λ per width, and the
 # table ends with least-squares lines through the origin of both against L.
 # About 14 min of CPU in all, two runs at a time, one thread each.
-#   examples/paper-campaign/targeted/widths.sh BUILD_DIR [OUT_DIR]
+#   study/paper-scale/targeted/widths.sh BUILD_DIR [OUT_DIR]
 # WIDTHS (default "25 30 40 60") lists the widths; an entry L:N sets the grain count too (a
 # taller column: "40:15000 60:33000" gives H ~ 9 L, where a column of N = 250 L is only 4-6 L
 # tall at L = 40-60), named L40n15000; L:N:SEED another packing (L30n7500s2). CYCLES (default 30) and SKIP (default 10) set the runs.

@@ -3,9 +3,9 @@
 # family's runs with Δφ after the compared number of cycles, and beside it the default
 # family's Δφ at the same ΔT/ΔT_c (what the paper's collapse predicts) and at the same bare
 # ΔT (the comparison ΔT_c has to beat), both interpolated by dilato-compaction.
-#   examples/paper-campaign/family-table.sh ANALYSIS_DIR > table.md
+#   study/paper-scale/family-table.sh ANALYSIS_DIR > table.md
 # ANALYSIS_DIR holds dilato-compaction's compaction_summary.tsv and compaction_spread.tsv
-# (examples/paper-campaign/results/paper-scale/). The reference family is family 0 of the
+# (study/paper-scale/results/paper-scale/). The reference family is family 0 of the
 # summary (the default family when it is in the analysis); REF=N picks another.
 # A Δφ that is not above twice its noise (dphi_err) is marked "≤ 2σ"; "—" where the
 # reference family has no run on both sides of the point, or has Δφ ≤ 0 there.

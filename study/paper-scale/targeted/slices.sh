@@ -6,7 +6,7 @@
 # how many moved by more than 0.1 d, the median |displacement| and the median vertical
 # displacement, in diameters; the header lines give the column height, the coordination
 # and φ at both frames.
-#   examples/paper-campaign/targeted/slices.sh SERIES.h5 CYCLE_A CYCLE_B [SLICE_D] [LABEL]
+#   study/paper-scale/targeted/slices.sh SERIES.h5 CYCLE_A CYCLE_B [SLICE_D] [LABEL]
 # SLICE_D: the slice thickness (default 20 d); LABEL: the first comment line (default the
 # file's path). Seconds.
 set -eu
