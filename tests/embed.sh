@@ -3,7 +3,8 @@
 #   install:      `cmake --install BUILD_DIR --prefix WORK/prefix`, then check the installed
 #                 tree (programs, man pages, headers, libdilato.a/.so with its SONAME, CMake
 #                 package, dilato.pc); build tests/embed with find_package(dilato), and
-#                 tests/embed/main.c with `cc $(pkg-config --cflags --libs dilato)`; run all.
+#                 tests/embed/main.c with `cc $(pkg-config --cflags --libs dilato)`, and
+#                 examples/c with find_package(dilato); run all.
 #   subdirectory: build tests/embed with add_subdirectory(SOURCE_DIR) (library only) and run it.
 set -e
 mode=$1 build=$2 src=$3 work=$4
@@ -46,6 +47,12 @@ if [ "$mode" = install ]; then
   cmake --build "$work/user" > "$work/build.log" 2>&1 || { cat "$work/build.log"; fail "build (find_package)"; }
   "$work/user/user" || fail "user program (shared library)"
   "$work/user/user_static" || fail "user program (static library)"
+  # the C examples as an installed user builds them (examples/c/README.md)
+  cfg_quiet -S "$src/examples/c" -B "$work/examples" -DCMAKE_PREFIX_PATH="$p"
+  cmake --build "$work/examples" > "$work/build.log" 2>&1 || { cat "$work/build.log"; fail "build examples/c (find_package)"; }
+  "$work/examples/run_cycles" "$src/examples/c/tiny.cfg" "$work/examples/run" > "$work/examples/run.txt" &&
+    "$work/examples/read_series" "$work/examples/run/series.h5" > /dev/null || fail "examples/c programs (installed library)"
+  grep -q "^cycle 4 " "$work/examples/run.txt" || fail "examples/c run_cycles: no cycle 4"
   if command -v pkg-config > /dev/null; then
     PKG_CONFIG_PATH=$libdir/pkgconfig; export PKG_CONFIG_PATH
     [ "$(pkg-config --modversion dilato)" = "$DL_VERSION" ] || fail "pkg-config --modversion"

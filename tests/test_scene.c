@@ -185,7 +185,7 @@ static void t_examples(void) {
   char dir[4096];
   snprintf(dir, sizeof dir, "%s/examples", src_dir());
   int n = load_all(dir);
-  DL_CHECK_MSG(n >= 2, "only %d example scenes found under %s", n, dir);
+  DL_CHECK_MSG(n >= 3, "only %d example scenes found under %s", n, dir);
   /* the paper-scale study's scenes (deposit.cfg, branch.cfg, targeted/) parse too */
   snprintf(dir, sizeof dir, "%s/study/paper-scale", src_dir());
   n = load_all(dir);
