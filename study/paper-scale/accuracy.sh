@@ -1,5 +1,5 @@
 #!/bin/sh
-# accuracy.sh — what accuracy costs, on the paper's observables (issue 12 item 3).
+# accuracy.sh — what accuracy costs, on the paper's observables.
 #   study/paper-scale/accuracy.sh [CAMPAIGN_DIR] [OUT_DIR]
 # Reads the finished points of the accuracy sweeps of a campaign (campaign.sh): 100 cycles
 # at 3 and 13 Delta T_c from the default packing (seed 1) with S = 25000 (the reference),
