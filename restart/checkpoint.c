@@ -1389,6 +1389,11 @@ enum dl_status dl_checkpoint_latest_for(const char *dir, const struct dl_scene *
       free(e);
       return DL_OK;
     }
+    if (s2 == DL_ERR_NOMEM) { /* the check could not run: says nothing of the file */
+      free(e);
+      return dl_error_set(err, DL_ERR_NOMEM, "cannot check %s: out of memory (%s); no checkpoint was skipped: "
+                          "raise the memory limit (ulimit -v) and rerun", full, e2.msg);
+    }
     if (s2 == DL_ERR_MISMATCH && !mismatch.msg[0]) mismatch = e2;
     used = dl__append(skipped, skipped_size, used, "skipped %s: %s\n", e[k].name, e2.msg);
   }

@@ -19,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -80,8 +81,13 @@ static unsigned long long dl__vm_bytes(void) {
 #endif
 #endif
 
-static void dl__child(int fd, dl__isolated_fn fn, void *arg, long cpu_seconds, size_t out_cap,
-                      unsigned long long mem_bytes) {
+/* The least address space a check of a checkpoint or series needs beside what the
+ * process holds: 32 MiB and 4 times the file (measured: checks of a 1.2 MB checkpoint of
+ * 7500 grains failed in HDF5 with up to 16 MiB to spare and passed with 20 MiB). */
+#define DL__ISO_MIN_ROOM (32ULL << 20)
+
+static void dl__child(int fd, dl__isolated_fn fn, void *arg, const char *what, long cpu_seconds,
+                      size_t out_cap, unsigned long long mem_bytes) {
   signal(SIGTERM, SIG_IGN);
   signal(SIGINT, SIG_IGN);
   signal(SIGUSR1, SIG_IGN);
@@ -103,6 +109,28 @@ static void dl__child(int fd, dl__isolated_fn fn, void *arg, long cpu_seconds, s
 #else
   (void)mem_bytes;
 #endif
+  /* A limit the check cannot be given room under (ulimit -v sets the hard limit too): a
+   * check with too little memory fails in HDF5 like a damaged file would, so it is not
+   * attempted; the caller gets DL_ERR_NOMEM, which says nothing about the file. */
+  {
+    struct rlimit cur;
+    struct stat fst;
+    const unsigned long long vm = dl__vm_bytes();
+    const unsigned long long room =
+        DL__ISO_MIN_ROOM + (what && stat(what, &fst) == 0 ? 4ULL * (unsigned long long)fst.st_size : 0);
+    if (vm > 0 && getrlimit(RLIMIT_AS, &cur) == 0 && cur.rlim_cur != RLIM_INFINITY &&
+        (unsigned long long)cur.rlim_cur < vm + room) {
+      struct dl_error e = {0};
+      dl_error_set(&e, DL_ERR_NOMEM, "the memory limit (%.0f MiB of address space, ulimit -v) leaves %.0f MiB "
+                   "beside the %.0f MiB in use, and a check of the file needs at least %.0f MiB",
+                   (double)cur.rlim_cur / 1048576.0,
+                   (double)cur.rlim_cur > (double)vm ? ((double)cur.rlim_cur - (double)vm) / 1048576.0 : 0.0,
+                   (double)vm / 1048576.0, (double)room / 1048576.0);
+      struct dl__iso_head h = {(int32_t)DL_ERR_NOMEM, (uint32_t)strnlen(e.msg, sizeof e.msg), 0};
+      int bad = dl__write_all(fd, &h, sizeof h) || dl__write_all(fd, e.msg, h.msg_len);
+      _exit(bad ? 3 : 0);
+    }
+  }
   int fs = dl__fault_signal();
   if (fs > 0) {
     signal(fs, SIG_DFL);
@@ -149,7 +177,7 @@ enum dl_status dl__isolated(dl__isolated_fn fn, void *arg, const char *what, lon
     signal(SIGINT, SIG_IGN);
     signal(SIGUSR1, SIG_IGN);
     sigprocmask(SIG_SETMASK, &old, NULL);
-    dl__child(p[1], fn, arg, cpu_seconds, out_cap, mem_bytes);
+    dl__child(p[1], fn, arg, what, cpu_seconds, out_cap, mem_bytes);
   }
   sigprocmask(SIG_SETMASK, &old, NULL);
   close(p[1]);

@@ -48,6 +48,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <time.h>
@@ -501,6 +502,37 @@ static int dl__series_complete(const struct dl_run *R, long frames) {
          dl_checkpoint_series_check(R->series_path, frames, dl_sim_step(R->sim), &n, &e) == DL_OK && n == frames;
 }
 
+/* The address space a run needs, measured with Debian's HDF5 1.10 and glibc (VmPeak of
+ * runs of 7500 and 200000 grains at 1 and 2 threads, series and checkpoints on): about
+ * 52 MiB of libraries and buffers, the 8 MiB stack of each thread, 590 bytes per grain;
+ * and the room the forked checks of checkpoints and series are given (restart/isolate.c:
+ * 32 MiB and more), so 80 MiB before threads and grains. */
+static unsigned long long dl__memory_need(long grains, int threads) {
+  if (threads < 1) threads = 1;
+  return (80ULL << 20) + (8ULL << 20) * (unsigned long long)threads + 640ULL * (unsigned long long)(grains > 0 ? grains : 0);
+}
+
+/* Refuse, before anything is read or written, a run the address-space limit (ulimit -v)
+ * cannot hold: it would fail part way (an HDF5 call, a thread start), or worse, crash.
+ * DILATO_MEMORY_CHECK=0 skips the check. */
+static enum dl_status dl__memory_check(const struct dl_run *R, int threads, struct dl_error *err) {
+  const char *env = getenv("DILATO_MEMORY_CHECK");
+  if (env && !strcmp(env, "0")) return DL_OK;
+  struct rlimit rl;
+  if (getrlimit(RLIMIT_AS, &rl) != 0 || rl.rlim_cur == RLIM_INFINITY) return DL_OK;
+  const long n = R->scene.n_grains > 0 ? R->scene.n_grains : R->scene.init.n;
+  const unsigned long long need = dl__memory_need(n, threads);
+  if ((unsigned long long)rl.rlim_cur >= need) return DL_OK;
+  return dl_error_set(err, DL_ERR_NOMEM,
+                      "the run needs about %.0f MiB of address space (%ld grains, %d thread%s: 80 MiB of "
+                      "libraries, buffers and room for the checks of its files, 8 MiB a thread, 640 bytes "
+                      "a grain), but the limit is %.0f MiB "
+                      "(ulimit -v %llu): raise it, or run with fewer threads; nothing was read or written",
+                      (double)need / 1048576.0, n, threads, threads == 1 ? "" : "s",
+                      (double)rl.rlim_cur / 1048576.0,
+                      (unsigned long long)rl.rlim_cur / 1024ULL);
+}
+
 static enum dl_status dl__open(struct dl_run *R, const char *out_dir, struct dl_error *err) {
   struct dl_error e = {0};
   enum dl_status st;
@@ -510,6 +542,11 @@ static enum dl_status dl__open(struct dl_run *R, const char *out_dir, struct dl_
   snprintf(R->out, sizeof R->out, "%s", out_dir);
   snprintf(R->restart_dir, sizeof R->restart_dir, "%.*s/restart", PATH_MAX - 64, out_dir);
   snprintf(R->series_path, sizeof R->series_path, "%.*s/series.h5", PATH_MAX - 64, out_dir);
+  {
+    char why0[2 * PATH_MAX + 96];
+    const int th = R->opt.threads > 0 ? R->opt.threads : dl__cpus_usable(why0, sizeof why0);
+    if ((st = dl__memory_check(R, th, &e))) return dl__fail(R, err, st, "%s", e.msg);
+  }
   char note[DL_ERROR_MSG_MAX]; /* the folder's lock before anything in it is touched */
   if ((st = dl__lock_take(out_dir, &R->lock, note, sizeof note, &e))) return dl__fail(R, err, st, "%s", e.msg);
   if (note[0]) dl__say(R, DL_RUN_NOTE, "%s", note);

@@ -40,6 +40,13 @@ add_test(NAME test_complete COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_complete
   $<TARGET_FILE:series_compare> WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(test_complete PROPERTIES TIMEOUT 300 LABELS "restart;robust")
 
+# Under ulimit -v: a run the limit cannot hold is refused up front with the amount; starved
+# checks of checkpoints refuse the resume instead of calling good checkpoints damaged.
+# Labelled slow: AddressSanitizer's reservations make ulimit -v meaningless.
+add_test(NAME test_memlimit COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_memlimit.sh $<TARGET_FILE:dilato_cli>
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(test_memlimit PROPERTIES TIMEOUT 300 LABELS "restart;robust;slow")
+
 # One writer per run folder (src/lock.c): two runs together, readers, SIGKILL, the
 # requeue race, fake holders, the lease alone; HDF5_USE_FILE_LOCKING=FALSE throughout.
 add_test(NAME test_lock COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_lock.sh $<TARGET_FILE:dilato_cli>
