@@ -69,7 +69,7 @@ enum dl_status dl_tool_close(FILE *f, const char *dir, const char *name, struct 
 }
 
 /* The shared gnuplot preamble (written as dir/dilato.gp, loaded by every script the tools
- * write and by examples/figures/plot.sh): terminal, fonts, UTF-8, a 12-colour line
+ * write and by study/paper-scale/figures/plot.sh): terminal, fonts, UTF-8, a 12-colour line
  * palette, a continuous palette for curves coloured by height, key placement inside the
  * plot, and macros that switch log axes on with 1e%T tick labels. A script may set
  * dl_size ("W,H" in pixels) and dl_font ("Sans,11") before loading it. */
