@@ -74,6 +74,8 @@ struct dl_run {
   struct dl_lock *lock; /* one writer per run folder (src/lock.h), from open to close */
   volatile sig_atomic_t stop; /* 0, a signal number, or -1 (a stop that is no signal)   */
   int done;
+  int mem;                   /* a run in memory (out_dir NULL): no folder, nothing written */
+  int64_t obs_step;          /* the step of the last observer call (-1: none yet)       */
   double t_start, t_last_report, t_last_ckpt;
   double ckpt_cost;          /* wall time of the last checkpoint transaction [s]        */
   int64_t step_last_report;
@@ -161,6 +163,7 @@ static void dl__series_backup_path(const struct dl_run *R, char *out, size_t len
 /* The checkpoint transaction of the header comment. kind: "periodic", "timed", "final",
  * "signal" or "postmortem" (no series copy, no pruning, its own file name). */
 static enum dl_status dl__checkpoint(struct dl_run *R, const char *kind, struct dl_error *err) {
+  if (R->mem) return DL_OK; /* a run in memory writes nothing */
   struct dl_error e = {0};
   const double t0 = dl__clock();
   char path[PATH_MAX + 64];
@@ -323,6 +326,7 @@ static enum dl_status dl__open_series(struct dl_run *R, struct dl_error *err) {
  * progress report: what `dilato status DIR` shows while the run goes on. key = value
  * lines; docs/series.md ("Watching a running run"). Best effort: a failure is ignored. */
 static void dl__status_file(const struct dl_run *R, const struct dl_run_progress *P, double t) {
+  if (R->mem) return;
   struct dl_sim *s = R->sim;
   const struct dl_scene *sc = dl_sim_scene(s);
   char path[PATH_MAX + 32], tmp[PATH_MAX + 48], host[256] = "", ck[PATH_MAX + 64] = "";
@@ -537,16 +541,37 @@ static enum dl_status dl__open(struct dl_run *R, const char *out_dir, struct dl_
   struct dl_error e = {0};
   enum dl_status st;
   const char *ckpt = R->opt.checkpoint;
-  if (strlen(out_dir) > PATH_MAX - 64)
-    return dl__fail(R, err, DL_ERR_ARG, "output folder path too long: %s", out_dir);
-  snprintf(R->out, sizeof R->out, "%s", out_dir);
-  snprintf(R->restart_dir, sizeof R->restart_dir, "%.*s/restart", PATH_MAX - 64, out_dir);
-  snprintf(R->series_path, sizeof R->series_path, "%.*s/series.h5", PATH_MAX - 64, out_dir);
+  R->obs_step = -1;
   {
     char why0[2 * PATH_MAX + 96];
     const int th = R->opt.threads > 0 ? R->opt.threads : dl__cpus_usable(why0, sizeof why0);
     if ((st = dl__memory_check(R, th, &e))) return dl__fail(R, err, st, "%s", e.msg);
   }
+  if (!out_dir) { /* in memory: the simulation only, fresh or from opt.checkpoint (read only) */
+    R->mem = 1;
+    R->last_ckpt_step = -1;
+    if (ckpt) {
+      long frames = 0;
+      if ((st = dl_checkpoint_load(ckpt, &R->scene, &R->sim, &frames, &e)) != DL_OK)
+        return dl__fail(R, err, st, "%s", e.msg);
+      dl__say(R, DL_RUN_INFO, "in memory, from %s (step %lld, cycle %ld)", ckpt, (long long)dl_sim_step(R->sim),
+              dl_sim_cycle(R->sim));
+    } else if ((st = dl_sim_create(&R->scene, &R->sim, &e)) != DL_OK) {
+      return dl__fail(R, err, st, "%s", e.msg);
+    }
+    char why[2 * PATH_MAX + 96];
+    dl_sim_set_threads(R->sim, R->opt.threads > 0 ? R->opt.threads : dl__cpus_usable(why, sizeof why));
+    dl_sim_set_min_grains_per_thread(R->sim, DL__RUN_GRAINS_PER_THREAD);
+    R->t_start = R->t_last_report = R->t_last_ckpt = dl__clock();
+    R->step_last_report = dl_sim_step(R->sim);
+    if (dl_sim_stage(R->sim) == 3) R->done = 1;
+    return DL_OK;
+  }
+  if (strlen(out_dir) > PATH_MAX - 64)
+    return dl__fail(R, err, DL_ERR_ARG, "output folder path too long: %s", out_dir);
+  snprintf(R->out, sizeof R->out, "%s", out_dir);
+  snprintf(R->restart_dir, sizeof R->restart_dir, "%.*s/restart", PATH_MAX - 64, out_dir);
+  snprintf(R->series_path, sizeof R->series_path, "%.*s/series.h5", PATH_MAX - 64, out_dir);
   char note[DL_ERROR_MSG_MAX]; /* the folder's lock before anything in it is touched */
   if ((st = dl__lock_take(out_dir, &R->lock, note, sizeof note, &e))) return dl__fail(R, err, st, "%s", e.msg);
   if (note[0]) dl__say(R, DL_RUN_NOTE, "%s", note);
@@ -615,7 +640,7 @@ static enum dl_status dl__open(struct dl_run *R, const char *out_dir, struct dl_
 enum dl_status dl_run_open(const struct dl_scene *sc, const char *out_dir, const struct dl_run_options *opt,
                            struct dl_run **out, struct dl_error *err) {
   *out = NULL;
-  if (!sc || !out_dir) return dl_error_set(err, DL_ERR_ARG, "dl_run_open: scene and output folder are required");
+  if (!sc) return dl_error_set(err, DL_ERR_ARG, "dl_run_open: a scene is required");
   struct dl_run *R = calloc(1, sizeof *R);
   if (!R) return dl_error_set(err, DL_ERR_NOMEM, "out of memory");
   if (opt)
@@ -651,9 +676,50 @@ static enum dl_status dl__finish(struct dl_run *R, struct dl_error *err) {
     if (st != DL_OK) return dl__fail(R, err, st, "%s", e.msg);
   }
   R->done = 1;
+  if (R->mem) return DL_OK;
   dl__say(R, DL_RUN_INFO, "done: %ld cycles, step %lld, %.1f s wall", dl_sim_cycle(s), (long long)dl_sim_step(s),
           dl__clock() - R->t_start);
   return DL_OK;
+}
+
+/* The observer's sample phases: step floor(S q / K) into a cycle of S steps, q = 1 … K−1.
+ * Returns the steps from `into` to the next one (0: none left in this cycle) and its q. */
+static int64_t dl__to_sample(int64_t S, long K, int64_t into, long *q_out) {
+  if (K < 2) return 0;
+  long q = (long)((into * (int64_t)K) / S);
+  for (; q < K; q++) {
+    const int64_t at = (S * (int64_t)q) / (int64_t)K;
+    if (q >= 1 && at > into) {
+      if (q_out) *q_out = q;
+      return at - into;
+    }
+  }
+  return 0;
+}
+
+/* Tell the observer what the step just reached is; once per step. A nonzero return is a
+ * stop request. */
+static void dl__observe(struct dl_run *R) {
+  if (!R->opt.observe) return;
+  struct dl_sim *s = R->sim;
+  const int64_t step = dl_sim_step(s);
+  if (step == R->obs_step) return;
+  R->obs_step = step;
+  struct dl_run_event ev = {DL_RUN_EVENT_STEPS, dl_sim_stage(s), step, dl_sim_cycle(s), 0, dl_sim_phase(s), s};
+  if (ev.stage == 2 || ev.stage == 3) {
+    const int64_t S = dl_sim_scene(s)->steps_per_cycle;
+    const int64_t into = ev.stage == 3 ? 0 : S - dl_sim_steps_to_cycle_end(s);
+    long q = 0;
+    if (into == 0) {
+      ev.kind = DL_RUN_EVENT_CYCLE;
+    } else if (R->opt.observe_samples > 1 && into > 0 &&
+               dl__to_sample(S, R->opt.observe_samples, into - 1, &q) == 1) {
+      ev.kind = DL_RUN_EVENT_SAMPLE;
+      ev.sample = q;
+    }
+  }
+  if (ev.stage == 3 && ev.kind != DL_RUN_EVENT_CYCLE) return;
+  if (R->opt.observe(R->opt.user, &ev) && !R->stop) R->stop = -1;
 }
 
 enum dl_status dl_run_advance(struct dl_run *R, int64_t max_steps, struct dl_error *err) {
@@ -671,13 +737,17 @@ enum dl_status dl_run_advance(struct dl_run *R, int64_t max_steps, struct dl_err
     int stage = dl_sim_stage(s);
     /* the series starts at the first cycle boundary of the run: cycle 0, or the cycle a
      * branch (grains.from) starts at */
-    if (stage == 2 && !R->series && dl_sim_steps_to_cycle_end(s) == S) {
+    if (stage == 2 && !R->series && !R->mem && dl_sim_steps_to_cycle_end(s) == S) {
       if ((st = dl__open_series(R, err)) || (st = dl__write_frame(R, 0, err))) return st;
     }
+    if (stage >= 2) dl__observe(R); /* the first cycle boundary the run starts at or reaches */
     if (stage == 3) break;
     if (R->stop) {
       const int sig = R->stop;
       R->stop = 0;
+      if (R->mem)
+        return dl_error_set(err, DL_INTERRUPTED, "stopped at step %lld (a run in memory: nothing written)",
+                            (long long)dl_sim_step(s));
       if (sig > 0)
         dl__say(R, DL_RUN_NOTE, "caught signal %d at step %lld: writing a checkpoint", sig, (long long)dl_sim_step(s));
       else
@@ -699,6 +769,8 @@ enum dl_status dl_run_advance(struct dl_run *R, int64_t max_steps, struct dl_err
         int64_t to_sub = sub - ph % sub;
         if (to_sub < chunk) chunk = to_sub;
       }
+      const int64_t to_obs = R->opt.observe ? dl__to_sample(S, R->opt.observe_samples, ph, NULL) : 0;
+      if (to_obs > 0 && to_obs < chunk) chunk = to_obs;
     }
     /* with the energy budget on, one step per dl_sim_advance while cycling (the same
      * bits); otherwise dl_sim_advance itself */
@@ -711,6 +783,7 @@ enum dl_status dl_run_advance(struct dl_run *R, int64_t max_steps, struct dl_err
       return dl_error_set(err, st, "run stopped: %s", e.msg);
     }
     if (st != DL_OK) return dl__fail(R, err, st, "%s", e.msg);
+    if (dl_sim_stage(s) < 2) dl__observe(R); /* a stretch of the deposition */
     if (dl_sim_stage(s) >= 2 && R->series) {
       /* events of the step just reached */
       int64_t into = S - dl_sim_steps_to_cycle_end(s); /* 0 at a cycle boundary */
@@ -734,6 +807,7 @@ enum dl_status dl_run_advance(struct dl_run *R, int64_t max_steps, struct dl_err
     if (sc->checkpoint_minutes > 0 &&
         dl__clock() - R->t_last_ckpt > fmax(60.0 * sc->checkpoint_minutes, 4.0 * R->ckpt_cost))
       if ((st = dl__checkpoint(R, "timed", err))) return st;
+    if (dl_sim_stage(s) == 2) dl__observe(R); /* after the frame and checkpoint of the step */
     dl__report(R, 0);
   }
   return dl__finish(R, err);

@@ -8,6 +8,10 @@
  * (series_compare, the program restart_kill.sh uses). Reopening a finished run folder
  * writes nothing new. Also: the messages reach the callback (none is printed by the
  * library), and a stop asked for before any step writes a checkpoint of that state.
+ * Observers (options.observe): with K samples per cycle they see every cycle boundary and
+ * the steps floor(S q / K) of every cycle, once each and in order, and the bits do not
+ * change; a run in memory (no folder) writes nothing and ends in A's state; an observer
+ * that returns nonzero stops the run.
  * Usage: test_run SERIES_COMPARE (run in a scratch folder). */
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,7 +35,7 @@ static const char *SCENE =
 
 /* What the callbacks saw. */
 struct seen {
-  int messages, resuming, stopped, progress;
+  int messages, resuming, stopped, progress, complete;
   char last[1024];
 };
 
@@ -41,6 +45,7 @@ static void on_message(void *user, enum dl_run_level level, const char *text) {
   s->messages++;
   if (strstr(text, "resuming from")) s->resuming++;
   if (strstr(text, "stop requested at step")) s->stopped++;
+  if (strstr(text, "is complete")) s->complete++;
   snprintf(s->last, sizeof s->last, "%s", text);
 }
 
@@ -100,6 +105,51 @@ static void stop_here(struct dl_run *run, struct seen *seen, const char *dir) {
   dl_checkpoint_name(rd, step, ck, sizeof ck);
   struct stat sb;
   DL_CHECK_MSG(stat(ck, &sb) == 0, "no checkpoint %s after the stop", ck);
+}
+
+/* What an observer saw: the events in order, checked as they come. */
+struct watch {
+  long K, S, cycles_seen, samples_seen, steps_seen, bad, stop_at_cycle;
+  int64_t last_step, cycle_start;
+  long next_q;
+  char why[256];
+};
+
+static int on_event(void *user, const struct dl_run_event *ev) {
+  struct watch *w = user;
+  if (ev->step <= w->last_step && !w->bad) {
+    w->bad = 1;
+    snprintf(w->why, sizeof w->why, "step %lld after %lld", (long long)ev->step, (long long)w->last_step);
+  }
+  w->last_step = ev->step;
+  if (ev->kind == DL_RUN_EVENT_STEPS) {
+    w->steps_seen++;
+    return 0;
+  }
+  if (ev->kind == DL_RUN_EVENT_CYCLE) {
+    if (w->cycles_seen > 0 && w->next_q != w->K && !w->bad) {
+      w->bad = 1;
+      snprintf(w->why, sizeof w->why, "cycle %ld ended after sample %ld of %ld", ev->cycle, w->next_q - 1, w->K);
+    }
+    if (ev->phase != 0.0 && ev->stage == 2 && !w->bad) {
+      w->bad = 1;
+      snprintf(w->why, sizeof w->why, "cycle event at phase %g", ev->phase);
+    }
+    w->cycles_seen++;
+    w->cycle_start = ev->step;
+    w->next_q = 1;
+    return w->stop_at_cycle > 0 && ev->cycle == w->stop_at_cycle;
+  }
+  /* a sample: the next q, at its step */
+  const int64_t want = w->cycle_start + (w->S * ev->sample) / w->K;
+  if ((ev->sample != w->next_q || ev->step != want) && !w->bad) {
+    w->bad = 1;
+    snprintf(w->why, sizeof w->why, "sample %ld at step %lld, expected sample %ld at %lld", ev->sample,
+             (long long)ev->step, w->next_q, (long long)want);
+  }
+  w->next_q++;
+  w->samples_seen++;
+  return 0;
 }
 
 static int same_series(const char *cmp, const char *a, const char *b) {
@@ -170,7 +220,7 @@ int main(int argc, char **argv) {
   /* a finished folder reopened: nothing left to do, the state and series stay A's */
   struct seen sa2 = {0};
   struct dl_run *a = open_run(&sc, "run_test/A", &sa2);
-  DL_CHECK(sa2.resuming == 1);
+  DL_CHECK(sa2.resuming == 0 && sa2.complete == 1);
   DL_CHECK(finish(a) == hA);
   DL_CHECK(same_series(cmp, "run_test/A", "run_test/B"));
 
@@ -198,6 +248,61 @@ int main(int argc, char **argv) {
   DL_CHECK(e == NULL);
   DL_CHECK_STR_CONTAINS(err.msg, "nowhere");
   DL_CHECK_STR_CONTAINS(se.last, err.msg);
+
+  /* observed at K = 7 samples a cycle (200 steps: samples at 28, 57, 85, 114, 142, 171),
+   * in its own folder: every event once and in order, and A's bits and series */
+  struct watch w = {7, 200, 0, 0, 0, 0, 0, -1, 0, 1, ""};
+  struct dl_run_options ow;
+  dl_run_options_init(&ow);
+  ow.threads = 1;
+  ow.observe = on_event;
+  ow.observe_samples = 7;
+  ow.user = &w;
+  struct dl_run *f = NULL;
+  DL_CHECK(dl_run_open(&sc, "run_test/F", &ow, &f, &err) == DL_OK);
+  DL_CHECK(finish(f) == hA);
+  DL_CHECK_MSG(!w.bad, "observer: %s", w.why);
+  DL_CHECK_MSG(w.cycles_seen == 9 && w.samples_seen == 8 * 6, "observer saw %ld cycle boundaries, %ld samples",
+               w.cycles_seen, w.samples_seen);
+  DL_CHECK(w.steps_seen > 0); /* the deposition's stretches */
+  DL_CHECK(same_series(cmp, "run_test/A", "run_test/F"));
+
+  /* in memory: no folder, nothing written, A's final state */
+  struct watch wm = {3, 200, 0, 0, 0, 0, 0, -1, 0, 1, ""};
+  ow.user = &wm;
+  ow.observe_samples = 3;
+  struct dl_run *g = NULL;
+  DL_CHECK(dl_run_open(&sc, NULL, &ow, &g, &err) == DL_OK);
+  DL_CHECK(finish(g) == hA);
+  DL_CHECK_MSG(!wm.bad, "observer in memory: %s", wm.why);
+  DL_CHECK(wm.cycles_seen == 9 && wm.samples_seen == 8 * 2);
+
+  /* in memory, stopped by the observer at cycle 6 and continued; then from D's checkpoint
+   * at cycle 2 (read only, not touched) to A's end */
+  char ckA[512], latest[512];
+  char skipped[256];
+  DL_CHECK(dl_checkpoint_latest("run_test/D/restart", latest, sizeof latest, skipped, sizeof skipped, &err) == DL_OK);
+  snprintf(ckA, sizeof ckA, "%s", latest);
+  struct stat before, after;
+  DL_CHECK(stat(ckA, &before) == 0);
+  struct watch ws = {1, 200, 0, 0, 0, 0, 6, -1, 0, 1, ""};
+  ow.user = &ws;
+  ow.observe_samples = 0;
+  ow.checkpoint = NULL;
+  struct dl_run *h = NULL;
+  DL_CHECK(dl_run_open(&sc, NULL, &ow, &h, &err) == DL_OK);
+  DL_CHECK(h && dl_run_advance(h, 0, &err) == DL_INTERRUPTED);
+  DL_CHECK(h && dl_sim_cycle(dl_run_sim(h)) == 6 && !dl_run_done(h));
+  DL_CHECK(h && dl_run_advance(h, 0, &err) == DL_OK && dl_run_done(h)); /* and on to the end */
+  DL_CHECK(h && dl_sim_state_hash(dl_run_sim(h)) == hA);
+  dl_run_close(h, &err);
+  ow.checkpoint = ckA;
+  struct watch wc = {1, 200, 0, 0, 0, 0, 0, -1, 0, 1, ""};
+  ow.user = &wc;
+  DL_CHECK(dl_run_open(&sc, NULL, &ow, &h, &err) == DL_OK);
+  DL_CHECK(finish(h) == hA);
+  DL_CHECK(stat(ckA, &after) == 0 && after.st_mtime == before.st_mtime && after.st_size == before.st_size);
+  DL_CHECK_MSG(wc.cycles_seen == 7 && !wc.bad, "from cycle 2: %ld boundaries %s", wc.cycles_seen, wc.why);
 
   dl_scene_free(&sc);
   DL_TEST_MAIN_END();

@@ -4,11 +4,11 @@
  *
  * The library's run loop (dilato/run.h) owns the run folder: the snapshot series
  * OUT_DIR/series.h5, the checkpoints in OUT_DIR/restart/ and the decision to start fresh
- * or to resume; this is what `dilato run` does, minus the option parsing. Instead of
- * letting dl_run_advance run to the end in one call, the program advances it to the end
- * of each stage or cycle (dl_sim_steps_to_cycle_end) and reads the state in between
- * through the read-only simulation handle (dl_run_sim, dilato/dilato.h). Run it a second
- * time on the same OUT_DIR and it finds the run complete and prints the last cycle only.
+ * or to resume; this is what `dilato run` does, minus the option parsing. The program
+ * watches the run through an observer (options.observe): the loop calls it with
+ * read-only access to the simulation at every cycle boundary (and after every stretch
+ * of steps, and, if asked, at K phases of each cycle). Run it a second time on the same
+ * OUT_DIR and it finds the run complete and prints the last cycle only.
  *
  * Output: one line per cycle boundary, "cycle C step N phi X", φ being the bulk packing
  * fraction (dl_sim_bulk_phi: 5 d above the floor to 5 d below the surface). */
@@ -24,6 +24,22 @@ static void on_message(void *user, enum dl_run_level level, const char *text) {
   if (level == DL_RUN_NOTE) fprintf(stderr, "run_cycles: %s\n", text);
 }
 
+static void print_cycle(const struct dl_sim *sim) {
+  struct dl_sim_stats s;
+  dl_sim_stats(sim, &s);
+  printf("cycle %ld step %lld phi %.9f\n", dl_sim_cycle(sim), (long long)dl_sim_step(sim), s.phi);
+}
+
+/* The observer: a line at each cycle boundary; 0 = go on (nonzero would stop the run). */
+static int on_event(void *user, const struct dl_run_event *ev) {
+  long *printed = user;
+  if (ev->kind == DL_RUN_EVENT_CYCLE) {
+    print_cycle(ev->sim);
+    *printed = ev->cycle;
+  }
+  return 0;
+}
+
 int main(int argc, char **argv) {
   if (argc != 3) {
     fprintf(stderr, "usage: run_cycles SCENE.cfg OUT_DIR\n");
@@ -35,33 +51,21 @@ int main(int argc, char **argv) {
     fprintf(stderr, "run_cycles: %s\n", err.msg);
     return 1;
   }
+  long printed = -1;        /* last cycle printed */
   struct dl_run_options o;
   dl_run_options_init(&o);
   o.threads = 1;            /* the bits are the same for every thread count */
   o.message = on_message;
+  o.observe = on_event;
+  o.user = &printed;
   struct dl_run *run = NULL;
   enum dl_status st = dl_run_open(&sc, argv[2], &o, &run, &err); /* fresh, or resume */
   dl_scene_free(&sc);       /* the run keeps its own copy */
   if (st != DL_OK) return 1;
-
-  const struct dl_sim *sim = dl_run_sim(run);
-  long printed = -1;        /* last cycle printed */
-  while (st == DL_OK) {
-    /* at phase 0 of the cycling stage (or at its end): a cycle boundary */
-    int stage = dl_sim_stage(sim);
-    if ((stage == 2 || stage == 3) && dl_sim_phase(sim) == 0.0 && dl_sim_cycle(sim) != printed) {
-      struct dl_sim_stats s;
-      dl_sim_stats(sim, &s);
-      printed = dl_sim_cycle(sim);
-      printf("cycle %ld step %lld phi %.9f\n", printed, (long long)dl_sim_step(sim), s.phi);
-    }
-    if (dl_run_done(run)) break;
-    /* to the next point where the stage may change, or to the next cycle boundary;
-     * the run writes its frames and checkpoints on its own schedule meanwhile */
-    int64_t n = dl_sim_steps_to_cycle_end(sim);
-    st = dl_run_advance(run, n > 0 ? n : 1, &err);
-  }
+  /* to the end; the run writes its frames and checkpoints on its own schedule */
+  st = dl_run_advance(run, 0, &err);
   if (st != DL_OK) fprintf(stderr, "run_cycles: %s\n", err.msg);
+  if (st == DL_OK && printed < 0) print_cycle(dl_run_sim(run)); /* complete already */
   /* a finished run has closed its series and written its final checkpoint */
   enum dl_status cst = dl_run_close(run, &err);
   return st == DL_OK && cst == DL_OK ? 0 : 1;

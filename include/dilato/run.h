@@ -23,6 +23,17 @@
  * that never stopped. `dilato run` and `dilato resume` are this loop plus option
  * parsing, signal handlers and printing.
  *
+ * In memory: out_dir NULL runs the same loop with no folder at all — no lock, series,
+ * checkpoints or status file; the run starts fresh (or from options.checkpoint, read only)
+ * and is seen through options.observe. This is how the tools measure a state without
+ * touching the run it came from (`dilato mobilisation`).
+ *
+ * Observers: options.observe is called with read access to the simulation after every
+ * stretch of steps, and at the events of the cycle: each cycle boundary (phase 0; also
+ * the first one a run reaches or starts at) and, with options.observe_samples = K > 0, the
+ * phases q/K, q = 1 … K−1, of every cycle (the step floor(S q / K) into a cycle of S
+ * steps). The run cuts its stretches of steps at those phases, which changes no bit.
+ *
  * Messages: the library never prints. Each note, warning and the message of an error
  * that ends a call goes, as it happens, to options.message (when set) with its level;
  * err gets the ending error as well. */
@@ -45,6 +56,22 @@ struct dl_run;
 enum dl_run_level {
   DL_RUN_INFO = 0, /* routine: resuming, a checkpoint written, done (a quiet front end drops it) */
   DL_RUN_NOTE = 1  /* warnings, refusals, errors, a stop: always worth showing                 */
+};
+
+/* What an observer is told (options.observe). */
+enum dl_run_event_kind {
+  DL_RUN_EVENT_STEPS = 0,  /* a stretch of steps is done (any stage), no event of the cycle   */
+  DL_RUN_EVENT_SAMPLE = 1, /* phase q/K of a cycle reached (options.observe_samples = K)       */
+  DL_RUN_EVENT_CYCLE = 2   /* a cycle boundary: phase 0 of cycle `cycle` (cycles completed)    */
+};
+struct dl_run_event {
+  enum dl_run_event_kind kind;
+  int stage;                /* 0 deposit, 1 relax, 2 cycle, 3 done                          */
+  int64_t step;
+  long cycle;               /* completed cycles                                             */
+  long sample;              /* DL_RUN_EVENT_SAMPLE: q in 1 … K−1; else 0                      */
+  double phase;             /* θ in [0,1)                                                   */
+  const struct dl_sim *sim; /* the state now (read only: dl_sim_get_*, dl_sim_stats, …)     */
 };
 
 /* What a progress report says (every scene output.report_seconds, and at the end). */
@@ -74,13 +101,17 @@ struct dl_run_options {
                              present); the bits are the same for every count          (0) */
   void (*message)(void *user, enum dl_run_level level, const char *text); /* (NULL) */
   void (*progress)(void *user, const struct dl_run_progress *p);           /* (NULL) */
-  void *user;             /* passed to message and progress                       (NULL) */
+  /* called as the struct dl_run_event above says; a nonzero return stops the run as
+     dl_run_request_stop does (a checkpoint, DL_INTERRUPTED; in memory, no checkpoint)  */
+  int (*observe)(void *user, const struct dl_run_event *ev);                 /* (NULL) */
+  long observe_samples;   /* K: also observe phases q/K of each cycle                  (0) */
+  void *user;             /* passed to message, progress and observe              (NULL) */
 };
 
 /* The defaults above. */
 void dl_run_options_init(struct dl_run_options *o);
 
-/* Open the run folder out_dir (created when missing) for the scene sc (read during the
+/* Open the run folder out_dir (created when missing; NULL: a run in memory, above) for the scene sc (read during the
  * call only: the simulation keeps its own copy) and decide fresh vs resume: opt->checkpoint, else the newest valid
  * checkpoint in out_dir/restart (the scene's physics must match it), else a fresh
  * simulation. A resume continues the series from the copy taken at the checkpoint when

@@ -23,6 +23,7 @@
 
 #include "cli.h"
 #include "dilato/dilato.h"
+#include "dilato/run.h"
 #include "dilato/scene.h"
 #include "dl_fs.h"
 
@@ -95,6 +96,149 @@ struct dl__mob_acc { /* per slice, over samples */
   long grains;
 };
 
+/* What the observer of the in-memory run keeps between its calls. */
+struct dl__mob {
+  const struct dl_scene *S;
+  const char *path;
+  long c0, cycles, samples;
+  double slice, threshold, dh, H0;
+  long n, ns, nsamp;
+  int started, finished, failed;
+  struct dl__mob_acc *acc;
+  struct dl_mobilisation *m;
+  double *xy0, *xy, *xys, *exc, *per_cycle, *since;
+  long *slice0;
+  FILE *fs;
+  char tmp_s[4200], tmp_p[4200], ps[4096], pp[4096];
+};
+
+/* The first measured cycle starts: the slices, from the column as it stands. */
+static int dl__mob_start(struct dl__mob *M, const struct dl_sim *s) {
+  struct dl_sim_stats st;
+  dl_sim_stats(s, &st);
+  M->dh = M->slice * M->S->diameter;
+  M->H0 = st.height;
+  M->n = dl_sim_ngrains(s);
+  /* slices up to well above the column: grains rise little while cycling */
+  M->ns = (long)ceil((st.ymax + 10.0 * M->S->diameter) / M->dh);
+  const size_t n = (size_t)M->n, ns = (size_t)M->ns, nc = (size_t)M->cycles;
+  M->acc = calloc(ns, sizeof *M->acc);
+  M->m = calloc(ns, sizeof *M->m);
+  M->xy0 = malloc(2 * n * sizeof *M->xy0);
+  M->xy = malloc(2 * n * sizeof *M->xy);
+  M->xys = malloc(2 * n * sizeof *M->xys);
+  M->exc = malloc(n * sizeof *M->exc);
+  M->slice0 = malloc(n * sizeof *M->slice0);
+  M->per_cycle = malloc(nc * sizeof *M->per_cycle);
+  M->since = malloc(nc * sizeof *M->since);
+  if (!M->acc || !M->m || !M->xy0 || !M->xy || !M->xys || !M->exc || !M->slice0 || !M->per_cycle || !M->since) {
+    fprintf(stderr, "dilato mobilisation: out of memory\n");
+    return -1;
+  }
+  dl_sim_get_positions(s, M->xys);
+  M->started = 1;
+  return 0;
+}
+
+/* A measured cycle begins at its phase 0. */
+static void dl__mob_cycle_begin(struct dl__mob *M, const struct dl_sim *s) {
+  dl_sim_get_positions(s, M->xy0);
+  for (long g = 0; g < M->n; g++) {
+    M->exc[g] = 0.0;
+    M->slice0[g] = (long)floor(M->xy0[2 * g + 1] / M->dh);
+  }
+}
+
+/* Sample q of K of the measured cycle cy (q = K: its end). */
+static void dl__mob_sample(struct dl__mob *M, const struct dl_sim *s, long cy, long q) {
+  const long n = M->n, ns = M->ns;
+  dl_sim_get_positions(s, M->xy);
+  for (long g = 0; g < n; g++) {
+    double d = hypot(M->xy[2 * g] - M->xy0[2 * g], M->xy[2 * g + 1] - M->xy0[2 * g + 1]);
+    if (d > M->exc[g]) M->exc[g] = d;
+  }
+  struct dl_mobilisation *m = M->m;
+  dl_sim_mobilisation_profile(s, M->dh, ns, M->threshold, m);
+  M->nsamp++;
+  for (long k = 0; k < ns; k++) {
+    if (m[k].contacts == 0 && m[k].wall_contacts == 0) continue;
+    fprintf(M->fs, "%ld\t%.6f\t%g\t%g\t%ld\t%ld\t%.6g\t%ld\t%ld\t%.6g\n", M->c0 + cy,
+            (double)q / (double)M->samples, k * M->slice, (k + 1) * M->slice, m[k].contacts, m[k].mobilised,
+            m[k].contacts ? m[k].ratio_sum / (double)m[k].contacts : NAN, m[k].wall_contacts,
+            m[k].wall_mobilised, m[k].wall_contacts ? m[k].wall_ratio_sum / (double)m[k].wall_contacts : NAN);
+    struct dl__mob_acc *A = &M->acc[k];
+    A->contacts += (double)m[k].contacts;
+    A->mob += (double)m[k].mobilised;
+    A->ratio += m[k].ratio_sum;
+    A->wall_contacts += (double)m[k].wall_contacts;
+    A->wall_mob += (double)m[k].wall_mobilised;
+    A->wall_ratio += m[k].wall_ratio_sum;
+    if (m[k].contacts) {
+      double f = (double)m[k].mobilised / (double)m[k].contacts;
+      if (f > A->frac_max) A->frac_max = f;
+    }
+  }
+}
+
+/* The end of measured cycle cy (its last sample holds the positions). One pass over the
+ * grains: the cycle's net displacement and excursion (whole column and per slice of the
+ * grain's height at the cycle's start), the distance from the first measured cycle's
+ * start and, after the last cycle, that distance per slice of the grain's first height. */
+static void dl__mob_cycle_end(struct dl__mob *M, long cy) {
+  const int last = cy == M->cycles - 1;
+  const double *xy = M->xy, *xy0 = M->xy0, *xys = M->xys;
+  double cn = 0.0, ce = 0.0, ca = 0.0;
+  for (long g = 0; g < M->n; g++) {
+    const double net = hypot(xy[2 * g] - xy0[2 * g], xy[2 * g + 1] - xy0[2 * g + 1]);
+    const double all = hypot(xy[2 * g] - xys[2 * g], xy[2 * g + 1] - xys[2 * g + 1]);
+    cn += net;
+    ce += M->exc[g];
+    ca += all;
+    long k = M->slice0[g];
+    if (k >= 0 && k < M->ns) {
+      M->acc[k].net += net;
+      M->acc[k].excursion += M->exc[g];
+      M->acc[k].grain_cycles++;
+    }
+    k = (long)floor(xys[2 * g + 1] / M->dh);
+    if (last && k >= 0 && k < M->ns) {
+      M->acc[k].net_all += all;
+      M->acc[k].grains++;
+    }
+  }
+  M->per_cycle[cy] = ce > 0 ? cn / ce : NAN;
+  M->since[cy] = M->n > 0 ? ca / (double)M->n / M->S->diameter : NAN;
+}
+
+/* The observer (include/dilato/run.h): the cycles before c0 pass unmeasured; from c0 on,
+ * the K samples of each cycle; it stops the run at the end of the last measured cycle. */
+static int dl__mob_observe(void *user, const struct dl_run_event *ev) {
+  struct dl__mob *M = user;
+  if (M->failed || M->finished || !M->fs || ev->cycle < M->c0) return 0;
+  const long cy = ev->cycle - M->c0; /* the measured cycle in progress (its end, at a boundary) */
+  if (ev->kind == DL_RUN_EVENT_SAMPLE) {
+    if (M->started && cy < M->cycles) dl__mob_sample(M, ev->sim, cy, ev->sample);
+    return 0;
+  }
+  if (ev->kind != DL_RUN_EVENT_CYCLE) return 0;
+  if (!M->started) {
+    if (ev->cycle != M->c0) return 0;
+    if (dl__mob_start(M, ev->sim)) {
+      M->failed = 1;
+      return 1;
+    }
+  } else {
+    dl__mob_sample(M, ev->sim, cy - 1, M->samples); /* the end of the cycle before */
+    dl__mob_cycle_end(M, cy - 1);
+  }
+  if (cy >= M->cycles) {
+    M->finished = 1;
+    return 1;
+  }
+  dl__mob_cycle_begin(M, ev->sim);
+  return 0;
+}
+
 int dl_cli_mobilisation(int argc, char **argv) {
   long cycles = 1, samples = 20, threads = 1, skip = 0;
   double slice = 5.0, threshold = 0.999;
@@ -134,22 +278,32 @@ int dl_cli_mobilisation(int argc, char **argv) {
     fprintf(stderr, "dilato: %s\n", err.msg);
     return DL_EXIT_FAIL;
   }
-  struct dl_sim *s = NULL;
-  if (dl_sim_create(&sc, &s, &err) != DL_OK) {
+  /* the library's run loop, in memory (no folder: nothing written, the source untouched),
+   * observed at the K phases of every cycle */
+  struct dl__mob M = {0};
+  M.samples = samples;
+  M.slice = slice;
+  M.threshold = threshold;
+  M.cycles = cycles;
+  M.path = path;
+  struct dl_run_options o;
+  dl_run_options_init(&o);
+  o.threads = (int)threads;
+  o.observe = dl__mob_observe;
+  o.observe_samples = samples;
+  o.user = &M;
+  struct dl_run *run = NULL;
+  if (dl_run_open(&sc, NULL, &o, &run, &err) != DL_OK) {
     fprintf(stderr, "dilato: %s\n", err.msg);
     dl_scene_free(&sc);
     return DL_EXIT_FAIL;
   }
   dl_scene_free(&sc);
+  const struct dl_sim *s = dl_run_sim(run);
   const struct dl_scene *S = dl_sim_scene(s);
+  M.S = S;
   int rc = DL_EXIT_FAIL;
-  struct dl__mob_acc *acc = NULL;
-  struct dl_mobilisation *m = NULL;
-  double *xy0 = NULL, *xy = NULL, *exc = NULL, *xys = NULL;
-  long *slice0 = NULL;
-  double *per_cycle = NULL, *since = NULL;
-  FILE *fs = NULL, *fp = NULL;
-  char tmp_s[4200], tmp_p[4200], ps[4096], pp[4096];
+  FILE *fp = NULL;
   if (dl_sim_stage(s) != 2) {
     fprintf(stderr,
             "dilato mobilisation: %s: the state starts in stage '%s', not 'cycle': branch from a "
@@ -165,6 +319,7 @@ int dl_cli_mobilisation(int argc, char **argv) {
     goto done;
   }
   const long cstart = dl_sim_cycle(s), c0 = cstart + skip;
+  M.c0 = c0;
   if (S->cycles < c0 + cycles) {
     fprintf(stderr,
             "dilato mobilisation: %s: cycling.cycles: %ld leaves %ld cycle(s) after the start at "
@@ -177,118 +332,35 @@ int dl_cli_mobilisation(int argc, char **argv) {
     fprintf(stderr, "dilato mobilisation: %s\n", err.msg);
     goto done;
   }
-  dl_sim_set_threads(s, (int)threads);
-  if (skip > 0 && dl_sim_advance(s, skip * S->steps_per_cycle, &err) != DL_OK) {
-    fprintf(stderr, "dilato mobilisation: %s: %s\n", path, err.msg);
-    rc = err.status == DL_ERR_UNSTABLE ? DL_EXIT_UNSTABLE : DL_EXIT_FAIL;
-    goto done;
-  }
-  struct dl_sim_stats st;
-  dl_sim_stats(s, &st);
-  const double dh = slice * S->diameter, H0 = st.height;
-  const long n = dl_sim_ngrains(s);
-  /* slices up to well above the column: grains rise little while cycling */
-  const long ns = (long)ceil((st.ymax + 10.0 * S->diameter) / dh);
-  acc = calloc((size_t)ns, sizeof *acc);
-  m = calloc((size_t)ns, sizeof *m);
-  xy0 = malloc(2 * (size_t)n * sizeof *xy0);
-  xy = malloc(2 * (size_t)n * sizeof *xy);
-  xys = malloc(2 * (size_t)n * sizeof *xys);
-  exc = malloc((size_t)n * sizeof *exc);
-  slice0 = malloc((size_t)n * sizeof *slice0);
-  per_cycle = malloc((size_t)cycles * sizeof *per_cycle);
-  since = malloc((size_t)cycles * sizeof *since);
-  if (!acc || !m || !xy0 || !xy || !xys || !exc || !slice0 || !per_cycle || !since) {
-    fprintf(stderr, "dilato mobilisation: out of memory\n");
-    goto done;
-  }
-  snprintf(ps, sizeof ps, "%s/mobilisation_samples.tsv", out);
-  snprintf(pp, sizeof pp, "%s/mobilisation_profile.tsv", out);
-  if (!(fs = dl__open_table(ps, tmp_s, sizeof tmp_s))) goto done;
-  fprintf(fs,
+  snprintf(M.ps, sizeof M.ps, "%s/mobilisation_samples.tsv", out);
+  snprintf(M.pp, sizeof M.pp, "%s/mobilisation_profile.tsv", out);
+  if (!(M.fs = dl__open_table(M.ps, M.tmp_s, sizeof M.tmp_s))) goto done;
+  fprintf(M.fs,
           "# dilato mobilisation %s: %s; %ld cycle(s) from cycle %ld, %ld samples per cycle, "
           "slices of %g d; m = |F_t|/(mu F_n), mobilised at m >= %g\n",
           dl_version(), path, cycles, c0, samples, slice, threshold);
-  fprintf(fs, "cycle\tphase\th_lo_d\th_hi_d\tcontacts\tmobilised\tratio_mean\twall_contacts\t"
-              "wall_mobilised\twall_ratio_mean\n");
-  const int64_t P = S->steps_per_cycle, step0 = dl_sim_step(s);
-  long nsamp = 0;
-  dl_sim_get_positions(s, xys);
-  for (long cy = 0; cy < cycles; cy++) {
-    dl_sim_get_positions(s, xy0);
-    for (long g = 0; g < n; g++) {
-      exc[g] = 0.0;
-      slice0[g] = (long)floor(xy0[2 * g + 1] / dh);
-    }
-    for (long q = 1; q <= samples; q++) {
-      int64_t target = step0 + cy * P + (int64_t)((double)P * (double)q / (double)samples);
-      if (q == samples) target = step0 + (cy + 1) * P;
-      int64_t todo = target - dl_sim_step(s);
-      if (todo > 0) {
-        enum dl_status a = dl_sim_advance(s, todo, &err);
-        if (a != DL_OK) {
-          fprintf(stderr, "dilato mobilisation: %s: %s\n", path, err.msg);
-          rc = a == DL_ERR_UNSTABLE ? DL_EXIT_UNSTABLE : DL_EXIT_FAIL;
-          goto done;
-        }
-      }
-      dl_sim_get_positions(s, xy);
-      for (long g = 0; g < n; g++) {
-        double d = hypot(xy[2 * g] - xy0[2 * g], xy[2 * g + 1] - xy0[2 * g + 1]);
-        if (d > exc[g]) exc[g] = d;
-      }
-      dl_sim_mobilisation_profile(s, dh, ns, threshold, m);
-      nsamp++;
-      for (long k = 0; k < ns; k++) {
-        if (m[k].contacts == 0 && m[k].wall_contacts == 0) continue;
-        fprintf(fs, "%ld\t%.6f\t%g\t%g\t%ld\t%ld\t%.6g\t%ld\t%ld\t%.6g\n", c0 + cy,
-                (double)q / (double)samples, k * slice, (k + 1) * slice, m[k].contacts, m[k].mobilised,
-                m[k].contacts ? m[k].ratio_sum / (double)m[k].contacts : NAN, m[k].wall_contacts,
-                m[k].wall_mobilised,
-                m[k].wall_contacts ? m[k].wall_ratio_sum / (double)m[k].wall_contacts : NAN);
-        acc[k].contacts += (double)m[k].contacts;
-        acc[k].mob += (double)m[k].mobilised;
-        acc[k].ratio += m[k].ratio_sum;
-        acc[k].wall_contacts += (double)m[k].wall_contacts;
-        acc[k].wall_mob += (double)m[k].wall_mobilised;
-        acc[k].wall_ratio += m[k].wall_ratio_sum;
-        if (m[k].contacts) {
-          double f = (double)m[k].mobilised / (double)m[k].contacts;
-          if (f > acc[k].frac_max) acc[k].frac_max = f;
-        }
-      }
-    }
-    /* the last sample is the cycle's end: xy holds it. One pass over the grains: the
-     * cycle's net displacement and excursion (whole column and per slice of the grain's
-     * height at the cycle's start), the distance from the first measured cycle's start
-     * and, after the last cycle, that distance per slice of the grain's first height */
-    const int last = cy == cycles - 1;
-    double cn = 0.0, ce = 0.0, ca = 0.0;
-    for (long g = 0; g < n; g++) {
-      const double net = hypot(xy[2 * g] - xy0[2 * g], xy[2 * g + 1] - xy0[2 * g + 1]);
-      const double all = hypot(xy[2 * g] - xys[2 * g], xy[2 * g + 1] - xys[2 * g + 1]);
-      cn += net;
-      ce += exc[g];
-      ca += all;
-      long k = slice0[g];
-      if (k >= 0 && k < ns) {
-        acc[k].net += net;
-        acc[k].excursion += exc[g];
-        acc[k].grain_cycles++;
-      }
-      k = (long)floor(xys[2 * g + 1] / dh);
-      if (last && k >= 0 && k < ns) {
-        acc[k].net_all += all;
-        acc[k].grains++;
-      }
-    }
-    per_cycle[cy] = ce > 0 ? cn / ce : NAN;
-    since[cy] = n > 0 ? ca / (double)n / S->diameter : NAN;
+  fprintf(M.fs, "cycle\tphase\th_lo_d\th_hi_d\tcontacts\tmobilised\tratio_mean\twall_contacts\t"
+                "wall_mobilised\twall_ratio_mean\n");
+  enum dl_status a = dl_run_advance(run, 0, &err);
+  if (M.failed) goto done;
+  if (a != DL_OK && !(a == DL_INTERRUPTED && M.finished)) {
+    fprintf(stderr, "dilato mobilisation: %s: %s\n", path, err.msg);
+    rc = a == DL_ERR_UNSTABLE ? DL_EXIT_UNSTABLE : DL_EXIT_FAIL;
+    goto done;
   }
-  int bad = dl__close_table(fs, tmp_s, ps);
-  fs = NULL;
+  if (!M.finished) {
+    fprintf(stderr, "dilato mobilisation: %s: the run ended before cycle %ld\n", path, c0 + cycles);
+    goto done;
+  }
+  const long ns = M.ns, nsamp = M.nsamp;
+  const double H0 = M.H0;
+  struct dl__mob_acc *acc = M.acc;
+  double *per_cycle = M.per_cycle, *since = M.since;
+  const char *ps = M.ps, *pp = M.pp;
+  int bad = dl__close_table(M.fs, M.tmp_s, M.ps);
+  M.fs = NULL;
   if (bad) goto done;
-  if (!(fp = dl__open_table(pp, tmp_p, sizeof tmp_p))) goto done;
+  if (!(fp = dl__open_table(M.pp, M.tmp_p, sizeof M.tmp_p))) goto done;
   fprintf(fp,
           "# dilato mobilisation %s: %s; means over %ld samples (%ld cycle(s) from cycle %ld); column "
           "height H = %.3f d at the start; mobilised at m >= %g\n",
@@ -310,7 +382,7 @@ int dl_cli_mobilisation(int argc, char **argv) {
             A->excursion > 0 ? A->net / A->excursion : NAN,
             A->grains ? A->net_all / (double)A->grains / S->diameter : NAN);
   }
-  bad = dl__close_table(fp, tmp_p, pp);
+  bad = dl__close_table(fp, M.tmp_p, M.pp);
   fp = NULL;
   if (bad) goto done;
   double tc = 0, tm = 0, wc = 0, wm = 0, tn = 0, te = 0;
@@ -334,23 +406,23 @@ int dl_cli_mobilisation(int argc, char **argv) {
   printf("  tables: %s, %s\n", ps, pp);
   rc = DL_EXIT_OK;
 done:
-  if (fs) {
-    fclose(fs);
-    remove(tmp_s);
-  }
   if (fp) {
     fclose(fp);
-    remove(tmp_p);
+    remove(M.tmp_p);
   }
-  free(acc);
-  free(m);
-  free(xy0);
-  free(xy);
-  free(xys);
-  free(exc);
-  free(slice0);
-  free(per_cycle);
-  free(since);
-  dl_sim_free(s);
+  if (M.fs) {
+    fclose(M.fs);
+    remove(M.tmp_s);
+  }
+  free(M.acc);
+  free(M.m);
+  free(M.xy0);
+  free(M.xy);
+  free(M.xys);
+  free(M.exc);
+  free(M.slice0);
+  free(M.per_cycle);
+  free(M.since);
+  dl_run_close(run, NULL);
   return rc;
 }
