@@ -655,7 +655,14 @@ static void t_fault(void) {
 }
 
 /* ---------------------------------------------------------------- fixture ------- */
-/* A golden fixture of schema `version` loads and continues to the hash it records. */
+static unsigned long long fixture_bits(double x) {
+  unsigned long long u;
+  memcpy(&u, &x, sizeof u);
+  return u;
+}
+
+/* A golden fixture of schema `version` loads and continues to the hash it records (and,
+ * from schema 4 on, to the energy budget's sums it records). */
 static void t_fixture(int version) {
   const char *src = getenv("DILATO_SOURCE_DIR");
   char h5[1024], txt[1024];
@@ -664,14 +671,22 @@ static void t_fixture(int version) {
   FILE *f = fopen(txt, "r");
   DL_CHECK_MSG(f != NULL, "cannot open %s", txt);
   if (!f) return;
-  long long steps = 0;
-  unsigned long long h_load = 0, h_after = 0;
+  long long steps = 0, e_step0 = -1;
+  unsigned long long h_load = 0, h_after = 0, wd0 = 0, dd0 = 0, wd1 = 0, dd1 = 0;
   char line[256];
   while (fgets(line, sizeof line, f)) {
     sscanf(line, "steps = %lld", &steps);
     sscanf(line, "hash_at_load = %llx", &h_load);
     sscanf(line, "hash_after = %llx", &h_after);
+    /* schema 4: the energy budget's sums, as the bits of the doubles */
+    sscanf(line, "energy_step0 = %lld", &e_step0);
+    sscanf(line, "w_drive_at_load = %llx", &wd0);
+    sscanf(line, "d_damp_at_load = %llx", &dd0);
+    sscanf(line, "w_drive_after = %llx", &wd1);
+    sscanf(line, "d_damp_after = %llx", &dd1);
   }
+  const int budget = version >= 4;
+  if (budget) DL_CHECK(e_step0 > 0 && wd0 && dd0 && wd1 && dd1);
   fclose(f);
   DL_CHECK(steps > 0 && h_load != 0 && h_after != 0);
   struct dl_ckpt_info info;
@@ -686,11 +701,26 @@ static void t_fixture(int version) {
   DL_CHECK(dl_sim_stress_nslices(s) == 16);
   DL_CHECK_MSG(dl_sim_state_hash(s) == h_load, "hash at load %016llx, fixture says %016llx",
                (unsigned long long)dl_sim_state_hash(s), h_load);
+  if (budget) { /* the sums as they were written, and the rule */
+    struct dl_sim_energy en;
+    dl_sim_energy(s, &en);
+    DL_CHECK(en.on && en.step0 == e_step0);
+    DL_CHECK_MSG(fixture_bits(en.w_drive) == wd0 && fixture_bits(en.d_damp) == dd0,
+                 "budget at load: drive %016llx damp %016llx", fixture_bits(en.w_drive), fixture_bits(en.d_damp));
+    DL_CHECK(dl_sim_scene(s)->slip == DL_SLIP_NEVER);
+  }
   uint64_t digest1 = 0;
   for (int th = 1; th <= 2; th++) {
     struct dl_sim *r = load_or_die(h5, NULL);
     dl_sim_set_threads(r, th);
-    DL_CHECK(dl_sim_advance(r, steps, &err) == DL_OK);
+    DL_CHECK(budget ? dl_sim_energy_advance(r, steps, &err) == DL_OK : dl_sim_advance(r, steps, &err) == DL_OK);
+    if (budget) {
+      struct dl_sim_energy en;
+      dl_sim_energy(r, &en);
+      DL_CHECK_MSG(fixture_bits(en.w_drive) == wd1 && fixture_bits(en.d_damp) == dd1,
+                   "%d threads: budget after %lld steps: drive %016llx damp %016llx", th, steps,
+                   fixture_bits(en.w_drive), fixture_bits(en.d_damp));
+    }
     DL_CHECK_MSG(dl_sim_state_hash(r) == h_after, "%d threads: hash after %lld steps %016llx, fixture says %016llx",
                  th, steps, (unsigned long long)dl_sim_state_hash(r), h_after);
     /* the whole state (generator, accumulators, neighbour references too) */
@@ -718,6 +748,7 @@ int main(int argc, char **argv) {
   else if (!strcmp(g, "fault")) t_fault();
   else if (!strcmp(g, "fixture")) t_fixture(1);
   else if (!strcmp(g, "fixture_v2")) t_fixture(2);
+  else if (!strcmp(g, "fixture_v4")) t_fixture(4);
   else {
     fprintf(stderr, "unknown group %s\n", g);
     return 2;
