@@ -24,7 +24,10 @@
  * comment lines "# dilato branch: …" naming the source file, its step, cycle and state
  * hash, the code that wrote it and the physics fields that differ, then the source's own
  * provenance lines if it is a branch too ("# dilato branch: the source's: …"). libconfig ignores
- * comments, so they change nothing in the run; a resume keeps them (restart/checkpoint.c). */
+ * comments, so they change nothing in the run; a resume keeps them (restart/checkpoint.c).
+ *
+ * This file reads no file: the run layer (src/run.c, dl_sim_create) finds the source
+ * checkpoint, loads it and hands the loaded state here (dl__branch_apply). */
 #include <inttypes.h>
 #include <limits.h>
 #include <math.h>
@@ -34,7 +37,6 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "dilato/checkpoint.h"
 #include "force.h"
 #include "sim.h"
 
@@ -131,20 +133,12 @@ static void dl__branch_changed(const struct dl_scene *src, const struct dl_scene
   }
 }
 
-/* The scene text of the branch: the file's text and the provenance comment lines. */
-static char *dl__branch_text(const struct dl_scene *sc, const char *file, const struct dl_sim *src,
-                             const char *changed) {
+/* The scene text of the branch: the file's text and the provenance comment lines (where:
+ * the source checkpoint's absolute path; writer: the code that wrote it). */
+static char *dl__branch_text(const struct dl_scene *sc, const char *where, const char *writer,
+                             const struct dl_sim *src, const char *changed) {
   const char *base = sc->text ? sc->text : "";
   const size_t lb = strlen(base);
-  char full[PATH_MAX];
-  const char *where = realpath(file, full) ? full : file;
-  struct dl_ckpt_info info;
-  struct dl_error e2;
-  memset(&info, 0, sizeof info);
-  char writer[128] = "unknown";
-  if (dl_checkpoint_inspect(file, &info, &e2) == DL_OK)
-    snprintf(writer, sizeof writer, "%s (%s)", info.code_version, info.git_hash);
-  dl_ckpt_info_free(&info);
   /* the source's own provenance, when it is a branch too: its lines, marked as the source's */
   const char *anc = src->scene.text ? strstr(src->scene.text, DL__BRANCH_MARK) : NULL;
   size_t la = 0;
@@ -191,35 +185,10 @@ static char *dl__branch_text(const struct dl_scene *sc, const char *file, const 
   return t;
 }
 
-/* grains.from names a checkpoint, or a run folder: then its newest valid checkpoint
- * (DIR/restart/ckpt-*.h5, as a resume would pick it). */
-static enum dl_status dl__branch_source_file(const char *from, char *file, size_t size, struct dl_error *err) {
-  struct stat st;
-  if (stat(from, &st) != 0 || !S_ISDIR(st.st_mode)) {
-    snprintf(file, size, "%s", from);
-    return DL_OK;
-  }
-  char dir[PATH_MAX], skipped[2048] = "";
-  snprintf(dir, sizeof dir, "%s/restart", from);
-  if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) snprintf(dir, sizeof dir, "%s", from);
-  enum dl_status r = dl_checkpoint_latest(dir, file, size, skipped, sizeof skipped, err);
-  if (r == DL_ERR_NOTFOUND)
-    return dl_error_set(err, DL_ERR_NOTFOUND, "no valid checkpoint in the run folder %s%s%s", dir,
-                        skipped[0] ? " (skipped: " : "", skipped[0] ? skipped : "");
-  return r;
-}
-
-enum dl_status dl__branch_create(const struct dl_scene *sc, struct dl_sim **out, struct dl_error *err) {
+enum dl_status dl__branch_apply(const struct dl_scene *sc, const char *where, const char *writer, struct dl_sim *s,
+                                struct dl_sim **out, struct dl_error *err) {
   *out = NULL;
-  struct dl_sim *s = NULL;
-  char file[PATH_MAX];
-  enum dl_status st = dl__branch_source_file(sc->grains_from, file, sizeof file, err);
-  if (st == DL_OK) st = dl_checkpoint_load(file, NULL, &s, NULL, err);
-  if (st != DL_OK) {
-    dl_error_prefix(err, "%s: grains.from = \"%.300s\": cannot read the source", sc->path ? sc->path : "(scene)",
-                    sc->grains_from);
-    return st;
-  }
+  enum dl_status st;
   if ((st = dl__branch_check(sc, s, err))) goto fail;
   struct dl_scene *ss = &s->scene;
   const int cycle_changes = dl__cycle_changes(ss, sc);
@@ -245,7 +214,7 @@ enum dl_status dl__branch_create(const struct dl_scene *sc, struct dl_sim **out,
   {
     char changed[1024];
     dl__branch_changed(ss, &nsc, s->state.stage, changed, sizeof changed);
-    char *text = dl__branch_text(sc, file, s, changed);
+    char *text = dl__branch_text(sc, where, writer, s, changed);
     if (!text) {
       dl_scene_free(&nsc);
       st = dl_error_set(err, DL_ERR_NOMEM, "out of memory");

@@ -57,6 +57,7 @@
 #include "dilato/checkpoint.h"
 #include "dilato/series.h"
 #include "dl_fs.h"
+#include "sim.h"
 #include "run_rate.h"
 #include "lock.h"
 
@@ -139,6 +140,52 @@ void dl_run_checkpoint_folder(const char *ckpt, char *buf, size_t size) {
   size_t L = strlen(buf);
   if (L >= 8 && !strcmp(buf + L - 8, "/restart")) buf[L - 8] = 0;
   else if (!strcmp(buf, "restart")) snprintf(buf, size, ".");
+}
+
+/* grains.from names a checkpoint, or a run folder: then its newest valid checkpoint
+ * (DIR/restart/ckpt-*.h5, as a resume would pick it). */
+static enum dl_status dl__branch_source_file(const char *from, char *file, size_t size, struct dl_error *err) {
+  struct stat st;
+  if (stat(from, &st) != 0 || !S_ISDIR(st.st_mode)) {
+    snprintf(file, size, "%s", from);
+    return DL_OK;
+  }
+  char dir[PATH_MAX], skipped[2048] = "";
+  snprintf(dir, sizeof dir, "%s/restart", from);
+  if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) snprintf(dir, sizeof dir, "%s", from);
+  enum dl_status r = dl_checkpoint_latest(dir, file, size, skipped, sizeof skipped, err);
+  if (r == DL_ERR_NOTFOUND)
+    return dl_error_set(err, DL_ERR_NOTFOUND, "no valid checkpoint in the run folder %s%s%s", dir,
+                        skipped[0] ? " (skipped: " : "", skipped[0] ? skipped : "");
+  return r;
+}
+
+/* The public dl_sim_create (include/dilato/dilato.h) lives in the run layer, because a
+ * branch (grains.from) starts from a checkpoint file: it is found and loaded here, and the
+ * core applies the scene to the loaded state (dl__branch_apply, src/branch.c). Without
+ * grains.from it is the core's own creation (dl__sim_create_fresh, src/sim.c). */
+enum dl_status dl_sim_create(const struct dl_scene *sc, struct dl_sim **out, struct dl_error *err) {
+  if (!sc || !out) return dl_error_set(err, DL_ERR_ARG, "dl_sim_create: NULL argument");
+  if (!sc->grains_from) return dl__sim_create_fresh(sc, out, err);
+  *out = NULL;
+  struct dl_sim *s = NULL;
+  char file[PATH_MAX];
+  enum dl_status st = dl__branch_source_file(sc->grains_from, file, sizeof file, err);
+  if (st == DL_OK) st = dl_checkpoint_load(file, NULL, &s, NULL, err);
+  if (st != DL_OK) {
+    dl_error_prefix(err, "%s: grains.from = \"%.300s\": cannot read the source", sc->path ? sc->path : "(scene)",
+                    sc->grains_from);
+    return st;
+  }
+  char full[PATH_MAX], writer[128] = "unknown";
+  const char *where = realpath(file, full) ? full : file;
+  struct dl_ckpt_info info;
+  struct dl_error e2 = {0};
+  memset(&info, 0, sizeof info);
+  if (dl_checkpoint_inspect(file, &info, &e2) == DL_OK)
+    snprintf(writer, sizeof writer, "%s (%s)", info.code_version, info.git_hash);
+  dl_ckpt_info_free(&info);
+  return dl__branch_apply(sc, where, writer, s, out, err);
 }
 
 void dl_run_options_init(struct dl_run_options *o) {

@@ -261,10 +261,10 @@ static void dl__initial_forces(struct dl_sim *s) {
   for (long k = 0; k < 3 * s->state.n; k++) s->state.zw[k] = 0.0;
 }
 
-enum dl_status dl_sim_create(const struct dl_scene *sc, struct dl_sim **out,
-                             struct dl_error *err) {
+enum dl_status dl__sim_create_fresh(const struct dl_scene *sc, struct dl_sim **out, struct dl_error *err) {
   if (!sc || !out) return dl_error_set(err, DL_ERR_ARG, "dl_sim_create: NULL argument");
-  if (sc->grains_from) return dl__branch_create(sc, out, err);
+  if (sc->grains_from) /* the run layer loads a branch's source (dl_sim_create, src/run.c) */
+    return dl_error_set(err, DL_ERR_ARG, "dl_sim_create: grains.from is the run layer's (src/run.c)");
   struct dl_sim *s;
   enum dl_status st = dl__sim_alloc(sc, &s, err);
   if (st != DL_OK) return st;

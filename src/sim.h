@@ -258,9 +258,14 @@ enum dl_status dl__sim_reserve(struct dl_sim *s, long cap, long pair_cap);
 #define DL__BRANCH_MARK "# dilato branch: "
 /* Deep copy of a scene (0, or -1 when out of memory). */
 int dl__scene_copy(struct dl_scene *dst, const struct dl_scene *src);
-/* dl_sim_create of a scene with grains.from: the state of the source checkpoint with this
- * scene's physics (src/branch.c). */
-enum dl_status dl__branch_create(const struct dl_scene *sc, struct dl_sim **out, struct dl_error *err);
+/* A branch (grains.from): the loaded state s of the source checkpoint (its absolute path
+ * `where`, written by `writer`, for the provenance lines) takes this scene's physics; s is
+ * consumed (freed on a refusal). src/branch.c; the run layer (dl_sim_create in
+ * src/run.c) finds and loads the source. */
+enum dl_status dl__branch_apply(const struct dl_scene *sc, const char *where, const char *writer, struct dl_sim *s,
+                                struct dl_sim **out, struct dl_error *err);
+/* dl_sim_create of a scene without grains.from (src/sim.c): a rain-in or a grain file. */
+enum dl_status dl__sim_create_fresh(const struct dl_scene *sc, struct dl_sim **out, struct dl_error *err);
 /* Put grain `id` into the next memory slot with its state (forces: its weight), used by
  * create and by the deposition (protocol.c); the caller fills its derived fields. */
 void dl__sim_place(struct dl_sim *s, long id, double x, double y, double r0, double vx,
