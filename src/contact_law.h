@@ -25,6 +25,18 @@
 
 #include <math.h>
 
+/* The critical amplitude of the paper, ΔT_c = (m g / R) √(μ / (k_n k_t)) for the mean disk
+ * (mass m = ρ π R², R its radius): the relative dilation at which the elastic change of a
+ * contact under the weight of one grain reaches the Coulomb cap. The scene (dl_scene_
+ * critical_amplitude) and the analysis (dl_compaction_dtc) both take it from here. NaN
+ * for a non-physical input (k_n or k_t ≤ 0, a negative μ or g). */
+static inline double dl_law_critical_amplitude(double density, double diameter, double gravity, double kn,
+                                               double kt, double mu) {
+  if (!(density > 0 && diameter > 0 && gravity >= 0 && kn > 0 && kt > 0 && mu >= 0)) return NAN;
+  const double R = 0.5 * diameter, m = density * M_PI * R * R;
+  return m * gravity / R * sqrt(mu / (kn * kt));
+}
+
 /* max(F_n, 0) when clamp is on (a select: the vectorised pair pass uses it). */
 static inline double dl_law_clamp(double f, const int clamp) {
   return clamp ? (f < 0.0 ? 0.0 : f) : f;

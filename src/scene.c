@@ -13,6 +13,7 @@
  * the velocity-Verlet limit dt < 2/ω_max (e.g. Allen & Tildesley, 2nd ed., §3.2.2)
  * and ΔT_c = (m g/R)·sqrt(μ/(k_n k_t)) (the paper, eq. for ΔT_c). */
 #include "dilato/scene.h"
+#include "contact_law.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -236,9 +237,8 @@ double dl_scene_dt_limit(const struct dl_scene *sc) {
 }
 
 double dl_scene_critical_amplitude(const struct dl_scene *sc) {
-  double R = 0.5 * sc->diameter;
-  double m = disk_mass(sc, R);
-  return m * sc->gravity / R * sqrt(sc->mu / (sc->kn * sc->kt));
+  if (sc->kt == 0.0) return INFINITY; /* no tangential spring: no elastic regime to leave */
+  return dl_law_critical_amplitude(sc->density, sc->diameter, sc->gravity, sc->kn, sc->kt, sc->mu);
 }
 
 /* ------------------------------------------------------------------ messages */

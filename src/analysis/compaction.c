@@ -10,6 +10,7 @@
  * compaction that slows down puts most of its increase in its first cycles and scored
  * as "jumps" on it. */
 #include "dilato/analysis.h"
+#include "../contact_law.h" /* ΔT_c: the law's, in one place */
 
 #include <gsl/gsl_sort.h>
 #include <gsl/gsl_statistics_double.h>
@@ -147,10 +148,7 @@ enum dl_status dl_compaction_classify(const double *phi, long n, const struct dl
 
 double dl_compaction_dtc(double density, double diameter, double gravity, double kn, double kt,
                          double mu) {
-  if (!(density > 0 && diameter > 0 && gravity >= 0 && kn > 0 && kt > 0 && mu >= 0)) return NAN;
-  double R = 0.5 * diameter;
-  double m = density * M_PI * R * R;
-  return m * gravity / R * sqrt(mu / (kn * kt));
+  return dl_law_critical_amplitude(density, diameter, gravity, kn, kt, mu);
 }
 
 enum dl_status dl_compaction_normalize(const double *x, const double *dphi, long nruns,
