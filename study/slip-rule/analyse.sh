@@ -1,8 +1,8 @@
 #!/bin/sh
 # analyse.sh RUNS [BIN] — the tables of every finished point of the slip-rule study, then
 # the statistics over packings (stats.py). RUNS is the folder holding the sweep folders
-# accuracy/ and decisive/ (README.md); BIN the folder of the dilato binaries (default:
-# build/ of this checkout). Each point is analysed with the product's tools only:
+# accuracy/, decisive/, decisive13/, readings/, rcut/ (readings-cut.sweep) and families/
+# (README.md); BIN the folder of the dilato binaries (default: build/ of this checkout). Each point is analysed with the product's tools only:
 #   dilato-compaction  phi per cycle;
 #   dilato-observables phase-0 phi and KE, medians over the window of README.md (150-200);
 #   dilato-msd         horizontal MSD per slice in the window (frames 150 on, lag 1 cycle);
@@ -14,7 +14,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 runs=$1
 bin=${2:-$here/../../build}
 out=$here/results
-for sweep in accuracy decisive decisive13 readings; do
+for sweep in accuracy decisive decisive13 readings rcut families; do
   [ -d "$runs/$sweep/points" ] || continue
   for p in "$runs/$sweep"/points/p*; do
     name=$(basename "$p")
@@ -26,8 +26,9 @@ for sweep in accuracy decisive decisive13 readings; do
     grep '^# dilato' "$p/scene.cfg" >> "$d/scene.cfg" || true
     "$bin/dilato-compaction" --no-plot --out "$d" "$p/series.h5" > /dev/null 2>&1
     last=$(awk -F'\t' 'END { print $2 }' "$d/compaction_$name.tsv")
-    from=150; to=200
-    [ "$last" -lt 200 ] && { from=$((last * 3 / 4)); to=$last; }
+    # the window: the last quarter of the run (150-200 for the 200-cycle runs)
+    from=$((last * 3 / 4)); to=$last
+    [ "$last" -ge 200 ] && [ "$sweep" != rcut ] && [ "$sweep" != families ] && { from=150; to=200; }
     "$bin/dilato-observables" --out "$d" --from $from --to $to "$p/series.h5" > /dev/null 2>&1
     "$bin/dilato-msd" --no-plot --skip $from --short 1:2 --long 1:2 --out "$d" "$p/series.h5" > /dev/null 2>&1 || true
     rm -f "$d"/*.gp "$d"/dilato.gp

@@ -9,7 +9,11 @@ compaction_<point>.tsv, observables_summary.tsv, msd_<point>.tsv) and writes
   RESULTS/decisive.tsv     per rule and amplitude: mean and standard error over the
                            packings (sample sd / sqrt(n)), and the paired difference
                            never - cut per packing with its standard error;
-  RESULTS/verdicts.tsv     the verdict rule of README.md applied per rule and amplitude.
+  RESULTS/verdicts.tsv     the verdict rule of README.md applied per rule and amplitude;
+  RESULTS/readings.tsv     the other readings (readings-cut.sweep), one run each, against
+                           the reference run, with the verdict rule of README.md "The
+                           other readings";
+  RESULTS/families.tsv     the families at 3 Delta T_c (families.sweep) under both rules.
 Only numpy (Debian's python3-numpy) is used."""
 import math
 import os
@@ -58,6 +62,15 @@ def point_row(sweep, d):
     row = {"sweep": sweep, "point": name, "rule": rule, "amplitude": amp, "dt": dt, "S": S, "eta": eta,
            "seed": seed, "cycles": last, "dphi_100": at(100), "dphi_200": at(200)}
     row["late_dphi"] = at(200) - at(150) if last >= 200 else float("nan")
+    # the run's own end and last quarter (the readings and the families)
+    row["phi0"] = float(phi[0])
+    row["dphi_end"] = at(last)
+    row["late_q"] = at(last) - at(last * 3 // 4)
+    row["gravity"] = float(scene_value(text, "gravity") or 9.81)
+    row["kn"] = float(scene_value(text, "contact.kn") or 1e5)
+    row["kt"] = float(scene_value(text, "contact.kt") or 3.3e4)
+    row["mu"] = float(scene_value(text, "contact.mu") or 0.3)
+    row["source"] = src.split("/runs/")[-1] if "/runs/" in src else src.replace("../runs/", "")
     h, rows = read_tsv(os.path.join(d, "observables_summary.tsv"))
     row["ke_median"] = float(rows[0][h.index("ke_median")])
     row["window"] = "%s-%s" % (rows[0][h.index("from")], rows[0][h.index("to")])
@@ -93,7 +106,7 @@ def fmt(x):
 def main():
     res = sys.argv[1]
     rows = []
-    for sweep in ("accuracy", "decisive", "decisive13", "readings"):
+    for sweep in ("accuracy", "decisive", "decisive13", "readings", "rcut", "families"):
         sd = os.path.join(res, sweep)
         if not os.path.isdir(sd):
             continue
@@ -101,7 +114,8 @@ def main():
             d = os.path.join(sd, p)
             if os.path.exists(os.path.join(d, "compaction_%s.tsv" % p)):
                 rows.append(point_row(sweep, d))
-    cols = ["sweep", "point", "rule", "amplitude", "dt", "S", "eta", "seed", "cycles", "window"] + FOM
+    cols = ["sweep", "point", "rule", "amplitude", "dt", "S", "eta", "seed", "cycles", "window"] + FOM + \
+        ["phi0", "dphi_end", "late_q", "gravity", "kn", "kt", "mu", "source"]
     with open(os.path.join(res, "points.tsv"), "w") as f:
         f.write("\t".join(cols) + "\n")
         for r in rows:
@@ -216,6 +230,50 @@ def main():
                                    [fmt(val(c)) for c in ("W_drive", "D_damp", "W_t_pairs", "W_t_walls",
                                                           "D_fric_pairs", "D_fric_walls", "dKE")] +
                                    [fmt(res_), fmt(wt / wd), fmt(ke)]) + "\n")
+    # the other readings: one run each against the reference (p000), README.md's rule
+    labels = {"p000": "reference (seed 1, drag 3)", "p001": "g = 1", "p002": "less relaxed (drag off at KE 1e-4)",
+              "p003": "looser (settling drag 30)", "p004": "Delta T = 0 control"}
+    rc = [r for r in rows if r["sweep"] == "rcut"]
+    if rc:
+        with open(os.path.join(res, "readings.tsv"), "w") as f:
+            f.write("point\treading\tgravity\tamplitude\tS\tcycles\twindow\tphi0\tdphi_end\tlate_q\tke_median\t"
+                    "msd1_bulk\tverdict\n")
+            for r in rc:
+                late, msd = r["late_q"], r["msd1_bulk"]
+                if late > 1e-4 and msd > 1e-6:
+                    v = "flows"
+                elif abs(late) < 2e-5 and (math.isnan(msd) or msd < 1e-8):
+                    v = "arrests"
+                else:
+                    v = "cannot tell"
+                if r["amplitude"] == 0.0:
+                    v = "control"
+                f.write("\t".join([r["point"], labels.get(r["point"], "?"), fmt(r["gravity"]), fmt(r["amplitude"]),
+                                   str(r["S"]), str(r["cycles"]), r["window"], "%.6f" % r["phi0"], fmt(r["dphi_end"]),
+                                   fmt(late), fmt(r["ke_median"]), fmt(msd), v]) + "\n")
+    # the families at 3 Delta T_c: per family both rules, and never / cut of the kinetic energy
+    fa = [r for r in rows if r["sweep"] == "families"]
+    if fa:
+        with open(os.path.join(res, "families.tsv"), "w") as f:
+            f.write("family\trule\tamplitude\tS\tcycles\twindow\tphi0\tdphi_end\tlate_q\tke_median\tmsd1_bulk\t"
+                    "ke_never_over_cut\n")
+            fams = []
+            for r in fa:
+                k = (r["kn"], r["kt"], r["mu"])
+                if k not in fams:
+                    fams.append(k)
+            for k in fams:
+                g = {r["rule"]: r for r in fa if (r["kn"], r["kt"], r["mu"]) == k}
+                name = "kn %g kt %g mu %g" % k
+                for rule in ("cut", "never"):
+                    if rule not in g:
+                        continue
+                    r = g[rule]
+                    ratio = (g["never"]["ke_median"] / g["cut"]["ke_median"]
+                             if rule == "never" and "cut" in g and g["cut"]["ke_median"] > 0 else float("nan"))
+                    f.write("\t".join([name, rule, fmt(r["amplitude"]), str(r["S"]), str(r["cycles"]), r["window"],
+                                       "%.6f" % r["phi0"], fmt(r["dphi_end"]), fmt(r["late_q"]), fmt(r["ke_median"]),
+                                       fmt(r["msd1_bulk"]), fmt(ratio)]) + "\n")
     print("stats.py: %d points (%d accuracy, %d decisive); tables in %s" % (len(rows), len(acc), len(dec), res))
 
 
