@@ -1,4 +1,4 @@
-# Damaged, forged and half-written inputs (issue 13; docs/robustness.md): the corruption
+# Damaged, forged and half-written inputs (docs/robustness.md): the corruption
 # matrix and the forged checkpoints (test_corrupt), and process-level tests of the CLI
 # (start-up signals, full disk, resume into a new folder).
 # TIMEOUT 900: the matrix grew with schema 4's datasets and the verifier's physical

@@ -158,7 +158,7 @@ int main(void) {
   de3[0] = jr.total_err;
   DL_CHECK(dl_compaction_reference(xs, dp3, de3, 3, 1.5, 5.0, &ref, &err) == DL_OK);
   DL_CHECK(ref.resolved && ref.norm == jr.total);
-  /* a negative Δφ_p (the paper-scale case of issue 12: −1.7e-5) is never resolved */
+  /* a negative Δφ_p (the paper-scale case of 0.2: −1.7e-5) is never resolved */
   dp3[0] = -1.7e-5;
   de3[0] = 2e-6;
   DL_CHECK(dl_compaction_reference(xs, dp3, de3, 3, 1.5, 5.0, &ref, &err) == DL_OK);

@@ -1,4 +1,4 @@
-/* test_corrupt.c — the corruption matrix and the forged checkpoints (issue 13).
+/* test_corrupt.c — the corruption matrix and the forged checkpoints.
  *
  * A valid schema-2 checkpoint (the v1 fixture's state, written again) is damaged in
  * every class of its bytes — superblock, object headers (the root group's attributes

@@ -1,5 +1,5 @@
 #!/bin/sh
-# test_fulldisk.sh — a full disk on every path (issue 13): the first checkpoint, the
+# test_fulldisk.sh — a full disk on every path: the first checkpoint, the
 # series creation, a series append, the series copy. A run with a fast-growing series
 # (every cycle a frame with velocities and 3 sub-cycle frames, a checkpoint every cycle)
 # is started on tmpfs file systems of 64 KiB to 1 MiB (six sizes: the series creation, the first and a later checkpoint run out of space). On each it must either finish

@@ -1,5 +1,5 @@
 #!/bin/sh
-# test_resume_out.sh — `dilato resume CKPT --out NEWDIR` (issue 13): the resumed run
+# test_resume_out.sh — `dilato resume CKPT --out NEWDIR`: the resumed run
 # appends to NEWDIR/series.h5, so the frames the checkpoint covers are carried over from
 # the run folder it belongs to; the series then equals that of a run that never moved
 # (series_compare). Without any series holding them, it exits 1 saying what to copy and

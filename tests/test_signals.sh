@@ -1,5 +1,5 @@
 #!/bin/sh
-# test_signals.sh — SIGTERM, SIGINT and SIGUSR1 at any moment exit 75 (issue 13).
+# test_signals.sh — SIGTERM, SIGINT and SIGUSR1 at any moment exit 75.
 # 1. During start-up: while a 400000-grain scene is being set up (before the run loop
 #    exists), each signal at several delays must give exit 75 and "nothing to save"
 #    (or, if the loop was reached, a checkpoint and 75) — never 143, 130 or 138.
