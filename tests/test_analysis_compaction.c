@@ -191,6 +191,41 @@ int main(void) {
   DL_CHECK(isnan(dl_compaction_at(fx, fd, 4, 0.1, 0.05)));
   DL_CHECK(isfinite(dl_compaction_at(fx, fd, 4, 1.5, 0.05)));
   DL_CHECK(isnan(dl_compaction_at(fx, fd, 0, 1, 0.05)) && isnan(dl_compaction_at(fx, fd, 4, 1, -1)));
+  /* ensembles over packings: 1, 2, 4 (x 1e-4): mean 7/3, sample sd sqrt(7/3), the log10
+   * statistics those of 0, log10 2, log10 4 (mean log10 2, sd log10 2) */
+  const double ev[3] = {4e-4, 1e-4, 2e-4};
+  struct dl_ensemble en;
+  DL_CHECK(dl_compaction_ensemble(ev, 3, &en, &err) == DL_OK);
+  DL_CHECK(en.n == 3 && en.npos == 3);
+  DL_CHECK_REL(en.mean, 7e-4 / 3, 1e-13);
+  DL_CHECK_REL(en.sd, 1e-4 * sqrt(7.0 / 3.0), 1e-12);
+  DL_CHECK_REL(en.se, 1e-4 * sqrt(7.0 / 9.0), 1e-12);
+  DL_CHECK(en.median == 2e-4 && en.min == 1e-4 && en.max == 4e-4);
+  DL_CHECK_REL(en.lmean, log10(2e-4), 1e-13);
+  DL_CHECK_REL(en.lsd, log10(2.0), 1e-12);
+  DL_CHECK_REL(en.lse, log10(2.0) / sqrt(3.0), 1e-12);
+  /* a member that does not compact: no logarithmic statistics (NaN), the linear ones stay */
+  const double eneg[3] = {4e-4, -1e-5, 2e-4};
+  struct dl_ensemble en2;
+  DL_CHECK(dl_compaction_ensemble(eneg, 3, &en2, &err) == DL_OK);
+  DL_CHECK(en2.npos == 2 && isnan(en2.lmean) && isnan(en2.lse) && isfinite(en2.se));
+  /* one member: a mean, no scatter */
+  DL_CHECK(dl_compaction_ensemble(ev, 1, &en2, &err) == DL_OK && en2.mean == 4e-4 && isnan(en2.se));
+  /* refused: nothing, or a member that is not a number */
+  const double enan[2] = {1e-4, NAN};
+  DL_CHECK(dl_compaction_ensemble(ev, 0, &en2, &err) == DL_ERR_ARG);
+  DL_CHECK(dl_compaction_ensemble(enan, 2, &en2, &err) == DL_ERR_ARG);
+  /* the distance of two ensembles: the same one shifted by a factor 10 is 1 decade away */
+  const double ev10[3] = {4e-3, 1e-3, 2e-3};
+  struct dl_ensemble en10;
+  DL_CHECK(dl_compaction_ensemble(ev10, 3, &en10, &err) == DL_OK);
+  struct dl_ensemble_distance dd;
+  dl_compaction_distance(&en10, &en, &dd);
+  DL_CHECK_REL(dd.ld, 1.0, 1e-12);
+  DL_CHECK_REL(dd.lse, sqrt(2.0) * log10(2.0) / sqrt(3.0), 1e-12);
+  DL_CHECK_REL(dd.lz, dd.ld / dd.lse, 1e-14);
+  DL_CHECK_REL(dd.d, 10 * en.mean - en.mean, 1e-12);
+  DL_CHECK_REL(dd.se, sqrt(101.0) * en.se, 1e-12);
   gsl_rng_free(r);
   DL_TEST_MAIN_END();
 }

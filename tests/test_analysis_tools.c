@@ -76,13 +76,14 @@ static int count_str(const char *hay, const char *needle) {
 /* the material family and compaction of the series written next (a second family for
  * the comparison at equal ΔT/ΔT_c of dilato-compaction) */
 static double g_kt = 3.3e4, g_amp = 1e-3, g_jump = 1e-3;
+static const char *g_scene = "# synthetic series of test_analysis_tools\n"; /* its scene text */
 
 static int write_series_k(const char *path, int packed) {
   struct dl_series_params p = {.n = NG, .width = NX, .dt = 1e-4, .steps_per_cycle = 100,
                                .amplitude = g_amp, .kn = 1e5, .kt = g_kt, .mu = 0.3, .eta = 100,
                                .gravity = 9.81, .density = 4 / M_PI, .diameter = 1,
                                .wall_friction = 0.3, .slice_height = 1, .nslices = NSL,
-                               .scene_text = "# synthetic series of test_analysis_tools\n"};
+                               .scene_text = g_scene};
   double radius[NG], pos[NG][2], sxx[NSL], syy[NSL], sxy[NSL];
   for (int i = 0; i < NG; i++) {
     radius[i] = packed ? 0.5005 : 0.5;
@@ -173,6 +174,37 @@ int main(int argc, char **argv) {
   slurp("ana_out/fam.err", fmsg, sizeof fmsg);
   DL_CHECK_MSG(strstr(fmsg, "at equal dT/dT_c: 2 comparison(s), dphi ratio 0.5 to 2") != NULL, "%s", fmsg);
   DL_CHECK_MSG(strstr(fmsg, "at equal dT: 2 comparison(s), dphi ratio 0.25 to 4") != NULL, "%s", fmsg);
+  /* ensembles over packings: two "cut" runs and two "never" runs of one law and amplitude
+   * (Δφ = 8 jumps: 8e-3, 1.6e-2 and 2.4e-2, 3.2e-2) are two families, each an ensemble of
+   * 2; a comment that names the rule does not set it */
+  g_scene = "# dilato branch: physics that differs from the source: contact.slip = \"never\"\n"
+            "contact = { kn = 1e5; slip = \"cut\"; };\n";
+  g_jump = 1e-3;
+  DL_CHECK(write_series("ens_c1.h5") == 0);
+  g_jump = 2e-3;
+  DL_CHECK(write_series("ens_c2.h5") == 0);
+  g_scene = "contact = { kn = 1e5;\n  slip = \"never\"; };\n";
+  g_jump = 3e-3;
+  DL_CHECK(write_series("ens_n1.h5") == 0);
+  g_jump = 4e-3;
+  DL_CHECK(write_series("ens_n2.h5") == 0);
+  g_scene = "# synthetic series of test_analysis_tools\n", g_jump = 1e-3;
+  mkdir("ana_ens", 0777);
+  DL_CHECK(run("%s --no-plot --out ana_ens ens_c1.h5 ens_n1.h5 ens_c2.h5 ens_n2.h5 2> %s", comp, "ana_ens/e.err") == 0);
+  slurp("ana_ens/e.err", fmsg, sizeof fmsg);
+  DL_CHECK_MSG(strstr(fmsg, "4 run(s) in 2 material families") != NULL, "%s", fmsg);
+  DL_CHECK_MSG(strstr(fmsg, "2 ensemble(s) over packings") != NULL, "%s", fmsg);
+  DL_CHECK_REL(tsv_value("ana_ens/compaction_ensemble.tsv", "runs", 0), 2, 0);
+  DL_CHECK_REL(tsv_value("ana_ens/compaction_ensemble.tsv", "dphi_mean", 0), 1.2e-2, 1e-9);
+  DL_CHECK_REL(tsv_value("ana_ens/compaction_ensemble.tsv", "dphi_mean", 1), 2.8e-2, 1e-9);
+  DL_CHECK_REL(tsv_value("ana_ens/compaction_ensemble.tsv", "dphi_se", 0), 4e-3, 1e-6);
+  DL_CHECK_REL(tsv_value("ana_ens/compaction_ensemble.tsv", "log10_dphi_mean", 0), log10(sqrt(8e-3 * 1.6e-2)), 1e-4);
+  DL_CHECK_REL(tsv_value("ana_ens/compaction_distance.tsv", "dphi_a_minus_b", 0), -1.6e-2, 1e-9);
+  DL_CHECK_REL(tsv_value("ana_ens/compaction_distance.tsv", "z", 0), -1.6e-2 / sqrt(2 * 16e-6), 2e-3); /* 3 digits */
+  char ens[4096];
+  slurp("ana_ens/compaction_ensemble.tsv", ens, sizeof ens);
+  DL_CHECK_MSG(strstr(ens, "\tcut\t") && strstr(ens, "\tnever\t") && strstr(ens, "ens_c1,ens_c2") &&
+                   strstr(ens, "ens_n1,ens_n2"), "%s", ens);
   /* an earlier analysis's per-run table in place of its series (series on another
    * machine): the same numbers, the parameters from the summary next to it; refused
    * where it would overwrite that summary or cannot find the run's row */

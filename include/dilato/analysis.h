@@ -129,6 +129,27 @@ enum dl_status dl_compaction_reference(const double *x, const double *dphi, cons
                                        long nruns, double low_factor, double k,
                                        struct dl_dphi_ref *out, struct dl_error *err);
 
+/* An ensemble of runs that differ only by their packing (the same law, slip rule and
+ * amplitude; its members are other seeds): the statistics of a figure of merit v over
+ * them. sd is the sample standard deviation (n − 1), se = sd/√n (NaN for n < 2); the
+ * logarithmic ones are of log10 v over the members with v > 0 (npos of them) and are NaN
+ * unless every member is positive (a mean of the logarithms of some members only would
+ * be biased). */
+struct dl_ensemble {
+  long n, npos;
+  double mean, sd, se, median, min, max;
+  double lmean, lsd, lse; /* of log10 v */
+};
+enum dl_status dl_compaction_ensemble(const double *v, long n, struct dl_ensemble *out, struct dl_error *err);
+
+/* The distance of two ensembles A and B: d = mean A − mean B with se = √(se_A² + se_B²),
+ * and the same for the means of log10 (ld, lse; NaN unless both logarithmic means are
+ * defined). z = d / se tells how many standard errors apart they are (NaN when se is). */
+struct dl_ensemble_distance {
+  double d, se, z, ld, lse, lz;
+};
+void dl_compaction_distance(const struct dl_ensemble *a, const struct dl_ensemble *b, struct dl_ensemble_distance *out);
+
 /* Fig. 1(c) compared without Δφ_p: the Δφ of one material family at ΔT/ΔT_c = xq, from
  * its n runs (x[i], dphi[i], any order). A run with |ln(x[i]/xq)| <= ln(1 + tol) is taken
  * as it is (the closest such run); otherwise Δφ is interpolated linearly in (ln x, ln Δφ)

@@ -146,6 +146,49 @@ enum dl_status dl_compaction_classify(const double *phi, long n, const struct dl
   return DL_OK;
 }
 
+enum dl_status dl_compaction_ensemble(const double *v, long n, struct dl_ensemble *out, struct dl_error *err) {
+  memset(out, 0, sizeof *out);
+  out->mean = out->sd = out->se = out->median = out->min = out->max = NAN;
+  out->lmean = out->lsd = out->lse = NAN;
+  if (!v || n < 1) return dl_error_set(err, DL_ERR_ARG, "compaction ensemble: no member");
+  for (long i = 0; i < n; i++)
+    if (!isfinite(v[i])) return dl_error_set(err, DL_ERR_ARG, "compaction ensemble: member %ld is %g", i, v[i]);
+  double *w = malloc((size_t)n * sizeof *w);
+  if (!w) return dl_error_set(err, DL_ERR_NOMEM, "out of memory");
+  memcpy(w, v, (size_t)n * sizeof *w);
+  gsl_sort(w, 1, (size_t)n);
+  out->n = n;
+  out->mean = gsl_stats_mean(w, 1, (size_t)n);
+  out->median = gsl_stats_median_from_sorted_data(w, 1, (size_t)n);
+  out->min = w[0], out->max = w[n - 1];
+  if (n > 1) {
+    out->sd = gsl_stats_sd_m(w, 1, (size_t)n, out->mean);
+    out->se = out->sd / sqrt((double)n);
+  }
+  long np = 0;
+  for (long i = 0; i < n; i++)
+    if (v[i] > 0) w[np++] = log10(v[i]);
+  out->npos = np;
+  if (np == n) {
+    out->lmean = gsl_stats_mean(w, 1, (size_t)n);
+    if (n > 1) {
+      out->lsd = gsl_stats_sd_m(w, 1, (size_t)n, out->lmean);
+      out->lse = out->lsd / sqrt((double)n);
+    }
+  }
+  free(w);
+  return DL_OK;
+}
+
+void dl_compaction_distance(const struct dl_ensemble *a, const struct dl_ensemble *b, struct dl_ensemble_distance *out) {
+  out->d = a->mean - b->mean;
+  out->se = sqrt(a->se * a->se + b->se * b->se);
+  out->z = out->se > 0 ? out->d / out->se : NAN;
+  out->ld = a->lmean - b->lmean;
+  out->lse = sqrt(a->lse * a->lse + b->lse * b->lse);
+  out->lz = out->lse > 0 ? out->ld / out->lse : NAN;
+}
+
 double dl_compaction_dtc(double density, double diameter, double gravity, double kn, double kt,
                          double mu) {
   return dl_law_critical_amplitude(density, diameter, gravity, kn, kt, mu);

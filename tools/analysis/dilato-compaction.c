@@ -1,5 +1,6 @@
 /* dilato-compaction — global dynamics of Fig. 1 across runs: φ(n) − φ0, Δφ after n cycles,
  * jumps vs continuous, ΔT_c from each run's parameters, and Δφ/Δφ_p vs ΔT/ΔT_c. */
+#include <ctype.h>
 #include <errno.h>
 #include <getopt.h>
 #include <limits.h>
@@ -15,7 +16,7 @@ static void usage(FILE *f) {
   fprintf(f,
           "usage: dilato-compaction [options] SERIES.h5|compaction_RUN.tsv ...\n"
           "Packing fraction vs cycles, compaction regime, dphi/dphi_p vs dT/dT_c across runs.\n"
-          "dphi_p (per material family k_n, k_t, mu) is the mean dphi of the family's lowest\n"
+          "dphi_p (per material family k_n, k_t, mu and slip rule) is the mean dphi of the family's lowest\n"
           "amplitudes; when it is not above SIG x its noise (noise of a run's dphi: standard\n"
           "deviation of the per-cycle increments x sqrt(cycles)) the tool says so and divides\n"
           "by SIG x that noise instead, so the plotted dphi/ref is a lower bound of\n"
@@ -43,7 +44,11 @@ static void usage(FILE *f) {
           "An input compaction_RUN.tsv (a table of an earlier analysis, series elsewhere)\n"
           "joins as the run RUN: phi per cycle from it, its parameters from the\n"
           "compaction_summary.tsv of its folder; everything is recomputed as for a series.\n"
-          "Tables: compaction_RUN.tsv, compaction_summary.tsv, and with two or more families\n"
+          "Tables: compaction_RUN.tsv, compaction_summary.tsv; with two runs of one experiment\n"
+          "compaction_ensemble.tsv: the runs of a family (k_n, k_t, mu and the slip rule) at one\n"
+          "amplitude and cycle count are packings of one experiment: mean, sd, standard error\n"
+          "of dphi, of log10 dphi and of the last quarter's compaction; compaction_distance.tsv:\n"
+          "two such ensembles at one amplitude apart in standard errors. With two families or more\n"
           "compaction_spread.tsv: each run's dphi against every other family's at the same\n"
           "dT/dT_c, and at the same dT (log-log interpolation between that family's runs).\n"
           "Frames are taken as cycles\n"
@@ -56,10 +61,35 @@ static void usage(FILE *f) {
 struct run {
   char name[256];
   double amp, dtc, x, phi0, dphi, dphi_err, norm;
+  double late; /* φ(N) − φ(3N/4): the compaction of the last quarter */
   long ncyc;
   struct dl_jumps j;
   double kn, kt, mu;
+  int never; /* the slip rule "never" (contact.slip of the run's scene), else "cut" */
 };
+
+/* The slip rule of a scene text: contact.slip = "never" outside comments (libconfig:
+ * '#' and '//' lines; the branch provenance lines are comments that may name it). */
+static int scene_slip_never(const char *t) {
+  for (const char *l = t; l && *l;) {
+    const char *e = strchr(l, '\n');
+    const char *p = l;
+    while (p < (e ? e : l + strlen(l)) && (*p == ' ' || *p == '\t')) p++;
+    if (*p != '#' && strncmp(p, "//", 2)) {
+      for (const char *q = p; (q = strstr(q, "slip")) && (!e || q < e); q += 4) {
+        if (q > l && (isalnum((unsigned char)q[-1]) || q[-1] == '_')) continue;
+        const char *r = q + 4;
+        while (*r == ' ' || *r == '\t') r++;
+        if (*r != '=' && *r != ':') continue;
+        r++;
+        while (*r == ' ' || *r == '\t') r++;
+        if (!strncmp(r, "\"never\"", 7)) return 1;
+      }
+    }
+    l = e ? e + 1 : NULL;
+  }
+  return 0;
+}
 
 /* Below this ΔT/ΔT_c a family's lowest run is taken as the low-amplitude limit of Fig. 1c
  * (the paper's lowest points are at about 0.05-0.1); from it on the tool says it is not. */
@@ -125,6 +155,100 @@ static enum dl_status spread_table(const char *dir, const struct run *runs, cons
       fprintf(stderr, "dilato-compaction: across families at equal %s: no comparison (no family "
                       "compacts inside another's range of %s)\n", what[b], what[b]);
   return DL_OK;
+}
+
+/* Ensembles over packings: the runs of one family (law and slip rule) at one amplitude
+ * and one cycle count are the same experiment on other packings. For every such group
+ * of two runs or more, the statistics of Δφ and of the late compaction
+ * (compaction_ensemble.tsv, dl_compaction_ensemble), and for every two ensembles at the
+ * same amplitude their distance in standard errors (compaction_distance.tsv,
+ * dl_compaction_distance): of Δφ, of log10 Δφ, of the late compaction. Nothing is
+ * written when no group has two runs. */
+static enum dl_status ensemble_tables(const char *dir, const struct run *runs, const long *fam, long n,
+                                      struct dl_error *err) {
+  long *grp = malloc((size_t)n * sizeof *grp), *lead = malloc((size_t)n * sizeof *lead), ng = 0;
+  double *v = malloc((size_t)n * sizeof *v);
+  struct dl_ensemble *ed = calloc((size_t)n, sizeof *ed), *el = calloc((size_t)n, sizeof *el);
+  if (!grp || !lead || !v || !ed || !el) {
+    free(grp), free(lead), free(v), free(ed), free(el);
+    return dl_error_set(err, DL_ERR_NOMEM, "out of memory");
+  }
+  for (long i = 0; i < n; i++) {
+    grp[i] = -1;
+    for (long j = 0; j < i; j++)
+      if (fam[j] == fam[i] && runs[j].amp == runs[i].amp && runs[j].ncyc == runs[i].ncyc) {
+        grp[i] = grp[j];
+        break;
+      }
+    if (grp[i] < 0) lead[ng] = i, grp[i] = ng++;
+  }
+  long nens = 0;
+  enum dl_status st = DL_OK;
+  for (long g = 0; g < ng && st == DL_OK; g++) {
+    long m = 0;
+    for (long i = 0; i < n; i++)
+      if (grp[i] == g) v[m++] = runs[i].dphi;
+    if (m < 2) continue;
+    st = dl_compaction_ensemble(v, m, &ed[g], err);
+    m = 0;
+    for (long i = 0; i < n; i++)
+      if (grp[i] == g) v[m++] = runs[i].late;
+    if (st == DL_OK) st = dl_compaction_ensemble(v, m, &el[g], err);
+    nens++;
+  }
+  if (st != DL_OK || nens == 0) {
+    free(grp), free(lead), free(v), free(ed), free(el);
+    return st;
+  }
+  FILE *f = dl_tool_open(dir, "compaction_ensemble.tsv", err);
+  if (!f) {
+    free(grp), free(lead), free(v), free(ed), free(el);
+    return err->status;
+  }
+  fprintf(f, "family\tkn\tkt\tmu\tslip\tamplitude\tdT_over_dTc\tn_cycles\truns\tdphi_mean\tdphi_sd\t"
+             "dphi_se\tdphi_median\tdphi_min\tdphi_max\tlog10_dphi_mean\tlog10_dphi_sd\tlog10_dphi_se\t"
+             "late_mean\tlate_sd\tlate_se\tmembers\n");
+  for (long g = 0; g < ng; g++) {
+    if (ed[g].n < 2) continue;
+    const struct run *r = &runs[lead[g]];
+    fprintf(f, "%ld\t%g\t%g\t%g\t%s\t%.10g\t%.6g\t%ld\t%ld\t%.6g\t%.3g\t%.3g\t%.6g\t%.6g\t%.6g\t%.5g\t%.3g\t"
+               "%.3g\t%.6g\t%.3g\t%.3g\t",
+            fam[lead[g]], r->kn, r->kt, r->mu, r->never ? "never" : "cut", r->amp, r->x, r->ncyc, ed[g].n,
+            ed[g].mean, ed[g].sd, ed[g].se, ed[g].median, ed[g].min, ed[g].max, ed[g].lmean, ed[g].lsd, ed[g].lse,
+            el[g].mean, el[g].sd, el[g].se);
+    int first = 1;
+    for (long i = 0; i < n; i++)
+      if (grp[i] == g) fprintf(f, "%s%s", first ? "" : ",", runs[i].name), first = 0;
+    fprintf(f, "\n");
+  }
+  st = dl_tool_close(f, dir, "compaction_ensemble.tsv", err);
+  long nd = 0;
+  if (st == DL_OK && nens > 1 && (f = dl_tool_open(dir, "compaction_distance.tsv", err))) {
+    fprintf(f, "family_a\tslip_a\tfamily_b\tslip_b\tamplitude\tn_cycles\truns_a\truns_b\tdphi_a_minus_b\tse\tz\t"
+               "log10_dphi_a_minus_b\tlog10_se\tlog10_z\tlate_a_minus_b\tlate_se\tlate_z\n");
+    for (long a = 0; a < ng; a++)
+      for (long b = a + 1; b < ng; b++) {
+        const struct run *ra = &runs[lead[a]], *rb = &runs[lead[b]];
+        if (ed[a].n < 2 || ed[b].n < 2 || ra->amp != rb->amp || ra->ncyc != rb->ncyc) continue;
+        struct dl_ensemble_distance d, dl;
+        dl_compaction_distance(&ed[a], &ed[b], &d);
+        dl_compaction_distance(&el[a], &el[b], &dl);
+        fprintf(f, "%ld\t%s\t%ld\t%s\t%.10g\t%ld\t%ld\t%ld\t%.6g\t%.3g\t%.3g\t%.5g\t%.3g\t%.3g\t%.6g\t%.3g\t%.3g\n",
+                fam[lead[a]], ra->never ? "never" : "cut", fam[lead[b]], rb->never ? "never" : "cut", ra->amp,
+                ra->ncyc, ed[a].n, ed[b].n, d.d, d.se, d.z, d.ld, d.lse, d.lz, dl.d, dl.se, dl.z);
+        nd++;
+      }
+    st = dl_tool_close(f, dir, "compaction_distance.tsv", err);
+  } else if (st == DL_OK && nens > 1) {
+    st = err->status;
+  }
+  if (st == DL_OK && nens > 1)
+    fprintf(stderr, "dilato-compaction: %ld ensemble(s) over packings (compaction_ensemble.tsv), %ld distance(s) "
+                    "between them at equal amplitude (compaction_distance.tsv)\n", nens, nd);
+  else if (st == DL_OK)
+    fprintf(stderr, "dilato-compaction: 1 ensemble over packings (compaction_ensemble.tsv)\n");
+  free(grp), free(lead), free(v), free(ed), free(el);
+  return st;
 }
 
 /* ---- an earlier analysis as input ------------------------------------------------------
@@ -196,6 +320,12 @@ static enum dl_status read_table_run(const char *path, struct run *r, double **p
       return dl_error_set(err, DL_ERR_CSV, "%s: no column '%s' in its header", summary, need[q]);
     }
   }
+  int slipcol;
+  {
+    char hdr[sizeof line];
+    memcpy(hdr, line, sizeof hdr);
+    slipcol = tsv_col(hdr, "slip");
+  }
   int found = 0;
   long ln = 1;
   while (!found && fgets(line, sizeof line, f)) {
@@ -215,6 +345,14 @@ static enum dl_status read_table_run(const char *path, struct run *r, double **p
                             need[q]);
       }
     r->amp = v[0], r->kn = v[1], r->kt = v[2], r->mu = v[3], r->dtc = v[4];
+    if (slipcol >= 0) { /* written since 0.3; before, every run was "cut" */
+      const char *q = line;
+      for (int k = 0; k < slipcol && q; k++) {
+        q = strchr(q, '\t');
+        if (q) q++;
+      }
+      r->never = q && !strncmp(q, "never", 5);
+    }
     found = 1;
   }
   fclose(f);
@@ -354,6 +492,7 @@ int main(int argc, char **argv) {
       dl_tool_run_name(path, r->name, sizeof r->name);
       r->amp = p->amplitude;
       r->kn = p->kn, r->kt = p->kt, r->mu = p->mu;
+      r->never = p->scene_text ? scene_slip_never(p->scene_text) : 0;
       r->dtc = dl_compaction_dtc(p->density, p->diameter, p->gravity, p->kn, p->kt, p->mu);
       r->x = r->amp / r->dtc;
     }
@@ -371,6 +510,7 @@ int main(int argc, char **argv) {
     }
     r->phi0 = phi[0];
     r->dphi = phi[last] - phi[0];
+    r->late = phi[last] - phi[last * 3 / 4];
     r->ncyc = last;
     if (dl_compaction_classify(phi, last + 1, &jo, &r->j, &err) != DL_OK) {
       fprintf(stderr, "dilato-compaction: %s: %s\n", path, err.msg);
@@ -426,7 +566,8 @@ int main(int argc, char **argv) {
   for (long i = 0; i < ok; i++) {
     fam[i] = -1;
     for (long j = 0; j < i; j++)
-      if (runs[j].kn == runs[i].kn && runs[j].kt == runs[i].kt && runs[j].mu == runs[i].mu) {
+      if (runs[j].kn == runs[i].kn && runs[j].kt == runs[i].kt && runs[j].mu == runs[i].mu &&
+          runs[j].never == runs[i].never) { /* a family: one law, one slip rule */
         fam[i] = fam[j];
         break;
       }
@@ -481,7 +622,8 @@ int main(int argc, char **argv) {
   }
   fprintf(sf, "run\tamplitude\tkn\tkt\tmu\tdTc\tdT_over_dTc\tphi0\tn_cycles\tdphi\tdphi_over_dphi_p\t"
               "top_share\tnjumps\tnoise\tregime\tdphi_err\tfamily\tdphi_p\tdphi_p_err\treference\t"
-              "dphi_over_ref\tfamily_min_x\tnsteps\tstep_share\tlargest_share\twait_median\twait_cv\n");
+              "dphi_over_ref\tfamily_min_x\tnsteps\tstep_share\tlargest_share\twait_median\twait_cv\tslip\t"
+              "late_dphi\n");
   for (long i = 0; i < ok; i++) {
     struct run *r = &runs[i];
     fprintf(sf, "%s\t%.10g\t%.10g\t%.10g\t%.10g\t%.10g\t%.6g\t%.8g\t%ld\t%.6g\t%.6g\t%.4g\t%ld\t%.3g\t%s",
@@ -489,14 +631,18 @@ int main(int argc, char **argv) {
             r->j.top_share, r->j.njumps, r->j.noise, dl_compaction_regime_str(r->j.regime));
     fprintf(sf, "\t%.3g\t%ld\t%.6g\t%.3g\t%s\t%.6g\t%.6g", r->dphi_err, fam[i], ref[i].dphi_p,
             ref[i].dphi_p_err, ref[i].resolved ? "dphi_p" : isfinite(ref[i].norm) ? "noise_bound" : "none", ratio[i], fxmin[i]);
-    fprintf(sf, "\t%ld\t%.4g\t%.4g\t%.4g\t%.3g\n", r->j.nsteps, r->j.step_share, r->j.largest_share,
-            r->j.wait_median, r->j.wait_cv);
+    fprintf(sf, "\t%ld\t%.4g\t%.4g\t%.4g\t%.3g\t%s\t%.6g\n", r->j.nsteps, r->j.step_share, r->j.largest_share,
+            r->j.wait_median, r->j.wait_cv, r->never ? "never" : "cut", r->late);
   }
   if (dl_tool_close(sf, dir, "compaction_summary.tsv", &err) != DL_OK) {
     fprintf(stderr, "dilato-compaction: %s\n", err.msg);
     rc = DL_TOOL_FAIL;
   }
   if (ok > 0) fprintf(stderr, "dilato-compaction: %ld run(s) in %ld material famil%s\n", ok, nfam, nfam == 1 ? "y" : "ies");
+  if (ensemble_tables(dir, runs, fam, ok, &err) != DL_OK) {
+    fprintf(stderr, "dilato-compaction: %s\n", err.msg);
+    rc = DL_TOOL_FAIL;
+  }
   if (nfam > 1 && spread_table(dir, runs, fam, ok, nfam, &err) != DL_OK) {
     fprintf(stderr, "dilato-compaction: %s\n", err.msg);
     rc = DL_TOOL_FAIL;
