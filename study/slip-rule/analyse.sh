@@ -31,6 +31,8 @@ for sweep in accuracy decisive decisive13 readings rcut families; do
     [ "$last" -ge 200 ] && [ "$sweep" != rcut ] && [ "$sweep" != families ] && { from=150; to=200; }
     "$bin/dilato-observables" --out "$d" --from $from --to $to "$p/series.h5" > /dev/null 2>&1
     "$bin/dilato-msd" --no-plot --skip $from --short 1:2 --long 1:2 --out "$d" "$p/series.h5" > /dev/null 2>&1 || true
+    # the readings: the hot spots of the window too (the Delta T = 0 control is their floor)
+    [ "$sweep" = rcut ] && "$bin/dilato-hotspots" --no-plot --skip $from --out "$d" "$p/series.h5" > /dev/null 2>&1 || true
     rm -f "$d"/*.gp "$d"/dilato.gp
     echo "analyse.sh: $sweep/$name: $last cycles, window $from-$to"
   done

@@ -237,7 +237,7 @@ def main():
     if rc:
         with open(os.path.join(res, "readings.tsv"), "w") as f:
             f.write("point\treading\tgravity\tamplitude\tS\tcycles\twindow\tphi0\tdphi_end\tlate_q\tke_median\t"
-                    "msd1_bulk\tverdict\n")
+                    "msd1_bulk\thot_mean_disp_d\thot_nhot\thot_h_d\thot_nn_ratio\tverdict\n")
             for r in rc:
                 late, msd = r["late_q"], r["msd1_bulk"]
                 if late > 1e-4 and msd > 1e-6:
@@ -248,9 +248,17 @@ def main():
                     v = "cannot tell"
                 if r["amplitude"] == 0.0:
                     v = "control"
+                # hot spots over the window: medians over its windows of the mean displacement,
+                # the hot grains' count, their mean height and their clustering (nn ratio)
+                hs = [float("nan")] * 4
+                hp = os.path.join(res, "rcut", r["point"], "hotspots_%s.tsv" % r["point"])
+                if os.path.exists(hp):
+                    hh, hr = read_tsv(hp)
+                    cols = ("mean_disp_d", "nhot", "mean_hot_h_d", "nn_ratio")
+                    hs = [float(np.nanmedian([float(x[hh.index(c)]) for x in hr])) for c in cols]
                 f.write("\t".join([r["point"], labels.get(r["point"], "?"), fmt(r["gravity"]), fmt(r["amplitude"]),
                                    str(r["S"]), str(r["cycles"]), r["window"], "%.6f" % r["phi0"], fmt(r["dphi_end"]),
-                                   fmt(late), fmt(r["ke_median"]), fmt(msd), v]) + "\n")
+                                   fmt(late), fmt(r["ke_median"]), fmt(msd)] + [fmt(x) for x in hs] + [v]) + "\n")
     # the families at 3 Delta T_c: per family both rules, and never / cut of the kinetic energy
     fa = [r for r in rows if r["sweep"] == "families"]
     if fa:
