@@ -36,12 +36,15 @@ add_test(NAME packings
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/packings.sh ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/packings)
 set_tests_properties(packings PROPERTIES LABELS "analysis" TIMEOUT 60)
-# where a collapse happens in the column (study/paper-scale/targeted/slices.sh) on a
-# hand-made series; skipped (77) without h5py (.ci/run has it)
+# where a collapse happens in the column (study/paper-scale/targeted/slices.sh, which is
+# dilato-profile --between) on a series written with the public writer
+add_executable(make_slices_series ${CMAKE_CURRENT_SOURCE_DIR}/make_slices_series.c)
+target_link_libraries(make_slices_series PRIVATE dilato_series)
 add_test(NAME targeted_slices
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/targeted_slices.sh ${PROJECT_SOURCE_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/targeted-slices)
-set_tests_properties(targeted_slices PROPERTIES LABELS "analysis" TIMEOUT 60 SKIP_RETURN_CODE 77)
+          ${CMAKE_CURRENT_BINARY_DIR}/targeted-slices $<TARGET_FILE_DIR:dilato-profile>
+          $<TARGET_FILE:make_slices_series>)
+set_tests_properties(targeted_slices PROPERTIES LABELS "analysis" TIMEOUT 60)
 # dilato-observables on the stored 0.1.0 series: its table, window summary and refusals
 add_test(NAME observables_tool
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/observables_tool.sh $<TARGET_FILE:dilato-observables>

@@ -27,6 +27,11 @@ static void usage(FILE *f) {
           "  --dr-model M     lower regime of the delta_r fit: 'power' (default: log delta_r =\n"
           "                   a + b log h, b reported, fitted in log space) or 'sqrt'\n"
           "                   (delta_r = a + b sqrt(h), fitted in linear space)\n"
+          "  --between A:B    instead: per slice of --slice H (default here 20) of the height at\n"
+          "                   cycle A, the grains' displacement between the frames at phase 0\n"
+          "                   of cycles A and B (grains, those moved over 0.1 d, median\n"
+          "                   |displacement|, median vertical displacement):\n"
+          "                   displacement_RUN_A-B.tsv; --label L names the run in its header\n"
           "  -h, --help       this text\n"
           "  -V, --version    version and commit of this build\n"
           "Tables: profile_dr_RUN.tsv, profile_sigma_RUN.tsv (data and fitted curve),\n"
@@ -49,8 +54,113 @@ struct opts {
   int plot;
   long skip, min_grains, min_points;
   double dh;
+  int dh_set;
   enum dl_hinge_lower dr_model;
+  long ca, cb;       /* --between A:B (cb < 0: not asked) */
+  const char *label; /* --label */
 };
+
+static int cmp_double(const void *a, const void *b) {
+  const double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+static double median_of(double *v, long n) { /* sorts v */
+  qsort(v, (size_t)n, sizeof *v, cmp_double);
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* The frame at phase 0 of cycle c (the 'cycle' and 'phase' observables), or -1. */
+static long frame_of_cycle(const double *cyc, const double *phase, long F, long c) {
+  for (long f = 0; f < F; f++)
+    if (cyc[f] == (double)c && (!phase || phase[f] == 0.0)) return f;
+  return -1;
+}
+
+/* --between A:B: where in the column the grains moved between two cycles (a collapse
+ * located by height). */
+static int between(const char *path, const struct opts *o, const char *dir) {
+  struct dl_error err = {0};
+  struct dl_series *s = NULL;
+  double *cyc = NULL, *phase = NULL, *pa = NULL, *pb = NULL, *d = NULL, *dy = NULL, *obs = NULL;
+  long *slice = NULL;
+  int rc = DL_TOOL_FAIL;
+  const double dh = o->dh_set ? o->dh : 20.0;
+  if (dl_tool_open_series(path, 2, &s, &err) != DL_OK || dl_tool_scalar(s, "cycle", 1, &cyc, &err) != DL_OK)
+    goto fail;
+  const long n = dl_series_ngrains(s), F = dl_series_nframes(s);
+  struct dl_error e2 = {0};
+  if (dl_tool_scalar(s, "phase", 0, &phase, &e2) != DL_OK) phase = NULL;
+  long fa = frame_of_cycle(cyc, phase, F, o->ca), fb = frame_of_cycle(cyc, phase, F, o->cb);
+  if (fa < 0 || fb < 0) {
+    double lo = cyc[0], hi = cyc[0];
+    for (long f = 1; f < F; f++) lo = fmin(lo, cyc[f]), hi = fmax(hi, cyc[f]);
+    fprintf(stderr, "dilato-profile: %s: no frame at phase 0 of cycle %ld (cycles %.0f..%.0f)\n", path,
+            fa < 0 ? o->ca : o->cb, lo, hi);
+    goto out;
+  }
+  pa = malloc((size_t)n * 2 * sizeof *pa);
+  pb = malloc((size_t)n * 2 * sizeof *pb);
+  d = malloc((size_t)n * sizeof *d);
+  dy = malloc((size_t)n * sizeof *dy);
+  slice = malloc((size_t)n * sizeof *slice);
+  if (!pa || !pb || !d || !dy || !slice) {
+    fprintf(stderr, "dilato-profile: out of memory\n");
+    goto out;
+  }
+  if (dl_series_read_positions(s, fa, pa, &err) != DL_OK || dl_series_read_positions(s, fb, pb, &err) != DL_OK)
+    goto fail;
+  char run[256], name[600];
+  dl_tool_run_name(path, run, sizeof run);
+  snprintf(name, sizeof name, "displacement_%s_%ld-%ld.tsv", run, o->ca, o->cb);
+  FILE *f = dl_tool_open(dir, name, &err);
+  if (!f) goto fail;
+  fprintf(f, "# %s: grain displacement between the frames of cycles %ld and %ld, per %g d slice of the height "
+             "at cycle %ld\n", o->label ? o->label : path, o->ca, o->cb, dh, o->ca);
+  static const char *obsname[3] = {"height", "coordination", "phi"};
+  char val[3][2][32];
+  for (int k = 0; k < 3; k++) {
+    free(obs);
+    obs = NULL;
+    if (dl_tool_scalar(s, obsname[k], 0, &obs, &e2) == DL_OK) {
+      snprintf(val[k][0], sizeof val[k][0], "%g", obs[fa]);
+      snprintf(val[k][1], sizeof val[k][1], "%g", obs[fb]);
+    } else {
+      snprintf(val[k][0], sizeof val[k][0], "nan");
+      snprintf(val[k][1], sizeof val[k][1], "nan");
+    }
+  }
+  fprintf(f, "# column height %s -> %s d, coordination %s -> %s, phi %s -> %s\n", val[0][0], val[0][1], val[1][0],
+          val[1][1], val[2][0], val[2][1]);
+  fprintf(f, "h_lo\th_hi\tgrains\tmoved_over_0.1d\tmedian_displacement_d\tmedian_dy_d\n");
+  double ymax = -INFINITY;
+  for (long i = 0; i < n; i++) ymax = fmax(ymax, pa[2 * i + 1]);
+  for (long k = 0; (double)k * dh <= ymax; k++) {
+    long m = 0, moved = 0;
+    for (long i = 0; i < n; i++) {
+      const double y = pa[2 * i + 1];
+      if (!(y >= (double)k * dh && y < (double)(k + 1) * dh)) continue;
+      const double ddx = pb[2 * i] - pa[2 * i], ddy = pb[2 * i + 1] - pa[2 * i + 1];
+      d[m] = hypot(ddx, ddy);
+      dy[m] = ddy;
+      if (d[m] > 0.1) moved++;
+      m++;
+    }
+    if (m == 0) continue;
+    fprintf(f, "%g\t%g\t%ld\t%ld\t%.4g\t%.4g\n", (double)k * dh, (double)(k + 1) * dh, m, moved, median_of(d, m),
+            median_of(dy, m));
+  }
+  if (dl_tool_close(f, dir, name, &err) != DL_OK) goto fail;
+  fprintf(stderr, "dilato-profile: %s: displacement between cycles %ld and %ld per %g d slice: %s/%s\n", path,
+          o->ca, o->cb, dh, dir, name);
+  rc = DL_TOOL_OK;
+  goto out;
+fail:
+  fprintf(stderr, "dilato-profile: %s\n", err.msg);
+out:
+  free(cyc), free(phase), free(pa), free(pb), free(d), free(dy), free(slice), free(obs);
+  dl_series_free(s);
+  return rc;
+}
 
 static int analyse(const char *path, const struct opts *o, const char *dir, FILE *sum_f,
                    int first, char *pl_dr, char *pl_sig, size_t plsz) {
@@ -251,11 +361,12 @@ fail:
 
 int main(int argc, char **argv) {
   struct opts o = {.plot = 1, .skip = 20, .min_grains = 5, .min_points = 3, .dh = 1,
-                   .dr_model = DL_HINGE_POWER};
+                   .dr_model = DL_HINGE_POWER, .ca = -1, .cb = -1};
   static const struct option lo[] = {{"out", 1, 0, 'o'},        {"no-plot", 0, 0, 'n'},
                                      {"skip", 1, 0, 's'},       {"slice", 1, 0, 'D'},
                                      {"min-grains", 1, 0, 'm'}, {"min-points", 1, 0, 'p'},
-                                     {"dr-model", 1, 0, 'M'},
+                                     {"dr-model", 1, 0, 'M'},   {"between", 1, 0, 'B'},
+                                     {"label", 1, 0, 'L'},
                                      {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},       {0, 0, 0, 0}};
   int c, li = 0;
   while ((c = getopt_long(argc, argv, "hV", lo, &li)) != -1) {
@@ -264,7 +375,23 @@ int main(int argc, char **argv) {
       case 'o': o.out = optarg; break;
       case 'n': o.plot = 0; break;
       case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
-      case 'D': bad = dl_tool_parse_double(optarg, &o.dh) || !(o.dh > 0); break;
+      case 'D': bad = dl_tool_parse_double(optarg, &o.dh) || !(o.dh > 0); o.dh_set = 1; break;
+      case 'B': {
+        char *e = NULL;
+        o.ca = strtol(optarg, &e, 10);
+        bad = !e || *e != ':' || e == optarg;
+        if (!bad) {
+          char *e2 = NULL;
+          o.cb = strtol(e + 1, &e2, 10);
+          bad = !e2 || *e2 || e2 == e + 1 || o.ca < 0 || o.cb <= o.ca;
+        }
+        if (bad) {
+          fprintf(stderr, "dilato-profile: --between A:B needs whole cycles 0 <= A < B, not '%s'\n", optarg);
+          return DL_TOOL_USAGE;
+        }
+        break;
+      }
+      case 'L': o.label = optarg; break;
       case 'm': bad = dl_tool_parse_long(optarg, &o.min_grains) || o.min_grains < 1; break;
       case 'p': bad = dl_tool_parse_long(optarg, &o.min_points) || o.min_points < 2; break;
       case 'M':
@@ -286,6 +413,12 @@ int main(int argc, char **argv) {
   struct dl_error err = {0};
   int st0 = dl_tool_start("dilato-profile", &argc, &argv, optind, o.out, dir, sizeof dir, usage);
   if (st0 != DL_TOOL_OK) return st0;
+  if (o.cb >= 0) { /* --between: that table only */
+    int rb = DL_TOOL_OK;
+    for (int a = optind; a < argc; a++)
+      if (between(argv[a], &o, dir) != DL_TOOL_OK) rb = DL_TOOL_FAIL;
+    return rb;
+  }
   FILE *sf = dl_tool_open(dir, "profile_summary.tsv", &err);
   if (!sf) {
     fprintf(stderr, "dilato-profile: %s\n", err.msg);
