@@ -29,6 +29,7 @@
 
 #include "dilato/scene.h"
 #include "dl_fs.h"
+#include "sweep_dir.h"
 
 /* ------------------------------------------------------------------ small helpers */
 
@@ -53,24 +54,6 @@ static char *dl__strdup(const char *s) {
   char *d = malloc(n);
   if (d) memcpy(d, s, n);
   return d;
-}
-
-/* Write path atomically (path.tmp-PID, fsync, rename): two runners expanding the same
- * sweep at once each rename a whole file of their own. */
-static enum dl_status dl__write_atomic(const char *path, const char *text, struct dl_error *err) {
-  char tmp[PATH_MAX + 32];
-  snprintf(tmp, sizeof tmp, "%s.tmp-%ld", path, (long)getpid());
-  FILE *f = fopen(tmp, "w");
-  if (!f) return dl_error_set(err, DL_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
-  int bad = fputs(text, f) < 0;
-  bad |= fflush(f) != 0;
-  bad |= fsync(fileno(f)) != 0;
-  bad |= fclose(f) != 0;
-  if (bad || rename(tmp, path)) {
-    unlink(tmp);
-    return dl_error_set(err, DL_ERR_IO, "%s: write failed: %s", path, strerror(errno));
-  }
-  return DL_OK;
 }
 
 static void dl__val_text(const struct dl__val *v, char *buf, size_t n) {
@@ -340,18 +323,6 @@ static enum dl_status dl__set(config_t *cfg, const char *key, const struct dl__v
   return DL_OK;
 }
 
-/* Folder of a path ("a/b/c.cfg" -> "a/b", "c.cfg" -> "."), absolute when possible. */
-static void dl__dirname_abs(const char *path, char *buf, size_t n) {
-  char d[PATH_MAX];
-  const char *sl = strrchr(path, '/');
-  if (!sl) snprintf(d, sizeof d, ".");
-  else if (sl == path) snprintf(d, sizeof d, "/");
-  else snprintf(d, sizeof d, "%.*s", (int)(sl - path), path);
-  char r[PATH_MAX];
-  if (realpath(d, r)) snprintf(buf, n, "%s", r);
-  else snprintf(buf, n, "%s", d);
-}
-
 static enum dl_status dl__build_point(const struct dl_sweep *sw, const char *base_text,
                                       const char *base_dir, struct dl__vary *vy, const long *pick,
                                       struct dl_sweep_point *pt, struct dl_error *err) {
@@ -511,7 +482,7 @@ enum dl_status dl_sweep_load(const char *path, struct dl_sweep *sw, struct dl_er
   }
   /* the base scene, relative to the sweep file's folder */
   char sdir[PATH_MAX];
-  dl__dirname_abs(path, sdir, sizeof sdir);
+  dl__sweep_dirname_abs(path, sdir, sizeof sdir);
   char bpath[2 * PATH_MAX + 2];
   if (base[0] == '/') snprintf(bpath, sizeof bpath, "%s", base);
   else snprintf(bpath, sizeof bpath, "%s/%s", sdir, base);
@@ -525,7 +496,7 @@ enum dl_status dl_sweep_load(const char *path, struct dl_sweep *sw, struct dl_er
     goto fail;
   }
   char bdir[PATH_MAX];
-  dl__dirname_abs(sw->base, bdir, sizeof bdir);
+  dl__sweep_dirname_abs(sw->base, bdir, sizeof bdir);
 
   nvy = config_setting_length(vary);
   vy = calloc((size_t)nvy, sizeof *vy);
@@ -696,7 +667,7 @@ enum dl_status dl_sweep_write(const struct dl_sweep *sw, const char *dir, int up
       goto out;
     }
     snprintf(path, sizeof path, "%s/" DL_SWEEP_POINTS "/%s/scene.cfg", dir, pt->name);
-    if ((st = dl__write_atomic(path, pt->text, err))) goto out;
+    if ((st = dl__sweep_write_atomic(path, pt->text, err))) goto out;
     if (action[p] == 2) {
       /* the run length changed: the point is no longer "done" */
       snprintf(path, sizeof path, "%s/" DL_SWEEP_POINTS "/%s/exit", dir, pt->name);
@@ -729,7 +700,7 @@ enum dl_status dl_sweep_write(const struct dl_sweep *sw, const char *dir, int up
   }
   fclose(m);
   snprintf(path, sizeof path, "%s/" DL_SWEEP_INDEX, dir);
-  st = dl__write_atomic(path, ix, err);
+  st = dl__sweep_write_atomic(path, ix, err);
   free(ix);
   if (st) goto out;
   if (report && report_size) {

@@ -1,20 +1,28 @@
 /* sweep_dir.c — the layout of a sweep folder (include/dilato/sweep.h, "Sweep folders"):
- * DIR/index.tsv, DIR/points/<name>/ (one run folder per point) and DIR/analysis/.
+ * DIR/index.tsv, DIR/points/<name>/ (one run folder per point) and DIR/analysis/, and
+ * the point protocol: the files a point's runners write about its attempts
+ * (POINT/running, POINT/exit, the banners of POINT/run.log) and read back to say where
+ * it stands.
  *
- * The one place that knows it. The sweep writer (src/sweep.c), `dilato sweep` and the
- * analysis tools (src/analysis/tool.c, which expand a sweep folder into its points'
- * series and put their output in DIR/analysis) all go through these functions. It is
- * compiled into the series library, not beside sweep.c in the simulation library:
- * the analysis tools link only the series library (docs/DESIGN-notes.md). */
+ * The one place that knows them. The sweep writer (src/sweep.c), `dilato sweep` (expand,
+ * local, status, and `attempt`, which the Slurm script calls) and the analysis tools
+ * (src/analysis/tool.c, which expand a sweep folder into its points' series and put their
+ * output in DIR/analysis) all go through these functions. It is compiled into the series
+ * library, not beside sweep.c in the simulation library: the analysis tools link only the
+ * series library (docs/DESIGN-notes.md). */
 #include "dilato/sweep.h"
 
+#include <errno.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "dl_fs.h"
+#include "sweep_dir.h"
 
 #define DL__SWEEP_PATH_MAX 4096
 
@@ -139,4 +147,124 @@ enum dl_status dl_sweep_index_read(const char *dir, struct dl_sweep_index *ix, s
   free(text);
   if (st) dl_sweep_index_free(ix);
   return st;
+}
+
+/* ------------------------------------------------------------------ the point protocol */
+
+enum dl_status dl__sweep_write_atomic(const char *path, const char *text, struct dl_error *err) {
+  char tmp[DL__SWEEP_PATH_MAX + 32];
+  snprintf(tmp, sizeof tmp, "%s.tmp-%ld", path, (long)getpid());
+  FILE *f = fopen(tmp, "w");
+  if (!f) return dl_error_set(err, DL_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
+  int bad = fputs(text, f) < 0;
+  bad |= fflush(f) != 0;
+  bad |= fsync(fileno(f)) != 0;
+  bad |= fclose(f) != 0;
+  if (bad || rename(tmp, path)) {
+    int e = errno;
+    unlink(tmp);
+    return dl_error_set(err, DL_ERR_IO, "%s: write failed: %s", path, strerror(e));
+  }
+  return DL_OK;
+}
+
+void dl__sweep_dirname_abs(const char *path, char *buf, size_t size) {
+  char d[DL__SWEEP_PATH_MAX];
+  const char *sl = strrchr(path, '/');
+  if (!sl) snprintf(d, sizeof d, ".");
+  else if (sl == path) snprintf(d, sizeof d, "/");
+  else snprintf(d, sizeof d, "%.*s", (int)(sl - path), path);
+  char r[PATH_MAX];
+  if (realpath(d, r)) snprintf(buf, size, "%s", r);
+  else snprintf(buf, size, "%s", d);
+}
+
+static void dl__point_file(const char *pdir, const char *name, char *buf, size_t size) {
+  snprintf(buf, size, "%s/%s", pdir, name);
+}
+
+/* The first line of a small file, without its newline; "" when missing. */
+static void dl__first_line(const char *path, char *buf, size_t size) {
+  buf[0] = 0;
+  FILE *f = fopen(path, "r");
+  if (!f) return;
+  if (!fgets(buf, (int)size, f)) buf[0] = 0;
+  fclose(f);
+  buf[strcspn(buf, "\n")] = 0;
+}
+
+static void dl__attempt_text(const struct dl_sweep_attempt *a, char *buf, size_t size) {
+  if (!strcmp(a->kind, "slurm"))
+    snprintf(buf, size, "slurm %s %s %s %ld\n", a->job, a->task, a->host, a->start);
+  else
+    snprintf(buf, size, "local %ld %s %ld\n", a->pid, a->host, a->start);
+}
+
+enum dl_status dl_sweep_point_begin(const char *pdir, const struct dl_sweep_attempt *a, struct dl_error *err) {
+  char path[DL__SWEEP_PATH_MAX + 16], text[512];
+  dl__point_file(pdir, DL_SWEEP_RUNNING, path, sizeof path);
+  dl__attempt_text(a, text, sizeof text);
+  return dl__sweep_write_atomic(path, text, err);
+}
+
+enum dl_status dl_sweep_point_end(const char *pdir, const struct dl_sweep_attempt *a, int status,
+                                  struct dl_error *err) {
+  char path[DL__SWEEP_PATH_MAX + 16], text[160];
+  if (!strcmp(a->kind, "slurm"))
+    snprintf(text, sizeof text, "%d %ld slurm %s\n", status, (long)time(NULL), a->job);
+  else
+    snprintf(text, sizeof text, "%d %ld local\n", status, (long)time(NULL));
+  dl__point_file(pdir, DL_SWEEP_EXIT, path, sizeof path);
+  enum dl_status st = dl__sweep_write_atomic(path, text, err);
+  dl__point_file(pdir, DL_SWEEP_RUNNING, path, sizeof path);
+  unlink(path);
+  return st;
+}
+
+void dl_sweep_point_withdraw(const char *pdir, const struct dl_sweep_attempt *a) {
+  char path[DL__SWEEP_PATH_MAX + 16], mine[512], now[512];
+  dl__point_file(pdir, DL_SWEEP_RUNNING, path, sizeof path);
+  dl__attempt_text(a, mine, sizeof mine);
+  mine[strcspn(mine, "\n")] = 0;
+  dl__first_line(path, now, sizeof now);
+  if (!strcmp(now, mine)) unlink(path);
+}
+
+enum dl_status dl_sweep_point_log(const char *pdir, const char *text, struct dl_error *err) {
+  char path[DL__SWEEP_PATH_MAX + 16];
+  dl__point_file(pdir, DL_SWEEP_LOG, path, sizeof path);
+  FILE *f = fopen(path, "a");
+  if (!f) return dl_error_set(err, DL_ERR_IO, "%s: cannot append: %s", path, strerror(errno));
+  int bad = fprintf(f, "=== %s\n", text) < 0;
+  bad |= fclose(f) != 0;
+  return bad ? dl_error_set(err, DL_ERR_IO, "%s: write failed", path) : DL_OK;
+}
+
+int dl_sweep_point_read(const char *pdir, struct dl_sweep_record *r) {
+  char path[DL__SWEEP_PATH_MAX + 16], line[600];
+  memset(r, 0, sizeof *r);
+  dl__point_file(pdir, DL_SWEEP_RUNNING, path, sizeof path);
+  dl__first_line(path, line, sizeof line);
+  struct dl_sweep_attempt *a = &r->attempt;
+  if (sscanf(line, "local %ld %255s %ld", &a->pid, a->host, &a->start) >= 2) {
+    snprintf(a->kind, sizeof a->kind, "local");
+    r->running = 1;
+  } else if (sscanf(line, "slurm %63s %63s %255s %ld", a->job, a->task, a->host, &a->start) >= 3) {
+    snprintf(a->kind, sizeof a->kind, "slurm");
+    r->running = 1;
+  } else if (line[0]) { /* a record of another form: someone runs it, who is not said */
+    snprintf(a->kind, sizeof a->kind, "?");
+    r->running = 1;
+  }
+  dl__point_file(pdir, DL_SWEEP_EXIT, path, sizeof path);
+  dl__first_line(path, line, sizeof line);
+  char where[8] = "";
+  int n = sscanf(line, "%d %ld %7s %63s", &r->status, &r->end, where, r->job);
+  if (n >= 1) {
+    r->ended = 1;
+    snprintf(r->where, sizeof r->where, "%s", where);
+  } else {
+    r->status = 0;
+  }
+  return 0;
 }

@@ -17,7 +17,10 @@
  * DIR/index.tsv (point, folder, one column per varied key). Writing again over an
  * existing sweep folder keeps every run: identical scenes are left alone, a changed
  * scene is refused (or, with `update`, accepted when only run-length/output fields
- * changed), and a point folder the new sweep does not define is refused. */
+ * changed), and a point folder the new sweep does not define is refused.
+ *
+ * Below: the sweep folder's layout and the point protocol (src/sweep_dir.c: what every
+ * runner of a point records about its attempts). */
 #ifndef DILATO_SWEEP_H
 #define DILATO_SWEEP_H
 
@@ -80,6 +83,60 @@ int dl_sweep_is_folder(const char *path);
 /* Is path "[DIR/]points/NAME/series.h5", a point's series? Then *name, *name_len give
  * NAME and *dir_len the length of DIR (0: the current folder). 1 yes, 0 no. */
 int dl_sweep_point_of(const char *path, const char **name, size_t *name_len, size_t *dir_len);
+
+/* ---- A point's attempts: the point protocol, owned by src/sweep_dir.c ----
+ * Every runner of a point — `dilato sweep local` and the Slurm script (through `dilato
+ * sweep attempt`) — records its attempts with these functions, and `dilato sweep status`
+ * reads them back with dl_sweep_point_read; no other
+ * code writes or parses these files (docs/sweep.md, "The sweep folder"):
+ * POINT/running   while an attempt runs: "local PID HOST START" or "slurm JOBID TASK HOST START"
+ * POINT/exit      the last attempt's end: "STATUS EPOCH local" or "STATUS EPOCH slurm JOBID"
+ * POINT/run.log   every attempt's output, appended, each after a line "=== ..."
+ * Who writes a point is its run's lock and lease (docs/robustness.md); these say who
+ * started the attempts and how the last one ended. */
+#define DL_SWEEP_RUNNING "running"
+#define DL_SWEEP_EXIT "exit"
+#define DL_SWEEP_LOG "run.log"
+
+struct dl_sweep_attempt {
+  char kind[8];   /* "local" or "slurm"                                               */
+  long pid;       /* local: the process that runs the point (0 unknown)                */
+  char job[64];   /* slurm: SLURM_JOB_ID                                               */
+  char task[64];  /* slurm: the array task, "ARRAYJOBID_TASKID"                        */
+  char host[256]; /* the host it runs on                                               */
+  long start;     /* when it began [s since the epoch]                                 */
+};
+
+/* What a point's files say about its attempts. */
+struct dl_sweep_record {
+  int running;                     /* 1: POINT/running names an attempt               */
+  struct dl_sweep_attempt attempt; /* that attempt                                   */
+  int ended;                       /* 1: POINT/exit holds the end of the last attempt */
+  int status;                      /* its exit status (0 done, 75 stopped, ...)       */
+  long end;                        /* when it ended [s since the epoch]               */
+  char where[8];                   /* "local" or "slurm"                              */
+  char job[64];                    /* slurm: its job id, else ""                      */
+};
+
+/* An attempt begins: POINT/running names it (written atomically). */
+enum dl_status dl_sweep_point_begin(const char *pdir, const struct dl_sweep_attempt *a, struct dl_error *err);
+
+/* An attempt ended with exit status `status`: POINT/exit records it ("STATUS EPOCH KIND
+ * [JOB]", atomically) and POINT/running is removed. */
+enum dl_status dl_sweep_point_end(const char *pdir, const struct dl_sweep_attempt *a, int status,
+                                  struct dl_error *err);
+
+/* An attempt that another writer's lock refused (exit 5): it records nothing, and
+ * POINT/running is removed if it still names this attempt. */
+void dl_sweep_point_withdraw(const char *pdir, const struct dl_sweep_attempt *a);
+
+/* Append "=== TEXT" to POINT/run.log (the banner before an attempt's output). */
+enum dl_status dl_sweep_point_log(const char *pdir, const char *text, struct dl_error *err);
+
+/* Read POINT/running and POINT/exit into *r. Missing or unreadable files leave their half
+ * of *r at zero; always returns 0. */
+int dl_sweep_point_read(const char *pdir, struct dl_sweep_record *r);
+
 
 /* A sweep folder's index.tsv, read back (for `dilato sweep status` and tools). */
 struct dl_sweep_index {
