@@ -14,7 +14,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 runs=$1
 bin=${2:-$here/../../build}
 out=$here/results
-for sweep in accuracy decisive decisive13 readings rcut families; do
+# SWEEPS (environment) picks some of them, e.g. SWEEPS=rcut for a point just finished
+for sweep in ${SWEEPS:-accuracy decisive decisive13 readings rcut families}; do
   [ -d "$runs/$sweep/points" ] || continue
   for p in "$runs/$sweep"/points/p*; do
     name=$(basename "$p")
