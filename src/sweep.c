@@ -712,3 +712,29 @@ out:
   free(action);
   return st;
 }
+
+/* ------------------------------------------------------------------ a point's source */
+
+enum dl_status dl_sweep_point_source(const char *pdir, char *buf, size_t size, struct dl_error *err) {
+  char path[PATH_MAX + 16];
+  if (size) buf[0] = 0;
+  snprintf(path, sizeof path, "%s/scene.cfg", pdir);
+  config_t cfg;
+  config_init(&cfg);
+  if (config_read_file(&cfg, path) != CONFIG_TRUE) {
+    enum dl_status st = config_error_type(&cfg) == CONFIG_ERR_FILE_IO
+                            ? dl_error_set(err, DL_ERR_IO, "%s: cannot read: %s", path, strerror(errno))
+                            : dl_error_set(err, DL_ERR_SCENE, "%s:%d: %s", path, config_error_line(&cfg),
+                                           config_error_text(&cfg));
+    config_destroy(&cfg);
+    return st;
+  }
+  const char *from = NULL;
+  if (config_lookup_string(&cfg, "grains.from", &from) == CONFIG_TRUE && from &&
+      snprintf(buf, size, "%s", from) >= (int)size) {
+    config_destroy(&cfg);
+    return dl_error_set(err, DL_ERR_ARG, "%s: grains.from: path too long", path);
+  }
+  config_destroy(&cfg);
+  return DL_OK;
+}

@@ -1,11 +1,11 @@
 /* sweep_dir.c — the layout of a sweep folder (include/dilato/sweep.h, "Sweep folders"):
  * DIR/index.tsv, DIR/points/<name>/ (one run folder per point) and DIR/analysis/, and
  * the point protocol: the files a point's runners write about its attempts
- * (POINT/running, POINT/exit, the banners of POINT/run.log) and read back to say where
- * it stands.
+ * (POINT/running, POINT/exit, the banners of POINT/run.log) and read back, with
+ * POINT/status.txt, to say where it stands.
  *
  * The one place that knows them. The sweep writer (src/sweep.c), `dilato sweep` (expand,
- * local, status, and `attempt`, which the Slurm script calls) and the analysis tools
+ * local, plan, status, and `attempt`, which the Slurm script calls) and the analysis tools
  * (src/analysis/tool.c, which expand a sweep folder into its points' series and put their
  * output in DIR/analysis) all go through these functions. It is compiled into the series
  * library, not beside sweep.c in the simulation library: the analysis tools link only the
@@ -267,4 +267,26 @@ int dl_sweep_point_read(const char *pdir, struct dl_sweep_record *r) {
     r->status = 0;
   }
   return 0;
+}
+
+int dl_sweep_point_progress(const char *pdir, struct dl_sweep_progress *p) {
+  char path[DL__SWEEP_PATH_MAX + 16], line[1024];
+  memset(p, 0, sizeof *p);
+  dl__point_file(pdir, "status.txt", path, sizeof path);
+  FILE *f = fopen(path, "r");
+  if (!f) return 0;
+  while (fgets(line, sizeof line, f)) {
+    char key[32], val[256];
+    if (line[0] == '#' || sscanf(line, "%31s = %255s", key, val) != 2) continue;
+    if (!strcmp(key, "stage")) snprintf(p->stage, sizeof p->stage, "%.15s", val);
+    else if (!strcmp(key, "cycle")) p->cycle = strtol(val, NULL, 10);
+    else if (!strcmp(key, "cycles")) p->cycles = strtol(val, NULL, 10);
+    else if (!strcmp(key, "phase")) p->phase = strtod(val, NULL);
+    else if (!strcmp(key, "grains")) p->grains = strtol(val, NULL, 10);
+    else if (!strcmp(key, "grains_total")) p->grains_total = strtol(val, NULL, 10);
+    else if (!strcmp(key, "rate")) p->rate = strtod(val, NULL);
+    else if (!strcmp(key, "updated")) p->updated = strtod(val, NULL);
+  }
+  fclose(f);
+  return p->stage[0] != 0;
 }

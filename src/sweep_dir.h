@@ -1,5 +1,5 @@
 /* sweep_dir.h — internal helpers of the sweep folder module (src/sweep_dir.c) shared with
- * the sweep writer (src/sweep.c). */
+ * the sweep writer (src/sweep.c) and the plan reader (src/sweep_plan.c). */
 #ifndef DILATO_SWEEP_DIR_H
 #define DILATO_SWEEP_DIR_H
 

@@ -10,3 +10,8 @@ foreach(name sweep_local sweep_slurm)
   set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS sweep SKIP_RETURN_CODE 77
     ENVIRONMENT "DILATO_SOURCE_DIR=${CMAKE_SOURCE_DIR};OMP_WAIT_POLICY=passive")
 endforeach()
+# sweep_plan.sh: `dilato sweep plan` (pin, run stopped and continued, status, two runners,
+# refusals) on two tiny sweeps, the second branching from the first's points.
+add_test(NAME sweep_plan COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sweep_plan.sh $<TARGET_FILE:dilato_cli>
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(sweep_plan PROPERTIES TIMEOUT 120 LABELS sweep ENVIRONMENT "OMP_WAIT_POLICY=passive")

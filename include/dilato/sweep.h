@@ -20,7 +20,8 @@
  * changed), and a point folder the new sweep does not define is refused.
  *
  * Below: the sweep folder's layout and the point protocol (src/sweep_dir.c: what every
- * runner of a point records about its attempts). */
+ * runner of a point records about its attempts), and plans (src/sweep_plan.c: several
+ * sweeps in priority order with their dependencies and a pinned build). */
 #ifndef DILATO_SWEEP_H
 #define DILATO_SWEEP_H
 
@@ -85,9 +86,9 @@ int dl_sweep_is_folder(const char *path);
 int dl_sweep_point_of(const char *path, const char **name, size_t *name_len, size_t *dir_len);
 
 /* ---- A point's attempts: the point protocol, owned by src/sweep_dir.c ----
- * Every runner of a point — `dilato sweep local` and the Slurm script (through `dilato
- * sweep attempt`) — records its attempts with these functions, and `dilato sweep status`
- * reads them back with dl_sweep_point_read; no other
+ * Every runner of a point — `dilato sweep local`, `dilato sweep plan run` and the Slurm
+ * script (through `dilato sweep attempt`) — records its attempts with these functions, and
+ * `dilato sweep status` and `plan status` read them back with dl_sweep_point_read; no other
  * code writes or parses these files (docs/sweep.md, "The sweep folder"):
  * POINT/running   while an attempt runs: "local PID HOST START" or "slurm JOBID TASK HOST START"
  * POINT/exit      the last attempt's end: "STATUS EPOCH local" or "STATUS EPOCH slurm JOBID"
@@ -137,6 +138,19 @@ enum dl_status dl_sweep_point_log(const char *pdir, const char *text, struct dl_
  * of *r at zero; always returns 0. */
 int dl_sweep_point_read(const char *pdir, struct dl_sweep_record *r);
 
+/* A point's progress: POINT/status.txt, as `dilato run` rewrites it with every report
+ * (docs/series.md, "Watching a running run"). */
+struct dl_sweep_progress {
+  char stage[16];     /* "deposit", "relax", "cycle", "done"                          */
+  long cycle, cycles; /* completed cycles, planned cycles                             */
+  double phase;       /* phase of the current cycle, [0, 1)                           */
+  long grains;        /* grains in the column now                                     */
+  long grains_total;  /* grains the run will hold                                     */
+  double rate;        /* particle-steps per second over the last report interval      */
+  double updated;     /* when the file was written [s since the epoch]                */
+};
+/* 1 read, 0 no POINT/status.txt (or not one that names a stage). */
+int dl_sweep_point_progress(const char *pdir, struct dl_sweep_progress *p);
 
 /* A sweep folder's index.tsv, read back (for `dilato sweep status` and tools). */
 struct dl_sweep_index {
@@ -150,6 +164,95 @@ struct dl_sweep_index {
 /* DL_ERR_NOTFOUND when DIR/index.tsv does not exist. */
 enum dl_status dl_sweep_index_read(const char *dir, struct dl_sweep_index *ix, struct dl_error *err);
 void dl_sweep_index_free(struct dl_sweep_index *ix);
+
+/* grains.from of a point's scene (DIR/points/NAME/scene.cfg: an absolute path, as `sweep
+ * expand` writes it) into buf, or "" when the point does not branch. Read with libconfig. */
+enum dl_status dl_sweep_point_source(const char *pdir, char *buf, size_t size, struct dl_error *err);
+
+/* ---- Plans: several sweeps run as one campaign (src/sweep_plan.c, docs/sweep.md "Plans") ----
+ * A plan file (libconfig) lists sweeps in priority order, what each waits for, and the
+ * pinned build that runs them:
+ *
+ *   build = "build-1ba7c6906d7e";    # the pinned build, beside the plan (dilato sweep plan pin)
+ *   jobs = 2; threads = 1; nice = 10;
+ *   sweeps = (
+ *     { name = "deposit"; sweep = "deposit.sweep"; out = "runs/deposit"; },
+ *     { name = "cut"; sweep = "cut.sweep"; after = ["deposit"]; points = ["p000", "p002"]; }
+ *   );
+ *
+ * Paths: `build` and `sweep` relative to the plan file's folder, `out` (default
+ * "runs/STEM", STEM the sweep file's name without its extension) relative to the folder a
+ * plan runs in. dl_sweep_plan_load refuses, naming the plan file, line and field: unknown
+ * keys, a missing or unreadable sweep file, two entries of one name, two entries of one
+ * folder but different sweep files or overlapping points, an `after` that names no entry
+ * or closes a cycle. */
+struct dl_sweep_plan_entry {
+  char *name;    /* unique in the plan; default: STEM                                */
+  char *sweep;   /* the sweep file, absolute                                         */
+  char *out;     /* its sweep folder, relative to the plan's run folder              */
+  int line;      /* line of the entry in the plan file                               */
+  int nafter;    /* entries it waits for                                              */
+  int *after;    /* [nafter] their indices                                           */
+  int npoints;   /* 0: every point of the sweep, in index order                       */
+  char **points; /* [npoints] the points it runs, in this order                       */
+  int points_line; /* line of `points` (for messages about a name the sweep lacks)    */
+  int jobs;      /* at most this many of its points at once (0: no limit of its own) */
+  int threads;   /* threads per point (default: the plan's)                          */
+  int nice;      /* nice level of its points (default: the plan's)                   */
+};
+
+struct dl_sweep_plan {
+  char *path;     /* the plan file                                                  */
+  char *dir;      /* its folder, absolute                                           */
+  char *build;    /* the pinned build folder, absolute; NULL when the plan names none */
+  int build_line; /* line of `build` (0: none)                                       */
+  int jobs;       /* points at once (default 1; `plan run -j K` overrides)            */
+  int threads;    /* threads per point (default 1)                                   */
+  int nice;       /* nice level of the points (default 0), 0..19                     */
+  int nentries;
+  struct dl_sweep_plan_entry *entries; /* [nentries], in priority order             */
+};
+
+enum dl_status dl_sweep_plan_load(const char *path, struct dl_sweep_plan *pl, struct dl_error *err);
+void dl_sweep_plan_free(struct dl_sweep_plan *pl);
+
+/* ---- The pinned build: BUILD/PIN (src/sweep_plan.c) ----
+ * A pinned build is a folder of its own holding copies of the programs a plan runs —
+ * `dilato` (the launcher) and `libexec/dilato` (the program; a build without a launcher
+ * has only `dilato`) — and BUILD/PIN, which records their sizes and CRC-32 and the
+ * program's `--version` line. dl_sweep_pin_check compares the files with the record
+ * before every plan run; the folder a plan runs in keeps a copy of the record
+ * (DIR/build.pin) from its first run, and a plan whose pin differs from it is refused:
+ * a campaign's build never changes under it. */
+#define DL_SWEEP_PIN "PIN"
+#define DL_SWEEP_PIN_RECORD "build.pin"
+#define DL_SWEEP_PIN_FILES 2
+
+struct dl_sweep_pin {
+  char version[256]; /* first line of `dilato --version`: "dilato 0.2.0 (1ba7c6906d7e)" */
+  char commit[64];   /* the commit in it ("1ba7c6906d7e", "...-dirty")               */
+  char pinned[64];   /* when the pin was made (UTC)                                  */
+  char from[1024];   /* the folder the programs were copied from                     */
+  int nfiles;
+  char file[DL_SWEEP_PIN_FILES][32];        /* "dilato", "libexec/dilato"          */
+  long long size[DL_SWEEP_PIN_FILES];       /* bytes                                */
+  unsigned long crc[DL_SWEEP_PIN_FILES];    /* CRC-32 (zlib)                        */
+};
+
+/* Copy the programs into BUILD (created; refused when it exists) and write BUILD/PIN.
+ * launcher may be NULL (a build without one: program is copied as BUILD/dilato). */
+enum dl_status dl_sweep_pin_make(const char *build, const char *launcher, const char *program,
+                                 const char *version, const char *from, struct dl_sweep_pin *pin,
+                                 struct dl_error *err);
+/* Read BUILD/PIN, or a copy of one (path names the file itself when it is not a folder). */
+enum dl_status dl_sweep_pin_read(const char *path, struct dl_sweep_pin *pin, struct dl_error *err);
+/* The files in BUILD are those BUILD/PIN records (size and CRC-32)? DL_ERR_MISMATCH names
+ * the first that is not. */
+enum dl_status dl_sweep_pin_check(const char *build, const struct dl_sweep_pin *pin, struct dl_error *err);
+/* The same programs (files, sizes, CRC-32 and version)? 1 yes, 0 no. */
+int dl_sweep_pin_same(const struct dl_sweep_pin *a, const struct dl_sweep_pin *b);
+/* Write a pin record to path (atomically). */
+enum dl_status dl_sweep_pin_write(const char *path, const struct dl_sweep_pin *pin, struct dl_error *err);
 
 #ifdef __cplusplus
 }

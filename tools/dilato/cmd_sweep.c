@@ -1,4 +1,5 @@
-/* cmd_sweep.c — `dilato sweep`: parameter sweeps on this machine or under Slurm.
+/* cmd_sweep.c — `dilato sweep`: parameter sweeps and plans of sweeps, run on this machine
+ * or under Slurm.
  *
  *   expand SWEEP.cfg --out DIR       validate every point, write DIR/points/<p>/scene.cfg
  *                                    and DIR/index.tsv (src/sweep.c)
@@ -8,12 +9,14 @@
  *   local  SWEEP.cfg --out DIR -j K  expand, then run the points here, K at a time
  *   status DIR                       one line per point: parameters, cycles done/planned,
  *                                    state, last checkpoint
+ *   plan run|status|pin PLAN.cfg     several sweeps as one campaign (src/sweep_plan.c):
+ *                                    priority order, dependencies, a pinned build
  *   attempt POINT_DIR                one attempt at one point (what the Slurm script runs)
  *
- * Every attempt at a point, local or under Slurm, is the same command
+ * Every attempt at a point, local, planned or under Slurm, is the same command
  * `dilato run POINT/scene.cfg --out POINT`, which resumes from POINT/restart/, started by
- * the one scheduler below (dl__sched_run): `local` gives it many points, `attempt`
- * one. It records each attempt through the point protocol of src/sweep_dir.c
+ * the one scheduler below (dl__sched_run): `local` and `plan run` give it many points,
+ * `attempt` one. It records each attempt through the point protocol of src/sweep_dir.c
  * (POINT/running while it runs, POINT/exit when it ends, a banner in POINT/run.log) and
  * `status` reads it back through the same functions. A point folder is a run folder, so
  * the one writer of a point is the holder of its lock and lease (src/lock.h): `status`
@@ -22,6 +25,7 @@
  * runner names itself to the lease through DILATO_RUNNER. */
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <getopt.h>
 #include <limits.h>
 #include <signal.h>
@@ -43,7 +47,7 @@
 #include "lock.h"
 
 static const char *dl__sweep_help =
-    "usage: dilato sweep <expand|slurm|local|status|attempt> ...\n"
+    "usage: dilato sweep <expand|slurm|local|status|plan|attempt> ...\n"
     "\n"
     "  dilato sweep expand SWEEP.cfg --out DIR [--update]\n"
     "      Validate every point of the sweep and write DIR/points/<point>/scene.cfg and\n"
@@ -65,15 +69,32 @@ static const char *dl__sweep_help =
     "  dilato sweep status DIR\n"
     "      Table of points: parameters, cycles done / planned, state (pending, running,\n"
     "      stopped, done, failed and its message), time of the last checkpoint.\n"
+    "  dilato sweep plan pin PLAN.cfg [--from BUILD_DIR]\n"
+    "      Copy a build (default: this dilato) into a folder beside the plan, the plan's\n"
+    "      `build` (default build-COMMIT, then added to the plan file), with BUILD/PIN\n"
+    "      recording the programs' sizes, CRC-32 and version. A pin is never replaced.\n"
+    "  dilato sweep plan run PLAN.cfg --out DIR [-j K] [--update] [--dry-run]\n"
+    "      Check the pinned build (its files against BUILD/PIN, and against DIR/build.pin\n"
+    "      from the folder's first run), expand every sweep of the plan with it into\n"
+    "      DIR/OUT, and run the points that are not done: K at a time (default: the plan's\n"
+    "      jobs), in priority order (the plan's order, then the point order), each at the\n"
+    "      plan's nice level, never one whose dependency is not done (the point it branches\n"
+    "      from, else every point of the sweeps in its `after`). Points another runner holds\n"
+    "      are waited for, not run twice. SIGINT/SIGTERM/SIGUSR1 make every running point\n"
+    "      checkpoint (exit 75); the same command continues. --dry-run lists the points in\n"
+    "      their order with what each waits for, and runs nothing.\n"
+    "  dilato sweep plan status PLAN.cfg --out DIR\n"
+    "      Per sweep of the plan: points pending, running, stopped, done, failed, the\n"
+    "      particle-steps left and an ETA from the points' progress and rates.\n"
     "  dilato sweep attempt POINT_DIR [--threads N] [--slurm]\n"
     "      One attempt at one point, as every runner makes it: banner in POINT/run.log,\n"
     "      POINT/running, `dilato run`, POINT/exit; exits with the run's status. The\n"
     "      Slurm script runs it with --slurm (the job and task come from SLURM_*).\n"
     "\n"
-    "Sweep file format, cluster recipe: docs/sweep.md.\n"
-    "Exit status: 0 ok (local: every point done), 1 error or a point failed,\n"
+    "Sweep and plan file formats, cluster recipe: docs/sweep.md.\n"
+    "Exit status: 0 ok (local, plan run: every point done), 1 error or a point failed,\n"
     "2 usage, 5 local: the points not done are being run by another process (their lease\n"
-    "is held), 75 local run stopped by a signal (points checkpointed).\n";
+    "is held), 75 local or plan run stopped by a signal (points checkpointed).\n";
 
 static int dl__usage_err(const char *fmt, const char *arg) {
   fprintf(stderr, "dilato sweep: ");
@@ -129,8 +150,8 @@ static int dl__expand(const char *sweep, const char *out, int update, int quiet,
 
 /* Options shared by the sub-commands. */
 struct dl__sopt {
-  const char *out, *partition, *time;
-  int threads, jobs, update, submit, slurm;
+  const char *out, *partition, *time, *from;
+  int threads, jobs, jobs_set, update, submit, slurm, dry_run;
   long signal_seconds;
 };
 
@@ -139,7 +160,8 @@ static int dl__parse(int argc, char **argv, struct dl__sopt *o) {
                                      {"time", 1, 0, 'T'},    {"threads", 1, 0, 't'},
                                      {"jobs", 1, 0, 'j'},    {"update", 0, 0, 'U'},
                                      {"submit", 0, 0, 'S'},  {"signal-seconds", 1, 0, 's'},
-                                     {"slurm", 0, 0, 'L'},
+                                     {"slurm", 0, 0, 'L'},   {"from", 1, 0, 'F'},
+                                     {"dry-run", 0, 0, 'n'},
                                      {"help", 0, 0, 'h'},    {0, 0, 0, 0}};
   memset(o, 0, sizeof *o);
   o->threads = 1;
@@ -154,6 +176,7 @@ static int dl__parse(int argc, char **argv, struct dl__sopt *o) {
       case 'o': o->out = optarg; break;
       case 'p': o->partition = optarg; break;
       case 'T': o->time = optarg; break;
+      case 'F': o->from = optarg; break;
       case 't':
         o->threads = (int)strtol(optarg, &end, 10);
         if (*end || o->threads < 1 || o->threads > 1024)
@@ -163,6 +186,7 @@ static int dl__parse(int argc, char **argv, struct dl__sopt *o) {
         o->jobs = (int)strtol(optarg, &end, 10);
         if (*end || o->jobs < 1 || o->jobs > 4096)
           return dl__usage_err("-j %s: must be an integer in [1, 4096]", optarg);
+        o->jobs_set = 1;
         break;
       case 's':
         o->signal_seconds = strtol(optarg, &end, 10);
@@ -172,6 +196,7 @@ static int dl__parse(int argc, char **argv, struct dl__sopt *o) {
       case 'U': o->update = 1; break;
       case 'S': o->submit = 1; break;
       case 'L': o->slurm = 1; break;
+      case 'n': o->dry_run = 1; break;
       case 'h': fputs(dl__sweep_help, stdout); return -1;
       default: return dl__usage_err("unknown or incomplete option '%s'", argv[optind - 1]);
     }
@@ -212,9 +237,10 @@ enum dl__jstate {
 struct dl__job {
   char label[160];          /* how messages name it: "p003", "deposit/p003"            */
   char pdir[PATH_MAX];      /* its run folder                                          */
+  char real[PATH_MAX];      /* the same, resolved (to match grains.from)               */
   const char *bin;          /* the program that runs it                                */
   int launcher;             /* bin blocks the stop signals until the program's handler */
-  int threads, nice, group; /* group: a set of jobs with a limit of its own, or -1     */
+  int threads, nice, group; /* group: its plan entry (for the entry's `jobs`)          */
   int ndeps, *deps;         /* the jobs it waits for                                   */
   enum dl__jstate state;
   int looked;               /* its folder has been looked at once                      */
@@ -228,7 +254,7 @@ struct dl__sched {
   struct dl__job *job;
   int njobs, jobs;          /* points, points at once                                   */
   int ngroups, *group_cap, *group_run;
-  int wait_others;          /* wait for points other runners hold, or skip them         */
+  int wait_others;          /* wait for points other runners hold (plan), or skip them  */
   int slurm;                /* the attempts are a Slurm task's (`attempt --slurm`)      */
   char runner[320];         /* DILATO_RUNNER for the runs                               */
   char banner[1024];        /* added to every attempt's banner in run.log               */
@@ -879,9 +905,619 @@ static int dl__status(const char *dir) {
   return DL_EXIT_OK;
 }
 
+/* ------------------------------------------------------------------ plans */
+
+/* The first line of `BIN --version` into buf. 0, or -1 (it could not be run). */
+static int dl__version_of(const char *bin, char *buf, size_t size) {
+  buf[0] = 0;
+  int fd[2];
+  if (pipe(fd) != 0) return -1;
+  fflush(NULL);
+  pid_t pid = fork();
+  if (pid == 0) {
+    close(fd[0]);
+    dup2(fd[1], 1);
+    int nul = open("/dev/null", O_WRONLY);
+    if (nul >= 0) dup2(nul, 2);
+    execl(bin, "dilato", "--version", (char *)NULL);
+    _exit(127);
+  }
+  close(fd[1]);
+  if (pid < 0) {
+    close(fd[0]);
+    return -1;
+  }
+  char text[4096];
+  size_t n = 0;
+  ssize_t r;
+  while (n < sizeof text - 1 && ((r = read(fd[0], text + n, sizeof text - 1 - n)) > 0 || (r < 0 && errno == EINTR)))
+    if (r > 0) n += (size_t)r;
+  text[n] = 0;
+  close(fd[0]);
+  int st = 0;
+  while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+  }
+  text[strcspn(text, "\n")] = 0;
+  snprintf(buf, size, "%s", text);
+  return WIFEXITED(st) && WEXITSTATUS(st) == 0 && buf[0] ? 0 : -1;
+}
+
+/* path resolved as far as it exists (realpath), the rest appended with "." and ".."
+ * taken lexically: a checkpoint a branch names may not exist yet, its folder does. */
+static void dl__resolve(const char *path, char *out, size_t size) {
+  char head[PATH_MAX], rest[PATH_MAX] = "", r[PATH_MAX];
+  snprintf(head, sizeof head, "%s", path);
+  while (!realpath(head, r)) {
+    char *sl = strrchr(head, '/');
+    if (!sl || sl == head) {
+      snprintf(out, size, "%s", path);
+      return;
+    }
+    char t[PATH_MAX];
+    snprintf(t, sizeof t, "%s%s", sl, rest);
+    snprintf(rest, sizeof rest, "%s", t);
+    *sl = 0;
+  }
+  snprintf(out, size, "%s", r);
+  for (char *c = strtok(rest, "/"); c; c = strtok(NULL, "/")) {
+    if (!strcmp(c, ".")) continue;
+    if (!strcmp(c, "..")) {
+      char *sl = strrchr(out, '/');
+      if (sl && sl != out) *sl = 0;
+      continue;
+    }
+    size_t L = strlen(out);
+    snprintf(out + L, size - L, "/%s", c);
+  }
+}
+
+/* A plan and where it runs. */
+struct dl__plan {
+  struct dl_sweep_plan pl;
+  char dir[PATH_MAX];          /* the folder it runs in (--out), absolute          */
+  char bin[PATH_MAX + 16];     /* the pinned dilato                                */
+  int launcher;                /* the pinned build has a launcher                  */
+  struct dl_sweep_pin pin;
+  int pin_ok;                  /* the pinned build is as pinned                    */
+  char pin_msg[DL_ERROR_MSG_MAX + 64]; /* what is wrong with it, when it is not     */
+  struct dl_sweep_index *ix;   /* [nentries] the sweep folder of each entry        */
+  int *have_ix;                /* [nentries] laid out                               */
+  int *first, *count;          /* [nentries] its jobs in the scheduler             */
+  int *source;                 /* [njobs] the job each branches from, or -1        */
+};
+
+static void dl__plan_free(struct dl__plan *P) {
+  for (int e = 0; P->ix && e < P->pl.nentries; e++) dl_sweep_index_free(&P->ix[e]);
+  free(P->ix);
+  free(P->have_ix);
+  free(P->first);
+  free(P->count);
+  free(P->source);
+  dl_sweep_plan_free(&P->pl);
+}
+
+/* Read the plan, resolve --out, check the pinned build (record: the folder's first plan
+ * run writes DIR/build.pin; a later one must match it). Prints the refusal; 0 or 1. */
+static int dl__plan_open(struct dl__plan *P, const char *file, const char *out, int record) {
+  memset(P, 0, sizeof *P);
+  struct dl_error err = {0};
+  if (dl_sweep_plan_load(file, &P->pl, &err) != DL_OK) {
+    fprintf(stderr, "dilato sweep plan: %s\n", err.msg);
+    return 1;
+  }
+  const struct dl_sweep_plan *pl = &P->pl;
+  if (record && dl__mkdir_p(out, NULL)) {
+    fprintf(stderr, "dilato sweep plan: cannot create %s: %s\n", out, strerror(errno));
+    return 1;
+  }
+  if (!realpath(out, P->dir)) snprintf(P->dir, sizeof P->dir, "%s", out);
+  int n = pl->nentries;
+  P->ix = calloc((size_t)n, sizeof *P->ix);
+  P->have_ix = calloc((size_t)n, sizeof *P->have_ix);
+  P->first = calloc((size_t)n, sizeof *P->first);
+  P->count = calloc((size_t)n, sizeof *P->count);
+  if (!P->ix || !P->have_ix || !P->first || !P->count) return 1;
+  /* the pin */
+  P->pin_ok = 0;
+  if (!pl->build) {
+    snprintf(P->pin_msg, sizeof P->pin_msg, "%s: the plan pins no build (no `build = ...;`): make one with "
+             "`dilato sweep plan pin %s` (docs/sweep.md, \"Plans\")", pl->path, pl->path);
+  } else if (dl_sweep_pin_read(pl->build, &P->pin, &err) != DL_OK) {
+    snprintf(P->pin_msg, sizeof P->pin_msg, "%s:%d: build: %s: not a pinned build (make one with `dilato sweep "
+             "plan pin %s`)", pl->path, pl->build_line, err.msg, pl->path);
+  } else if (dl_sweep_pin_check(pl->build, &P->pin, &err) != DL_OK) {
+    snprintf(P->pin_msg, sizeof P->pin_msg, "%s:%d: build: %s", pl->path, pl->build_line, err.msg);
+  } else {
+    char v[256];
+    snprintf(P->bin, sizeof P->bin, "%s/dilato", pl->build);
+    snprintf(v, sizeof v, "%s/libexec/dilato", pl->build);
+    P->launcher = access(v, X_OK) == 0;
+    if (dl__version_of(P->bin, v, sizeof v) != 0 || strcmp(v, P->pin.version))
+      snprintf(P->pin_msg, sizeof P->pin_msg, "%s:%d: build: %s --version says \"%s\", %s/" DL_SWEEP_PIN
+               " records \"%s\"", pl->path, pl->build_line, P->bin, v, pl->build, P->pin.version);
+    else
+      P->pin_ok = 1;
+  }
+  if (P->pin_ok) { /* the folder's record of the build it was run with */
+    char rec[PATH_MAX + 32];
+    snprintf(rec, sizeof rec, "%s/" DL_SWEEP_PIN_RECORD, P->dir);
+    struct dl_sweep_pin was;
+    if (dl__path_exists(rec)) {
+      if (dl_sweep_pin_read(rec, &was, &err) != DL_OK) {
+        P->pin_ok = 0;
+        snprintf(P->pin_msg, sizeof P->pin_msg, "%s", err.msg);
+      } else if (!dl_sweep_pin_same(&was, &P->pin)) {
+        char what[512];
+        snprintf(what, sizeof what, "another version: %s", P->pin.version);
+        for (int k = 0; !strcmp(was.version, P->pin.version) && k < was.nfiles; k++)
+          if (k >= P->pin.nfiles || strcmp(was.file[k], P->pin.file[k]) || was.size[k] != P->pin.size[k] ||
+              was.crc[k] != P->pin.crc[k]) {
+            snprintf(what, sizeof what, "the same version, but its %s is another file (%lld bytes, CRC-32 %08lx; "
+                     "the folder's: %lld bytes, %08lx)", was.file[k], k < P->pin.nfiles ? P->pin.size[k] : 0LL,
+                     k < P->pin.nfiles ? P->pin.crc[k] : 0UL, was.size[k], was.crc[k]);
+            break;
+          }
+        P->pin_ok = 0;
+        snprintf(P->pin_msg, sizeof P->pin_msg, "%s: %s was run with %s (pinned %s from %s); this plan's build %s is "
+                 "%s: a campaign's build never changes under it: pin that build, or run in another folder",
+                 rec, P->dir, was.version, was.pinned, was.from, pl->build, what);
+      }
+    } else if (record && dl_sweep_pin_write(rec, &P->pin, &err) != DL_OK) {
+      fprintf(stderr, "dilato sweep plan: %s\n", err.msg);
+      return 1;
+    }
+  }
+  if (record && !P->pin_ok) {
+    fprintf(stderr, "dilato sweep plan: %s\n", P->pin_msg);
+    return 1;
+  }
+  return 0;
+}
+
+/* Lay every sweep of the plan out with the pinned build (`sweep expand`), as the plan
+ * run's first step. 0 or 1. */
+static int dl__plan_expand(struct dl__plan *P, int update) {
+  const struct dl_sweep_plan *pl = &P->pl;
+  for (int e = 0; e < pl->nentries; e++) {
+    const struct dl_sweep_plan_entry *E = &pl->entries[e];
+    int again = 0;
+    for (int j = 0; j < e; j++) again |= !strcmp(pl->entries[j].out, E->out);
+    if (again) continue;
+    char out[PATH_MAX + 300];
+    snprintf(out, sizeof out, "%s/%s", P->dir, E->out);
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid == 0) {
+      int nul = open("/dev/null", O_WRONLY);
+      if (nul >= 0) dup2(nul, 1);
+      if (update) execl(P->bin, "dilato", "sweep", "expand", E->sweep, "--out", out, "--update", (char *)NULL);
+      else execl(P->bin, "dilato", "sweep", "expand", E->sweep, "--out", out, (char *)NULL);
+      fprintf(stderr, "dilato sweep plan: cannot run %s: %s\n", P->bin, strerror(errno));
+      _exit(127);
+    }
+    int st = 0;
+    while (pid > 0 && waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+    }
+    if (pid < 0 || !WIFEXITED(st) || WEXITSTATUS(st)) {
+      fprintf(stderr, "dilato sweep plan: %s:%d: sweeps[%d] (%s): `%s sweep expand %s --out %s` failed (above)\n",
+              pl->path, E->line, e, E->name, P->bin, E->sweep, out);
+      return 1;
+    }
+  }
+  return 0;
+}
+
+/* The scheduler's jobs: each entry's points in its order; what each waits for. strict
+ * (plan run): every entry laid out, and a branch whose source is a point of an entry
+ * not in its `after` refused. 0 or 1. */
+static int dl__plan_jobs(struct dl__plan *P, struct dl__sched *S, int strict) {
+  const struct dl_sweep_plan *pl = &P->pl;
+  struct dl_error err = {0};
+  int njobs = 0;
+  for (int e = 0; e < pl->nentries; e++) {
+    const struct dl_sweep_plan_entry *E = &pl->entries[e];
+    char out[PATH_MAX + 300];
+    snprintf(out, sizeof out, "%s/%s", P->dir, E->out);
+    P->have_ix[e] = dl_sweep_index_read(out, &P->ix[e], &err) == DL_OK;
+    if (!P->have_ix[e] && strict) {
+      fprintf(stderr, "dilato sweep plan: %s\n", err.msg);
+      return 1;
+    }
+    P->first[e] = njobs;
+    P->count[e] = P->have_ix[e] ? (E->npoints ? E->npoints : (int)P->ix[e].npoints) : 0;
+    njobs += P->count[e];
+  }
+  if (dl__sched_alloc(S, njobs, pl->nentries)) return 1;
+  P->source = calloc((size_t)njobs + 1, sizeof *P->source);
+  if (!P->source) return 1;
+  for (int e = 0; e < pl->nentries; e++) {
+    const struct dl_sweep_plan_entry *E = &pl->entries[e];
+    const struct dl_sweep_index *ix = &P->ix[e];
+    S->group_cap[e] = E->jobs;
+    for (int k = 0; k < P->count[e]; k++) {
+      struct dl__job *J = &S->job[P->first[e] + k];
+      const char *name = E->npoints ? E->points[k] : ix->names[k];
+      long p = 0;
+      while (p < ix->npoints && strcmp(ix->names[p], name)) p++;
+      if (p == ix->npoints) {
+        fprintf(stderr, "dilato sweep plan: %s:%d: sweeps[%d].points: \"%s\" is not a point of %s (%ld points%s%s%s%s)\n",
+                pl->path, E->points_line, e, name, E->out, ix->npoints, ix->npoints ? ": " : "",
+                ix->npoints ? ix->names[0] : "", ix->npoints > 1 ? " … " : "",
+                ix->npoints > 1 ? ix->names[ix->npoints - 1] : "");
+        return 1;
+      }
+      char out[PATH_MAX + 300];
+      snprintf(out, sizeof out, "%s/%s", P->dir, E->out);
+      snprintf(J->label, sizeof J->label, "%s/%s", E->name, name);
+      snprintf(J->pdir, sizeof J->pdir, "%s/%s", out, ix->folders[p]);
+      if (!realpath(J->pdir, J->real)) snprintf(J->real, sizeof J->real, "%s", J->pdir);
+      J->bin = P->bin;
+      J->launcher = P->launcher;
+      J->threads = E->threads;
+      J->nice = E->nice;
+      J->group = e;
+    }
+  }
+  /* dependencies: the point a branch starts from (grains.from), when it is a point of the
+   * plan; else every point of the entries in `after` */
+  for (int e = 0; e < pl->nentries; e++) {
+    const struct dl_sweep_plan_entry *E = &pl->entries[e];
+    int nafter_jobs = 0;
+    for (int a = 0; a < E->nafter; a++) nafter_jobs += P->count[E->after[a]];
+    for (int k = 0; k < P->count[e]; k++) {
+      int j = P->first[e] + k;
+      struct dl__job *J = &S->job[j];
+      P->source[j] = -1;
+      char src[PATH_MAX], rsrc[PATH_MAX];
+      if (dl_sweep_point_source(J->pdir, src, sizeof src, &err) != DL_OK) {
+        fprintf(stderr, "dilato sweep plan: %s\n", err.msg);
+        if (strict) return 1;
+        continue;
+      }
+      int q = -1;
+      if (src[0]) {
+        dl__resolve(src, rsrc, sizeof rsrc);
+        for (int i = 0; i < S->njobs && q < 0; i++) {
+          size_t L = strlen(S->job[i].real);
+          if (!strncmp(rsrc, S->job[i].real, L) && (rsrc[L] == 0 || rsrc[L] == '/')) q = i;
+        }
+      }
+      if (q == j) {
+        fprintf(stderr, "dilato sweep plan: %s:%d: sweeps[%d] (%s): point %s branches from itself\n", pl->path,
+                E->line, e, E->name, J->label);
+        if (strict) return 1;
+        continue;
+      }
+      if (q >= 0) {
+        int f = S->job[q].group, listed = f == e;
+        for (int a = 0; a < E->nafter; a++) listed |= E->after[a] == f;
+        if (!listed) {
+          if (strict) {
+            fprintf(stderr, "dilato sweep plan: %s:%d: sweeps[%d] (%s): point %s branches from %s, a point of "
+                    "sweeps[%d] (%s), which it does not wait for: add \"%s\" to sweeps[%d].after\n", pl->path,
+                    E->line, e, E->name, J->label, S->job[q].label, f, pl->entries[f].name, pl->entries[f].name, e);
+            return 1;
+          }
+        }
+        P->source[j] = q;
+        J->deps = malloc(sizeof *J->deps);
+        if (!J->deps) return 1;
+        J->deps[0] = q;
+        J->ndeps = 1;
+        continue;
+      }
+      if (src[0] && strict && !strncmp(rsrc, P->dir, strlen(P->dir)))
+        printf("note: %s branches from %s, which no entry of the plan runs\n", J->label, rsrc);
+      if (!nafter_jobs) continue;
+      J->deps = malloc((size_t)nafter_jobs * sizeof *J->deps);
+      if (!J->deps) return 1;
+      for (int a = 0; a < E->nafter; a++)
+        for (int i = 0; i < P->count[E->after[a]]; i++) J->deps[J->ndeps++] = P->first[E->after[a]] + i;
+    }
+  }
+  return 0;
+}
+
+static int dl__plan_run(const char *file, struct dl__sopt *o) {
+  struct dl__plan P;
+  struct dl__sched S;
+  memset(&S, 0, sizeof S);
+  int rc = DL_EXIT_FAIL;
+  if (dl__plan_open(&P, file, o->out, 1) || dl__plan_expand(&P, o->update) || dl__plan_jobs(&P, &S, 1))
+    goto out;
+  const struct dl_sweep_plan *pl = &P.pl;
+  S.jobs = o->jobs_set ? o->jobs : pl->jobs;
+  S.wait_others = 1;
+  snprintf(S.runner, sizeof S.runner, "sweep plan %ld on %s", (long)getpid(), S.host);
+  snprintf(S.banner, sizeof S.banner, " (plan %s, build %s)", pl->path, P.pin.commit);
+  printf("plan %s: %d points in %d sweeps, %d at a time, nice %d; build %s (%s)\n", pl->path, S.njobs,
+         pl->nentries, S.jobs, pl->nice, P.pin.version, pl->build);
+  if (o->dry_run) { /* the order and what each point waits for; nothing runs */
+    for (int j = 0; j < S.njobs; j++) {
+      const struct dl__job *J = &S.job[j];
+      struct dl_sweep_record r;
+      dl_sweep_point_read(J->pdir, &r);
+      printf("%4d  %-*s  %s", j + 1, 40, J->label, r.ended && r.status == 0 ? "done" : "to run");
+      if (P.source[j] >= 0) printf(", after %s (its source)", S.job[P.source[j]].label);
+      else if (J->ndeps) printf(", after the %d points of its `after`", J->ndeps);
+      printf("\n");
+    }
+    rc = DL_EXIT_OK;
+    goto out;
+  }
+  fflush(stdout);
+  rc = dl__sched_run(&S);
+  char what[PATH_MAX + 16];
+  snprintf(what, sizeof what, "plan %s", pl->path);
+  dl__sched_summary(&S, what);
+out:
+  dl__sched_free(&S);
+  dl__plan_free(&P);
+  return rc;
+}
+
+static void dl__eta_text(double secs, char *buf, size_t size) {
+  if (!(secs >= 0)) snprintf(buf, size, "?");
+  else if (secs < 60) snprintf(buf, size, "< 1 min");
+  else snprintf(buf, size, "%ld h %02ld min", (long)(secs / 3600), (long)(secs / 60) % 60);
+}
+
+static int dl__cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* `plan status`: per entry, its points' states and the particle-steps left; the ETA of
+ * each entry assumes the points run in plan order at the total rate seen now. */
+static int dl__plan_status(const char *file, struct dl__sopt *o) {
+  struct dl__plan P;
+  struct dl__sched S;
+  memset(&S, 0, sizeof S);
+  int rc = DL_EXIT_FAIL;
+  if (dl__plan_open(&P, file, o->out, 0) || dl__plan_jobs(&P, &S, 0)) goto out;
+  const struct dl_sweep_plan *pl = &P.pl;
+  printf("plan %s in %s\n", pl->path, P.dir);
+  if (P.pin_ok) printf("build: %s (%s): its files as pinned\n", pl->build, P.pin.version);
+  else printf("build: NOT AS PINNED: %s\n", P.pin_msg);
+  int n = S.njobs;
+  double *left = calloc((size_t)n + 1, sizeof *left), *rates = calloc((size_t)n + 1, sizeof *rates);
+  long *grains = calloc((size_t)n + 1, sizeof *grains);
+  int *state = calloc((size_t)n + 1, sizeof *state);
+  if (!left || !rates || !grains || !state) {
+    free(left), free(rates), free(grains), free(state);
+    goto out;
+  }
+  double rate = 0;
+  int nrates = 0, nrunning = 0, nleft_points = 0;
+  struct dl_sweep_progress *prog = calloc((size_t)n + 1, sizeof *prog);
+  long *S_of = calloc((size_t)n + 1, sizeof *S_of), *C_of = calloc((size_t)n + 1, sizeof *C_of);
+  for (int j = 0; prog && S_of && C_of && j < n; j++) {
+    struct dl__job *J = &S.job[j];
+    long ckc = 0;
+    const char *stage;
+    char when[64], buf[1200], path[PATH_MAX + 16];
+    int have_ck = dl__point_ckpt(J->pdir, &ckc, &stage, when, sizeof when);
+    state[j] = dl__point_state(J->pdir, S.host, have_ck, buf, sizeof buf);
+    int have = dl_sweep_point_progress(J->pdir, &prog[j]);
+    struct dl_scene sc;
+    struct dl_error e2 = {0};
+    snprintf(path, sizeof path, "%s/scene.cfg", J->pdir);
+    if (dl_scene_load(path, &sc, &e2) == DL_OK) {
+      S_of[j] = sc.steps_per_cycle;
+      C_of[j] = sc.cycles;
+      grains[j] = sc.n_grains;
+      dl_scene_free(&sc);
+    }
+    if (have && prog[j].grains_total > 0) grains[j] = prog[j].grains_total;
+    if (have && prog[j].rate > 0) rates[nrates++] = prog[j].rate;
+    if (state[j] == DL__PRUNNING && have && prog[j].rate > 0) {
+      rate += prog[j].rate;
+      nrunning++;
+    }
+  }
+  for (int j = 0; prog && S_of && C_of && j < n; j++) {
+    if (state[j] == DL__PDONE || state[j] == DL__PFAILED) continue;
+    long g = grains[j];
+    if (g <= 0 && P.source[j] >= 0) g = grains[P.source[j]]; /* a branch: its source's grains */
+    double done_c = 0;
+    if (!strcmp(prog[j].stage, "cycle")) done_c = (double)prog[j].cycle + prog[j].phase;
+    else if (!strcmp(prog[j].stage, "done")) done_c = (double)C_of[j];
+    double c = (double)C_of[j] - done_c;
+    left[j] = c > 0 && g > 0 ? (double)g * (double)S_of[j] * c : 0;
+    nleft_points++;
+  }
+  free(prog);
+  free(S_of);
+  free(C_of);
+  const char *assumed = "";
+  char note[256] = "";
+  if (rate <= 0 && nrates > 0) { /* nothing runs: the points' last rates, as many as the plan runs at once */
+    qsort(rates, (size_t)nrates, sizeof *rates, dl__cmp_double);
+    int k = pl->jobs < nleft_points ? pl->jobs : nleft_points;
+    rate = rates[nrates / 2] * (k > 0 ? k : 1);
+    assumed = " assumed";
+    snprintf(note, sizeof note, " (no point running: %d at %.3g p-steps/s each, the median of the points' last rates)",
+             k > 0 ? k : 1, rates[nrates / 2]);
+  }
+  int wn = 5, wo = 6;
+  for (int e = 0; e < pl->nentries; e++) {
+    if ((int)strlen(pl->entries[e].name) > wn) wn = (int)strlen(pl->entries[e].name);
+    if ((int)strlen(pl->entries[e].out) > wo) wo = (int)strlen(pl->entries[e].out);
+  }
+  printf("%-*s  %-*s  points  pending  running  stopped  done  failed  left [p-steps]  ETA\n", wn, "sweep", wo,
+         "folder");
+  long total[5] = {0};
+  double cum = 0, all = 0;
+  int unlaid = 0;
+  for (int e = 0; e < pl->nentries; e++) {
+    const struct dl_sweep_plan_entry *E = &pl->entries[e];
+    if (!P.have_ix[e]) {
+      printf("%-*s  %-*s  not laid out yet (the next `plan run` lays it out; not in the ETA)\n", wn, E->name, wo,
+             E->out);
+      unlaid++;
+      continue;
+    }
+    long c[5] = {0};
+    double l = 0;
+    for (int k = 0; k < P.count[e]; k++) {
+      int j = P.first[e] + k;
+      c[state[j]]++;
+      total[state[j]]++;
+      l += left[j];
+    }
+    cum += l;
+    all += l;
+    char eta[64] = "-";
+    if (c[DL__PDONE] < P.count[e]) {
+      if (rate > 0) dl__eta_text(cum / rate, eta, sizeof eta);
+      else snprintf(eta, sizeof eta, "?");
+    }
+    printf("%-*s  %-*s  %6d  %7ld  %7ld  %7ld  %4ld  %6ld  %14.3g  %s\n", wn, E->name, wo, E->out, P.count[e],
+           c[0], c[1], c[2], c[3], c[4], l, eta);
+  }
+  printf("%d points:", n);
+  for (int s = 0; s < 5; s++) printf("%s %ld %s", s ? "," : "", total[s], dl__state_names[s]);
+  if (total[DL__PDONE] + total[DL__PFAILED] == n && !unlaid) {
+    printf("; nothing left to run%s\n", total[DL__PFAILED] ? " (a rerun retries the failed points)" : "");
+  } else {
+    char eta[64] = "?";
+    if (rate > 0) dl__eta_text(all / rate, eta, sizeof eta);
+    printf("; left %.3g particle-steps (cycling) at%s %.3g p-steps/s (%d point%s running): ETA %s%s%s\n", all,
+           assumed, rate, nrunning, nrunning == 1 ? "" : "s", eta, note,
+           unlaid ? " (sweeps not laid out yet are not counted)" : "");
+  }
+  free(left);
+  free(rates);
+  free(grains);
+  free(state);
+  rc = DL_EXIT_OK;
+out:
+  dl__sched_free(&S);
+  dl__plan_free(&P);
+  return rc;
+}
+
+/* `plan pin`: copy a build beside the plan and record it. */
+static int dl__plan_pin(const char *file, struct dl__sopt *o) {
+  struct dl_sweep_plan pl;
+  struct dl_error err = {0};
+  if (dl_sweep_plan_load(file, &pl, &err) != DL_OK) {
+    fprintf(stderr, "dilato sweep plan pin: %s\n", err.msg);
+    return DL_EXIT_FAIL;
+  }
+  int rc = DL_EXIT_FAIL;
+  char launcher[PATH_MAX] = "", program[PATH_MAX] = "", from[PATH_MAX] = "", path[PATH_MAX + 32];
+  if (o->from) {
+    struct stat sb;
+    if (stat(o->from, &sb) != 0 || !realpath(o->from, from)) {
+      fprintf(stderr, "dilato sweep plan pin: --from %s: %s\n", o->from, strerror(errno));
+      goto out;
+    }
+    /* FROM/dilato (or FROM itself), followed through links: beside a launcher lies
+     * libexec/dilato, the program; a build without a launcher has the program alone */
+    snprintf(path, sizeof path, S_ISDIR(sb.st_mode) ? "%s/dilato" : "%s", from);
+    char real[PATH_MAX];
+    if (!realpath(path, real)) {
+      fprintf(stderr, "dilato sweep plan pin: %s: %s\n", path, strerror(errno));
+      goto out;
+    }
+    snprintf(path, sizeof path, "%s", real);
+    char *sl = strrchr(path, '/');
+    snprintf(sl ? sl + 1 : path, sizeof path - (size_t)(sl ? sl + 1 - path : 0), "libexec/dilato");
+    if (access(path, X_OK) == 0) {
+      snprintf(launcher, sizeof launcher, "%s", real);
+      snprintf(program, sizeof program, "%s", path);
+    } else {
+      snprintf(program, sizeof program, "%s", real);
+    }
+  } else {
+    const char *l = getenv("DILATO_LAUNCHER");
+    if (l && *l && access(l, X_OK) == 0 && realpath(l, launcher)) {
+      snprintf(from, sizeof from, "%s", launcher);
+      char *sl = strrchr(from, '/');
+      if (sl) *sl = 0;
+    }
+    if (!realpath("/proc/self/exe", program)) {
+      fprintf(stderr, "dilato sweep plan pin: cannot find this program: %s\n", strerror(errno));
+      goto out;
+    }
+    if (!from[0]) snprintf(from, sizeof from, "%s", program);
+  }
+  if (access(program, X_OK) != 0 || (launcher[0] && access(launcher, X_OK) != 0)) {
+    fprintf(stderr, "dilato sweep plan pin: %s: no dilato program there (%s)\n", from, strerror(errno));
+    goto out;
+  }
+  char version[256], commit[64] = "unknown";
+  if (dl__version_of(launcher[0] ? launcher : program, version, sizeof version) != 0) {
+    fprintf(stderr, "dilato sweep plan pin: %s --version failed\n", launcher[0] ? launcher : program);
+    goto out;
+  }
+  const char *op = strchr(version, '('), *cp = op ? strchr(op, ')') : NULL;
+  if (op && cp) snprintf(commit, sizeof commit, "%.*s", (int)(cp - op - 1), op + 1);
+  char build[PATH_MAX + 80];
+  if (pl.build) snprintf(build, sizeof build, "%s", pl.build);
+  else snprintf(build, sizeof build, "%s/build-%s", pl.dir, commit);
+  struct dl_sweep_pin pin;
+  if (dl__path_exists(build)) {
+    if (dl_sweep_pin_read(build, &pin, &err) != DL_OK || dl_sweep_pin_check(build, &pin, &err) != DL_OK) {
+      fprintf(stderr, "dilato sweep plan pin: %s\n", err.msg);
+      goto out;
+    }
+    if (strcmp(pin.version, version)) {
+      fprintf(stderr, "dilato sweep plan pin: %s is pinned to %s; the build in %s is %s: a pin is never "
+              "replaced (name another folder in `build`, for another campaign)\n", build, pin.version, from, version);
+      goto out;
+    }
+    printf("%s: pinned already (%s, pinned %s from %s), its files as pinned\n", build, pin.version, pin.pinned,
+           pin.from);
+    rc = DL_EXIT_OK;
+    goto out;
+  }
+  const char *base = strrchr(build, '/');
+  base = base ? base + 1 : build;
+  if (!strncmp(base, "build-", 6) && base[6] && strncmp(base + 6, commit, strlen(base + 6)) &&
+      strncmp(commit, base + 6, strlen(commit))) {
+    fprintf(stderr, "dilato sweep plan pin: %s:%d: build = \"%s\": the name says commit %s, but the build in %s "
+            "is %s\n", pl.path, pl.build_line, base, base + 6, from, version);
+    goto out;
+  }
+  if (dl_sweep_pin_make(build, launcher[0] ? launcher : NULL, program, version, from, &pin, &err) != DL_OK) {
+    fprintf(stderr, "dilato sweep plan pin: %s\n", err.msg);
+    goto out;
+  }
+  printf("pinned %s: %s (", version, build);
+  for (int k = 0; k < pin.nfiles; k++) printf("%s%s %lld bytes", k ? ", " : "", pin.file[k], pin.size[k]);
+  printf("), copied from %s\n", from);
+  if (!pl.build) { /* name it in the plan: one line appended, the rest of the file untouched */
+    FILE *f = fopen(pl.path, "a");
+    int bad = !f;
+    if (f) {
+      bad |= fprintf(f, "\n# pinned by `dilato sweep plan pin` on %s: %s\nbuild = \"build-%s\";\n", pin.pinned,
+                     version, commit) < 0;
+      bad |= fclose(f) != 0;
+    }
+    if (bad) {
+      fprintf(stderr, "dilato sweep plan pin: cannot add the build to %s: %s; add `build = \"build-%s\";` by "
+              "hand\n", pl.path, strerror(errno), commit);
+      goto out;
+    }
+    printf("%s: added build = \"build-%s\";\n", pl.path, commit);
+  }
+  if (strstr(commit, "dirty"))
+    printf("warning: %s was built from a tree with uncommitted changes: its commit does not say all it runs\n",
+           from);
+  rc = DL_EXIT_OK;
+out:
+  dl_sweep_plan_free(&pl);
+  return rc;
+}
+
 /* ------------------------------------------------------------------ dispatch */
 
 int dl_cli_sweep(int argc, char **argv) {
+  int plan = argc >= 2 && !strcmp(argv[1], "plan"); /* `plan VERB`: the verb is the sub-command */
+  argc -= plan;
+  argv += plan;
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
     fputs(dl__sweep_help, argc < 2 ? stderr : stdout);
     return argc < 2 ? DL_EXIT_USAGE : DL_EXIT_OK;
@@ -893,6 +1529,14 @@ int dl_cli_sweep(int argc, char **argv) {
   if (r) return r;
   int nargs = argc - 1 - optind;
   char **args = argv + 1 + optind;
+  if (plan) {
+    if (strcmp(sub, "run") && strcmp(sub, "status") && strcmp(sub, "pin"))
+      return dl__usage_err("plan: unknown verb '%s' (run, status or pin)", sub);
+    if (nargs != 1) return dl__usage_err("plan %s: expected exactly one PLAN.cfg", sub);
+    if (!strcmp(sub, "pin")) return dl__plan_pin(args[0], &o);
+    if (!o.out) return dl__usage_err("plan %s: --out DIR is required", sub);
+    return !strcmp(sub, "status") ? dl__plan_status(args[0], &o) : dl__plan_run(args[0], &o);
+  }
   if (!strcmp(sub, "status")) {
     if (nargs != 1) return dl__usage_err("status: expected exactly one sweep folder%s", "");
     return dl__status(args[0]);
