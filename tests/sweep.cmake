@@ -15,3 +15,7 @@ endforeach()
 add_test(NAME sweep_plan COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sweep_plan.sh $<TARGET_FILE:dilato_cli>
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(sweep_plan PROPERTIES TIMEOUT 120 LABELS sweep ENVIRONMENT "OMP_WAIT_POLICY=passive")
+# sweep_plan_campaign.sh: a campaign.sh folder stopped mid-run and continued by a plan.
+add_test(NAME sweep_plan_campaign COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sweep_plan_campaign.sh ${CMAKE_BINARY_DIR}
+  ${CMAKE_SOURCE_DIR} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(sweep_plan_campaign PROPERTIES TIMEOUT 120 LABELS sweep ENVIRONMENT "OMP_WAIT_POLICY=passive")
