@@ -31,7 +31,7 @@ static const char *dl__usage =
     "  inspect FILE.h5     print a checkpoint's schema, step, cycle, scene, checksums\n"
     "  diff A.h5 B.h5      compare two checkpoints; exit 0 only if bit-identical\n"
     "  check SCENE.cfg...  validate scene files and print derived quantities\n"
-    "  sweep expand|slurm|local|status ...\n"
+    "  sweep expand|slurm|local|status|plan ...\n"
     "                      parameter sweeps: one scene per point, run here or as a Slurm array\n"
     "  status RUN_DIR...   stage, cycle, φ, rate, ETA and last checkpoint of a run, also\n"
     "                      while it is running\n"
