@@ -35,12 +35,11 @@ sfx=""; [ "$S" = 25000 ] || sfx="_S$S"
 case $WIDTH in ''|*[!0-9]*|0) echo "equal-dT.sh: WIDTH=$WIDTH: a whole number of diameters, at least 1" >&2; exit 2;; esac
 count=$((250 * WIDTH)); batch=$((8 * WIDTH))
 [ -x "$b/dilato" ] || { echo "equal-dT.sh: $b/dilato not found" >&2; exit 1; }
-# h5py reads the series: the first python3 that has it (a pyenv python3 may not)
-py=""
-for c in ${PYTHON:-} python3 /usr/bin/python3; do
-  "$c" -c "import h5py" 2> /dev/null && { py=$c; break; }
-done
-[ -n "$py" ] || { echo "equal-dT.sh: no python3 with h5py (Debian: apt-get install python3-h5py)" >&2; exit 1; }
+# the series are read by the analysis tools (TOOLS, default BUILD_DIR): dilato-compaction
+# (φ per cycle, 17 digits) and dilato-observables (the kinetic energy per frame)
+tools=${TOOLS:-$b}
+[ -x "$tools/dilato-compaction" ] && [ -x "$tools/dilato-observables" ] ||
+  { echo "equal-dT.sh: no dilato-compaction and dilato-observables in $tools (set TOOLS)" >&2; exit 1; }
 mkdir -p "$out"; out=$(cd "$out" && pwd)
 # name deposit-point kn kt mu: the campaign's families (deposit.sweep's point order)
 FAMILIES=${FAMILIES:-"default:p000:1e5:3.3e4:0.3 kt3300:p003:1e5:3300:0.5 kt100:p004:1e5:100:0.5 kn1e4:p005:1e4:3.3e4:0.5"}
@@ -103,20 +102,22 @@ EOF
     printf '%s\trun failed: %s\n' "$row" "$(tail -1 "$out/$name.err")" >> "$out/summary.tsv"
     tail -1 "$out/summary.tsv"; continue
   fi
-  "$py" - "$out/$name/series.h5" "$out/$name.tsv" <<'PY' > "$out/$name.row"
-import sys, h5py
-f = h5py.File(sys.argv[1], "r")
-phi = f["observables/phi/value"][:]
-ke = f["observables/ke/value"][:]
-with open(sys.argv[2], "w") as t:
-    t.write("cycle\tphi\tke\n")
-    for i, (p, k) in enumerate(zip(phi, ke)):
-        t.write("%d\t%.17g\t%.6g\n" % (i, p, k))
-n = len(phi) - 1
-at = lambda c: "%.4g" % (phi[c] - phi[0]) if c <= n else "nan"
-late = ke[n // 2 + 1:]  # the second half of the cycles
-print("%s\t%s\t%s\t%d\t%.4g" % (at(5), at(10), at(n), n, sum(late) / len(late)))
-PY
+  "$tools/dilato-compaction" --no-plot --out "$out/$name" "$out/$name/series.h5" > /dev/null 2>&1 &&
+    "$tools/dilato-observables" --out "$out/$name" "$out/$name/series.h5" > /dev/null 2>&1 ||
+    { echo "equal-dT.sh: the analysis of $out/$name/series.h5 failed" >&2; exit 1; }
+  # the table φ and KE per cycle, then the row: Δφ at 5, 10 and the last cycle n, n, and
+  # the mean KE of the second half of the cycles
+  awk -F'\t' 'NR == FNR { if (FNR > 1) phi[$2] = $3; next }
+               FNR == 1 { for (k = 1; k <= NF; k++) if ($k == "ke") kc = k; next }
+               { ke[FNR - 2] = $kc }
+               END { print "cycle\tphi\tke" > T
+                     n = -1; for (c in phi) if (c + 0 > n) n = c + 0
+                     for (c = 0; c <= n; c++) printf "%d\t%s\t%.6g\n", c, phi[c], ke[c] > T
+                     at5 = n >= 5 ? sprintf("%.4g", phi[5] - phi[0]) : "nan"
+                     at10 = n >= 10 ? sprintf("%.4g", phi[10] - phi[0]) : "nan"
+                     s = 0; m = 0; for (c = int(n / 2) + 1; c <= n; c++) { s += ke[c]; m++ }
+                     printf "%s\t%s\t%.4g\t%d\t%.4g\n", at5, at10, phi[n] - phi[0], n, s / m }' \
+      T="$out/$name.tsv" "$out/$name/compaction_$name.tsv" "$out/$name/observables_$name.tsv" > "$out/$name.row"
   printf '%s\t%s\t%s\t%s\n' "$row" "$src" "$S" "$(cat "$out/$name.row")" >> "$out/summary.tsv"
   rm -f "$out/$name.row" "$out/$name.err"
   tail -1 "$out/summary.tsv"
