@@ -988,8 +988,20 @@ enum dl_status dl_series_flush(struct dl_series_writer *w, struct dl_error *err)
   if (dl__h5_file_flush(w->file) < 0) {
     st = dl__h5_fail(err, w->path, "file", "cannot flush");
   } else {
-    dl__space_release(w->path); /* all on disk now: the next append reserves again */
-    st = write_xdmf(w, err);
+    /* H5Fflush only hands the bytes to the kernel: fsync them, or a power loss after the
+     * checkpoint that counts these frames can leave series.h5 without some of them (a run
+     * found complete then keeps it as it is; the crash-state enumeration found such
+     * states, docs/robustness.md) */
+    int fd = open(w->path, O_RDONLY);
+    int bad = fd < 0 || fsync(fd) != 0;
+    int e = errno;
+    if (fd >= 0) close(fd);
+    if (bad) {
+      st = dl_error_set(err, DL_ERR_IO, "%s: cannot fsync: %s", w->path, strerror(e));
+    } else {
+      dl__space_release(w->path); /* all on disk now: the next append reserves again */
+      st = write_xdmf(w, err);
+    }
   }
   dl__h5_loud(&q);
   return st;

@@ -98,7 +98,7 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
                                 const struct dl_series_obs *obs, struct dl_error *err);
 
 long dl_series_writer_frames(const struct dl_series_writer *w);
-/* Flush to disk (H5Fflush); called before each checkpoint. */
+/* Flush to disk (H5Fflush, then fsync); called before each checkpoint. */
 enum dl_status dl_series_flush(struct dl_series_writer *w, struct dl_error *err);
 enum dl_status dl_series_close(struct dl_series_writer *w, struct dl_error *err);
 
