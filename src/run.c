@@ -584,36 +584,13 @@ static enum dl_status dl__memory_check(const struct dl_run *R, int threads, stru
                       (unsigned long long)rl.rlim_cur / 1024ULL);
 }
 
-static enum dl_status dl__open(struct dl_run *R, const char *out_dir, struct dl_error *err) {
+/* The run folder: its lock, its restart/ folder, and the decision to resume from its
+ * newest valid checkpoint (or `ckpt`) or to start afresh. A folder whose checkpoint is at
+ * the run's end is left as it is (R->done). */
+static enum dl_status dl__open_folder(struct dl_run *R, const char *out_dir, const char *ckpt,
+                                      struct dl_error *err) {
   struct dl_error e = {0};
   enum dl_status st;
-  const char *ckpt = R->opt.checkpoint;
-  R->obs_step = -1;
-  {
-    char why0[2 * PATH_MAX + 96];
-    const int th = R->opt.threads > 0 ? R->opt.threads : dl__cpus_usable(why0, sizeof why0);
-    if ((st = dl__memory_check(R, th, &e))) return dl__fail(R, err, st, "%s", e.msg);
-  }
-  if (!out_dir) { /* in memory: the simulation only, fresh or from opt.checkpoint (read only) */
-    R->mem = 1;
-    R->last_ckpt_step = -1;
-    if (ckpt) {
-      long frames = 0;
-      if ((st = dl_checkpoint_load(ckpt, &R->scene, &R->sim, &frames, &e)) != DL_OK)
-        return dl__fail(R, err, st, "%s", e.msg);
-      dl__say(R, DL_RUN_INFO, "in memory, from %s (step %lld, cycle %ld)", ckpt, (long long)dl_sim_step(R->sim),
-              dl_sim_cycle(R->sim));
-    } else if ((st = dl_sim_create(&R->scene, &R->sim, &e)) != DL_OK) {
-      return dl__fail(R, err, st, "%s", e.msg);
-    }
-    char why[2 * PATH_MAX + 96];
-    dl_sim_set_threads(R->sim, R->opt.threads > 0 ? R->opt.threads : dl__cpus_usable(why, sizeof why));
-    dl_sim_set_min_grains_per_thread(R->sim, DL__RUN_GRAINS_PER_THREAD);
-    R->t_start = R->t_last_report = R->t_last_ckpt = dl__clock();
-    R->step_last_report = dl_sim_step(R->sim);
-    if (dl_sim_stage(R->sim) == 3) R->done = 1;
-    return DL_OK;
-  }
   if (strlen(out_dir) > PATH_MAX - 64)
     return dl__fail(R, err, DL_ERR_ARG, "output folder path too long: %s", out_dir);
   snprintf(R->out, sizeof R->out, "%s", out_dir);
@@ -638,40 +615,63 @@ static enum dl_status dl__open(struct dl_run *R, const char *out_dir, struct dl_
     else if (st != DL_ERR_NOTFOUND)
       return dl__fail(R, err, st, "%s", e.msg);
   }
-  if (ckpt) {
-    if ((st = dl_checkpoint_load(ckpt, &R->scene, &R->sim, &frames, &e)) != DL_OK)
-      return dl__fail(R, err, st, "%s", e.msg);
-    R->last_ckpt_step = dl_sim_step(R->sim);
-    snprintf(R->last_ckpt, sizeof R->last_ckpt, "%s", ckpt);
-    /* A checkpoint at the end of the run (a second runner that came after the first one
-     * finished, a requeue of a finished job): nothing to do, and nothing is touched as
-     * long as the series holds the frames the checkpoint counts; a missing or damaged
-     * series goes the recovery way below. */
-    if (dl_sim_stage(R->sim) == 3 && (frames == 0 || dl__series_complete(R, frames))) {
-      R->done = 1;
-      R->last_ckpt_step = dl_sim_step(R->sim);
-      dl__say(R, DL_RUN_INFO, "%s is complete: %s is at its end (step %lld, cycle %ld, %ld frames); nothing to do",
-              R->out, ckpt, (long long)dl_sim_step(R->sim), dl_sim_cycle(R->sim), frames);
-      return DL_OK;
-    }
-    dl__say(R, DL_RUN_INFO, "resuming from %s (step %lld, cycle %ld, %ld frames)", ckpt,
-            (long long)dl_sim_step(R->sim), dl_sim_cycle(R->sim), frames);
-    if (frames > 0 && (st = dl__resume_series(R, ckpt, frames, err))) return st;
-    struct dl_sim_energy en;
-    dl_sim_energy(R->sim, &en);
-    if (frames > 0 && !en.on != !dl_sim_scene(R->sim)->energy_budget)
-      dl__say(R, DL_RUN_NOTE, "output.energy_budget = %s, but the series was started %s it: the "
-              "series goes on %s (a new series, or a branch, starts the budget as asked)",
-              dl_sim_scene(R->sim)->energy_budget ? "true" : "false", en.on ? "with" : "without",
-              en.on ? "with it" : "without");
-    R->last_ckpt_step = dl_sim_step(R->sim);
-  } else {
+  if (!ckpt) {
     if ((st = dl_sim_create(&R->scene, &R->sim, &e)) != DL_OK) return dl__fail(R, err, st, "%s", e.msg);
-    R->last_ckpt_step = -1;
+    return DL_OK;
   }
-  char why[2 * PATH_MAX + 96]; /* the default: the CPUs this process may use (team.c) */
+  if ((st = dl_checkpoint_load(ckpt, &R->scene, &R->sim, &frames, &e)) != DL_OK)
+    return dl__fail(R, err, st, "%s", e.msg);
+  R->last_ckpt_step = dl_sim_step(R->sim);
+  snprintf(R->last_ckpt, sizeof R->last_ckpt, "%s", ckpt);
+  /* A checkpoint at the end of the run (a second runner that came after the first one
+   * finished, a requeue of a finished job): nothing to do, and nothing is touched as
+   * long as the series holds the frames the checkpoint counts; a missing or damaged
+   * series goes the recovery way below. */
+  if (dl_sim_stage(R->sim) == 3 && (frames == 0 || dl__series_complete(R, frames))) {
+    R->done = 1;
+    dl__say(R, DL_RUN_INFO, "%s is complete: %s is at its end (step %lld, cycle %ld, %ld frames); nothing to do",
+            R->out, ckpt, (long long)dl_sim_step(R->sim), dl_sim_cycle(R->sim), frames);
+    return DL_OK;
+  }
+  dl__say(R, DL_RUN_INFO, "resuming from %s (step %lld, cycle %ld, %ld frames)", ckpt,
+          (long long)dl_sim_step(R->sim), dl_sim_cycle(R->sim), frames);
+  if (frames > 0 && (st = dl__resume_series(R, ckpt, frames, err))) return st;
+  struct dl_sim_energy en;
+  dl_sim_energy(R->sim, &en);
+  if (frames > 0 && !en.on != !dl_sim_scene(R->sim)->energy_budget)
+    dl__say(R, DL_RUN_NOTE, "output.energy_budget = %s, but the series was started %s it: the "
+            "series goes on %s (a new series, or a branch, starts the budget as asked)",
+            dl_sim_scene(R->sim)->energy_budget ? "true" : "false", en.on ? "with" : "without",
+            en.on ? "with it" : "without");
+  return DL_OK;
+}
+
+static enum dl_status dl__open(struct dl_run *R, const char *out_dir, struct dl_error *err) {
+  struct dl_error e = {0};
+  enum dl_status st;
+  const char *ckpt = R->opt.checkpoint;
+  R->obs_step = -1;
+  R->last_ckpt_step = -1;
+  char why[2 * PATH_MAX + 96]; /* the default team: the CPUs this process may use (team.c) */
   const int cpus = dl__cpus_usable(why, sizeof why);
-  dl_sim_set_threads(R->sim, R->opt.threads > 0 ? R->opt.threads : cpus);
+  const int threads = R->opt.threads > 0 ? R->opt.threads : cpus;
+  if ((st = dl__memory_check(R, threads, &e))) return dl__fail(R, err, st, "%s", e.msg);
+  if (out_dir) {
+    if ((st = dl__open_folder(R, out_dir, ckpt, err))) return st;
+    if (R->done) return DL_OK; /* complete: nothing to run */
+  } else { /* in memory: the simulation only, fresh or from opt.checkpoint (read only) */
+    R->mem = 1;
+    if (ckpt) {
+      if ((st = dl_checkpoint_load(ckpt, &R->scene, &R->sim, NULL, &e)) != DL_OK)
+        return dl__fail(R, err, st, "%s", e.msg);
+      dl__say(R, DL_RUN_INFO, "in memory, from %s (step %lld, cycle %ld)", ckpt, (long long)dl_sim_step(R->sim),
+              dl_sim_cycle(R->sim));
+    } else if ((st = dl_sim_create(&R->scene, &R->sim, &e)) != DL_OK) {
+      return dl__fail(R, err, st, "%s", e.msg);
+    }
+    if (dl_sim_stage(R->sim) == 3) R->done = 1;
+  }
+  dl_sim_set_threads(R->sim, threads);
   if (R->opt.threads > cpus) /* said once, when the run opens */
     dl__say(R, DL_RUN_NOTE,
             "%d threads, but this process may use %d CPU%s (%s): the team waits for its "
@@ -759,8 +759,7 @@ static void dl__observe(struct dl_run *R) {
     long q = 0;
     if (into == 0) {
       ev.kind = DL_RUN_EVENT_CYCLE;
-    } else if (R->opt.observe_samples > 1 && into > 0 &&
-               dl__to_sample(S, R->opt.observe_samples, into - 1, &q) == 1) {
+    } else if (R->opt.observe_samples > 1 && dl__to_sample(S, R->opt.observe_samples, into - 1, &q) == 1) {
       ev.kind = DL_RUN_EVENT_SAMPLE;
       ev.sample = q;
     }
@@ -830,7 +829,6 @@ enum dl_status dl_run_advance(struct dl_run *R, int64_t max_steps, struct dl_err
       return dl_error_set(err, st, "run stopped: %s", e.msg);
     }
     if (st != DL_OK) return dl__fail(R, err, st, "%s", e.msg);
-    if (dl_sim_stage(s) < 2) dl__observe(R); /* a stretch of the deposition */
     if (dl_sim_stage(s) >= 2 && R->series) {
       /* events of the step just reached */
       int64_t into = S - dl_sim_steps_to_cycle_end(s); /* 0 at a cycle boundary */
@@ -854,7 +852,8 @@ enum dl_status dl_run_advance(struct dl_run *R, int64_t max_steps, struct dl_err
     if (sc->checkpoint_minutes > 0 &&
         dl__clock() - R->t_last_ckpt > fmax(60.0 * sc->checkpoint_minutes, 4.0 * R->ckpt_cost))
       if ((st = dl__checkpoint(R, "timed", err))) return st;
-    if (dl_sim_stage(s) == 2) dl__observe(R); /* after the frame and checkpoint of the step */
+    /* after the frame and checkpoint of the step (the run's end: at the loop's top) */
+    if (dl_sim_stage(s) < 3) dl__observe(R);
     dl__report(R, 0);
   }
   return dl__finish(R, err);

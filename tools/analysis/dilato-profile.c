@@ -6,6 +6,8 @@
  * below for δr, the paper's b = 1/2 reported as measured; constant below for σ_yy;
  * docs/analysis.md), drawn over the profiles. H: mean of the "height" observable. */
 #include <getopt.h>
+#include <gsl/gsl_sort.h>
+#include <gsl/gsl_statistics_double.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -60,13 +62,9 @@ struct opts {
   const char *label; /* --label */
 };
 
-static int cmp_double(const void *a, const void *b) {
-  const double x = *(const double *)a, y = *(const double *)b;
-  return x < y ? -1 : x > y;
-}
 static double median_of(double *v, long n) { /* sorts v */
-  qsort(v, (size_t)n, sizeof *v, cmp_double);
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  gsl_sort(v, 1, (size_t)n);
+  return gsl_stats_median_from_sorted_data(v, 1, (size_t)n);
 }
 
 /* The frame at phase 0 of cycle c (the 'cycle' and 'phase' observables), or -1. */
@@ -82,7 +80,6 @@ static int between(const char *path, const struct opts *o, const char *dir) {
   struct dl_error err = {0};
   struct dl_series *s = NULL;
   double *cyc = NULL, *phase = NULL, *pa = NULL, *pb = NULL, *d = NULL, *dy = NULL, *obs = NULL;
-  long *slice = NULL;
   int rc = DL_TOOL_FAIL;
   const double dh = o->dh_set ? o->dh : 20.0;
   if (dl_tool_open_series(path, 2, &s, &err) != DL_OK || dl_tool_scalar(s, "cycle", 1, &cyc, &err) != DL_OK)
@@ -102,8 +99,7 @@ static int between(const char *path, const struct opts *o, const char *dir) {
   pb = malloc((size_t)n * 2 * sizeof *pb);
   d = malloc((size_t)n * sizeof *d);
   dy = malloc((size_t)n * sizeof *dy);
-  slice = malloc((size_t)n * sizeof *slice);
-  if (!pa || !pb || !d || !dy || !slice) {
+  if (!pa || !pb || !d || !dy) {
     fprintf(stderr, "dilato-profile: out of memory\n");
     goto out;
   }
@@ -157,7 +153,7 @@ static int between(const char *path, const struct opts *o, const char *dir) {
 fail:
   fprintf(stderr, "dilato-profile: %s\n", err.msg);
 out:
-  free(cyc), free(phase), free(pa), free(pb), free(d), free(dy), free(slice), free(obs);
+  free(cyc), free(phase), free(pa), free(pb), free(d), free(dy), free(obs);
   dl_series_free(s);
   return rc;
 }

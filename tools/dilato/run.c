@@ -74,13 +74,24 @@ static void dl__on_progress(void *user, const struct dl_run_progress *p) {
           p->stats.phi, p->stats.ke, p->stats.max_overlap, p->stats.coordination, p->rate, team, eta);
 }
 
+/* The exit status of a run that ended with st (`dilato --help`). */
+static int dl__exit_of(enum dl_status st) {
+  switch (st) {
+    case DL_OK: return DL_EXIT_OK;
+    case DL_INTERRUPTED: return DL_EXIT_SIGNALLED;
+    case DL_ERR_UNSTABLE: return DL_EXIT_UNSTABLE;
+    case DL_ERR_BUSY: return DL_EXIT_BUSY;
+    case DL_ERR_NOSPACE: return DL_EXIT_NOSPACE;
+    default: return DL_EXIT_FAIL;
+  }
+}
+
 /* Open, run to the end or to a stop, close: the exit status. */
 static int dl__run(const struct dl_scene *sc, const char *out, const struct dl_run_options *o) {
   struct dl_run *run = NULL;
   struct dl_error err = {0};
   enum dl_status ost = dl_run_open(sc, out, o, &run, &err); /* message printed */
-  if (ost != DL_OK)
-    return ost == DL_ERR_BUSY ? DL_EXIT_BUSY : ost == DL_ERR_NOSPACE ? DL_EXIT_NOSPACE : DL_EXIT_FAIL;
+  if (ost != DL_OK) return dl__exit_of(ost);
   dl__signal_run = run;
   struct sigaction sa;
   memset(&sa, 0, sizeof sa);
@@ -92,11 +103,7 @@ static int dl__run(const struct dl_scene *sc, const char *out, const struct dl_r
   enum dl_status st = dl_run_advance(run, 0, &err);
   dl__signal_run = NULL;
   dl_run_close(run, NULL);
-  if (st == DL_OK) return DL_EXIT_OK;
-  if (st == DL_INTERRUPTED) return DL_EXIT_SIGNALLED;
-  if (st == DL_ERR_UNSTABLE) return DL_EXIT_UNSTABLE;
-  if (st == DL_ERR_NOSPACE) return DL_EXIT_NOSPACE;
-  return DL_EXIT_FAIL;
+  return dl__exit_of(st);
 }
 
 static const char *dl__run_help =
