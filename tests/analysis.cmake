@@ -1,7 +1,7 @@
 # Offline analysis (src/analysis, tools/analysis): pure functions against synthetic data
 # with known answers, and one end-to-end run of every tool on a tiny written series.
 if(TARGET dilato_analysis)
-  foreach(t msd compaction profile pdf hotspots rattlers)
+  foreach(t msd compaction profile pdf hotspots rattlers cg)
     dl_add_c_test(test_analysis_${t} SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_analysis_${t}.c
       LIBS dilato_analysis LABELS analysis)
   endforeach()

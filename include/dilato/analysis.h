@@ -390,6 +390,67 @@ enum dl_status dl_rattlers_outliers(const double *pos, const double *radius, lon
 #define DL_RATTLER_FACTOR 5.0
 #define DL_RATTLER_SHELL 0.5
 
+
+/* ================================================================ coarse graining (cg.c) */
+
+/* Continuum fields of one frame by Gaussian coarse graining (docs/analysis.md, "Coarse-
+ * grained fields"): kernel φ(r) = exp(−|r|²/2w²)/(2πw²), w its standard deviation. Maps are
+ * fields at points (x, y); profiles are the maps integrated across the container and
+ * divided by its width L (width averages), computed exactly with the 1-D kernel. Stress
+ * convention of the series: compression > 0. */
+#define DL_CG_FLOOR (-1)
+#define DL_CG_LEFT (-2)
+#define DL_CG_RIGHT (-3)
+struct dl_cg_contact {
+  long i, j;      /* grain i and grain j, or a wall: j = DL_CG_FLOOR, DL_CG_LEFT, DL_CG_RIGHT   */
+  double fx, fy;  /* force on i by j (or the wall)                                            */
+  double cx, cy;  /* contact point (used for walls: the segment runs from it to the centre)   */
+};
+struct dl_cg_frame {
+  long n;
+  double width;                       /* container width L                                 */
+  const double *pos;                  /* [n][2] centres                                    */
+  const double *mass;                 /* [n]                                               */
+  const double *area;                 /* [n] π r² (r the radius of the frame)               */
+  const double *disp;                 /* [n][2] displacement since a reference, or NULL    */
+  const struct dl_cg_contact *contacts;
+  long ncontacts;
+};
+/* Fields at npoints points; each array [npoints] (one allocation). */
+struct dl_cg_fields {
+  long npoints;
+  double *rho;              /* mass density Σ m φ                                          */
+  double *phi;              /* packing fraction Σ π r² φ                                   */
+  double *ux, *uy;          /* mass-weighted displacement Σ m Δr φ / ρ (NaN without disp)  */
+  double *sxx, *sxy, *syx, *syy; /* contact stress σ_ab = Σ f_a Δ_b ∫φ (a: force, b: branch) */
+  double *tfx, *tfy;        /* force density of the floor Σ f φ(r − c)                     */
+  double *twx, *twy;        /* force density of the side walls (their friction: twy)       */
+};
+struct dl_cg_grid1 { double y0, dy; long ny; };                 /* y_k = y0 + k dy         */
+struct dl_cg_grid2 { double x0, dx, y0, dy; long nx, ny; };     /* point (i, j): j*nx + i  */
+
+enum dl_status dl_cg_fields_alloc(struct dl_cg_fields *f, long npoints, struct dl_error *err);
+void dl_cg_fields_zero(struct dl_cg_fields *f, long npoints);
+void dl_cg_fields_free(struct dl_cg_fields *f);
+/* Checks a frame: grains, contacts' ends within 0..n−1 or walls, w > 0, L > 0. */
+enum dl_status dl_cg_check(const struct dl_cg_frame *fr, double w, struct dl_error *err);
+/* Width-averaged profiles on gr (out allocated for gr->ny points). */
+enum dl_status dl_cg_profile(const struct dl_cg_frame *fr, double w, const struct dl_cg_grid1 *gr,
+                             struct dl_cg_fields *out, struct dl_error *err);
+/* Maps on g (out allocated for nx·ny points). */
+enum dl_status dl_cg_map(const struct dl_cg_frame *fr, double w, const struct dl_cg_grid2 *g,
+                         struct dl_cg_fields *out, struct dl_error *err);
+/* The vertical momentum balance of a profile at grid point q (1 <= q < ny−1): dσ_yy/dy
+ * (central difference) + ρ g − t_y (floor and walls); zero up to the grains' inertia and
+ * the difference's O(dy²). *scale (if not NULL): |dσ_yy/dy| + |ρ g| + |t_y|. */
+double dl_cg_profile_balance(const struct dl_cg_fields *f, const struct dl_cg_grid1 *gr, double gravity, long q,
+                             double *scale);
+/* The plateau of a width scan: widths w[0..n−1] (increasing), sens[k] the field's relative
+ * change from w[k] to w[k+1] per unit of ln w; the longest run of steps with sens below
+ * threshold spans widths w[*lo] .. w[*hi] (both −1: no plateau). */
+enum dl_status dl_cg_width_plateau(const double *w, const double *sens, long n, double threshold, long *lo,
+                                   long *hi, struct dl_error *err);
+
 #ifdef __cplusplus
 }
 #endif
