@@ -4,9 +4,10 @@
  *
  * The child opens the series read-only, counts its frames and reads every dataset of
  * the frames around the cut a resume makes (the last frame it keeps and the first it
- * drops), since those are the chunks dl_series_reopen touches; it returns the frame
- * count and the steps of those two frames, so the caller can check them against the
- * checkpoint's step (a lowered `series_frames` would otherwise drop frames silently). */
+ * drops, their rows of the contact network included), since those are the chunks
+ * dl_series_reopen touches; it returns the frame count and the steps of those two
+ * frames, so the caller can check them against the checkpoint's step (a lowered
+ * `series_frames` would otherwise drop frames silently). */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -36,6 +37,13 @@ static enum dl_status dl__sc_read_frame(const struct dl_series *s, const char *p
   for (int k = 0; k < 3 && prof; k++) {
     st = dl_series_read_profile(s, pn[k], fr, prof, err);
     if (st && st != DL_ERR_NOTFOUND) return st;
+  }
+  if (dl_series_has_contacts(s)) { /* the contact network's rows of the frame (output.contacts) */
+    struct dl_series_contact *c = NULL;
+    long nc = 0;
+    st = dl_series_read_contacts(s, fr, &c, &nc, err);
+    free(c);
+    if (st) return st;
   }
   (void)path;
   return DL_OK;

@@ -572,6 +572,11 @@ herr_t dl__h5_append_row(hid_t d, hid_t mtype, int rrank, const hsize_t *rowdims
   return dl__h5_rows(d, mtype, rrank, rowdims, f, 1, (void *)buf, 1);
 }
 
+herr_t dl__h5_write_rows(hid_t d, hid_t mtype, int rrank, const hsize_t *rowdims, hsize_t f0,
+                         hsize_t nf, const void *buf) {
+  return dl__h5_rows(d, mtype, rrank, rowdims, f0, nf, (void *)buf, 1);
+}
+
 herr_t dl__h5_read_rows(hid_t d, hid_t mtype, int rrank, const hsize_t *rowdims, hsize_t f0,
                         hsize_t nf, void *buf) {
   return dl__h5_rows(d, mtype, rrank, rowdims, f0, nf, buf, 0);

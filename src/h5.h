@@ -117,6 +117,9 @@ herr_t dl__h5_dset_shape(hid_t d, int *rank, hsize_t *dims /* [4] */);
 /* Write row f (row shape rowdims of rank rrank) of a dataset growing along axis 0. */
 herr_t dl__h5_append_row(hid_t d, hid_t mtype, int rrank, const hsize_t *rowdims, hsize_t f,
                          const void *buf);
+/* Write rows f0 .. f0+nf-1 of such a dataset from buf (grown to f0+nf rows first). */
+herr_t dl__h5_write_rows(hid_t d, hid_t mtype, int rrank, const hsize_t *rowdims, hsize_t f0,
+                         hsize_t nf, const void *buf);
 /* Read rows f0 .. f0+nf-1 of such a dataset into buf. */
 herr_t dl__h5_read_rows(hid_t d, hid_t mtype, int rrank, const hsize_t *rowdims, hsize_t f0,
                         hsize_t nf, void *buf);

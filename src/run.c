@@ -56,6 +56,7 @@
 
 #include "dilato/checkpoint.h"
 #include "dilato/series.h"
+#include "contacts.h"
 #include "dl_fs.h"
 #include "sim.h"
 #include "run_rate.h"
@@ -303,9 +304,18 @@ static enum dl_status dl__write_frame(struct dl_run *R, int with_cycle_stress, s
     obs.syy = R->syy;
     obs.sxy = R->sxy;
   }
-  if (dl_series_append(R->series, dl_sim_step(s), dl_sim_time(s), R->pos,
-                       sc->snapshot_velocities ? R->vel : NULL, &obs, &e) != DL_OK)
-    return dl__fail(R, err, e.status, "%s", e.msg);
+  /* the contact network: as the series started (a new series: output.contacts) */
+  const int wc = dl_series_writer_contacts(R->series);
+  struct dl_series_contact *ct = NULL;
+  if (wc == 1 || (wc < 0 && sc->contacts)) {
+    enum dl_status cs = dl__sim_contacts(s, &ct, &obs.ncontacts, &e);
+    if (cs != DL_OK) return dl__fail(R, err, cs, "%s", e.msg);
+    obs.contacts = ct;
+  }
+  const enum dl_status as = dl_series_append(R->series, dl_sim_step(s), dl_sim_time(s), R->pos,
+                                             sc->snapshot_velocities ? R->vel : NULL, &obs, &e);
+  free(ct);
+  if (as != DL_OK) return dl__fail(R, err, e.status, "%s", e.msg);
   return DL_OK;
 }
 
@@ -643,6 +653,12 @@ static enum dl_status dl__open_folder(struct dl_run *R, const char *out_dir, con
             "series goes on %s (a new series, or a branch, starts the budget as asked)",
             dl_sim_scene(R->sim)->energy_budget ? "true" : "false", en.on ? "with" : "without",
             en.on ? "with it" : "without");
+  const int wc = R->series ? dl_series_writer_contacts(R->series) : -1;
+  if (frames > 0 && wc >= 0 && wc != (dl_sim_scene(R->sim)->contacts != 0))
+    dl__say(R, DL_RUN_NOTE, "output.contacts = %s, but the series was started %s the contact network: "
+            "the series goes on %s (a new series, or a branch, stores it as asked)",
+            dl_sim_scene(R->sim)->contacts ? "true" : "false", wc ? "with" : "without",
+            wc ? "with it" : "without");
   return DL_OK;
 }
 

@@ -89,6 +89,7 @@ static const struct dl__field dl__fields[] = {
     {"output.report_seconds", F_DOUBLE, OFF(report_seconds), R_LO, 0, 0, 0},
     {"output.stress_profile", F_BOOL, OFF(stress_profile), R_NONE, 0, 0, 0},
     {"output.energy_budget", F_BOOL, OFF(energy_budget), R_NONE, 0, 0, 0},
+    {"output.contacts", F_BOOL, OFF(contacts), R_NONE, 0, 0, 0},
 };
 #undef OFF
 #define NFIELDS ((int)(sizeof dl__fields / sizeof dl__fields[0]))
@@ -167,6 +168,7 @@ void dl_scene_defaults(struct dl_scene *sc) {
   sc->report_seconds = 2.0;
   sc->stress_profile = 1;
   sc->energy_budget = 0;
+  sc->contacts = 0;
   sc->dt = dl_scene_collision_time(sc) / 50.0;
 }
 

@@ -50,7 +50,7 @@ static herr_t set_unit(hid_t loc, const char *dset, const char *unit) {
  * The tables: per-frame elements and stored parameters.
  * ---------------------------------------------------------------------------------- */
 
-enum el_kind { K_VEC, K_SCALAR_D, K_SCALAR_I, K_PROFILE, K_EDGES };
+enum el_kind { K_VEC, K_SCALAR_D, K_SCALAR_I, K_PROFILE, K_EDGES, K_RANGE };
 
 enum {
   EL_POS,
@@ -76,6 +76,9 @@ enum {
   EL_EN_UN,
   EL_EN_UTPAIRS,
   EL_EN_UTWALLS,
+  /* the contact network (output.contacts): present from the first frame or never; the
+   * per-frame (offset, count) into the flat datasets of ct_defs */
+  EL_CT_RANGE,
   EL_COUNT,
   EL_BASE = EL_EDGES + 1 /* the elements before the energy budget's (the space reservations) */
 };
@@ -112,7 +115,36 @@ static const struct el_def el_defs[EL_COUNT] = {
     [EL_EN_UTPAIRS] = {"/observables/energy/tangential_springs_pairs", "energy_tangential_springs_pairs", K_SCALAR_D, DL__EN_UNIT},
     [EL_EN_UTWALLS] = {"/observables/energy/tangential_springs_walls", "energy_tangential_springs_walls", K_SCALAR_D, DL__EN_UNIT},
 #undef DL__EN_UNIT
+    [EL_CT_RANGE] = {"/contacts/range", "contact_range", K_RANGE, NULL},
 };
+
+/* The flat datasets of the contact network: one row per contact, the frames one after
+ * the other (frame k: rows offset … offset+count−1 of /contacts/range/value[k]). They
+ * have no step/time (a row is no frame), so they are not elements of el_defs. */
+enum { CT_IJ, CT_FORCE, CT_FN, CT_FT, CT_POINT, CT_SLIDING, CT_COUNT };
+enum ct_type { CT_I64, CT_F64, CT_I8 };
+static const struct ct_def {
+  const char *path;
+  int cols;          /* 0: [M]; 2: [M][2]                                 */
+  enum ct_type type;
+  const char *unit;  /* `unit` attribute (docs/series.md); NULL: none      */
+} ct_defs[CT_COUNT] = {
+    [CT_IJ] = {"/contacts/ij", 2, CT_I64, NULL},
+    [CT_FORCE] = {"/contacts/force", 2, CT_F64, "mass d time-2"},
+    [CT_FN] = {"/contacts/fn", 0, CT_F64, "mass d time-2"},
+    [CT_FT] = {"/contacts/ft", 0, CT_F64, "mass d time-2"},
+    [CT_POINT] = {"/contacts/point", 2, CT_F64, "d"},
+    [CT_SLIDING] = {"/contacts/sliding", 0, CT_I8, NULL},
+};
+#define CT_CHUNK 4096 /* contacts per chunk: 64 KiB of a [M][2] float64 dataset */
+/* Bytes of one contact in the flat datasets (raw, before deflate). */
+#define CT_ROW_BYTES (16 + 16 + 8 + 8 + 16 + 1)
+static hid_t ct_ftype(int c) {
+  return ct_defs[c].type == CT_I64 ? H5T_STD_I64LE : ct_defs[c].type == CT_F64 ? H5T_IEEE_F64LE : H5T_STD_I8LE;
+}
+static hid_t ct_mtype(int c) {
+  return ct_defs[c].type == CT_I64 ? H5T_NATIVE_INT64 : ct_defs[c].type == CT_F64 ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT8;
+}
 
 /* Scalars readable through dl_series_read_scalar (a subset of the table). */
 static int is_energy_el(int e) { return e >= EL_EN_DRIVE && e <= EL_EN_UTWALLS; }
@@ -125,16 +157,14 @@ static int el_row(int e, long n, long nslices, hsize_t *row) {
   case K_VEC: row[0] = (hsize_t)n; row[1] = 2; return 2;
   case K_PROFILE: row[0] = (hsize_t)nslices; return 1;
   case K_EDGES: row[0] = row[1] = 2; return 2; /* the box matrix [[L, 0], [0, H]] */
+  case K_RANGE: row[0] = 2; return 1;           /* (offset, count) */
   default: return 0;
   }
 }
 
-static hid_t el_ftype(int e) {
-  return el_defs[e].kind == K_SCALAR_I ? H5T_STD_I64LE : H5T_IEEE_F64LE;
-}
-static hid_t el_mtype(int e) {
-  return el_defs[e].kind == K_SCALAR_I ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
-}
+static int el_is_int(int e) { return el_defs[e].kind == K_SCALAR_I || el_defs[e].kind == K_RANGE; }
+static hid_t el_ftype(int e) { return el_is_int(e) ? H5T_STD_I64LE : H5T_IEEE_F64LE; }
+static hid_t el_mtype(int e) { return el_is_int(e) ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE; }
 
 /* Frames per chunk: position/velocity one frame per chunk; small rows batched so a
  * chunk is about 64 KiB (at most 1024 frames) instead of a few bytes. */
@@ -308,7 +338,8 @@ static enum dl_status open_element(hid_t file, const char *path, int e, long n, 
     if (!ok) {
       st = dl_error_set(err, DL_ERR_SERIES, "%s: %s: wrong shape (rank %d; expected [frames]%s)", path,
                    name, rank,
-                   e == EL_EDGES ? "[2][2]" : rrank == 2 ? "[N][2]" : rrank == 1 ? "[nslices]" : "");
+                   e == EL_EDGES ? "[2][2]" : e == EL_CT_RANGE ? "[2]" : rrank == 2 ? "[N][2]"
+                   : rrank == 1 ? "[nslices]" : "");
       goto fail;
     }
     if (fmin < 0 || (long)dims[0] < fmin) fmin = (long)dims[0];
@@ -325,6 +356,53 @@ static void close_element(struct el_ids *ids) {
   dl__h5_close_id(&ids->step);
   dl__h5_close_id(&ids->time);
   dl__h5_close_id(&ids->value);
+}
+
+/* The end offset + count of a frame's contact range; INT64_MAX when the range is no
+ * range (negative, or an end past int64: a damaged file). */
+static int64_t range_end(int64_t off, int64_t cnt) {
+  return off < 0 || cnt < 0 || off > INT64_MAX - cnt ? INT64_MAX : off + cnt;
+}
+
+static void close_contacts(hid_t *ids) {
+  for (int c = 0; c < CT_COUNT; c++) dl__h5_close_id(&ids[c]);
+}
+
+/* Open the flat datasets of the contact network (a series with /contacts/range) into
+ * ids [CT_COUNT] and check their shapes; *rows: the smallest row count among them (a
+ * writer stopped in the middle of a frame leaves them of unequal length). */
+static enum dl_status open_contacts(hid_t file, const char *path, hid_t *ids, int64_t *rows,
+                                    struct dl_error *err) {
+  enum dl_status st = DL_OK;
+  int64_t m = -1;
+  for (int c = 0; c < CT_COUNT; c++) ids[c] = H5I_INVALID_HID;
+  for (int c = 0; c < CT_COUNT; c++) {
+    const struct ct_def *d = &ct_defs[c];
+    if ((ids[c] = dl__h5_dset_open(file, d->path)) < 0) {
+      char det[DL__H5_DETAIL_MAX];
+      st = dl_error_set(err, DL_ERR_SERIES, "%s: %s: missing or unreadable dataset (%s; the series has "
+                        "/contacts/range, so it needs every contact dataset)", path, d->path,
+                        dl__h5_detail(det));
+      goto fail;
+    }
+    int rank;
+    hsize_t dims[4];
+    if (dl__h5_dset_shape(ids[c], &rank, dims) < 0) {
+      st = dl__h5_fail(err, path, d->path, "cannot read the shape");
+      goto fail;
+    }
+    if (rank != (d->cols ? 2 : 1) || (d->cols && dims[1] != (hsize_t)d->cols)) {
+      st = dl_error_set(err, DL_ERR_SERIES, "%s: %s: wrong shape (rank %d; expected [contacts]%s)", path,
+                        d->path, rank, d->cols ? "[2]" : "");
+      goto fail;
+    }
+    if (m < 0 || (int64_t)dims[0] < m) m = (int64_t)dims[0];
+  }
+  *rows = m;
+  return DL_OK;
+fail:
+  close_contacts(ids);
+  return st;
 }
 
 /* Rest radii [n]; checks the shape. */
@@ -379,6 +457,9 @@ struct dl_series_writer {
   int with_velocity;
   int stress;             /* -1 not decided yet (no frame), 0 off, 1 on          */
   int energy;             /* the energy budget's elements: as stress             */
+  int contacts;           /* the contact network (/contacts): as stress          */
+  hid_t ct[CT_COUNT];     /* its flat datasets (ct_defs)                         */
+  int64_t ct_len;         /* rows of the flat datasets (contacts of every frame) */
   int broken;             /* a failed append left datasets of unequal length     */
   double *radius;         /* rest radii [n]                                      */
   double *times;          /* time of every frame (for the XDMF sidecar)          */
@@ -407,6 +488,7 @@ static char *xdmf_path_of(const char *path) {
 static void writer_free(struct dl_series_writer *w) {
   if (!w) return;
   for (int e = 0; e < EL_COUNT; e++) close_element(&w->el[e]);
+  close_contacts(w->ct);
   dl__h5_close_id(&w->edges);
   dl__h5_close_id(&w->file);
   free(w->path);
@@ -422,6 +504,7 @@ static struct dl_series_writer *writer_new(const char *path) {
   w->file = w->edges = H5I_INVALID_HID;
   for (int e = 0; e < EL_COUNT; e++)
     w->el[e].step = w->el[e].time = w->el[e].value = H5I_INVALID_HID;
+  for (int c = 0; c < CT_COUNT; c++) w->ct[c] = H5I_INVALID_HID;
   w->path = dup_str(path);
   w->xdmf = xdmf_path_of(path);
   if (!w->path || !w->xdmf) {
@@ -542,6 +625,90 @@ static enum dl_status create_element(struct dl_series_writer *w, int e, struct d
   }
 fail:
   dl__h5_close_id(&g);
+  return st;
+}
+
+/* The group /contacts (attribute `walls`: the names of j = −1, −2, −3), its empty flat
+ * datasets and the element /contacts/range: with the first frame that has contacts. */
+static enum dl_status create_contacts(struct dl_series_writer *w, struct dl_error *err) {
+  enum dl_status st = DL_OK;
+  static const char *const walls[3] = {"floor", "left", "right"};
+  hid_t g = dl__h5_group_create(w->file, "/contacts", 0);
+  if (g < 0) return dl__h5_fail(err, w->path, "/contacts", "cannot create group");
+  if (dl__h5_attr_strings(g, "walls", walls, 3) < 0) {
+    st = dl__h5_fail(err, w->path, "/contacts", "cannot write the attribute walls");
+    goto fail;
+  }
+  for (int c = 0; c < CT_COUNT; c++) {
+    const struct ct_def *d = &ct_defs[c];
+    const int rank = d->cols ? 2 : 1;
+    hsize_t dims[2] = {0, (hsize_t)d->cols}, maxd[2] = {H5S_UNLIMITED, (hsize_t)d->cols},
+            chunk[2] = {CT_CHUNK, (hsize_t)d->cols};
+    if ((w->ct[c] = dl__h5_create_growing(w->file, d->path, ct_ftype(c), rank, dims, maxd, chunk)) < 0) {
+      st = dl__h5_fail(err, w->path, d->path, "cannot create dataset");
+      goto fail;
+    }
+    if (set_unit(w->file, d->path, d->unit) < 0) {
+      st = dl__h5_fail(err, w->path, d->path, "cannot write the unit attribute");
+      goto fail;
+    }
+  }
+  st = create_element(w, EL_CT_RANGE, err);
+fail:
+  dl__h5_close_id(&g);
+  return st;
+}
+
+/* Is the contact list of a frame what the reader will accept: ids in range, pairs with
+ * i < j, walls −1 … −3, sliding 0 or 1, sorted by (i, j) without repeats? */
+static enum dl_status check_contacts(const struct dl_series_writer *w, const struct dl_series_contact *c,
+                                     long m, struct dl_error *err) {
+  for (long k = 0; k < m; k++) {
+    const int64_t i = c[k].i, j = c[k].j;
+    const int ok_ij = i >= 0 && i < w->n && ((j > i && j < w->n) || (j <= DL_CONTACT_FLOOR && j >= DL_CONTACT_RIGHT));
+    if (!ok_ij || (c[k].sliding != 0 && c[k].sliding != 1))
+      return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: contact %ld (i = %lld, j = %lld, sliding = %d): "
+                          "i must be a grain id in [0, %ld), j a larger id or a wall (-1, -2, -3), "
+                          "sliding 0 or 1", w->path, w->frames, k, (long long)i, (long long)j,
+                          (int)c[k].sliding, w->n);
+    if (k > 0 && (c[k - 1].i > i || (c[k - 1].i == i && c[k - 1].j >= j)))
+      return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: contacts %ld and %ld ((%lld, %lld), then "
+                          "(%lld, %lld)) are not sorted by (i, j), or repeat", w->path, w->frames, k - 1,
+                          k, (long long)c[k - 1].i, (long long)c[k - 1].j, (long long)i, (long long)j);
+  }
+  return DL_OK;
+}
+
+/* Append m contacts as rows ct_len … ct_len+m−1 of the flat datasets. */
+static enum dl_status write_contacts(struct dl_series_writer *w, const struct dl_series_contact *c, long m,
+                                     struct dl_error *err) {
+  if (m == 0) return DL_OK;
+  void *buf = malloc((size_t)m * 2 * sizeof(double));
+  if (!buf) return dl_error_set(err, DL_ERR_NOMEM, "%s: frame %ld: %ld contacts", w->path, w->frames, m);
+  int64_t *bi = buf;
+  double *bd = buf;
+  int8_t *b8 = buf;
+  enum dl_status st = DL_OK;
+  for (int q = 0; q < CT_COUNT; q++) {
+    for (long k = 0; k < m; k++) {
+      switch (q) {
+      case CT_IJ: bi[2 * k] = c[k].i; bi[2 * k + 1] = c[k].j; break;
+      case CT_FORCE: bd[2 * k] = c[k].fx; bd[2 * k + 1] = c[k].fy; break;
+      case CT_FN: bd[k] = c[k].fn; break;
+      case CT_FT: bd[k] = c[k].ft; break;
+      case CT_POINT: bd[2 * k] = c[k].cx; bd[2 * k + 1] = c[k].cy; break;
+      case CT_SLIDING: b8[k] = (int8_t)c[k].sliding; break;
+      }
+    }
+    const hsize_t row = (hsize_t)ct_defs[q].cols;
+    if (dl__h5_write_rows(w->ct[q], ct_mtype(q), row ? 1 : 0, &row, (hsize_t)w->ct_len, (hsize_t)m, buf) < 0) {
+      char what[80];
+      snprintf(what, sizeof what, "cannot append the contacts of frame %ld", w->frames);
+      st = dl__h5_fail(err, w->path, ct_defs[q].path, what);
+      break;
+    }
+  }
+  free(buf);
   return st;
 }
 
@@ -695,6 +862,7 @@ enum dl_status dl_series_create(const char *path, const struct dl_series_params 
   w->with_velocity = with_velocity != 0;
   w->stress = -1;
   w->energy = -1;
+  w->contacts = -1;
   if (!(w->radius = malloc(sizeof *w->radius * (size_t)p->n))) {
     st = dl_error_set(err, DL_ERR_NOMEM, "%s: radii", path);
     goto fail;
@@ -713,7 +881,8 @@ enum dl_status dl_series_create(const char *path, const struct dl_series_params 
   if ((st = dl__space_reserve(path, need, err)) != DL_OK) goto fail;
   if ((st = write_header(w, p, radius, err)) != DL_OK) goto fail;
   for (int e = 0; e < EL_COUNT; e++) {
-    if (is_profile_el(e) || is_energy_el(e) || (e == EL_VEL && !w->with_velocity)) continue;
+    if (is_profile_el(e) || is_energy_el(e) || e == EL_CT_RANGE || (e == EL_VEL && !w->with_velocity))
+      continue;
     if ((st = create_element(w, e, err)) != DL_OK) goto fail;
   }
   if (dl__h5_file_flush(w->file) < 0) {
@@ -771,7 +940,8 @@ enum dl_status dl_series_reopen(const char *path, long keep_frames, struct dl_se
         DL_OK)
       goto fail;
     if (!present) {
-      if (e == EL_VEL || is_profile_el(e) || is_energy_el(e) || (e == EL_EDGES && w->edges >= 0))
+      if (e == EL_VEL || is_profile_el(e) || is_energy_el(e) || e == EL_CT_RANGE ||
+          (e == EL_EDGES && w->edges >= 0))
         continue;
       st = dl_error_set(err, DL_ERR_SERIES, "%s: not a dilato snapshot series: missing %s", path,
                         el_defs[e].path);
@@ -780,6 +950,7 @@ enum dl_status dl_series_reopen(const char *path, long keep_frames, struct dl_se
     if (e == EL_VEL) w->with_velocity = 1;
     if (is_profile_el(e)) w->stress = 1;
     if (is_energy_el(e)) w->energy = 1;
+    if (e == EL_CT_RANGE) w->contacts = 1;
     if (nf < keep_frames) {
       st = dl_error_set(err, DL_ERR_SERIES,
                         "%s: cannot resume at frame %ld: the series holds only %ld complete "
@@ -791,6 +962,35 @@ enum dl_status dl_series_reopen(const char *path, long keep_frames, struct dl_se
   }
   if (w->stress != 1) w->stress = keep_frames > 0 ? 0 : -1;
   if (w->energy != 1) w->energy = keep_frames > 0 ? 0 : -1;
+  if (w->contacts != 1) w->contacts = keep_frames > 0 ? 0 : -1;
+  if (w->contacts == 1) {
+    /* the flat datasets must hold every contact of the kept frames; cut to them */
+    int64_t rows = 0, rg[2] = {0, 0};
+    if ((st = open_contacts(w->file, path, w->ct, &rows, err)) != DL_OK) goto fail;
+    if (keep_frames > 0 && dl__h5_read_rows(w->el[EL_CT_RANGE].value, H5T_NATIVE_INT64, 1, (const hsize_t[]){2},
+                                            (hsize_t)keep_frames - 1, 1, rg) < 0) {
+      st = dl__h5_fail(err, path, "/contacts/range", "cannot read the last kept frame");
+      goto fail;
+    }
+    const int64_t end = range_end(rg[0], rg[1]);
+    if (end > rows) {
+      st = dl_error_set(err, DL_ERR_SERIES,
+                        "%s: cannot resume at frame %ld: /contacts/range gives frame %ld the contacts "
+                        "%lld … %lld, but the contact datasets hold %lld; frames are missing, so "
+                        "appending would leave a gap — resume from an earlier checkpoint or start a "
+                        "new series", path, keep_frames, keep_frames - 1, (long long)rg[0],
+                        (long long)(rg[0] + rg[1] - 1), (long long)rows);
+      goto fail;
+    }
+    for (int c = 0; c < CT_COUNT; c++) {
+      const hsize_t ext[2] = {(hsize_t)end, (hsize_t)ct_defs[c].cols};
+      if (dl__h5_set_extent(w->ct[c], ext) < 0) {
+        st = dl__h5_fail(err, path, ct_defs[c].path, "cannot cut the series back to keep_frames");
+        goto fail;
+      }
+    }
+    w->ct_len = end;
+  }
   for (int e = 0; e < EL_COUNT; e++) {
     if (w->el[e].value < 0) continue;
     hid_t *ds[3] = {&w->el[e].step, &w->el[e].time, &w->el[e].value};
@@ -878,16 +1078,33 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
   if (w->energy == 0 && has_en)
     return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: an energy budget given, but the series "
                                          "has none from its first frame", w->path, w->frames);
+  const int has_ct = obs->contacts != NULL;
+  const long nct = has_ct ? obs->ncontacts : 0;
+  if (w->contacts == 1 && !has_ct)
+    return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: the series stores the contact network, so "
+                                         "every frame needs it (contacts is NULL)", w->path, w->frames);
+  if (w->contacts == 0 && has_ct)
+    return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: contacts given, but the series has none "
+                                         "from its first frame", w->path, w->frames);
+  if (nct < 0)
+    return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: ncontacts = %ld (must be >= 0)", w->path,
+                        w->frames, nct);
+  if (has_ct) {
+    enum dl_status cs = check_contacts(w, obs->contacts, nct, err);
+    if (cs != DL_OK) return cs;
+  }
   /* Full disk: reserve the frame's bytes first (raw data, a chunk-index share of every
    * dataset, slack) past HDF5's end of allocated space, so HDF5 never meets ENOSPC
    * half-way through a frame or at the next flush (metadata is written then, below that
    * end); when they are not there the series is left exactly as it was (dl_space.h). The
    * reservation stands until dl_series_flush or dl_series_close gives back what was not
    * used (everything is on disk then). */
-  long long need = (long long)(w->with_velocity ? 4 : 2) * w->n * 8 + 3LL * w->nslices * 8;
+  long long need = (long long)(w->with_velocity ? 4 : 2) * w->n * 8 + 3LL * w->nslices * 8 +
+                   (long long)nct * CT_ROW_BYTES;
   /* + 1 kB a dataset (value, step, time) and 16 kB: measured, a frame of a 3-grain series
    * grows the file by 1.8 kB on average and 9.4 kB at most (B-tree nodes, rewritten chunks) */
-  const int nel = EL_BASE + (w->energy == 1 || has_en ? EL_COUNT - EL_BASE : 0); /* budget: with it */
+  const int nel = EL_BASE + (w->energy == 1 || has_en ? EL_CT_RANGE - EL_BASE : 0) + /* budget: with it */
+                  (w->contacts == 1 || has_ct ? 1 + CT_COUNT : 0);                 /* contacts: the same */
   need += need / 10 + 3LL * nel * 1024 + 16384;
   hsize_t eoa = 0;
   if (dl__h5_file_size(w->file, &eoa) < 0) eoa = 0;
@@ -925,6 +1142,20 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
         if (w->el[e].value < 0 && (st = create_element(w, e, err)) != DL_OK) goto out;
     w->energy = has_en;
   }
+  if (w->contacts == -1) {
+    if (has_ct && (st = create_contacts(w, err)) != DL_OK) {
+      w->broken = 1; /* a part of /contacts may be there: a retry would meet it */
+      goto out;
+    }
+    w->contacts = has_ct;
+  }
+  /* the frame's contacts first: its row of /contacts/range, written with the other
+   * elements below, then points at rows that are there */
+  const int64_t range[2] = {w->ct_len, nct};
+  if (has_ct && (st = write_contacts(w, obs->contacts, nct, err)) != DL_OK) {
+    w->broken = 1;
+    goto out;
+  }
   /* Highest possible grain top in this frame (NaN positions are skipped by fmax). */
   double top = 0, grow = 1 + fabs(w->amplitude);
   for (long i = 0; i < w->n; i++) top = fmax(top, pos[2 * i + 1] + w->radius[i] * grow);
@@ -952,6 +1183,7 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
     vals[EL_EN_UTPAIRS] = &en->u_t_pairs;
     vals[EL_EN_UTWALLS] = &en->u_t_walls;
   }
+  vals[EL_CT_RANGE] = range;
   hsize_t f = (hsize_t)w->frames;
   for (int e = 0; e < EL_COUNT; e++) {
     if (w->el[e].value < 0) continue;
@@ -973,12 +1205,14 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
   }
   w->times[w->frames++] = time;
   w->last_step = step64;
+  w->ct_len += nct;
 out:
   dl__h5_loud(&q);
   return st;
 }
 
 long dl_series_writer_frames(const struct dl_series_writer *w) { return w ? w->frames : 0; }
+int dl_series_writer_contacts(const struct dl_series_writer *w) { return w ? w->contacts : -1; }
 
 enum dl_status dl_series_flush(struct dl_series_writer *w, struct dl_error *err) {
   if (!w) return dl_error_set(err, DL_ERR_ARG, "dl_series_flush: writer is NULL");
@@ -1013,6 +1247,7 @@ enum dl_status dl_series_close(struct dl_series_writer *w, struct dl_error *err)
   dl__h5_quiet(&q);
   enum dl_status st = write_xdmf(w, err);
   for (int e = 0; e < EL_COUNT; e++) close_element(&w->el[e]);
+  close_contacts(w->ct);
   dl__h5_close_id(&w->edges);
   if (dl__h5_file_close(&w->file) < 0 && st == DL_OK) st = dl__h5_fail(err, w->path, "file", "cannot close");
   w->file = H5I_INVALID_HID;
@@ -1036,6 +1271,9 @@ struct dl_series {
   double *times;              /* [nframes]                            */
   long n, nframes, nslices;
   struct el_ids el[EL_COUNT]; /* value datasets kept open for reading */
+  hid_t ct[CT_COUNT];         /* the contact network's flat datasets (or invalid) */
+  int64_t *ct_range;          /* [nframes][2] (offset, count), NULL without contacts */
+  int64_t ct_rows;            /* rows every flat dataset holds                */
 };
 
 void dl_series_free(struct dl_series *s) {
@@ -1043,8 +1281,10 @@ void dl_series_free(struct dl_series *s) {
   struct dl__h5_quiet q;
   dl__h5_quiet(&q);
   for (int e = 0; e < EL_COUNT; e++) close_element(&s->el[e]);
+  close_contacts(s->ct);
   dl__h5_close_id(&s->file);
   dl__h5_loud(&q);
+  free(s->ct_range);
   free(s->path);
   free(s->scene);
   free(s->radius);
@@ -1117,11 +1357,16 @@ enum dl_status dl_series_open(const char *path, struct dl_series **out, struct d
   struct dl_series *s = calloc(1, sizeof *s);
   if (!s || !(s->path = dup_str(path))) {
     st = dl_error_set(err, DL_ERR_NOMEM, "%s: series reader", path);
-    if (s) s->file = H5I_INVALID_HID;
+    if (s) {
+      s->file = H5I_INVALID_HID;
+      for (int e = 0; e < EL_COUNT; e++) s->el[e].step = s->el[e].time = s->el[e].value = H5I_INVALID_HID;
+      for (int c = 0; c < CT_COUNT; c++) s->ct[c] = H5I_INVALID_HID;
+    }
     goto fail;
   }
   s->file = H5I_INVALID_HID;
   for (int e = 0; e < EL_COUNT; e++) s->el[e].step = s->el[e].time = s->el[e].value = H5I_INVALID_HID;
+  for (int c = 0; c < CT_COUNT; c++) s->ct[c] = H5I_INVALID_HID;
   if ((st = open_series_file(path, H5F_ACC_RDONLY, &s->file, err)) != DL_OK) goto fail;
   if ((st = read_params(s->file, path, &s->p, err)) != DL_OK) goto fail;
   if (s->p.n < 1 || s->p.nslices < 0) {
@@ -1146,6 +1391,22 @@ enum dl_status dl_series_open(const char *path, struct dl_series **out, struct d
     if (present && (nframes < 0 || nf < nframes)) nframes = nf;
   }
   s->nframes = nframes < 0 ? 0 : nframes;
+  if (s->el[EL_CT_RANGE].value >= 0) {
+    /* the contact network: its ranges in memory; a frame whose contacts are not all in
+     * the flat datasets (a writer stopped in the middle of the frame) is not complete */
+    if ((st = open_contacts(s->file, path, s->ct, &s->ct_rows, err)) != DL_OK) goto fail;
+    if (!(s->ct_range = malloc(sizeof *s->ct_range * 2 * (size_t)(s->nframes + 1)))) {
+      st = dl_error_set(err, DL_ERR_NOMEM, "%s: contact ranges of %ld frames", path, s->nframes);
+      goto fail;
+    }
+    if (dl__h5_read_rows(s->el[EL_CT_RANGE].value, H5T_NATIVE_INT64, 1, (const hsize_t[]){2}, 0,
+                         (hsize_t)s->nframes, s->ct_range) < 0) {
+      st = dl__h5_fail(err, path, "/contacts/range/value", "cannot read");
+      goto fail;
+    }
+    while (s->nframes > 0 && range_end(s->ct_range[2 * s->nframes - 2], s->ct_range[2 * s->nframes - 1]) > s->ct_rows)
+      s->nframes--;
+  }
   s->steps = malloc(sizeof *s->steps * (size_t)(s->nframes + 1));
   s->times = malloc(sizeof *s->times * (size_t)(s->nframes + 1));
   if (!s->steps || !s->times) {
@@ -1272,4 +1533,77 @@ enum dl_status dl_series_read_profile(const struct dl_series *s, const char *nam
     return dl_error_set(err, DL_ERR_NOTFOUND, "%s: %s not stored (the run asked for no stress "
                                               "profile)", s->path, el_defs[e].path);
   return read_frame(s, e, frame, out, err);
+}
+
+int dl_series_has_contacts(const struct dl_series *s) { return s && s->ct_range ? 1 : 0; }
+
+enum dl_status dl_series_read_contacts(const struct dl_series *s, long frame,
+                                       struct dl_series_contact **out, long *n,
+                                       struct dl_error *err) {
+  if (out) *out = NULL;
+  if (n) *n = 0;
+  if (!s || !out || !n)
+    return dl_error_set(err, DL_ERR_ARG, "dl_series_read_contacts: series, out and n must not be NULL");
+  enum dl_status st = check_frame(s, frame, out, "contacts", err);
+  if (st != DL_OK) return st;
+  if (!s->ct_range)
+    return dl_error_set(err, DL_ERR_NOTFOUND, "%s: /contacts not stored (the run did not ask for the "
+                                              "contact network: output.contacts)", s->path);
+  /* frame k is rows off … off+cnt−1, right after frame k−1's */
+  const int64_t off = s->ct_range[2 * frame], cnt = s->ct_range[2 * frame + 1];
+  const int64_t want = frame > 0 ? range_end(s->ct_range[2 * frame - 2], s->ct_range[2 * frame - 1]) : 0;
+  if (off != want || range_end(off, cnt) > s->ct_rows)
+    return dl_error_set(err, DL_ERR_SERIES, "%s: /contacts/range/value: frame %ld: offset %lld, count %lld: "
+                        "not the rows after frame %ld's (offset %lld expected) within the %lld rows of the "
+                        "contact datasets", s->path, frame, (long long)off, (long long)cnt, frame - 1,
+                        (long long)want, (long long)s->ct_rows);
+  struct dl_series_contact *c = calloc((size_t)(cnt > 0 ? cnt : 1), sizeof *c); /* padding zeroed */
+  void *buf = malloc((size_t)(cnt > 0 ? cnt : 1) * 2 * sizeof(double));
+  if (!c || !buf) {
+    free(c);
+    free(buf);
+    return dl_error_set(err, DL_ERR_NOMEM, "%s: frame %ld: %lld contacts", s->path, frame, (long long)cnt);
+  }
+  const int64_t *bi = buf;
+  const double *bd = buf;
+  const int8_t *b8 = buf;
+  struct dl__h5_quiet q;
+  dl__h5_quiet(&q);
+  for (int f = 0; f < CT_COUNT && st == DL_OK && cnt > 0; f++) {
+    const hsize_t row = (hsize_t)ct_defs[f].cols;
+    if (dl__h5_read_rows(s->ct[f], ct_mtype(f), row ? 1 : 0, &row, (hsize_t)off, (hsize_t)cnt, buf) < 0) {
+      char what[64];
+      snprintf(what, sizeof what, "cannot read the contacts of frame %ld", frame);
+      st = dl__h5_fail(err, s->path, ct_defs[f].path, what);
+      break;
+    }
+    for (int64_t k = 0; k < cnt; k++) {
+      switch (f) {
+      case CT_IJ: c[k].i = bi[2 * k]; c[k].j = bi[2 * k + 1]; break;
+      case CT_FORCE: c[k].fx = bd[2 * k]; c[k].fy = bd[2 * k + 1]; break;
+      case CT_FN: c[k].fn = bd[k]; break;
+      case CT_FT: c[k].ft = bd[k]; break;
+      case CT_POINT: c[k].cx = bd[2 * k]; c[k].cy = bd[2 * k + 1]; break;
+      case CT_SLIDING: c[k].sliding = b8[k]; break;
+      }
+    }
+  }
+  dl__h5_loud(&q);
+  for (int64_t k = 0; k < cnt && st == DL_OK; k++) {
+    const int64_t i = c[k].i, j = c[k].j;
+    if (!(i >= 0 && i < s->n && ((j > i && j < s->n) || (j <= DL_CONTACT_FLOOR && j >= DL_CONTACT_RIGHT))) ||
+        (c[k].sliding != 0 && c[k].sliding != 1))
+      st = dl_error_set(err, DL_ERR_SERIES, "%s: /contacts: frame %ld, row %lld: i = %lld, j = %lld, sliding "
+                        "= %d: not a contact of %ld grains (i < j grain ids, or j = -1, -2, -3 a wall; "
+                        "sliding 0 or 1)", s->path, frame, (long long)(off + k), (long long)i, (long long)j,
+                        (int)c[k].sliding, s->n);
+  }
+  free(buf);
+  if (st != DL_OK) {
+    free(c);
+    return st;
+  }
+  *out = c;
+  *n = (long)cnt;
+  return DL_OK;
 }

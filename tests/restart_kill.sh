@@ -7,7 +7,8 @@
 # bit-identical (`dilato diff` exit 0) and the snapshot series identical: frame count, steps
 # and every value compared by series_compare (h5diff 1.10 exits 0 for "not comparable"
 # datasets, e.g. 60 vs 61 frames, so its status alone cannot see a missing frame), and
-# every surviving checkpoint must verify.
+# every surviving checkpoint must verify. The series stores the contact network
+# (output.contacts), so a resume must cut and continue its flat datasets too.
 # Usage: restart_kill.sh PATH/TO/dilato PATH/TO/series_compare
 set -u
 # 2-thread runs on a busy 2-core machine: let idle OpenMP threads sleep, not spin
@@ -23,7 +24,7 @@ container = { width = 10.0; };
 deposition = { drag = 3.0; spin_drag = 3.0; settle_ke = 1e-3; relax_steps = 300; batch = 60; };
 cycling = { amplitude = 5e-3; steps_per_cycle = 400; cycles = 90; };
 output = { snapshot_every = 1; checkpoint_every = 3; checkpoint_minutes = 0.003; checkpoint_keep = 2;
-           report_seconds = 100; };
+           report_seconds = 100; contacts = true; };
 CFG
 
 t0=$(date +%s.%N)
@@ -98,7 +99,8 @@ done
 "$CMP" "$W/A/series.h5" "$W/D-cycle12.h5" > "$W/cmp-short.txt" 2>&1
 rc=$?
 [ $rc -eq 1 ] && grep -q "frames" "$W/cmp-short.txt" || { cat "$W/cmp-short.txt" >&2; fail "series_compare missed missing frames (exit $rc)"; }
-echo "series: $(cat "$W/cmp-B.txt"); a series short of frames is caught: $(cat "$W/cmp-short.txt")"
+grep -q "contacts identical" "$W/cmp-B.txt" || fail "series_compare did not compare the contact network"
+echo "series: $(cat "$W/cmp-B.txt" | tr '\n' ' '); a series short of frames is caught: $(cat "$W/cmp-short.txt")"
 # diff must say so when states differ
 "$BIN" diff "$finalA" "$(ls "$W"/A/restart/ckpt-*.h5 | head -n 1)" > /dev/null
 rc=$?

@@ -4,7 +4,8 @@
  * missing or extra frame passes it. This helper reads both files through the public
  * series reader and compares what a user would read: the frame count, the grains, and
  * for every frame its step, time, positions, velocities, every scalar observable and
- * every stress profile (memcmp of the doubles).
+ * every stress profile (memcmp of the doubles), and the contact network when stored
+ * (every contact's ids, sliding flag and doubles).
  * Usage: series_compare A.h5 B.h5   exit 0 same, 1 different (the first difference on
  * stderr), 2 unreadable. */
 #include <stdio.h>
@@ -89,6 +90,41 @@ int main(int argc, char **argv) {
       }
     }
   }
+  /* the contact network (output.contacts): in both or in neither, every field equal */
+  if (!bad && dl_series_has_contacts(s[0]) != dl_series_has_contacts(s[1])) {
+    fprintf(stderr, "series differ: the contact network in one only\n");
+    bad = 1;
+  }
+  long ncont = 0;
+  for (long f = 0; !bad && dl_series_has_contacts(s[0]) && f < F; f++) {
+    struct dl_series_contact *ca = NULL, *cb = NULL;
+    long na = 0, nb = 0;
+    if (dl_series_read_contacts(s[0], f, &ca, &na, &err) || dl_series_read_contacts(s[1], f, &cb, &nb, &err)) {
+      fprintf(stderr, "%s\n", err.msg);
+      return 2;
+    }
+    if (na != nb) {
+      fprintf(stderr, "series differ: frame %ld has %ld vs %ld contacts\n", f, na, nb);
+      bad = 1;
+    }
+    for (long k = 0; !bad && k < na; k++) {
+      const struct dl_series_contact *x = &ca[k], *y = &cb[k];
+      const double dx[6] = {x->fx, x->fy, x->fn, x->ft, x->cx, x->cy};
+      const double dy[6] = {y->fx, y->fy, y->fn, y->ft, y->cx, y->cy};
+      if (x->i != y->i || x->j != y->j || x->sliding != y->sliding) {
+        fprintf(stderr, "series differ: frame %ld, contact %ld: (%lld, %lld, sliding %d) vs (%lld, %lld, sliding %d)\n",
+                f, k, (long long)x->i, (long long)x->j, (int)x->sliding, (long long)y->i, (long long)y->j,
+                (int)y->sliding);
+        bad = 1;
+      } else {
+        bad = differ("contact fx fy fn ft cx cy", f, dx, dy, 6);
+      }
+    }
+    ncont += na;
+    free(ca);
+    free(cb);
+  }
+  if (!bad && dl_series_has_contacts(s[0])) printf("contacts identical: %ld in all\n", ncont);
   if (!bad) printf("series identical: %ld frames of %ld grains\n", F, n);
   free(a);
   free(b);

@@ -323,7 +323,7 @@ static void t_unknown_key(void) {
   expect_parse(BASE "output = { movie = true; };\n", "q.cfg", NULL, DL_ERR_SCENE,
                "q.cfg:4: output.movie = true: unknown key (known in output: snapshot_every, "
                "snapshot_subframes, snapshot_velocities, checkpoint_every, checkpoint_minutes, "
-               "checkpoint_keep, report_seconds, stress_profile, energy_budget)");
+               "checkpoint_keep, report_seconds, stress_profile, energy_budget, contacts)");
   /* nested groups are unknown keys too */
   expect_parse(BASE "contact = { law = { kn = 1; }; };\n", "q.cfg", NULL, DL_ERR_SCENE,
                "q.cfg:4: contact.law = { ... }: unknown key (known in contact: kn, eta, kt, mu, "

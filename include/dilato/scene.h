@@ -135,6 +135,8 @@ struct dl_scene {
   int energy_budget;         /* integrate the energy budget while cycling (one step per
                                 call of the step loop; the bits do not change); default
                                 false (docs/analysis.md, "The energy budget")            */
+  int contacts;              /* store every contact of every frame in the series
+                                (/contacts, docs/series.md); default false               */
 };
 
 /* Fill *sc with defaults (no grains, no effects). */

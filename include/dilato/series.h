@@ -13,6 +13,11 @@
  *   /particles/grains/id                     ids [N] = 0..N-1 (for the XDMF sidecar)
  *   /observables/<name>/{step,time,value}    per frame scalars or profiles
  *   /observables/energy/<channel>/{step,time,value}  the energy budget (optional)
+ *   /contacts/range/{step,time,value}        value [frame][2] = (offset, count): the
+ *                                            frame's contacts are rows offset … offset+
+ *                                            count−1 of the flat datasets below (optional)
+ *   /contacts/{ij,force,fn,ft,point,sliding} one row per contact of every frame, frames
+ *                                            one after the other (output.contacts)
  *   /parameters                              attributes (dt, width, kn, …), scene text
  *                                            (UTF-8), slice_edges [nslices+1] with profiles
  * Datasets with a dimension carry an H5MD `unit` attribute (d, time, mass: docs/series.md).
@@ -58,6 +63,8 @@ struct dl_series_energy {
   double u_t_walls; /* the same, walls                                         */
 };
 
+struct dl_series_contact; /* one contact of a frame: the read-only API below */
+
 /* ---- per-frame observables written by the simulation ---- */
 struct dl_series_obs {
   long cycle;           /* cycle index of this frame (frames at phase 0: cycles done) */
@@ -72,6 +79,11 @@ struct dl_series_obs {
   /* the energy budget, or NULL; given at every frame or at none (decided by the first
    * frame), as the stress profiles */
   const struct dl_series_energy *energy;
+  /* the contact network of the frame [ncontacts], sorted by (i, j), or NULL; given at
+   * every frame or at none (decided by the first frame). A frame without any contact
+   * gives a non-NULL pointer (it is not read) and ncontacts = 0. */
+  const struct dl_series_contact *contacts;
+  long ncontacts;
 };
 
 struct dl_series_writer;
@@ -98,6 +110,9 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
                                 const struct dl_series_obs *obs, struct dl_error *err);
 
 long dl_series_writer_frames(const struct dl_series_writer *w);
+/* Does the series store the contact network: 1 yes, 0 no, -1 not decided yet (no frame
+ * written; the first frame decides). A resumed run keeps what the series started with. */
+int dl_series_writer_contacts(const struct dl_series_writer *w);
 /* Flush to disk (H5Fflush, then fsync); called before each checkpoint. */
 enum dl_status dl_series_flush(struct dl_series_writer *w, struct dl_error *err);
 enum dl_status dl_series_close(struct dl_series_writer *w, struct dl_error *err);
@@ -145,6 +160,31 @@ enum dl_status dl_series_read_scalar(const struct dl_series *s, const char *name
  * [nslices]; DL_ERR_NOTFOUND when not stored. */
 enum dl_status dl_series_read_profile(const struct dl_series *s, const char *name, long frame,
                                       double *out, struct dl_error *err);
+
+/* ---- the contact network (output.contacts; docs/series.md, "Contacts") ---- */
+/* One contact of a frame. Walls: j = DL_CONTACT_FLOOR (-1), DL_CONTACT_LEFT (-2),
+ * DL_CONTACT_RIGHT (-3). The force is the one grain j (or the wall) exerts on grain i. */
+#define DL_CONTACT_FLOOR (-1)
+#define DL_CONTACT_LEFT (-2)
+#define DL_CONTACT_RIGHT (-3)
+struct dl_series_contact {
+  int64_t i, j;      /* grain ids, i < j for pairs; j < 0: a wall                       */
+  double fx, fy;     /* force on i by j (or the wall), lab frame [m d τ^-2]             */
+  double fn;         /* its normal component, > 0 repulsive (along the unit vector from
+                        the contact to the centre of i)                                 */
+  double ft;         /* its tangential component, signed along t = (-n_y, n_x) where n
+                        is the unit vector from the centre of i towards j (the wall)    */
+  double cx, cy;     /* contact point [d]: for pairs, on the line of centres at the
+                        middle of the overlap; for a wall, on the wall                  */
+  int32_t sliding;   /* 1 when |ft| is at the Coulomb cap mu*fn (to 1e-12 relative)    */
+};
+/* 1 when the series stores the contact network (output.contacts), else 0. */
+int dl_series_has_contacts(const struct dl_series *s);
+/* The contacts of one frame: *out is malloc'ed (free() it), *n its count (0 is valid).
+ * DL_ERR_NOTFOUND without a contact network; DL_ERR_SERIES on an inconsistent file. */
+enum dl_status dl_series_read_contacts(const struct dl_series *s, long frame,
+                                       struct dl_series_contact **out, long *n,
+                                       struct dl_error *err);
 
 #ifdef __cplusplus
 }
