@@ -173,7 +173,8 @@ if(DILATO_PROGRAMS)
   set_target_properties(dilato_main PROPERTIES OUTPUT_NAME dilato
     RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/libexec)
   target_include_directories(dilato_main PRIVATE ${DL_SRC} ${CMAKE_CURRENT_SOURCE_DIR}/restart)
-  target_link_libraries(dilato_main PRIVATE dilato)
+  # dilato_analysis: `dilato movie` draws with its raster module and uses its hot-spot rule
+  target_link_libraries(dilato_main PRIVATE dilato dilato_analysis)
   install(TARGETS dilato_main RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/dilato)
   add_executable(dilato_cli ${CMAKE_CURRENT_SOURCE_DIR}/tools/launcher/launcher.c)
   set_target_properties(dilato_cli PROPERTIES OUTPUT_NAME dilato)

@@ -23,6 +23,7 @@ set(DL_MAN_sweep "parameter sweeps and campaign plans, run here or as a Slurm jo
 set(DL_MAN_status "show where a run is, also while it runs")
 set(DL_MAN_export "write series frames as a LAMMPS dump, extended XYZ or 3-D H5MD")
 set(DL_MAN_mobilisation "friction mobilised per height over cycles of a branch")
+set(DL_MAN_movie "draw a snapshot series as PNG frames or an MP4 or GIF movie")
 foreach(t ${DL_PROGRAMS})
   get_target_property(name ${t} OUTPUT_NAME)
   if(NOT name)
@@ -45,7 +46,7 @@ foreach(t ${DL_PROGRAMS})
 endforeach()
 # `man dilato-run` etc.: one page per sub-command, from `dilato CMD --help`
 if(TARGET dilato_cli)
-  foreach(cmd run resume inspect diff check sweep status export mobilisation)
+  foreach(cmd run resume inspect diff check sweep status export mobilisation movie)
     set(page ${DL_MAN_DIR}/dilato-${cmd}.1)
     add_custom_command(OUTPUT ${page}
       COMMAND ${CMAKE_COMMAND} -DHELP2MAN=${DILATO_HELP2MAN} -DPROG=$<TARGET_FILE:dilato_cli>

@@ -15,7 +15,7 @@ pid=
 
 "$dilato" --version > v.txt || fail "--version"
 grep -q "^dilato [0-9]" v.txt && grep -q "^kernels: " v.txt || fail "--version output: $(cat v.txt)"
-for c in run resume inspect diff check sweep status export mobilisation; do
+for c in run resume inspect diff check sweep status export mobilisation movie; do
   "$dilato" help $c > h1.txt || fail "dilato help $c exits $?"
   "$dilato" $c --help > h2.txt || fail "dilato $c --help"
   cmp -s h1.txt h2.txt || fail "dilato help $c differs from dilato $c --help"

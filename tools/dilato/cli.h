@@ -28,5 +28,6 @@ int dl_cli_sweep(int argc, char **argv);   /* cmd_sweep.c: parameter sweeps     
 int dl_cli_status(int argc, char **argv);  /* cmd_status.c: a run's progress    */
 int dl_cli_export(int argc, char **argv);  /* cmd_export.c: LAMMPS dump / XYZ   */
 int dl_cli_mobilisation(int argc, char **argv); /* cmd_mobilisation.c: friction mobilised per height */
+int dl_cli_movie(int argc, char **argv);   /* cmd_movie.c: PNG frames, MP4/GIF movies */
 
 #endif

@@ -41,6 +41,9 @@ static const char *dl__usage =
     "  mobilisation SCENE.cfg [--cycles N] [--samples K] [--out DIR]\n"
     "                      friction mobilised per height over cycles of a branch: contacts\n"
     "                      at their Coulomb cap (sliding), mean |F_t|/(mu F_n)\n"
+    "  movie SERIES.h5 --out FILE.mp4|FILE.gif|FILE.png [--frames A:B] [--color MODE] ...\n"
+    "                      draw the column: a PNG frame, or an MP4 or GIF movie (ffmpeg),\n"
+    "                      grains coloured by displacement, hot spots or id, force chains\n"
     "  help COMMAND        explain a command's options (the same as COMMAND --help)\n"
     "  --version           print the version, the git hash and the kernels' instruction set\n"
     "\n"
@@ -179,7 +182,7 @@ int main(int argc, char **argv) {
   } cmds[] = {{"run", dl_cli_run},         {"resume", dl_cli_resume}, {"inspect", dl_cli_inspect},
               {"diff", dl_cli_diff},       {"check", dl_cli_check},   {"sweep", dl_cli_sweep},
               {"status", dl_cli_status},   {"export", dl_cli_export},
-              {"mobilisation", dl_cli_mobilisation}};
+              {"mobilisation", dl_cli_mobilisation}, {"movie", dl_cli_movie}};
   const size_t ncmds = sizeof cmds / sizeof cmds[0];
   if (argc >= 3 && !strcmp(argv[1], "help")) { /* dilato help CMD = dilato CMD --help */
     if (!strcmp(argv[2], "help")) { /* help on help: the list of commands */
