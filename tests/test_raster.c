@@ -1,7 +1,8 @@
 /* test_raster.c — the raster module of `dilato movie` (src/analysis/raster.c, movie.c):
- *   PNG: a canvas that makes every PNG row filter win somewhere is encoded, then decoded
- *     back by a reader written here from the standard (chunk lengths and CRCs, IHDR fields,
- *     zlib inflate, the five filters undone): the same pixels, bit for bit;
+ *   PNG: a canvas that makes every PNG row filter win somewhere, and a drawing of flat disks
+ *     (which the writer stores unfiltered), are encoded, then decoded back by a reader
+ *     written here from the standard (chunk lengths and CRCs, IHDR fields, zlib inflate, the
+ *     five filters undone): the same pixels, bit for bit;
  *   coverage: the summed coverage of a disk is π r² and that of a segment length × width
  *     (tolerances below, from the box filter's lattice-sum error);
  *   colour: cubehelix's grey value is λ (Green 2011: a transcription error in a coefficient
@@ -155,6 +156,24 @@ static void test_png(void) {
   if (f) fclose(f);
   free(back);
   free(px2);
+  /* a drawing of flat disks, which deflates smaller unfiltered: that path decodes too */
+  {
+    struct dl__canvas d;
+    const unsigned char white[3] = {255, 255, 255}, col[2][3] = {{20, 120, 220}, {200, 40, 40}};
+    DL_CHECK(dl__canvas_init(&d, 120, 90, white, &err) == DL_OK);
+    for (int k = 0; k < 30; k++) dl__raster_disk_px(&d, 10 + 17.3 * (k % 6), 10 + 16.1 * (k / 6), 7.7, col[k % 2], 1.0);
+    unsigned char *q = NULL;
+    size_t qn = 0;
+    int u2[5] = {0};
+    DL_CHECK(dl__png_encode(&d, 9, &q, &qn, &err) == DL_OK);
+    unsigned char *qp = q ? png_decode(q, qn, &w, &h, u2, &why) : NULL;
+    DL_CHECK_MSG(qp && w == 120 && h == 90 && !memcmp(qp, d.rgb, 120 * 90 * 3), "flat disks: %s", why);
+    printf("png of flat disks: %zu bytes; rows by filter: none %d sub %d up %d average %d paeth %d\n", qn, u2[0],
+           u2[1], u2[2], u2[3], u2[4]);
+    free(q);
+    free(qp);
+    dl__canvas_free(&d);
+  }
   DL_CHECK(dl__png_write(&c, "no/such/folder/x.png", &err) == DL_ERR_IO);
   DL_CHECK_STR_CONTAINS(err.msg, "no/such/folder/x.png: cannot create");
   free(px);

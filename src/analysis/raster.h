@@ -91,11 +91,12 @@ int dl__raster_colorbar(struct dl__canvas *c, int x, int y, int w, int h, double
 
 /* ---- PNG ---- */
 /* The canvas as a PNG file in memory (*out malloc'ed, free() it; *size its length):
- * signature, IHDR (8-bit RGB), IDAT (each row filtered by the PNG filter of least sum of
- * absolute differences, then deflated at the given zlib level 0 … 9), IEND. */
+ * signature, IHDR (8-bit RGB), IDAT (the rows either each filtered by the PNG filter of
+ * least sum of absolute differences or all unfiltered, whichever deflates smaller at the
+ * given zlib level 0 … 9), IEND. */
 enum dl_status dl__png_encode(const struct dl__canvas *c, int level, unsigned char **out,
                               size_t *size, struct dl_error *err);
-/* The same written to path (created or replaced; the caller chooses a temporary name when
+/* The same at zlib level 9 written to path (created or replaced; the caller chooses a temporary name when
  * a partial file must never appear under the final one). */
 enum dl_status dl__png_write(const struct dl__canvas *c, const char *path, struct dl_error *err);
 
