@@ -2,6 +2,7 @@
 #include "tool.h"
 
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -350,4 +351,44 @@ int dl_tool_start(const char *tool, int *argc, char ***argv, int first, const ch
     return DL_TOOL_FAIL;
   }
   return DL_TOOL_OK;
+}
+
+/* ---------------------------------------------------------------- the command line */
+
+int dl_tool_parse(const struct dl_tool_cli *cli, int argc, char **argv, const char **out, int *plot) {
+  size_t k = 0;
+  while (cli->options && cli->options[k].name) k++;
+  struct option *all = calloc(k + 5, sizeof *all);
+  if (!all) {
+    fprintf(stderr, "%s: out of memory\n", cli->name);
+    return DL_TOOL_FAIL;
+  }
+  if (k) memcpy(all, cli->options, k * sizeof *all);
+  all[k++] = (struct option){"out", required_argument, 0, 'o'};
+  if (plot) all[k++] = (struct option){"no-plot", no_argument, 0, 'n'};
+  all[k++] = (struct option){"help", no_argument, 0, 'H'};
+  all[k++] = (struct option){"version", no_argument, 0, 'V'};
+  *out = NULL;
+  if (plot) *plot = 1;
+  tool_name = cli->name;
+  int c, li = 0, rc = -1;
+  while (rc < 0 && (c = getopt_long(argc, argv, "hV", all, &li)) != -1) {
+    switch (c) {
+      case 'o': *out = optarg; break;
+      case 'n': *plot = 0; break;
+      case 'h': /* -h as dilato -h */
+      case 'H': cli->usage(stdout); rc = DL_TOOL_OK; break;
+      case 'V': dl_tool_version(cli->name, stdout); rc = DL_TOOL_OK; break;
+      case '?':
+      case ':': cli->usage(stderr); rc = DL_TOOL_USAGE; break;
+      default: {
+        const int r = cli->option ? cli->option(cli->ctx, c, optarg) : 1;
+        if (r == 1)
+          fprintf(stderr, "%s: bad value '%s' for --%s\n", cli->name, optarg ? optarg : "", all[li].name);
+        if (r) rc = DL_TOOL_USAGE;
+      }
+    }
+  }
+  free(all);
+  return rc;
 }

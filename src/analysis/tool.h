@@ -78,4 +78,23 @@ enum dl_status dl_tool_scalar(const struct dl_series *s, const char *name, int f
 /* Frames per cycle implied by the stored steps (NaN when unknown). */
 double dl_tool_frames_per_cycle(const struct dl_series *s);
 
+/* ---- the command line every tool shares ----
+ * --out DIR, --no-plot (tools with plots), -h/--help, -V/--version, and the tool's own
+ * long options, parsed by one getopt_long loop. A tool's handler takes one of its options:
+ * it returns 0 (taken), 1 (bad value: the skeleton prints "TOOL: bad value 'V' for --NAME")
+ * or 2 (refused, the handler printed why). */
+struct option;
+struct dl_tool_cli {
+  const char *name;             /* "dilato-msd"                                             */
+  void (*usage)(FILE *);
+  const struct option *options; /* the tool's own, {0}-terminated; codes other than o n H V */
+  int (*option)(void *ctx, int code, const char *arg);
+  void *ctx;
+};
+/* Parse argv: *out receives --out (else NULL); plot, for a tool with plots (NULL: no
+ * --no-plot option), receives 0 after --no-plot, else 1. Returns -1 when the tool goes on
+ * (optind is at the first input), else its exit status: 0 after --help or --version,
+ * DL_TOOL_USAGE on a bad option. */
+int dl_tool_parse(const struct dl_tool_cli *cli, int argc, char **argv, const char **out, int *plot);
+
 #endif

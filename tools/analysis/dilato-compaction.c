@@ -409,43 +409,47 @@ static enum dl_status read_table_run(const char *path, struct run *r, double **p
   return DL_OK;
 }
 
-int main(int argc, char **argv) {
-  const char *out = NULL;
-  int plot = 1;
-  long cycles = -1;
-  double low = 1.5, sig = 3.0;
-  struct dl_jump_opts jo = dl_jump_opts_default();
-  static const struct option lo[] = {{"out", 1, 0, 'o'},        {"no-plot", 0, 0, 'n'},
-                                     {"cycles", 1, 0, 'c'},     {"top-frac", 1, 0, 't'},
-                                     {"jump-threshold", 1, 0, 'j'}, {"noise-k", 1, 0, 'k'},
-                                     {"low-factor", 1, 0, 'l'}, {"sig", 1, 0, 'g'}, {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},
-                                     {"step-k", 1, 0, 'K'}, {"step-window", 1, 0, 'W'}, {"continuous-threshold", 1, 0, 'C'},
-                                     {0, 0, 0, 0}};
-  int c, li = 0;
-  while ((c = getopt_long(argc, argv, "hV", lo, &li)) != -1) {
-    int bad = 0;
-    switch (c) {
-      case 'o': out = optarg; break;
-      case 'n': plot = 0; break;
-      case 'c': bad = dl_tool_parse_long(optarg, &cycles) || cycles < 2; break;
-      case 't': bad = dl_tool_parse_double(optarg, &jo.top_frac) || !(jo.top_frac > 0 && jo.top_frac <= 1); break;
-      case 'j': bad = dl_tool_parse_double(optarg, &jo.jump_threshold) || !(jo.jump_threshold > 0 && jo.jump_threshold <= 1); break;
-      case 'k': bad = dl_tool_parse_double(optarg, &jo.noise_k) || !(jo.noise_k >= 0); break;
-      case 'K': bad = dl_tool_parse_double(optarg, &jo.step_k) || !(jo.step_k > 1); break;
-      case 'W': bad = dl_tool_parse_long(optarg, &jo.step_window) || jo.step_window < 1; break;
-      case 'C': bad = dl_tool_parse_double(optarg, &jo.continuous_threshold) || !(jo.continuous_threshold > 0 && jo.continuous_threshold <= 1); break;
-      case 'l': bad = dl_tool_parse_double(optarg, &low) || !(low >= 1); break;
-      case 'g': bad = dl_tool_parse_double(optarg, &sig) || !(sig > 0); break;
-      case 'h': /* -h as dilato -h */
-      case 'H': usage(stdout); return DL_TOOL_OK;
-      case 'V': dl_tool_version("dilato-compaction", stdout); return DL_TOOL_OK;
-      default: usage(stderr); return DL_TOOL_USAGE;
-    }
-    if (bad) {
-      fprintf(stderr, "dilato-compaction: bad value '%s' for --%s\n", optarg, lo[li].name);
-      return DL_TOOL_USAGE;
-    }
+/* the tool's own options */
+struct cli_opts {
+  long cycles;
+  double low, sig;
+  struct dl_jump_opts jo;
+};
+
+static int take(void *ctx, int c, const char *arg) {
+  struct cli_opts *o = ctx;
+  struct dl_jump_opts *jo = &o->jo;
+  switch (c) {
+    case 'c': return dl_tool_parse_long(arg, &o->cycles) || o->cycles < 2;
+    case 't': return dl_tool_parse_double(arg, &jo->top_frac) || !(jo->top_frac > 0 && jo->top_frac <= 1);
+    case 'j':
+      return dl_tool_parse_double(arg, &jo->jump_threshold) || !(jo->jump_threshold > 0 && jo->jump_threshold <= 1);
+    case 'k': return dl_tool_parse_double(arg, &jo->noise_k) || !(jo->noise_k >= 0);
+    case 'K': return dl_tool_parse_double(arg, &jo->step_k) || !(jo->step_k > 1);
+    case 'W': return dl_tool_parse_long(arg, &jo->step_window) || jo->step_window < 1;
+    case 'C':
+      return dl_tool_parse_double(arg, &jo->continuous_threshold) ||
+             !(jo->continuous_threshold > 0 && jo->continuous_threshold <= 1);
+    case 'l': return dl_tool_parse_double(arg, &o->low) || !(o->low >= 1);
+    case 'g': return dl_tool_parse_double(arg, &o->sig) || !(o->sig > 0);
+    default: return 1;
   }
+}
+
+int main(int argc, char **argv) {
+  struct cli_opts co = {.cycles = -1, .low = 1.5, .sig = 3.0, .jo = dl_jump_opts_default()};
+  static const struct option lo[] = {{"cycles", 1, 0, 'c'}, {"top-frac", 1, 0, 't'}, {"jump-threshold", 1, 0, 'j'},
+                                     {"noise-k", 1, 0, 'k'}, {"low-factor", 1, 0, 'l'}, {"sig", 1, 0, 'g'},
+                                     {"step-k", 1, 0, 'K'}, {"step-window", 1, 0, 'W'},
+                                     {"continuous-threshold", 1, 0, 'C'}, {0, 0, 0, 0}};
+  const char *out;
+  int plot;
+  const struct dl_tool_cli cli = {"dilato-compaction", usage, lo, take, &co};
+  int pr = dl_tool_parse(&cli, argc, argv, &out, &plot);
+  if (pr >= 0) return pr;
+  const long cycles = co.cycles;
+  const double low = co.low, sig = co.sig;
+  const struct dl_jump_opts jo = co.jo;
   char dir[DL_TOOL_PATH_MAX];
   struct dl_error err = {0};
   int st0 = dl_tool_start("dilato-compaction", &argc, &argv, optind, out, dir, sizeof dir, usage);

@@ -247,36 +247,32 @@ fail:
   return rc;
 }
 
+static int take(void *ctx, int c, const char *arg) {
+  struct opts *o = ctx;
+  long seed;
+  switch (c) {
+    case 'w': return dl_tool_parse_long(arg, &o->window) || o->window < 1;
+    case 'f': return dl_tool_parse_double(arg, &o->factor) || !(o->factor > 0);
+    case 'c': return dl_tool_parse_double(arg, &o->contact) || !(o->contact > 0);
+    case 'N': return dl_tool_parse_long(arg, &o->samples) || o->samples < 2;
+    case 'S':
+      if (dl_tool_parse_long(arg, &seed) || seed < 0) return 1;
+      o->seed = (unsigned long)seed;
+      return 0;
+    case 's': return dl_tool_parse_long(arg, &o->skip) || o->skip < 0;
+    case 'K': o->keep_rattlers = 1; return 0;
+    default: return 1;
+  }
+}
+
 int main(int argc, char **argv) {
   struct opts o = {.plot = 1, .window = 5, .samples = 20, .factor = 5, .contact = 1.2, .seed = 1};
-  static const struct option lo[] = {{"out", 1, 0, 'o'},     {"no-plot", 0, 0, 'n'}, {"window", 1, 0, 'w'},
-                                     {"factor", 1, 0, 'f'},  {"contact", 1, 0, 'c'}, {"samples", 1, 0, 'N'},
-                                     {"seed", 1, 0, 'S'},    {"skip", 1, 0, 's'},    {"keep-rattlers", 0, 0, 'K'}, {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},
-                                     {0, 0, 0, 0}};
-  int c, li = 0;
-  long seed = 1;
-  while ((c = getopt_long(argc, argv, "hV", lo, &li)) != -1) {
-    int bad = 0;
-    switch (c) {
-      case 'o': o.out = optarg; break;
-      case 'n': o.plot = 0; break;
-      case 'w': bad = dl_tool_parse_long(optarg, &o.window) || o.window < 1; break;
-      case 'f': bad = dl_tool_parse_double(optarg, &o.factor) || !(o.factor > 0); break;
-      case 'c': bad = dl_tool_parse_double(optarg, &o.contact) || !(o.contact > 0); break;
-      case 'N': bad = dl_tool_parse_long(optarg, &o.samples) || o.samples < 2; break;
-      case 'S': bad = dl_tool_parse_long(optarg, &seed) || seed < 0; o.seed = (unsigned long)seed; break;
-      case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
-      case 'K': o.keep_rattlers = 1; break;
-      case 'h': /* -h as dilato -h */
-      case 'H': usage(stdout); return DL_TOOL_OK;
-      case 'V': dl_tool_version("dilato-hotspots", stdout); return DL_TOOL_OK;
-      default: usage(stderr); return DL_TOOL_USAGE;
-    }
-    if (bad) {
-      fprintf(stderr, "dilato-hotspots: bad value '%s' for --%s\n", optarg, lo[li].name);
-      return DL_TOOL_USAGE;
-    }
-  }
+  static const struct option lo[] = {{"window", 1, 0, 'w'}, {"factor", 1, 0, 'f'}, {"contact", 1, 0, 'c'},
+                                     {"samples", 1, 0, 'N'}, {"seed", 1, 0, 'S'}, {"skip", 1, 0, 's'},
+                                     {"keep-rattlers", 0, 0, 'K'}, {0, 0, 0, 0}};
+  const struct dl_tool_cli cli = {"dilato-hotspots", usage, lo, take, &o};
+  int pr = dl_tool_parse(&cli, argc, argv, &o.out, &o.plot);
+  if (pr >= 0) return pr;
   char dir[DL_TOOL_PATH_MAX];
   int st0 = dl_tool_start("dilato-hotspots", &argc, &argv, optind, o.out, dir, sizeof dir, usage);
   if (st0 != DL_TOOL_OK) return st0;

@@ -316,48 +316,35 @@ fail:
   return rc;
 }
 
+static int take(void *ctx, int c, const char *arg) {
+  struct opts *o = ctx;
+  switch (c) {
+    case 's': return dl_tool_parse_long(arg, &o->skip) || o->skip < 0;
+    case 'D': return dl_tool_parse_double(arg, &o->dh) || !(o->dh > 0);
+    case 'a':
+      if (!strcmp(arg, "first")) o->assign_first = 1;
+      else if (!strcmp(arg, "mean")) o->assign_first = 0;
+      else return 1;
+      return 0;
+    case 'S': return dl_tool_parse_range(arg, &o->s0, &o->s1) || !(o->s0 > 0);
+    case 'L': o->have_long = 1; return dl_tool_parse_range(arg, &o->l0, &o->l1) || !(o->l0 > 0);
+    case 'm': return dl_tool_parse_long(arg, &o->min_grains) || o->min_grains < 1;
+    case 'R': return dl_tool_parse_double(arg, &o->rattler_frac) || !(o->rattler_frac > 0 && o->rattler_frac <= 1);
+    case 'K': o->keep_rattlers = 1; return 0;
+    default: return 1;
+  }
+}
+
 int main(int argc, char **argv) {
   struct opts o = {.plot = 1, .skip = 20, .min_grains = 5, .dh = 1, .s0 = 1, .s1 = 10,
                    .rattler_frac = 0.1};
-  static const struct option lo[] = {{"out", 1, 0, 'o'},       {"no-plot", 0, 0, 'n'},
-                                     {"skip", 1, 0, 's'},      {"slice", 1, 0, 'D'},
-                                     {"assign", 1, 0, 'a'},    {"short", 1, 0, 'S'},
-                                     {"long", 1, 0, 'L'},      {"min-grains", 1, 0, 'm'},
-                                     {"help", 0, 0, '?' + 256}, {"version", 0, 0, 'V'},
+  static const struct option lo[] = {{"skip", 1, 0, 's'}, {"slice", 1, 0, 'D'}, {"assign", 1, 0, 'a'},
+                                     {"short", 1, 0, 'S'}, {"long", 1, 0, 'L'}, {"min-grains", 1, 0, 'm'},
                                      {"rattler-frac", 1, 0, 'R'}, {"keep-rattlers", 0, 0, 'K'},
                                      {0, 0, 0, 0}};
-  int c, li = 0;
-  while ((c = getopt_long(argc, argv, "hV", lo, &li)) != -1) {
-    int bad = 0;
-    switch (c) {
-      case 'o': o.out = optarg; break;
-      case 'n': o.plot = 0; break;
-      case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
-      case 'D': bad = dl_tool_parse_double(optarg, &o.dh) || !(o.dh > 0); break;
-      case 'a':
-        if (!strcmp(optarg, "first")) o.assign_first = 1;
-        else if (!strcmp(optarg, "mean")) o.assign_first = 0;
-        else bad = 1;
-        break;
-      case 'S': bad = dl_tool_parse_range(optarg, &o.s0, &o.s1) || !(o.s0 > 0); break;
-      case 'L':
-        bad = dl_tool_parse_range(optarg, &o.l0, &o.l1) || !(o.l0 > 0);
-        o.have_long = 1;
-        break;
-      case 'm': bad = dl_tool_parse_long(optarg, &o.min_grains) || o.min_grains < 1; break;
-      case 'R': bad = dl_tool_parse_double(optarg, &o.rattler_frac) || !(o.rattler_frac > 0 && o.rattler_frac <= 1); break;
-      case 'K': o.keep_rattlers = 1; break;
-      case 'h': /* -h as dilato -h */
-      case '?' + 256: usage(stdout); return DL_TOOL_OK;
-      case 'V': dl_tool_version("dilato-msd", stdout); return DL_TOOL_OK;
-      default: usage(stderr); return DL_TOOL_USAGE;
-    }
-    if (bad) {
-      fprintf(stderr, "dilato-msd: bad value '%s' for --%s\n", optarg, lo[li].name);
-      usage(stderr);
-      return DL_TOOL_USAGE;
-    }
-  }
+  const struct dl_tool_cli cli = {"dilato-msd", usage, lo, take, &o};
+  int pr = dl_tool_parse(&cli, argc, argv, &o.out, &o.plot);
+  if (pr >= 0) return pr;
   char dir[DL_TOOL_PATH_MAX];
   struct dl_error err = {0};
   int st0 = dl_tool_start("dilato-msd", &argc, &argv, optind, o.out, dir, sizeof dir, usage);

@@ -146,28 +146,23 @@ fail:
   return rc;
 }
 
+static int take(void *ctx, int c, const char *arg) {
+  struct opts *o = ctx;
+  int bad = 1;
+  const char *name = c == 'f' ? "from" : "to";
+  if (c == 'f') bad = dl_tool_parse_long(arg, &o->from) || o->from < 0;
+  if (c == 't') bad = dl_tool_parse_long(arg, &o->to) || o->to < 0, o->have_to = 1;
+  if (!bad) return 0;
+  fprintf(stderr, "dilato-observables: bad value '%s' for --%s (a cycle: an integer >= 0)\n", arg, name);
+  return 2;
+}
+
 int main(int argc, char **argv) {
   struct opts o = {0};
-  static const struct option lo[] = {{"out", 1, 0, 'o'}, {"from", 1, 0, 'f'}, {"to", 1, 0, 't'},
-                                     {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'}, {0, 0, 0, 0}};
-  int c, li = 0;
-  while ((c = getopt_long(argc, argv, "hV", lo, &li)) != -1) {
-    int bad = 0;
-    switch (c) {
-      case 'o': o.out = optarg; break;
-      case 'f': bad = dl_tool_parse_long(optarg, &o.from) || o.from < 0; break;
-      case 't': bad = dl_tool_parse_long(optarg, &o.to) || o.to < 0; o.have_to = 1; break;
-      case 'h':
-      case 'H': usage(stdout); return DL_TOOL_OK;
-      case 'V': dl_tool_version("dilato-observables", stdout); return DL_TOOL_OK;
-      default: usage(stderr); return DL_TOOL_USAGE;
-    }
-    if (bad) {
-      fprintf(stderr, "dilato-observables: bad value '%s' for --%s (a cycle: an integer >= 0)\n", optarg,
-              lo[li].name);
-      return DL_TOOL_USAGE;
-    }
-  }
+  static const struct option lo[] = {{"from", 1, 0, 'f'}, {"to", 1, 0, 't'}, {0, 0, 0, 0}};
+  const struct dl_tool_cli cli = {"dilato-observables", usage, lo, take, &o};
+  int pr = dl_tool_parse(&cli, argc, argv, &o.out, NULL);
+  if (pr >= 0) return pr;
   if (o.have_to && o.to < o.from) {
     fprintf(stderr, "dilato-observables: --to %ld is before --from %ld\n", o.to, o.from);
     return DL_TOOL_USAGE;

@@ -232,45 +232,37 @@ fail:
   return rc;
 }
 
+static int take(void *ctx, int c, const char *arg) {
+  struct opts *o = ctx;
+  long sd;
+  switch (c) {
+    case 'z': return dl_tool_parse_list(arg, o->heights, MAXB, &o->nh);
+    case 'w': return dl_tool_parse_double(arg, &o->band) || !(o->band > 0);
+    case 'l': return dl_tool_parse_long(arg, &o->lag) || o->lag < 1;
+    case 's': return dl_tool_parse_long(arg, &o->skip) || o->skip < 0;
+    case 'b': return dl_tool_parse_long(arg, &o->bins) || o->bins < 2;
+    case 'u': return dl_tool_parse_double(arg, &o->umax) || !(o->umax > 0);
+    case 'K': o->keep_rattlers = 1; return 0;
+    case 'B': return dl_tool_parse_long(arg, &o->boot) || o->boot < 0 || o->boot == 1;
+    case 'L': return dl_tool_parse_long(arg, &o->boot_block) || o->boot_block < 1;
+    case 'S':
+      if (dl_tool_parse_long(arg, &sd) || sd < 0) return 1;
+      o->seed = (unsigned long)sd;
+      return 0;
+    default: return 1;
+  }
+}
+
 int main(int argc, char **argv) {
   struct opts o = {.plot = 1, .band = 1, .umax = 6, .lag = 1, .skip = 20, .bins = 60, .boot = 200,
                    .boot_block = 10, .seed = 1};
-  static const struct option lo[] = {{"out", 1, 0, 'o'},  {"no-plot", 0, 0, 'n'}, {"heights", 1, 0, 'z'},
-                                     {"band", 1, 0, 'w'}, {"lag", 1, 0, 'l'},     {"skip", 1, 0, 's'},
-                                     {"bins", 1, 0, 'b'}, {"umax", 1, 0, 'u'}, {"keep-rattlers", 0, 0, 'K'},
-                                     {"boot", 1, 0, 'B'}, {"boot-block", 1, 0, 'L'}, {"seed", 1, 0, 'S'},    {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},
-                                     {0, 0, 0, 0}};
-  int c, li = 0;
-  while ((c = getopt_long(argc, argv, "hV", lo, &li)) != -1) {
-    int bad = 0;
-    switch (c) {
-      case 'o': o.out = optarg; break;
-      case 'n': o.plot = 0; break;
-      case 'z': bad = dl_tool_parse_list(optarg, o.heights, MAXB, &o.nh); break;
-      case 'w': bad = dl_tool_parse_double(optarg, &o.band) || !(o.band > 0); break;
-      case 'l': bad = dl_tool_parse_long(optarg, &o.lag) || o.lag < 1; break;
-      case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
-      case 'b': bad = dl_tool_parse_long(optarg, &o.bins) || o.bins < 2; break;
-      case 'u': bad = dl_tool_parse_double(optarg, &o.umax) || !(o.umax > 0); break;
-      case 'K': o.keep_rattlers = 1; break;
-      case 'B': bad = dl_tool_parse_long(optarg, &o.boot) || o.boot < 0 || o.boot == 1; break;
-      case 'L': bad = dl_tool_parse_long(optarg, &o.boot_block) || o.boot_block < 1; break;
-      case 'S': {
-        long sd;
-        bad = dl_tool_parse_long(optarg, &sd) || sd < 0;
-        o.seed = (unsigned long)sd;
-        break;
-      }
-      case 'h': /* -h as dilato -h */
-      case 'H': usage(stdout); return DL_TOOL_OK;
-      case 'V': dl_tool_version("dilato-pdf", stdout); return DL_TOOL_OK;
-      default: usage(stderr); return DL_TOOL_USAGE;
-    }
-    if (bad) {
-      fprintf(stderr, "dilato-pdf: bad value '%s' for --%s\n", optarg, lo[li].name);
-      return DL_TOOL_USAGE;
-    }
-  }
+  static const struct option lo[] = {{"heights", 1, 0, 'z'}, {"band", 1, 0, 'w'}, {"lag", 1, 0, 'l'},
+                                     {"skip", 1, 0, 's'}, {"bins", 1, 0, 'b'}, {"umax", 1, 0, 'u'},
+                                     {"keep-rattlers", 0, 0, 'K'}, {"boot", 1, 0, 'B'},
+                                     {"boot-block", 1, 0, 'L'}, {"seed", 1, 0, 'S'}, {0, 0, 0, 0}};
+  const struct dl_tool_cli cli = {"dilato-pdf", usage, lo, take, &o};
+  int pr = dl_tool_parse(&cli, argc, argv, &o.out, &o.plot);
+  if (pr >= 0) return pr;
   char dir[DL_TOOL_PATH_MAX];
   struct dl_error err = {0};
   int st0 = dl_tool_start("dilato-pdf", &argc, &argv, optind, o.out, dir, sizeof dir, usage);

@@ -355,56 +355,44 @@ fail:
   return rc;
 }
 
+static int take(void *ctx, int c, const char *arg) {
+  struct opts *o = ctx;
+  switch (c) {
+    case 's': return dl_tool_parse_long(arg, &o->skip) || o->skip < 0;
+    case 'D': o->dh_set = 1; return dl_tool_parse_double(arg, &o->dh) || !(o->dh > 0);
+    case 'B': {
+      char *e = NULL, *e2 = NULL;
+      o->ca = strtol(arg, &e, 10);
+      int bad = !e || *e != ':' || e == arg;
+      if (!bad) {
+        o->cb = strtol(e + 1, &e2, 10);
+        bad = !e2 || *e2 || e2 == e + 1 || o->ca < 0 || o->cb <= o->ca;
+      }
+      if (!bad) return 0;
+      fprintf(stderr, "dilato-profile: --between A:B needs whole cycles 0 <= A < B, not '%s'\n", arg);
+      return 2;
+    }
+    case 'L': o->label = arg; return 0;
+    case 'm': return dl_tool_parse_long(arg, &o->min_grains) || o->min_grains < 1;
+    case 'p': return dl_tool_parse_long(arg, &o->min_points) || o->min_points < 2;
+    case 'M':
+      if (!strcmp(arg, "power")) o->dr_model = DL_HINGE_POWER;
+      else if (!strcmp(arg, "sqrt")) o->dr_model = DL_HINGE_SQRT;
+      else return 1;
+      return 0;
+    default: return 1;
+  }
+}
+
 int main(int argc, char **argv) {
   struct opts o = {.plot = 1, .skip = 20, .min_grains = 5, .min_points = 3, .dh = 1,
                    .dr_model = DL_HINGE_POWER, .ca = -1, .cb = -1};
-  static const struct option lo[] = {{"out", 1, 0, 'o'},        {"no-plot", 0, 0, 'n'},
-                                     {"skip", 1, 0, 's'},       {"slice", 1, 0, 'D'},
-                                     {"min-grains", 1, 0, 'm'}, {"min-points", 1, 0, 'p'},
-                                     {"dr-model", 1, 0, 'M'},   {"between", 1, 0, 'B'},
-                                     {"label", 1, 0, 'L'},
-                                     {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'},       {0, 0, 0, 0}};
-  int c, li = 0;
-  while ((c = getopt_long(argc, argv, "hV", lo, &li)) != -1) {
-    int bad = 0;
-    switch (c) {
-      case 'o': o.out = optarg; break;
-      case 'n': o.plot = 0; break;
-      case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
-      case 'D': bad = dl_tool_parse_double(optarg, &o.dh) || !(o.dh > 0); o.dh_set = 1; break;
-      case 'B': {
-        char *e = NULL;
-        o.ca = strtol(optarg, &e, 10);
-        bad = !e || *e != ':' || e == optarg;
-        if (!bad) {
-          char *e2 = NULL;
-          o.cb = strtol(e + 1, &e2, 10);
-          bad = !e2 || *e2 || e2 == e + 1 || o.ca < 0 || o.cb <= o.ca;
-        }
-        if (bad) {
-          fprintf(stderr, "dilato-profile: --between A:B needs whole cycles 0 <= A < B, not '%s'\n", optarg);
-          return DL_TOOL_USAGE;
-        }
-        break;
-      }
-      case 'L': o.label = optarg; break;
-      case 'm': bad = dl_tool_parse_long(optarg, &o.min_grains) || o.min_grains < 1; break;
-      case 'p': bad = dl_tool_parse_long(optarg, &o.min_points) || o.min_points < 2; break;
-      case 'M':
-        if (!strcmp(optarg, "power")) o.dr_model = DL_HINGE_POWER;
-        else if (!strcmp(optarg, "sqrt")) o.dr_model = DL_HINGE_SQRT;
-        else bad = 1;
-        break;
-      case 'h': /* -h as dilato -h */
-      case 'H': usage(stdout); return DL_TOOL_OK;
-      case 'V': dl_tool_version("dilato-profile", stdout); return DL_TOOL_OK;
-      default: usage(stderr); return DL_TOOL_USAGE;
-    }
-    if (bad) {
-      fprintf(stderr, "dilato-profile: bad value '%s' for --%s\n", optarg, lo[li].name);
-      return DL_TOOL_USAGE;
-    }
-  }
+  static const struct option lo[] = {{"skip", 1, 0, 's'}, {"slice", 1, 0, 'D'}, {"min-grains", 1, 0, 'm'},
+                                     {"min-points", 1, 0, 'p'}, {"dr-model", 1, 0, 'M'},
+                                     {"between", 1, 0, 'B'}, {"label", 1, 0, 'L'}, {0, 0, 0, 0}};
+  const struct dl_tool_cli cli = {"dilato-profile", usage, lo, take, &o};
+  int pr = dl_tool_parse(&cli, argc, argv, &o.out, &o.plot);
+  if (pr >= 0) return pr;
   char dir[DL_TOOL_PATH_MAX];
   struct dl_error err = {0};
   int st0 = dl_tool_start("dilato-profile", &argc, &argv, optind, o.out, dir, sizeof dir, usage);

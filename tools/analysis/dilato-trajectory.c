@@ -31,7 +31,7 @@ static void usage(FILE *f) {
 
 struct opts {
   const char *out;
-  int plot, by_height;
+  int plot, by_height, have_sel; /* have_sel: how many of --id, --height were given */
   double ids[MAXID], height, band;
   long nid, skip;
 };
@@ -150,31 +150,25 @@ fail:
   return rc;
 }
 
+static int take(void *ctx, int c, const char *arg) {
+  struct opts *o = ctx;
+  switch (c) {
+    case 'i': o->have_sel++; return dl_tool_parse_list(arg, o->ids, MAXID, &o->nid);
+    case 'z': o->by_height = 1; o->have_sel++; return dl_tool_parse_double(arg, &o->height);
+    case 'w': return dl_tool_parse_double(arg, &o->band) || !(o->band > 0);
+    case 's': return dl_tool_parse_long(arg, &o->skip) || o->skip < 0;
+    default: return 1;
+  }
+}
+
 int main(int argc, char **argv) {
   struct opts o = {.plot = 1, .band = 1};
-  static const struct option lo[] = {{"out", 1, 0, 'o'}, {"no-plot", 0, 0, 'n'}, {"id", 1, 0, 'i'},
-                                     {"height", 1, 0, 'z'}, {"band", 1, 0, 'w'}, {"skip", 1, 0, 's'},
-                                     {"help", 0, 0, 'H'}, {"version", 0, 0, 'V'}, {0, 0, 0, 0}};
-  int c, li = 0, have_sel = 0;
-  while ((c = getopt_long(argc, argv, "hV", lo, &li)) != -1) {
-    int bad = 0;
-    switch (c) {
-      case 'o': o.out = optarg; break;
-      case 'n': o.plot = 0; break;
-      case 'i': bad = dl_tool_parse_list(optarg, o.ids, MAXID, &o.nid); have_sel++; break;
-      case 'z': bad = dl_tool_parse_double(optarg, &o.height); o.by_height = 1; have_sel++; break;
-      case 'w': bad = dl_tool_parse_double(optarg, &o.band) || !(o.band > 0); break;
-      case 's': bad = dl_tool_parse_long(optarg, &o.skip) || o.skip < 0; break;
-      case 'h': /* -h as dilato -h */
-      case 'H': usage(stdout); return DL_TOOL_OK;
-      case 'V': dl_tool_version("dilato-trajectory", stdout); return DL_TOOL_OK;
-      default: usage(stderr); return DL_TOOL_USAGE;
-    }
-    if (bad) {
-      fprintf(stderr, "dilato-trajectory: bad value '%s' for --%s\n", optarg, lo[li].name);
-      return DL_TOOL_USAGE;
-    }
-  }
+  static const struct option lo[] = {{"id", 1, 0, 'i'}, {"height", 1, 0, 'z'}, {"band", 1, 0, 'w'},
+                                     {"skip", 1, 0, 's'}, {0, 0, 0, 0}};
+  const struct dl_tool_cli cli = {"dilato-trajectory", usage, lo, take, &o};
+  int pr = dl_tool_parse(&cli, argc, argv, &o.out, &o.plot);
+  if (pr >= 0) return pr;
+  const int have_sel = o.have_sel;
   if (have_sel != 1 || optind >= argc) {
     fprintf(stderr, "dilato-trajectory: give exactly one of --id, --height and at least one series\n");
     usage(stderr);
