@@ -4,7 +4,9 @@
  * put every grain at z = 0 in a slab of thickness one diameter, with 1-based ids (LAMMPS
  * convention: id = grain id + 1), the current radius (rest radius × the frame's dilation
  * factor) and, when the series stores them, velocities. Values are printed with 17
- * significant digits, so they read back exactly. Reads a running run's series from its
+ * significant digits, so they read back exactly. The contact network of a series made
+ * with output.contacts goes to ParaView (vtk: line cells) and OVITO (lammps-data: bonds),
+ * one file per frame (export_contacts.c). Reads a running run's series from its
  * checkpoint copy (dl_series_open). */
 #include <errno.h>
 #include <getopt.h>
@@ -15,10 +17,12 @@
 
 #include "cli.h"
 #include "dilato/series.h"
+#include "export_contacts.h"
 #include "export_h5md.h"
 
 static const char *dl__export_help =
-    "usage: dilato export SERIES.h5 --format lammps|xyz|h5md3 --out FILE [--frames A:B]\n"
+    "usage: dilato export SERIES.h5 --format lammps|xyz|h5md3|vtk|lammps-data --out FILE\n"
+    "                     [--frames A:B]\n"
     "\n"
     "Writes frames of a snapshot series as text for particle viewers:\n"
     "  lammps  a LAMMPS dump (ITEM: TIMESTEP / NUMBER OF ATOMS / BOX BOUNDS ff ff pp /\n"
@@ -30,17 +34,36 @@ static const char *dl__export_help =
     "          radius per frame, the scalar observables) that MDAnalysis opens as it is:\n"
     "          mda.Universe(\"run.h5md\"); lengths in d and time in the scene's unit are\n"
     "          labelled Angstrom and ps, MDAnalysis's own units, so it converts nothing\n"
+    "  vtk     the contact network for ParaView: one legacy VTK polydata file per frame,\n"
+    "          FILE_<frame>.vtk, and FILE.vtk.series, ParaView's file-series list of\n"
+    "          them with the frames' times (open that one in ParaView):\n"
+    "          points = the grains (point data radius, id) and one point per wall contact\n"
+    "          on the wall (id -1 floor, -2 left, -3 right); a line cell per contact\n"
+    "          (centre to centre; centre to the wall point) with cell data fn, ft,\n"
+    "          sliding, i, j and the vector force\n"
+    "  lammps-data\n"
+    "          the contact network for OVITO: one LAMMPS data file per frame,\n"
+    "          FILE_<frame>.data, atom style bond: grains are atoms of type 1, each wall\n"
+    "          contact an atom of type 2 at its point on the wall (a wall is no atom, so a\n"
+    "          wall contact is a bond to it), every contact a bond (type 2: sliding); no\n"
+    "          per-grain radius (atom style bond has none)\n"
+    "          vtk and lammps-data need a series made with output.contacts = true for\n"
+    "          the contacts; of another series they write the grains alone (a note says so)\n"
     "\n"
     "The column is 2-D: every grain is at z = 0, the box is [0, L] x [0, H] x [-d/2, d/2]\n"
-    "with H the series' bound on the grain tops; ids are grain id + 1; radius is the\n"
-    "current radius (rest radius x the frame's dilation factor); units are the reduced\n"
-    "units of the series (docs/series.md).\n"
+    "with H the series' bound on the grain tops; ids are grain id + 1 (vtk: the grain\n"
+    "id); radius is the current radius (rest radius x the frame's dilation factor);\n"
+    "units are the reduced units of the series (docs/series.md; the contacts' fields\n"
+    "and sign conventions: its section \"Contacts\").\n"
     "\n"
     "options:\n"
-    "  --format lammps|xyz|h5md3\n"
+    "  --format lammps|xyz|h5md3|vtk|lammps-data\n"
     "                         output format (required)\n"
-    "  --out FILE             output file; - for standard output (text formats;\n"
-    "                         required); name an h5md3 file *.h5md for MDAnalysis\n"
+    "  --out FILE             output file; - for standard output (lammps, xyz;\n"
+    "                         required); name an h5md3 file *.h5md for MDAnalysis;\n"
+    "                         for vtk and lammps-data the prefix of the per-frame files\n"
+    "                         (FILE_000000.vtk …, numbered by the series' frame index; a\n"
+    "                         FILE ending in .vtk / .data loses that extension)\n"
     "  --frames A:B           frames A <= k < B (negative: counted from the end; an\n"
     "                         empty side is the start or the end); --frames K: frame K\n"
     "                         only (default: every frame); a range that selects no\n"
@@ -122,13 +145,18 @@ int dl_cli_export(int argc, char **argv) {
     }
   }
   if (optind != argc - 1) return dl__export_usage("%s", "needs exactly one SERIES.h5");
-  if (!format) return dl__export_usage("%s", "--format lammps|xyz|h5md3 is required");
+  if (!format) return dl__export_usage("%s", "--format lammps|xyz|h5md3|vtk|lammps-data is required");
   int lammps = !strcmp(format, "lammps"), h5md = !strcmp(format, "h5md3");
-  if (!lammps && !h5md && strcmp(format, "xyz"))
-    return dl__export_usage("--format %s: must be lammps, xyz or h5md3", format);
+  int vtk = !strcmp(format, "vtk"), ldata = !strcmp(format, "lammps-data");
+  if (!lammps && !h5md && !vtk && !ldata && strcmp(format, "xyz"))
+    return dl__export_usage("--format %s: must be lammps, xyz or h5md3 (grains), or vtk or lammps-data (the "
+                            "contact network)", format);
   if (!out) return dl__export_usage("%s", "--out FILE is required");
   if (h5md && !strcmp(out, "-"))
     return dl__export_usage("%s", "--format h5md3 writes a file: --out - (standard output) is for the text formats");
+  if ((vtk || ldata) && !strcmp(out, "-"))
+    return dl__export_usage("--format %s writes one file per frame: --out names their prefix, not - (standard "
+                            "output)", format);
   const char *path = argv[optind];
 
   struct dl_series *s = NULL;
@@ -167,6 +195,27 @@ int dl_cli_export(int argc, char **argv) {
               b - 1, nf, n);
     dl_series_free(s);
     return hs == DL_OK ? DL_EXIT_OK : DL_EXIT_FAIL;
+  }
+  if (vtk || ldata) {
+    long files = 0, ncont = 0;
+    int with_c = 0;
+    enum dl_status ns = dl__export_network(out, vtk ? DL__NET_VTK : DL__NET_LAMMPS_DATA, s, a, b, &files, &ncont,
+                                           &with_c, &err);
+    if (ns != DL_OK) {
+      fprintf(stderr, "dilato export: %s\n", err.msg);
+    } else {
+      if (!with_c)
+        fprintf(stderr, "dilato export: note: %s stores no contact network (the run had output.contacts = "
+                "false): the files hold the grains only\n", dl_series_path(s));
+      char first[4096], last[4096];
+      dl__net_name(first, sizeof first, out, vtk ? "vtk" : "data", a);
+      dl__net_name(last, sizeof last, out, vtk ? "vtk" : "data", b - 1);
+      fprintf(stderr, "dilato export: %s%s%s: frames %ld..%ld of %ld (%ld file%s, %ld grains, %ld contacts, %s)\n",
+              first, files > 1 ? " … " : "", files > 1 ? last : "", a, b - 1, nf, files, files == 1 ? "" : "s", n, ncont,
+              vtk ? "legacy VTK" : "LAMMPS data");
+    }
+    dl_series_free(s);
+    return ns == DL_OK ? DL_EXIT_OK : DL_EXIT_FAIL;
   }
   int rc = DL_EXIT_FAIL;
   double *pos = malloc(sizeof *pos * 2 * (size_t)n), *vel = malloc(sizeof *vel * 2 * (size_t)n);
