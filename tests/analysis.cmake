@@ -50,3 +50,15 @@ add_test(NAME observables_tool
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/observables_tool.sh $<TARGET_FILE:dilato-observables>
           ${CMAKE_CURRENT_SOURCE_DIR}/series/v0.1.0.h5 ${CMAKE_CURRENT_BINARY_DIR}/observables-tool)
 set_tests_properties(observables_tool PROPERTIES LABELS analysis TIMEOUT 60)
+# dilato-cg on a settled column written with output.contacts (tests/cg_column.sh): the
+# momentum balance, the slice-profile limit, the tool's tables, map and width plateau,
+# its refusals, and the map in ParaView when pvbatch is installed
+if(TARGET dilato-cg)
+  add_executable(cg_column ${CMAKE_CURRENT_SOURCE_DIR}/cg_column.c)
+  target_link_libraries(cg_column PRIVATE dilato_analysis)
+  add_test(NAME cg_column
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cg_column.sh $<TARGET_FILE:dilato_cli> $<TARGET_FILE:dilato-cg>
+            $<TARGET_FILE:cg_column> ${CMAKE_CURRENT_BINARY_DIR}/cg-column)
+  set_tests_properties(cg_column PROPERTIES LABELS "analysis" TIMEOUT 120
+    ENVIRONMENT "DILATO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

@@ -17,12 +17,15 @@
 enum { NR = 60, NCR = 200 };
 static const double G = 9.81;
 
-/* max over q of |balance| on [q0, q1), relative to the largest scale of its terms */
+/* max over q of |balance| on [q0, q1), relative to the largest scale of its terms; the
+ * derivative of σ_yy by central differences (a check of the stress itself), and the same
+ * residual with the exact divergence (dl_cg_balance) folded in by the larger of the two */
 static double profile_residual(const struct dl_cg_fields *f, const struct dl_cg_grid1 *gr, long q0, long q1) {
   double worst = 0, scale = 0;
   for (long q = q0; q < q1; q++) {
-    double sc, r = dl_cg_profile_balance(f, gr, G, q, &sc);
-    worst = fmax(worst, fabs(r));
+    const double dsyy = (f->syy[q + 1] - f->syy[q - 1]) / (2.0 * gr->dy), t = f->tfy[q] + f->twy[q];
+    double sc, ra = dl_cg_balance(f, G, q, &sc);
+    worst = fmax(worst, fmax(fabs(dsyy + f->rho[q] * G - t), fabs(ra)));
     scale = fmax(scale, sc);
   }
   return worst / scale;
@@ -40,10 +43,12 @@ static double map_residual(const struct dl_cg_frame *fr, double w, double x, dou
   const double dsxx = (f.sxx[e] - f.sxx[wst]) / (2 * h), dsxy = (f.sxy[n] - f.sxy[s]) / (2 * h);
   const double ty = f.tfy[c] + f.twy[c], tx = f.tfx[c] + f.twx[c];
   const double ry = dsyx + dsyy + f.rho[c] * G - ty, rx = dsxx + dsxy - tx;
+  /* the exact divergence agrees with the differences */
+  const double ey = fabs(f.divy[c] - dsyx - dsyy), ex = fabs(f.divx[c] - dsxx - dsxy);
   const double sy = fabs(dsyx) + fabs(dsyy) + fabs(f.rho[c] * G) + fabs(ty) + 1e-300;
   const double sx = fabs(dsxx) + fabs(dsxy) + fabs(tx) + 1e-300;
   dl_cg_fields_free(&f);
-  return fmax(fabs(ry) / sy, fabs(rx) / sx);
+  return fmax(fmax(fabs(ry) / sy, fabs(rx) / sx), fmax(ey / sy, ex / sx));
 }
 
 static double stack_pos[10][2], stack_m[10], stack_a[10];

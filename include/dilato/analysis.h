@@ -425,6 +425,8 @@ struct dl_cg_fields {
   double *sxx, *sxy, *syx, *syy; /* contact stress σ_ab = Σ f_a Δ_b ∫φ (a: force, b: branch) */
   double *tfx, *tfy;        /* force density of the floor Σ f φ(r − c)                     */
   double *twx, *twy;        /* force density of the side walls (their friction: twy)       */
+  double *divx, *divy;      /* divergence over the branch index ∂_b σ_ab, exact: Σ f_a (φ(r −
+                               P) − φ(r − Q)); in a profile, dσ_xy/dy and dσ_yy/dy          */
 };
 struct dl_cg_grid1 { double y0, dy; long ny; };                 /* y_k = y0 + k dy         */
 struct dl_cg_grid2 { double x0, dx, y0, dy; long nx, ny; };     /* point (i, j): j*nx + i  */
@@ -440,11 +442,11 @@ enum dl_status dl_cg_profile(const struct dl_cg_frame *fr, double w, const struc
 /* Maps on g (out allocated for nx·ny points). */
 enum dl_status dl_cg_map(const struct dl_cg_frame *fr, double w, const struct dl_cg_grid2 *g,
                          struct dl_cg_fields *out, struct dl_error *err);
-/* The vertical momentum balance of a profile at grid point q (1 <= q < ny−1): dσ_yy/dy
- * (central difference) + ρ g − t_y (floor and walls); zero up to the grains' inertia and
- * the difference's O(dy²). *scale (if not NULL): |dσ_yy/dy| + |ρ g| + |t_y|. */
-double dl_cg_profile_balance(const struct dl_cg_fields *f, const struct dl_cg_grid1 *gr, double gravity, long q,
-                             double *scale);
+/* The vertical momentum balance at point q of a map or a profile: ∂_b σ_yb + ρ g − t_y
+ * (floor and walls), which is −Σ m_i a_i,y φ(r − r_i): zero for grains at rest, whatever
+ * the packing; what is left is the grains' inertia (and any force missing from the
+ * contact list). *scale (if not NULL): |∂_b σ_yb| + |ρ g| + |t_y|. */
+double dl_cg_balance(const struct dl_cg_fields *f, double gravity, long q, double *scale);
 /* The plateau of a width scan: widths w[0..n−1] (increasing), sens[k] the field's relative
  * change from w[k] to w[k+1] per unit of ln w; the longest run of steps with sens below
  * threshold spans widths w[*lo] .. w[*hi] (both −1: no plateau). */

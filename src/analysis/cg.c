@@ -121,6 +121,11 @@ enum dl_status dl_cg_profile(const struct dl_cg_frame *fr, double w, const struc
       out->syx[q] += c->fy * dx * I;
       out->syy[q] += c->fy * dy * I;
     }
+    /* ∂/∂y of σ_ay: f_a (g(y − P_y) − g(y − Q_y)) / L, exactly */
+    add_point_1d(gr, py, c->fx / L, w, out->divx, 1);
+    add_point_1d(gr, qy, -c->fx / L, w, out->divx, 1);
+    add_point_1d(gr, py, c->fy / L, w, out->divy, 1);
+    add_point_1d(gr, qy, -c->fy / L, w, out->divy, 1);
     if (c->j < 0) {
       double *tx = c->j == DL_CG_FLOOR ? out->tfx : out->twx, *ty = c->j == DL_CG_FLOOR ? out->tfy : out->twy;
       add_point_1d(gr, c->cy, c->fx / L, w, tx, 1);
@@ -208,6 +213,11 @@ enum dl_status dl_cg_map(const struct dl_cg_frame *fr, double w, const struct dl
         out->sxy[q] += c->fx * dy * I;
         out->syx[q] += c->fy * dx * I;
         out->syy[q] += c->fy * dy * I;
+        /* ∂_b σ_ab = f_a (φ(r − P) − φ(r − Q)), exactly */
+        const double rx = g->x0 + i * g->dx, ry = g->y0 + j * g->dy;
+        const double dphi = gauss_2d(rx - px, ry - py, w) - gauss_2d(rx - qx, ry - qy, w);
+        out->divx[q] += c->fx * dphi;
+        out->divy[q] += c->fy * dphi;
         if (c->j < 0) {
           const double ph = gauss_2d(g->x0 + i * g->dx - c->cx, g->y0 + j * g->dy - c->cy, w);
           if (c->j == DL_CG_FLOOR) {
@@ -230,14 +240,14 @@ enum dl_status dl_cg_map(const struct dl_cg_frame *fr, double w, const struct dl
 
 /* ------------------------------------------------------------------ fields storage */
 
-#define DL_CG_NFIELDS 12
+#define DL_CG_NFIELDS 14
 
 enum dl_status dl_cg_fields_alloc(struct dl_cg_fields *f, long npoints, struct dl_error *err) {
   memset(f, 0, sizeof *f);
   double *b = calloc((size_t)npoints * DL_CG_NFIELDS, sizeof *b);
   if (!b) return dl_error_set(err, DL_ERR_NOMEM, "cg: out of memory (%ld points)", npoints);
-  double **slot[DL_CG_NFIELDS] = {&f->rho, &f->phi, &f->ux,  &f->uy,  &f->sxx, &f->sxy,
-                                  &f->syx, &f->syy, &f->tfx, &f->tfy, &f->twx, &f->twy};
+  double **slot[DL_CG_NFIELDS] = {&f->rho, &f->phi, &f->ux,  &f->uy,  &f->sxx, &f->sxy,  &f->syx,
+                                  &f->syy, &f->tfx, &f->tfy, &f->twx, &f->twy, &f->divx, &f->divy};
   for (int k = 0; k < DL_CG_NFIELDS; k++) *slot[k] = b + (size_t)k * (size_t)npoints;
   f->npoints = npoints;
   return DL_OK;
@@ -254,16 +264,10 @@ void dl_cg_fields_free(struct dl_cg_fields *f) {
 
 /* ------------------------------------------------------------------ the balance */
 
-double dl_cg_profile_balance(const struct dl_cg_fields *f, const struct dl_cg_grid1 *gr, double gravity, long q,
-                             double *scale) {
-  if (q < 1 || q >= gr->ny - 1) {
-    if (scale) *scale = NAN;
-    return NAN;
-  }
-  const double dsyy = (f->syy[q + 1] - f->syy[q - 1]) / (2.0 * gr->dy);
+double dl_cg_balance(const struct dl_cg_fields *f, double gravity, long q, double *scale) {
   const double t = f->tfy[q] + f->twy[q];
-  if (scale) *scale = fabs(f->rho[q] * gravity) + fabs(t) + fabs(dsyy);
-  return dsyy + f->rho[q] * gravity - t;
+  if (scale) *scale = fabs(f->rho[q] * gravity) + fabs(t) + fabs(f->divy[q]);
+  return f->divy[q] + f->rho[q] * gravity - t;
 }
 
 /* ------------------------------------------------------------------ the width scan */
