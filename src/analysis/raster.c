@@ -595,7 +595,7 @@ enum dl_status dl__png_encode(const struct dl__canvas *c, int level, unsigned ch
 enum dl_status dl__png_write(const struct dl__canvas *c, const char *path, struct dl_error *err) {
   unsigned char *buf;
   size_t n;
-  enum dl_status st = dl__png_encode(c, 9, &buf, &n, err);
+  enum dl_status st = dl__png_encode(c, 6, &buf, &n, err);
   if (st != DL_OK) return st;
   FILE *f = fopen(path, "wb");
   if (!f) {

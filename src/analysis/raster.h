@@ -96,8 +96,9 @@ int dl__raster_colorbar(struct dl__canvas *c, int x, int y, int w, int h, double
  * given zlib level 0 … 9), IEND. */
 enum dl_status dl__png_encode(const struct dl__canvas *c, int level, unsigned char **out,
                               size_t *size, struct dl_error *err);
-/* The same at zlib level 9 written to path (created or replaced; the caller chooses a temporary name when
- * a partial file must never appear under the final one). */
+/* The same at zlib level 6 (level 9 takes 5 times as long for 2 % less) written to path
+ * (created or replaced; the caller chooses a temporary name when a partial file must
+ * never appear under the final one). */
 enum dl_status dl__png_write(const struct dl__canvas *c, const char *path, struct dl_error *err);
 
 #endif
