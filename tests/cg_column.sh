@@ -26,7 +26,15 @@ cat cg.log
 grep -q 'vertical balance' cg.log || fail "no balance line"
 res=$(sed -n 's/.*<= \([^ ]*\) of rho g.*/\1/p' cg.log)
 awk -v r="$res" 'BEGIN { exit !(r + 0 < 2e-3) }' || fail "the tool's balance residual $res"
-grep -q 'width plateau W = ' cg.log || fail "no width plateau found"
+grep -q 'least sensitive from W = ' cg.log || fail "no least sensitive width"
+# the plateau rule against its own table: with a loose threshold a plateau exists, and every
+# step between two widths inside it is below the threshold
+"$cg" --out p --no-plot --scan-width 0.25:8:11 --threshold 0.5 run/series.h5 > p.log 2>&1 || { cat p.log; fail "scan"; }
+grep -q 'width plateau W = ' p.log || { cat p.log p/cg_width_series.tsv; fail "no plateau at threshold 0.5"; }
+awk -F'\t' 'NR > 2 { k++; inp[k] = $5; sens[k] = $4 }
+             END { for (j = 1; j < k; j++) { if (inp[j] && inp[j + 1] && sens[j] + 0 >= 0.5) bad = 1; n += inp[j] }
+                   exit bad || n < 2 }' p/cg_width_series.tsv ||
+  { cat p/cg_width_series.tsv; fail "the plateau column disagrees with the sensitivities"; }
 for f in cg_profile_series.tsv cg_width_series.tsv cg_map_series.tsv cg_map_series.h5 cg_map_series.xdmf; do
   [ -s "a/$f" ] || fail "a/$f missing"
 done

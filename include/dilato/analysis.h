@@ -442,6 +442,11 @@ enum dl_status dl_cg_profile(const struct dl_cg_frame *fr, double w, const struc
 /* Maps on g (out allocated for nx·ny points). */
 enum dl_status dl_cg_map(const struct dl_cg_frame *fr, double w, const struct dl_cg_grid2 *g,
                          struct dl_cg_fields *out, struct dl_error *err);
+/* Density, packing fraction and contact stress at npts points xy [npts][2] (out allocated
+ * for npts; displacement, wall and divergence fields left 0): O(grains + contacts) per
+ * point, for a few points at many kernel widths (the width scan). */
+enum dl_status dl_cg_points(const struct dl_cg_frame *fr, double w, const double *xy, long npts,
+                            struct dl_cg_fields *out, struct dl_error *err);
 /* The vertical momentum balance at point q of a map or a profile: ∂_b σ_yb + ρ g − t_y
  * (floor and walls), which is −Σ m_i a_i,y φ(r − r_i): zero for grains at rest, whatever
  * the packing; what is left is the grains' inertia (and any force missing from the

@@ -238,6 +238,46 @@ enum dl_status dl_cg_map(const struct dl_cg_frame *fr, double w, const struct dl
   return DL_OK;
 }
 
+/* ------------------------------------------------------------------ points */
+
+enum dl_status dl_cg_points(const struct dl_cg_frame *fr, double w, const double *xy, long npts,
+                            struct dl_cg_fields *out, struct dl_error *err) {
+  enum dl_status st = dl_cg_check(fr, w, err);
+  if (st != DL_OK) return st;
+  if (!xy || npts < 1) return dl_error_set(err, DL_ERR_ARG, "cg: no points");
+  dl_cg_fields_zero(out, npts);
+  const double reach = DL_CG_REACH * w;
+  for (long p = 0; p < fr->n; p++) {
+    const double x = fr->pos[2 * p], y = fr->pos[2 * p + 1];
+    for (long q = 0; q < npts; q++) {
+      const double rx = xy[2 * q] - x, ry = xy[2 * q + 1] - y;
+      if (fabs(rx) > reach || fabs(ry) > reach) continue;
+      const double ph = gauss_2d(rx, ry, w);
+      out->rho[q] += fr->mass[p] * ph;
+      out->phi[q] += fr->area[p] * ph;
+    }
+  }
+  for (long k = 0; k < fr->ncontacts; k++) {
+    const struct dl_cg_contact *c = &fr->contacts[k];
+    double px, py, qx, qy;
+    contact_segment(fr, c, &px, &py, &qx, &qy);
+    const double dx = qx - px, dy = qy - py;
+    const double xlo = fmin(px, qx) - reach, xhi = fmax(px, qx) + reach;
+    const double ylo = fmin(py, qy) - reach, yhi = fmax(py, qy) + reach;
+    for (long q = 0; q < npts; q++) {
+      const double rx = xy[2 * q], ry = xy[2 * q + 1];
+      if (rx < xlo || rx > xhi || ry < ylo || ry > yhi) continue;
+      const double I = seg_gauss_2d(rx - px, ry - py, dx, dy, w);
+      out->sxx[q] += c->fx * dx * I;
+      out->sxy[q] += c->fx * dy * I;
+      out->syx[q] += c->fy * dx * I;
+      out->syy[q] += c->fy * dy * I;
+    }
+  }
+  for (long q = 0; q < npts; q++) out->ux[q] = out->uy[q] = NAN;
+  return DL_OK;
+}
+
 /* ------------------------------------------------------------------ fields storage */
 
 #define DL_CG_NFIELDS 14

@@ -29,9 +29,10 @@ static void usage(FILE *f) {
           "  --dx H             map spacing [d]\n"
           "  --ref R            displacement since: 'cycle' (the frame one cycle earlier at the\n"
           "                     same phase; default), 'previous' (the frame before), or a frame\n"
-          "  --scan-width A:B:N profile of sigma_yy at N widths from A to B (log-spaced) over\n"
-          "                     the middle half of the column; the plateau is the longest run of\n"
-          "                     widths whose relative change per unit of ln W is below --threshold\n"
+          "  --scan-width A:B:N sigma_yy of the map at 8 x 24 points in the middle half of the\n"
+          "                     column (width and height) at N widths from A to B (log-spaced, N <=\n"
+          "                     200); the plateau is the longest run of widths whose relative change\n"
+          "                     per unit of ln W is below --threshold\n"
           "  --threshold T      plateau threshold (default 0.05)\n"
           "  -h, --help         this text\n"
           "  -V, --version      version and commit of this build\n"
@@ -345,13 +346,22 @@ static int run(const char *path, const struct opts *o, const char *dir) {
                    path);
       goto fail;
     }
+    /* the map's σ_yy at a lattice of points in the column's middle (a quarter of the width
+     * and of the height from every side): grain-scale scatter at small W, the profile's own
+     * variation at large W, and between them the plateau */
     const double H = isfinite(d.height) ? d.height : ytop;
-    struct dl_cg_grid1 gs = {0.0, o->sa / 4, (long)ceil(H / (o->sa / 4)) + 1};
-    const long q0 = (long)(0.25 * H / gs.dy), q1 = (long)(0.75 * H / gs.dy);
+    enum { NXS = 8, NYS = 24, NPS = NXS * NYS };
+    double xy[2 * NPS], cv[200];
+    for (long j = 0; j < NYS; j++)
+      for (long i = 0; i < NXS; i++) {
+        xy[2 * (j * NXS + i)] = prm->width * (0.25 + 0.5 * (i + 0.5) / NXS);
+        xy[2 * (j * NXS + i) + 1] = H * (0.25 + 0.5 * (j + 0.5) / NYS);
+      }
+    const long q0 = 0, q1 = NPS;
     double *wv = malloc((size_t)o->sn * sizeof *wv), *sens = calloc((size_t)o->sn, sizeof *sens);
     double *mean = calloc((size_t)o->sn, sizeof *mean);
-    if (!wv || !sens || !mean || dl_cg_fields_alloc(&sf[0], gs.ny, &err) != DL_OK ||
-        dl_cg_fields_alloc(&sf[1], gs.ny, &err) != DL_OK) {
+    if (!wv || !sens || !mean || dl_cg_fields_alloc(&sf[0], NPS, &err) != DL_OK ||
+        dl_cg_fields_alloc(&sf[1], NPS, &err) != DL_OK) {
       free(wv), free(sens), free(mean);
       if (!err.status) dl_error_set(&err, DL_ERR_NOMEM, "out of memory");
       goto fail;
@@ -360,11 +370,14 @@ static int run(const char *path, const struct opts *o, const char *dir) {
     for (long k = 0; k < o->sn; k++) {
       wv[k] = o->sa * pow(o->sb / o->sa, (double)k / (double)(o->sn - 1));
       struct dl_cg_fields *cur = &sf[k % 2], *prev = &sf[(k + 1) % 2];
-      if (dl_cg_profile(&cf, wv[k], &gs, cur, &err) != DL_OK) {
+      if (dl_cg_points(&cf, wv[k], xy, NPS, cur, &err) != DL_OK) {
         free(wv), free(sens), free(mean);
         goto fail;
       }
+      double s2 = 0;
       for (long q = q0; q < q1; q++) mean[k] += cur->syy[q] / (double)(q1 - q0);
+      for (long q = q0; q < q1; q++) s2 += (cur->syy[q] - mean[k]) * (cur->syy[q] - mean[k]) / (double)(q1 - q0);
+      cv[k] = sqrt(s2) / fabs(mean[k]);
       if (k > 0) sens[k - 1] = rel_change(cur->syy, prev->syy, q0, q1) / log(wv[k] / wv[k - 1]);
     }
     long lo, hi;
@@ -373,12 +386,13 @@ static int run(const char *path, const struct opts *o, const char *dir) {
       free(wv), free(sens), free(mean);
       goto fail;
     }
-    fprintf(fw, "# dilato-cg %s frame %ld: sigma_yy over %.4g < y < %.4g d at each kernel width; sensitivity = "
+    fprintf(fw, "# dilato-cg %s frame %ld: sigma_yy of the map at %d x %d points over %.4g < x < %.4g, "
+                "%.4g < y < %.4g d at each kernel width; scatter = sd / mean over the points; sensitivity = "
                 "mean |syy(W_k+1) - syy(W_k)| / mean |syy(W_k)| / ln(W_k+1/W_k); plateau: sensitivity < %g\n",
-            path, fb, q0 * gs.dy, q1 * gs.dy, o->threshold);
-    fprintf(fw, "width_d\tmean_syy\tsensitivity\tin_plateau\n");
+            path, fb, NXS, NYS, 0.25 * prm->width, 0.75 * prm->width, 0.25 * H, 0.75 * H, o->threshold);
+    fprintf(fw, "width_d\tmean_syy\tscatter\tsensitivity\tin_plateau\n");
     for (long k = 0; k < o->sn; k++)
-      fprintf(fw, "%.6g\t%.8g\t%.4g\t%d\n", wv[k], mean[k], k + 1 < o->sn ? sens[k] : NAN,
+      fprintf(fw, "%.6g\t%.8g\t%.4g\t%.4g\t%d\n", wv[k], mean[k], cv[k], k + 1 < o->sn ? sens[k] : NAN,
               lo >= 0 && k >= lo && k <= hi);
     if (lo >= 0)
       printf("dilato-cg: %s: width plateau W = %.3g .. %.3g d (sensitivity < %g)\n", path, wv[lo], wv[hi],
@@ -386,6 +400,11 @@ static int run(const char *path, const struct opts *o, const char *dir) {
     else
       printf("dilato-cg: %s: no width plateau between W = %g and %g d at sensitivity %g\n", path, o->sa, o->sb,
              o->threshold);
+    long kmin = 0;
+    for (long k = 1; k + 1 < o->sn; k++)
+      if (sens[k] < sens[kmin]) kmin = k;
+    printf("dilato-cg: %s: least sensitive from W = %.3g to %.3g d: %.3g per unit of ln W\n", path, wv[kmin],
+           wv[kmin + 1], sens[kmin]);
     free(wv), free(sens), free(mean);
     if (dl_tool_close(fw, dir, nw, &err) != DL_OK) {
       fw = NULL;
@@ -409,16 +428,19 @@ static int run(const char *path, const struct opts *o, const char *dir) {
     if (dl_tool_gnuplot(dir, gname, body, &err) != DL_OK) goto fail;
     if (o->map) { /* two maps side by side, to scale: the terminal sized to the column */
       const double aspect = prm->width / fmax(ytop, 1.0);
+      double xstep = pow(10, floor(log10(prm->width / 3))); /* about 3 x ticks across a narrow panel */
+      const double m = prm->width / 3 / xstep;
+      xstep *= m < 1.5 ? 1 : m < 3.5 ? 2 : m < 7.5 ? 5 : 10;
       const long hpx = 1200, wpx = 2 * ((long)fmax(150.0, hpx * aspect) + 160);
       snprintf(body, sizeof body,
                "dl_size = '%ld,%ld'\nload 'dilato.gp'\nset output 'cg_map_%s.png'\nset size ratio -1\nunset key\n"
                "set palette cubehelix start 0.5 cycles -1.5 saturation 1\nset xlabel 'x [d]'\nset ylabel 'y [d]'\n"
-               "set xrange [0:%g]\nset yrange [0:%g]\n"
+               "set xrange [0:%g]\nset xtics %g\nset yrange [0:%g]\n"
                "set multiplot layout 1,2 title 'frame %ld, Gaussian kernel W = %g d'\n"
                "set title 'packing fraction φ'\nplot 'cg_map_%s.tsv' using 1:2:4 with image notitle\n"
                "set title 'σ_yy [m/τ²], compression > 0'\nplot 'cg_map_%s.tsv' using 1:2:10 with image notitle\n"
                "unset multiplot\n",
-               wpx, hpx, run_name, prm->width, ytop, fb, o->w, run_name, run_name);
+               wpx, hpx, run_name, prm->width, xstep, ytop, fb, o->w, run_name, run_name);
       char gname[300];
       snprintf(gname, sizeof gname, "cg_map_%s", run_name);
       if (dl_tool_gnuplot(dir, gname, body, &err) != DL_OK) goto fail;
