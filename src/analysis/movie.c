@@ -18,11 +18,44 @@ const unsigned char dl__movie_wall[3] = {64, 64, 64};
 const unsigned char dl__movie_contact[3] = {0, 0, 0};
 const unsigned char dl__movie_sliding[3] = {230, 159, 0};
 
+/* text at (x, y) broken at spaces into lines no wider than maxw (a word wider than that
+ * stands alone), drawn on c when c is not NULL; returns the lines used */
+static int dl__movie_text(struct dl__canvas *c, int x, int y, int ts, const char *text, int maxw) {
+  char line[256];
+  int lines = 0;
+  const char *p = text;
+  while (*p) {
+    /* the longest run of whole words from p that fits */
+    size_t best = 0, k = 0;
+    for (;;) {
+      while (p[k] && p[k] != ' ') k++;
+      if (k >= sizeof line) break;
+      memcpy(line, p, k);
+      line[k] = 0;
+      if (best && dl__raster_text_width(line, ts) > maxw) break;
+      best = k;
+      if (!p[k]) break;
+      k++;
+    }
+    if (!best) best = strlen(p) < sizeof line - 1 ? strlen(p) : sizeof line - 1;
+    memcpy(line, p, best);
+    line[best] = 0;
+    if (c) dl__raster_text(c, x, y + lines * DL__FONT_LINE * ts, ts, line, dl__movie_ink);
+    lines++;
+    p += best;
+    while (*p == ' ') p++;
+  }
+  return lines ? lines : 1;
+}
+
 /* The header: drawn on c, or only measured when c is NULL. Returns its height [px]. */
 static int dl__movie_header_draw(struct dl__canvas *c, int width, int pad, int ts,
                                  const struct dl__movie_header *hd, const char *counter) {
   const int line = DL__FONT_LINE * ts;
   int y = pad;
+  const int maxw = width - 2 * pad;
+  /* the counter changes from frame to frame and the header's height must not: one line
+   * (the label below wraps at spaces) */
   if (c && counter) dl__raster_text(c, pad, y, ts, counter, dl__movie_ink);
   y += line;
   if (hd && hd->nlegend > 0) {
@@ -47,8 +80,7 @@ static int dl__movie_header_draw(struct dl__canvas *c, int width, int pad, int t
     y += line;
   }
   if (hd && hd->bar_label) {
-    if (c) dl__raster_text(c, pad, y, ts, hd->bar_label, dl__movie_ink);
-    y += line;
+    y += line * dl__movie_text(c, pad, y, ts, hd->bar_label, maxw);
     const int bh = 5 * ts + 2;
     y += 1 + dl__raster_colorbar(c, pad + 1, y + 1, width - 2 * pad - 2, bh, hd->lo, hd->hi, hd->log,
                                  hd->map ? hd->map : dl__colormap, ts, dl__movie_ink);
