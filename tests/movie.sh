@@ -4,7 +4,8 @@
 #   a .png frame without ffmpeg on PATH: valid PNG (decoded by python3's zlib and struct,
 #     CRCs checked; and by ffmpeg, to the same pixels, where installed), the size of the
 #     layout, the hot grain drawn in the hot colour at its place, one hot grain's area of
-#     that colour and none in frame 2;
+#     that colour and none in frame 2; with --contacts, the sliding contact orange and the
+#     others black at their midpoints;
 #   an .mp4 and a .gif (where ffmpeg is installed): ffprobe's frame count, sizes (even for
 #     H.264), codec and pixel format;
 #   refusals with their messages and exit status: a missing or empty series, frames outside
@@ -15,8 +16,8 @@
 dilato=$1 make=$2 work=$3
 fail() { echo "movie.sh: FAIL: $*"; exit 1; }
 rm -rf "$work" && mkdir -p "$work/bin" "$work/out" && cd "$work" || exit 1
-"$make" s.h5 empty.h5 > geom.txt || fail "make_movie_series"
-read L H HOT HX HY < geom.txt
+"$make" s.h5 plain.h5 empty.h5 > geom.txt || fail "make_movie_series"
+read L H HOT HX HY SX SY < geom.txt
 # a PATH without ffmpeg (what the shell and python3 need only)
 for t in sh python3 cat rm ls; do p=$(command -v $t) && ln -s "$p" bin/$t; done
 have_ff=0
@@ -78,6 +79,14 @@ elif mode == 'hot':  # HX HY L: the hot colour at the grain's centre; pixels of 
     centre = tuple(px[at:at + 3])
     n = sum(1 for k in range(0, len(px), 3) if px[k:k + 3] == b'\xd5\x5e\x00')
     print(centre == (213, 94, 0), n, round(3.14159 * (0.45 * s - 0.7) ** 2 + 3.14159 * (3.5 * ts - 0.7) ** 2))
+elif mode == 'at':  # L X Y ...: the colour at world points (x, y)
+    L = float(sys.argv[3])
+    pad, wall = max(4, w // 100), max(3, w // 160)
+    s = (w - 2 * pad - 2 * wall) / L
+    v = list(map(float, sys.argv[4:]))
+    for x, y in zip(v[0::2], v[1::2]):
+        at = 3 * (int(h - pad - wall - 0.5 - s * y) * w + int(pad + wall + s * x))
+        print(*px[at:at + 3])
 PY
 python3 png.py check out/f3.png > size.txt || fail "python3 cannot decode out/f3.png"
 read W Hpx < size.txt
@@ -92,6 +101,17 @@ python3 png.py hot out/f2.png "$HX" "$HY" "$L" > hot2.txt || fail "hot check fra
 read centre2 n2 want2 < hot2.txt
 [ "$centre2" = False ] && [ "$n2" -lt 60 ] || fail "frame 2 has hot pixels: $(cat hot2.txt)"
 echo "movie.sh: png ok: $W x $Hpx, the hot grain drawn ($n3 px of the hot colour, expected ~$want)"
+# the contact network: the sliding pair's midpoint in orange, a pair's and a floor contact's
+# midpoints in black, over grains faded towards the paper
+PATH=$work/bin "$dilato" movie s.h5 --out out/c3.png --frame 3 --contacts --width 400 --quiet ||
+  fail "png with --contacts"
+python3 png.py at out/c3.png "$L" "$SX" "$SY" 0.99950 0.5 0.5 0.25 > at.txt || fail "contacts check"
+{ read r1 g1 b1; read r2 g2 b2; read r3 g3 b3; } < at.txt
+[ $r1 -ge 200 ] && [ $g1 -ge 130 ] && [ $g1 -le 190 ] && [ $b1 -le 40 ] ||
+  fail "the sliding contact's midpoint is $r1 $g1 $b1, not orange"
+[ $r2 -le 60 ] && [ $g2 -le 60 ] && [ $b2 -le 60 ] && [ $r3 -le 60 ] && [ $g3 -le 60 ] && [ $b3 -le 60 ] ||
+  fail "a contact's midpoint is not black: pair $r2 $g2 $b2, floor $r3 $g3 $b3"
+echo "movie.sh: contacts ok (sliding $r1 $g1 $b1, pair $r2 $g2 $b2, floor $r3 $g3 $b3)"
 # the default: the last frame, displacement on a log scale
 PATH=$work/bin "$dilato" movie s.h5 --out out/last.png --log --quiet || fail "png of the last frame"
 python3 png.py size out/last.png > size2.txt && read W2 H2 < size2.txt && [ "$W2" = 800 ] || fail "default width"
@@ -116,7 +136,7 @@ expect 2 "64 ... 16384" "$dilato" movie s.h5 --out out/x.png --width 20
 expect 2 "is for a .png" "$dilato" movie s.h5 --out out/x.mp4 --frame 2
 expect 2 "--fps is for .mp4 and .gif" "$dilato" movie s.h5 --out out/x.png --fps 5
 expect 2 "--out FILE is required" "$dilato" movie s.h5
-expect 1 "contact network" "$dilato" movie s.h5 --out out/x.png --contacts
+expect 1 "plain.h5 has no contact network (a run writes it with output.contacts = true)" "$dilato" movie plain.h5 --out out/x.png --contacts
 echo old > out/keep.mp4
 expect 1 "not on PATH (Debian package ffmpeg" env PATH="$work/bin" "$dilato" movie s.h5 --out out/keep.mp4
 [ "$(cat out/keep.mp4)" = old ] || fail "a refused movie touched the older output"

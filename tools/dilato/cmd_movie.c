@@ -66,8 +66,8 @@ static const char *dl__movie_help =
     "  --contacts             draw the contact-force network (a series written with\n"
     "                         output.contacts = true): a line from centre to centre (to the\n"
     "                         contact point for a wall), width proportional to the normal\n"
-    "                         force (the mean force of the first frame drawn 0.15 d wide, at\n"
-    "                         most 0.8 d), sliding contacts (at the Coulomb cap) in orange\n"
+    "                         force (the largest force of the first frame drawn 0.5 d wide,\n"
+    "                         at most 0.8 d), sliding contacts (at the Coulomb cap) in orange\n"
     "  --width PIXELS         width of a frame, 64 ... 16384 (default 800); the height\n"
     "                         follows the column's aspect ratio (its height: the highest\n"
     "                         grain top bound of the frames drawn)\n"
@@ -336,10 +336,8 @@ done:
 
 /* ---------------------------------------------------------------- contacts */
 
-#ifdef DL_CONTACT_FLOOR /* the series reader has the contact network (include/dilato/series.h) */
-#define DL__HAVE_CONTACTS 1
 /* The contacts of frame k as segments (pos: the frame's positions). wscale [d per force]: 0
- * on the first call, when it is set from this frame's mean normal force. */
+ * on the first call, when it is set from this frame's largest normal force. */
 static enum dl_status dl__contacts_segments(const struct dl_series *s, long k, const double *pos,
                                             struct dl__movie_segment **seg, long *nseg, double *wscale,
                                             struct dl_error *err) {
@@ -353,12 +351,11 @@ static enum dl_status dl__contacts_segments(const struct dl_series *s, long k, c
     return dl_error_set(err, DL_ERR_NOMEM, "frame %ld: %ld contacts: out of memory", k, nc);
   }
   *seg = g;
-  if (!(*wscale > 0)) {
-    double sum = 0;
-    long m = 0;
+  if (!(*wscale > 0)) { /* the largest normal force of the first frame drawn: 0.5 d wide */
+    double top = 0;
     for (long q = 0; q < nc; q++)
-      if (c[q].fn > 0 && isfinite(c[q].fn)) sum += c[q].fn, m++;
-    *wscale = m > 0 && sum > 0 ? 0.15 / (sum / (double)m) : 0;
+      if (isfinite(c[q].fn)) top = fmax(top, c[q].fn);
+    *wscale = top > 0 ? 0.5 / top : 0;
   }
   const long ng = dl_series_ngrains(s);
   long m = 0;
@@ -377,9 +374,6 @@ static enum dl_status dl__contacts_segments(const struct dl_series *s, long k, c
   free(c);
   return DL_OK;
 }
-#else
-#define DL__HAVE_CONTACTS 0
-#endif
 
 /* ---------------------------------------------------------------- the command */
 
@@ -483,10 +477,6 @@ int dl_cli_movie(int argc, char **argv) {
             "ffmpeg: apt-get install ffmpeg); a .png frame needs no ffmpeg\n", o.out);
     return DL_EXIT_FAIL;
   }
-  if (o.contacts && !DL__HAVE_CONTACTS) {
-    fprintf(stderr, "dilato movie: --contacts: this dilato has no contact network support\n");
-    return DL_EXIT_FAIL;
-  }
 
   const char *path = argv[optind];
   struct dl_series *s = NULL;
@@ -522,14 +512,12 @@ int dl_cli_movie(int argc, char **argv) {
       return dl__movie_usage("--frames %s: a .png holds one frame: give --frame K", sel);
     }
   }
-#if DL__HAVE_CONTACTS
   if (o.contacts && !dl_series_has_contacts(s)) {
     fprintf(stderr, "dilato movie: --contacts: %s has no contact network (a run writes it with output.contacts "
             "= true)\n", dl_series_path(s));
     dl_series_free(s);
     return DL_EXIT_FAIL;
   }
-#endif
 
   int rc = DL_EXIT_FAIL, fd = -1;
   pid_t pid = 0;
@@ -542,7 +530,6 @@ int dl_cli_movie(int argc, char **argv) {
   struct dl__movie_segment *seg = NULL;
   long nseg = 0;
   double wscale = 0; /* contact width per unit normal force, set at the first frame drawn */
-  (void)wscale;
   struct dl__canvas cv = {0};
   if (!pos || !prev || !rad || !disp || !top || !phase || !cyc || !rgb || !hot || !ratt || !nc0 || !nc1) {
     fprintf(stderr, "dilato movie: out of memory for %ld grains\n", n);
@@ -699,12 +686,10 @@ int dl_cli_movie(int argc, char **argv) {
     }
     if (!have_prev && (o.color == DL__COLOR_DISP || o.color == DL__COLOR_HOT))
       snprintf(extra, sizeof extra, "  (no previous frame: grey)");
-#if DL__HAVE_CONTACTS
     if (o.contacts && dl__contacts_segments(s, k, pos, &seg, &nseg, &wscale, &err) != DL_OK) {
       fprintf(stderr, "dilato movie: %s\n", err.msg);
       goto done;
     }
-#endif
     if (phase[k] > 0)
       snprintf(counter, sizeof counter, "cycle %.0f  phase %.2f  frame %ld/%ld%s", cyc[k], phase[k], k, nf - 1, extra);
     else
