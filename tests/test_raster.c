@@ -412,6 +412,19 @@ static void test_frame(void) {
   DL_CHECK(dl__movie_layout(&ly, 30.0, 5000.0, 800, 0, &hd, &err) == DL_ERR_ARG);
   DL_CHECK_STR_CONTAINS(err.msg, "give a smaller width");
 
+  /* a label too wide for the frame wraps at spaces: one more text line in the header */
+  {
+    struct dl__movie_layout narrow, short_narrow, wide, short_wide;
+    struct dl__movie_header lh = hd;
+    lh.bar_label = "|Δr| since the previous frame [d], log scale"; /* 44 characters: 263 px */
+    DL_CHECK(dl__movie_layout(&narrow, 20.0, 45.0, 260, 0, &lh, &err) == DL_OK);
+    DL_CHECK(dl__movie_layout(&wide, 20.0, 45.0, 600, 0, &lh, &err) == DL_OK);
+    lh.bar_label = "short";
+    DL_CHECK(dl__movie_layout(&short_narrow, 20.0, 45.0, 260, 0, &lh, &err) == DL_OK);
+    DL_CHECK(dl__movie_layout(&short_wide, 20.0, 45.0, 600, 0, &lh, &err) == DL_OK);
+    DL_CHECK(narrow.header == short_narrow.header + DL__FONT_LINE * narrow.text);
+    DL_CHECK(wide.header == short_wide.header);
+  }
   DL_CHECK(dl__movie_layout(&ly, 10.0, 10.0, 400, 1, &hd, &err) == DL_OK);
   struct dl__canvas c;
   DL_CHECK(dl__canvas_init(&c, ly.width, ly.height, dl__movie_paper, &err) == DL_OK);
