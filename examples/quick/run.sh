@@ -1,7 +1,9 @@
 #!/bin/sh
 # run.sh — the default example end to end: run the quick scene (rain-in, settling,
 # relaxation, 16 thermal cycles; checkpoints and a snapshot series), then every
-# analysis tool on the series (tables, and PNG plots where gnuplot is installed).
+# analysis tool on the series (tables, and PNG plots where gnuplot is installed), and
+# `dilato movie`: the last frame as column.png, and the 16 cycles as column.mp4 where
+# ffmpeg is installed.
 #   usage: examples/quick/run.sh [BUILD_DIR] [OUT_DIR]     (defaults: build out/quick)
 # Rerunning resumes from the newest checkpoint in OUT_DIR/restart (nothing to do when the
 # run is complete) and redraws the plots.
@@ -22,6 +24,14 @@ mkdir -p "$a"
 "$build/dilato-pdf" --out "$a" --skip 2 "$s"
 "$build/dilato-hotspots" --out "$a" "$s"
 "$build/dilato-trajectory" --out "$a" --height 25 "$s"
+# the column: the last frame (no ffmpeg needed) and the movie of every frame (ffmpeg)
+"$bin" movie "$s" --out "$out/column.png" --log --quiet
+if command -v ffmpeg > /dev/null 2>&1; then
+  "$bin" movie "$s" --out "$out/column.mp4" --log --width 480 --quiet
+  echo "run.sh: the column: $out/column.png (the last frame) and $out/column.mp4 (every frame)"
+else
+  echo "run.sh: the column: $out/column.png (the last frame); no movie: ffmpeg is not on PATH (Debian: ffmpeg, which sh scripts/install-deps.sh --readers installs)"
+fi
 if ls "$a"/*.png > /dev/null 2>&1; then
   echo "run.sh: outputs in $out: series.h5 (+ series.xdmf for ParaView), restart/ckpt-*.h5, analysis/*.tsv and *.png"
   ls "$a"/*.png
