@@ -62,3 +62,10 @@ if(TARGET dilato-cg)
   set_tests_properties(cg_column PROPERTIES LABELS "analysis" TIMEOUT 120
     ENVIRONMENT "DILATO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+# dilato-msd --diameters (a size class of the packing) on a small column's series
+if(TARGET dilato-msd)
+  add_test(NAME msd_diameters
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/msd_diameters.sh $<TARGET_FILE:dilato_cli> $<TARGET_FILE:dilato-msd>
+            ${CMAKE_CURRENT_BINARY_DIR}/msd-diameters)
+  set_tests_properties(msd_diameters PROPERTIES LABELS "analysis" TIMEOUT 60)
+endif()

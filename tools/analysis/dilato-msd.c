@@ -32,6 +32,8 @@ static void usage(FILE *f) {
           "                   and a path length > 5 x the mean of its neighbours (within\n"
           "                   r_i + r_j + 0.5 d); its MSD goes to msd_rattlers_RUN.tsv\n"
           "  --keep-rattlers  keep rattlers in the slice MSD\n"
+          "  --diameters A:B  only the grains of rest diameter in [A, B) (a size class of the\n"
+          "                   polydisperse packing: D per class against d)\n"
           "  -h, --help       this text\n"
           "  -V, --version    version and commit of this build\n"
           "Tables: msd_RUN.tsv (tau and one MSD column per slice), msd_rattlers_RUN.tsv,\n"
@@ -47,6 +49,7 @@ struct opts {
   long skip, min_grains;
   double dh, s0, s1, l0, l1, rattler_frac;
   int have_long, keep_rattlers;
+  double dmin, dmax; /* --diameters: rest diameters in [dmin, dmax) only (dmax 0: all) */
 };
 
 /* plot lists of the summary plots over all series (filled by analyse) */
@@ -138,6 +141,25 @@ static int analyse(const char *path, const struct opts *o, const char *dir, FILE
     if (dl_rattlers_outliers(pos0, rad, n, plen, DL_RATTLER_FACTOR, DL_RATTLER_SHELL, cand, isr,
                              &err) != DL_OK)
       goto fail;
+  }
+  long nsel = n;
+  if (o->dmax > 0) { /* a size class: the others leave every slice (h = NaN) */
+    if (!rad) {
+      dl_error_set(&err, DL_ERR_SERIES, "%s: --diameters: the series has no radius dataset", path);
+      goto fail;
+    }
+    nsel = 0;
+    for (long i = 0; i < n; i++) {
+      const int in = 2 * rad[i] >= o->dmin && 2 * rad[i] < o->dmax;
+      if (!in) h[i] = NAN, isr[i] = 0;
+      nsel += in;
+    }
+    fprintf(stderr, "dilato-msd: %s: %ld of %ld grains have a rest diameter in [%g, %g)\n", path, nsel, n,
+            o->dmin, o->dmax);
+    if (!nsel) {
+      dl_error_set(&err, DL_ERR_ARG, "%s: --diameters %g:%g: no grain of that size", path, o->dmin, o->dmax);
+      goto fail;
+    }
   }
   for (long i = 0; i < n; i++) {
     int r = isr[i];
@@ -331,6 +353,7 @@ static int take(void *ctx, int c, const char *arg) {
     case 'm': return dl_tool_parse_long(arg, &o->min_grains) || o->min_grains < 1;
     case 'R': return dl_tool_parse_double(arg, &o->rattler_frac) || !(o->rattler_frac > 0 && o->rattler_frac <= 1);
     case 'K': o->keep_rattlers = 1; return 0;
+    case 'd': return dl_tool_parse_range(arg, &o->dmin, &o->dmax) || !(o->dmin >= 0 && o->dmax > o->dmin);
     default: return 1;
   }
 }
@@ -341,7 +364,7 @@ int main(int argc, char **argv) {
   static const struct option lo[] = {{"skip", 1, 0, 's'}, {"slice", 1, 0, 'D'}, {"assign", 1, 0, 'a'},
                                      {"short", 1, 0, 'S'}, {"long", 1, 0, 'L'}, {"min-grains", 1, 0, 'm'},
                                      {"rattler-frac", 1, 0, 'R'}, {"keep-rattlers", 0, 0, 'K'},
-                                     {0, 0, 0, 0}};
+                                     {"diameters", 1, 0, 'd'}, {0, 0, 0, 0}};
   const struct dl_tool_cli cli = {"dilato-msd", usage, lo, take, &o};
   int pr = dl_tool_parse(&cli, argc, argv, &o.out, &o.plot);
   if (pr >= 0) return pr;
