@@ -27,9 +27,10 @@ for sweep in ${SWEEPS:-accuracy decisive decisive13 readings rcut families}; do
     grep '^# dilato' "$p/scene.cfg" >> "$d/scene.cfg" || true
     "$bin/dilato-compaction" --no-plot --out "$d" "$p/series.h5" > /dev/null 2>&1
     last=$(awk -F'\t' 'END { print $2 }' "$d/compaction_$name.tsv")
-    # the window: the last quarter of the run (150-200 for the 200-cycle runs)
+    # the window: the last quarter of the run (150-200 for the 200-cycle runs, 300-400 for the
+    # decisive set continued to 400: README.md, "Beyond 200 cycles")
     from=$((last * 3 / 4)); to=$last
-    [ "$last" -ge 200 ] && [ "$sweep" != rcut ] && [ "$sweep" != families ] && { from=150; to=200; }
+    [ "$last" -eq 200 ] && [ "$sweep" != rcut ] && [ "$sweep" != families ] && { from=150; to=200; }
     "$bin/dilato-observables" --out "$d" --from $from --to $to "$p/series.h5" > /dev/null 2>&1
     "$bin/dilato-msd" --no-plot --skip $from --short 1:2 --long 1:2 --out "$d" "$p/series.h5" > /dev/null 2>&1 || true
     # the readings: the hot spots of the window too (the Delta T = 0 control is their floor)
