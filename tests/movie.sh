@@ -26,7 +26,7 @@ command -v ffmpeg > /dev/null 2>&1 && command -v ffprobe > /dev/null 2>&1 && hav
 # ---- a PNG frame, without ffmpeg
 PATH=$work/bin "$dilato" movie s.h5 --out out/f3.png --frame 3 --color hotspots --width 400 2> e.txt ||
   fail "png without ffmpeg: $(cat e.txt)"
-grep -q "out/f3.png: frame 3..3 of 6, 400 x [0-9]* px" e.txt || fail "png summary: $(cat e.txt)"
+grep -q "out/f3.png: frame 3 of 0..5, 400 x [0-9]* px" e.txt || fail "png summary: $(cat e.txt)"
 PATH=$work/bin "$dilato" movie s.h5 --out out/f2.png --frame 2 --color hotspots --width 400 --quiet 2> e.txt ||
   fail "png frame 2: $(cat e.txt)"
 [ ! -s e.txt ] || fail "--quiet printed: $(cat e.txt)"
@@ -136,6 +136,8 @@ expect 2 "64 ... 16384" "$dilato" movie s.h5 --out out/x.png --width 20
 expect 2 "is for a .png" "$dilato" movie s.h5 --out out/x.mp4 --frame 2
 expect 2 "--fps is for .mp4 and .gif" "$dilato" movie s.h5 --out out/x.png --fps 5
 expect 2 "--out FILE is required" "$dilato" movie s.h5
+expect 1 "nodir/x.mp4: cannot write in the folder nodir: No such file" "$dilato" movie s.h5 --out nodir/x.mp4
+expect 1 "nodir/x.png: cannot write in the folder nodir" "$dilato" movie s.h5 --out nodir/x.png
 expect 1 "plain.h5 has no contact network (a run writes it with output.contacts = true)" "$dilato" movie plain.h5 --out out/x.png --contacts
 echo old > out/keep.mp4
 expect 1 "not on PATH (Debian package ffmpeg" env PATH="$work/bin" "$dilato" movie s.h5 --out out/keep.mp4

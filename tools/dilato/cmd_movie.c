@@ -594,6 +594,18 @@ int dl_cli_movie(int argc, char **argv) {
     goto done;
   }
   dl__movie_signals();
+  {
+    /* the temporary file made here, so that an unwritable folder is named at once (ffmpeg
+     * and the PNG writer then replace it) */
+    const int t = open(dl__movie_tmp, O_WRONLY | O_CREAT | O_EXCL, 0666);
+    if (t < 0) {
+      const char *slash = strrchr(o.out, '/');
+      fprintf(stderr, "dilato movie: %s: cannot write in the folder %.*s: %s\n", o.out,
+              slash ? (int)(slash - o.out) : 1, slash ? o.out : ".", strerror(errno));
+      goto done;
+    }
+    close(t);
+  }
   dl__movie_tmp_set = 1;
   if (o.kind != DL__MOVIE_PNG) {
     char why[512];
@@ -743,10 +755,13 @@ int dl_cli_movie(int argc, char **argv) {
   }
   dl__movie_tmp_set = 0;
   dl__progress_draw(&pg, b - a, 1);
-  if (!o.quiet)
-    fprintf(stderr, "dilato movie: %s: %s %ld..%ld of %ld, %d x %d px%s\n", o.out,
-            b - a == 1 ? "frame" : "frames", a, b - 1, nf, ly.width, ly.height,
+  if (!o.quiet) {
+    char which[64];
+    if (b - a == 1) snprintf(which, sizeof which, "frame %ld", a);
+    else snprintf(which, sizeof which, "frames %ld..%ld", a, b - 1);
+    fprintf(stderr, "dilato movie: %s: %s of 0..%ld, %d x %d px%s\n", o.out, which, nf - 1, ly.width, ly.height,
             o.kind == DL__MOVIE_MP4 ? ", H.264" : o.kind == DL__MOVIE_GIF ? ", GIF" : "");
+  }
   rc = DL_EXIT_OK;
 done:
   if (fd >= 0) close(fd);
