@@ -7,7 +7,7 @@ set multiplot layout 1,2 title 'Default family, 3 ΔT_c, dt = t_c/50, S = 25000:
 set key top left
 set xlabel 'cycle n'
 set ylabel 'φ(n) − φ(0)'
-set format y '%.0e'
+set format y '%.1e'
 d = 'results/decisive/'
 f(p) = d.p.'/observables_'.p.'.tsv'
 phi0(p) = real(system("awk -F'\t' 'NR==2{print $6}' ".f(p)))

@@ -22,7 +22,7 @@ import sys
 
 import numpy as np
 
-FOM = ["dphi_100", "dphi_200", "late_dphi", "ke_median", "msd1_bulk"]
+FOM = ["dphi_100", "dphi_200", "late_dphi", "ke_median", "msd1_bulk", "dphi_end", "late_q"]
 
 
 def scene_value(text, key):
@@ -180,13 +180,19 @@ def main():
                 f.write("\t".join(out) + "\n")
     # the verdict rule of README.md
     with open(os.path.join(res, "verdicts.tsv"), "w") as f:
-        f.write("amplitude\trule\tpackings\tlate_dphi_mean\tlate_dphi_se\tmsd1_bulk_mean\tke_median_mean\tverdict\n")
+        # the window: the last quarter of the run (150-200 at 200 cycles, 300-400 at 400: README.md,
+        # "Beyond 200 cycles"), the same for every packing of a row
+        f.write("amplitude\trule\tpackings\tcycles\twindow\tlate_dphi_mean\tlate_dphi_se\tmsd1_bulk_mean\t"
+                "ke_median_mean\tverdict\n")
         for a in sorted({r["amplitude"] for r in dec}):
             for rule in ("cut", "never"):
                 g = [r for r in dec if r["amplitude"] == a and r["rule"] == rule and r["cycles"] >= 200]
                 if len(g) < 2:
                     continue
-                late = [r["late_dphi"] for r in g]
+                N = min(r["cycles"] for r in g)
+                if any(r["cycles"] != N for r in g):
+                    continue  # packings at different lengths: no verdict until they are level
+                late = [r["late_q"] for r in g]
                 mu, se, n = mean_se(late)
                 msd, _, _ = mean_se([r["msd1_bulk"] for r in g])
                 ke, _, _ = mean_se([r["ke_median"] for r in g])
@@ -196,7 +202,8 @@ def main():
                     v = "flows"
                 else:
                     v = "cannot tell"
-                f.write("\t".join([fmt(a), rule, str(n), fmt(mu), fmt(se), fmt(msd), fmt(ke), v]) + "\n")
+                f.write("\t".join([fmt(a), rule, str(n), str(N), "%d-%d" % (N * 3 // 4, N), fmt(mu), fmt(se),
+                                    fmt(msd), fmt(ke), v]) + "\n")
     # the energy windows: per cycle means over the window of each point
     ed = os.path.join(res, "energy")
     if os.path.isdir(ed):
