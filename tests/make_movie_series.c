@@ -16,7 +16,7 @@
 #include "dilato/series.h"
 
 #define ROWS 15
-#define N (8 * 9 + 7 * 10)
+#define N (8 * 10 + 7 * 9) /* 8 rows of 10 (k even) and 7 of 9 */
 #define FRAMES 6
 #define HOT 77
 #define SLIDE 30

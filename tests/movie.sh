@@ -1,6 +1,6 @@
 #!/bin/sh
 # movie.sh DILATO MAKE_SERIES WORK — `dilato movie` end to end on a small series written by
-# tests/make_movie_series.c (142 grains, 6 frames, grain 77 hot in frame 3):
+# tests/make_movie_series.c (143 grains, 6 frames, grain 77 hot in frame 3):
 #   a .png frame without ffmpeg on PATH: valid PNG (decoded by python3's zlib and struct,
 #     CRCs checked; and by ffmpeg, to the same pixels, where installed), the size of the
 #     layout, the hot grain drawn in the hot colour at its place, one hot grain's area of
