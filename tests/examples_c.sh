@@ -44,8 +44,16 @@ series)
     # frame f: the step and phi of the f-th cycle line the run printed, grains in both halves
     grep '^cycle' "$r.txt" | tail -5 > "cycles-$r.txt"
     tail -n +2 "series-$r.txt" | paste -d' ' - "cycles-$r.txt" |
-      awk '$4 "" != $16 "" || $8 "" != $18 "" || $6 "" != $14 "" || $12 < 1 || $12 > 149 { print; bad = 1 } END { exit bad || NR != 5 }' ||
-      fail "$r: the series differs from what the run printed"
+      awk '{ k = $13 == "contacts" ? 8 : 0 } # the contacts fields, when the series has them
+           $4 "" != $(16 + k) "" || $8 "" != $(18 + k) "" || $6 "" != $(14 + k) "" || $12 < 1 || $12 > 149 { print; bad = 1 }
+           END { exit bad || NR != 5 }' || fail "$r: the series differs from what the run printed"
+    # the contact network: contacts in every frame; in the first (the settled column) the
+    # container carries the column's weight (floor and side walls: support = weight to 5 %;
+    # the 400-step cycles at 27 Delta T_c then lift it off, support falls towards 0)
+    [ $r = run ] || continue # the branch's scene writes no contact network
+    tail -n +2 "series-$r.txt" | awk '$13 != "contacts" || $14 < 1 { print; bad = 1 }
+      NR == 1 && ($14 < 150 || $18 / $20 < 0.95 || $18 / $20 > 1.05) { print; bad = 1 }
+      END { exit bad || NR != 5 }' || fail "$r: the contact network of the series is not the column's"
   done
   ;;
 *) fail "unknown step" ;;

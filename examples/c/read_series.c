@@ -11,7 +11,13 @@
  *
  * Output: the run's parameters, then per frame "frame F step N cycle C phi X height H
  * upper U": U counts the grains whose centre lies in the upper half of the column,
- * computed here from the positions. */
+ * computed here from the positions. With the contact network (output.contacts = true,
+ * docs/series.md "Contacts") each frame's line ends with "contacts K sliding S support F
+ * weight W": F is the vertical force the floor and the side walls exert on the grains
+ * (the sum of fy over the wall contacts), W the column's weight Σ m g — a column at rest
+ * is carried by its container, F = W (in tiny.cfg's first frame to 3 %; its fast cycles,
+ * 400 steps at 27 ΔT_c, then lift the column off: F falls to 0 within four cycles). */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -41,14 +47,32 @@ int main(int argc, char **argv) {
   int ok = phi && cycle && height && xy && dl_series_read_scalar(s, "phi", phi, &err) == DL_OK &&
            dl_series_read_scalar(s, "cycle", cycle, &err) == DL_OK &&
            dl_series_read_scalar(s, "height", height, &err) == DL_OK;
+  /* the column's weight: masses from the rest radii (ρ π r0²) */
+  const double *r0 = dl_series_radii(s);
+  double weight = 0;
+  for (long i = 0; i < n; i++) weight += p->density * M_PI * r0[i] * r0[i] * p->gravity;
   for (long f = 0; ok && f < nf; f++) {
     ok = dl_series_read_positions(s, f, xy, &err) == DL_OK;
     long upper = 0;
     for (long i = 0; ok && i < n; i++)
       if (xy[2 * i + 1] > 0.5 * height[f]) upper++;
     if (ok)
-      printf("frame %ld step %ld cycle %.0f phi %.9f height %.3f upper %ld\n", f,
+      printf("frame %ld step %ld cycle %.0f phi %.9f height %.3f upper %ld", f,
              dl_series_frame_step(s, f), cycle[f], phi[f], height[f], upper);
+    if (ok && dl_series_has_contacts(s)) {
+      /* every contact of the frame: force on grain i by j, or by a wall when j < 0 */
+      struct dl_series_contact *c = NULL;
+      long nc = 0, sliding = 0;
+      ok = dl_series_read_contacts(s, f, &c, &nc, &err) == DL_OK;
+      double support = 0;
+      for (long k = 0; ok && k < nc; k++) {
+        sliding += c[k].sliding;
+        if (c[k].j < 0) support += c[k].fy; /* DL_CONTACT_FLOOR, _LEFT, _RIGHT */
+      }
+      free(c);
+      if (ok) printf(" contacts %ld sliding %ld support %.6g weight %.6g", nc, sliding, support, weight);
+    }
+    if (ok) printf("\n");
   }
   if (!ok) fprintf(stderr, "read_series: %s\n", err.msg[0] ? err.msg : "out of memory");
   free(phi);
