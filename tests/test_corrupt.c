@@ -43,6 +43,10 @@
 #define DL_UNDER_ASAN 0
 #endif
 #define DL_FPE_SIGNAL (DL_UNDER_ASAN ? "(signal 6" : "(signal 8")
+/* The slowest case must stay below this: a hang would take far longer. Under ASan a case
+ * that HDF5 crashes writes a report and its child is slow to die; on a loaded 2-core machine
+ * (two simulations beside the sanitizer pass) one took 11.2 s against the 10 s bar. */
+#define DL_HANG_S (DL_UNDER_ASAN ? 60.0 : 10.0)
 
 static char T[PATH_MAX];           /* scratch folder                 */
 static char ORIG[PATH_MAX + 32];   /* the valid checkpoint           */
@@ -379,13 +383,13 @@ static void t_matrix(const char *bin, int stride) {
          "an accepted file was refused the second time\n", ty.latest_runs, ty.latest_bad, ty.flaky);
   printf("  dilato inspect: %ld runs, %ld with a status other than 0/1 or without the file in the message\n",
          ty.cli_runs, ty.cli_bad);
-  printf("  slowest case %.2f s (a hang would be > 10 s)\n", ty.tmax);
+  printf("  slowest case %.2f s (a hang would be > %g s)\n", ty.tmax, DL_HANG_S);
   DL_CHECK(ty.n > 500);
   DL_CHECK(ty.wrong_state == 0);
   DL_CHECK(ty.no_msg == 0);
   DL_CHECK(ty.latest_bad == 0);
   DL_CHECK(ty.cli_bad == 0);
-  DL_CHECK(ty.tmax < 10.0);
+  DL_CHECK(ty.tmax < DL_HANG_S);
   DL_CHECK_MSG(ty.per[C_RANK][2] > 0, "no rank-byte case crashed HDF5: the containment is not exercised");
   DL_CHECK(ty.per[C_RANK][1] == ty.per[C_RANK][0]);
   unlink(a);
