@@ -17,7 +17,6 @@
  * (the sum of fy over the wall contacts), W the column's weight Σ m g — a column at rest
  * is carried by its container, F = W (in tiny.cfg's first frame to 3 %; its fast cycles,
  * 400 steps at 27 ΔT_c, then lift the column off: F falls to 0 within four cycles). */
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -47,10 +46,11 @@ int main(int argc, char **argv) {
   int ok = phi && cycle && height && xy && dl_series_read_scalar(s, "phi", phi, &err) == DL_OK &&
            dl_series_read_scalar(s, "cycle", cycle, &err) == DL_OK &&
            dl_series_read_scalar(s, "height", height, &err) == DL_OK;
-  /* the column's weight: masses from the rest radii (ρ π r0²) */
-  const double *r0 = dl_series_radii(s);
+  /* the column's weight: masses from the rest radii (ρ π r0²; π written out: strict C17
+   * has no M_PI) */
+  const double pi = 3.14159265358979323846, *r0 = dl_series_radii(s);
   double weight = 0;
-  for (long i = 0; i < n; i++) weight += p->density * M_PI * r0[i] * r0[i] * p->gravity;
+  for (long i = 0; i < n; i++) weight += p->density * pi * r0[i] * r0[i] * p->gravity;
   for (long f = 0; ok && f < nf; f++) {
     ok = dl_series_read_positions(s, f, xy, &err) == DL_OK;
     long upper = 0;

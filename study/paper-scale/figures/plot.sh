@@ -244,7 +244,7 @@ msd="$a/msd_$F3.tsv"
   echo "set xlabel 'x − x0 [d]'; set ylabel 'y − y0 [d]'; set xtics $xt"
   echo "plot '$a/trajectory_$F3.tsv' using (\$1 == $tid ? \$6 : NaN):(\$1 == $tid ? \$7 : NaN) with lines lt 1 notitle"
   echo "set size noratio; set xtics autofreq"
-  echo "set title '(d) σ P(Δx/σ), lag 1 cycle, $(win "$F3"); band k × 10^k'; @LOGY; set key top left font ',8'"
+  echo "set title '(d) σ P(Δx/σ), lag 1 cycle, $(win "$F3"); band k up k decades'; @LOGY; set key top left font ',8'"
   echo "set xlabel 'Δx / σ'; set ylabel 'σ P (shifted)'"
   pc=$(head -1 "$a/pdf_$F3.tsv" | awk -F'\t' '{ print NF - 2 }')
   gi=$((pc + 1)); ei=$((pc + 2))
