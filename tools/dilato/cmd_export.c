@@ -19,6 +19,7 @@
 #include "dilato/series.h"
 #include "export_contacts.h"
 #include "export_h5md.h"
+#include "frame_range.h"
 
 static const char *dl__export_help =
     "usage: dilato export SERIES.h5 --format lammps|xyz|h5md3|vtk|lammps-data --out FILE\n"
@@ -80,51 +81,6 @@ static int dl__export_usage(const char *msg, const char *arg) {
   return DL_EXIT_USAGE;
 }
 
-/* "A:B", "A:", ":B", "K" → [*a, *b) within nframes (negative: from the end). Returns 1
- * on success; 0 when malformed; -1 when the range does not fit the series (a frame past
- * either end, or no frame selected): msg then says why. */
-static int dl__parse_range(const char *s, long nframes, long *a, long *b, char *msg, size_t size) {
-  char *end;
-  const char *colon = strchr(s, ':');
-  long lo = 0, hi = nframes;
-  if (!colon) {
-    lo = strtol(s, &end, 10);
-    if (end == s || *end) return 0;
-    if (lo < 0) lo += nframes;
-    if (lo < 0 || lo >= nframes) {
-      snprintf(msg, size, "frame %s is outside the series", s);
-      return -1;
-    }
-    hi = lo + 1;
-  } else {
-    if (colon != s) {
-      lo = strtol(s, &end, 10);
-      if (end != colon) return 0;
-      if (lo < 0) lo += nframes;
-    }
-    if (colon[1]) {
-      hi = strtol(colon + 1, &end, 10);
-      if (*end) return 0;
-      if (hi < 0) hi += nframes;
-    }
-    if (lo < 0 || lo >= nframes) {
-      snprintf(msg, size, "its first frame %.*s is outside the series", (int)(colon - s), s);
-      return -1;
-    }
-    if (hi > nframes) {
-      snprintf(msg, size, "its end %s is past the last frame", colon + 1);
-      return -1;
-    }
-    if (hi <= lo) {
-      snprintf(msg, size, "it selects no frame (frames A <= k < B, and here B <= A)");
-      return -1;
-    }
-  }
-  *a = lo;
-  *b = hi;
-  return 1;
-}
-
 int dl_cli_export(int argc, char **argv) {
   const char *format = NULL, *out = NULL, *frames = NULL;
   static const struct option opts[] = {{"format", required_argument, 0, 'f'},
@@ -178,7 +134,7 @@ int dl_cli_export(int argc, char **argv) {
   }
   if (frames) {
     char why[160];
-    int ok = dl__parse_range(frames, nf, &a, &b, why, sizeof why);
+    int ok = dl__frame_range(frames, nf, &a, &b, why, sizeof why);
     if (ok <= 0) {
       dl_series_free(s);
       if (!ok) return dl__export_usage("--frames %s: expected A:B, A:, :B or K (frame indices)", frames);
