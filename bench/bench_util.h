@@ -5,6 +5,8 @@
 #include <stdlib.h>
 #include <time.h>
 
+#include "dilato/scene.h"
+
 /* Wall-clock seconds (monotonic). */
 static inline double bench_now(void) {
   struct timespec t;
@@ -63,6 +65,39 @@ static inline int read_pack(const char *path, struct pack *p) {
   }
   fclose(f);
   return 0;
+}
+
+/* The scene's grains: the lowest n of the packing p (by height), at rest, in that order as
+ * ids 0..n-1; n is capped at the packing's size. The benchmarks start from these without a
+ * deposition or a relaxation. */
+static inline void bench_lowest_grains(const struct pack *p, long n, struct dl_scene *sc) {
+  if (n > p->n) n = p->n;
+  double *key = malloc((size_t)p->n * 2 * sizeof *key);
+  for (long k = 0; k < p->n; k++) {
+    key[2 * k] = p->y[k];
+    key[2 * k + 1] = (double)k;
+  }
+  qsort(key, (size_t)p->n, 2 * sizeof *key, bench_cmpd);
+  struct dl_grains_init *g = &sc->init;
+  g->n = n;
+  g->id = malloc((size_t)n * sizeof *g->id);
+  g->x = malloc((size_t)n * sizeof(double));
+  g->y = malloc((size_t)n * sizeof(double));
+  g->r = malloc((size_t)n * sizeof(double));
+  g->vx = calloc((size_t)n, sizeof(double));
+  g->vy = calloc((size_t)n, sizeof(double));
+  g->omega = calloc((size_t)n, sizeof(double));
+  for (long q = 0; q < n; q++) {
+    const long s = (long)key[2 * q + 1];
+    g->id[q] = q;
+    g->x[q] = p->x[s];
+    g->y[q] = p->y[s];
+    g->r[q] = p->r[s];
+  }
+  free(key);
+  sc->n_grains = n;
+  sc->deposit = 0;
+  sc->relax_steps = 0;
 }
 
 #endif

@@ -36,33 +36,7 @@ static int make_scene(const char *scene_path, const struct pack *p, long n, long
     fprintf(stderr, "contacts_cost: %s\n", err.msg);
     return -1;
   }
-  if (n > p->n) n = p->n;
-  double *key = malloc((size_t)p->n * 2 * sizeof *key); /* the lowest n grains */
-  for (long k = 0; k < p->n; k++) {
-    key[2 * k] = p->y[k];
-    key[2 * k + 1] = (double)k;
-  }
-  qsort(key, (size_t)p->n, 2 * sizeof *key, bench_cmpd);
-  struct dl_grains_init *g = &sc->init;
-  g->n = n;
-  g->id = malloc((size_t)n * sizeof *g->id);
-  g->x = malloc((size_t)n * sizeof(double));
-  g->y = malloc((size_t)n * sizeof(double));
-  g->r = malloc((size_t)n * sizeof(double));
-  g->vx = calloc((size_t)n, sizeof(double));
-  g->vy = calloc((size_t)n, sizeof(double));
-  g->omega = calloc((size_t)n, sizeof(double));
-  for (long q = 0; q < n; q++) {
-    const long s = (long)key[2 * q + 1];
-    g->id[q] = q;
-    g->x[q] = p->x[s];
-    g->y[q] = p->y[s];
-    g->r[q] = p->r[s];
-  }
-  free(key);
-  sc->n_grains = n;
-  sc->deposit = 0;
-  sc->relax_steps = 0;
+  bench_lowest_grains(p, n, sc);
   sc->steps_per_cycle = spc;
   sc->cycles = 1000000;
   sc->snapshot_every = 1;
