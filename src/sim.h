@@ -223,6 +223,8 @@ struct dl__team {
   double rate_team, rate_one;      /* their last measured rates                       */
   long probe_in, probe_every;      /* batches to the next probe of the other size     */
   long shrunk;                     /* batches run with one thread so far (reporting)  */
+  long sleeps0;                    /* sleeps at the start of the batch                */
+  int calm;                        /* the last team batch was not held up             */
   double t_batch;                  /* clock at the start of the batch                 */
   int pick_nt;                     /* the team size the batch was picked from         */
 };

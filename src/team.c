@@ -269,12 +269,17 @@ void dl__rebalance(struct dl_sim *s, int *next, int nt) {
 /* A probe of the other team size runs this many steps (about 50 ms of the paper scene on
  * one thread: many time slices of a busy machine). */
 #define DL__PROBE_STEPS 512
-/* The first probe comes after this many timed batches; each probe that confirms the
- * size in use doubles the interval (up to DL__PROBE_MAX), a switch resets it. On a quiet
- * machine a probe costs about 230 two-thread steps: 1 % of a 20000-step benchmark, 0.05 %
- * of a long run once the interval is DL__PROBE_MAX batches of 2048 steps. */
+/* The probes are counted in batches; each probe that confirms the size in use doubles
+ * the interval (up to DL__PROBE_MAX), a switch resets it to DL__PROBE_FIRST. A team batch
+ * counts only when its barriers were held up: at least one wait in DL__CALM_STEPS steps
+ * ended asleep (a thread waited past its spin, so a peer had lost its core). A team that
+ * is never held up is never probed: on quiet cores it pays nothing (a probe there costs
+ * about 230 two-thread steps). The first held-up batch after calm ones brings the probe
+ * forward to the next batch while no probe has confirmed the team since the last switch,
+ * so a neighbour that starts is answered within two batches. */
 #define DL__PROBE_FIRST 4
 #define DL__PROBE_MAX 256
+#define DL__CALM_STEPS 8
 /* One thread takes over only when it is this much faster than the whole team. */
 #define DL__PICK_MARGIN 1.05
 
@@ -288,7 +293,11 @@ int dl__team_pick(struct dl_sim *s, int nt, int64_t *K) {
   }
   if (nt < 2 || T->shrink != 1 || T->mode != DL_BALANCE_MEASURED) return nt;
   if (*K < DL__PICK_MIN_STEPS) return T->one ? 1 : nt; /* too short to time: no probe */
-  if (T->probe_every == 0) T->probe_every = T->probe_in = DL__PROBE_FIRST;
+  if (T->probe_every == 0) {
+    T->probe_every = T->probe_in = DL__PROBE_FIRST;
+    T->calm = 1;
+  }
+  T->sleeps0 = T->sleeps;
   int one = T->one;
   if (T->probe_in <= 0) { /* a probe of the other size, DL__PROBE_STEPS long */
     one = !one;
@@ -303,13 +312,24 @@ void dl__team_account(struct dl_sim *s, int ran, int64_t done) {
   if (nt < 2 || T->shrink != 1 || T->mode != DL_BALANCE_MEASURED || done < DL__PICK_MIN_STEPS) return;
   const double dt = dl__clock() - T->t_batch;
   if (!(dt > 0.0)) return;
-  const double rate = (double)done * (double)s->state.n / dt;
+  dl__team_decide(T, ran, done, (double)done * (double)s->state.n / dt, T->sleeps - T->sleeps0);
+}
+
+void dl__team_decide(struct dl__team *T, int ran, int64_t done, double rate, long slept) {
   const int probe = T->probe_in <= 0;
   if (ran == 1) {
     T->rate_one = rate;
     T->shrunk++;
   } else {
     T->rate_team = rate;
+  }
+  if (!probe && ran > 1) { /* a team batch: was it held up? */
+    if (slept * DL__CALM_STEPS < done) { /* calm: no probe is due */
+      T->calm = 1;
+      return;
+    }
+    if (T->calm && T->probe_every == DL__PROBE_FIRST) T->probe_in = 1; /* probe next */
+    T->calm = 0;
   }
   if (probe) { /* compare the two sizes, measured a batch apart */
     const int one = T->rate_team > 0.0 && T->rate_one > DL__PICK_MARGIN * T->rate_team;

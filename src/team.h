@@ -139,6 +139,11 @@ int dl__team_cpus(struct dl_sim *s);
 int dl__team_pick(struct dl_sim *s, int nt, int64_t *K);
 /* After a batch of `done` steps picked by dl__team_pick: its measured rate. */
 void dl__team_account(struct dl_sim *s, int ran, int64_t done);
+/* The decision of dl__team_account, without the clock (tests drive it): a batch of `done`
+ * steps ran with `ran` threads at `rate` particle-steps/s, its barriers slept `slept` times.
+ * Sets the next batch's size (T->one) and the probe plan (T->probe_in, T->probe_every). */
+struct dl__team;
+void dl__team_decide(struct dl__team *T, int ran, int64_t done, double rate, long slept);
 /* Even split of the blocks among nt threads. */
 void dl__split_even(int *split, int nt);
 /* The master's revision of the split `next` of a team of nt threads (team.c). */
