@@ -1,14 +1,16 @@
-/* checkpoint.c — restart files: the field table and the writer, reader, verifier,
- * diff, and the checkpoint-folder helpers (latest, prune, names).
+/* checkpoint.c — restart files: the writer, reader, verifier, diff, and the
+ * checkpoint-folder helpers (latest, prune, names).
  *
- * One table, dl__ckfields[], lists every dataset of a checkpoint with its element
- * type, count expression, units, doc and the struct dl_sim member it comes from; write,
- * load, inspect (verify) and diff all walk that table and nothing else, so a field
- * added to the table is saved, restored, verified and compared at once (STYLE.md
- * convention 8). Per-grain arrays are stored in grain-id order (DESIGN.md §3 rule 4),
- * and the memory order (`id` in memory order) is stored too, so a load puts every
- * grain back into the very slot it had and the force sums run in the same order.
- * Pair ends are stored as grain ids in list order. Layout and rules: restart/SCHEMA.md.
+ * The state field table of the core (dl__ckfields[], src/state_fields.h) lists every
+ * dataset of a checkpoint with its element type, count expression, units, doc and the
+ * struct dl_sim member it comes from; write, load, inspect (verify) and diff all walk
+ * that table and nothing else, so a field added to the table is saved, restored,
+ * verified and compared at once (STYLE.md convention 8). This file maps the table's
+ * element types to HDF5's and decides which rows a file of each schema version holds.
+ * Per-grain arrays are stored in grain-id order (DESIGN.md §3 rule 4), and the memory
+ * order (`id` in memory order) is stored too, so a load puts every grain back into the
+ * very slot it had and the force sums run in the same order. Pair ends are stored as
+ * grain ids in list order. Layout and rules: restart/SCHEMA.md.
  *
  * Writing is atomic: PATH.tmp is written, the `complete` marker set last, flushed,
  * closed, fsync'ed and renamed onto PATH, then the folder is fsync'ed. The environment
@@ -32,6 +34,7 @@
 #include "h5.h"
 #include "isolate.h"
 #include "sim.h"
+#include "state_fields.h"
 #include "validate.h"
 
 #define DL__CK_FORMAT "dilato-checkpoint"
@@ -40,92 +43,16 @@
 #define DL__CK_PAIRS_PER_GRAIN 64L         /* Verlet pairs per grain, far above any packing */
 
 /* ---------------------------------------------------------------- the table ----- */
-enum dl__ck_kind {
-  CK_SCALAR, /* one value of a struct member                                   */
-  CK_ORDER,  /* the id array as is (memory order)                              */
-  CK_GRAIN,  /* per-grain array [n][ncomp], written in id order                */
-  CK_PAIRID, /* int32 pair end (memory slot), written as the grain id          */
-  CK_PAIR,   /* per-pair array in list order                                   */
-  CK_SLICE,  /* per-slice array of the stress accumulator [acc_nslices]          */
-  CK_RNG,    /* GSL generator state bytes                                      */
-  CK_TEXT    /* scene text bytes                                               */
-};
-enum dl__ck_ctype { C_INT, C_LONG, C_I64, C_DBL, C_I32, C_NONE };
-#define CKF_META 1u /* not simulation state: excluded from `identical` in diff */
-#define CKF_BUDGET 2u /* the energy budget's sums: an output no step reads, left out of the
-                         state digest (a run with the budget and one without have one
-                         digest); restored, verified and compared by diff as any field */
-
-struct dl__ckfield {
-  const char *name;       /* dataset name                                  */
-  enum dl__ck_kind kind;
-  enum dl__h5_elem elem;  /* element type in the file                      */
-  enum dl__ck_ctype ctype;/* C type of the member (or of its elements)     */
-  size_t off;             /* offsetof(struct dl_sim, member)               */
-  int ncomp;              /* components per grain (CK_GRAIN)               */
-  unsigned need;          /* effects that must be on for the field to exist */
-  unsigned flags;
-  int since;              /* first schema version holding the field         */
-  const char *count;      /* count expression (documentation)               */
-  const char *units;
-  const char *doc;
-};
-
-#define OFF(m) offsetof(struct dl_sim, state.m)
-static const struct dl__ckfield dl__ckfields[] = {
-  /* scalars first: the counts of everything else come from them */
-  {"n", CK_SCALAR, DL__H5_I64, C_LONG, OFF(n), 1, 0, 0, 1, "1", "1", "grains present now"},
-  {"npair", CK_SCALAR, DL__H5_I64, C_LONG, OFF(npair), 1, 0, 0, 1, "1", "1", "pairs in the Verlet list"},
-  {"step", CK_SCALAR, DL__H5_I64, C_I64, OFF(step), 1, 0, 0, 1, "1", "steps", "global step counter; time = step * dt"},
-  {"stage", CK_SCALAR, DL__H5_I64, C_INT, OFF(stage), 1, 0, 0, 1, "1", "1", "protocol stage: 0 deposit, 1 relax, 2 cycle, 3 done"},
-  {"stage_step", CK_SCALAR, DL__H5_I64, C_I64, OFF(stage_step), 1, 0, 0, 1, "1", "steps", "step at which the current stage began"},
-  {"cycle_step0", CK_SCALAR, DL__H5_I64, C_I64, OFF(cycle_step0), 1, 0, 0, 1, "1", "steps", "step at which cycle 0 began"},
-  {"inserted", CK_SCALAR, DL__H5_I64, C_LONG, OFF(inserted), 1, 0, 0, 1, "1", "1", "grains inserted so far by deposition"},
-  {"batch_step", CK_SCALAR, DL__H5_I64, C_I64, OFF(batch_step), 1, 0, 0, 1, "1", "steps", "step of the last batch insertion"},
-  {"last_build", CK_SCALAR, DL__H5_I64, C_LONG, OFF(last_build), 1, 0, 0, 1, "1", "steps", "step of the last neighbour build"},
-  {"s_build", CK_SCALAR, DL__H5_F64, C_DBL, OFF(s_build), 1, 0, 0, 1, "1", "1", "dilation factor at the last neighbour build"},
-  {"ncontact", CK_SCALAR, DL__H5_I64, C_LONG, OFF(ncontact), 1, 0, 0, 1, "1", "1", "grain-grain contacts of the last force pass (diagnostic)"},
-  {"acc_nslices", CK_SCALAR, DL__H5_I64, C_LONG, OFF(acc_nslices), 1, 0, 0, 1, "1", "1", "slices of the cycle stress accumulator (0 until cycling output starts)"},
-  {"acc_samples", CK_SCALAR, DL__H5_I64, C_LONG, OFF(acc_samples), 1, 0, 0, 1, "1", "1", "stress samples summed since the last frame"},
-  {"max_overlap", CK_SCALAR, DL__H5_F64, C_DBL, OFF(max_overlap), 1, 0, 0, 1, "1", "d", "largest grain-grain overlap of the last force pass (diagnostic)"},
-  /* the energy budget (output.energy_budget, docs/analysis.md): 0 until it starts */
-  {"energy_on", CK_SCALAR, DL__H5_I64, C_INT, OFF(energy_on), 1, 0, CKF_BUDGET, 4, "1", "1", "1 once the energy budget has started"},
-  {"energy_step0", CK_SCALAR, DL__H5_I64, C_I64, OFF(energy_step0), 1, 0, CKF_BUDGET, 4, "1", "steps", "step at which the energy budget started"},
-  {"energy_drive", CK_SCALAR, DL__H5_F64, C_DBL, OFF(energy_drive), 1, 0, CKF_BUDGET, 4, "1", "m d^2/t^2", "work of the dilation on the contacts since energy_step0 (trapezoid rule)"},
-  {"energy_damp", CK_SCALAR, DL__H5_F64, C_DBL, OFF(energy_damp), 1, 0, CKF_BUDGET, 4, "1", "m d^2/t^2", "energy dissipated by normal damping since energy_step0"},
-  {"energy_tpair", CK_SCALAR, DL__H5_F64, C_DBL, OFF(energy_tpair), 1, 0, CKF_BUDGET, 4, "1", "m d^2/t^2", "work of the grain-grain tangential forces since energy_step0"},
-  {"energy_twall", CK_SCALAR, DL__H5_F64, C_DBL, OFF(energy_twall), 1, 0, CKF_BUDGET, 4, "1", "m d^2/t^2", "work of the wall tangential forces since energy_step0"},
-  {"energy_drag", CK_SCALAR, DL__H5_F64, C_DBL, OFF(energy_drag), 1, 0, CKF_BUDGET, 4, "1", "m d^2/t^2", "work of the drag since energy_step0"},
-  /* the memory order: slot k holds grain memory_order[k] */
-  {"memory_order", CK_ORDER, DL__H5_I64, C_I64, OFF(id), 1, 0, 0, 1, "n", "1", "grain id of each memory slot (fixes the force summation order)"},
-  /* per-grain arrays, id order */
-  {"x", CK_GRAIN, DL__H5_F64, C_DBL, OFF(x), 1, 0, 0, 1, "n", "d", "position x"},
-  {"y", CK_GRAIN, DL__H5_F64, C_DBL, OFF(y), 1, 0, 0, 1, "n", "d", "position y"},
-  {"vx", CK_GRAIN, DL__H5_F64, C_DBL, OFF(vx), 1, 0, 0, 1, "n", "d/t", "velocity x"},
-  {"vy", CK_GRAIN, DL__H5_F64, C_DBL, OFF(vy), 1, 0, 0, 1, "n", "d/t", "velocity y"},
-  {"omega", CK_GRAIN, DL__H5_F64, C_DBL, OFF(w), 1, 0, 0, 1, "n", "rad/t", "angular velocity"},
-  {"fx", CK_GRAIN, DL__H5_F64, C_DBL, OFF(fx), 1, 0, 0, 1, "n", "m d/t^2", "last force x (velocity Verlet needs it)"},
-  {"fy", CK_GRAIN, DL__H5_F64, C_DBL, OFF(fy), 1, 0, 0, 1, "n", "m d/t^2", "last force y"},
-  {"torque", CK_GRAIN, DL__H5_F64, C_DBL, OFF(tq), 1, 0, 0, 1, "n", "m d^2/t^2", "last torque"},
-  {"r0", CK_GRAIN, DL__H5_F64, C_DBL, OFF(r0), 1, 0, 0, 1, "n", "d", "rest radius"},
-  {"mass", CK_GRAIN, DL__H5_F64, C_DBL, OFF(m), 1, 0, 0, 1, "n", "m", "mass rho pi r0^2"},
-  {"xref", CK_GRAIN, DL__H5_F64, C_DBL, OFF(xref), 1, 0, 0, 1, "n", "d", "x at the last neighbour build"},
-  {"yref", CK_GRAIN, DL__H5_F64, C_DBL, OFF(yref), 1, 0, 0, 1, "n", "d", "y at the last neighbour build"},
-  {"zw", CK_GRAIN, DL__H5_F64, C_DBL, OFF(zw), 3, 0, 0, 1, "n x 3", "d", "wall tangential springs: floor, left, right"},
-  /* the Verlet pair list, list order */
-  {"pair_i", CK_PAIRID, DL__H5_I64, C_I32, OFF(pi), 1, 0, 0, 1, "npair", "1", "grain id of the first end of each pair (memory slot i < j)"},
-  {"pair_j", CK_PAIRID, DL__H5_I64, C_I32, OFF(pj), 1, 0, 0, 1, "npair", "1", "grain id of the second end of each pair"},
-  {"zeta", CK_PAIR, DL__H5_F64, C_DBL, OFF(zeta), 1, DL_EFFECT_FRICTION, 0, 1, "npair", "d", "tangential spring of each pair (0 = no contact)"},
-  /* the stress profile accumulated over the current cycle (series output) */
-  {"acc_sxx", CK_SLICE, DL__H5_F64, C_DBL, OFF(acc_sxx), 1, 0, 0, 1, "acc_nslices", "m d/t^2 / d", "sum of sigma_xx samples per slice"},
-  {"acc_syy", CK_SLICE, DL__H5_F64, C_DBL, OFF(acc_syy), 1, 0, 0, 1, "acc_nslices", "m d/t^2 / d", "sum of sigma_yy samples per slice"},
-  {"acc_sxy", CK_SLICE, DL__H5_F64, C_DBL, OFF(acc_sxy), 1, 0, 0, 1, "acc_nslices", "m d/t^2 / d", "sum of sigma_xy samples per slice"},
-  /* random numbers and the scene */
-  {"rng_state", CK_RNG, DL__H5_U8, C_NONE, OFF(rng), 1, 0, 0, 1, "gsl_rng_size", "bytes", "GSL generator state (gsl_rng_state); attribute gsl_rng_name"},
-  {"scene_text", CK_TEXT, DL__H5_U8, C_NONE, 0, 1, 0, CKF_META, 1, "strlen", "bytes", "full text of the scene file (UTF-8, no NUL)"},
-};
-#undef OFF
-#define DL__NCKFIELDS (sizeof dl__ckfields / sizeof dl__ckfields[0])
+/* The table is the core's (src/state_fields.h, state_fields.c); this layer maps its
+ * element types to HDF5's and adds what a file is: a schema version holding each field. */
+static enum dl__h5_elem dl__ck_h5(enum dl__ck_elem e) {
+  switch (e) {
+  case CKE_I64: return DL__H5_I64;
+  case CKE_F64: return DL__H5_F64;
+  case CKE_U8: return DL__H5_U8;
+  }
+  return DL__H5_U8;
+}
 
 /* Sizes the count expressions depend on (-1: any size accepted). */
 struct dl__ckdims {
@@ -135,7 +62,7 @@ struct dl__ckdims {
 };
 
 static int dl__ck_present(const struct dl__ckfield *f, unsigned effects, int version) {
-  return f->since <= version && (f->need & effects) == f->need;
+  return f->since <= version && dl__ckfield_on(f, effects);
 }
 
 static long dl__ck_count(const struct dl__ckfield *f, const struct dl__ckdims *d) {
@@ -152,10 +79,6 @@ static long dl__ck_count(const struct dl__ckfield *f, const struct dl__ckdims *d
   return -1;
 }
 
-static void *dl__ck_member(const struct dl_sim *s, const struct dl__ckfield *f) {
-  return (char *)s + f->off;
-}
-
 /* ---------------------------------------------------------------- pack/unpack --- */
 /* File-order buffer of field f (malloc'd, >= 1 byte); count elements. */
 static enum dl_status dl__ck_pack(const struct dl_sim *s, const struct dl__ckfield *f, void **out,
@@ -164,13 +87,13 @@ static enum dl_status dl__ck_pack(const struct dl_sim *s, const struct dl__ckfie
                          (long)gsl_rng_size((const gsl_rng *)s->state.rng),
                          s->scene.text ? (long)strlen(s->scene.text) : 0};
   long c = dl__ck_count(f, &d);
-  size_t es = dl__h5_elem_size(f->elem);
+  size_t es = dl__h5_elem_size(dl__ck_h5(f->elem));
   void *b = malloc((size_t)(c > 0 ? c : 1) * es);
   if (!b) return dl_error_set(err, DL_ERR_NOMEM, "checkpoint: out of memory for '%s'", f->name);
-  void *m = dl__ck_member(s, f);
+  void *m = dl__ckfield_member(s, f);
   switch (f->kind) {
   case CK_SCALAR:
-    if (f->elem == DL__H5_F64) {
+    if (f->elem == CKE_F64) {
       *(double *)b = *(const double *)m;
     } else {
       int64_t v = f->ctype == C_INT ? *(const int *)m : f->ctype == C_LONG ? *(const long *)m : *(const int64_t *)m;
@@ -217,13 +140,9 @@ struct dl__ckload {
 };
 
 /* The generator state is copied into GSL as is, so it must be one GSL can reach: for
- * mt19937 (gsl/rng/mt.c: `unsigned long mt[624]; int mti;`) the index in [0, 624] (an
- * index outside reads out of bounds on the next draw) and every word a 32-bit value
- * (a larger one would make gsl_rng_uniform return values >= 1). */
-struct dl__mt_state {
-  unsigned long mt[624];
-  int mti;
-};
+ * mt19937 (struct dl__mt_state, state_fields.h) the index in [0, 624] (an index outside
+ * reads out of bounds on the next draw) and every word a 32-bit value (a larger one
+ * would make gsl_rng_uniform return values >= 1). */
 
 static enum dl_status dl__ck_rng_check(const gsl_rng *r, const void *b, const char *path, struct dl_error *err) {
   if (strcmp(gsl_rng_name(r), "mt19937") || gsl_rng_size(r) != sizeof(struct dl__mt_state))
@@ -244,10 +163,10 @@ static enum dl_status dl__ck_rng_check(const gsl_rng *r, const void *b, const ch
 /* Put a verified file-order buffer of field f into s (s->state.n, s->state.npair already set). */
 static enum dl_status dl__ck_unpack(struct dl_sim *s, struct dl__ckload *L, const struct dl__ckfield *f,
                                     const void *b, struct dl_error *err) {
-  void *m = dl__ck_member(s, f);
+  void *m = dl__ckfield_member(s, f);
   switch (f->kind) {
   case CK_SCALAR:
-    if (f->elem == DL__H5_F64) {
+    if (f->elem == CKE_F64) {
       *(double *)m = *(const double *)b;
     } else {
       int64_t v = *(const int64_t *)b;
@@ -329,19 +248,19 @@ static uint64_t dl__mix64(uint64_t x) {
 uint64_t dl_sim_state_digest(const struct dl_sim *s, unsigned flags) {
   const int any_order = (flags & DL_DIGEST_ANY_ORDER) != 0;
   uint64_t h = DL__FNV_BASIS;
-  for (size_t q = 0; q < DL__NCKFIELDS; q++) {
+  for (size_t q = 0; q < dl__nckfields; q++) {
     const struct dl__ckfield *f = &dl__ckfields[q];
     if ((f->flags & (CKF_META | CKF_BUDGET)) ||
         !dl__ck_present(f, s->scene.effects, DL_CHECKPOINT_SCHEMA_VERSION))
       continue;
-    const void *m = dl__ck_member(s, f);
+    const void *m = dl__ckfield_member(s, f);
     if (any_order && (f->kind == CK_ORDER || f->kind == CK_PAIR ||
                       (f->kind == CK_PAIRID && f->off != offsetof(struct dl_sim, state.pi))))
       continue; /* the memory order is left out; ζ and pair_j go with pair_i below */
     h = dl__fnv(h, f->name, strlen(f->name) + 1);
     switch (f->kind) {
     case CK_SCALAR:
-      if (f->elem == DL__H5_F64) {
+      if (f->elem == CKE_F64) {
         h = dl__fnv(h, m, sizeof(double));
       } else {
         const int64_t v = f->ctype == C_INT ? *(const int *)m
@@ -519,9 +438,10 @@ long long dl_checkpoint_size_bound(const struct dl_sim *s) {
                          (long)gsl_rng_size((const gsl_rng *)s->state.rng),
                          s->scene.text ? (long)strlen(s->scene.text) : 0};
   long long raw = 0;
-  for (size_t q = 0; q < DL__NCKFIELDS; q++)
-    raw += (long long)dl__ck_count(&dl__ckfields[q], &d) * (long long)dl__h5_elem_size(dl__ckfields[q].elem);
-  return raw + raw / 10 + 3072LL * (long long)DL__NCKFIELDS + 8192; /* 2.6 kB a dataset measured */
+  for (size_t q = 0; q < dl__nckfields; q++)
+    raw += (long long)dl__ck_count(&dl__ckfields[q], &d) *
+           (long long)dl__h5_elem_size(dl__ck_h5(dl__ckfields[q].elem));
+  return raw + raw / 10 + 3072LL * (long long)dl__nckfields + 8192; /* 2.6 kB a dataset measured */
 }
 
 static enum dl_status dl__ck_write_file(const struct dl_sim *s, const char *tmp, long series_frames,
@@ -565,7 +485,7 @@ static enum dl_status dl__ck_write_file(const struct dl_sim *s, const char *tmp,
     if ((st = dl__h5_attr_write_i64(f, tmp, "/", "header_crc32", (int64_t)dl__ck_header_crc(&h), err)))
       goto fail;
   }
-  for (size_t q = 0; q < DL__NCKFIELDS; q++) {
+  for (size_t q = 0; q < dl__nckfields; q++) {
     const struct dl__ckfield *fd = &dl__ckfields[q];
     if (!dl__ck_present(fd, sc->effects, DL_CHECKPOINT_SCHEMA_VERSION)) continue;
     long c = 0;
@@ -577,7 +497,7 @@ static enum dl_status dl__ck_write_file(const struct dl_sim *s, const char *tmp,
       dims[0] = (hsize_t)(c / fd->ncomp);
       dims[1] = (hsize_t)fd->ncomp;
     }
-    if ((st = dl__h5_write_array(f, tmp, fd->name, fd->elem, rank, dims, buf, fd->units, fd->doc, err)))
+    if ((st = dl__h5_write_array(f, tmp, fd->name, dl__ck_h5(fd->elem), rank, dims, buf, fd->units, fd->doc, err)))
       goto fail;
     if (fd->kind == CK_RNG &&
         (st = dl__h5_attr_write_str(f, tmp, fd->name, "gsl_rng_name", gsl_rng_name((const gsl_rng *)s->state.rng), err)))
@@ -631,14 +551,14 @@ enum dl_status dl_checkpoint_write(const struct dl_sim *s, const char *path, lon
 /* ---------------------------------------------------------------- load ---------- */
 static enum dl_status dl__ck_read_text(hid_t f, const char *path, char **text, struct dl_error *err) {
   const struct dl__ckfield *ft = NULL;
-  for (size_t q = 0; q < DL__NCKFIELDS; q++)
+  for (size_t q = 0; q < dl__nckfields; q++)
     if (dl__ckfields[q].kind == CK_TEXT) ft = &dl__ckfields[q];
   int rank;
   hsize_t dims[2];
   void *b;
   size_t c;
-  enum dl_status st = dl__h5_read_array(f, path, ft->name, ft->elem, DL__H5_ANY, DL__CK_TEXT_MAX, &rank, dims,
-                                        &b, &c, err);
+  enum dl_status st = dl__h5_read_array(f, path, ft->name, dl__ck_h5(ft->elem), DL__H5_ANY, DL__CK_TEXT_MAX, &rank,
+                                        dims, &b, &c, err);
   if (st) return st;
   char *t = realloc(b, c + 1);
   if (!t) {
@@ -787,13 +707,13 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     goto fail;
   }
   sc0->derived.n_total = use->init.n > 0 ? use->init.n : use->n_grains; /* as dl__sim_alloc */
-  for (size_t q = 0; q < DL__NCKFIELDS; q++) {
+  for (size_t q = 0; q < dl__nckfields; q++) {
     const struct dl__ckfield *fd = &dl__ckfields[q];
     if (fd->kind != CK_SCALAR || !dl__ck_present(fd, use->effects, version)) continue;
     int rank;
     hsize_t dims[2];
     size_t c;
-    if ((st = dl__h5_read_array(f, path, fd->name, fd->elem, 1, 1, &rank, dims, &b, &c, err))) goto fail;
+    if ((st = dl__h5_read_array(f, path, fd->name, dl__ck_h5(fd->elem), 1, 1, &rank, dims, &b, &c, err))) goto fail;
     if ((st = dl__ck_unpack(sc0, &L, fd, b, err))) goto fail;
     free(b);
     b = NULL;
@@ -831,7 +751,7 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     free(s->scene.text);
     s->scene.text = t;
   }
-  for (size_t q = 0; q < DL__NCKFIELDS; q++) {
+  for (size_t q = 0; q < dl__nckfields; q++) {
     const struct dl__ckfield *fd = &dl__ckfields[q];
     if (fd->kind != CK_SCALAR || !dl__ck_present(fd, use->effects, version)) continue;
     size_t sz = fd->ctype == C_INT ? sizeof(int) : fd->ctype == C_LONG ? sizeof(long) : 8;
@@ -844,7 +764,7 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
   }
   struct dl__ckdims d = {s->state.n, s->state.npair, s->state.acc_nslices, use->effects, (long)gsl_rng_size((gsl_rng *)s->state.rng), -1};
   /* every array's declared size, before anything is allocated from the counters */
-  for (size_t q = 0; q < DL__NCKFIELDS; q++) {
+  for (size_t q = 0; q < dl__nckfields; q++) {
     const struct dl__ckfield *fd = &dl__ckfields[q];
     if (fd->kind == CK_SCALAR || fd->kind == CK_TEXT || !dl__ck_present(fd, use->effects, version)) continue;
     size_t c;
@@ -870,14 +790,15 @@ static enum dl_status dl__ck_load_file(hid_t f, const char *path, const struct d
     s->state.acc_samples = samples;
   }
   /* pass 2: arrays, in table order (memory order before the arrays that need it) */
-  for (size_t q = 0; q < DL__NCKFIELDS; q++) {
+  for (size_t q = 0; q < dl__nckfields; q++) {
     const struct dl__ckfield *fd = &dl__ckfields[q];
     if (fd->kind == CK_SCALAR || fd->kind == CK_TEXT || !dl__ck_present(fd, use->effects, version)) continue;
     int rank;
     hsize_t dims[2];
     size_t c;
     long want = dl__ck_count(fd, &d);
-    if ((st = dl__h5_read_array(f, path, fd->name, fd->elem, (size_t)want, (size_t)want, &rank, dims, &b, &c, err)))
+    if ((st = dl__h5_read_array(f, path, fd->name, dl__ck_h5(fd->elem), (size_t)want, (size_t)want, &rank, dims, &b,
+                                &c, err)))
       goto fail;
     if ((long)c != want || (fd->kind == CK_GRAIN && fd->ncomp > 1 && (rank != 2 || (int)dims[1] != fd->ncomp))) {
       st = dl_error_set(err, DL_ERR_CORRUPT, "%s: dataset '%s' has %zu elements, expected %s = %ld", path,
@@ -1103,7 +1024,7 @@ static enum dl_status dl__ck_verify(hid_t f, const char *path, const struct dl__
   void *b = NULL;
   struct dl__ckload L = {path, NULL};
   struct dl__ckdims d = {0, 0, 0, (unsigned)h->effects, -1, -1};
-  for (size_t q = 0; q < DL__NCKFIELDS; q++) {
+  for (size_t q = 0; q < dl__nckfields; q++) {
     const struct dl__ckfield *fd = &dl__ckfields[q];
     if (!dl__ck_present(fd, (unsigned)h->effects, (int)h->version)) continue;
     if (fd->kind == CK_TEXT) {
@@ -1115,7 +1036,8 @@ static enum dl_status dl__ck_verify(hid_t f, const char *path, const struct dl__
     hsize_t dims[2];
     size_t c;
     long want = dl__ck_count(fd, &d);
-    enum dl_status st = dl__h5_read_array(f, path, fd->name, fd->elem, want >= 0 ? (size_t)want : DL__H5_ANY,
+    enum dl_status st = dl__h5_read_array(f, path, fd->name, dl__ck_h5(fd->elem),
+                                          want >= 0 ? (size_t)want : DL__H5_ANY,
                                           want >= 0 ? (size_t)want : (size_t)1 << 24, &rank, dims, &b, &c, err);
     if (st) return st;
     if (fd->kind == CK_SCALAR) {
@@ -1193,7 +1115,7 @@ enum dl_status dl_checkpoint_diff(const char *a, const char *b, int *identical, 
     /* verify the whole file first: a damaged file is an error, not a difference */
     if ((st = dl__ck_verify(f[k], paths[k], &h[k], tmp[k], &text[k], err))) goto done;
   }
-  for (size_t qf = 0; qf < DL__NCKFIELDS; qf++) {
+  for (size_t qf = 0; qf < dl__nckfields; qf++) {
     const struct dl__ckfield *fd = &dl__ckfields[qf];
     int pa = dl__ck_present(fd, (unsigned)h[0].effects, (int)h[0].version);
     int pb = dl__ck_present(fd, (unsigned)h[1].effects, (int)h[1].version);
@@ -1208,10 +1130,10 @@ enum dl_status dl_checkpoint_diff(const char *a, const char *b, int *identical, 
     hsize_t dims[2][2];
     size_t c[2];
     for (int k = 0; k < 2; k++)
-      if ((st = dl__h5_read_array(f[k], paths[k], fd->name, fd->elem, DL__H5_ANY, DL__CK_TEXT_MAX, &rank[k],
-                                  dims[k], &buf[k], &c[k], err)))
+      if ((st = dl__h5_read_array(f[k], paths[k], fd->name, dl__ck_h5(fd->elem), DL__H5_ANY, DL__CK_TEXT_MAX,
+                                  &rank[k], dims[k], &buf[k], &c[k], err)))
         goto done;
-    size_t es = dl__h5_elem_size(fd->elem);
+    size_t es = dl__h5_elem_size(dl__ck_h5(fd->elem));
     if (c[0] == c[1] && !memcmp(buf[0], buf[1], c[0] * es)) {
       free(buf[0]);
       free(buf[1]);
@@ -1232,12 +1154,12 @@ enum dl_status dl_checkpoint_diff(const char *a, const char *b, int *identical, 
       const int nc = fd->kind == CK_GRAIN ? fd->ncomp : 1;
       for (size_t e = 0; e < c[0]; e++) {
         double d;
-        if (fd->elem == DL__H5_F64) {
+        if (fd->elem == CKE_F64) {
           double x = ((double *)buf[0])[e], y = ((double *)buf[1])[e];
           if (!memcmp(&x, &y, sizeof x)) continue;
           d = fabs(x - y);
           if (!(d == d)) d = INFINITY;
-        } else if (fd->elem == DL__H5_I64) {
+        } else if (fd->elem == CKE_I64) {
           int64_t x = ((int64_t *)buf[0])[e], y = ((int64_t *)buf[1])[e];
           if (x == y) continue;
           d = fabs((double)x - (double)y);
@@ -1253,7 +1175,7 @@ enum dl_status dl_checkpoint_diff(const char *a, const char *b, int *identical, 
         }
       }
       const char *ix = dl__ck_index_name(fd);
-      if (fd->elem == DL__H5_F64) {
+      if (fd->elem == CKE_F64) {
         used = dl__append(report, report_size, used,
                           "%s%s: %zu of %zu values differ; first at %s %zu: %.17g vs %.17g; "
                           "largest |difference| %.3e at %s %zu\n",
@@ -1262,7 +1184,7 @@ enum dl_status dl_checkpoint_diff(const char *a, const char *b, int *identical, 
       } else if (fd->kind == CK_TEXT) {
         used = dl__append(report, report_size, used, "%s: the scene texts differ (from byte %zu; not state)\n",
                           fd->name, first);
-      } else if (fd->elem == DL__H5_I64) {
+      } else if (fd->elem == CKE_I64) {
         used = dl__append(report, report_size, used,
                           "%s%s: %zu of %zu values differ; first at %s %zu: %lld vs %lld; largest "
                           "|difference| %.0f at %s %zu\n",

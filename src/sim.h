@@ -75,8 +75,9 @@ typedef void (*dl__force_fn)(struct dl_sim *s, int b, const struct dl__fac *fc);
  * Tests and benchmarks may read any group (and set up a state to test).
  * Groups are members by value, not pointers: s->state.x is one load, as s->x was. */
 
-/* STATE: everything a checkpoint stores (restart/checkpoint.c's field table lists
- * exactly these fields, restart/SCHEMA.md documents them) and the future depends on. */
+/* STATE: everything a checkpoint stores and the future depends on. The state field table
+ * (dl__ckfields[], state_fields.h / state_fields.c) lists exactly these fields but cap and
+ * pair_cap, with the dataset each one is in; restart/SCHEMA.md documents them. */
 struct dl__state {
   long n;        /* grains present now (deposition inserts; <= n_total)             */
   long cap;      /* allocated slots of the per-grain arrays (not saved)              */
