@@ -58,7 +58,8 @@ typedef void (*dl__force_fn)(struct dl_sim *s, int b, const struct dl__fac *fc);
  *                          through the packed sums F, τ), neighbor.c (memory order, pair
  *                          list, xref/yref, s_build, last_build), protocol.c (stage
  *                          counters, deposition, rng), observe.c (acc_*, energy_*), branch.c and
- *                          restart/checkpoint.c (load); r series, hash (state_hash.c)
+ *                          restart/checkpoint.c (load); r series, hash and digest
+ *                          (state_hash.c, through the field table of state_fields.c)
  *   derived  sim.c         w protocol.c (a rained-in grain's r, 1/m, 1/I, slot; rmax0),
  *                          integrator.c (r and s, 1/s, ds/dt as the steps go on),
  *                          neighbor.c (the sort permutes r, 1/m, 1/I, rewrites slot);

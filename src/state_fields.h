@@ -6,11 +6,12 @@
  * dataset of a checkpoint with its kind (scalar, per-grain array, pair list, ...), its
  * element type in the file, the C type and offset of the struct dl_sim member it comes
  * from, the effects it needs, its flags, the first schema version that holds it, its
- * count expression, units and doc. The state digest (dl_sim_state_digest) walks it, and
- * so do the checkpoint writer, reader, verifier and diff (restart/checkpoint.c), which
- * map the element types to HDF5's; nothing here needs HDF5. A field added to the table
- * is hashed, saved, restored, verified and compared at once (STYLE.md convention 8);
- * restart/SCHEMA.md documents every row. The table itself is in state_fields.c. */
+ * count expression, units and doc. The state digest (dl_sim_state_digest, state_hash.c)
+ * walks it, and so do the checkpoint writer, reader, verifier and diff
+ * (restart/checkpoint.c), which map the element types to HDF5's; nothing here needs HDF5.
+ * A field added to the table is hashed, saved, restored, verified and compared at once
+ * (STYLE.md convention 8); restart/SCHEMA.md documents every row. The table itself is in
+ * state_fields.c. */
 #ifndef DILATO_STATE_FIELDS_H
 #define DILATO_STATE_FIELDS_H
 
