@@ -78,7 +78,8 @@ typedef void (*dl__force_fn)(struct dl_sim *s, int b, const struct dl__fac *fc);
 
 /* STATE: everything a checkpoint stores and the future depends on. The state field table
  * (dl__ckfields[], state_fields.h / state_fields.c) lists exactly these fields but cap and
- * pair_cap, with the dataset each one is in; restart/SCHEMA.md documents them. */
+ * pair_cap, with the dataset each one is in; restart/SCHEMA.md documents them
+ * (test_state_fields checks all three against one another). */
 struct dl__state {
   long n;        /* grains present now (deposition inserts; <= n_total)             */
   long cap;      /* allocated slots of the per-grain arrays (not saved)              */

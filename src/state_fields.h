@@ -10,8 +10,8 @@
  * walks it, and so do the checkpoint writer, reader, verifier and diff
  * (restart/checkpoint.c), which map the element types to HDF5's; nothing here needs HDF5.
  * A field added to the table is hashed, saved, restored, verified and compared at once
- * (STYLE.md convention 8); restart/SCHEMA.md documents every row. The table itself is in
- * state_fields.c. */
+ * (STYLE.md convention 8); restart/SCHEMA.md documents every row (test_state_fields
+ * checks both against the table). The table itself is in state_fields.c. */
 #ifndef DILATO_STATE_FIELDS_H
 #define DILATO_STATE_FIELDS_H
 

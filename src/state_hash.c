@@ -52,7 +52,8 @@ static uint64_t dl__mix64(uint64_t x) {
 /* dl_sim_state_digest (dilato.h): the state field table walked as the checkpoint writer
  * walks it, with the values the writer would store (ids for slots, id order for grains),
  * hashed in place. Every row a state of these effects holds counts: every row has
- * since <= the current schema version, so these are the rows a new checkpoint holds. */
+ * since <= the current schema version (test_state_fields), so these are the rows a new
+ * checkpoint holds. */
 uint64_t dl_sim_state_digest(const struct dl_sim *s, unsigned flags) {
   const int any_order = (flags & DL_DIGEST_ANY_ORDER) != 0;
   uint64_t h = DL__FNV_BASIS;

@@ -14,6 +14,8 @@ endforeach()
 
 # dl_sim_state_digest: every stored field counts, in id order, whatever the thread count.
 dl_add_c_test(test_state_hash SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_state_hash.c LABELS restart)
+# The state field table (src/state_fields.c) against struct dl__state and restart/SCHEMA.md.
+dl_add_c_test(test_state_fields SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_state_fields.c LABELS restart TIMEOUT 30)
 
 # The program that wrote restart/fixtures/v1-cycle.h5 (kept to document and regenerate
 # the fixture's hash file; a released fixture .h5 is never regenerated).
