@@ -28,6 +28,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "contact_law.h"
 #include "sim.h"
 
 #define DL__VALID_OVERLAP 0.25 /* d: the overlap at which the step loop stops (integrator.c) */
@@ -58,7 +59,7 @@ enum dl_status dl__validate_state(const struct dl_sim *s, const char *path, stru
   const double rdot = (sc->steps_per_cycle > 0 && sc->dt > 0)
                           ? fabs(sc->amplitude) * M_PI / ((double)sc->steps_per_cycle * sc->dt)
                           : 0.0;
-  const double R = 0.5 * sc->diameter, kn2R = 2.0 * sc->kn / R, etaR2 = sc->eta * R / 2.0;
+  const double R = 0.5 * sc->diameter, kn2R = dl_law_kn2R(sc->kn, R), etaR2 = dl_law_etaR2(sc->eta, R);
   const int cut = sc->slip == DL_SLIP_CUT;
   const int friction = (sc->effects & DL_EFFECT_FRICTION) != 0;
   const int wall_friction = (sc->effects & DL_EFFECT_WALL_FRICTION) != 0;
@@ -124,7 +125,7 @@ enum dl_status dl__validate_state(const struct dl_sim *s, const char *path, stru
       const long long idi = (long long)st->id[i], idj = (long long)st->id[j];
       if (!isfinite(z) || cut) {
         const double ri = st->r0[i] * grow, rj = st->r0[j] * grow;
-        const double reff_max = ri * rj / (ri + rj), reff_min = st->r0[i] * st->r0[j] / (st->r0[i] + st->r0[j]);
+        const double reff_max = dl_law_reff(ri, rj), reff_min = dl_law_reff(st->r0[i], st->r0[j]);
         const double dvx = st->vx[j] - st->vx[i], dvy = st->vy[j] - st->vy[i];
         const double vc = sqrt(dvx * dvx + dvy * dvy) + (st->r0[i] + st->r0[j]) * rdot;
         const double fmax = kn2R * reff_max * 2.0 * lim + etaR2 / reff_min * 2.0 * vc;

@@ -37,6 +37,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "contact_law.h"
 #include "force.h"
 #include "sim.h"
 
@@ -229,7 +230,7 @@ enum dl_status dl__branch_apply(const struct dl_scene *sc, const char *where, co
     for (long k = 1; k < s->state.n; k++)
       if (s->state.r0[k] < rmin) rmin = s->state.r0[k];
     const double R = 0.5 * nsc.diameter, m = nsc.density * M_PI * rmin * rmin;
-    const double lim = 2.0 / sqrt(2.0 * nsc.kn * rmin / R / m);
+    const double lim = dl_law_dt_limit(nsc.kn, R, rmin, m);
     if (!(nsc.dt < lim)) {
       st = dl__branch_refuse(err, sc, "integration.dt",
                              "%.6g is at or above the stability limit %.6g of the source's smallest "

@@ -77,26 +77,17 @@ enum dl_status dl__sim_contacts(const struct dl_sim *s, struct dl_series_contact
     const long a = g->pi[p], b = g->pj[p];
     const double r0a = g->r0[a], r0b = g->r0[b];
     const double ra = dil ? r0a * sf : dv->r[a], rb = dil ? r0b * sf : dv->r[b];
-    const double dx = g->x[b] - g->x[a], dy = g->y[b] - g->y[a], rs = ra + rb;
-    const double d2 = dx * dx + dy * dy;
-    if (!(d2 < rs * rs)) continue;
-    const double dist = sqrt(d2), inv = 1.0 / dist;
-    const double nx = dx * inv, ny = dy * inv, delta = rs - dist;
+    double nx, ny, delta;
+    if (!dl_law_pair_geometry(g->x[b] - g->x[a], g->y[b] - g->y[a], ra + rb, &nx, &ny, &delta)) continue;
     const double dvx = DL__VH(g->vx, g->fx, b) - DL__VH(g->vx, g->fx, a);
     const double dvy = DL__VH(g->vy, g->fy, b) - DL__VH(g->vy, g->fy, a);
-    double ddelta = 0.0;
-    if (damp) {
-      ddelta = -(dvx * nx + dvy * ny);
-      if (dil) ddelta += (r0a + r0b) * sdot;
-    }
-    const double fn = dl_law_normal_inv(kn2R, etaR2, s->nbr.preff0[p] * sf, s->nbr.pireff0[p] * isf, delta,
-                                        ddelta, damp, clamp);
+    const double ddelta =
+        damp ? dl_law_pair_normal_rate(dvx, dvy, nx, ny, r0a, r0b, sdot, dil) : 0.0;
+    const double fn = dl_law_pair_normal(kn2R, etaR2, s->nbr.preff0[p], s->nbr.pireff0[p], sf, isf, delta,
+                                         ddelta, damp, clamp);
     const double ftl = fric ? dl_law_tangential_force(kt, dv->mu, fn, g->zeta[p]) : 0.0;
-    double fjx = fn * nx, fjy = fn * ny; /* the force on b, as force.c sums it */
-    if (fric) {
-      fjx -= ftl * ny;
-      fjy += ftl * nx;
-    }
+    double fjx, fjy; /* the force on b, as force.c sums it */
+    dl_law_pair_force(fn, ftl, nx, ny, &fjx, &fjy, fric);
     struct dl_series_contact *q = &c[m++];
     const int a_first = g->id[a] < g->id[b];
     const long i = a_first ? a : b;
@@ -107,48 +98,43 @@ enum dl_status dl__sim_contacts(const struct dl_sim *s, struct dl_series_contact
     q->fy = a_first ? -fjy : fjy;
     q->fn = fn;
     q->ft = -ftl;
-    q->cx = g->x[i] + (ri - 0.5 * delta) * (sgn * nx);
-    q->cy = g->y[i] + (ri - 0.5 * delta) * (sgn * ny);
+    q->cx = g->x[i] + dl_law_contact_arm(ri, delta) * (sgn * nx);
+    q->cy = g->y[i] + dl_law_contact_arm(ri, delta) * (sgn * ny);
     q->sliding = dl__sliding(fric, dv->mu, fn, q->ft);
   }
   const double L = s->scene.width, muw = dv->muw;
   for (long w = s->nbr.wstart[0]; w < s->nbr.wstart[DL_NBLOCK]; w++) {
     const long k = s->nbr.wl[w];
     const double x = g->x[k], y = g->y[k], r = dv->r[k];
-    const double rdot = dil ? g->r0[k] * sdot : 0.0;
+    const double rdot = dil ? dl_law_wall_growth(g->r0[k], sdot) : 0.0;
     const double vhx = DL__VH(g->vx, g->fx, k), vhy = DL__VH(g->vy, g->fy, k);
-    /* floor, left, right: overlap, its rate, the law's F_t → ft, fx, fy, contact point */
-    const double del[3] = {r - y, r - x, r - (L - x)};
-    const double dd[3] = {rdot - vhy, rdot - vhx, rdot + vhx};
-    for (int wall = 0; wall < 3; wall++) {
-      if (!(del[wall] > 0.0)) continue;
-      const double fn = dl_law_normal(kn2R, etaR2, r, del[wall], dd[wall], damp, clamp);
+    /* floor, left, right: the law's F_n and F_t → ft, fx, fy, contact point */
+    for (int wall = DL_LAW_FLOOR; wall <= DL_LAW_RIGHT; wall++) {
+      const double del = dl_law_wall_overlap(wall, x, y, r, L);
+      if (!(del > 0.0)) continue;
+      const double fn =
+          dl_law_normal(kn2R, etaR2, r, del, dl_law_wall_normal_rate(wall, vhx, vhy, rdot), damp, clamp);
       const double ftl = wfric ? dl_law_tangential_force(kt, muw, fn, g->zw[3 * k + wall]) : 0.0;
       struct dl_series_contact *q = &c[m++];
       q->i = g->id[k];
       q->fn = fn;
+      dl_law_wall_force(wall, fn, ftl, &q->fx, &q->fy);
+      /* the series' t = (−n_y, n_x) with n towards the wall: the law's t, but reversed at
+       * the left wall */
+      q->ft = wall == DL_LAW_LEFT ? -ftl : ftl;
       switch (wall) {
-      case 0:
+      case DL_LAW_FLOOR:
         q->j = DL_CONTACT_FLOOR;
-        q->fx = ftl;
-        q->fy = fn;
-        q->ft = ftl;
         q->cx = x;
         q->cy = 0.0;
         break;
-      case 1:
+      case DL_LAW_LEFT:
         q->j = DL_CONTACT_LEFT;
-        q->fx = fn;
-        q->fy = ftl;
-        q->ft = -ftl;
         q->cx = 0.0;
         q->cy = y;
         break;
       default:
         q->j = DL_CONTACT_RIGHT;
-        q->fx = -fn;
-        q->fy = ftl;
-        q->ft = ftl;
         q->cx = L;
         q->cy = y;
         break;

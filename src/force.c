@@ -24,68 +24,50 @@
 /* The flags `fl` of a kernel variant are the scene's effects themselves (DL_EFFECT_*,
  * dilato/scene.h), those of them the force kernels read: see dl__force_flags. */
 
+/* One wall's contact with grain k (wall a compile-time constant once inlined): its force
+ * and torque added to the grain's sums, its spring advanced (or cleared out of contact),
+ * the largest overlap kept; the law and its geometry from contact_law.h. */
+static inline __attribute__((always_inline)) void dl__wall_one(
+    struct dl_sim *restrict s, long k, const int wall, const double x, const double y,
+    const double r, const double rdot, double *fx, double *fy, double *tq, double *dmax,
+    double *zw, const int fl) {
+  const int damp = fl & DL_EFFECT_NORMAL_DAMPING, clamp = fl & DL_EFFECT_CLAMP;
+  const int wfric = fl & DL_EFFECT_WALL_FRICTION, cut = !(fl & DL_EFFECT_SLIP_NEVER);
+  const double d = dl_law_wall_overlap(wall, x, y, r, s->scene.width);
+  if (d > 0.0) {
+    if (d > *dmax) *dmax = d;
+    const double fn = dl_law_normal(s->derived.kn2R, s->derived.etaR2, r, d,
+                                    dl_law_wall_normal_rate(wall, s->state.vx[k], s->state.vy[k], rdot),
+                                    damp, clamp);
+    dl_law_wall_add_normal(wall, fn, fx, fy); /* dl_law_wall_add in its two parts */
+    if (wfric) {
+      const double ft = dl_law_tangential(s->derived.kt, s->derived.muw, fn, &zw[wall],
+                                          dl_law_wall_tangential_velocity(wall, s->state.vx[k], s->state.vy[k],
+                                                                          s->state.w[k], r),
+                                          s->derived.dt, cut);
+      dl_law_wall_add_tangential(wall, ft, r, fx, fy, tq);
+    }
+  } else if (wfric) {
+    zw[wall] = 0.0;
+  }
+}
+
 /* Wall contacts of grain k, added to its body forces (only grains of the wall list,
- * those that can reach a wall before the next neighbour build). */
+ * those that can reach a wall before the next neighbour build): the floor, the left wall,
+ * the right wall, in this order (the summation order). */
 static inline __attribute__((always_inline)) double dl__wall_grain(struct dl_sim *restrict s,
                                                                    long k, const double sdot,
                                                                    const int fl) {
   /* the variant's effects (compile-time constants once inlined) */
-  const int damp = fl & DL_EFFECT_NORMAL_DAMPING, clamp = fl & DL_EFFECT_CLAMP;
   const int dil = fl & DL_EFFECT_DILATION, wfric = fl & DL_EFFECT_WALL_FRICTION;
-  const int cut = !(fl & DL_EFFECT_SLIP_NEVER);
   double dmax = 0.0;
   const double x = s->state.x[k], y = s->state.y[k], r = s->derived.r[k];
-  const double rdot = dil ? s->state.r0[k] * sdot : 0.0;
+  const double rdot = dil ? dl_law_wall_growth(s->state.r0[k], sdot) : 0.0;
   double fx = s->scratch.f4[k][0], fy = s->scratch.f4[k][1], tq = s->scratch.f4[k][2];
   double *zw = wfric ? s->state.zw + 3 * k : NULL;
-  /* floor y = 0: normal +y, tangent +x, contact point (0, -r) */
-  double d = r - y;
-  if (d > 0.0) {
-    if (d > dmax) dmax = d;
-    double fn =
-        dl_law_normal(s->derived.kn2R, s->derived.etaR2, r, d, rdot - s->state.vy[k], damp, clamp);
-    fy += fn;
-    if (wfric) {
-      double ft = dl_law_tangential(s->derived.kt, s->derived.muw, fn, &zw[0],
-                                    s->state.vx[k] + s->state.w[k] * r, s->derived.dt, cut);
-      fx += ft;
-      tq += r * ft;
-    }
-  } else if (wfric) {
-    zw[0] = 0.0;
-  }
-  /* left wall x = 0: normal +x, tangent +y, contact point (-r, 0) */
-  d = r - x;
-  if (d > 0.0) {
-    if (d > dmax) dmax = d;
-    double fn =
-        dl_law_normal(s->derived.kn2R, s->derived.etaR2, r, d, rdot - s->state.vx[k], damp, clamp);
-    fx += fn;
-    if (wfric) {
-      double ft = dl_law_tangential(s->derived.kt, s->derived.muw, fn, &zw[1],
-                                    s->state.vy[k] - s->state.w[k] * r, s->derived.dt, cut);
-      fy += ft;
-      tq -= r * ft;
-    }
-  } else if (wfric) {
-    zw[1] = 0.0;
-  }
-  /* right wall x = L: normal -x, tangent +y, contact point (+r, 0) */
-  d = r - (s->scene.width - x);
-  if (d > 0.0) {
-    if (d > dmax) dmax = d;
-    double fn =
-        dl_law_normal(s->derived.kn2R, s->derived.etaR2, r, d, rdot + s->state.vx[k], damp, clamp);
-    fx -= fn;
-    if (wfric) {
-      double ft = dl_law_tangential(s->derived.kt, s->derived.muw, fn, &zw[2],
-                                    s->state.vy[k] + s->state.w[k] * r, s->derived.dt, cut);
-      fy += ft;
-      tq += r * ft;
-    }
-  } else if (wfric) {
-    zw[2] = 0.0;
-  }
+  dl__wall_one(s, k, DL_LAW_FLOOR, x, y, r, rdot, &fx, &fy, &tq, &dmax, zw, fl);
+  dl__wall_one(s, k, DL_LAW_LEFT, x, y, r, rdot, &fx, &fy, &tq, &dmax, zw, fl);
+  dl__wall_one(s, k, DL_LAW_RIGHT, x, y, r, rdot, &fx, &fy, &tq, &dmax, zw, fl);
   s->scratch.f4[k] = (dl_v4){fx, fy, tq, 0.0};
   return dmax;
 }
@@ -127,34 +109,26 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
     const double r0i = dil ? r0[i] : 0.0, r0j = dil ? r0[j] : 0.0;
     const double ri = dil ? r0i * sf : r[i], rj = dil ? r0j * sf : r[j];
     const double dx = x[j] - x[i], dy = y[j] - y[i], rs = ri + rj;
-    const double d2 = dx * dx + dy * dy;
-    const int in = d2 < rs * rs;
-    const double dist = sqrt(d2);
-    const double inv = 1.0 / dist;
-    const double nx = dx * inv, ny = dy * inv;
-    const double delta = rs - dist;
+    double nx, ny, delta;
+    const int in = dl_law_pair_geometry(dx, dy, rs, &nx, &ny, &delta);
     double dvx = 0.0, dvy = 0.0, ddelta = 0.0;
     if (damp || fric) {
       dvx = vx[j] - vx[i];
       dvy = vy[j] - vy[i];
     }
-    if (damp) {
-      ddelta = -(dvx * nx + dvy * ny);
-      if (dil) ddelta += (r0i + r0j) * sdot;
-    }
+    if (damp) ddelta = dl_law_pair_normal_rate(dvx, dvy, nx, ny, r0i, r0j, sdot, dil);
     /* r_eff = r0_eff · s and 1/r_eff = (1/r0_eff) · (1/s), per pair from neighbor.c */
-    const double fn =
-        dl_law_normal_inv(kn2R, etaR2, preff[p] * sf, pireff[p] * isf, delta, ddelta, damp, clamp);
-    double fjx = fn * nx, fjy = fn * ny;
+    const double fn = dl_law_pair_normal(kn2R, etaR2, preff[p], pireff[p], sf, isf, delta, ddelta, damp, clamp);
+    double fjx, fjy; /* the force on j: dl_law_pair_force in its two parts */
+    dl_law_pair_normal_force(fn, nx, ny, &fjx, &fjy);
     if (fric) {
-      const double vt = -dvx * ny + dvy * nx - (w[i] * ri + w[j] * rj);
+      const double vt = dl_law_pair_tangential_velocity(dvx, dvy, nx, ny, w[i], ri, w[j], rj);
       double z = zeta[p]; /* a local: a pointer into zeta would cost the vectorisation */
       const double ft = dl_law_tangential(kt, mu, fn, &z, vt, dt, cut);
       zeta[p] = in ? z : 0.0;
-      fjx -= ft * ny;
-      fjy += ft * nx;
-      oti[u] = in ? -ri * ft : 0.0;
-      otj[u] = in ? -rj * ft : 0.0;
+      dl_law_pair_add_tangential(ft, nx, ny, &fjx, &fjy);
+      oti[u] = in ? dl_law_pair_torque(ri, ft) : 0.0;
+      otj[u] = in ? dl_law_pair_torque(rj, ft) : 0.0;
     }
     /* "in ? f : +0.0" done on the bits (x & -1 = x, x & 0 = +0.0): written as a ternary,
      * gcc 12 pushed the condition into the velocity gathers of the frictionless variants

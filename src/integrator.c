@@ -16,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "contact_law.h"
 #include "force.h"
 #include "integrator.h"
 #include "isa.h"
@@ -58,7 +59,7 @@ static enum dl_status dl__unstable(struct dl_sim *s, struct dl_error *err) {
  * vn > 0: approaching. */
 static void dl__overlap_why(const struct dl_sim *s, double reff, double m_red, double delta,
                             double vn, char *buf, size_t size) {
-  const double k = s->derived.kn2R * reff, f = k * delta, g = s->derived.g;
+  const double k = dl_law_stiffness(s->derived.kn2R, reff), f = k * delta, g = s->derived.g;
   const char *kind = m_red * vn * vn < 0.1 * k * delta * delta
                          ? "nearly at rest against each other: a static overload, k_n too soft "
                            "for the stress carried here"
@@ -72,20 +73,21 @@ static void dl__overlap_why(const struct dl_sim *s, double reff, double m_red, d
 static enum dl_status dl__wall_overlap_error(struct dl_sim *s, double maxw, struct dl_error *err) {
   const double L = s->scene.width;
   for (long k = 0; k < s->state.n; k++) {
-    const double d[3] = {s->derived.r[k] - s->state.y[k], s->derived.r[k] - s->state.x[k],
-                         s->derived.r[k] - (L - s->state.x[k])};
     const char *nm[3] = {"floor", "left wall", "right wall"};
-    const double vin[3] = {-s->state.vy[k], -s->state.vx[k], s->state.vx[k]}; /* into the wall */
-    for (int q = 0; q < 3; q++)
-      if (d[q] >= maxw) {
+    for (int q = DL_LAW_FLOOR; q <= DL_LAW_RIGHT; q++) {
+      const double d = dl_law_wall_overlap(q, s->state.x[k], s->state.y[k], s->derived.r[k], L);
+      if (d >= maxw) {
+        /* the closing speed into the wall: dδ/dt without the radius growth */
+        const double vin = dl_law_wall_normal_rate(q, s->state.vx[k], s->state.vy[k], 0.0);
         char why[256];
-        dl__overlap_why(s, s->derived.r[k], 1.0 / s->derived.inv_m[k], d[q], vin[q], why, sizeof why);
+        dl__overlap_why(s, s->derived.r[k], 1.0 / s->derived.inv_m[k], d, vin, why, sizeof why);
         return dl_error_set(
             err, DL_ERR_UNSTABLE,
             "step %lld, cycle %ld: grain %lld overlaps the %s by %.4g d (limit %.2g d)%s",
             (long long)s->state.step, dl_sim_cycle(s), (long long)s->state.id[k], nm[q],
-            d[q] / s->scene.diameter, DL_OVERLAP_LIMIT, why);
+            d / s->scene.diameter, DL_OVERLAP_LIMIT, why);
       }
+    }
   }
   return dl_error_set(err, DL_ERR_UNSTABLE, "step %lld: wall overlap %.4g d beyond the limit",
                       (long long)s->state.step, maxw / s->scene.diameter);
@@ -94,15 +96,17 @@ static enum dl_status dl__wall_overlap_error(struct dl_sim *s, double maxw, stru
 static enum dl_status dl__overlap_error(struct dl_sim *s, double maxd, struct dl_error *err) {
   /* find the pair for the message */
   for (long p = 0; p < s->state.npair; p++) {
-    long i = s->state.pi[p], j = s->state.pj[p];
-    double dx = s->state.x[j] - s->state.x[i], dy = s->state.y[j] - s->state.y[i];
-    double d = s->derived.r[i] + s->derived.r[j] - sqrt(dx * dx + dy * dy);
+    const long i = s->state.pi[p], j = s->state.pj[p];
+    const double ri = s->derived.r[i], rj = s->derived.r[j];
+    double nx, ny, d;
+    dl_law_pair_geometry(s->state.x[j] - s->state.x[i], s->state.y[j] - s->state.y[i], ri + rj, &nx, &ny, &d);
     if (d >= maxd) {
-      const double dist = sqrt(dx * dx + dy * dy), nx = dist > 0 ? dx / dist : 0, ny = dist > 0 ? dy / dist : 1;
-      const double vn = -((s->state.vx[j] - s->state.vx[i]) * nx + (s->state.vy[j] - s->state.vy[i]) * ny);
-      const double ri = s->derived.r[i], rj = s->derived.r[j];
+      if (isnan(nx) || isnan(ny)) nx = 0.0, ny = 1.0; /* the centres coincide: no normal */
+      /* the closing speed: dδ/dt without the radius growth */
+      const double vn = dl_law_pair_normal_rate(s->state.vx[j] - s->state.vx[i], s->state.vy[j] - s->state.vy[i],
+                                                nx, ny, 0.0, 0.0, 0.0, 0);
       char why[256];
-      dl__overlap_why(s, ri * rj / (ri + rj), 1.0 / (s->derived.inv_m[i] + s->derived.inv_m[j]), d, vn,
+      dl__overlap_why(s, dl_law_reff(ri, rj), 1.0 / (s->derived.inv_m[i] + s->derived.inv_m[j]), d, vn,
                       why, sizeof why);
       return dl_error_set(
           err, DL_ERR_UNSTABLE,

@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "contact_law.h"
 #include "force.h"
 #include "sim.h"
 
@@ -108,8 +109,8 @@ enum dl_status dl__neighbor_index(struct dl_sim *s, struct dl_error *err) {
   }
   for (long q = 0; q < s->state.npair; q++) {
     double a = s->state.r0[s->state.pi[q]], b2 = s->state.r0[s->state.pj[q]];
-    s->nbr.preff0[q] = a * b2 / (a + b2);
-    s->nbr.pireff0[q] = (a + b2) / (a * b2);
+    s->nbr.preff0[q] = dl_law_reff(a, b2);
+    s->nbr.pireff0[q] = dl_law_inv_reff(a, b2);
     s->nbr.cslot[q] = -1;
   }
   /* wall list from the reference positions (saved state), so it is the same after a

@@ -9,9 +9,10 @@
  * grains CSV is read (its own "CSV:LINE: column = value: problem" messages), and the
  * cross-field checks run. docs/scene.md is the user-facing copy of the table.
  *
- * Formulas (DESIGN.md §1): t_c = π/ω for two mean disks (Schäfer et al. 1996 law),
- * the velocity-Verlet limit dt < 2/ω_max (e.g. Allen & Tildesley, 2nd ed., §3.2.2)
- * and ΔT_c = (m g/R)·sqrt(μ/(k_n k_t)) (the paper, eq. for ΔT_c). */
+ * Formulas (DESIGN.md §1), written in contact_law.h: t_c = π/ω for two mean disks
+ * (Schäfer et al. 1996 law), the velocity-Verlet limit dt < 2/ω_max (e.g. Allen &
+ * Tildesley, 2nd ed., §3.2.2) and ΔT_c = (m g/R)·sqrt(μ/(k_n k_t)) (the paper, eq. for
+ * ΔT_c). */
 #include "dilato/scene.h"
 #include "contact_law.h"
 
@@ -199,14 +200,11 @@ void dl_scene_free(struct dl_scene *sc) {
 static double disk_mass(const struct dl_scene *sc, double r) { return sc->density * M_PI * r * r; }
 
 double dl_scene_collision_time(const struct dl_scene *sc) {
-  double R = 0.5 * sc->diameter;
-  double mred = 0.5 * disk_mass(sc, R);
-  double k = sc->kn; /* 2 k_n r_eff/R with r_eff = R/2 */
-  double eta = (sc->effects & DL_EFFECT_NORMAL_DAMPING) ? sc->eta : 0.0;
-  double gam = eta / (2.0 * mred); /* damping η (R/(2 r_eff)) = η */
-  double w2 = k / mred - gam * gam;
-  if (!(w2 > 0.0)) return NAN; /* overdamped: the disks do not bounce */
-  return M_PI / sqrt(w2);
+  const double R = 0.5 * sc->diameter;
+  const double mred = 0.5 * disk_mass(sc, R);
+  /* two mean disks, r_eff = R/2: stiffness k_n and damping coefficient η exactly */
+  const double eta = (sc->effects & DL_EFFECT_NORMAL_DAMPING) ? sc->eta : 0.0;
+  return dl_law_collision_time(sc->kn, eta, mred); /* NaN: overdamped, no bounce */
 }
 
 /* Smallest rest radius of the scene: from the CSV if there is one, else R(1 - p). */
@@ -231,11 +229,8 @@ static double max_radius(const struct dl_scene *sc) {
 }
 
 double dl_scene_dt_limit(const struct dl_scene *sc) {
-  double R = 0.5 * sc->diameter;
-  double r = min_radius(sc);
-  double k = 2.0 * sc->kn * r / R; /* against a wall: r_eff = r */
-  double m = disk_mass(sc, r);
-  return 2.0 / sqrt(k / m);
+  const double r = min_radius(sc);
+  return dl_law_dt_limit(sc->kn, 0.5 * sc->diameter, r, disk_mass(sc, r));
 }
 
 double dl_scene_critical_amplitude(const struct dl_scene *sc) {

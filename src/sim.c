@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "contact_law.h"
 #include "force.h"
 #include "integrator.h"
 #include "isa.h"
@@ -159,8 +160,8 @@ void dl_sim_free(struct dl_sim *s) {
 enum dl_status dl__sim_derive(struct dl_sim *s, struct dl_error *err) {
   const struct dl_scene *sc = &s->scene;
   const double R = 0.5 * sc->diameter;
-  s->derived.kn2R = 2.0 * sc->kn / R;
-  s->derived.etaR2 = sc->eta * R / 2.0;
+  s->derived.kn2R = dl_law_kn2R(sc->kn, R);
+  s->derived.etaR2 = dl_law_etaR2(sc->eta, R);
   s->derived.kt = sc->kt;
   s->derived.mu = sc->mu;
   s->derived.muw = sc->wall_friction;
