@@ -54,30 +54,28 @@ double dl_sim_bulk_phi(const struct dl_sim *s) {
   return area / (s->scene.width * (b - a));
 }
 
-/* Contact forces of pair p as the force pass computes them (ζ read, not advanced).
- * Returns 0 when not in contact. */
+/* Contact forces of pair p with the law and geometry of the force pass (contact_law.h;
+ * ζ read, not advanced), at the state's velocities v(n). Returns 0 when not in contact. */
 static int dl__pair_force(const struct dl_sim *s, long p, double *fjx, double *fjy,
                           double *nx_o, double *ny_o, double *delta_o, double *fn_o,
                           double *ft_o) {
   const struct dl_scene *sc = &s->scene;
-  long i = s->state.pi[p], j = s->state.pj[p];
-  double dx = s->state.x[j] - s->state.x[i], dy = s->state.y[j] - s->state.y[i];
-  double rs = s->derived.r[i] + s->derived.r[j];
-  double d2 = dx * dx + dy * dy;
-  if (d2 >= rs * rs) return 0;
-  double dist = sqrt(d2), nx = dx / dist, ny = dy / dist;
-  double delta = rs - dist, reff = s->nbr.preff0[p] * s->derived.s;
-  double dvx = s->state.vx[j] - s->state.vx[i], dvy = s->state.vy[j] - s->state.vy[i];
-  double ddelta = -(dvx * nx + dvy * ny) + (s->state.r0[i] + s->state.r0[j]) * s->derived.sdot;
+  const struct dl__state *g = &s->state;
+  const long i = g->pi[p], j = g->pj[p];
+  double nx, ny, delta;
+  if (!dl_law_pair_geometry(g->x[j] - g->x[i], g->y[j] - g->y[i], s->derived.r[i] + s->derived.r[j],
+                            &nx, &ny, &delta))
+    return 0;
+  const double dvx = g->vx[j] - g->vx[i], dvy = g->vy[j] - g->vy[i];
+  const double ddelta =
+      dl_law_pair_normal_rate(dvx, dvy, nx, ny, g->r0[i], g->r0[j], s->derived.sdot, 1);
   const int damp = (sc->effects & DL_EFFECT_NORMAL_DAMPING) != 0;
   const int clamp = (sc->effects & DL_EFFECT_CLAMP) != 0;
-  double fn = dl_law_normal_inv(s->derived.kn2R, s->derived.etaR2, reff,
-                                s->nbr.pireff0[p] * s->derived.inv_s, delta, ddelta, damp, clamp);
-  double ft = 0.0;
-  if (sc->effects & DL_EFFECT_FRICTION)
-    ft = dl_law_tangential_force(s->derived.kt, s->derived.mu, fn, s->state.zeta[p]);
-  *fjx = fn * nx - ft * ny;
-  *fjy = fn * ny + ft * nx;
+  const int fric = (sc->effects & DL_EFFECT_FRICTION) != 0;
+  const double fn = dl_law_pair_normal(s->derived.kn2R, s->derived.etaR2, s->nbr.preff0[p], s->nbr.pireff0[p],
+                                       s->derived.s, s->derived.inv_s, delta, ddelta, damp, clamp);
+  const double ft = fric ? dl_law_tangential_force(s->derived.kt, s->derived.mu, fn, g->zeta[p]) : 0.0;
+  dl_law_pair_force(fn, ft, nx, ny, fjx, fjy, fric);
   *nx_o = nx;
   *ny_o = ny;
   *delta_o = delta;
@@ -86,35 +84,32 @@ static int dl__pair_force(const struct dl_sim *s, long p, double *fjx, double *f
   return 1;
 }
 
-/* Wall contacts of grain k: calls back per wall in contact with normal (nx, ny) from the
- * wall into the grain, overlap, normal and tangential force components on the grain. */
+/* Wall contacts of grain k (walls in the pass's order: floor, left, right), with the law
+ * and geometry of the wall pass (at the state's velocities v(n)): per wall in contact its
+ * normal n from the wall into the grain, overlap, the force on the grain and its normal
+ * and tangential parts. */
 struct dl__wall_contact {
   double nx, ny, delta, fx, fy, fn, ft;
 };
 static int dl__wall_contacts(const struct dl_sim *s, long k, struct dl__wall_contact *wc) {
   const struct dl_scene *sc = &s->scene;
   int nw = 0;
-  double x = s->state.x[k], y = s->state.y[k], r = s->derived.r[k];
-  double rdot = s->state.r0[k] * s->derived.sdot;
+  const double x = s->state.x[k], y = s->state.y[k], r = s->derived.r[k];
+  const double rdot = dl_law_wall_growth(s->state.r0[k], s->derived.sdot);
   const int damp = (sc->effects & DL_EFFECT_NORMAL_DAMPING) != 0;
   const int clamp = (sc->effects & DL_EFFECT_CLAMP) != 0;
   const int wf = (sc->effects & DL_EFFECT_WALL_FRICTION) != 0;
-  const double dv[3] = {rdot - s->state.vy[k], rdot - s->state.vx[k], rdot + s->state.vx[k]};
-  const double del[3] = {r - y, r - x, r - (sc->width - x)};
-  const double nxs[3] = {0, 1, -1}, nys[3] = {1, 0, 0};
-  for (int q = 0; q < 3; q++) {
-    if (del[q] <= 0.0) continue;
-    /* a wall: r_eff = r */
-    double fn = dl_law_normal(s->derived.kn2R, s->derived.etaR2, r, del[q], dv[q], damp, clamp);
-    double ft =
-        wf ? dl_law_tangential_force(s->derived.kt, s->derived.muw, fn, s->state.zw[3 * k + q])
-           : 0.0;
-    /* tangents: floor +x, walls +y */
-    wc[nw].nx = nxs[q];
-    wc[nw].ny = nys[q];
-    wc[nw].delta = del[q];
-    wc[nw].fx = fn * nxs[q] + (q == 0 ? ft : 0.0);
-    wc[nw].fy = fn * nys[q] + (q == 0 ? 0.0 : ft);
+  for (int q = DL_LAW_FLOOR; q <= DL_LAW_RIGHT; q++) {
+    const double d = dl_law_wall_overlap(q, x, y, r, sc->width);
+    if (d <= 0.0) continue;
+    const double fn = dl_law_normal(s->derived.kn2R, s->derived.etaR2, r, d,
+                                    dl_law_wall_normal_rate(q, s->state.vx[k], s->state.vy[k], rdot),
+                                    damp, clamp);
+    const double ft =
+        wf ? dl_law_tangential_force(s->derived.kt, s->derived.muw, fn, s->state.zw[3 * k + q]) : 0.0;
+    dl_law_wall_normal(q, &wc[nw].nx, &wc[nw].ny);
+    dl_law_wall_force(q, fn, ft, &wc[nw].fx, &wc[nw].fy);
+    wc[nw].delta = d;
     wc[nw].fn = fn;
     wc[nw].ft = ft;
     nw++;
@@ -136,22 +131,20 @@ void dl_sim_stats(const struct dl_sim *s, struct dl_sim_stats *st) {
     for (int q = 0; q < nw; q++) {
       st->nwall++;
       if (wc[q].delta > st->max_overlap) st->max_overlap = wc[q].delta;
-      st->pe_elastic += 0.5 * s->derived.kn2R * s->derived.r[k] * wc[q].delta * wc[q].delta;
+      /* the law's energies: ½ k δ², and F_t² / (2 k_t) of the wall spring */
+      st->pe_elastic += dl_law_normal_energy(dl_law_stiffness(s->derived.kn2R, s->derived.r[k]), wc[q].delta);
+      if (sc->effects & DL_EFFECT_WALL_FRICTION)
+        st->pe_elastic += dl_law_tangential_energy(s->derived.kt, wc[q].ft);
     }
   }
-  /* tangential wall springs */
-  if (sc->effects & DL_EFFECT_WALL_FRICTION)
-    for (long k = 0; k < 3 * s->state.n; k++)
-      st->pe_elastic += 0.5 * s->derived.kt * s->state.zw[k] * s->state.zw[k];
   for (long p = 0; p < s->state.npair; p++) {
     double fjx, fjy, nx, ny, delta, fn, ft;
     if (!dl__pair_force(s, p, &fjx, &fjy, &nx, &ny, &delta, &fn, &ft)) continue;
-    double reff = s->nbr.preff0[p] * s->derived.s;
+    const double reff = dl_law_pair_reff(s->nbr.preff0[p], s->derived.s);
     st->ncontact++;
     if (delta > st->max_overlap) st->max_overlap = delta;
-    st->pe_elastic += 0.5 * s->derived.kn2R * reff * delta * delta;
-    if (sc->effects & DL_EFFECT_FRICTION)
-      st->pe_elastic += 0.5 * s->derived.kt * s->state.zeta[p] * s->state.zeta[p];
+    st->pe_elastic += dl_law_normal_energy(dl_law_stiffness(s->derived.kn2R, reff), delta);
+    if (sc->effects & DL_EFFECT_FRICTION) st->pe_elastic += dl_law_tangential_energy(s->derived.kt, ft);
   }
   st->max_overlap /= sc->diameter;
   st->coordination =
@@ -218,7 +211,8 @@ void dl_sim_mobilisation_profile(const struct dl_sim *s, double dh, long nslices
       const double cap = dl_law_coulomb_cap(mu, fn);
       if (!(cap > 0.0)) continue;
       long i = s->state.pi[p];
-      long k = (long)floor((s->state.y[i] + s->derived.r[i] * ny) / dh); /* contact point */
+      /* the contact point, at the middle of the overlap */
+      long k = (long)floor((s->state.y[i] + dl_law_contact_arm(s->derived.r[i], delta) * ny) / dh);
       if (k < 0 || k >= nslices) continue;
       const double m = fabs(ft) / cap;
       out[k].contacts++;
@@ -324,25 +318,24 @@ static void dl__budget_eval(const struct dl_sim *s, struct dl__budget *b, const 
 #define DL__VH(v, f, k) ((v)[k] - hdt * (f)[k] * im[k])
   for (long p = 0; p < g->npair; p++) {
     const long i = g->pi[p], j = g->pj[p];
-    const double dx = g->x[j] - g->x[i], dy = g->y[j] - g->y[i], rs = r[i] + r[j];
-    const double d2 = dx * dx + dy * dy;
-    if (d2 >= rs * rs) continue;
-    const double dist = sqrt(d2), inv = 1.0 / dist, nx = dx * inv, ny = dy * inv, delta = rs - dist;
-    const double r0eff = s->nbr.preff0[p], reff = r0eff * sf;
+    double nx, ny, delta;
+    if (!dl_law_pair_geometry(g->x[j] - g->x[i], g->y[j] - g->y[i], r[i] + r[j], &nx, &ny, &delta)) continue;
+    const double r0eff = s->nbr.preff0[p];
     const double dvx = g->vx[j] - g->vx[i], dvy = g->vy[j] - g->vy[i];
-    const double gdot = (g->r0[i] + g->r0[j]) * sdot;
-    const double ddelta = -(dvx * nx + dvy * ny) + gdot;
+    const double gdot = dl_law_pair_growth(g->r0[i], g->r0[j], sdot);
+    const double ddelta = dl_law_pair_normal_rate(dvx, dvy, nx, ny, g->r0[i], g->r0[j], sdot, 1);
     const double hx = DL__VH(g->vx, g->fx, j) - DL__VH(g->vx, g->fx, i);
     const double hy = DL__VH(g->vy, g->fy, j) - DL__VH(g->vy, g->fy, i);
-    const double fn = dl_law_normal_inv(kn2R, etaR2, reff, s->nbr.pireff0[p] * isf, delta,
-                                        -(hx * nx + hy * ny) + gdot, damp, clamp);
-    const double k = kn2R * reff, kdot = kn2R * r0eff * sdot;
+    const double fn = dl_law_pair_normal(kn2R, etaR2, r0eff, s->nbr.pireff0[p], sf, isf, delta,
+                                         dl_law_pair_normal_rate(hx, hy, nx, ny, g->r0[i], g->r0[j], sdot, 1), damp, clamp);
+    const double k = dl_law_stiffness(kn2R, dl_law_pair_reff(r0eff, sf));
+    const double kdot = dl_law_stiffness_rate(kn2R, r0eff, sdot);
     b->drive += dl_law_drive_power(fn, gdot, kdot, delta);
     b->damp += dl_law_damping_rate(fn, k, delta, ddelta);
     if (energies) b->un += dl_law_normal_energy(k, delta);
     if (fric) {
       const double ft = dl_law_tangential_force(kt, s->derived.mu, fn, g->zeta[p]);
-      const double vt = -dvx * ny + dvy * nx - (g->w[i] * r[i] + g->w[j] * r[j]);
+      const double vt = dl_law_pair_tangential_velocity(dvx, dvy, nx, ny, g->w[i], r[i], g->w[j], r[j]);
       b->tpair += ft * vt;
       if (energies) b->utpair += dl_law_tangential_energy(kt, ft);
     }
@@ -350,23 +343,21 @@ static void dl__budget_eval(const struct dl_sim *s, struct dl__budget *b, const 
   const double L = sc->width;
   for (long q = 0; q < g->n; q++) {
     const double x = g->x[q], y = g->y[q], rq = r[q], r0 = g->r0[q];
-    const double gdot = r0 * sdot, k = kn2R * rq, kdot = kn2R * r0 * sdot;
-    /* floor, left wall, right wall: overlap, its rate and the tangential velocity of the
-     * contact point as the wall pass (force.c) has them */
-    const double del[3] = {rq - y, rq - x, rq - (L - x)};
-    const double dd[3] = {gdot - g->vy[q], gdot - g->vx[q], gdot + g->vx[q]};
+    const double gdot = dl_law_wall_growth(r0, sdot), k = dl_law_stiffness(kn2R, rq);
+    const double kdot = dl_law_stiffness_rate(kn2R, r0, sdot);
     const double hx = DL__VH(g->vx, g->fx, q), hy = DL__VH(g->vy, g->fy, q);
-    const double dh[3] = {gdot - hy, gdot - hx, gdot + hx};
-    const double vt[3] = {g->vx[q] + g->w[q] * rq, g->vy[q] - g->w[q] * rq, g->vy[q] + g->w[q] * rq};
-    for (int c = 0; c < 3; c++) {
-      if (!(del[c] > 0.0)) continue;
-      const double fn = dl_law_normal(kn2R, etaR2, rq, del[c], dh[c], damp, clamp);
-      b->drive += dl_law_drive_power(fn, gdot, kdot, del[c]);
-      b->damp += dl_law_damping_rate(fn, k, del[c], dd[c]);
-      if (energies) b->un += dl_law_normal_energy(k, del[c]);
+    /* floor, left wall, right wall: overlap, its rate (at v(n) and v(n−½)) and the
+     * tangential velocity of the contact point, as the wall pass (force.c) has them */
+    for (int c = DL_LAW_FLOOR; c <= DL_LAW_RIGHT; c++) {
+      const double del = dl_law_wall_overlap(c, x, y, rq, L);
+      if (!(del > 0.0)) continue;
+      const double fn = dl_law_normal(kn2R, etaR2, rq, del, dl_law_wall_normal_rate(c, hx, hy, gdot), damp, clamp);
+      b->drive += dl_law_drive_power(fn, gdot, kdot, del);
+      b->damp += dl_law_damping_rate(fn, k, del, dl_law_wall_normal_rate(c, g->vx[q], g->vy[q], gdot));
+      if (energies) b->un += dl_law_normal_energy(k, del);
       if (wf) {
         const double ft = dl_law_tangential_force(kt, s->derived.muw, fn, g->zw[3 * q + c]);
-        b->twall += ft * vt[c];
+        b->twall += ft * dl_law_wall_tangential_velocity(c, g->vx[q], g->vy[q], g->w[q], rq);
         if (energies) b->utwall += dl_law_tangential_energy(kt, ft);
       }
     }

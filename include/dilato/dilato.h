@@ -77,7 +77,7 @@ void dl_sim_get_torques(const struct dl_sim *s, double *t);
 struct dl_sim_stats {
   double ke;            /* total kinetic energy (translation + rotation)          */
   double pe_grav;       /* gravitational potential energy Σ m g y                 */
-  double pe_elastic;    /* elastic energy in normal springs (+ tangential)         */
+  double pe_elastic;    /* elastic energy of the springs: ½ k δ² normal (+ F_t²/(2 k_t) tangential) */
   double max_overlap;   /* largest δ / d_mean over all contacts (walls included)  */
   long ncontact;        /* grain–grain contacts                                   */
   long nwall;           /* grain–wall contacts                                    */
