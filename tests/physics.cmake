@@ -1,6 +1,7 @@
 # Physics tests (owner: physics). Each compares the engine with an independent reference:
 # see docs/physics-tests.md for the reference, tolerance and reason of every check.
 dl_add_c_test(test_law SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_law.c LABELS physics TIMEOUT 60)
+dl_add_c_test(test_law_pass SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_law_pass.c LABELS physics TIMEOUT 120)
 dl_add_c_test(test_collision SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_collision.c LABELS physics TIMEOUT 120)
 dl_add_c_test(test_tangential SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_tangential.c LABELS physics TIMEOUT 120)
 dl_add_c_test(test_energy SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_energy.c LABELS physics TIMEOUT 120)
