@@ -235,9 +235,10 @@ static inline double dl_law_contact_arm(double ri, double delta) { return ri - 0
  * x = L, each a body of infinite radius (r_eff = r) and mass. For a grain at (x, y) of
  * radius r, the normal n points from the wall into the grain and the tangent t is the
  * one the wall's spring ζ_w runs along: floor n = (0, 1), t = (1, 0); left n = (1, 0),
- * t = (0, 1); right n = (−1, 0), t = (0, 1). The contact point is on the wall, −r n from
- * the centre; the torque of F_t t there is r F_t (floor, right) or −r F_t (left). The
- * wall is a compile-time constant at the hot call sites (force.c). */
+ * t = (0, 1); right n = (−1, 0), t = (0, 1). The contact point (the contact network's)
+ * is on the wall, −(r − δ) n from the centre; the law's lever is r, as for a pair: the
+ * torque of F_t t is r F_t (floor, right) or −r F_t (left). The wall is a compile-time
+ * constant at the hot call sites (force.c). */
 enum dl_law_wall { DL_LAW_FLOOR = 0, DL_LAW_LEFT = 1, DL_LAW_RIGHT = 2 };
 
 /* δ = r − the distance from the centre to the wall. */
