@@ -7,9 +7,9 @@
 #   - the tool itself: profiles, a map (TSV, HDF5 + XDMF), the width scan and its plateau,
 #     the balance it reports; refusals (no contact network, bad frame); the XDMF grid opened
 #     by ParaView's default reader when pvbatch is installed (tests/paraview_cg.py).
+. "$(dirname "$0")/lib.sh"
 dilato=$1 cg=$2 checker=$3 work=$4
-rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
-fail() { echo "cg_column.sh: FAIL: $*"; exit 1; }
+dl_workdir "$work"
 cat > col.cfg <<'CFG'
 effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
 gravity = 9.81;

@@ -8,10 +8,11 @@
 #   ETA and the checkpoint; `dilato export` and an analysis tool read its series (from the
 #   copy at the last checkpoint); export's frame ranges and refusals; after SIGTERM,
 #   status says stopped.
+. "$(dirname "$0")/lib.sh"
 dilato=$1 compaction=$2 work=$3
-fail() { echo "cli_conventions.sh: FAIL: $*"; [ -n "$pid" ] && kill "$pid" 2>/dev/null; exit 1; }
-rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
-pid=
+pid= # the running run, stopped if the test fails while it runs
+dl_cleanup='[ -z "$pid" ] || kill "$pid" 2>/dev/null'
+dl_workdir "$work"
 
 "$dilato" --version > v.txt || fail "--version"
 grep -q "^dilato [0-9]" v.txt && grep -q "^kernels: " v.txt || fail "--version output: $(cat v.txt)"

@@ -8,10 +8,10 @@
 #   form of `dilato --version`'s first line, NAME VERSION (COMMIT), with one commit;
 #   `dilato help help` lists the commands;
 #   DILATO_ISA naming no kernel path is an error (it was ignored), a valid one is used.
+. "$(dirname "$0")/lib.sh"
 b=$1 src=$2 work=$3
 dilato=$b/dilato
-fail() { echo "cli_edges.sh: FAIL: $*"; exit 1; }
-rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+dl_workdir "$work"
 
 # inspect
 "$dilato" inspect nosuch.h5 > out.txt 2> err.txt; rc=$?

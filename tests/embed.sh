@@ -7,14 +7,11 @@
 #                 examples/c with find_package(dilato); run all.
 #   subdirectory: build tests/embed with add_subdirectory(SOURCE_DIR) (library only) and run it.
 set -e
+. "$(dirname "$0")/lib.sh"
 mode=$1 build=$2 src=$3 work=$4
 [ -n "$work" ] || { echo "usage: embed.sh install|subdirectory BUILD SOURCE WORK"; exit 2; }
-case "$DILATO_SANITIZED" in ON|1|TRUE|YES|on|true|yes)
-  echo "embed.sh: skipped: a sanitizer build installs libraries that need the sanitizer runtime"
-  exit 77 ;;
-esac
-rm -rf "$work" && mkdir -p "$work"
-fail() { echo "embed.sh: FAIL: $*"; exit 1; }
+dl_sanitized && dl_skip "a sanitizer build installs libraries that need the sanitizer runtime"
+dl_workdir "$work"
 cfg_quiet() { cmake "$@" > "$work/configure.log" 2>&1 || { cat "$work/configure.log"; fail "configure $*"; }; }
 if [ "$mode" = install ]; then
   p=$work/prefix

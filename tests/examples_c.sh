@@ -7,9 +7,12 @@
 #           cycles 5..8; a folder without checkpoints is refused.
 #   series: read_series gives back, frame by frame, the steps and φ the two runs printed.
 set -u
+. "$(dirname "$0")/lib.sh"
 step=$1 bin=$2 src=$3 work=$4
-fail() { echo "examples_c.sh $step: FAIL: $*"; exit 1; }
+dl_name="examples_c.sh $step"
+# one folder for the three steps (each reads the one before): not emptied here
 mkdir -p "$work" && cd "$work" || fail "cannot enter $work"
+dl_work=$(pwd)
 case $step in
 run)
   rm -rf run run.txt

@@ -11,18 +11,11 @@
 #     bond per contact), and the bond types against the sliding flags; skipped without lmp.
 # Always: one file per frame, the summary line, the refusals (--out -, an unknown
 # format), and a series without the network exported as grains alone with a note.
+. "$(dirname "$0")/lib.sh"
 dilato=$1 work=$2
-fail() { echo "export_contacts.sh: FAIL: $*"; exit 1; }
-rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
-cat > net.cfg <<'CFG'
-effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
-gravity = 9.81;
-grains = { count = 60; seed = 5; };
-container = { width = 6.0; };
-deposition = { batch = 30; settle_ke = 1e-3; relax_steps = 500; max_steps = 200000; };
-cycling = { amplitude = 5e-3; steps_per_cycle = 1000; cycles = 3; };
-output = { snapshot_every = 1; snapshot_subframes = 1; checkpoint_every = 3; contacts = true; };
-CFG
+dl_workdir "$work"
+dl_tiny_scene net.cfg \
+  'output = { snapshot_every = 1; snapshot_subframes = 1; checkpoint_every = 3; contacts = true; };'
 sed 's/contacts = true/contacts = false/' net.cfg > plain.cfg
 "$dilato" run net.cfg --out run --quiet || fail "run"
 "$dilato" run plain.cfg --out plain --quiet || fail "run without contacts"
@@ -47,8 +40,7 @@ grep -q "stores no contact network" p.err && ! grep -q "^LINES" out/plain_000000
   grep -q "^POINTS 60 double" out/plain_000000.vtk || fail "plain series: $(cat p.err)"
 echo "export_contacts.sh: 7 frames as .vtk and .data; refusals and a series without contacts ok"
 
-py=/usr/bin/python3
-[ -x $py ] || py=$(command -v python3)
+py=$(dl_python h5py)
 if command -v pvbatch > /dev/null 2>&1; then
   env -u DISPLAY pvbatch "$DILATO_SOURCE_DIR/tests/paraview_contacts.py" out/net run/series.h5 > pv.log 2>&1
   rc=$?
@@ -63,7 +55,7 @@ else
   echo "export_contacts.sh: pvbatch not installed (Debian: paraview python3-paraview): ParaView checks skipped"
 fi
 
-if command -v lmp > /dev/null 2>&1 && [ -n "$py" ] && "$py" -c "import h5py" 2> /dev/null; then
+if command -v lmp > /dev/null 2>&1 && [ -n "$py" ]; then
   cat > in.check <<'LMP'
 units lj
 dimension 2

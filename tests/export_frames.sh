@@ -3,9 +3,9 @@
 # fixture tests/series/v0.1.0.h5: ranges inside the series write exactly their frames; a
 # frame past either end, or a range that selects none (99, 20:30, 5:2, -9, 3:), is refused
 # with exit 2, a message naming the range and the frames the series has, and no file.
+. "$(dirname "$0")/lib.sh"
 dilato=$1 src=$2 work=$3
-fail() { echo "export_frames.sh: FAIL: $*"; exit 1; }
-rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+dl_workdir "$work"
 s=$src/tests/series/v0.1.0.h5
 frames() { grep -c '^ITEM: TIMESTEP' "$1"; }
 for r in ":3" "0:" "1:3" "-1:" ":-1" "2" "-3" "0:1"; do

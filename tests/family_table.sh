@@ -5,10 +5,10 @@
 # (— where the spread table has none), "≤ 2σ" where Δφ is not above twice its noise, the
 # columns found by name (an extra column in front moves nothing), and errors that name
 # the file and the missing column or family.
+. "$(dirname "$0")/lib.sh"
 src=$1 work=$2
 t="$src/study/paper-scale/family-table.sh"
-fail() { echo "FAIL: $*"; exit 1; }
-rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+dl_workdir "$work"
 tab() { printf '%s' "$1" | tr '|' '\t'; }
 tab 'extra|run|amplitude|kn|kt|mu|dTc|dT_over_dTc|phi0|n_cycles|dphi|family|dphi_err
 x|soft-b|0.003|100000|100|0.5|0.004|0.75|0.85|1000|0.0002|1|0.00005

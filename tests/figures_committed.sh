@@ -5,12 +5,15 @@
 # a committed verdict fails here), and it must draw the four PNGs; claims-from-tables.sh
 # must give the arrested bottom of claim 9 and the slopes of claim 13 the docs state.
 #   usage: figures_committed.sh SOURCE_DIR BUILD_DIR OUT_DIR
+. "$(dirname "$0")/lib.sh"
 src=${1:?usage: figures_committed.sh SOURCE_DIR BUILD_DIR OUT_DIR}; build=${2:?}; out=${3:?}
 R="$src/study/paper-scale/results/paper-scale"
-fail=0
-bad() { echo "figures_committed: FAIL $*"; fail=1; }
-rm -rf "$out"
-sh "$src/study/paper-scale/figures/redraw-committed.sh" "$build" "$out" || { echo "figures_committed: FAIL redraw-committed.sh"; exit 1; }
+nbad=0
+# every check runs; the test fails at the end if one did not hold
+bad() { echo "$dl_name: FAIL: $*" >&2; nbad=$((nbad + 1)); }
+dl_workdir "$out"
+sh "$src/study/paper-scale/figures/redraw-committed.sh" "$build" "$out" ||
+  fail "redraw-committed.sh"
 cmp "$out/analysis/compaction_summary.tsv" "$R/compaction_summary.tsv" || bad "paper-scale compaction_summary.tsv differs from the committed one"
 cmp "$out/narrow/analysis/compaction_summary.tsv" "$R/narrow/compaction_summary.tsv" || bad "narrow compaction_summary.tsv differs from the committed one"
 cmp "$out/analysis/compaction_spread.tsv" "$R/compaction_spread.tsv" || bad "paper-scale compaction_spread.tsv differs from the committed one"
@@ -29,5 +32,5 @@ echo "$cl" | awk -F'\t' '$1 == "steady-dT5e-3/msd_fits.tsv" && $3 == "0-50" { f 
   bad "claim 9: the steady 27 dT_c bottom band is not arrested (alpha1 < 0.3, alpha2 < 0.5) as the docs say"
 echo "$cl" | awk -F'\t' '$1 == "msd_fits.tsv" && $2 ~ /^dT/ && NF == 4 { n++; if ($4 < -1.5) k++ } END { exit !(n == 4 && k == 4) }' ||
   bad "claim 13: a slope of log D vs log sigma_yy is not below -1.5, as the docs say"
-[ $fail = 0 ] && echo "figures_committed: ok"
-exit $fail
+[ $nbad = 0 ] || fail "$nbad check(s) of the committed tables did not hold"
+echo "figures_committed: ok"

@@ -3,19 +3,17 @@
 # (x86-64, avx2, avx512; src/isa.h), forced with DILATO_ISA, gives the golden fixture's
 # stored hash (test_restart fixture) and the same bits at 1, 2, 3 and 4 threads
 # (test_determinism). Exit 77 (skipped) when this CPU lacks ISA or the build has one path.
+. "$(dirname "$0")/lib.sh"
 isa=$1 dilato=$2 restart=$3 determinism=$4
 DILATO_ISA=$isa; export DILATO_ISA
 got=$("$dilato" --version | sed -n 's/^kernels: //p')
-if [ "$got" != "$isa" ]; then
-  echo "isa_path.sh: skipped: asked for $isa, this CPU/build runs $got"
-  exit 77
-fi
+[ "$got" = "$isa" ] || dl_skip "asked for $isa, this CPU/build runs $got"
 best=$(env -u DILATO_ISA "$dilato" --version | sed -n 's/^kernels: //p')
 echo "isa_path.sh: kernels $isa (default here: $best)"
-"$restart" fixture || exit 1
+"$restart" fixture || fail "test_restart fixture with the $isa kernels"
 if [ "$isa" = "$best" ]; then
   echo "isa_path.sh: $isa is the default path: test_determinism runs it"
 else
-  "$determinism" || exit 1
+  "$determinism" || fail "test_determinism with the $isa kernels"
 fi
 echo "isa_path.sh: $isa: golden hash and determinism ok"

@@ -3,9 +3,9 @@
 # non-ASCII characters: dilato-check.1 says ΔT_c (0.2.0's pages had "??" for each of
 # them), no page holds "??", and `man -l` in a UTF-8 locale shows ΔT_c. Skipped (77)
 # without pages (no help2man at build time).
+. "$(dirname "$0")/lib.sh"
 dir=$1
-fail() { echo "manpages.sh: FAIL: $*"; exit 1; }
-[ -f "$dir/dilato-check.1" ] || { echo "manpages.sh: skipped: no man pages in $dir (help2man missing at build time)"; exit 77; }
+[ -f "$dir/dilato-check.1" ] || dl_skip "no man pages in $dir (help2man missing at build time)"
 grep -q 'ΔT_c' "$dir/dilato-check.1" || fail "dilato-check.1 has no ΔT_c: $(grep -n 'T_c' "$dir/dilato-check.1" | tail -1)"
 bad=$(grep -l '??' "$dir"/*.1)
 [ -z "$bad" ] || fail "'??' in: $bad ($(grep -h -m1 '??' $bad | head -1))"

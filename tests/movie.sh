@@ -13,9 +13,10 @@
 #     fails and one stopped by SIGTERM (no output, no partial file, an older output kept),
 #     --contacts on a series without a contact network.
 # Skips the ffmpeg parts (not the test) with a message when ffmpeg is not installed.
+. "$(dirname "$0")/lib.sh"
 dilato=$1 make=$2 work=$3
-fail() { echo "movie.sh: FAIL: $*"; exit 1; }
-rm -rf "$work" && mkdir -p "$work/bin" "$work/out" && cd "$work" || exit 1
+dl_workdir "$work"
+mkdir bin out || fail "cannot make $work/bin and $work/out"
 "$make" s.h5 plain.h5 empty.h5 > geom.txt || fail "make_movie_series"
 read L H HOT HX HY SX SY < geom.txt
 # a PATH without ffmpeg (what the shell and python3 need only)

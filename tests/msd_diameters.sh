@@ -4,9 +4,9 @@
 # classes that split the diameter law hold every grain once (their per-slice grain counts add
 # up to the unfiltered ones, rattlers kept and every slice fitted, so that nothing else is
 # set apart); an empty class and a reversed range are refused with their messages.
+. "$(dirname "$0")/lib.sh"
 dilato=$1 msd=$2 work=$3
-fail() { echo "msd_diameters.sh: FAIL: $*"; exit 1; }
-rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+dl_workdir "$work"
 cat > col.cfg <<'CFG'
 effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
 gravity = 9.81;

@@ -5,9 +5,9 @@
 # and the refusals (an empty window, --to before --from, a missing file) with their exit
 # codes.
 set -u
+. "$(dirname "$0")/lib.sh"
 tool=$1 series=$2 out=$3
-rm -rf "$out"; mkdir -p "$out"
-fail() { echo "observables_tool.sh: FAIL: $*"; exit 1; }
+dl_workdir "$out"
 "$tool" --out "$out" --from 2 --to 3 "$series" 2>"$out/err" || fail "exit $? ($(cat "$out/err"))"
 t="$out/observables_v0.1.0.tsv"
 [ -f "$t" ] || fail "no table $t"

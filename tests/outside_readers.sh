@@ -4,22 +4,13 @@
 # (LAMMPS dump, H5MD 3-D) and by hand: tests/outside_readers.py; its XDMF sidecar by
 # ParaView's pvbatch: tests/paraview_xdmf.py. /usr/bin/python3 is Debian's (the python3 on
 # PATH may be another build that does not see python3-h5py). Skipped (77) without h5py.
+. "$(dirname "$0")/lib.sh"
 dilato=$1 work=$2
-py=/usr/bin/python3
-[ -x $py ] || py=$(command -v python3)
-[ -n "$py" ] || { echo "outside_readers.sh: skipped: no python3"; exit 77; }
-rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
-cat > tiny.cfg <<'CFG'
-# a tiny column; the comment holds UTF-8 on purpose: ΔT, σ_yy
-effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
-gravity = 9.81;
-grains = { count = 60; seed = 5; };
-container = { width = 6.0; };
-deposition = { batch = 30; settle_ke = 1e-3; relax_steps = 500; max_steps = 200000; };
-cycling = { amplitude = 5e-3; steps_per_cycle = 1000; cycles = 3; };
-output = { snapshot_every = 1; snapshot_velocities = true; checkpoint_every = 3; };
-CFG
-env -u USER "$dilato" run tiny.cfg --out run --quiet || { echo "outside_readers.sh: FAIL: run"; exit 1; }
+py=$(dl_python) || dl_skip "no python3" # (outside_readers.py skips without h5py)
+dl_workdir "$work"
+dl_tiny_scene tiny.cfg '# a tiny column; the comment holds UTF-8 on purpose: ΔT, σ_yy' \
+  'output = { snapshot_every = 1; snapshot_velocities = true; checkpoint_every = 3; };'
+env -u USER "$dilato" run tiny.cfg --out run --quiet || fail "run"
 "$py" "$DILATO_SOURCE_DIR/tests/outside_readers.py" run "$dilato" || exit $?
 # ParaView (Debian: paraview python3-paraview): its default reader on the XDMF sidecar and
 # the disks drawn by a Glyph (tests/paraview_xdmf.py). The script renders nothing, so
@@ -34,7 +25,7 @@ if command -v pvbatch > /dev/null 2>&1; then
   fi
   grep -E '^(ok|FAIL|paraview_xdmf)' pv.log
   [ $rc -eq 0 ] && grep -q '^paraview_xdmf: ok' pv.log ||
-    { echo "outside_readers.sh: FAIL: pvbatch exit $rc:"; tail -5 pv.log; exit 1; }
+    { tail -5 pv.log; fail "pvbatch exit $rc"; }
 else
   echo "outside_readers.sh: pvbatch not installed (Debian: paraview python3-paraview): ParaView checks skipped"
 fi

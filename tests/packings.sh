@@ -4,10 +4,11 @@
 # of log10 Δφ over a set's packings, a failed run's row left out and counted, no log statistics for a set
 # with a Δφ ≤ 0, the distance of two sets in decades with its standard error, and errors
 # that name the file or the set.
+. "$(dirname "$0")/lib.sh"
 src=$1 work=$2
 t="$src/study/paper-scale/targeted/packings.sh"
-fail() { echo "FAIL: $*"; exit 1; }
-rm -rf "$work" && mkdir -p "$work/a" "$work/b" "$work/z" && cd "$work" || exit 1
+dl_workdir "$work"
+mkdir a b z || fail "cannot make the set folders in $work"
 hdr='family|kn|kt|mu|dTc|dT|dT_over_dTc|source|steps_per_cycle|dphi_5|dphi_10|dphi_end|cycles|ke_phase0_second_half'
 row() { printf '%s|1e4|3.3e4|0.5|0.0007637|%s|3|/x|25000|0|0|%s|100|1e-6\n' "$1" "$2" "$3"; }
 { echo "$hdr"; row s1 2.291e-3 0.001; row s2 2.291e-3 1e-5; row s3 2.291e-3 0.0001

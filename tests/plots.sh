@@ -2,9 +2,10 @@
 # plots.sh ANALYSIS_DIR SOURCE_DIR — what the analysis tools' gnuplot scripts (*.gp,
 # written with or without gnuplot) draw, on the quick example's analysis
 # (tests/quick_example.sh): the faults of 0.2.0's plots, one check each.
+. "$(dirname "$0")/lib.sh"
 a=$1 src=$2
-fail() { echo "plots.sh: FAIL: $*"; exit 1; }
-cd "$a" || exit 1
+cd "$a" || fail "cannot enter $a"
+dl_work=$(pwd)
 sect() { sed -n "/^set output '$2'/,/^set output /p" "$1"; } # one plot of a script
 # compaction_master: a y range of its own (one run alone is 1 by construction: gnuplot
 # made a 0.99..1.01 axis of it), and the note when every run is its own reference

@@ -7,9 +7,10 @@
 # in both passes, its movie (column.mp4) only where ffmpeg is installed (not on the first
 # pass's PATH). Prints the wall time of the first pass.
 # tests/plots.sh checks what the gnuplot scripts of the first pass draw.
+. "$(dirname "$0")/lib.sh"
 b=$1 src=$2 work=$3
-fail() { echo "quick_example.sh: FAIL: $*"; exit 1; }
-rm -rf "$work" && mkdir -p "$work/bin" || exit 1
+dl_workdir "$work"
+mkdir bin || fail "cannot make $work/bin"
 # a PATH with what run.sh and the tools call, and no gnuplot
 for t in sh dirname mkdir ls cat rm mv cp sed grep date uname hostname id; do
   p=$(command -v $t) && ln -s "$p" "$work/bin/$t"

@@ -4,11 +4,10 @@
 # D = (h ΔT / L)^4 k_n d / σ_yy with a Janssen σ_yy: the script must find D ∝ h^4 where
 # σ_yy has saturated, D ∝ ΔT^4 at every band, and a slope 1 of D σ_yy against the
 # abscissa; and a bad argument must name what is wrong. Skipped (77) without numpy.
+. "$(dirname "$0")/lib.sh"
 src=$1 work=$2
-py=/usr/bin/python3
-[ -x $py ] || py=$(command -v python3)
-[ -n "$py" ] && "$py" -c "import numpy" 2> /dev/null || { echo "targeted_diffusion: skipped: no numpy"; exit 77; }
-rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+py=$(dl_python numpy) || dl_skip "no numpy"
+dl_workdir "$work"
 "$py" - <<'PY'
 import math
 L, kn = 30.0, 1e5
@@ -27,8 +26,8 @@ with open("msd_fits.tsv", "w") as t:
                     % (run, a, i, h, D, sig, x, D * sig, res))
 PY
 sh "$src/study/paper-scale/targeted/diffusion.sh" out lo=msd_fits.tsv:lo hi=msd_fits.tsv:hi > log 2>&1 ||
-  { cat log; echo "FAIL: diffusion.sh failed"; exit 1; }
-"$py" - <<'PY' || exit 1
+  { cat log; fail "diffusion.sh failed"; }
+"$py" - <<'PY' || fail "diffusion.sh's tables do not follow the master curve (the FAIL line above)"
 import csv, sys
 rows = list(csv.DictReader(open("out/diffusion.tsv"), delimiter="\t"))
 pairs = list(csv.DictReader(open("out/diffusion_pairs.tsv"), delimiter="\t"))
@@ -50,13 +49,14 @@ if bad:
     print("FAIL: " + "; ".join(bad)); sys.exit(1)
 PY
 if command -v gnuplot > /dev/null 2>&1; then
-  [ -s out/diffusion.png ] || { cat log; echo "FAIL: gnuplot is here but no diffusion.png"; exit 1; }
+  [ -s out/diffusion.png ] || { cat log; fail "gnuplot is here but no diffusion.png"; }
 fi
 # bad input: a missing file and a run that is not in the table are named
-sh "$src/study/paper-scale/targeted/diffusion.sh" out2 x=nothere.tsv:lo 2> err && { echo "FAIL: a missing table was accepted"; exit 1; }
-grep -q "nothere.tsv" err || { cat err; echo "FAIL: the message does not name the file"; exit 1; }
-sh "$src/study/paper-scale/targeted/diffusion.sh" out2 x=msd_fits.tsv:mid 2> err && { echo "FAIL: an absent run was accepted"; exit 1; }
-grep -q "no rows of run 'mid'" err || { cat err; echo "FAIL: the message does not name the run"; exit 1; }
-sh "$src/study/paper-scale/targeted/diffusion.sh" out2 msd_fits.tsv 2> err && { echo "FAIL: a spec without LABEL= was accepted"; exit 1; }
-grep -q "is not LABEL=MSD_FITS.tsv:RUN" err || { cat err; echo "FAIL: no usage message"; exit 1; }
+d="$src/study/paper-scale/targeted/diffusion.sh"
+sh "$d" out2 x=nothere.tsv:lo 2> err && fail "a missing table was accepted"
+grep -q "nothere.tsv" err || { cat err; fail "the message does not name the file"; }
+sh "$d" out2 x=msd_fits.tsv:mid 2> err && fail "an absent run was accepted"
+grep -q "no rows of run 'mid'" err || { cat err; fail "the message does not name the run"; }
+sh "$d" out2 msd_fits.tsv 2> err && fail "a spec without LABEL= was accepted"
+grep -q "is not LABEL=MSD_FITS.tsv:RUN" err || { cat err; fail "no usage message"; }
 echo "targeted_diffusion: ok"

@@ -5,10 +5,10 @@
 # phase 0.5 between them is not a cycle's frame): per 10 d slice the grain count, the
 # grains moved over 0.1 d and the median displacements; a cycle the series lacks and a
 # file that is not a series are named.
+. "$(dirname "$0")/lib.sh"
 src=$1 work=$2 tools=$3 make=$4
 t="$src/study/paper-scale/targeted/slices.sh"
-fail() { echo "FAIL: $*"; exit 1; }
-rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+dl_workdir "$work"
 "$make" series.h5 || fail "make_slices_series"
 printf 'not an HDF5 file\n' > other.h5
 export TOOLS="$tools"
