@@ -8,11 +8,11 @@
 # scene run straight outside it; status reports every point done and nothing left.
 # Usage: campaign_smoke.sh PATH/TO/BUILD_DIR SOURCE_DIR
 set -u
+. "$(dirname "$0")/lib.sh"
 B=${1:?usage: campaign_smoke.sh BUILD_DIR SOURCE_DIR}
 SRC=${2:?usage: campaign_smoke.sh BUILD_DIR SOURCE_DIR}
-W=$(mktemp -d /tmp/dl_campaign_XXXXXX)
+dl_tmpdir; W=$dl_tmp
 C="$W/campaign"
-fail() { echo "FAIL: $*" >&2; echo "files kept in $W" >&2; exit 1; }
 export PLAN="deposit default deposit-widths widths" CONFIG="$SRC/tests/campaign" PREBUILT="$B" NICE=0
 drv="$SRC/study/paper-scale/campaign.sh"
 sh "$drv" start "$C" > "$W/start1.txt" 2>&1 || fail "start: $(cat "$W/start1.txt")"
@@ -80,5 +80,4 @@ PLAN="deposit-widths widths default" sh "$drv" status "$V" > "$W/vplan.txt" 2>&1
 grep -q "^default/\* *not laid out yet" "$W/vplan.txt" || fail "status: a sweep not laid out is not named: $(cat "$W/vplan.txt")"
 grep -q "^variant:" "$W/status.txt" && fail "status names a variant the campaign does not have"
 echo "campaign: a variant's sweeps and plan laid out; switching it refused"
-rm -rf "$W"
 echo "campaign_smoke: all passed"

@@ -8,10 +8,9 @@
 # resolve its source and run. A branch of a run still depositing is refused, naming it.
 # Usage: restart_branch.sh PATH/TO/dilato
 set -u
-export OMP_WAIT_POLICY=passive
+. "$(dirname "$0")/lib.sh"
 BIN=${1:?usage: restart_branch.sh DILATO}
-W=$(mktemp -d /tmp/dl_restart_branch_XXXXXX)
-fail() { echo "FAIL: $*" >&2; echo "files kept in $W" >&2; exit 1; }
+dl_tmpdir; W=$dl_tmp
 cat > "$W/deposit.cfg" <<'CFG'
 effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
 grains = { count = 160; seed = 11; };
@@ -89,5 +88,4 @@ if [ $rc -eq 75 ]; then
 else
   echo "branch: deposition finished before the signal (exit $rc): refusal not exercised"
 fi
-rm -rf "$W"
 echo "restart_branch: all passed"

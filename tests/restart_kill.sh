@@ -11,12 +11,10 @@
 # (output.contacts), so a resume must cut and continue its flat datasets too.
 # Usage: restart_kill.sh PATH/TO/dilato PATH/TO/series_compare
 set -u
-# 2-thread runs on a busy 2-core machine: let idle OpenMP threads sleep, not spin
-export OMP_WAIT_POLICY=passive
+. "$(dirname "$0")/lib.sh"
 BIN=${1:?usage: restart_kill.sh DILATO SERIES_COMPARE}
 CMP=${2:?usage: restart_kill.sh DILATO SERIES_COMPARE}
-W=$(mktemp -d /tmp/dl_restart_kill_XXXXXX)
-fail() { echo "FAIL: $*" >&2; echo "files kept in $W" >&2; exit 1; }
+dl_tmpdir; W=$dl_tmp
 cat > "$W/scene.cfg" <<'CFG'
 effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
 grains = { count = 240; seed = 7; };
@@ -107,5 +105,4 @@ rc=$?
 [ $rc -eq 4 ] || fail "dilato diff of different states exited $rc, expected 4"
 "$BIN" inspect "$W/scene.cfg" > /dev/null 2>&1 && fail "inspect accepted a text file"
 echo "ok: straight, SIGTERM-resumed, kill-9-resumed and damaged-series runs are bit-identical"
-rm -rf "$W"
 exit 0

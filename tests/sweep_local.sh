@@ -7,11 +7,11 @@
 #  reported with its message, and the analysis tools given the sweep folder.
 # Usage: sweep_local.sh PATH/TO/dilato BINDIR
 set -u
+. "$(dirname "$0")/lib.sh"
 BIN=${1:?usage: sweep_local.sh DILATO BINDIR}
 BINDIR=${2:?usage: sweep_local.sh DILATO BINDIR}
-W=$(mktemp -d /tmp/dl_sweep_local_XXXXXX)
-fail() { echo "FAIL: $*" >&2; echo "files kept in $W" >&2; exit 1; }
-cd "$W" || exit 1
+dl_tmpdir; W=$dl_tmp
+cd "$W" || fail "cannot enter $W"
 cat > tiny.cfg <<'CFG'
 effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
 grains = { count = 150; seed = 3; };
@@ -98,5 +98,4 @@ if [ -n "${DILATO_SOURCE_DIR:-}" ]; then
   [ "$(wc -l < EX/index.tsv)" -eq 10 ] || fail "examples/sweep: expected 9 points"
 fi
 echo "ok: expand, local (stopped and resumed, bit-identical), status, failure, analysis"
-cd / && rm -rf "$W"
 exit 0

@@ -16,11 +16,11 @@
 #  - a changed pinned program, and a folder run with another build, are refused.
 # Usage: sweep_plan.sh DILATO
 set -u
+. "$(dirname "$0")/lib.sh"
 BIN=${1:?usage: sweep_plan.sh DILATO}
-export HDF5_USE_FILE_LOCKING=FALSE OMP_WAIT_POLICY=passive DILATO_LEASE_BEAT=0.2
-W=$(mktemp -d /tmp/dl_sweep_plan_XXXXXX)
-fail() { echo "FAIL: $*" >&2; echo "files kept in $W" >&2; exit 1; }
-cd "$W" || exit 1
+export HDF5_USE_FILE_LOCKING=FALSE DILATO_LEASE_BEAT=0.2
+dl_tmpdir; W=$dl_tmp
+cd "$W" || fail "cannot enter $W"
 
 # a plan folder: the scenes, the sweeps and the plan; the branches name the depositions
 # of the folder the plan runs in (CAMP, beside it) relative to their base scene
@@ -208,5 +208,4 @@ grep -q "P/plan.cfg:[0-9]*: build: .*libexec/dilato: [0-9]* bytes, CRC-32 .* the
   fail "changed-build message: $(cat changed.out)"
 "$BIN" sweep --help | grep -q "dilato sweep plan run PLAN.cfg --out DIR" || fail "sweep --help lacks plan run"
 echo "ok: refusals, pin, plan run stopped and continued (per-point waits, each point exact), status, two runners, pin checks"
-cd / && rm -rf "$W"
 exit 0

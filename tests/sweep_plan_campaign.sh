@@ -8,11 +8,11 @@
 # straight run of its scene.
 # Usage: sweep_plan_campaign.sh BUILD_DIR SOURCE_DIR
 set -u
+. "$(dirname "$0")/lib.sh"
 B=${1:?usage: sweep_plan_campaign.sh BUILD_DIR SOURCE_DIR}
 SRC=${2:?usage: sweep_plan_campaign.sh BUILD_DIR SOURCE_DIR}
-export HDF5_USE_FILE_LOCKING=FALSE OMP_WAIT_POLICY=passive
-W=$(mktemp -d /tmp/dl_plan_campaign_XXXXXX)
-fail() { echo "FAIL: $*" >&2; echo "files kept in $W" >&2; exit 1; }
+export HDF5_USE_FILE_LOCKING=FALSE
+dl_tmpdir; W=$dl_tmp
 C="$W/campaign"
 K="$W/config"
 mkdir -p "$K"
@@ -71,5 +71,4 @@ pd="$C/runs/default/points/$resumed"
 a=$(ls "$pd"/restart/ckpt-*.h5 | tail -n 1); b=$(ls "$W"/straight/restart/ckpt-*.h5 | tail -n 1)
 "$B/dilato" diff "$a" "$b" > "$W/diff.txt" || fail "default/$resumed differs from a straight run: $(cat "$W/diff.txt")"
 echo "ok: a campaign.sh folder stopped mid-run continued by the plan (same scenes, finished points skipped, default/$resumed resumed and exact)"
-rm -rf "$W"
 exit 0

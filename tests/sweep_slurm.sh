@@ -9,27 +9,27 @@
 # Exit 77 (skipped) when no Slurm controller answers.
 # Usage: sweep_slurm.sh PATH/TO/dilato [BINDIR]
 set -u
+. "$(dirname "$0")/lib.sh"
 BIN=${1:?usage: sweep_slurm.sh DILATO}
 if ! command -v sbatch > /dev/null 2>&1 || ! scontrol ping 2>/dev/null | grep -q UP; then
-  echo "SKIP: no Slurm controller answers (run scripts/slurm-loopback.sh start as root)"
-  exit 77
+  dl_skip "no Slurm controller answers (run scripts/slurm-loopback.sh start as root)"
 fi
 case "$(sinfo -h -o %t 2>/dev/null | head -n 1)" in
   idle* | mix* | alloc*) ;;
-  *) echo "SKIP: Slurm is up but has no usable node"; exit 77 ;;
+  *) dl_skip "Slurm is up but has no usable node" ;;
 esac
 T0=$(date +%s)
-W=$(mktemp -d /tmp/dl_sweep_slurm_XXXXXX)
+dl_tmpdir; W=$dl_tmp
 chmod 755 "$W"
 JOB=""
-fail() {
-  echo "FAIL: $*" >&2
+# when the test fails: the job array's queue entry, cancelled, and each point's last log lines
+slurm_failed() {
+  [ "$dl_status" -ne 0 ] || return 0
   [ -n "$JOB" ] && { squeue -j "$JOB" >&2; scancel "$JOB" 2>/dev/null; }
   for f in "$W"/S/points/*/run.log; do echo "--- $f" >&2; tail -n 8 "$f" >&2; done
-  echo "files kept in $W" >&2
-  exit 1
 }
-cd "$W" || exit 1
+dl_cleanup=slurm_failed
+cd "$W" || fail "cannot enter $W"
 cat > tiny.cfg <<'CFG'
 effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
 grains = { count = 150; seed = 5; };
@@ -92,5 +92,4 @@ b=$(ls S/points/p001/restart/ckpt-*.h5 | tail -n 1)
 [ "$(basename "$a")" = "$(basename "$b")" ] || fail "final checkpoints $(basename "$a") vs $(basename "$b")"
 "$BIN" diff "$a" "$b" > diff.out || { cat diff.out; fail "the requeued point differs from a straight run"; }
 echo "ok: array of 3 under Slurm, ${JOB}_1 signalled, checkpointed, requeued, resumed; bit-identical ($(($(date +%s) - T0)) s)"
-cd / && rm -rf "$W"
 exit 0

@@ -6,12 +6,10 @@
 # int32 cell index overflowed).
 # Usage: test_check_run.sh DILATO
 set -u
+. "$(dirname "$0")/lib.sh"
 BIN=${1:?usage: test_check_run.sh DILATO}
-export OMP_WAIT_POLICY=passive
-T=$(mktemp -d /tmp/dilato-check-run.XXXXXX)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*" >&2; trap - EXIT; echo "files kept in $T" >&2; exit 1; }
-cd "$T" || exit 1
+dl_tmpdir; T=$dl_tmp
+cd "$T" || fail "cannot enter $T"
 cat > s.cfg <<'CFG'
 effects = ["gravity", "normal_damping", "friction", "wall_friction", "dilation"];
 grains = { file = "g.csv"; };

@@ -12,15 +12,16 @@
 # permitted) exits 1 with a clear message and keeps the last checkpoint and the series valid.
 # Usage: sh test_cli_errors.sh [DILATO]   (default: $DILATO_BIN)
 set -u
+. "$(dirname "$0")/lib.sh"
 B=${1:-${DILATO_BIN:?set DILATO_BIN or pass the dilato binary}}
 S=${DILATO_SOURCE_DIR:-$(cd "$(dirname "$0")/.." && pwd)}
-T=$(mktemp -d "${TMPDIR:-/tmp}/dilato-cli.XXXXXX")
-MNT=""
-cleanup() { [ -n "$MNT" ] && umount "$MNT" 2>/dev/null; rm -rf "$T"; }
-trap cleanup EXIT
-fail=0; pass=0
+dl_tmpdir; T=$dl_tmp
+MNT="" # the tmpfs mounted now, unmounted at the end whatever happens
+dl_cleanup='[ -z "$MNT" ] || umount "$MNT" 2>/dev/null'
+# every check runs and is counted; the test fails at the end if one did not hold
+nbad=0; pass=0
 ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+bad() { nbad=$((nbad + 1)); echo "$dl_name: FAIL: $*" >&2; }
 # expect STATUS PATTERN -- command...   (PATTERN: a fixed string that stderr must contain)
 expect() {
   want=$1; pat=$2; shift 3
@@ -143,5 +144,5 @@ else
   echo "skip: full-disk test (mount not permitted)"
 fi
 
-echo "test_cli_errors: $pass passed, $fail failed"
-[ $fail -eq 0 ]
+echo "test_cli_errors: $pass passed, $nbad failed"
+[ $nbad -eq 0 ] || fail "$nbad of $((pass + nbad)) checks failed (the FAIL lines above)"

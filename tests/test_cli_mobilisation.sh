@@ -6,12 +6,11 @@
 # left, a scene that starts by depositing, bad options, an output folder that is a file.
 # Usage: test_cli_mobilisation.sh PATH/TO/dilato
 set -u
-export OMP_WAIT_POLICY=passive
+. "$(dirname "$0")/lib.sh"
 BIN=${1:?usage: test_cli_mobilisation.sh DILATO}
 case "$BIN" in /*) ;; *) BIN=$(pwd)/$BIN ;; esac
-W=$(mktemp -d /tmp/dl_mobilisation_XXXXXX)
-fail() { echo "FAIL: $*" >&2; echo "files kept in $W" >&2; exit 1; }
-cd "$W" || exit 1
+dl_tmpdir; W=$dl_tmp
+cd "$W" || fail "cannot enter $W"
 cat > deposit.cfg <<'CFG'
 effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
 grains = { count = 160; seed = 11; };
@@ -81,5 +80,4 @@ cp small/mobilisation_profile.tsv before.tsv
 "$BIN" mobilisation small.cfg --cycles 1 --samples 4 --slice 2 --out small > /dev/null 2>&1 || fail "rerun"
 cmp -s before.tsv small/mobilisation_profile.tsv && fail "rerun did not replace the profile"
 grep -q "means over 4 samples" small/mobilisation_profile.tsv || fail "rerun: $(head -1 small/mobilisation_profile.tsv)"
-rm -rf "$W"
 echo "test_cli_mobilisation.sh: ok"

@@ -6,12 +6,10 @@
 # taken at the final checkpoint, and it equals the one that was lost.
 # Usage: test_complete.sh DILATO SERIES_COMPARE
 set -u
+. "$(dirname "$0")/lib.sh"
 BIN=${1:?usage: test_complete.sh DILATO SERIES_COMPARE}
 CMP=${2:?usage: test_complete.sh DILATO SERIES_COMPARE}
-export OMP_WAIT_POLICY=passive
-T=$(mktemp -d /tmp/dilato-complete.XXXXXX)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*" >&2; trap - EXIT; echo "files kept in $T" >&2; exit 1; }
+dl_tmpdir; T=$dl_tmp
 cat > "$T/s.cfg" <<'CFG'
 effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
 grains = { count = 150; seed = 5; };

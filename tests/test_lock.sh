@@ -17,14 +17,14 @@
 #     a run out; once its heartbeat stops the folder is taken over.
 # Usage: test_lock.sh DILATO SERIES_COMPARE
 set -u
+. "$(dirname "$0")/lib.sh"
 BIN=${1:?usage: test_lock.sh DILATO SERIES_COMPARE}
 CMP=${2:?usage: test_lock.sh DILATO SERIES_COMPARE}
-export HDF5_USE_FILE_LOCKING=FALSE OMP_WAIT_POLICY=passive DILATO_LEASE_BEAT=0.2
-T=$(mktemp -d /tmp/dilato-lock.XXXXXX)
-BEAT=
-trap '[ -n "$BEAT" ] && kill $BEAT 2>/dev/null; rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*" >&2; trap - EXIT; echo "files kept in $T" >&2; exit 1; }
-cd "$T" || exit 1
+export HDF5_USE_FILE_LOCKING=FALSE DILATO_LEASE_BEAT=0.2
+dl_tmpdir; T=$dl_tmp
+BEAT= # the fake remote heartbeat of part 6, stopped at the end whatever happens
+dl_cleanup='[ -z "$BEAT" ] || kill $BEAT 2>/dev/null'
+cd "$T" || fail "cannot enter $T"
 HOST=$(hostname)
 cat > s.cfg <<'CFG'
 effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];

@@ -11,13 +11,12 @@
 # Two busy loops at nice 19 load the machine while the signals are sent.
 # Usage: test_lock_signals.sh DILATO
 set -u
+. "$(dirname "$0")/lib.sh"
 BIN=${1:?usage: test_lock_signals.sh DILATO}
-export OMP_WAIT_POLICY=passive
-T=$(mktemp -d /tmp/dilato-lock-signals.XXXXXX)
-L1= L2=
-trap '[ -n "$L1" ] && kill $L1 $L2 2>/dev/null; rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*" >&2; [ -n "$L1" ] && kill $L1 $L2 2>/dev/null; L1=; trap - EXIT; echo "files kept in $T" >&2; exit 1; }
-cd "$T" || exit 1
+dl_tmpdir; T=$dl_tmp
+L1= L2= # the two busy loops, stopped at the end whatever happens
+dl_cleanup='[ -z "$L1" ] || kill $L1 $L2 2>/dev/null'
+cd "$T" || fail "cannot enter $T"
 # the shell's child before its exec is not dilato (a background shell ignores SIGINT):
 # wait for the exec, then count
 execd() {

@@ -7,12 +7,11 @@
 # every point's final checkpoint equals a straight `dilato run` of its scene.
 # Usage: test_lock_sweep.sh DILATO
 set -u
+. "$(dirname "$0")/lib.sh"
 BIN=${1:?usage: test_lock_sweep.sh DILATO}
-export HDF5_USE_FILE_LOCKING=FALSE OMP_WAIT_POLICY=passive DILATO_LEASE_BEAT=0.2
-T=$(mktemp -d /tmp/dilato-lock-sweep.XXXXXX)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*" >&2; trap - EXIT; echo "files kept in $T" >&2; exit 1; }
-cd "$T" || exit 1
+export HDF5_USE_FILE_LOCKING=FALSE DILATO_LEASE_BEAT=0.2
+dl_tmpdir; T=$dl_tmp
+cd "$T" || fail "cannot enter $T"
 cat > tiny.cfg <<'CFG'
 effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
 grains = { count = 150; seed = 3; };

@@ -9,12 +9,10 @@
 # space up front): labelled slow, which the sanitizer pass leaves out.
 # Usage: test_memlimit.sh DILATO
 set -u
+. "$(dirname "$0")/lib.sh"
 BIN=${1:?usage: test_memlimit.sh DILATO}
-export OMP_WAIT_POLICY=passive
-T=$(mktemp -d /tmp/dilato-memlimit.XXXXXX)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*" >&2; trap - EXIT; echo "files kept in $T" >&2; exit 1; }
-cd "$T" || exit 1
+dl_tmpdir; T=$dl_tmp
+cd "$T" || fail "cannot enter $T"
 cat > s.cfg <<'CFG'
 effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
 grains = { count = 150; seed = 5; };

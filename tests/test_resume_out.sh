@@ -5,12 +5,10 @@
 # (series_compare). Without any series holding them, it exits 1 saying what to copy and
 # creates nothing.  Usage: test_resume_out.sh DILATO SERIES_COMPARE
 set -u
+. "$(dirname "$0")/lib.sh"
 BIN=${1:?usage: test_resume_out.sh DILATO SERIES_COMPARE}
 CMP=${2:?usage: test_resume_out.sh DILATO SERIES_COMPARE}
-export OMP_WAIT_POLICY=passive
-T=$(mktemp -d /tmp/dilato-resume-out.XXXXXX)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+dl_tmpdir; T=$dl_tmp
 cat > "$T/s.cfg" <<'CFG'
 effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
 grains = { count = 240; seed = 7; };

@@ -9,11 +9,9 @@
 # dilato's first instruction, a few ms) cannot be caught; the delays start after that.
 # Usage: test_signals.sh DILATO
 set -u
+. "$(dirname "$0")/lib.sh"
 BIN=${1:?usage: test_signals.sh DILATO}
-export OMP_WAIT_POLICY=passive
-T=$(mktemp -d /tmp/dilato-signals.XXXXXX)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+dl_tmpdir; T=$dl_tmp
 # Wait until PID has its signal handlers (bit 15, SIGTERM, in /proc/PID/status SigCgt): a
 # signal sent before the program's first instruction (exec, the dynamic loader, a
 # sanitizer's start-up on a loaded machine) meets the default action, which no program can
