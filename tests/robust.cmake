@@ -22,7 +22,7 @@ endif()
 # A full disk on every path (tmpfs of 64 KiB .. 1 MiB; skipped where mounting is not possible).
 add_test(NAME test_fulldisk COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_fulldisk.sh $<TARGET_FILE:dilato_cli>
   $<TARGET_FILE:series_compare> WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(test_fulldisk PROPERTIES TIMEOUT 300 LABELS "restart;robust")
+set_tests_properties(test_fulldisk PROPERTIES TIMEOUT 300 LABELS "restart;robust" SKIP_RETURN_CODE 77)
 
 # SIGTERM, SIGINT, SIGUSR1 during start-up and during a resume's start-up: exit 75.
 add_test(NAME test_signals COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_signals.sh $<TARGET_FILE:dilato_cli>

@@ -12,19 +12,15 @@
 # Needs root (mount -t tmpfs); skipped cleanly where mounting is not possible; always
 # unmounts. Usage: test_fulldisk.sh DILATO SERIES_COMPARE
 set -u
+. "$(dirname "$0")/lib.sh"
 BIN=${1:?usage: test_fulldisk.sh DILATO SERIES_COMPARE}
 CMP=${2:?usage: test_fulldisk.sh DILATO SERIES_COMPARE}
-export OMP_WAIT_POLICY=passive
-T=$(mktemp -d /tmp/dilato-fulldisk.XXXXXX)
-MNT=""
-cleanup() { [ -n "$MNT" ] && umount "$MNT" 2>/dev/null; rm -rf "$T"; }
-trap cleanup EXIT INT TERM
-fail() { echo "FAIL: $*" >&2; exit 1; }
-mkdir -p "$T/m"
-if ! mount -t tmpfs -o size=64k tmpfs "$T/m" 2>/dev/null; then
-  echo "skip: full-disk test (mounting a tmpfs is not permitted here)"
-  exit 0
-fi
+dl_tmpdir; T=$dl_tmp
+MNT="" # the tmpfs mounted now, unmounted at the end whatever happens
+dl_cleanup='[ -z "$MNT" ] || umount "$MNT" 2>/dev/null'
+mkdir -p "$T/m" || fail "cannot make $T/m"
+mount -t tmpfs -o size=64k tmpfs "$T/m" 2>/dev/null ||
+  dl_skip "mounting a tmpfs is not permitted here"
 umount "$T/m"
 cat > "$T/scene.cfg" <<'CFG'
 effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
