@@ -60,5 +60,6 @@ t1=$(date +%s)
 } > "$T/table"
 cat "$T/table"
 [ -n "$OUT" ] && cp "$T/table" "$OUT"
-[ $status -eq 0 ] || { echo "failures:" >&2; grep -E '^FAIL|^  \|' "$T/log" | head -60 >&2; }
+[ $status -eq 0 ] ||
+  { echo "failures:" >&2; grep -E '^FAIL|^crash_states\.sh: |^  \|' "$T/log" | head -60 >&2; }
 exit $status

@@ -11,8 +11,9 @@
 #     every frame of the straight run's, no more, no fewer (series_compare).
 # Usage (environment): CRASH_DILATO CRASH_CMP CRASH_SCENE CRASH_REF CRASH_FINAL
 set -u
+. "$(dirname "$0")/../lib.sh"
+dl_name="check_state.sh [${CRASH_STATE:-?}]"
 D=${CRASH_DIR:?} EXPECT=${CRASH_EXPECT:?}
-fail() { echo "FAIL [${CRASH_STATE:-?}]: $*"; exit 1; }
 out=$D.run
 "$CRASH_DILATO" run "$CRASH_SCENE" --out "$D" --threads 1 > "$out" 2>&1
 rc=$?

@@ -21,6 +21,7 @@
 #              the reduction; 0: none)
 #   --keep DIR keep the reference, the trace and the work folders in DIR
 set -u
+. "$(dirname "$0")/../lib.sh"
 BIN=${1:?usage: crash_states.sh DILATO SERIES_COMPARE CRASH_REPLAY SHIM [--ckpt N]... [--wide] [--jobs J]}
 CMP=${2:?} REPLAY=${3:?} SHIM=${4:?}
 shift 4
@@ -32,22 +33,20 @@ while [ $# -gt 0 ]; do
     --jobs) JOBS=$2; shift 2 ;;
     --keep) KEEP=$2; shift 2 ;;
     --audit) AUDIT=$2; shift 2 ;;
-    *) echo "crash_states.sh: unknown option $1" >&2; exit 2 ;;
+    *) echo "$dl_name: unknown option $1" >&2; exit 2 ;;
   esac
 done
 [ -n "$CKPTS" ] || CKPTS=2
 HERE=$(cd "$(dirname "$0")" && pwd)
-export OMP_WAIT_POLICY=passive
 # AddressSanitizer wants to be first among the libraries; the shim comes before it here
 export ASAN_OPTIONS="${ASAN_OPTIONS:-}${ASAN_OPTIONS:+:}verify_asan_link_order=0"
 if [ -n "$KEEP" ]; then
   T=$KEEP
   mkdir -p "$T" || exit 2
+  dl_work=$T
 else
-  T=$(mktemp -d /tmp/dilato-crash.XXXXXX)
-  trap 'rm -rf "$T"' EXIT
+  dl_tmpdir; T=$dl_tmp
 fi
-fail() { echo "FAIL: $*" >&2; exit 1; }
 cat > "$T/s.cfg" <<'CFG'
 effects = ["gravity", "normal_damping", "friction", "wall_friction", "drag", "dilation"];
 grains = { count = 150; seed = 5; };
