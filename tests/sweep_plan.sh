@@ -132,7 +132,9 @@ until ls camp/runs/branch/points/p00*/restart/ckpt-*.h5 > /dev/null 2>&1; do
   sleep 0.1
 done
 "$BIN" sweep plan status P/plan.cfg --out camp > status1.out 2>&1 || fail "plan status exited $?"
-grep -q "^branch  runs/branch .* [1-9][0-9.e+]*  " status1.out && grep -q "[1-2] running" status1.out ||
+# (the count is of a scan, not of one instant: a point that ends while the scan runs and
+# the one the runner starts next can both be seen running, "3 running" with -j 2)
+grep -q "^branch  runs/branch .* [1-9][0-9.e+]*  " status1.out && grep -q "[1-9] running" status1.out ||
   { cat status1.out; fail "status while running: no running branch with work left"; }
 kill -TERM $pid
 wait $pid
