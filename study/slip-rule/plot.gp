@@ -3,7 +3,7 @@
 # results/decisive.png from the tables of analyse.sh)
 set terminal pngcairo size 1400,560 font ',12'
 set output 'results/decisive.png'
-set multiplot layout 1,2 title 'Default family, 3 ΔT_c, dt = t_c/50, S = 25000, 800 cycles: slip rule "cut" (blue) and "never" (red), seeds 1–3'
+set multiplot layout 1,2 title 'Default family, 3 ΔT_c, dt = t_c/50, S = 25000, 1000 cycles: slip rule "cut" (blue) and "never" (red), seeds 1–3'
 set key top left
 set xlabel 'cycle n'
 set ylabel 'φ(n) − φ(0)'
