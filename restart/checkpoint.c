@@ -310,6 +310,18 @@ static enum dl_status dl__ck_header(hid_t f, const char *path, struct dl__ckhead
   if (h->series_frames < 0)
     return dl_error_set(err, DL_ERR_CORRUPT, "%s: root attribute 'series_frames' = %lld is negative", path,
                         (long long)h->series_frames);
+  /* an effect bit the file's schema does not have: no dilato wrote it (restart/SCHEMA.md) */
+  static const struct {
+    unsigned bit;
+    int since;
+  } newer[] = {{DL_EFFECT_SLIP_NEVER, 3}, {DL_EFFECT_KT_REFF, 5}};
+  for (size_t k = 0; k < sizeof newer / sizeof newer[0]; k++)
+    if ((h->effects & (int64_t)newer[k].bit) && h->version < newer[k].since)
+      return dl_error_set(err, DL_ERR_CORRUPT,
+                          "%s: root attribute 'effects' = %lld holds %s (bit 0x%x), which files of "
+                          "schema %lld cannot hold (it exists since schema %d)", path,
+                          (long long)h->effects, dl_effect_name(newer[k].bit), newer[k].bit,
+                          (long long)h->version, newer[k].since);
   return DL_OK;
 }
 

@@ -15,8 +15,10 @@
  *   - under the slip rule "cut" (contact.slip), every tangential spring within what the
  *     Coulomb cap allows: |ζ| <= μ F_n / k_t with F_n bounded generously (the elastic
  *     force at twice the overlap limit, the damping at twice the closing speed the state
- *     holds, radii at their largest), plus the contact's diameter; under "never" (the
- *     spring keeps the whole sliding distance) only finite;
+ *     holds, radii at their largest) and k_t at its smallest (contact.kt_scaling = "reff":
+ *     2 k_t r_eff / R at the rest radii, the smallest r_eff a cycle gives), plus the
+ *     contact's diameter; under "never" (the spring keeps the whole sliding distance) only
+ *     finite;
  *   - the cycle phase in [0, 1).
  * A post-mortem state (postmortem-STEP.h5, written when a run became unstable) is the
  * record of an impossible state by design: it is not checked here, so `dilato inspect`
@@ -60,7 +62,8 @@ enum dl_status dl__validate_state(const struct dl_sim *s, const char *path, stru
                           ? fabs(sc->amplitude) * M_PI / ((double)sc->steps_per_cycle * sc->dt)
                           : 0.0;
   const double R = 0.5 * sc->diameter, kn2R = dl_law_kn2R(sc->kn, R), etaR2 = dl_law_etaR2(sc->eta, R);
-  const int cut = sc->slip == DL_SLIP_CUT;
+  const double kt2R = dl_law_kt2R(sc->kt, R);
+  const int cut = sc->slip == DL_SLIP_CUT, scaled = (sc->effects & DL_EFFECT_KT_REFF) != 0;
   const int friction = (sc->effects & DL_EFFECT_FRICTION) != 0;
   const int wall_friction = (sc->effects & DL_EFFECT_WALL_FRICTION) != 0;
   if (!isfinite(st->s_build) || !(st->s_build > 0))
@@ -98,8 +101,9 @@ enum dl_status dl__validate_state(const struct dl_sim *s, const char *path, stru
     const double rmax = r0 * grow;
     const double vmag = sqrt(st->vx[k] * st->vx[k] + st->vy[k] * st->vy[k]) + r0 * rdot;
     const double fmax = kn2R * rmax * 2.0 * lim + etaR2 / r0 * 2.0 * vmag;
-    const double zbound = wall_friction && sc->kt > 0 ? 2.0 * sc->wall_friction * fmax / sc->kt + 2.0 * rmax
-                                                      : INFINITY;
+    const double ktmin = dl_law_tangential_stiffness(sc->kt, kt2R, r0, scaled); /* a wall: r_eff = r >= r0 */
+    const double zbound = wall_friction && ktmin > 0 ? 2.0 * sc->wall_friction * fmax / ktmin + 2.0 * rmax
+                                                     : INFINITY;
     for (int q = 0; q < 3; q++) {
       const double z = st->zw[3 * k + q];
       if (!isfinite(z)) return dl__bad(err, path, "zw", id, wn[q], z, "a wall spring must be finite");
@@ -129,7 +133,8 @@ enum dl_status dl__validate_state(const struct dl_sim *s, const char *path, stru
         const double dvx = st->vx[j] - st->vx[i], dvy = st->vy[j] - st->vy[i];
         const double vc = sqrt(dvx * dvx + dvy * dvy) + (st->r0[i] + st->r0[j]) * rdot;
         const double fmax = kn2R * reff_max * 2.0 * lim + etaR2 / reff_min * 2.0 * vc;
-        const double bound = sc->kt > 0 ? 2.0 * sc->mu * fmax / sc->kt + (ri + rj) : INFINITY;
+        const double ktmin = dl_law_tangential_stiffness(sc->kt, kt2R, reff_min, scaled);
+        const double bound = ktmin > 0 ? 2.0 * sc->mu * fmax / ktmin + (ri + rj) : INFINITY;
         if (!isfinite(z) || fabs(z) > bound) {
           free(key);
           return dl_error_set(err, DL_ERR_CORRUPT,

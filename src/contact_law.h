@@ -18,10 +18,13 @@
  * rule "cut". Under the rule "never" (contact.slip, dilato/scene.h) ζ keeps the whole
  * tangential displacement since the contact began, as the seed defines it ("the net
  * tangential displacement after contact is first established"), and only the force is
- * capped; the two agree until a contact first reaches the cap.
+ * capped; the two agree until a contact first reaches the cap. The stiffness k_t of both
+ * rules is the scene's k_t for every contact ("constant", the seed's law read literally)
+ * or, under contact.kt_scaling = "reff", k_t,eff = 2 k_t r_eff / R, scaled with r_eff as
+ * the normal stiffness is (dl_law_tangential_stiffness).
  *
- * These functions hold no state. The flags `damping`, `clamp`, `dil`, `fric` and `cut`
- * are compile-time constants at the hot call sites, so the compiler removes the terms an
+ * These functions hold no state. The flags `damping`, `clamp`, `dil`, `fric`, `cut` and
+ * `scaled` are compile-time constants at the hot call sites, so the compiler removes the terms an
  * effect-free scene does not use (observe.c and contacts.c pass them at run time: they are
  * not in the step loop). Every operation here is a correctly rounded IEEE operation or a
  * select, written in a fixed order; with -ffp-contract=off (tests/no_fma.sh) an inlined
@@ -55,6 +58,21 @@ static inline double dl_law_pair_reff(double r0eff, double s) { return r0eff * s
 static inline double dl_law_stiffness(double kn2R, double reff) { return kn2R * reff; }
 static inline double dl_law_stiffness_rate(double kn2R, double r0eff, double sdot) {
   return kn2R * r0eff * sdot;
+}
+
+/* The tangential stiffness of a contact, for every caller (the force passes, the
+ * observables, the contact network, the checkpoint checks): k_t under "constant"; under
+ * "reff" (`scaled`, a compile-time constant at the hot call sites) k_t,eff = 2 k_t r_eff / R
+ * = kt2R r_eff, with the r_eff the normal law takes at that step (a pair r0_eff · s, a wall
+ * the grain's radius), so that two disks of the mean radius (r_eff = R/2) have k_t. Its rate
+ * under dilation is k̇_t,eff = kt2R r0_eff ds/dt ("constant": 0). kt2R = 2 k_t / R. */
+static inline double dl_law_kt2R(double kt, double R) { return 2.0 * kt / R; }
+static inline double dl_law_tangential_stiffness(double kt, double kt2R, double reff, const int scaled) {
+  return scaled ? dl_law_stiffness(kt2R, reff) : kt;
+}
+static inline double dl_law_tangential_stiffness_rate(double kt2R, double r0eff, double sdot,
+                                                      const int scaled) {
+  return scaled ? dl_law_stiffness_rate(kt2R, r0eff, sdot) : 0.0;
 }
 
 /* ------------------------------------------------------ the binary collision, ΔT_c -- */

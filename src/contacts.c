@@ -13,7 +13,8 @@
  *     the same), rounded once more, so the damping term agrees to round-off; the state of
  *     a simulation that has taken no step (step 0) had its forces from v(0) itself;
  *   - the springs ζ of the state are the pass's, advanced and (rule "cut") cut back: the
- *     tangential force is dl_law_tangential_force of them, which is the pass's force
+ *     tangential force is dl_law_tangential_force of them, with the pass's stiffness (k_t,
+ *     or 2 k_t r_eff / R under contact.kt_scaling = "reff"), which is the pass's force
  *     exactly under "never" and to round-off (k_t · (cap / k_t)) under "cut".
  * So the forces on each grain sum, with gravity (and drag while depositing), to the force
  * the integrator used, to round-off; tests/test_contacts.c checks it per grain.
@@ -61,12 +62,12 @@ enum dl_status dl__sim_contacts(const struct dl_sim *s, struct dl_series_contact
   const unsigned fl = dl__force_flags(s); /* the pass's variant: what it computed */
   const int damp = (fl & DL_EFFECT_NORMAL_DAMPING) != 0, clamp = (fl & DL_EFFECT_CLAMP) != 0;
   const int dil = (fl & DL_EFFECT_DILATION) != 0, fric = (fl & DL_EFFECT_FRICTION) != 0;
-  const int wfric = (fl & DL_EFFECT_WALL_FRICTION) != 0;
+  const int wfric = (fl & DL_EFFECT_WALL_FRICTION) != 0, ktr = (fl & DL_EFFECT_KT_REFF) != 0;
   const long nwall = s->nbr.wstart[DL_NBLOCK] - s->nbr.wstart[0];
   const size_t cap = (size_t)g->npair + 3 * (size_t)(nwall > 0 ? nwall : 0) + 1;
   struct dl_series_contact *c = calloc(cap, sizeof *c); /* padding zeroed: the bytes are defined */
   if (!c) return dl_error_set(err, DL_ERR_NOMEM, "contact network: out of memory (%zu contacts)", cap);
-  const double kn2R = dv->kn2R, etaR2 = dv->etaR2, kt = dv->kt;
+  const double kn2R = dv->kn2R, etaR2 = dv->etaR2, kt = dv->kt, kt2R = dv->kt2R;
   const double sf = dv->s, isf = dv->inv_s, sdot = dv->sdot;
   /* v(n−½) from v(n) and F(n) as the kick applied it (integrator.c: v + (dt/2)·F·(1/m)) */
   const double hdt = g->step > 0 ? dv->hdt : 0.0;
@@ -85,7 +86,8 @@ enum dl_status dl__sim_contacts(const struct dl_sim *s, struct dl_series_contact
         damp ? dl_law_pair_normal_rate(dvx, dvy, nx, ny, r0a, r0b, sdot, dil) : 0.0;
     const double fn = dl_law_pair_normal(kn2R, etaR2, s->nbr.preff0[p], s->nbr.pireff0[p], sf, isf, delta,
                                          ddelta, damp, clamp);
-    const double ftl = fric ? dl_law_tangential_force(kt, dv->mu, fn, g->zeta[p]) : 0.0;
+    const double ktp = dl_law_tangential_stiffness(kt, kt2R, dl_law_pair_reff(s->nbr.preff0[p], sf), ktr);
+    const double ftl = fric ? dl_law_tangential_force(ktp, dv->mu, fn, g->zeta[p]) : 0.0;
     double fjx, fjy; /* the force on b, as force.c sums it */
     dl_law_pair_force(fn, ftl, nx, ny, &fjx, &fjy, fric);
     struct dl_series_contact *q = &c[m++];
@@ -114,7 +116,9 @@ enum dl_status dl__sim_contacts(const struct dl_sim *s, struct dl_series_contact
       if (!(del > 0.0)) continue;
       const double fn =
           dl_law_normal(kn2R, etaR2, r, del, dl_law_wall_normal_rate(wall, vhx, vhy, rdot), damp, clamp);
-      const double ftl = wfric ? dl_law_tangential_force(kt, muw, fn, g->zw[3 * k + wall]) : 0.0;
+      const double ftl =
+          wfric ? dl_law_tangential_force(dl_law_tangential_stiffness(kt, kt2R, r, ktr), muw, fn, g->zw[3 * k + wall])
+                : 0.0;
       struct dl_series_contact *q = &c[m++];
       q->i = g->id[k];
       q->fn = fn;

@@ -33,6 +33,7 @@ static inline __attribute__((always_inline)) void dl__wall_one(
     double *zw, const int fl) {
   const int damp = fl & DL_EFFECT_NORMAL_DAMPING, clamp = fl & DL_EFFECT_CLAMP;
   const int wfric = fl & DL_EFFECT_WALL_FRICTION, cut = !(fl & DL_EFFECT_SLIP_NEVER);
+  const int ktr = fl & DL_EFFECT_KT_REFF;
   const double d = dl_law_wall_overlap(wall, x, y, r, s->scene.width);
   if (d > 0.0) {
     if (d > *dmax) *dmax = d;
@@ -41,7 +42,9 @@ static inline __attribute__((always_inline)) void dl__wall_one(
                                     damp, clamp);
     dl_law_wall_add_normal(wall, fn, fx, fy); /* dl_law_wall_add in its two parts */
     if (wfric) {
-      const double ft = dl_law_tangential(s->derived.kt, s->derived.muw, fn, &zw[wall],
+      /* k_t, or 2 k_t r_eff / R with the wall's r_eff = r (contact.kt_scaling) */
+      const double ft = dl_law_tangential(dl_law_tangential_stiffness(s->derived.kt, s->derived.kt2R, r, ktr),
+                                          s->derived.muw, fn, &zw[wall],
                                           dl_law_wall_tangential_velocity(wall, s->state.vx[k], s->state.vy[k],
                                                                           s->state.w[k], r),
                                           s->derived.dt, cut);
@@ -96,10 +99,10 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
     double *restrict zeta, double *restrict oti, double *restrict otj, double *restrict ofx,
     double *restrict ofy, long *restrict ncontact, const double sf, const double isf,
     const double sdot, const double kn2R, const double etaR2, const double mu, const double kt,
-    const double dt, const int fl) {
+    const double kt2R, const double dt, const int fl) {
   const int damp = fl & DL_EFFECT_NORMAL_DAMPING, clamp = fl & DL_EFFECT_CLAMP;
   const int dil = fl & DL_EFFECT_DILATION, fric = fl & DL_EFFECT_FRICTION;
-  const int cut = !(fl & DL_EFFECT_SLIP_NEVER);
+  const int cut = !(fl & DL_EFFECT_SLIP_NEVER), ktr = fl & DL_EFFECT_KT_REFF;
   int64_t m = 0; /* largest overlap, as the bits of a positive double (monotone) */
   long nc = 0;
   for (long p = p0; p < p1; p++) {
@@ -124,7 +127,9 @@ static inline __attribute__((always_inline)) int64_t dl__pair_forces_g(
     if (fric) {
       const double vt = dl_law_pair_tangential_velocity(dvx, dvy, nx, ny, w[i], ri, w[j], rj);
       double z = zeta[p]; /* a local: a pointer into zeta would cost the vectorisation */
-      const double ft = dl_law_tangential(kt, mu, fn, &z, vt, dt, cut);
+      /* k_t, or 2 k_t r_eff / R with the normal law's r_eff = r0_eff · s (kt_scaling) */
+      const double kte = dl_law_tangential_stiffness(kt, kt2R, dl_law_pair_reff(preff[p], sf), ktr);
+      const double ft = dl_law_tangential(kte, mu, fn, &z, vt, dt, cut);
       zeta[p] = in ? z : 0.0;
       dl_law_pair_add_tangential(ft, nx, ny, &fjx, &fjy);
       oti[u] = in ? dl_law_pair_torque(ri, ft) : 0.0;
@@ -201,7 +206,7 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
   double *restrict cfx = s->scratch.cfx, *restrict cfy = s->scratch.cfy,
                    *restrict ctq = s->scratch.ctq;
   const double kn2R = s->derived.kn2R, etaR2 = s->derived.etaR2, kt = s->derived.kt,
-               mu = s->derived.mu, dt = s->derived.dt;
+               kt2R = s->derived.kt2R, mu = s->derived.mu, dt = s->derived.dt;
   const double sdot = fc->sdot, sf = fc->s, isf = fc->inv_s;
   const long q0 = (long)b * s->scratch.c_cap;
   /* this block's scratch: the forces of one chunk's pairs */
@@ -222,7 +227,7 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
     long nc;
     const int64_t mb = dl__pair_forces_g(p0, p1, pi, pj, x, y, r, vx, vy, w, r0, preff, pireff,
                                          zeta, oti, otj, ofx, ofy, &nc, sf, isf, sdot, kn2R,
-                                         etaR2, mu, kt, dt, fl);
+                                         etaR2, mu, kt, kt2R, dt, fl);
     if (mb > maxbits) maxbits = mb;
     ncontact += nc;
     /* accumulate in list order (force on j: +f, on i: -f), on the packed sums: four
@@ -258,17 +263,21 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
   s->scratch.bmaxd[b] = maxd;
 }
 
-/* Kernel variants. The pair passes depend on 5 effects (damping, friction, dilation,
- * clamp, slip rule), the wall passes on 5 (damping, wall friction, dilation, clamp, slip
- * rule): 32 variants each, variant k having the flags DL__KFL(k, its friction effect).
- * This macro is the one mapping between variant numbers and flags: the variants are
- * compiled from it and dl__force_select looks the scene's flags up in it (the slip bit is
- * dropped where the pass has no friction, so those variants are never chosen). A block
- * runs its wall variant, then its pair variant: the summation order of DESIGN-notes.md. */
+/* Kernel variants. The pair passes depend on 6 effects (damping, friction, dilation,
+ * clamp, slip rule, k_t scaling), the wall passes on 6 (damping, wall friction, dilation,
+ * clamp, slip rule, k_t scaling): variant k (0..63) has the flags DL__KFL(k, its friction
+ * effect). This macro is the one mapping between variant numbers and flags: the variants
+ * are compiled from it and dl__force_select looks the scene's flags up in it. The slip
+ * rule and the k_t scaling are properties of the spring, so a pass without friction has
+ * neither: its variants with those bits are not compiled (their slots hold NULL) and
+ * dl__kernel_index drops the bits first, which leaves 8 frictionless and 32 frictional
+ * variants per pass and path. A block runs its wall variant, then its pair variant: the
+ * summation order of DESIGN-notes.md. */
 #define DL__KFL(k, fric)                                                                   \
   (((k)&1 ? DL_EFFECT_NORMAL_DAMPING : 0u) | ((k)&2 ? (fric) : 0u) |                       \
    ((k)&4 ? DL_EFFECT_DILATION : 0u) | ((k)&8 ? DL_EFFECT_CLAMP : 0u) |                    \
-   ((k)&16 ? DL_EFFECT_SLIP_NEVER : 0u))
+   ((k)&16 ? DL_EFFECT_SLIP_NEVER : 0u) | ((k)&32 ? DL_EFFECT_KT_REFF : 0u))
+#define DL__NVAR 64
 #define DL__PV(k, I, T)                                                                    \
   T static void dl__pairs_##I##k(struct dl_sim *s, int b, const struct dl__fac *fc) {       \
     dl__pairs(s, b, fc, DL__KFL(k, DL_EFFECT_FRICTION));                                   \
@@ -277,28 +286,33 @@ static inline __attribute__((always_inline)) void dl__pairs(struct dl_sim *restr
   T static void dl__grains_##I##k(struct dl_sim *s, int b, const struct dl__fac *fc) {      \
     dl__grains(s, b, fc, DL__KFL(k, DL_EFFECT_WALL_FRICTION));                             \
   }
-#define DL__X4(M, a, I, T) M(a##0, I, T) M(a##1, I, T) M(a##2, I, T) M(a##3, I, T)
-#define DL__X8(M, a, I, T) DL__X4(M, a, I, T) M(a##4, I, T) M(a##5, I, T) M(a##6, I, T) M(a##7, I, T)
-#define DL__X16(M, I, T) DL__X8(M, 0, I, T) DL__X8(M, 01, I, T)
-#define DL__X32(M, I, T) DL__X8(M, 0, I, T) DL__X8(M, 01, I, T) DL__X8(M, 02, I, T) DL__X8(M, 03, I, T)
-/* names are octal literals: 00..037, after the instruction-set path (isa.h) */
-#define DL__PE(k, I, T) dl__pairs_##I##k,
-#define DL__GE(k, I, T) dl__grains_##I##k,
-DL__X32(DL__PV, base_, ) DL__X32(DL__GV, base_, )
+/* Names are octal literals 00..077, after the instruction-set path (isa.h): the low digit
+ * holds damping (1), friction (2) and dilation (4), the high one clamp (1), the slip rule
+ * (2) and the k_t scaling (4). Without friction (low digit 0, 1, 4, 5) only the clamp
+ * varies; with it (2, 3, 6, 7) everything. */
+#define DL__NOFRIC(M, a, I, T) M(a##0, I, T) M(a##1, I, T) M(a##4, I, T) M(a##5, I, T)
+#define DL__FRIC(M, a, I, T) M(a##2, I, T) M(a##3, I, T) M(a##6, I, T) M(a##7, I, T)
+#define DL__XV(M, I, T)                                                                    \
+  DL__NOFRIC(M, 0, I, T) DL__NOFRIC(M, 01, I, T) DL__FRIC(M, 0, I, T) DL__FRIC(M, 01, I, T) \
+  DL__FRIC(M, 02, I, T) DL__FRIC(M, 03, I, T) DL__FRIC(M, 04, I, T) DL__FRIC(M, 05, I, T)   \
+  DL__FRIC(M, 06, I, T) DL__FRIC(M, 07, I, T)
+#define DL__PE(k, I, T) [k] = dl__pairs_##I##k,
+#define DL__GE(k, I, T) [k] = dl__grains_##I##k,
+DL__XV(DL__PV, base_, ) DL__XV(DL__GV, base_, )
 #if DL_ISA_DISPATCH
-DL__X32(DL__PV, avx2_, DL_TARGET_AVX2) DL__X32(DL__GV, avx2_, DL_TARGET_AVX2)
-DL__X32(DL__PV, avx512_, DL_TARGET_AVX512) DL__X32(DL__GV, avx512_, DL_TARGET_AVX512)
-static const dl__force_fn dl__pair_variants[DL_NISA][32] = {
-    {DL__X32(DL__PE, base_, )}, {DL__X32(DL__PE, avx2_, )}, {DL__X32(DL__PE, avx512_, )}};
-static const dl__force_fn dl__grain_variants[DL_NISA][32] = {
-    {DL__X32(DL__GE, base_, )}, {DL__X32(DL__GE, avx2_, )}, {DL__X32(DL__GE, avx512_, )}};
+DL__XV(DL__PV, avx2_, DL_TARGET_AVX2) DL__XV(DL__GV, avx2_, DL_TARGET_AVX2)
+DL__XV(DL__PV, avx512_, DL_TARGET_AVX512) DL__XV(DL__GV, avx512_, DL_TARGET_AVX512)
+static const dl__force_fn dl__pair_variants[DL_NISA][DL__NVAR] = {
+    {DL__XV(DL__PE, base_, )}, {DL__XV(DL__PE, avx2_, )}, {DL__XV(DL__PE, avx512_, )}};
+static const dl__force_fn dl__grain_variants[DL_NISA][DL__NVAR] = {
+    {DL__XV(DL__GE, base_, )}, {DL__XV(DL__GE, avx2_, )}, {DL__XV(DL__GE, avx512_, )}};
 #else
-static const dl__force_fn dl__pair_variants[1][32] = {{DL__X32(DL__PE, base_, )}};
-static const dl__force_fn dl__grain_variants[1][32] = {{DL__X32(DL__GE, base_, )}};
+static const dl__force_fn dl__pair_variants[1][DL__NVAR] = {{DL__XV(DL__PE, base_, )}};
+static const dl__force_fn dl__grain_variants[1][DL__NVAR] = {{DL__XV(DL__GE, base_, )}};
 #endif
 
 unsigned dl__force_flags(const struct dl_sim *s) {
-  const unsigned read = DL__KFL(31u, DL_EFFECT_FRICTION) | DL_EFFECT_WALL_FRICTION;
+  const unsigned read = DL__KFL(DL__NVAR - 1u, DL_EFFECT_FRICTION) | DL_EFFECT_WALL_FRICTION;
   unsigned fl = s->scene.effects & read;
   if (!(s->scene.eta > 0.0)) fl &= ~(unsigned)DL_EFFECT_NORMAL_DAMPING; /* η = 0: no term */
   return fl;
@@ -306,10 +320,11 @@ unsigned dl__force_flags(const struct dl_sim *s) {
 
 /* The variant whose flags are fl's, among those made with friction effect fric. */
 static unsigned dl__kernel_index(unsigned fl, unsigned fric) {
-  unsigned want = fl & DL__KFL(31u, fric);
-  if (!(want & fric)) want &= ~(unsigned)DL_EFFECT_SLIP_NEVER; /* no spring: no slip rule */
+  unsigned want = fl & DL__KFL(DL__NVAR - 1u, fric);
+  if (!(want & fric)) /* no spring: no slip rule, no k_t scaling */
+    want &= ~(unsigned)(DL_EFFECT_SLIP_NEVER | DL_EFFECT_KT_REFF);
   unsigned k = 0;
-  while (k < 31u && DL__KFL(k, fric) != want) k++;
+  while (k < DL__NVAR - 1u && DL__KFL(k, fric) != want) k++;
   return k;
 }
 

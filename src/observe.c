@@ -54,6 +54,18 @@ double dl_sim_bulk_phi(const struct dl_sim *s) {
   return area / (s->scene.width * (b - a));
 }
 
+/* The tangential stiffness of pair p and of the wall contacts of grain k (contact.kt_scaling:
+ * k_t, or 2 k_t r_eff / R with the r_eff of the normal law, r0_eff · s and r), and their rates
+ * under dilation (0 under "constant"). */
+static int dl__kt_scaled(const struct dl_sim *s) { return (s->scene.effects & DL_EFFECT_KT_REFF) != 0; }
+static double dl__kt_pair(const struct dl_sim *s, long p) {
+  return dl_law_tangential_stiffness(s->derived.kt, s->derived.kt2R, dl_law_pair_reff(s->nbr.preff0[p], s->derived.s),
+                                     dl__kt_scaled(s));
+}
+static double dl__kt_wall(const struct dl_sim *s, long k) {
+  return dl_law_tangential_stiffness(s->derived.kt, s->derived.kt2R, s->derived.r[k], dl__kt_scaled(s));
+}
+
 /* Contact forces of pair p with the law and geometry of the force pass (contact_law.h;
  * ζ read, not advanced), at the state's velocities v(n). Returns 0 when not in contact. */
 static int dl__pair_force(const struct dl_sim *s, long p, double *fjx, double *fjy,
@@ -74,7 +86,7 @@ static int dl__pair_force(const struct dl_sim *s, long p, double *fjx, double *f
   const int fric = (sc->effects & DL_EFFECT_FRICTION) != 0;
   const double fn = dl_law_pair_normal(s->derived.kn2R, s->derived.etaR2, s->nbr.preff0[p], s->nbr.pireff0[p],
                                        s->derived.s, s->derived.inv_s, delta, ddelta, damp, clamp);
-  const double ft = fric ? dl_law_tangential_force(s->derived.kt, s->derived.mu, fn, g->zeta[p]) : 0.0;
+  const double ft = fric ? dl_law_tangential_force(dl__kt_pair(s, p), s->derived.mu, fn, g->zeta[p]) : 0.0;
   dl_law_pair_force(fn, ft, nx, ny, fjx, fjy, fric);
   *nx_o = nx;
   *ny_o = ny;
@@ -106,7 +118,7 @@ static int dl__wall_contacts(const struct dl_sim *s, long k, struct dl__wall_con
                                     dl_law_wall_normal_rate(q, s->state.vx[k], s->state.vy[k], rdot),
                                     damp, clamp);
     const double ft =
-        wf ? dl_law_tangential_force(s->derived.kt, s->derived.muw, fn, s->state.zw[3 * k + q]) : 0.0;
+        wf ? dl_law_tangential_force(dl__kt_wall(s, k), s->derived.muw, fn, s->state.zw[3 * k + q]) : 0.0;
     dl_law_wall_normal(q, &wc[nw].nx, &wc[nw].ny);
     dl_law_wall_force(q, fn, ft, &wc[nw].fx, &wc[nw].fy);
     wc[nw].delta = d;
@@ -134,7 +146,7 @@ void dl_sim_stats(const struct dl_sim *s, struct dl_sim_stats *st) {
       /* the law's energies: ½ k δ², and F_t² / (2 k_t) of the wall spring */
       st->pe_elastic += dl_law_normal_energy(dl_law_stiffness(s->derived.kn2R, s->derived.r[k]), wc[q].delta);
       if (sc->effects & DL_EFFECT_WALL_FRICTION)
-        st->pe_elastic += dl_law_tangential_energy(s->derived.kt, wc[q].ft);
+        st->pe_elastic += dl_law_tangential_energy(dl__kt_wall(s, k), wc[q].ft);
     }
   }
   for (long p = 0; p < s->state.npair; p++) {
@@ -144,7 +156,7 @@ void dl_sim_stats(const struct dl_sim *s, struct dl_sim_stats *st) {
     st->ncontact++;
     if (delta > st->max_overlap) st->max_overlap = delta;
     st->pe_elastic += dl_law_normal_energy(dl_law_stiffness(s->derived.kn2R, reff), delta);
-    if (sc->effects & DL_EFFECT_FRICTION) st->pe_elastic += dl_law_tangential_energy(s->derived.kt, ft);
+    if (sc->effects & DL_EFFECT_FRICTION) st->pe_elastic += dl_law_tangential_energy(dl__kt_pair(s, p), ft);
   }
   st->max_overlap /= sc->diameter;
   st->coordination =
@@ -308,7 +320,8 @@ static void dl__budget_eval(const struct dl_sim *s, struct dl__budget *b, const 
   const int clamp = (sc->effects & DL_EFFECT_CLAMP) != 0;
   const int fric = (sc->effects & DL_EFFECT_FRICTION) != 0;
   const int wf = (sc->effects & DL_EFFECT_WALL_FRICTION) != 0;
-  const double kn2R = s->derived.kn2R, etaR2 = s->derived.etaR2, kt = s->derived.kt;
+  const int ktr = (sc->effects & DL_EFFECT_KT_REFF) != 0;
+  const double kn2R = s->derived.kn2R, etaR2 = s->derived.etaR2, kt = s->derived.kt, kt2R = s->derived.kt2R;
   const double sf = s->derived.s, isf = s->derived.inv_s, sdot = s->derived.sdot;
   const double *r = s->derived.r;
   /* the force pass of step n read the half-step velocities v(n−½) = v(n) − (dt/2) F(n)/m
@@ -334,10 +347,11 @@ static void dl__budget_eval(const struct dl_sim *s, struct dl__budget *b, const 
     b->damp += dl_law_damping_rate(fn, k, delta, ddelta);
     if (energies) b->un += dl_law_normal_energy(k, delta);
     if (fric) {
-      const double ft = dl_law_tangential_force(kt, s->derived.mu, fn, g->zeta[p]);
+      const double kte = dl_law_tangential_stiffness(kt, kt2R, dl_law_pair_reff(r0eff, sf), ktr);
+      const double ft = dl_law_tangential_force(kte, s->derived.mu, fn, g->zeta[p]);
       const double vt = dl_law_pair_tangential_velocity(dvx, dvy, nx, ny, g->w[i], r[i], g->w[j], r[j]);
       b->tpair += ft * vt;
-      if (energies) b->utpair += dl_law_tangential_energy(kt, ft);
+      if (energies) b->utpair += dl_law_tangential_energy(kte, ft);
     }
   }
   const double L = sc->width;
@@ -356,9 +370,10 @@ static void dl__budget_eval(const struct dl_sim *s, struct dl__budget *b, const 
       b->damp += dl_law_damping_rate(fn, k, del, dl_law_wall_normal_rate(c, g->vx[q], g->vy[q], gdot));
       if (energies) b->un += dl_law_normal_energy(k, del);
       if (wf) {
-        const double ft = dl_law_tangential_force(kt, s->derived.muw, fn, g->zw[3 * q + c]);
+        const double kte = dl_law_tangential_stiffness(kt, kt2R, rq, ktr);
+        const double ft = dl_law_tangential_force(kte, s->derived.muw, fn, g->zw[3 * q + c]);
         b->twall += ft * dl_law_wall_tangential_velocity(c, g->vx[q], g->vy[q], g->w[q], rq);
-        if (energies) b->utwall += dl_law_tangential_energy(kt, ft);
+        if (energies) b->utwall += dl_law_tangential_energy(kte, ft);
       }
     }
   }

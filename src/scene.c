@@ -32,7 +32,7 @@
 
 /* ------------------------------------------------------------------ field table */
 
-enum dl__ftype { F_DOUBLE, F_LONG, F_INT, F_BOOL, F_U64, F_STRING, F_EFFECTS, F_SLIP };
+enum dl__ftype { F_DOUBLE, F_LONG, F_INT, F_BOOL, F_U64, F_STRING, F_EFFECTS, F_CHOICE };
 
 /* Range flags: which bounds apply, and whether they are open. */
 #define R_NONE 0u
@@ -40,6 +40,19 @@ enum dl__ftype { F_DOUBLE, F_LONG, F_INT, F_BOOL, F_U64, F_STRING, F_EFFECTS, F_
 #define R_LO_OPEN 2u /* value >  lo (with R_LO)   */
 #define R_HI 4u      /* value <= hi               */
 #define R_HI_OPEN 8u /* value <  hi (with R_HI)   */
+
+/* A key whose value is one of a few names (F_CHOICE), stored as the name's index in an
+ * int: index 0 is the default, index 1 sets an effect bit of its own (not a name in
+ * `effects`), so that the kernels and the checkpoint see the choice where they see the
+ * effects (DL_EFFECT_SLIP_NEVER, DL_EFFECT_KT_REFF). */
+struct dl__choice {
+  const char *const *names; /* the values, in enum order                         */
+  int n;
+  unsigned bit;             /* the effect bit of value 1                          */
+  const char *noun;         /* "slip rule": "… = 7: not a slip rule (known: …)"   */
+  const char *bitnoun;      /* "slip": "… disagrees with the slip bit of effects" */
+  const char *known;        /* the unknown-value message, the values explained    */
+};
 
 struct dl__field {
   const char *name; /* dotted key, "contact.kn"; top-level keys have no dot */
@@ -49,6 +62,23 @@ struct dl__field {
   double lo, hi;
   int physics;     /* compared by dl_scene_physics_diff                      */
 };
+
+static const char *const dl__slip_names[] = {"cut", "never"};
+static const struct dl__choice dl__slip_choice = {
+    dl__slip_names, 2, DL_EFFECT_SLIP_NEVER, "slip rule", "slip",
+    "unknown slip rule (known: \"cut\": the spring is cut back to the Coulomb cap, the "
+    "default; \"never\": the spring is never cut, only the force is capped)"};
+static const char *const dl__kt_scaling_names[] = {"constant", "reff"};
+static const struct dl__choice dl__kt_scaling_choice = {
+    dl__kt_scaling_names, 2, DL_EFFECT_KT_REFF, "tangential stiffness scaling", "k_t scaling",
+    "unknown tangential stiffness scaling (known: \"constant\": k_t for every contact, the "
+    "default; \"reff\": 2 k_t r_eff / R, scaled with r_eff as the normal force is)"};
+/* The values of an F_CHOICE field (the table's F_CHOICE rows are these two). */
+static const struct dl__choice *field_choice(const struct dl__field *f) {
+  if (f->off == offsetof(struct dl_scene, slip)) return &dl__slip_choice;
+  if (f->off == offsetof(struct dl_scene, kt_scaling)) return &dl__kt_scaling_choice;
+  return NULL;
+}
 
 #define OFF(f) offsetof(struct dl_scene, f)
 static const struct dl__field dl__fields[] = {
@@ -66,7 +96,8 @@ static const struct dl__field dl__fields[] = {
     {"contact.kt", F_DOUBLE, OFF(kt), R_LO | R_LO_OPEN, 0, 0, 1},
     {"contact.mu", F_DOUBLE, OFF(mu), R_LO, 0, 0, 1},
     {"contact.clamp_normal", F_BOOL, OFF(clamp_normal), R_NONE, 0, 0, 1},
-    {"contact.slip", F_SLIP, OFF(slip), R_NONE, 0, 0, 1},
+    {"contact.slip", F_CHOICE, OFF(slip), R_NONE, 0, 0, 1},
+    {"contact.kt_scaling", F_CHOICE, OFF(kt_scaling), R_NONE, 0, 0, 1},
     {"effects", F_EFFECTS, OFF(effects), R_NONE, 0, 0, 1},
     {"gravity", F_DOUBLE, OFF(gravity), R_LO, 0, 0, 1},
     {"integration.dt", F_DOUBLE, OFF(dt), R_LO | R_LO_OPEN, 0, 0, 1},
@@ -109,18 +140,15 @@ const char *dl_effect_name(unsigned bit) {
     if (bit == (1u << k)) return dl__effect_names[k];
   if (bit == DL_EFFECT_CLAMP) return "clamp_normal";
   if (bit == DL_EFFECT_SLIP_NEVER) return "slip_never";
+  if (bit == DL_EFFECT_KT_REFF) return "kt_reff";
   return NULL;
 }
 
-const char *dl_slip_name(int slip) {
-  switch (slip) {
-  case DL_SLIP_CUT:
-    return "cut";
-  case DL_SLIP_NEVER:
-    return "never";
-  }
-  return NULL;
+static const char *choice_name(const struct dl__choice *ch, int v) {
+  return v >= 0 && v < ch->n ? ch->names[v] : NULL;
 }
+const char *dl_slip_name(int slip) { return choice_name(&dl__slip_choice, slip); }
+const char *dl_kt_scaling_name(int kt_scaling) { return choice_name(&dl__kt_scaling_choice, kt_scaling); }
 
 static int field_index(const char *name) {
   for (int k = 0; k < NFIELDS; k++)
@@ -303,8 +331,8 @@ static void fmt_field(char *buf, size_t n, const struct dl_scene *sc, const stru
       snprintf(buf, n, "(none)");
     break;
   }
-  case F_SLIP: {
-    const char *nm = dl_slip_name(*CFLD(sc, f, int));
+  case F_CHOICE: {
+    const char *nm = choice_name(field_choice(f), *CFLD(sc, f, int));
     if (nm)
       snprintf(buf, n, "\"%s\"", nm);
     else
@@ -634,19 +662,22 @@ static enum dl_status parse_value(struct dl_error *err, const struct dl__ctx *c,
   }
   case F_EFFECTS:
     return parse_effects(err, c, s, FLD(sc, f, unsigned));
-  case F_SLIP: {
-    if (t != CONFIG_TYPE_STRING)
-      return err_setting(err, c, s, f->name, "must be a string: \"cut\" or \"never\"");
+  case F_CHOICE: {
+    const struct dl__choice *ch = field_choice(f);
+    if (t != CONFIG_TYPE_STRING) { /* "must be a string: \"cut\" or \"never\"" */
+      char list[160];
+      size_t u = 0;
+      list[0] = '\0';
+      for (int k = 0; k < ch->n && u < sizeof list; k++)
+        u += (size_t)snprintf(list + u, sizeof list - u, "%s\"%s\"",
+                              k == 0 ? "" : k == ch->n - 1 ? " or " : ", ", ch->names[k]);
+      return err_setting(err, c, s, f->name, "must be a string: %s", list);
+    }
     const char *v = config_setting_get_string(s);
-    if (!strcmp(v, "cut"))
-      *FLD(sc, f, int) = DL_SLIP_CUT;
-    else if (!strcmp(v, "never"))
-      *FLD(sc, f, int) = DL_SLIP_NEVER;
-    else
-      return err_setting(err, c, s, f->name,
-                         "unknown slip rule (known: \"cut\": the spring is cut back to the "
-                         "Coulomb cap, the default; \"never\": the spring is never cut, only "
-                         "the force is capped)");
+    int k = 0;
+    while (k < ch->n && strcmp(v, ch->names[k]) != 0) k++;
+    if (k == ch->n) return err_setting(err, c, s, f->name, "%s", ch->known);
+    *FLD(sc, f, int) = k;
     return DL_OK;
   }
   }
@@ -988,10 +1019,22 @@ static enum dl_status check_ranges(struct dl_error *err, const struct dl__ctx *c
     return err_field(err, c, "effects", "unknown effect bits");
   if (!!(c->sc->effects & DL_EFFECT_CLAMP) != !!c->sc->clamp_normal)
     return err_field(err, c, "contact.clamp_normal", "disagrees with the clamp bit of effects");
-  if (!dl_slip_name(c->sc->slip))
-    return err_field(err, c, "contact.slip", "not a slip rule (known: \"cut\", \"never\")");
-  if (!!(c->sc->effects & DL_EFFECT_SLIP_NEVER) != (c->sc->slip == DL_SLIP_NEVER))
-    return err_field(err, c, "contact.slip", "disagrees with the slip bit of effects");
+  for (int k = 0; k < NFIELDS; k++) { /* the choices: a known value, and its effect bit */
+    const struct dl__field *f = &dl__fields[k];
+    if (f->type != F_CHOICE) continue;
+    const struct dl__choice *ch = field_choice(f);
+    const int v = *CFLD(c->sc, f, int);
+    if (!choice_name(ch, v)) {
+      char list[160];
+      size_t u = 0;
+      list[0] = '\0';
+      for (int q = 0; q < ch->n && u < sizeof list; q++)
+        u += (size_t)snprintf(list + u, sizeof list - u, "%s\"%s\"", q ? ", " : "", ch->names[q]);
+      return err_field(err, c, f->name, "not a %s (known: %s)", ch->noun, list);
+    }
+    if (!!(c->sc->effects & ch->bit) != (v == 1))
+      return err_field(err, c, f->name, "disagrees with the %s bit of effects", ch->bitnoun);
+  }
   return DL_OK;
 }
 
@@ -1221,7 +1264,9 @@ enum dl_status dl_scene_parse(const char *text, const char *name, const char *ba
     if (!set[field_index("deposition.enabled")]) sc->deposit = 0;
   }
   if (sc->clamp_normal) sc->effects |= DL_EFFECT_CLAMP;
-  if (sc->slip == DL_SLIP_NEVER) sc->effects |= DL_EFFECT_SLIP_NEVER;
+  for (int k = 0; k < NFIELDS; k++) /* contact.slip, contact.kt_scaling: their effect bits */
+    if (dl__fields[k].type == F_CHOICE && *CFLD(sc, &dl__fields[k], int) == 1)
+      sc->effects |= field_choice(&dl__fields[k])->bit;
 
   /* grains from a file: resolve the path, read and check the rows */
   if (sc->grains_file) {
@@ -1354,7 +1399,7 @@ int dl_scene_physics_diff(const struct dl_scene *a, const struct dl_scene *b, ch
       break;
     case F_INT:
     case F_BOOL:
-    case F_SLIP:
+    case F_CHOICE:
       differ = *CFLD(a, f, int) != *CFLD(b, f, int);
       break;
     case F_U64:
@@ -1367,12 +1412,11 @@ int dl_scene_physics_diff(const struct dl_scene *a, const struct dl_scene *b, ch
       else /* grains.file: the grains it gave, not where the file lies */
         differ = !init_equal(&a->init, &b->init);
       break;
-    case F_EFFECTS: { /* the clamp and slip bits are reported as contact.clamp_normal, .slip */
-      const unsigned own = DL_EFFECT_CLAMP | DL_EFFECT_SLIP_NEVER;
+    case F_EFFECTS: { /* the bits of contact.clamp_normal, .slip, .kt_scaling are theirs */
+      const unsigned own = DL_EFFECT_CLAMP | DL_EFFECT_SLIP_NEVER | DL_EFFECT_KT_REFF;
       differ = (a->effects & ~own) != (b->effects & ~own);
       break;
     }
-      break;
     }
     if (!differ) continue;
     count++;

@@ -163,6 +163,7 @@ enum dl_status dl__sim_derive(struct dl_sim *s, struct dl_error *err) {
   s->derived.kn2R = dl_law_kn2R(sc->kn, R);
   s->derived.etaR2 = dl_law_etaR2(sc->eta, R);
   s->derived.kt = sc->kt;
+  s->derived.kt2R = dl_law_kt2R(sc->kt, R);
   s->derived.mu = sc->mu;
   s->derived.muw = sc->wall_friction;
   s->derived.dt = sc->dt;
@@ -243,11 +244,13 @@ static int dl__draw_radii(struct dl_sim *s) {
 }
 
 /* Forces and torques of the initial state, so that the first half kick uses them: the
- * regular force pass with k_t = 0 (every spring starts at ζ = 0, so F_t = 0), after
- * which the springs it touched are reset to zero. */
+ * regular force pass with k_t = 0 (every spring starts at ζ = 0, so F_t = 0; under
+ * contact.kt_scaling = "reff" its kt2R = 0 too), after which the springs it touched are
+ * reset to zero. */
 static void dl__initial_forces(struct dl_sim *s) {
-  const double kt = s->derived.kt;
+  const double kt = s->derived.kt, kt2R = s->derived.kt2R;
   s->derived.kt = 0.0;
+  s->derived.kt2R = 0.0;
   const struct dl__fac fc = {s->derived.s, s->derived.inv_s, s->derived.sdot};
   dl__body_init(s, 0, s->state.n, dl__drag_on(s));
   for (int b = 0; b < DL_NBLOCK; b++) {
@@ -257,6 +260,7 @@ static void dl__initial_forces(struct dl_sim *s) {
   dl__force_cross(s);
   dl__f4_store(s);
   s->derived.kt = kt;
+  s->derived.kt2R = kt2R;
   if (s->state.zeta)
     for (long p = 0; p < s->state.npair; p++) s->state.zeta[p] = 0.0;
   for (long k = 0; k < 3 * s->state.n; k++) s->state.zw[k] = 0.0;

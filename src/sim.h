@@ -146,6 +146,7 @@ struct dl__derived {
   dl__force_fn pair_force;   /* pair kernel variant                                 */
   int isa;                   /* instruction-set path of the hot kernels (isa.h)     */
   double kn2R, etaR2, kt, mu, muw, dt, hdt, g, drag, spin_drag;
+  double kt2R; /* 2 k_t / R: k_t,eff = kt2R r_eff under contact.kt_scaling = "reff" */
   double gneg; /* −g with gravity, +0 without: the body force m·gneg */
 };
 

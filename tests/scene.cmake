@@ -1,7 +1,7 @@
 # Scene parser tests (owner: scene). Built from scene.c + status.c directly, so they do
 # not wait for the rest of the library; one ctest entry per group of test_scene.c.
 set(DL_SCENE_GROUPS defaults derived examples good fixtures unknown_key misspelled wrong_type
-  range missing inconsistent dt_limit csv duplicates diff misc slip)
+  range missing inconsistent dt_limit csv duplicates diff misc slip kt_scaling)
 dl_add_c_test(test_scene
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_scene.c ${CMAKE_SOURCE_DIR}/src/scene.c
           ${CMAKE_SOURCE_DIR}/src/status.c

@@ -327,7 +327,7 @@ static void t_unknown_key(void) {
   /* nested groups are unknown keys too */
   expect_parse(BASE "contact = { law = { kn = 1; }; };\n", "q.cfg", NULL, DL_ERR_SCENE,
                "q.cfg:4: contact.law = { ... }: unknown key (known in contact: kn, eta, kt, mu, "
-               "clamp_normal, slip)");
+               "clamp_normal, slip, kt_scaling)");
 }
 
 static void t_misspelled(void) {
@@ -674,6 +674,66 @@ static void t_slip(void) {
   DL_CHECK(strcmp(dl_effect_name(DL_EFFECT_SLIP_NEVER), "slip_never") == 0);
 }
 
+/* contact.kt_scaling: the default, both values, the effect bit and the physics diff; an
+ * unknown value is refused naming the file, its line, the key and the values it takes. */
+static void t_kt_scaling(void) {
+  struct dl_scene a, b;
+  char buf[256];
+  DL_CHECK(parse_ok(BASE, &a) == DL_OK);
+  DL_CHECK(a.kt_scaling == DL_KT_CONSTANT && !(a.effects & DL_EFFECT_KT_REFF));
+  DL_CHECK(parse_ok(BASE "contact = { kt_scaling = \"constant\"; };\n", &b) == DL_OK);
+  DL_CHECK(b.kt_scaling == DL_KT_CONSTANT && b.effects == a.effects);
+  DL_CHECK(dl_scene_physics_diff(&a, &b, buf, sizeof buf) == 0);
+  dl_scene_free(&b);
+  DL_CHECK(parse_ok(BASE "contact = { kt_scaling = \"reff\"; slip = \"never\"; };\n", &b) == DL_OK);
+  DL_CHECK(b.kt_scaling == DL_KT_REFF && (b.effects & DL_EFFECT_KT_REFF) && (b.effects & DL_EFFECT_SLIP_NEVER));
+  DL_CHECK(b.effects == (a.effects | DL_EFFECT_KT_REFF | DL_EFFECT_SLIP_NEVER));
+  DL_CHECK(dl_scene_physics_diff(&a, &b, buf, sizeof buf) == 2);
+  DL_CHECK_MSG(strcmp(buf, "contact.slip, contact.kt_scaling") == 0, "%s", buf);
+  /* the bit and the field must agree in a hand-built struct */
+  struct dl_error err;
+  b.effects &= ~(unsigned)DL_EFFECT_KT_REFF;
+  DL_CHECK(dl_scene_validate(&b, &err) == DL_ERR_SCENE);
+  DL_CHECK_STR_CONTAINS(err.msg, "contact.kt_scaling = \"reff\": disagrees with the k_t scaling bit of effects");
+  b.effects |= DL_EFFECT_KT_REFF;
+  DL_CHECK(dl_scene_validate(&b, &err) == DL_OK);
+  b.kt_scaling = 2;
+  DL_CHECK(dl_scene_validate(&b, &err) == DL_ERR_SCENE);
+  DL_CHECK_STR_CONTAINS(err.msg, "contact.kt_scaling = 2: not a tangential stiffness scaling (known: "
+                                 "\"constant\", \"reff\")");
+  b.kt_scaling = DL_KT_REFF;
+  dl_scene_free(&b);
+  dl_scene_free(&a);
+  expect_parse(BASE "contact = {\n  kt_scaling = \"r_eff\";\n};\n", "q.cfg", NULL, DL_ERR_SCENE,
+               "q.cfg:5: contact.kt_scaling = \"r_eff\": unknown tangential stiffness scaling (known: "
+               "\"constant\": k_t for every contact, the default; \"reff\": 2 k_t r_eff / R, scaled "
+               "with r_eff as the normal force is)");
+  expect_parse(BASE "contact = { kt_scaling = true; };\n", "q.cfg", NULL, DL_ERR_SCENE,
+               "q.cfg:4: contact.kt_scaling = true: must be a string: \"constant\" or \"reff\"");
+  /* from a file: the message names it */
+  char path[] = "/tmp/dl_scene_kt_XXXXXX";
+  const int fd = mkstemp(path);
+  DL_CHECK(fd >= 0);
+  if (fd >= 0) {
+    FILE *f = fdopen(fd, "w");
+    fputs(BASE "contact = { kt_scaling = \"linear\"; };\n", f);
+    fclose(f);
+    struct dl_scene c;
+    DL_CHECK(dl_scene_load(path, &c, &err) == DL_ERR_SCENE);
+    char want[512];
+    snprintf(want, sizeof want, "%s:4: contact.kt_scaling = \"linear\": unknown tangential stiffness "
+             "scaling (known: \"constant\"", path);
+    DL_CHECK_MSG(strncmp(err.msg, want, strlen(want)) == 0, "%s", err.msg);
+    DL_CHECK_STR_CONTAINS(err.msg, "\"reff\": 2 k_t r_eff / R");
+    remove(path);
+  }
+  DL_CHECK(strcmp(dl_kt_scaling_name(DL_KT_CONSTANT), "constant") == 0 &&
+           strcmp(dl_kt_scaling_name(DL_KT_REFF), "reff") == 0);
+  DL_CHECK(dl_kt_scaling_name(2) == NULL && dl_kt_scaling_name(-1) == NULL);
+  DL_CHECK(strcmp(dl_effect_name(DL_EFFECT_KT_REFF), "kt_reff") == 0);
+  DL_CHECK(DL_EFFECT_ALL == 0x1ffu);
+}
+
 static const struct {
   const char *name;
   void (*fn)(void);
@@ -683,7 +743,7 @@ static const struct {
     {"misspelled", t_misspelled}, {"wrong_type", t_wrong_type},   {"range", t_range},
     {"missing", t_missing},       {"inconsistent", t_inconsistent}, {"dt_limit", t_dt_limit},
     {"csv", t_csv},               {"duplicates", t_duplicates},   {"diff", t_diff},
-    {"misc", t_misc},             {"slip", t_slip},
+    {"misc", t_misc},             {"slip", t_slip},               {"kt_scaling", t_kt_scaling},
 };
 
 int main(int argc, char **argv) {

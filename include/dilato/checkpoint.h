@@ -18,7 +18,7 @@
 extern "C" {
 #endif
 
-#define DL_CHECKPOINT_SCHEMA_VERSION 4
+#define DL_CHECKPOINT_SCHEMA_VERSION 5
 
 /* What `dilato inspect` shows; filled by dl_checkpoint_inspect. */
 struct dl_ckpt_info {

@@ -26,11 +26,13 @@ enum dl_effect {
   DL_EFFECT_DRAG = 1u << 4,           /* "drag": fluid drag while depositing       */
   DL_EFFECT_DILATION = 1u << 5,       /* "dilation": thermal cycling of radii      */
   DL_EFFECT_CLAMP = 1u << 6,          /* set by contact.clamp_normal (F_n >= 0)    */
-  DL_EFFECT_SLIP_NEVER = 1u << 7      /* set by contact.slip = "never" (ζ not cut) */
+  DL_EFFECT_SLIP_NEVER = 1u << 7,     /* set by contact.slip = "never" (ζ not cut) */
+  DL_EFFECT_KT_REFF = 1u << 8         /* set by contact.kt_scaling = "reff"        */
 };
-#define DL_EFFECT_COUNT 6 /* named effects (CLAMP and SLIP_NEVER are not names in `effects`) */
+/* named effects (CLAMP, SLIP_NEVER and KT_REFF are not names in `effects`) */
+#define DL_EFFECT_COUNT 6
 /* Every effect bit a scene or a checkpoint may hold. */
-#define DL_EFFECT_ALL ((1u << (DL_EFFECT_COUNT + 2)) - 1u)
+#define DL_EFFECT_ALL ((1u << (DL_EFFECT_COUNT + 3)) - 1u)
 
 /* The slip rule of the tangential spring at the Coulomb cap (contact.slip). Both keep
  * F_t = −sgn(ζ) min(k_t |ζ|, μ F_n); they differ in what happens to ζ at the cap:
@@ -41,6 +43,16 @@ enum dl_effect {
 enum dl_slip { DL_SLIP_CUT = 0, DL_SLIP_NEVER = 1 };
 /* "cut" / "never", or NULL. */
 const char *dl_slip_name(int slip);
+
+/* The tangential stiffness of a contact (contact.kt_scaling), pairs and walls alike:
+ *   DL_KT_CONSTANT  "constant"  k_t for every contact (default);
+ *   DL_KT_REFF      "reff"      k_t,eff = 2 k_t r_eff / R, scaled with r_eff = r_i r_j /
+ *                               (r_i + r_j) as the normal law is (a wall: r_eff = r_i; under
+ *                               dilation r_eff = r0_eff · s), so that two mean disks have k_t.
+ * Both slip rules apply to k_t,eff unchanged. */
+enum dl_kt_scaling { DL_KT_CONSTANT = 0, DL_KT_REFF = 1 };
+/* "constant" / "reff", or NULL. */
+const char *dl_kt_scaling_name(int kt_scaling);
 
 /* Name of a single effect bit ("gravity"), or NULL. */
 const char *dl_effect_name(unsigned bit);
@@ -96,6 +108,7 @@ struct dl_scene {
   double mu;              /* friction coefficient μ; default 0.3; >= 0               */
   int clamp_normal;       /* clamp F_n >= 0; default false                           */
   int slip;               /* enum dl_slip: the spring at the Coulomb cap; default "cut" */
+  int kt_scaling;         /* enum dl_kt_scaling: k_t or 2 k_t r_eff / R; default "constant" */
 
   unsigned effects;       /* OR of enum dl_effect; `effects` list is required         */
   double gravity;         /* g; default 9.81; >= 0                                   */
