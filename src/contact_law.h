@@ -326,6 +326,19 @@ static inline void dl_law_wall_add(int wall, double fn, double ft, double r, dou
 static inline double dl_law_drive_power(double fn, double gdot, double kdot, double delta) {
   return fn * gdot + 0.5 * kdot * delta * delta;
 }
+/* P_drive,t = ½ k̇_t ζ_el²: the work rate of the dilation on a tangential spring whose
+ * stiffness k_t changes with it (contact.kt_scaling = "reff": k̇_t = kt2R r0_eff ds/dt,
+ * dl_law_tangential_stiffness_rate), the tangential twin of ½ k̇ δ². ζ_el = F_t / k_t is
+ * the spring's elastic part, the one whose energy F_t² / (2 k_t) the budget counts
+ * (dl_law_tangential_energy): ζ itself below the cap, μ F_n / k_t at it (under "never"
+ * the part of ζ beyond the cap holds no energy). With U_t = F_t² / (2 k_t) the power of the
+ * tangential force on the grains is F_t v_t = −dU_t/dt + P_drive,t − (friction
+ * dissipation). Zero under "constant" (k̇_t = 0) or without a spring (k_t = 0). */
+static inline double dl_law_tangential_drive_power(double ktdot, double kt, double ft) {
+  if (!(kt > 0.0)) return 0.0;
+  const double zel = ft / kt;
+  return 0.5 * ktdot * zel * zel;
+}
 /* D_damp = (F_n − k δ) δ̇: the dissipation rate of the normal force's non-elastic part
  * (the damping term, and what the clamp takes away). */
 static inline double dl_law_damping_rate(double fn, double k, double delta, double ddelta) {

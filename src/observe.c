@@ -309,6 +309,7 @@ long dl_sim_stress_take(struct dl_sim *s, double *sxx, double *syy, double *sxy)
  * only when `energies` (a frame), not at every step. */
 struct dl__budget {
   double drive, damp, tpair, twall, drag; /* powers                                 */
+  double tdpair, tdwall;                  /* the tangential parts of drive ("reff") */
   double un, utpair, utwall;              /* spring energies                        */
 };
 
@@ -351,6 +352,11 @@ static void dl__budget_eval(const struct dl_sim *s, struct dl__budget *b, const 
       const double ft = dl_law_tangential_force(kte, s->derived.mu, fn, g->zeta[p]);
       const double vt = dl_law_pair_tangential_velocity(dvx, dvy, nx, ny, g->w[i], r[i], g->w[j], r[j]);
       b->tpair += ft * vt;
+      if (ktr) { /* the spring's stiffness changes with the dilation: ½ k̇_t ζ_el² */
+        const double pt = dl_law_tangential_drive_power(dl_law_tangential_stiffness_rate(kt2R, r0eff, sdot, 1), kte, ft);
+        b->drive += pt;
+        b->tdpair += pt;
+      }
       if (energies) b->utpair += dl_law_tangential_energy(kte, ft);
     }
   }
@@ -373,6 +379,11 @@ static void dl__budget_eval(const struct dl_sim *s, struct dl__budget *b, const 
         const double kte = dl_law_tangential_stiffness(kt, kt2R, rq, ktr);
         const double ft = dl_law_tangential_force(kte, s->derived.muw, fn, g->zw[3 * q + c]);
         b->twall += ft * dl_law_wall_tangential_velocity(c, g->vx[q], g->vy[q], g->w[q], rq);
+        if (ktr) {
+          const double pt = dl_law_tangential_drive_power(dl_law_tangential_stiffness_rate(kt2R, r0, sdot, 1), kte, ft);
+          b->drive += pt;
+          b->tdwall += pt;
+        }
         if (energies) b->utwall += dl_law_tangential_energy(kte, ft);
       }
     }
@@ -396,6 +407,8 @@ void dl_sim_energy(const struct dl_sim *s, struct dl_sim_energy *e) {
   e->w_t_pairs = g->energy_tpair;
   e->w_t_walls = g->energy_twall;
   e->w_drag = g->energy_drag;
+  e->w_drive_t_pairs = g->energy_tdpair;
+  e->w_drive_t_walls = g->energy_tdwall;
   struct dl__budget b;
   dl__budget_eval(s, &b, 1);
   e->u_n = b.un;
@@ -414,6 +427,7 @@ void dl_sim_energy_start(struct dl_sim *s, int on) {
   g->energy_on = on != 0;
   g->energy_step0 = g->step;
   g->energy_drive = g->energy_damp = g->energy_tpair = g->energy_twall = g->energy_drag = 0.0;
+  g->energy_tdpair = g->energy_tdwall = 0.0;
 }
 
 enum dl_status dl_sim_energy_advance(struct dl_sim *s, int64_t nsteps, struct dl_error *err) {
@@ -446,6 +460,10 @@ enum dl_status dl_sim_energy_advance(struct dl_sim *s, int64_t nsteps, struct dl
       g->energy_tpair += h * (p0.tpair + p1.tpair);
       g->energy_twall += h * (p0.twall + p1.twall);
       g->energy_drag += h * (p0.drag + p1.drag);
+      if (s->scene.effects & DL_EFFECT_KT_REFF) { /* (no sums to add to otherwise) */
+        g->energy_tdpair += h * (p0.tdpair + p1.tdpair);
+        g->energy_tdwall += h * (p0.tdwall + p1.tdwall);
+      }
       p0 = p1;
       it++;
     }

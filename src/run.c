@@ -291,7 +291,10 @@ static enum dl_status dl__write_frame(struct dl_run *R, int with_cycle_stress, s
     sen = (struct dl_series_energy){.w_drive = en.w_drive, .d_damp = en.d_damp,
                                     .w_t_pairs = en.w_t_pairs, .w_t_walls = en.w_t_walls,
                                     .w_drag = en.w_drag, .u_g = en.u_g, .u_n = en.u_n,
-                                    .u_t_pairs = en.u_t_pairs, .u_t_walls = en.u_t_walls};
+                                    .u_t_pairs = en.u_t_pairs, .u_t_walls = en.u_t_walls,
+                                    .has_drive_t = (sc->effects & DL_EFFECT_KT_REFF) != 0,
+                                    .w_drive_t_pairs = en.w_drive_t_pairs,
+                                    .w_drive_t_walls = en.w_drive_t_walls};
     obs.energy = &sen;
   }
   if (sc->stress_profile) {

@@ -76,6 +76,8 @@ enum {
   EL_EN_UN,
   EL_EN_UTPAIRS,
   EL_EN_UTWALLS,
+  EL_EN_TDPAIRS, /* the tangential springs' part of drive: contact.kt_scaling = "reff" only */
+  EL_EN_TDWALLS,
   /* the contact network (output.contacts): present from the first frame or never; the
    * per-frame (offset, count) into the flat datasets of ct_defs */
   EL_CT_RANGE,
@@ -114,6 +116,8 @@ static const struct el_def el_defs[EL_COUNT] = {
     [EL_EN_UN] = {"/observables/energy/normal_springs", "energy_normal_springs", K_SCALAR_D, DL__EN_UNIT},
     [EL_EN_UTPAIRS] = {"/observables/energy/tangential_springs_pairs", "energy_tangential_springs_pairs", K_SCALAR_D, DL__EN_UNIT},
     [EL_EN_UTWALLS] = {"/observables/energy/tangential_springs_walls", "energy_tangential_springs_walls", K_SCALAR_D, DL__EN_UNIT},
+    [EL_EN_TDPAIRS] = {"/observables/energy/drive_tangential_pairs", "energy_drive_tangential_pairs", K_SCALAR_D, DL__EN_UNIT},
+    [EL_EN_TDWALLS] = {"/observables/energy/drive_tangential_walls", "energy_drive_tangential_walls", K_SCALAR_D, DL__EN_UNIT},
 #undef DL__EN_UNIT
     [EL_CT_RANGE] = {"/contacts/range", "contact_range", K_RANGE, NULL},
 };
@@ -147,7 +151,8 @@ static hid_t ct_mtype(int c) {
 }
 
 /* Scalars readable through dl_series_read_scalar (a subset of the table). */
-static int is_energy_el(int e) { return e >= EL_EN_DRIVE && e <= EL_EN_UTWALLS; }
+static int is_energy_el(int e) { return e >= EL_EN_DRIVE && e <= EL_EN_TDWALLS; }
+static int is_drive_t_el(int e) { return e == EL_EN_TDPAIRS || e == EL_EN_TDWALLS; }
 static int is_scalar_el(int e) { return (e >= EL_PHI && e <= EL_TOP) || is_energy_el(e); }
 static int is_profile_el(int e) { return e >= EL_SXX && e <= EL_SXY; }
 
@@ -1078,6 +1083,10 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
   if (w->energy == 0 && has_en)
     return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: an energy budget given, but the series "
                                          "has none from its first frame", w->path, w->frames);
+  if (w->energy == 1 && has_en && (w->el[EL_EN_TDPAIRS].value >= 0) != (obs->energy->has_drive_t != 0))
+    return dl_error_set(err, DL_ERR_ARG, "%s: frame %ld: the tangential springs' drive %s, but the series "
+                                         "%s it from its first frame", w->path, w->frames,
+                        obs->energy->has_drive_t ? "given" : "not given", obs->energy->has_drive_t ? "has not" : "stores");
   const int has_ct = obs->contacts != NULL;
   const long nct = has_ct ? obs->ncontacts : 0;
   if (w->contacts == 1 && !has_ct)
@@ -1138,8 +1147,10 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
   }
   if (w->energy == -1) {
     if (has_en)
-      for (int e = EL_EN_DRIVE; e <= EL_EN_UTWALLS; e++)
-        if (w->el[e].value < 0 && (st = create_element(w, e, err)) != DL_OK) goto out;
+      for (int e = EL_EN_DRIVE; e <= EL_EN_TDWALLS; e++)
+        if (w->el[e].value < 0 && (!is_drive_t_el(e) || obs->energy->has_drive_t) &&
+            (st = create_element(w, e, err)) != DL_OK)
+          goto out;
     w->energy = has_en;
   }
   if (w->contacts == -1) {
@@ -1182,6 +1193,8 @@ enum dl_status dl_series_append(struct dl_series_writer *w, long step, double ti
     vals[EL_EN_UN] = &en->u_n;
     vals[EL_EN_UTPAIRS] = &en->u_t_pairs;
     vals[EL_EN_UTWALLS] = &en->u_t_walls;
+    vals[EL_EN_TDPAIRS] = &en->w_drive_t_pairs;
+    vals[EL_EN_TDWALLS] = &en->w_drive_t_walls;
   }
   vals[EL_CT_RANGE] = range;
   hsize_t f = (hsize_t)w->frames;
@@ -1505,11 +1518,17 @@ enum dl_status dl_series_read_scalar(const struct dl_series *s, const char *name
                                          "energy_tangential_pairs, energy_tangential_walls, "
                                          "energy_drag, energy_gravity, energy_normal_springs, "
                                          "energy_tangential_springs_pairs, "
-                                         "energy_tangential_springs_walls)",
+                                         "energy_tangential_springs_walls, and with "
+                                         "contact.kt_scaling = \"reff\" "
+                                         "energy_drive_tangential_pairs, "
+                                         "energy_drive_tangential_walls)",
                         s->path, name);
   if (s->el[e].value < 0)
     return dl_error_set(err, DL_ERR_NOTFOUND, "%s: %s not stored%s", s->path, el_defs[e].path,
-                        is_energy_el(e) ? " (the run had no energy budget: output.energy_budget)" : "");
+                        is_drive_t_el(e) && s->el[EL_EN_DRIVE].value >= 0
+                            ? " (the run's tangential springs had a constant k_t: contact.kt_scaling)"
+                        : is_energy_el(e) ? " (the run had no energy budget: output.energy_budget)"
+                                          : "");
   struct dl__h5_quiet q;
   dl__h5_quiet(&q);
   enum dl_status st = DL_OK;

@@ -123,6 +123,9 @@ struct dl__state {
   double energy_tpair;    /* W_t of the grain–grain tangential forces on the grains   */
   double energy_twall;    /* W_t of the wall tangential forces on the grains          */
   double energy_drag;     /* W_drag: work of the drag (zero while cycling)            */
+  double energy_tdpair;   /* the part of W_drive of the grain–grain tangential springs
+                             (contact.kt_scaling = "reff": ½ k̇_t ζ_el²; else 0)       */
+  double energy_tdwall;   /* the same of the wall tangential springs                  */
   /* random numbers: GSL mt19937, state saved as bytes */
   void *rng;        /* gsl_rng *                                                    */
   /* diagnostics of the last force pass (saved, the future does not read them) */

@@ -34,6 +34,8 @@ const struct dl__ckfield dl__ckfields[] = {
   {"energy_tpair", CK_SCALAR, CKE_F64, C_DBL, OFF(energy_tpair), 1, 0, CKF_BUDGET, 4, "1", "m d^2/t^2", "work of the grain-grain tangential forces since energy_step0"},
   {"energy_twall", CK_SCALAR, CKE_F64, C_DBL, OFF(energy_twall), 1, 0, CKF_BUDGET, 4, "1", "m d^2/t^2", "work of the wall tangential forces since energy_step0"},
   {"energy_drag", CK_SCALAR, CKE_F64, C_DBL, OFF(energy_drag), 1, 0, CKF_BUDGET, 4, "1", "m d^2/t^2", "work of the drag since energy_step0"},
+  {"energy_tdpair", CK_SCALAR, CKE_F64, C_DBL, OFF(energy_tdpair), 1, DL_EFFECT_KT_REFF, CKF_BUDGET, 5, "1", "m d^2/t^2", "part of energy_drive taken by the grain-grain tangential springs (kt_scaling reff)"},
+  {"energy_tdwall", CK_SCALAR, CKE_F64, C_DBL, OFF(energy_tdwall), 1, DL_EFFECT_KT_REFF, CKF_BUDGET, 5, "1", "m d^2/t^2", "part of energy_drive taken by the wall tangential springs (kt_scaling reff)"},
   /* the memory order: slot k holds grain memory_order[k] */
   {"memory_order", CK_ORDER, CKE_I64, C_I64, OFF(id), 1, 0, 0, 1, "n", "1", "grain id of each memory slot (fixes the force summation order)"},
   /* per-grain arrays, id order */

@@ -203,6 +203,7 @@ static const struct member members[] = {
   M(n), M(npair), M(step), M(stage), M(stage_step), M(cycle_step0), M(inserted), M(batch_step),
   M(last_build), M(s_build), M(ncontact), M(acc_nslices), M(acc_samples), M(max_overlap), M(energy_on),
   M(energy_step0), M(energy_drive), M(energy_damp), M(energy_tpair), M(energy_twall), M(energy_drag),
+  M(energy_tdpair), M(energy_tdwall),
   M(id), M(x), M(y), M(vx), M(vy), M(w), M(fx), M(fy), M(tq), M(r0), M(m), M(xref), M(yref), M(zw),
   M(pi), M(pj), M(zeta), M(acc_sxx), M(acc_syy), M(acc_sxy), M(rng),
 };

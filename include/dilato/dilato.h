@@ -135,17 +135,23 @@ long dl_sim_stress_take(struct dl_sim *s, double *sxx, double *syy, double *sxy)
  * docs/analysis.md, "The energy budget"). Works are summed by the trapezoid rule over
  * single steps, W += dt/2 (P(n-1) + P(n)), with the powers P(n) recomputed from the
  * state at full step n by the contact laws of the force pass; energies are those of the
- * state now. Balance: ΔKE + ΔU_n + ΔU_g = W_drive − D_damp + W_t,pairs + W_t,walls +
- * W_drag + residual; friction dissipation D_fric = −W_t − ΔU_t (pairs, walls apart). */
+ * state now. Balance: ΔKE + ΔU_n + ΔU_t + ΔU_g = W_drive − D_damp − D_fric + W_drag +
+ * residual, with the friction dissipation D_fric = W_drive,t − W_t − ΔU_t (pairs, walls
+ * apart; W_drive,t = 0 but under contact.kt_scaling = "reff"), that is ΔKE + ΔU_n + ΔU_g =
+ * W_drive − W_drive,t − D_damp + W_t,pairs + W_t,walls + W_drag + residual. */
 struct dl_sim_energy {
   int on;            /* 1: the budget has started (the sums below are meaningful)     */
   int64_t step0;     /* step at which it started                                      */
   /* cumulative works since step0 (energy units: mass d² / time²) */
-  double w_drive;    /* of the dilation on the contacts: Σ F_n ġ + ½ k̇ δ²             */
+  double w_drive;    /* of the dilation on the contacts: Σ F_n ġ + ½ k̇ δ² (+ ½ k̇_t ζ_el²) */
   double d_damp;     /* dissipated by normal damping: Σ (F_n − k δ) δ̇ (≥ 0 unclamped)  */
   double w_t_pairs;  /* of the grain–grain tangential forces on the grains: Σ F_t v_t  */
   double w_t_walls;  /* of the wall tangential forces on the grains                   */
   double w_drag;     /* of the drag (0 while cycling: drag acts while depositing)     */
+  double w_drive_t_pairs; /* the part of w_drive the grain–grain tangential springs took:
+                             Σ ½ k̇_t ζ_el², ζ_el = F_t / k_t (contact.kt_scaling = "reff",
+                             whose k_t changes with the dilation; 0 under "constant")    */
+  double w_drive_t_walls; /* the same, the wall tangential springs                       */
   /* energies of the state now */
   double ke;         /* kinetic, translation + rotation                               */
   double u_g;        /* gravitational, g Σ m y                                        */

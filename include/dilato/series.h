@@ -61,6 +61,11 @@ struct dl_series_energy {
   double u_n;       /* normal springs Σ ½ k δ² (pairs and walls)               */
   double u_t_pairs; /* tangential springs Σ F_t² / (2 k_t), pairs              */
   double u_t_walls; /* the same, walls                                         */
+  /* the parts of w_drive the tangential springs took, Σ ½ k̇_t ζ_el² (their stiffness
+   * changes with the dilation under contact.kt_scaling = "reff"): stored when has_drive_t
+   * (decided by the first frame, as the budget itself) */
+  int has_drive_t;
+  double w_drive_t_pairs, w_drive_t_walls;
 };
 
 struct dl_series_contact; /* one contact of a frame: the read-only API below */
@@ -152,7 +157,9 @@ enum dl_status dl_series_read_velocities(const struct dl_series *s, long frame, 
  * "top_bound" written by the series itself; with an energy budget "energy_drive",
  * "energy_damping", "energy_tangential_pairs", "energy_tangential_walls", "energy_drag",
  * "energy_gravity", "energy_normal_springs", "energy_tangential_springs_pairs",
- * "energy_tangential_springs_walls": DL_ERR_NOTFOUND without) for all frames into out
+ * "energy_tangential_springs_walls", and with contact.kt_scaling = "reff" also
+ * "energy_drive_tangential_pairs", "energy_drive_tangential_walls": DL_ERR_NOTFOUND
+ * without) for all frames into out
  * [nframes]. */
 enum dl_status dl_series_read_scalar(const struct dl_series *s, const char *name, double *out,
                                      struct dl_error *err);

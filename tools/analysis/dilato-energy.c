@@ -27,8 +27,11 @@ static void usage(FILE *f) {
           "  cycle ncycles W_drive W_g D_damp W_t_pairs W_t_walls dKE dU_n dU_t_pairs dU_t_walls\n"
           "  D_fric_pairs D_fric_walls residual residual/W_drive\n"
           "W are works done on the grains over the row, W_g = -dU_g, D_damp the energy the\n"
-          "normal damping dissipated, D_fric = -W_t - dU_t; residual = dKE + dU_n + dU_g\n"
-          "- (W_drive - D_damp + W_t_pairs + W_t_walls + W_drag): the discretisation error.\n"
+          "normal damping dissipated, D_fric = W_drive_t - W_t - dU_t the energy friction\n"
+          "dissipated, W_drive_t the part of W_drive the tangential springs took (with\n"
+          "contact.kt_scaling = \"reff\", whose k_t changes with the dilation; 0 otherwise);\n"
+          "residual = dKE + dU_n + dU_t_pairs + dU_t_walls + dU_g - (W_drive - D_damp\n"
+          "- D_fric_pairs - D_fric_walls + W_drag): the discretisation error.\n"
           "Energy unit: mass d^2 / time^2 (the series' units). Then a line\n"
           "  summary cycles FROM-TO ... the same columns summed over the window.\n"
           "Exit: 0 ok, 1 error (a series without the budget: run it with\n"
@@ -40,7 +43,7 @@ struct opts {
   long from, to; /* to < 0: the last cycle */
 };
 
-enum { C_DRIVE, C_DAMP, C_TP, C_TW, C_DRAG, C_UG, C_UN, C_UTP, C_UTW, C_KE, NCH };
+enum { C_DRIVE, C_DAMP, C_TP, C_TW, C_DRAG, C_UG, C_UN, C_UTP, C_UTW, C_KE, C_TDP, C_TDW, NCH };
 static const char *const CH[NCH] = {"energy_drive",
                                     "energy_damping",
                                     "energy_tangential_pairs",
@@ -50,11 +53,17 @@ static const char *const CH[NCH] = {"energy_drive",
                                     "energy_normal_springs",
                                     "energy_tangential_springs_pairs",
                                     "energy_tangential_springs_walls",
-                                    "ke"};
+                                    "ke",
+                                    /* with contact.kt_scaling = "reff" only (else 0) */
+                                    "energy_drive_tangential_pairs",
+                                    "energy_drive_tangential_walls"};
+#define NCH_REQUIRED C_TDP
 enum { R_DRIVE, R_WG, R_DAMP, R_TP, R_TW, R_DKE, R_DUN, R_DUTP, R_DUTW, R_DFP, R_DFW, R_RES, NR };
 
-/* The columns of the interval from frame a to frame b. */
+/* The columns of the interval from frame a to frame b (v[C_TDP], v[C_TDW] NULL: the series
+ * has no tangential drive: its k_t was constant, and the formulas drop those terms). */
 static void row(double *const v[NCH], long a, long b, double *r) {
+  const int td = v[C_TDP] != NULL;
 #define D(c) (v[c][b] - v[c][a])
   r[R_DRIVE] = D(C_DRIVE);
   r[R_WG] = -D(C_UG);
@@ -67,7 +76,13 @@ static void row(double *const v[NCH], long a, long b, double *r) {
   r[R_DUTW] = D(C_UTW);
   r[R_DFP] = -D(C_TP) - D(C_UTP);
   r[R_DFW] = -D(C_TW) - D(C_UTW);
-  r[R_RES] = D(C_KE) + D(C_UN) + D(C_UG) - (D(C_DRIVE) - D(C_DAMP) + D(C_TP) + D(C_TW) + D(C_DRAG));
+  if (td) { /* D_fric = W_drive_t - W_t - dU_t */
+    r[R_DFP] += D(C_TDP);
+    r[R_DFW] += D(C_TDW);
+  }
+  /* = dKE + dU_n + dU_t + dU_g - (W_drive - D_damp - D_fric + W_drag) */
+  const double wdn = td ? D(C_DRIVE) - D(C_TDP) - D(C_TDW) : D(C_DRIVE); /* the normal springs' part */
+  r[R_RES] = D(C_KE) + D(C_UN) + D(C_UG) - (wdn - D(C_DAMP) + D(C_TP) + D(C_TW) + D(C_DRAG));
 #undef D
 }
 
@@ -88,6 +103,10 @@ static int analyse(const char *path, const struct opts *o, const char *dir) {
   if (dl_tool_open_series(path, 1, &s, &err) != DL_OK) goto fail;
   for (int c = 0; c < NCH; c++)
     if (dl_tool_scalar(s, CH[c], 0, &v[c], &err) != DL_OK) {
+      if (err.status == DL_ERR_NOTFOUND && c >= NCH_REQUIRED) { /* a constant k_t: no such drive */
+        v[c] = NULL;
+        continue;
+      }
       if (err.status == DL_ERR_NOTFOUND)
         dl_error_set(&err, DL_ERR_NOTFOUND, "%s: no energy budget in this series (%s missing): run "
                      "the scene with output.energy_budget = true", path, CH[c]);

@@ -19,7 +19,8 @@ static const char *const names[] = {"cycle",        "phase",          "phi",
                                     "top_bound",    "energy_drive",   "energy_damping",
                                     "energy_tangential_pairs",        "energy_tangential_walls",
                                     "energy_drag",  "energy_kinetic", "energy_gravity",
-                                    "energy_normal", "energy_spring_pairs", "energy_spring_walls"};
+                                    "energy_normal", "energy_spring_pairs", "energy_spring_walls",
+                                    "energy_drive_tangential_pairs",  "energy_drive_tangential_walls"};
 #define NNAMES ((int)(sizeof names / sizeof names[0]))
 
 static void usage(FILE *f) {
