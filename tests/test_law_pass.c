@@ -5,7 +5,8 @@
  * pairs of the list out of contact), with random velocities, spins and springs (below
  * and beyond the Coulomb cap), a random dilation factor and rate — under every
  * combination of the effects the force kernels read (normal damping, clamp, dilation,
- * friction, wall friction, the slip rules "cut" and "never"):
+ * friction, wall friction, the slip rules "cut" and "never", the tangential stiffness
+ * "constant" and "reff"):
  *   * one force pass of the library (the kernel variant the scene selects, on every
  *     instruction-set path this CPU has) gives every grain the force and torque that the
  *     test composes from contact_law.h's functions alone — geometry, normal law (walls:
@@ -17,10 +18,12 @@
  *     dl_sim_energy's spring energies (at v(n−½)), the contact network (output.contacts:
  *     n, F_n, F_t, force, contact point, sliding flag) and, over one step of
  *     dl_sim_energy_advance, the energy budget's powers (drive, damping, tangential on
- *     pairs and walls) equal the law's, bit for bit;
+ *     pairs and walls, and under "reff" the tangential springs' drive) equal the law's,
+ *     bit for bit;
  *   * the comparison is sharp: the pairs' force computed with the walls' form of the
  *     damping term (÷ r_eff instead of × 1/r_eff) differs from the pass's in some trial
- *     (and equals it without damping), and the other slip rule leaves other springs. */
+ *     (and equals it without damping), the other slip rule leaves other springs, and the
+ *     other k_t scaling other forces. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -39,7 +42,7 @@
 
 #define NG 3         /* grains at most */
 #define TRIALS 24    /* random states per combination of effects */
-#define NCOMBO 64    /* damping, clamp, dilation, friction, wall friction, "never" */
+#define NCOMBO 128   /* damping, clamp, dilation, friction, wall friction, "never", "reff" */
 #define SLIDE_TOL 1e-12 /* contacts.c's sliding tolerance (docs/series.md) */
 
 /* ------------------------------------------------------------------ random numbers */
@@ -57,10 +60,10 @@ static int same_bits(double a, double b) { return memcmp(&a, &b, sizeof a) == 0;
 
 /* the effects of combination c */
 struct fx {
-  int damp, clamp, dil, fric, wfric, never;
+  int damp, clamp, dil, fric, wfric, never, reff;
 };
 static struct fx combo(int c) {
-  return (struct fx){c & 1, (c >> 1) & 1, (c >> 2) & 1, (c >> 3) & 1, (c >> 4) & 1, (c >> 5) & 1};
+  return (struct fx){c & 1, (c >> 1) & 1, (c >> 2) & 1, (c >> 3) & 1, (c >> 4) & 1, (c >> 5) & 1, (c >> 6) & 1};
 }
 
 /* ------------------------------------------------------------------ the scene */
@@ -76,11 +79,11 @@ static struct dl_sim *make_sim(const struct fx *e, long n, struct dl_scene *sc) 
            "gravity = 9.81;\n"
            "container = { width = %.17g; };\n"
            "grains = { count = %ld; };\n"
-           "contact = { clamp_normal = %s; slip = \"%s\"; };\n"
+           "contact = { clamp_normal = %s; slip = \"%s\"; kt_scaling = \"%s\"; };\n"
            "cycling = { amplitude = 1e-2; steps_per_cycle = 200; cycles = 50; };\n",
            e->damp ? ", \"normal_damping\"" : "", e->fric ? ", \"friction\"" : "",
            e->wfric ? ", \"wall_friction\"" : "", e->dil ? ", \"dilation\"" : "", L, n,
-           e->clamp ? "true" : "false", e->never ? "never" : "cut");
+           e->clamp ? "true" : "false", e->never ? "never" : "cut", e->reff ? "reff" : "constant");
   pu_scene(text, n, sc);
   double x[NG], y[NG], r[NG];
   for (int ok = 0; !ok;) { /* until no two grains overlap by more than 0.019 d */
@@ -127,6 +130,7 @@ static void law_pass(const struct dl_sim *s, const struct fx *e, const struct dl
   const double kn2R = dl_law_kn2R(s->scene.kn, 0.5 * s->scene.diameter);
   const double etaR2 = dl_law_etaR2(s->scene.eta, 0.5 * s->scene.diameter);
   const double kt = s->scene.kt, mu = s->scene.mu, muw = s->scene.wall_friction, dt = s->scene.dt;
+  const double kt2R = dl_law_kt2R(kt, 0.5 * s->scene.diameter);
   const double L = s->scene.width;
   if (fric) memcpy(o->zeta, g->zeta, (size_t)g->npair * sizeof *o->zeta); /* no spring array without friction */
   memcpy(o->zw, g->zw, 3 * (size_t)n * sizeof *o->zw);
@@ -143,7 +147,7 @@ static void law_pass(const struct dl_sim *s, const struct fx *e, const struct dl
                                         damp, clamp);
         double ft = 0.0;
         if (wfric)
-          ft = dl_law_tangential(kt, muw, fn, &o->zw[3 * k + w],
+          ft = dl_law_tangential(dl_law_tangential_stiffness(kt, kt2R, r, e->reff), muw, fn, &o->zw[3 * k + w],
                                  dl_law_wall_tangential_velocity(w, g->vx[k], g->vy[k], g->w[k], r), dt, cut);
         dl_law_wall_add(w, fn, ft, r, &o->f[k][0], &o->f[k][1], &o->f[k][2], wfric);
       } else if (wfric) {
@@ -168,8 +172,8 @@ static void law_pass(const struct dl_sim *s, const struct fx *e, const struct dl
     double ft = 0.0;
     if (fric) {
       double z = o->zeta[p];
-      ft = dl_law_tangential(kt, mu, fn, &z, dl_law_pair_tangential_velocity(dvx, dvy, nx, ny, g->w[i], ri, g->w[j], rj),
-                             dt, cut);
+      ft = dl_law_tangential(dl_law_tangential_stiffness(kt, kt2R, dl_law_pair_reff(r0eff, fc->s), e->reff), mu, fn, &z,
+                             dl_law_pair_tangential_velocity(dvx, dvy, nx, ny, g->w[i], ri, g->w[j], rj), dt, cut);
       o->zeta[p] = in ? z : 0.0;
     }
     double fx, fy;
@@ -217,6 +221,19 @@ static void lib_pass(struct dl_sim *s, int isa, const struct dl__fac *fc, const 
 }
 
 /* ------------------------------------------------------------------ the law's observables */
+/* The tangential stiffness of pair p and of grain k's walls, from the scene (k_t, or
+ * 2 k_t r_eff / R with r_eff = r0_eff s and r), and its rate. */
+static int law_reff(const struct dl_sim *s) { return (s->scene.effects & DL_EFFECT_KT_REFF) != 0; }
+static double law_kt2R(const struct dl_sim *s) { return dl_law_kt2R(s->scene.kt, 0.5 * s->scene.diameter); }
+static double law_kt_pair(const struct dl_sim *s, long p) {
+  const struct dl__state *g = &s->state;
+  return dl_law_tangential_stiffness(s->scene.kt, law_kt2R(s),
+                                     dl_law_pair_reff(dl_law_reff(g->r0[g->pi[p]], g->r0[g->pj[p]]), s->derived.s),
+                                     law_reff(s));
+}
+static double law_kt_wall(const struct dl_sim *s, long k) {
+  return dl_law_tangential_stiffness(s->scene.kt, law_kt2R(s), s->derived.r[k], law_reff(s));
+}
 /* The normal force and the standing spring's force of pair p and of wall w of grain k, by
  * the law, at the velocities (vx, vy) (the state's v(n) or v(n−½)); the normal rates with
  * the growth always added (the observables' convention). */
@@ -230,7 +247,8 @@ static int law_pair(const struct dl_sim *s, long p, const double *vx, const doub
   const double dd = dl_law_pair_normal_rate(vx[j] - vx[i], vy[j] - vy[i], *nx, *ny, g->r0[i], g->r0[j], dv->sdot, 1);
   *fn = dl_law_pair_normal(dv->kn2R, dv->etaR2, dl_law_reff(g->r0[i], g->r0[j]), dl_law_inv_reff(g->r0[i], g->r0[j]),
                            dv->s, dv->inv_s, *delta, dd, damp, clamp);
-  *ft = (s->scene.effects & DL_EFFECT_FRICTION) ? dl_law_tangential_force(dv->kt, dv->mu, *fn, g->zeta[p]) : 0.0;
+  *ft = (s->scene.effects & DL_EFFECT_FRICTION) ? dl_law_tangential_force(law_kt_pair(s, p), dv->mu, *fn, g->zeta[p])
+                                                 : 0.0;
   return 1;
 }
 static int law_wall(const struct dl_sim *s, long k, int w, const double *vx, const double *vy, double *delta,
@@ -242,8 +260,9 @@ static int law_wall(const struct dl_sim *s, long k, int w, const double *vx, con
   const int damp = (s->scene.effects & DL_EFFECT_NORMAL_DAMPING) != 0, clamp = (s->scene.effects & DL_EFFECT_CLAMP) != 0;
   *fn = dl_law_normal(dv->kn2R, dv->etaR2, dv->r[k], *delta,
                       dl_law_wall_normal_rate(w, vx[k], vy[k], dl_law_wall_growth(g->r0[k], dv->sdot)), damp, clamp);
-  *ft = (s->scene.effects & DL_EFFECT_WALL_FRICTION) ? dl_law_tangential_force(dv->kt, dv->muw, *fn, g->zw[3 * k + w])
-                                                     : 0.0;
+  *ft = (s->scene.effects & DL_EFFECT_WALL_FRICTION)
+            ? dl_law_tangential_force(law_kt_wall(s, k), dv->muw, *fn, g->zw[3 * k + w])
+            : 0.0;
   return 1;
 }
 
@@ -265,13 +284,13 @@ static double law_pe_elastic(const struct dl_sim *s) {
     for (int w = DL_LAW_FLOOR; w <= DL_LAW_RIGHT; w++)
       if (law_wall(s, k, w, g->vx, g->vy, &delta, &fn, &ft)) {
         pe += dl_law_normal_energy(dl_law_stiffness(dv->kn2R, dv->r[k]), delta);
-        if (wf) pe += dl_law_tangential_energy(dv->kt, ft);
+        if (wf) pe += dl_law_tangential_energy(law_kt_wall(s, k), ft);
       }
   for (long p = 0; p < g->npair; p++)
     if (law_pair(s, p, g->vx, g->vy, &nx, &ny, &delta, &fn, &ft)) {
       const double reff = dl_law_pair_reff(dl_law_reff(g->r0[g->pi[p]], g->r0[g->pj[p]]), dv->s);
       pe += dl_law_normal_energy(dl_law_stiffness(dv->kn2R, reff), delta);
-      if (fric) pe += dl_law_tangential_energy(dv->kt, ft);
+      if (fric) pe += dl_law_tangential_energy(law_kt_pair(s, p), ft);
     }
   return pe;
 }
@@ -279,7 +298,7 @@ static double law_pe_elastic(const struct dl_sim *s) {
 /* The energy budget's powers and spring energies by the law (docs/analysis.md, "The
  * energy budget"), in its order (pairs in list order, then every grain's walls). */
 struct law_budget {
-  double drive, damp, tpair, twall, un, utpair, utwall;
+  double drive, damp, tpair, twall, tdpair, tdwall, un, utpair, utwall;
 };
 static void law_budget(const struct dl_sim *s, struct law_budget *b) {
   memset(b, 0, sizeof *b);
@@ -300,7 +319,13 @@ static void law_budget(const struct dl_sim *s, struct law_budget *b) {
     b->un += dl_law_normal_energy(k, delta);
     if (fric) {
       b->tpair += ft * dl_law_pair_tangential_velocity(dvx, dvy, nx, ny, g->w[i], dv->r[i], g->w[j], dv->r[j]);
-      b->utpair += dl_law_tangential_energy(dv->kt, ft);
+      if (law_reff(s)) { /* ½ k̇_t ζ_el², into the drive and its own sum */
+        const double pt = dl_law_tangential_drive_power(
+            dl_law_tangential_stiffness_rate(law_kt2R(s), r0eff, dv->sdot, 1), law_kt_pair(s, p), ft);
+        b->drive += pt;
+        b->tdpair += pt;
+      }
+      b->utpair += dl_law_tangential_energy(law_kt_pair(s, p), ft);
     }
   }
   for (long q = 0; q < g->n; q++)
@@ -312,7 +337,13 @@ static void law_budget(const struct dl_sim *s, struct law_budget *b) {
       b->un += dl_law_normal_energy(k, delta);
       if (wf) {
         b->twall += ft * dl_law_wall_tangential_velocity(w, g->vx[q], g->vy[q], g->w[q], dv->r[q]);
-        b->utwall += dl_law_tangential_energy(dv->kt, ft);
+        if (law_reff(s)) {
+          const double pt = dl_law_tangential_drive_power(
+              dl_law_tangential_stiffness_rate(law_kt2R(s), g->r0[q], dv->sdot, 1), law_kt_wall(s, q), ft);
+          b->drive += pt;
+          b->tdwall += pt;
+        }
+        b->utwall += dl_law_tangential_energy(law_kt_wall(s, q), ft);
       }
     }
 }
@@ -345,7 +376,7 @@ static long law_network(const struct dl_sim *s, const struct fx *e, struct dl_se
              : 0.0;
     const double fn = dl_law_pair_normal(dv->kn2R, dv->etaR2, dl_law_reff(g->r0[a], g->r0[b]),
                                          dl_law_inv_reff(g->r0[a], g->r0[b]), dv->s, dv->inv_s, delta, dd, damp, clamp);
-    const double ft = fric ? dl_law_tangential_force(dv->kt, dv->mu, fn, g->zeta[p]) : 0.0;
+    const double ft = fric ? dl_law_tangential_force(law_kt_pair(s, p), dv->mu, fn, g->zeta[p]) : 0.0;
     double fx, fy;
     dl_law_pair_force(fn, ft, nx, ny, &fx, &fy, fric);
     const int af = g->id[a] < g->id[b];
@@ -371,7 +402,7 @@ static long law_network(const struct dl_sim *s, const struct fx *e, struct dl_se
       if (!(d > 0.0)) continue;
       const double fn = dl_law_normal(dv->kn2R, dv->etaR2, r, d, dl_law_wall_normal_rate(wall, hx[k], hy[k], rdot), damp,
                                       clamp);
-      const double ft = wfric ? dl_law_tangential_force(dv->kt, dv->muw, fn, g->zw[3 * k + wall]) : 0.0;
+      const double ft = wfric ? dl_law_tangential_force(law_kt_wall(s, k), dv->muw, fn, g->zw[3 * k + wall]) : 0.0;
       struct dl_series_contact *q = &c[m++];
       memset(q, 0, sizeof *q);
       q->i = g->id[k];
@@ -390,7 +421,7 @@ static long law_network(const struct dl_sim *s, const struct fx *e, struct dl_se
 
 /* ------------------------------------------------------------------ the trials */
 static long n_pair_contacts, n_wall_contacts, n_sliding, n_isa_runs;
-static long n_div_differs, n_div_checked, n_rule_differs;
+static long n_div_differs, n_div_checked, n_rule_differs, n_kt_differs, n_tdrive;
 
 static int isa_supported(int isa) {
 #if DL_ISA_DISPATCH
@@ -439,6 +470,10 @@ static void trial(int c) {
   struct fx eo = e;
   eo.never = !e.never;
   law_pass(s, &eo, &fc, (const double(*)[3])start, 0, &other);
+  struct law_out okt;
+  struct fx ek = e;
+  ek.reff = !e.reff;
+  law_pass(s, &ek, &fc, (const double(*)[3])start, 0, &okt);
 
   for (int isa = 0; isa < DL_NISA; isa++) {
     if (!isa_supported(isa)) continue;
@@ -447,9 +482,9 @@ static void trial(int c) {
     for (long k = 0; k < g->n; k++)
       for (int a = 0; a < 3; a++)
         DL_CHECK_MSG(same_bits(s->scratch.f4[k][a], want.f[k][a]),
-                     "combo %d (damp %d clamp %d dil %d fric %d wfric %d never %d), %s: grain slot %ld, %s: "
-                     "pass %.17g, law %.17g",
-                     c, e.damp, e.clamp, e.dil, e.fric, e.wfric, e.never, dl__isa_name(isa), k,
+                     "combo %d (damp %d clamp %d dil %d fric %d wfric %d never %d reff %d), %s: grain slot %ld, "
+                     "%s: pass %.17g, law %.17g",
+                     c, e.damp, e.clamp, e.dil, e.fric, e.wfric, e.never, e.reff, dl__isa_name(isa), k,
                      a == 0 ? "fx" : a == 1 ? "fy" : "torque", s->scratch.f4[k][a], want.f[k][a]);
     for (long p = 0; p < (e.fric ? g->npair : 0); p++)
       DL_CHECK_MSG(same_bits(g->zeta[p], want.zeta[p]), "combo %d, %s: pair %ld: zeta pass %.17g, law %.17g", c,
@@ -468,6 +503,11 @@ static void trial(int c) {
   n_div_checked += e.damp;
   n_div_differs += e.damp && !div_same;
   n_rule_differs += !rule_same;
+  int kt_same = 1;
+  for (long k = 0; k < g->n; k++)
+    for (int a = 0; a < 3; a++) kt_same &= same_bits(okt.f[k][a], want.f[k][a]);
+  if (!e.fric && !e.wfric) DL_CHECK_MSG(kt_same, "combo %d: without a spring the k_t scaling cannot matter", c);
+  n_kt_differs += !kt_same;
 
   /* the observables of this state: F(n) the pass's forces, a step > 0 (so that the contact
    * network reconstructs v(n−½) too) */
@@ -525,6 +565,12 @@ static void trial(int c) {
     const double h = 0.5 * s->scene.dt;
     const double wd = 0.0 + h * (p0.drive + p1.drive), dd = 0.0 + h * (p0.damp + p1.damp);
     const double wp = 0.0 + h * (p0.tpair + p1.tpair), ww = 0.0 + h * (p0.twall + p1.twall);
+    const double wdp = e.reff ? 0.0 + h * (p0.tdpair + p1.tdpair) : 0.0;
+    const double wdw = e.reff ? 0.0 + h * (p0.tdwall + p1.tdwall) : 0.0;
+    DL_CHECK_MSG(same_bits(en.w_drive_t_pairs, wdp) && same_bits(en.w_drive_t_walls, wdw),
+                 "combo %d: the tangential springs' drive over a step %.17g %.17g; law %.17g %.17g", c,
+                 en.w_drive_t_pairs, en.w_drive_t_walls, wdp, wdw);
+    n_tdrive += e.reff && (wdp != 0.0 || wdw != 0.0);
     DL_CHECK_MSG(same_bits(en.w_drive, wd) && same_bits(en.d_damp, dd) && same_bits(en.w_t_pairs, wp) &&
                      same_bits(en.w_t_walls, ww),
                  "combo %d: budget over a step: drive %.17g damp %.17g t_pairs %.17g t_walls %.17g; law %.17g %.17g "
@@ -539,13 +585,16 @@ int main(void) {
   for (int c = 0; c < NCOMBO; c++)
     for (int t = 0; t < TRIALS; t++) trial(c);
   printf("%ld pair contacts, %ld wall contacts (%ld sliding) compared; %ld passes over %d combinations of "
-         "effects; the other r_eff form differed in %ld of %ld damped trials, the other slip rule in %ld\n",
+         "effects; the other r_eff form differed in %ld of %ld damped trials, the other slip rule in %ld, the "
+         "other k_t scaling in %ld; a tangential drive in %ld \"reff\" budget steps\n",
          n_pair_contacts, n_wall_contacts, n_sliding, n_isa_runs, NCOMBO, n_div_differs, n_div_checked,
-         n_rule_differs);
+         n_rule_differs, n_kt_differs, n_tdrive);
   /* the random states hold what the comparison is about */
   DL_CHECK(n_pair_contacts > 500 && n_wall_contacts > 500 && n_sliding > 100);
   DL_CHECK(n_isa_runs >= (long)NCOMBO * TRIALS);
   DL_CHECK(n_div_differs > 0);
   DL_CHECK(n_rule_differs > 0);
+  DL_CHECK(n_kt_differs > 0);
+  DL_CHECK(n_tdrive > 0);
   DL_TEST_MAIN_END();
 }
