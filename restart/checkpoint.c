@@ -1123,6 +1123,25 @@ enum dl_status dl_checkpoint_diff(const char *a, const char *b, int *identical, 
     free(buf[1]);
     buf[0] = buf[1] = NULL;
   }
+  /* the scene's effects: the physics a scene text difference may hide (not state; a
+   * difference of a named effect also shows as a dataset present in one file only) */
+  {
+    const unsigned ea = (unsigned)h[0].effects, eb = (unsigned)h[1].effects, dx = ea ^ eb;
+    static const struct {
+      unsigned bit;
+      const char *key, *on, *off;
+    } own[] = {{DL_EFFECT_CLAMP, "contact.clamp_normal", "true", "false"},
+               {DL_EFFECT_SLIP_NEVER, "contact.slip", "\"never\"", "\"cut\""},
+               {DL_EFFECT_KT_REFF, "contact.kt_scaling", "\"reff\"", "\"constant\""}};
+    for (size_t k = 0; k < sizeof own / sizeof own[0]; k++)
+      if (dx & own[k].bit)
+        used = dl__append(report, report_size, used, "scene: %s = %s vs %s (effects, not state)\n", own[k].key,
+                          (ea & own[k].bit) ? own[k].on : own[k].off, (eb & own[k].bit) ? own[k].on : own[k].off);
+    for (int k = 0; k < DL_EFFECT_COUNT; k++)
+      if (dx & (1u << k))
+        used = dl__append(report, report_size, used, "scene: effect \"%s\" only in %s (effects, not state)\n",
+                          dl_effect_name(1u << k), (ea & (1u << k)) ? a : b);
+  }
   *identical = ndiff == 0;
   if (ndiff == 0)
     used = dl__append(report, report_size, used, "identical: every state dataset is bit-identical%s\n",

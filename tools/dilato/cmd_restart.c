@@ -41,6 +41,11 @@ int dl_cli_inspect(int argc, char **argv) {
                                                                                : "cut (the spring is cut back to the "
                                                                                  "Coulomb cap)")
                                        : "none (no friction)");
+    printf("k_t scaling:    %s\n", (info.effects & DL_EFFECT_FRICTION) || (info.effects & DL_EFFECT_WALL_FRICTION)
+                                       ? ((info.effects & DL_EFFECT_KT_REFF) ? "reff (k_t,eff = 2 k_t r_eff / R, "
+                                                                              "with r_eff as the normal force)"
+                                                                            : "constant (k_t for every contact)")
+                                       : "none (no friction)");
     printf("grains (N):     %ld\n", info.n);
     printf("pairs:          %ld\n", info.npair);
     printf("contacts:       %ld\n", info.ncontact);

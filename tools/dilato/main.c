@@ -141,13 +141,18 @@ int dl_cli_check(int argc, char **argv) {
       snprintf(rel, sizeof rel, "%.3g ΔT_c", sc.amplitude / dtc);
     else
       snprintf(rel, sizeof rel, "no ΔT_c (ΔT_c = %g: μ = %g, k_t = %g, g = %g)", dtc, sc.mu, sc.kt, sc.gravity);
+    /* the tangential spring's law: slip rule and stiffness (none without friction) */
+    char law[128];
+    if (sc.effects & (DL_EFFECT_FRICTION | DL_EFFECT_WALL_FRICTION))
+      snprintf(law, sizeof law, "%s, k_t %s", dl_slip_name(sc.slip),
+               sc.kt_scaling == DL_KT_REFF ? "reff (2 k_t r_eff / R)" : dl_kt_scaling_name(sc.kt_scaling));
+    else
+      snprintf(law, sizeof law, "none (no friction)");
     printf("%s: ok: %ld grains, L = %g, t_c = %.4g, dt = %.4g (t_c/%.1f, limit %.4g), "
            "ΔT = %g = %s, slip rule %s\n",
            argv[a], ngrains, sc.width,
            dl_scene_collision_time(&sc), sc.dt, dl_scene_collision_time(&sc) / sc.dt,
-           dl_scene_dt_limit(&sc), sc.amplitude, rel,
-           (sc.effects & (DL_EFFECT_FRICTION | DL_EFFECT_WALL_FRICTION)) ? dl_slip_name(sc.slip)
-                                                                         : "none (no friction)");
+           dl_scene_dt_limit(&sc), sc.amplitude, rel, law);
     dl_scene_free(&sc);
   }
   return bad ? DL_EXIT_FAIL : DL_EXIT_OK;
