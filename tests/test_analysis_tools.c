@@ -205,6 +205,31 @@ int main(int argc, char **argv) {
   slurp("ana_ens/compaction_ensemble.tsv", ens, sizeof ens);
   DL_CHECK_MSG(strstr(ens, "\tcut\t") && strstr(ens, "\tnever\t") && strstr(ens, "ens_c1,ens_c2") &&
                    strstr(ens, "ens_n1,ens_n2"), "%s", ens);
+  DL_CHECK_MSG(!strstr(ens, "kt_scaling"), "a constant-k_t analysis has no kt_scaling column: %s", ens);
+  /* the k_t scaling is part of the family too: two "reff" runs of the same law, rule and
+   * amplitude are an ensemble of their own, and the tables say which is which */
+  g_scene = "# dilato branch: physics that differs from the source: contact.kt_scaling\n"
+            "contact = { kn = 1e5;\n  kt_scaling = \"reff\"; };\n";
+  g_jump = 3e-3;
+  DL_CHECK(write_series("ens_r1.h5") == 0);
+  g_jump = 4e-3;
+  DL_CHECK(write_series("ens_r2.h5") == 0);
+  g_scene = "# synthetic series of test_analysis_tools\n", g_jump = 1e-3;
+  mkdir("ana_ens_kt", 0777);
+  DL_CHECK(run("%s --no-plot --out ana_ens_kt ens_c1.h5 ens_r1.h5 ens_c2.h5 ens_r2.h5 2> %s", comp,
+               "ana_ens_kt/e.err") == 0);
+  slurp("ana_ens_kt/e.err", fmsg, sizeof fmsg);
+  DL_CHECK_MSG(strstr(fmsg, "4 run(s) in 2 material families") != NULL, "%s", fmsg);
+  DL_CHECK_MSG(strstr(fmsg, "2 ensemble(s) over packings") != NULL, "%s", fmsg);
+  DL_CHECK_REL(tsv_value("ana_ens_kt/compaction_ensemble.tsv", "dphi_mean", 1), 2.8e-2, 1e-9);
+  slurp("ana_ens_kt/compaction_ensemble.tsv", ens, sizeof ens);
+  DL_CHECK_MSG(strstr(ens, "members\tkt_scaling\n") && strstr(ens, "ens_c1,ens_c2\tconstant\n") &&
+                   strstr(ens, "ens_r1,ens_r2\treff\n"), "%s", ens);
+  slurp("ana_ens_kt/compaction_distance.tsv", ens, sizeof ens);
+  DL_CHECK_MSG(strstr(ens, "late_z\tkt_scaling_a\tkt_scaling_b\n") && strstr(ens, "\tconstant\treff\n"), "%s", ens);
+  slurp("ana_ens_kt/compaction_summary.tsv", ens, sizeof ens);
+  DL_CHECK_MSG(strstr(ens, "\tlate_dphi\tkt_scaling\n") && strstr(ens, "\treff\n") && strstr(ens, "\tconstant\n"),
+               "%s", ens);
   /* an earlier analysis's per-run table in place of its series (series on another
    * machine): the same numbers, the parameters from the summary next to it; refused
    * where it would overwrite that summary or cannot find the run's row */

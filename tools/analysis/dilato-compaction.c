@@ -16,11 +16,11 @@ static void usage(FILE *f) {
   fprintf(f,
           "usage: dilato-compaction [options] SERIES.h5|compaction_RUN.tsv ...\n"
           "Packing fraction vs cycles, compaction regime, dphi/dphi_p vs dT/dT_c across runs.\n"
-          "dphi_p (per material family k_n, k_t, mu and slip rule) is the mean dphi of the family's lowest\n"
-          "amplitudes; when it is not above SIG x its noise (noise of a run's dphi: standard\n"
-          "deviation of the per-cycle increments x sqrt(cycles)) the tool says so and divides\n"
-          "by SIG x that noise instead, so the plotted dphi/ref is a lower bound of\n"
-          "|dphi/dphi_p| (docs/analysis.md).\n"
+          "dphi_p (per material family: k_n, k_t, mu, slip rule and k_t scaling) is the mean\n"
+          "dphi of the family's lowest amplitudes; when it is not above SIG x its noise (noise\n"
+          "of a run's dphi: standard deviation of the per-cycle increments x sqrt(cycles)) the\n"
+          "tool says so and divides by SIG x that noise instead, so the plotted dphi/ref is a\n"
+          "lower bound of |dphi/dphi_p| (docs/analysis.md).\n"
           "  --out DIR          output folder (default: folder of the first series)\n"
           "  --no-plot          write tables only\n"
           "  --cycles N         dphi after N cycles from the first frame (default: last frame)\n"
@@ -45,12 +45,16 @@ static void usage(FILE *f) {
           "joins as the run RUN: phi per cycle from it, its parameters from the\n"
           "compaction_summary.tsv of its folder; everything is recomputed as for a series.\n"
           "Tables: compaction_RUN.tsv, compaction_summary.tsv; with two runs of one experiment\n"
-          "compaction_ensemble.tsv: the runs of a family (k_n, k_t, mu and the slip rule) at one\n"
-          "amplitude and cycle count are packings of one experiment: mean, sd, standard error\n"
-          "of dphi, of log10 dphi and of the last quarter's compaction; compaction_distance.tsv:\n"
-          "two such ensembles at one amplitude apart in standard errors. With two families or more\n"
+          "compaction_ensemble.tsv: the runs of a family (k_n, k_t, mu, the slip rule and the\n"
+          "k_t scaling) at one amplitude and cycle count are packings of one experiment: mean,\n"
+          "sd, standard error of dphi, of log10 dphi and of the last quarter's compaction;\n"
+          "compaction_distance.tsv: two such ensembles at one amplitude apart in standard\n"
+          "errors. With two families or more\n"
           "compaction_spread.tsv: each run's dphi against every other family's at the same\n"
           "dT/dT_c, and at the same dT (log-log interpolation between that family's runs).\n"
+          "When a run's contact.kt_scaling is \"reff\", the tables end with a kt_scaling column\n"
+          "(kt_scaling_a, kt_scaling_b in compaction_distance.tsv); without such a run they have\n"
+          "none.\n"
           "Frames are taken as cycles\n"
           "(the 'cycle' observable labels them when stored).\n"
           "Plots: NAME.png drawn by gnuplot from NAME.gp (shared preamble dilato.gp); without\n"
@@ -66,30 +70,43 @@ struct run {
   struct dl_jumps j;
   double kn, kt, mu;
   int never; /* the slip rule "never" (contact.slip of the run's scene), else "cut" */
+  int reff;  /* the k_t scaling "reff" (contact.kt_scaling), else "constant" */
 };
 
-/* The slip rule of a scene text: contact.slip = "never" outside comments (libconfig:
- * '#' and '//' lines; the branch provenance lines are comments that may name it). */
-static int scene_slip_never(const char *t) {
+/* Does a scene text set `key` (contact.slip: "slip") to `value` ("\"never\"") outside
+ * comments (libconfig: '#' and '//' lines; the branch provenance lines are comments that
+ * may name it)? */
+static int scene_sets(const char *t, const char *key, const char *value) {
+  const size_t lk = strlen(key), lv = strlen(value);
   for (const char *l = t; l && *l;) {
     const char *e = strchr(l, '\n');
     const char *p = l;
     while (p < (e ? e : l + strlen(l)) && (*p == ' ' || *p == '\t')) p++;
     if (*p != '#' && strncmp(p, "//", 2)) {
-      for (const char *q = p; (q = strstr(q, "slip")) && (!e || q < e); q += 4) {
+      for (const char *q = p; (q = strstr(q, key)) && (!e || q < e); q += lk) {
         if (q > l && (isalnum((unsigned char)q[-1]) || q[-1] == '_')) continue;
-        const char *r = q + 4;
+        const char *r = q + lk;
         while (*r == ' ' || *r == '\t') r++;
         if (*r != '=' && *r != ':') continue;
         r++;
         while (*r == ' ' || *r == '\t') r++;
-        if (!strncmp(r, "\"never\"", 7)) return 1;
+        if (!strncmp(r, value, lv)) return 1;
       }
     }
     l = e ? e + 1 : NULL;
   }
   return 0;
 }
+static int scene_slip_never(const char *t) { return scene_sets(t, "slip", "\"never\""); }
+static int scene_kt_reff(const char *t) { return scene_sets(t, "kt_scaling", "\"reff\""); }
+
+/* Does any run have the k_t scaling "reff"? (Then the tables carry a kt_scaling column.) */
+static int any_reff(const struct run *runs, long n) {
+  for (long i = 0; i < n; i++)
+    if (runs[i].reff) return 1;
+  return 0;
+}
+static const char *kt_name(const struct run *r) { return r->reff ? "reff" : "constant"; }
 
 /* Below this ΔT/ΔT_c a family's lowest run is taken as the low-amplitude limit of Fig. 1c
  * (the paper's lowest points are at about 0.05-0.1); from it on the tool says it is not. */
@@ -205,9 +222,10 @@ static enum dl_status ensemble_tables(const char *dir, const struct run *runs, c
     free(grp), free(lead), free(v), free(ed), free(el);
     return err->status;
   }
+  const int ktc = any_reff(runs, n);
   fprintf(f, "family\tkn\tkt\tmu\tslip\tamplitude\tdT_over_dTc\tn_cycles\truns\tdphi_mean\tdphi_sd\t"
              "dphi_se\tdphi_median\tdphi_min\tdphi_max\tlog10_dphi_mean\tlog10_dphi_sd\tlog10_dphi_se\t"
-             "late_mean\tlate_sd\tlate_se\tmembers\n");
+             "late_mean\tlate_sd\tlate_se\tmembers%s\n", ktc ? "\tkt_scaling" : "");
   for (long g = 0; g < ng; g++) {
     if (ed[g].n < 2) continue;
     const struct run *r = &runs[lead[g]];
@@ -219,13 +237,15 @@ static enum dl_status ensemble_tables(const char *dir, const struct run *runs, c
     int first = 1;
     for (long i = 0; i < n; i++)
       if (grp[i] == g) fprintf(f, "%s%s", first ? "" : ",", runs[i].name), first = 0;
+    if (ktc) fprintf(f, "\t%s", kt_name(r));
     fprintf(f, "\n");
   }
   st = dl_tool_close(f, dir, "compaction_ensemble.tsv", err);
   long nd = 0;
   if (st == DL_OK && nens > 1 && (f = dl_tool_open(dir, "compaction_distance.tsv", err))) {
     fprintf(f, "family_a\tslip_a\tfamily_b\tslip_b\tamplitude\tn_cycles\truns_a\truns_b\tdphi_a_minus_b\tse\tz\t"
-               "log10_dphi_a_minus_b\tlog10_se\tlog10_z\tlate_a_minus_b\tlate_se\tlate_z\n");
+               "log10_dphi_a_minus_b\tlog10_se\tlog10_z\tlate_a_minus_b\tlate_se\tlate_z%s\n",
+            ktc ? "\tkt_scaling_a\tkt_scaling_b" : "");
     for (long a = 0; a < ng; a++)
       for (long b = a + 1; b < ng; b++) {
         const struct run *ra = &runs[lead[a]], *rb = &runs[lead[b]];
@@ -233,9 +253,11 @@ static enum dl_status ensemble_tables(const char *dir, const struct run *runs, c
         struct dl_ensemble_distance d, dl;
         dl_compaction_distance(&ed[a], &ed[b], &d);
         dl_compaction_distance(&el[a], &el[b], &dl);
-        fprintf(f, "%ld\t%s\t%ld\t%s\t%.10g\t%ld\t%ld\t%ld\t%.6g\t%.3g\t%.3g\t%.5g\t%.3g\t%.3g\t%.6g\t%.3g\t%.3g\n",
+        fprintf(f, "%ld\t%s\t%ld\t%s\t%.10g\t%ld\t%ld\t%ld\t%.6g\t%.3g\t%.3g\t%.5g\t%.3g\t%.3g\t%.6g\t%.3g\t%.3g",
                 fam[lead[a]], ra->never ? "never" : "cut", fam[lead[b]], rb->never ? "never" : "cut", ra->amp,
                 ra->ncyc, ed[a].n, ed[b].n, d.d, d.se, d.z, d.ld, d.lse, d.lz, dl.d, dl.se, dl.z);
+        if (ktc) fprintf(f, "\t%s\t%s", kt_name(ra), kt_name(rb));
+        fprintf(f, "\n");
         nd++;
       }
     st = dl_tool_close(f, dir, "compaction_distance.tsv", err);
@@ -320,11 +342,13 @@ static enum dl_status read_table_run(const char *path, struct run *r, double **p
       return dl_error_set(err, DL_ERR_CSV, "%s: no column '%s' in its header", summary, need[q]);
     }
   }
-  int slipcol;
+  int slipcol, ktcol;
   {
     char hdr[sizeof line];
     memcpy(hdr, line, sizeof hdr);
     slipcol = tsv_col(hdr, "slip");
+    memcpy(hdr, line, sizeof hdr);
+    ktcol = tsv_col(hdr, "kt_scaling");
   }
   int found = 0;
   long ln = 1;
@@ -352,6 +376,14 @@ static enum dl_status read_table_run(const char *path, struct run *r, double **p
         if (q) q++;
       }
       r->never = q && !strncmp(q, "never", 5);
+    }
+    if (ktcol >= 0) { /* written when a run of that analysis was "reff"; else every run was "constant" */
+      const char *q = line;
+      for (int k = 0; k < ktcol && q; k++) {
+        q = strchr(q, '\t');
+        if (q) q++;
+      }
+      r->reff = q && !strncmp(q, "reff", 4);
     }
     found = 1;
   }
@@ -497,6 +529,7 @@ int main(int argc, char **argv) {
       r->amp = p->amplitude;
       r->kn = p->kn, r->kt = p->kt, r->mu = p->mu;
       r->never = p->scene_text ? scene_slip_never(p->scene_text) : 0;
+      r->reff = p->scene_text ? scene_kt_reff(p->scene_text) : 0;
       r->dtc = dl_compaction_dtc(p->density, p->diameter, p->gravity, p->kn, p->kt, p->mu);
       r->x = r->amp / r->dtc;
     }
@@ -571,7 +604,7 @@ int main(int argc, char **argv) {
     fam[i] = -1;
     for (long j = 0; j < i; j++)
       if (runs[j].kn == runs[i].kn && runs[j].kt == runs[i].kt && runs[j].mu == runs[i].mu &&
-          runs[j].never == runs[i].never) { /* a family: one law, one slip rule */
+          runs[j].never == runs[i].never && runs[j].reff == runs[i].reff) { /* a family: one law */
         fam[i] = fam[j];
         break;
       }
@@ -627,7 +660,7 @@ int main(int argc, char **argv) {
   fprintf(sf, "run\tamplitude\tkn\tkt\tmu\tdTc\tdT_over_dTc\tphi0\tn_cycles\tdphi\tdphi_over_dphi_p\t"
               "top_share\tnjumps\tnoise\tregime\tdphi_err\tfamily\tdphi_p\tdphi_p_err\treference\t"
               "dphi_over_ref\tfamily_min_x\tnsteps\tstep_share\tlargest_share\twait_median\twait_cv\tslip\t"
-              "late_dphi\n");
+              "late_dphi%s\n", any_reff(runs, ok) ? "\tkt_scaling" : "");
   for (long i = 0; i < ok; i++) {
     struct run *r = &runs[i];
     fprintf(sf, "%s\t%.10g\t%.10g\t%.10g\t%.10g\t%.10g\t%.6g\t%.8g\t%ld\t%.6g\t%.6g\t%.4g\t%ld\t%.3g\t%s",
@@ -635,8 +668,10 @@ int main(int argc, char **argv) {
             r->j.top_share, r->j.njumps, r->j.noise, dl_compaction_regime_str(r->j.regime));
     fprintf(sf, "\t%.3g\t%ld\t%.6g\t%.3g\t%s\t%.6g\t%.6g", r->dphi_err, fam[i], ref[i].dphi_p,
             ref[i].dphi_p_err, ref[i].resolved ? "dphi_p" : isfinite(ref[i].norm) ? "noise_bound" : "none", ratio[i], fxmin[i]);
-    fprintf(sf, "\t%ld\t%.4g\t%.4g\t%.4g\t%.3g\t%s\t%.6g\n", r->j.nsteps, r->j.step_share, r->j.largest_share,
+    fprintf(sf, "\t%ld\t%.4g\t%.4g\t%.4g\t%.3g\t%s\t%.6g", r->j.nsteps, r->j.step_share, r->j.largest_share,
             r->j.wait_median, r->j.wait_cv, r->never ? "never" : "cut", r->late);
+    if (any_reff(runs, ok)) fprintf(sf, "\t%s", kt_name(r));
+    fprintf(sf, "\n");
   }
   if (dl_tool_close(sf, dir, "compaction_summary.tsv", &err) != DL_OK) {
     fprintf(stderr, "dilato-compaction: %s\n", err.msg);
