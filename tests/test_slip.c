@@ -1,15 +1,21 @@
-/* test_slip.c — the slip rule contact.slip in a whole column (the kernel alone:
- * test_law.c `test_slip_loop`):
+/* test_slip.c — the slip rule contact.slip and the tangential stiffness contact.kt_scaling
+ * in the force pass and in a whole column (the kernel alone: test_law.c `test_slip_loop`):
+ *   * one contact of the force pass — a pair of unequal radii (0.4 and 0.6 d) and a grain
+ *     of radius 0.6 d on the floor, both dilated by s = 1.004 — driven tangentially past
+ *     the Coulomb cap and back, 0 → A → −A → A → 0 (A = 3 μ F_n / k_t,eff), against the
+ *     analytic force–displacement loop of each rule with k_t,eff = 2 k_t r_eff / R
+ *     ("reff": r_eff = 0.24 s for the pair, 0.6 s for the wall) or k_t ("constant");
  *   * "never" is in effect in the force pass, for pairs and for walls: after cycling, some
  *     grain–grain and some grain–wall springs stand beyond μ F_n / k_t, where "cut" keeps
  *     every one of them within it (up to one step's rounding), and the two runs differ;
  *   * "never" gives the same bits at 1 and 2 threads and on every instruction-set path this
  *     CPU has (DILATO_ISA, src/isa.h), like "cut" (test_determinism, isa_path.*);
- *   * a "never" run checkpointed mid-cycle, loaded and run on gives the straight run's
- *     state digest at 1 and at 2 threads, and the file keeps the rule (a checkpoint of
- *     schema 3 holds it in its effects; inspect shows it);
- *   * a scene that names the other rule than the checkpoint's is refused as a physics
- *     mismatch naming contact.slip. */
+ *     and so do "reff" under either rule;
+ *   * a "never" run, and "reff" runs under either rule, checkpointed mid-cycle, loaded and
+ *     run on give the straight run's state digest at 1 and at 2 threads, and the file keeps
+ *     the rule and the scaling (bits of its effects, schemas 3 and 5; inspect shows them);
+ *   * a scene that names the other rule, or the other scaling, than the checkpoint's is
+ *     refused as a physics mismatch naming contact.slip, or contact.kt_scaling. */
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,6 +24,8 @@
 #include "contact_law.h"
 #include "dilato/checkpoint.h"
 #include "dl_test.h"
+#include "force.h"
+#include "integrator.h"
 #include "physics_util.h"
 #include "sim.h"
 
@@ -30,9 +38,10 @@
   "deposition = { settle_ke = 1.0; batch = 60; relax_steps = 500; max_steps = 400000; };\n"      \
   "cycling = { amplitude = 5e-3; steps_per_cycle = 500; cycles = 4; };\n"
 
-static void parse(const char *slip, struct dl_scene *sc) {
+/* The column under rule `slip` and k_t scaling `kt`. */
+static void parse_kt(const char *slip, const char *kt, struct dl_scene *sc) {
   char text[2048];
-  snprintf(text, sizeof text, SCENE_HEAD "contact = { slip = \"%s\"; };\n", slip);
+  snprintf(text, sizeof text, SCENE_HEAD "contact = { slip = \"%s\"; kt_scaling = \"%s\"; };\n", slip, kt);
   struct dl_error err;
   memset(&err, 0, sizeof err);
   if (dl_scene_parse(text, "slip.cfg", NULL, sc, &err) != DL_OK) {
@@ -40,6 +49,7 @@ static void parse(const char *slip, struct dl_scene *sc) {
     exit(99);
   }
 }
+static void parse(const char *slip, struct dl_scene *sc) { parse_kt(slip, "constant", sc); }
 
 /* Run to the end of the scene (or `stop` steps when > 0) at `threads`. */
 static struct dl_sim *run(const struct dl_scene *sc, int threads, int64_t stop) {
@@ -88,6 +98,123 @@ static void beyond_cap(const struct dl_sim *s, double *pairs, double *walls) {
       if (q > *walls) *walls = q;
     }
   }
+}
+
+/* ---------------------------------------------------------------- one driven contact */
+/* The analytic loop (test_law.c): "never" F(u) = −sgn(u) min(k |u|, c); "cut" from the last
+ * turning point u_p, where the spring stood at ζ_p: ζ = clamp(ζ_p + (u − u_p), ±c/k), F = −k ζ. */
+static double ref_force(int cut, double k, double c, double u, double up, double zp) {
+  if (!cut) {
+    const double f = k * fabs(u);
+    return -copysign(f < c ? f : c, u);
+  }
+  double z = zp + (u - up);
+  if (z > c / k) z = c / k;
+  if (z < -c / k) z = -c / k;
+  return -k * z;
+}
+
+/* One force pass of the library (the variant the scene selected) at the dilation factor fc. */
+static void force_pass(struct dl_sim *s, const struct dl__fac *fc) {
+  dl__body_init(s, 0, s->state.n, 0);
+  for (int b = 0; b < DL_NBLOCK; b++) {
+    s->derived.grain_force(s, b, fc);
+    s->derived.pair_force(s, b, fc);
+  }
+  dl__force_cross(s);
+}
+
+/* A pair (wall = 0: grains of radii 0.4 and 0.6 side by side, n = +x, driven by v_y of the
+ * second) or a grain on the floor (wall = 1: radius 0.6, driven by v_x), overlapping by
+ * δ = 0.01 at the dilation factor s = 1.004, no gravity: the tangential force of every pass
+ * along the path 0 → A → −A → A → 0 against the analytic loop with k = 2 k_t r_eff / R or
+ * k_t; the loop of the other stiffness (k_t, or 2 k_t r_eff / R) must be off it (k_t,eff /
+ * k_t = 0.96 s for the pair, 2.4 s for the wall). */
+static void driven_contact(int wall, int cut, int reff) {
+  const double sf = 1.004, delta = 0.01, dt = 0x1p-14;
+  char text[2048];
+  snprintf(text, sizeof text,
+           "effects = [\"gravity\", \"friction\", \"wall_friction\", \"dilation\"];\n"
+           "gravity = 0;\n grains = { count = %d; };\n container = { width = 4; };\n"
+           "contact = { slip = \"%s\"; kt_scaling = \"%s\"; };\n integration = { dt = %.17g; };\n",
+           wall ? 1 : 2, cut ? "cut" : "never", reff ? "reff" : "constant", dt);
+  struct dl_scene sc;
+  pu_scene(text, wall ? 1 : 2, &sc);
+  double reff0;
+  if (wall) {
+    const double r0 = 0.6;
+    pu_grain(&sc, 0, 2.0, r0 * sf - delta, r0, 0.0, 0.0, 0.0);
+    reff0 = r0; /* a wall: r_eff = r */
+  } else {
+    const double r0a = 0.4, r0b = 0.6;
+    pu_grain(&sc, 0, 1.0, 1.5, r0a, 0.0, 0.0, 0.0);
+    pu_grain(&sc, 1, 1.0 + (r0a + r0b) * sf - delta, 1.5, r0b, 0.0, 0.0, 0.0);
+    reff0 = r0a * r0b / (r0a + r0b); /* 0.24 */
+  }
+  struct dl_sim *s = pu_create(&sc);
+  DL_CHECK(wall || s->state.npair == 1);
+  const struct dl__fac fc = {sf, 1.0 / sf, 0.0};
+  for (long k = 0; k < s->state.n; k++) s->derived.r[k] = s->state.r0[k] * sf; /* the walls read r */
+  if (s->state.zeta) s->state.zeta[0] = 0.0;
+  for (long k = 0; k < 3 * s->state.n; k++) s->state.zw[k] = 0.0;
+  const double R = 0.5 * sc.diameter, re = reff0 * sf; /* the r_eff of the normal law at s */
+  const double k = reff ? 2.0 * sc.kt * re / R : sc.kt, ko = reff ? sc.kt : 2.0 * sc.kt * re / R;
+  const double fn = 2.0 * sc.kn * re / R * delta, mu = wall ? sc.wall_friction : sc.mu, c = mu * fn;
+  const double v = c / k / 16.0 / dt; /* 16 steps per u_c = c / k, 48 per A = 3 u_c */
+  const int nleg = 48, legs[] = {+1, -1, -1, +1, +1, -1};
+  const long drv = wall ? 0 : 1;
+  double u = 0.0, up = 0.0, zp = 0.0, zpo = 0.0, fprev = 0.0, foprev = 0.0, fnmax = 0.0;
+  int dirprev = +1, bad = 0, slid = 0, other = 0;
+  for (size_t L = 0; L < sizeof legs / sizeof *legs; L++) {
+    const int dir = legs[L];
+    if (dir != dirprev) { /* a turning point */
+      up = u;
+      zp = cut ? -fprev / k : u;
+      zpo = cut ? -foprev / ko : u;
+      dirprev = dir;
+    }
+    for (int q = 0; q < nleg; q++) {
+      if (wall)
+        s->state.vx[drv] = dir * v;
+      else
+        s->state.vy[drv] = dir * v;
+      force_pass(s, &fc);
+      u += dir * v * dt; /* the spring's own sum: v_t dt per pass */
+      /* the tangential force: on the floor grain along +x, on the pair's second grain along t = +y */
+      const double ft = wall ? s->scratch.f4[0][0] : s->scratch.f4[drv][1];
+      const double fnor = wall ? s->scratch.f4[0][1] : s->scratch.f4[drv][0];
+      const double want = ref_force(cut, k, c, u, up, zp), wo = ref_force(cut, ko, c, u, up, zpo);
+      other += fabs(ft - wo) > 1e-9 * c;
+      foprev = wo;
+      if (fabs(ft - want) > 1e-9 * c) {
+        if (bad < 3)
+          fprintf(stderr, "%s %s %s, leg %zu step %d: F_t %.17g, analytic %.17g (k %.6g, cap %.6g)\n",
+                  wall ? "wall" : "pair", cut ? "cut" : "never", reff ? "reff" : "constant", L, q, ft, want, k, c);
+        bad++;
+      }
+      if (fabs(fnor - fn) > 1e-12 * fn) bad++; /* the normal force: 2 k_n (r_eff / R) δ */
+      if (fabs(fnor) > fnmax) fnmax = fabs(fnor);
+      slid += fabs(fabs(ft) - c) < 1e-12 * c;
+      fprev = ft;
+    }
+  }
+  printf("driven %s, %s, %s: k_t,eff %.6g (k_t %g), cap %.6g: %d of %d passes at the cap, %d off the analytic "
+         "loop, %d off the other stiffness's\n",
+         wall ? "wall" : "pair", cut ? "cut" : "never", reff ? "reff" : "constant", k, sc.kt, c, slid, 6 * nleg, bad,
+         other);
+  DL_CHECK_MSG(bad == 0, "driven %s, %s, %s: %d passes off the analytic loop", wall ? "wall" : "pair",
+               cut ? "cut" : "never", reff ? "reff" : "constant", bad);
+  DL_CHECK(slid > 50 && fabs(u) < 1e-15 && fnmax > 0.0); /* past the cap and back */
+  DL_CHECK_MSG(other > 50, "driven %s: the other stiffness's loop is as close (%d passes off it)",
+               wall ? "wall" : "pair", other);
+  dl_sim_free(s);
+  dl_scene_free(&sc);
+}
+
+static void test_driven_contact(void) {
+  for (int wall = 0; wall <= 1; wall++)
+    for (int cut = 0; cut <= 1; cut++)
+      for (int reff = 0; reff <= 1; reff++) driven_contact(wall, cut, reff);
 }
 
 static void test_rule_in_effect(void) {
@@ -152,14 +279,14 @@ static void test_wall_slide(void) {
   }
 }
 
-static void test_threads_and_paths(void) {
+static void test_threads_and_paths(const char *slip, const char *kt) {
   struct dl_scene sc;
-  parse("never", &sc);
+  parse_kt(slip, kt, &sc);
   struct dl_sim *s1 = run(&sc, 1, 0), *s2 = run(&sc, 2, 0), *s3 = run(&sc, 3, 0);
   const uint64_t d1 = dl_sim_state_digest(s1, 0);
-  DL_CHECK_MSG(d1 == dl_sim_state_digest(s2, 0), "never: 1 and 2 threads differ");
-  DL_CHECK_MSG(d1 == dl_sim_state_digest(s3, 0), "never: 1 and 3 threads differ");
-  printf("never: digest %016" PRIx64 " at 1, 2, 3 threads (kernels %s)\n", d1, dl_kernel_isa());
+  DL_CHECK_MSG(d1 == dl_sim_state_digest(s2, 0), "%s %s: 1 and 2 threads differ", slip, kt);
+  DL_CHECK_MSG(d1 == dl_sim_state_digest(s3, 0), "%s %s: 1 and 3 threads differ", slip, kt);
+  printf("%s %s: digest %016" PRIx64 " at 1, 2, 3 threads (kernels %s)\n", slip, kt, d1, dl_kernel_isa());
   dl_sim_free(s2);
   dl_sim_free(s3);
   /* every instruction-set path below the best one of this CPU */
@@ -173,8 +300,8 @@ static void test_threads_and_paths(void) {
     setenv("DILATO_ISA", paths[k], 1);
     if (strcmp(dl_kernel_isa(), paths[k])) continue; /* this build has one path */
     struct dl_sim *sp = run(&sc, 2, 0);
-    DL_CHECK_MSG(dl_sim_state_digest(sp, 0) == d1, "never: kernels %s differ from %s", paths[k], best);
-    printf("never: kernels %s: same digest\n", paths[k]);
+    DL_CHECK_MSG(dl_sim_state_digest(sp, 0) == d1, "%s %s: kernels %s differ from %s", slip, kt, paths[k], best);
+    printf("%s %s: kernels %s: same digest\n", slip, kt, paths[k]);
     dl_sim_free(sp);
   }
   if (old)
@@ -185,10 +312,14 @@ static void test_threads_and_paths(void) {
   dl_scene_free(&sc);
 }
 
-static void test_resume(void) {
+/* Resume under rule `slip` and scaling `kt`; `other_slip`, `other_kt` name a scene that
+ * differs from it in one of them, and `field` the key the refusal must name. */
+static void test_resume(const char *slip, const char *kt, const char *other_slip, const char *other_kt,
+                        const char *field) {
   struct dl_scene sc, other;
-  parse("never", &sc);
-  parse("cut", &other);
+  parse_kt(slip, kt, &sc);
+  parse_kt(other_slip, other_kt, &other);
+  const int never = !strcmp(slip, "never"), reff = !strcmp(kt, "reff");
   struct dl_error err;
   /* where the run ends: dl_sim_advance stops at the end of the cycles */
   struct dl_sim *ref = run(&sc, 1, 0);
@@ -202,30 +333,31 @@ static void test_resume(void) {
     struct dl_sim *a = run(&sc, threads, end - 777);
     DL_CHECK(dl_sim_stage(a) == DL_STAGE_CYCLE);
     char path[256];
-    snprintf(path, sizeof path, "test_slip_ckpt_%d.h5", threads);
+    snprintf(path, sizeof path, "test_slip_ckpt_%s_%s_%d.h5", slip, kt, threads);
     DL_CHECK(dl_checkpoint_write(a, path, 0, &err) == DL_OK);
     DL_CHECK(pu_advance(a, 777) == 0);
     if (threads == 1) want = dl_sim_state_digest(a, 0);
-    DL_CHECK_MSG(dl_sim_state_digest(a, 0) == want, "never: straight run at %d threads differs", threads);
+    DL_CHECK_MSG(dl_sim_state_digest(a, 0) == want, "%s %s: straight run at %d threads differs", slip, kt, threads);
     dl_sim_free(a);
     struct dl_ckpt_info info;
     DL_CHECK(dl_checkpoint_inspect(path, &info, &err) == DL_OK);
-    DL_CHECK(info.schema_version == DL_CHECKPOINT_SCHEMA_VERSION && info.schema_version >= 3);
-    DL_CHECK(info.effects & DL_EFFECT_SLIP_NEVER);
+    DL_CHECK(info.schema_version == DL_CHECKPOINT_SCHEMA_VERSION && info.schema_version >= 5);
+    DL_CHECK(!!(info.effects & DL_EFFECT_SLIP_NEVER) == never && !!(info.effects & DL_EFFECT_KT_REFF) == reff);
     dl_ckpt_info_free(&info);
     struct dl_sim *b = NULL;
     DL_CHECK(dl_checkpoint_load(path, &sc, &b, NULL, &err) == DL_OK);
     if (!b) continue;
-    DL_CHECK(dl_sim_scene(b)->slip == DL_SLIP_NEVER);
+    DL_CHECK(dl_sim_scene(b)->slip == (never ? DL_SLIP_NEVER : DL_SLIP_CUT));
+    DL_CHECK(dl_sim_scene(b)->kt_scaling == (reff ? DL_KT_REFF : DL_KT_CONSTANT));
     dl_sim_set_threads(b, threads);
     DL_CHECK(pu_advance(b, 777) == 0);
     DL_CHECK(dl_sim_step(b) == end);
-    DL_CHECK_MSG(dl_sim_state_digest(b, 0) == want, "never: resumed at %d threads differs", threads);
+    DL_CHECK_MSG(dl_sim_state_digest(b, 0) == want, "%s %s: resumed at %d threads differs", slip, kt, threads);
     dl_sim_free(b);
-    /* the other rule is a different physics: refused, naming the field */
+    /* the other rule or scaling is a different physics: refused, naming the field */
     struct dl_sim *c = NULL;
     DL_CHECK(dl_checkpoint_load(path, &other, &c, NULL, &err) == DL_ERR_MISMATCH);
-    DL_CHECK_STR_CONTAINS(err.msg, "contact.slip");
+    DL_CHECK_STR_CONTAINS(err.msg, field);
     if (c) dl_sim_free(c);
     remove(path);
   }
@@ -234,9 +366,14 @@ static void test_resume(void) {
 }
 
 int main(void) {
+  test_driven_contact();
   test_rule_in_effect();
   test_wall_slide();
-  test_threads_and_paths();
-  test_resume();
+  test_threads_and_paths("never", "constant");
+  test_threads_and_paths("cut", "reff");
+  test_threads_and_paths("never", "reff");
+  test_resume("never", "constant", "cut", "constant", "contact.slip");
+  test_resume("cut", "reff", "cut", "constant", "contact.kt_scaling");
+  test_resume("never", "reff", "never", "constant", "contact.kt_scaling");
   DL_TEST_MAIN_END();
 }
