@@ -1,7 +1,7 @@
 # Restart files (restart/, owner: restart): round trip, bit-identical resume at 1 and 2
 # threads, refusal of bad files, checkpoint folder, fault-injection kill, v1 fixture,
 # and process-level tests of `dilato run` resuming (shell scripts).
-set(DL_RESTART_GROUPS roundtrip deposit cycle1 cycle2 threads bad latest fault fixture fixture_v2 fixture_v4)
+set(DL_RESTART_GROUPS roundtrip deposit cycle1 cycle2 threads bad latest fault fixture fixture_v2 fixture_v4 fixture_v5)
 dl_add_c_test(test_restart SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_restart.c ARGS roundtrip
   LABELS restart)
 list(REMOVE_ITEM DL_RESTART_GROUPS roundtrip)
@@ -27,6 +27,9 @@ target_link_libraries(restart_make_fixture_v2 PRIVATE dilato)
 # ... and restart/fixtures/v4-cycle.h5 (schema 4: the slip rule "never", the energy budget's sums).
 add_executable(restart_make_fixture_v4 ${CMAKE_SOURCE_DIR}/restart/fixtures/make_v4.c)
 target_link_libraries(restart_make_fixture_v4 PRIVATE dilato)
+# ... and restart/fixtures/v5-cycle.h5 (schema 5: contact.kt_scaling "reff" under the rule "never").
+add_executable(restart_make_fixture_v5 ${CMAKE_SOURCE_DIR}/restart/fixtures/make_v5.c)
+target_link_libraries(restart_make_fixture_v5 PRIVATE dilato)
 
 # Cost of one checkpoint of a paper-sized state (not a test; run by hand).
 if(EXISTS ${CMAKE_SOURCE_DIR}/bench/checkpoint_cost.c)

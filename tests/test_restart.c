@@ -661,8 +661,64 @@ static unsigned long long fixture_bits(double x) {
   return u;
 }
 
+/* The header_crc32 of a file's root attributes as the reader computes it (restart/SCHEMA.md):
+ * rewritten after a root attribute was changed on purpose, so that the change itself is
+ * what a reader meets. */
+static void rewrite_header_crc(const char *path) {
+  hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+  char cv[32] = "", gh[64] = "", sp[1024] = "";
+  int64_t ver = 0, sf = 0, ef = 0, cy = 0;
+  double ph = 0.0;
+  const char *sn[3] = {"code_version", "git_hash", "scene_path"};
+  char *sd[3] = {cv, gh, sp};
+  size_t ss[3] = {sizeof cv, sizeof gh, sizeof sp};
+  for (int k = 0; k < 3; k++) {
+    hid_t a = H5Aopen(f, sn[k], H5P_DEFAULT), t = H5Aget_type(a);
+    char *v = NULL;
+    if (H5Tis_variable_str(t) > 0) {
+      hid_t m = H5Tcopy(H5T_C_S1);
+      H5Tset_size(m, H5T_VARIABLE);
+      H5Aread(a, m, &v);
+      snprintf(sd[k], ss[k], "%s", v ? v : "");
+      H5free_memory(v);
+      H5Tclose(m);
+    } else {
+      const size_t n = H5Tget_size(t);
+      char *b = calloc(n + 1, 1);
+      H5Aread(a, t, b);
+      snprintf(sd[k], ss[k], "%s", b);
+      free(b);
+    }
+    H5Tclose(t);
+    H5Aclose(a);
+  }
+  const char *in[4] = {"schema_version", "series_frames", "effects", "cycle"};
+  int64_t *iv[4] = {&ver, &sf, &ef, &cy};
+  for (int k = 0; k < 4; k++) {
+    hid_t a = H5Aopen(f, in[k], H5P_DEFAULT);
+    H5Aread(a, H5T_NATIVE_INT64, iv[k]);
+    H5Aclose(a);
+  }
+  hid_t a = H5Aopen(f, "phase", H5P_DEFAULT);
+  H5Aread(a, H5T_NATIVE_DOUBLE, &ph);
+  H5Aclose(a);
+  uint64_t pb;
+  memcpy(&pb, &ph, sizeof pb);
+  char text[1536];
+  int len = snprintf(text, sizeof text,
+                     "schema_version=%lld\ncode_version=%s\ngit_hash=%s\nseries_frames=%lld\neffects=%lld\n"
+                     "cycle=%lld\nphase=%016llx\nscene_path=%s\n",
+                     (long long)ver, cv, gh, (long long)sf, (long long)ef, (long long)cy, (unsigned long long)pb, sp);
+  const int64_t crc = (int64_t)crc32(crc32(0L, Z_NULL, 0), (const unsigned char *)text, (uInt)len);
+  a = H5Aopen(f, "header_crc32", H5P_DEFAULT);
+  H5Awrite(a, H5T_NATIVE_INT64, &crc);
+  H5Aclose(a);
+  H5Fclose(f);
+}
+
 /* A golden fixture of schema `version` loads and continues to the hash it records (and,
- * from schema 4 on, to the energy budget's sums it records). */
+ * from schema 4 on, to the energy budget's sums it records; from schema 5 on, to the
+ * tangential springs' drive). Files of schemas 1 to 4 have the constant k_t. */
 static void t_fixture(int version) {
   const char *src = getenv("DILATO_SOURCE_DIR");
   char h5[1024], txt[1024];
@@ -673,6 +729,7 @@ static void t_fixture(int version) {
   if (!f) return;
   long long steps = 0, e_step0 = -1;
   unsigned long long h_load = 0, h_after = 0, wd0 = 0, dd0 = 0, wd1 = 0, dd1 = 0;
+  unsigned long long tp0 = 0, tw0 = 0, tp1 = 0, tw1 = 0;
   char line[256];
   while (fgets(line, sizeof line, f)) {
     sscanf(line, "steps = %lld", &steps);
@@ -684,9 +741,15 @@ static void t_fixture(int version) {
     sscanf(line, "d_damp_at_load = %llx", &dd0);
     sscanf(line, "w_drive_after = %llx", &wd1);
     sscanf(line, "d_damp_after = %llx", &dd1);
+    /* schema 5: the tangential springs' drive, pairs and walls */
+    sscanf(line, "w_drive_t_pairs_at_load = %llx", &tp0);
+    sscanf(line, "w_drive_t_walls_at_load = %llx", &tw0);
+    sscanf(line, "w_drive_t_pairs_after = %llx", &tp1);
+    sscanf(line, "w_drive_t_walls_after = %llx", &tw1);
   }
-  const int budget = version >= 4;
+  const int budget = version >= 4, reff = version >= 5;
   if (budget) DL_CHECK(e_step0 > 0 && wd0 && dd0 && wd1 && dd1);
+  if (reff) DL_CHECK(tp0 && tw0 && tp1 && tw1 && tp1 != tp0 && tw1 != tw0);
   fclose(f);
   DL_CHECK(steps > 0 && h_load != 0 && h_after != 0);
   struct dl_ckpt_info info;
@@ -694,6 +757,7 @@ static void t_fixture(int version) {
   DL_CHECK(dl_checkpoint_inspect(h5, &info, &err) == DL_OK);
   DL_CHECK(info.schema_version == version && info.checksums_ok);
   DL_CHECK(info.n >= 200);
+  DL_CHECK(!!(info.effects & DL_EFFECT_KT_REFF) == reff);
   dl_ckpt_info_free(&info);
   struct dl_sim *s = NULL;
   DL_CHECK_MSG(dl_checkpoint_load(h5, NULL, &s, NULL, &err) == DL_OK, "%s", err.msg);
@@ -708,7 +772,13 @@ static void t_fixture(int version) {
     DL_CHECK_MSG(fixture_bits(en.w_drive) == wd0 && fixture_bits(en.d_damp) == dd0,
                  "budget at load: drive %016llx damp %016llx", fixture_bits(en.w_drive), fixture_bits(en.d_damp));
     DL_CHECK(dl_sim_scene(s)->slip == DL_SLIP_NEVER);
+    DL_CHECK_MSG(fixture_bits(en.w_drive_t_pairs) == tp0 && fixture_bits(en.w_drive_t_walls) == tw0,
+                 "tangential drive at load: pairs %016llx walls %016llx", fixture_bits(en.w_drive_t_pairs),
+                 fixture_bits(en.w_drive_t_walls));
   }
+  /* the k_t scaling: "reff" in schema 5's fixture, "constant" in every older one */
+  DL_CHECK(dl_sim_scene(s)->kt_scaling == (reff ? DL_KT_REFF : DL_KT_CONSTANT));
+  DL_CHECK(!!(dl_sim_scene(s)->effects & DL_EFFECT_KT_REFF) == reff);
   uint64_t digest1 = 0;
   for (int th = 1; th <= 2; th++) {
     struct dl_sim *r = load_or_die(h5, NULL);
@@ -720,6 +790,9 @@ static void t_fixture(int version) {
       DL_CHECK_MSG(fixture_bits(en.w_drive) == wd1 && fixture_bits(en.d_damp) == dd1,
                    "%d threads: budget after %lld steps: drive %016llx damp %016llx", th, steps,
                    fixture_bits(en.w_drive), fixture_bits(en.d_damp));
+      DL_CHECK_MSG(fixture_bits(en.w_drive_t_pairs) == tp1 && fixture_bits(en.w_drive_t_walls) == tw1,
+                   "%d threads: tangential drive after %lld steps: pairs %016llx walls %016llx", th, steps,
+                   fixture_bits(en.w_drive_t_pairs), fixture_bits(en.w_drive_t_walls));
     }
     DL_CHECK_MSG(dl_sim_state_hash(r) == h_after, "%d threads: hash after %lld steps %016llx, fixture says %016llx",
                  th, steps, (unsigned long long)dl_sim_state_hash(r), h_after);
@@ -729,6 +802,23 @@ static void t_fixture(int version) {
     dl_sim_free(r);
   }
   dl_sim_free(s);
+  if (reff) { /* the same file called schema 4 (its CRC made consistent): no dilato wrote that */
+    char p[1024];
+    mkpath(p, sizeof p, "v5-as-v4.h5");
+    copy_file(h5, p);
+    set_root_i64(p, "schema_version", 4, 0);
+    rewrite_header_crc(p);
+    struct dl_sim *r = NULL;
+    DL_CHECK(dl_checkpoint_load(p, NULL, &r, NULL, &err) == DL_ERR_CORRUPT);
+    DL_CHECK_STR_CONTAINS(err.msg, "holds kt_reff (bit 0x100), which files of schema 4 cannot hold");
+    if (r) dl_sim_free(r);
+    /* and with schema 5 put back, the same rewriting gives the file as it was */
+    set_root_i64(p, "schema_version", 5, 0);
+    rewrite_header_crc(p);
+    DL_CHECK_MSG(dl_checkpoint_load(p, NULL, &r, NULL, &err) == DL_OK, "%s", err.msg);
+    DL_CHECK(r && dl_sim_state_hash(r) == h_load);
+    if (r) dl_sim_free(r);
+  }
 }
 
 int main(int argc, char **argv) {
@@ -749,6 +839,7 @@ int main(int argc, char **argv) {
   else if (!strcmp(g, "fixture")) t_fixture(1);
   else if (!strcmp(g, "fixture_v2")) t_fixture(2);
   else if (!strcmp(g, "fixture_v4")) t_fixture(4);
+  else if (!strcmp(g, "fixture_v5")) t_fixture(5);
   else {
     fprintf(stderr, "unknown group %s\n", g);
     return 2;
