@@ -1,7 +1,8 @@
 #!/bin/sh
 # isa_path.sh ISA DILATO TEST_RESTART TEST_DETERMINISM — the hot kernels' path ISA
-# (x86-64, avx2, avx512; src/isa.h), forced with DILATO_ISA, gives the golden fixture's
-# stored hash (test_restart fixture) and the same bits at 1, 2, 3 and 4 threads
+# (x86-64, avx2, avx512; src/isa.h), forced with DILATO_ISA, gives the golden fixtures'
+# stored hashes (test_restart fixture, and fixture_v5 for the kernels of the slip rule
+# "never" and the k_t scaling "reff") and the same bits at 1, 2, 3 and 4 threads
 # (test_determinism). Exit 77 (skipped) when this CPU lacks ISA or the build has one path.
 isa=$1 dilato=$2 restart=$3 determinism=$4
 DILATO_ISA=$isa; export DILATO_ISA
@@ -18,4 +19,5 @@ if [ "$isa" = "$best" ]; then
 else
   "$determinism" || exit 1
 fi
+"$restart" fixture_v5 || exit 1
 echo "isa_path.sh: $isa: golden hash and determinism ok"
