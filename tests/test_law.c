@@ -3,7 +3,9 @@
  * DESIGN.md §1, written out independently here:
  *   F_n = 2 k_n (r_eff/R) δ + η (R/(2 r_eff)) dδ/dt   (optionally clamped at 0)
  *   ζ ← ζ + v_t dt,  F_t = −sgn(ζ) min(k_t|ζ|, μ max(F_n, 0)),  ζ cut to μF_n/k_t at the cap
- * (slip rule "cut"), or never cut (slip rule "never"). */
+ * (slip rule "cut"), or never cut (slip rule "never"), with k_t constant or k_t,eff =
+ * 2 k_t r_eff / R (contact.kt_scaling = "reff"), and the tangential springs' drive
+ * ½ k̇_t ζ_el² of the energy budget. */
 #include "contact_law.h"
 #include "dl_test.h"
 
@@ -247,10 +249,53 @@ static void test_slip_loop(void) {
   }
 }
 
+/* The tangential stiffness: k_t under "constant" whatever r_eff; 2 k_t r_eff / R under
+ * "reff", so k_t itself for two disks of the mean radius (exactly, with R = 1/2: 4 k_t ·
+ * 1/4), 0.96 k_t for radii 0.4 and 0.6, 2.4 k_t for a disk of 0.6 on a wall; its rate
+ * 2 k_t r0_eff ṡ / R (0 under "constant"). The drive ½ k̇ ζ_el² with ζ_el = F_t / k: ½ k̇ ζ²
+ * below the cap, ½ k̇ (μ F_n / k)² at it; with ζ held, it is d(F_t² / (2 k))/dt as k changes. */
+static void test_kt_scaling(void) {
+  const double kt = 3.3e4, R = 0.5, kt2R = dl_law_kt2R(kt, R);
+  DL_CHECK(kt2R == 2.0 * kt / R);
+  DL_CHECK(dl_law_tangential_stiffness(kt, kt2R, dl_law_reff(R, R), 1) == kt);
+  const double reffs[] = {0.25, 0.24, 0.6, 1e-3, 40.0};
+  for (size_t a = 0; a < sizeof reffs / sizeof *reffs; a++) {
+    DL_CHECK(dl_law_tangential_stiffness(kt, kt2R, reffs[a], 0) == kt);
+    DL_CHECK_NEAR(dl_law_tangential_stiffness(kt, kt2R, reffs[a], 1), 2.0 * kt * reffs[a] / R,
+                  1e-15 * kt * reffs[a] / R);
+  }
+  DL_CHECK_NEAR(dl_law_tangential_stiffness(kt, kt2R, dl_law_reff(0.4, 0.6), 1), 0.96 * kt, 1e-11 * kt);
+  DL_CHECK_NEAR(dl_law_tangential_stiffness(kt, kt2R, 0.6, 1), 2.4 * kt, 1e-11 * kt);
+  /* under dilation r_eff = r0_eff s: the stiffness and its rate */
+  const double r0eff = 0.24, sdot = 0.37, s0 = 1.002, h = 1e-7;
+  DL_CHECK(dl_law_tangential_stiffness_rate(kt2R, r0eff, sdot, 0) == 0.0);
+  const double kdot = dl_law_tangential_stiffness_rate(kt2R, r0eff, sdot, 1);
+  DL_CHECK_NEAR(kdot, 2.0 * kt * r0eff * sdot / R, 1e-12 * kt);
+  const double ka = dl_law_tangential_stiffness(kt, kt2R, dl_law_pair_reff(r0eff, s0 - h * sdot), 1);
+  const double kb = dl_law_tangential_stiffness(kt, kt2R, dl_law_pair_reff(r0eff, s0 + h * sdot), 1);
+  DL_CHECK_NEAR((kb - ka) / (2.0 * h), kdot, 1e-6 * kdot);
+  /* the drive: below the cap (ζ = 1e-6, cap 1) ½ k̇ ζ², and d/dt of ½ k ζ² at ζ held */
+  const double k = dl_law_tangential_stiffness(kt, kt2R, dl_law_pair_reff(r0eff, s0), 1), mu = 0.3, fn = 100.0;
+  const double z = 1e-6, ft = dl_law_tangential_force(k, mu, fn, z);
+  DL_CHECK_NEAR(dl_law_tangential_drive_power(kdot, k, ft), 0.5 * kdot * z * z, 1e-12 * kdot * z * z);
+  const double ua = dl_law_tangential_energy(ka, dl_law_tangential_force(ka, mu, fn, z));
+  const double ub = dl_law_tangential_energy(kb, dl_law_tangential_force(kb, mu, fn, z));
+  DL_CHECK_NEAR((ub - ua) / (2.0 * h), dl_law_tangential_drive_power(kdot, k, ft), 1e-6 * kdot * z * z);
+  /* at the cap (ζ = 1, far beyond μ F_n / k): ζ_el = μ F_n / k, so the drive is ½ k̇ (μ F_n / k)² */
+  const double fc = dl_law_tangential_force(k, mu, fn, 1.0), zc = mu * fn / k;
+  DL_CHECK(fc == -mu * fn);
+  DL_CHECK_NEAR(dl_law_tangential_drive_power(kdot, k, fc), 0.5 * kdot * zc * zc, 1e-12 * kdot * zc * zc);
+  /* no spring, no stiffness change: no drive */
+  DL_CHECK(dl_law_tangential_drive_power(kdot, 0.0, 0.0) == 0.0);
+  DL_CHECK(dl_law_tangential_drive_power(0.0, k, ft) == 0.0);
+  DL_CHECK(dl_law_tangential_drive_power(-kdot, k, ft) < 0.0); /* a softening spring gives energy back */
+}
+
 int main(void) {
   test_normal();
   test_tangential();
   test_cap_and_standing_force();
   test_slip_loop();
+  test_kt_scaling();
   DL_TEST_MAIN_END();
 }
