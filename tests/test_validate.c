@@ -9,7 +9,10 @@
  * container, a grain at 1e300, a NaN velocity, a mass that is not ρ π r0², a tangential
  * spring of 1000 d. Each must be refused by dl_checkpoint_verify and dl_checkpoint_load
  * with the dataset and the grain in the message; under the rule "never" the 1000 d
- * spring is a legitimate state and must load.
+ * spring is a legitimate state and must load. Under contact.kt_scaling = "reff" the
+ * states of a "cut" column verify too, and the spring bound of a pair takes the smallest
+ * k_t,eff (2 k_t r0_eff / R at the rest radii): for two disks of 0.4 d its ζ part is 1.25
+ * times that of the constant k_t (found by bisection on the verifier itself).
  * Usage: test_validate */
 #include <hdf5.h>
 #include <limits.h>
@@ -24,12 +27,16 @@
 #include "dilato/checkpoint.h"
 #include "dilato/dilato.h"
 #include "dl_test.h"
+#include "physics_util.h"
+#include "sim.h"
+#include "validate.h"
 
-#define SCENE(slip)                                                                                  \
+#define SCENE(slip) SCENE_KT(slip, "")
+#define SCENE_KT(slip, more)                                                                         \
   "effects = [\"gravity\", \"normal_damping\", \"friction\", \"wall_friction\", \"drag\", \"dilation\"];\n" \
   "grains = { count = 240; seed = 7; };\n"                                                           \
   "container = { width = 10.0; };\n"                                                                 \
-  "contact = { slip = \"" slip "\"; };\n"                                                            \
+  "contact = { slip = \"" slip "\";" more " };\n"                                                    \
   "deposition = { drag = 3.0; spin_drag = 3.0; settle_ke = 1e-3; relax_steps = 300; batch = 60; };\n" \
   "cycling = { amplitude = 5e-3; steps_per_cycle = 400; cycles = 1000; };\n"
 
@@ -127,6 +134,47 @@ static void make(const char *text, const char *path, int cycles, int *genuine) {
   dl_sim_free(s);
 }
 
+/* The largest pair spring the verifier accepts for pair 0 of s, by bisection on it. */
+static double zeta_bound(struct dl_sim *s) {
+  double lo = 0.0, hi = 1e3;
+  struct dl_error err = {0};
+  for (int it = 0; it < 200 && hi - lo > 1e-14 * hi; it++) {
+    const double mid = 0.5 * (lo + hi);
+    s->state.zeta[0] = mid;
+    if (dl__validate_state(s, "mem.h5", &err) == DL_OK)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  s->state.zeta[0] = 0.0;
+  return lo;
+}
+
+/* Two disks of 0.4 d in contact, cycled at ΔT = 5e-3 under "cut": the bound of their
+ * spring is 2 μ F_max / k_t,min + (r_i + r_j)(1 + ΔT); with "reff" k_t,min = 2 k_t r0_eff / R
+ * = 0.8 k_t, so the part beyond the diameters is 1.25 times the constant k_t's. */
+static void test_reff_bound(void) {
+  struct dl_scene sc;
+  pu_scene("effects = [\"gravity\", \"normal_damping\", \"friction\", \"wall_friction\", \"dilation\"];\n"
+           "gravity = 9.81;\n grains = { count = 2; };\n container = { width = 10; };\n"
+           "cycling = { amplitude = 5e-3; steps_per_cycle = 400; cycles = 1; };\n",
+           2, &sc);
+  pu_grain(&sc, 0, 4.0, 0.39, 0.4, 0.0, 0.0, 0.0);
+  pu_grain(&sc, 1, 4.79, 0.39, 0.4, 0.1, 0.0, 0.0);
+  struct dl_sim *s = pu_create(&sc);
+  DL_CHECK(s->state.npair == 1 && s->state.zeta);
+  const double tc = zeta_bound(s);
+  s->scene.kt_scaling = DL_KT_REFF;
+  s->scene.effects |= DL_EFFECT_KT_REFF;
+  const double tr = zeta_bound(s);
+  const double diam = (0.4 + 0.4) * (1.0 + 5e-3);
+  printf("a pair of 0.4 d disks: largest spring accepted %.6g d (constant), %.6g d (reff): beyond the diameters "
+         "%.6g times\n", tc, tr, (tr - diam) / (tc - diam));
+  DL_CHECK_MSG(tc > diam && fabs((tr - diam) / (tc - diam) - 1.25) < 1e-9, "bounds %.17g, %.17g", tc, tr);
+  dl_sim_free(s);
+  dl_scene_free(&sc);
+}
+
 static int nrefused = 0;
 
 static void expect_refused(const char *what, const char *p, const char *field, const char *grain) {
@@ -148,14 +196,18 @@ static void expect_refused(const char *what, const char *p, const char *field, c
 int main(void) {
   snprintf(T, sizeof T, "/tmp/dl_validate_XXXXXX");
   if (!mkdtemp(T)) return 99;
-  char cut[300], nev[300], p[300];
+  char cut[300], nev[300], reff[300], p[300];
   snprintf(cut, sizeof cut, "%s/cut.h5", T);
   snprintf(nev, sizeof nev, "%s/never.h5", T);
+  snprintf(reff, sizeof reff, "%s/reff.h5", T);
   snprintf(p, sizeof p, "%s/forged.h5", T);
   int genuine = 0;
   make(SCENE("cut"), cut, 3, &genuine);
   make(SCENE("never"), nev, 3, &genuine);
-  printf("genuine states (slip rules cut and never, every 100 steps of 3 cycles): %d, all verified\n", genuine);
+  make(SCENE_KT("cut", " kt_scaling = \"reff\";"), reff, 3, &genuine);
+  printf("genuine states (slip rules cut and never, and cut with k_t scaled by r_eff, every 100 steps of 3 "
+         "cycles): %d, all verified\n", genuine);
+  test_reff_bound();
   long len = 0;
   unsigned char *img = slurp(cut, &len);
   if (!img) return 99;
@@ -252,6 +304,7 @@ int main(void) {
   free(img);
   unlink(cut);
   unlink(nev);
+  unlink(reff);
   unlink(p);
   rmdir(T);
   DL_TEST_MAIN_END();
