@@ -36,7 +36,7 @@ struct dl_ckpt_info {
   int checksums_ok;      /* 1 iff the file verified: every checksum and every check of the loader */
   char *scene_text;      /* owned; free with dl_ckpt_info_free    */
   char first_bad[256];   /* first problem found ("" when ok)       */
-  int64_t effects;       /* enum dl_effect bits of the stored scene (slip rule, clamp, …) */
+  int64_t effects;       /* enum dl_effect bits of the stored scene (slip rule, k_t scaling, clamp, …) */
 };
 
 /* Write the full state to `path` atomically (path.tmp, flush, fsync, rename, fsync of
