@@ -310,6 +310,18 @@ static enum dl_status dl__ck_header(hid_t f, const char *path, struct dl__ckhead
   if (h->series_frames < 0)
     return dl_error_set(err, DL_ERR_CORRUPT, "%s: root attribute 'series_frames' = %lld is negative", path,
                         (long long)h->series_frames);
+  /* an effect bit the file's schema does not have: no dilato wrote it (restart/SCHEMA.md) */
+  static const struct {
+    unsigned bit;
+    int since;
+  } newer[] = {{DL_EFFECT_SLIP_NEVER, 3}, {DL_EFFECT_KT_REFF, 5}};
+  for (size_t k = 0; k < sizeof newer / sizeof newer[0]; k++)
+    if ((h->effects & (int64_t)newer[k].bit) && h->version < newer[k].since)
+      return dl_error_set(err, DL_ERR_CORRUPT,
+                          "%s: root attribute 'effects' = %lld holds %s (bit 0x%x), which files of "
+                          "schema %lld cannot hold (it exists since schema %d)", path,
+                          (long long)h->effects, dl_effect_name(newer[k].bit), newer[k].bit,
+                          (long long)h->version, newer[k].since);
   return DL_OK;
 }
 
@@ -1110,6 +1122,25 @@ enum dl_status dl_checkpoint_diff(const char *a, const char *b, int *identical, 
     free(buf[0]);
     free(buf[1]);
     buf[0] = buf[1] = NULL;
+  }
+  /* the scene's effects: the physics a scene text difference may hide (not state; a
+   * difference of a named effect also shows as a dataset present in one file only) */
+  {
+    const unsigned ea = (unsigned)h[0].effects, eb = (unsigned)h[1].effects, dx = ea ^ eb;
+    static const struct {
+      unsigned bit;
+      const char *key, *on, *off;
+    } own[] = {{DL_EFFECT_CLAMP, "contact.clamp_normal", "true", "false"},
+               {DL_EFFECT_SLIP_NEVER, "contact.slip", "\"never\"", "\"cut\""},
+               {DL_EFFECT_KT_REFF, "contact.kt_scaling", "\"reff\"", "\"constant\""}};
+    for (size_t k = 0; k < sizeof own / sizeof own[0]; k++)
+      if (dx & own[k].bit)
+        used = dl__append(report, report_size, used, "scene: %s = %s vs %s (effects, not state)\n", own[k].key,
+                          (ea & own[k].bit) ? own[k].on : own[k].off, (eb & own[k].bit) ? own[k].on : own[k].off);
+    for (int k = 0; k < DL_EFFECT_COUNT; k++)
+      if (dx & (1u << k))
+        used = dl__append(report, report_size, used, "scene: effect \"%s\" only in %s (effects, not state)\n",
+                          dl_effect_name(1u << k), (ea & (1u << k)) ? a : b);
   }
   *identical = ndiff == 0;
   if (ndiff == 0)

@@ -123,6 +123,9 @@ struct dl__state {
   double energy_tpair;    /* W_t of the grain–grain tangential forces on the grains   */
   double energy_twall;    /* W_t of the wall tangential forces on the grains          */
   double energy_drag;     /* W_drag: work of the drag (zero while cycling)            */
+  double energy_tdpair;   /* the part of W_drive of the grain–grain tangential springs
+                             (contact.kt_scaling = "reff": ½ k̇_t ζ_el²; else 0)       */
+  double energy_tdwall;   /* the same of the wall tangential springs                  */
   /* random numbers: GSL mt19937, state saved as bytes */
   void *rng;        /* gsl_rng *                                                    */
   /* diagnostics of the last force pass (saved, the future does not read them) */
@@ -146,6 +149,7 @@ struct dl__derived {
   dl__force_fn pair_force;   /* pair kernel variant                                 */
   int isa;                   /* instruction-set path of the hot kernels (isa.h)     */
   double kn2R, etaR2, kt, mu, muw, dt, hdt, g, drag, spin_drag;
+  double kt2R; /* 2 k_t / R: k_t,eff = kt2R r_eff under contact.kt_scaling = "reff" */
   double gneg; /* −g with gravity, +0 without: the body force m·gneg */
 };
 
