@@ -8,11 +8,10 @@
 # scaling is refused naming it.
 # Usage: test_cli_kt_scaling.sh PATH/TO/dilato
 set -u
-export OMP_WAIT_POLICY=passive
+. "$(dirname "$0")/lib.sh"
 BIN=${1:?usage: test_cli_kt_scaling.sh DILATO}
 case "$BIN" in /*) ;; *) BIN=$(pwd)/$BIN ;; esac
-W=$(mktemp -d /tmp/dl_kt_scaling_XXXXXX)
-fail() { echo "FAIL: $*" >&2; echo "files kept in $W" >&2; exit 1; }
+dl_tmpdir; W=$dl_tmp
 cd "$W" || exit 1
 # four grains of unequal radii on the floor, touching, thrown sideways: contacts that slide
 printf 'id,x,y,r,vx,vy,omega\n0,1.0,0.4,0.4,0.3,0,0\n1,1.999,0.6,0.6,0,0,0\n2,3.098,0.5,0.5,-0.2,0,0\n3,4.0,0.41,0.41,0,0,1\n' > g.csv
@@ -80,5 +79,4 @@ grep -q "^k_t scaling:    constant" i.out || fail "branch inspect: $(cat i.out)"
 # resuming the "reff" run with the other scaling is another physics: refused, naming it
 "$BIN" resume "$ckr" --scene constant.cfg --until-cycle 3 --quiet > /dev/null 2> r.err && fail "resume with kt_scaling changed accepted"
 grep -q "contact.kt_scaling" r.err || fail "resume refusal: $(cat r.err)"
-rm -rf "$W"
 echo "test_cli_kt_scaling: ok"
