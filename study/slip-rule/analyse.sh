@@ -1,7 +1,7 @@
 #!/bin/sh
 # analyse.sh RUNS [BIN] — the tables of every finished point of the slip-rule study, then
 # the statistics over packings (stats.py). RUNS is the folder holding the sweep folders
-# accuracy/, decisive/, decisive13/, readings/, rcut/ (readings-cut.sweep) and families/
+# accuracy/, decisive/, decisive13/, readings/, rcut/ (readings-cut.sweep), rkt/ (readings-kt.sweep) and families/
 # (README.md); BIN the folder of the dilato binaries (default: build/ of this checkout). Each point is analysed with the product's tools only:
 #   dilato-compaction  phi per cycle;
 #   dilato-observables phase-0 phi and KE, medians over the window of README.md (150-200);
@@ -15,7 +15,7 @@ runs=$1
 bin=${2:-$here/../../build}
 out=$here/results
 # SWEEPS (environment) picks some of them, e.g. SWEEPS=rcut for a point just finished
-for sweep in ${SWEEPS:-accuracy decisive decisive13 readings rcut families}; do
+for sweep in ${SWEEPS:-accuracy decisive decisive13 readings rcut rkt families}; do
   [ -d "$runs/$sweep/points" ] || continue
   for p in "$runs/$sweep"/points/p*; do
     name=$(basename "$p")
@@ -30,11 +30,11 @@ for sweep in ${SWEEPS:-accuracy decisive decisive13 readings rcut families}; do
     # the window: the last quarter of the run (150-200 for the 200-cycle runs, 300-400 for the
     # decisive set continued to 400: README.md, "Beyond 200 cycles")
     from=$((last * 3 / 4)); to=$last
-    [ "$last" -eq 200 ] && [ "$sweep" != rcut ] && [ "$sweep" != families ] && { from=150; to=200; }
+    [ "$last" -eq 200 ] && [ "$sweep" != rcut ] && [ "$sweep" != rkt ] && [ "$sweep" != families ] && { from=150; to=200; }
     "$bin/dilato-observables" --out "$d" --from $from --to $to "$p/series.h5" > /dev/null 2>&1
     "$bin/dilato-msd" --no-plot --skip $from --short 1:2 --long 1:2 --out "$d" "$p/series.h5" > /dev/null 2>&1 || true
     # the readings: the hot spots of the window too (the Delta T = 0 control is their floor)
-    [ "$sweep" = rcut ] && "$bin/dilato-hotspots" --no-plot --skip $from --out "$d" "$p/series.h5" > /dev/null 2>&1 || true
+    { [ "$sweep" = rcut ] || [ "$sweep" = rkt ]; } && "$bin/dilato-hotspots" --no-plot --skip $from --out "$d" "$p/series.h5" > /dev/null 2>&1 || true
     rm -f "$d"/*.gp "$d"/dilato.gp
     echo "analyse.sh: $sweep/$name: $last cycles, window $from-$to"
   done

@@ -106,7 +106,7 @@ def fmt(x):
 def main():
     res = sys.argv[1]
     rows = []
-    for sweep in ("accuracy", "decisive", "decisive13", "readings", "rcut", "families"):
+    for sweep in ("accuracy", "decisive", "decisive13", "readings", "rcut", "rkt", "families"):
         sd = os.path.join(res, sweep)
         if not os.path.isdir(sd):
             continue
@@ -240,7 +240,9 @@ def main():
     # the other readings: one run each against the reference (p000), README.md's rule
     labels = {"p000": "reference (seed 1, drag 3)", "p001": "g = 1", "p002": "less relaxed (drag off at KE 1e-4)",
               "p003": "looser (settling drag 30)", "p004": "Delta T = 0 control"}
-    rc = [r for r in rows if r["sweep"] == "rcut"]
+    # readings-kt.sweep (k_t ∝ r_eff/R) joins them, its points named rkt/pNNN
+    ktlabels = {"p000": "k_t ∝ r_eff/R, own packing", "p001": "k_t ∝ r_eff/R, reference packing"}
+    rc = [r for r in rows if r["sweep"] == "rcut"] + [r for r in rows if r["sweep"] == "rkt"]
     if rc:
         with open(os.path.join(res, "readings.tsv"), "w") as f:
             f.write("point\treading\tgravity\tamplitude\tS\tcycles\twindow\tphi0\tdphi_end\tlate_q\tke_median\t"
@@ -258,12 +260,14 @@ def main():
                 # hot spots over the window: medians over its windows of the mean displacement,
                 # the hot grains' count, their mean height and their clustering (nn ratio)
                 hs = [float("nan")] * 4
-                hp = os.path.join(res, "rcut", r["point"], "hotspots_%s.tsv" % r["point"])
+                hp = os.path.join(res, r["sweep"], r["point"], "hotspots_%s.tsv" % r["point"])
                 if os.path.exists(hp):
                     hh, hr = read_tsv(hp)
                     cols = ("mean_disp_d", "nhot", "mean_hot_h_d", "nn_ratio")
                     hs = [float(np.nanmedian([float(x[hh.index(c)]) for x in hr])) for c in cols]
-                f.write("\t".join([r["point"], labels.get(r["point"], "?"), fmt(r["gravity"]), fmt(r["amplitude"]),
+                kt = r["sweep"] == "rkt"
+                f.write("\t".join([("rkt/" if kt else "") + r["point"],
+                                   (ktlabels if kt else labels).get(r["point"], "?"), fmt(r["gravity"]), fmt(r["amplitude"]),
                                    str(r["S"]), str(r["cycles"]), r["window"], "%.6f" % r["phi0"], fmt(r["dphi_end"]),
                                    fmt(late), fmt(r["ke_median"]), fmt(msd)] + [fmt(x) for x in hs] + [v]) + "\n")
     # the families at 3 Delta T_c: per family both rules, and never / cut of the kinetic energy
