@@ -321,8 +321,8 @@ static void dl__budget_eval(const struct dl_sim *s, struct dl__budget *b, const 
   const int clamp = (sc->effects & DL_EFFECT_CLAMP) != 0;
   const int fric = (sc->effects & DL_EFFECT_FRICTION) != 0;
   const int wf = (sc->effects & DL_EFFECT_WALL_FRICTION) != 0;
-  const int ktr = (sc->effects & DL_EFFECT_KT_REFF) != 0;
-  const double kn2R = s->derived.kn2R, etaR2 = s->derived.etaR2, kt = s->derived.kt, kt2R = s->derived.kt2R;
+  const int ktr = dl__kt_scaled(s);
+  const double kn2R = s->derived.kn2R, etaR2 = s->derived.etaR2, kt2R = s->derived.kt2R;
   const double sf = s->derived.s, isf = s->derived.inv_s, sdot = s->derived.sdot;
   const double *r = s->derived.r;
   /* the force pass of step n read the half-step velocities v(n−½) = v(n) − (dt/2) F(n)/m
@@ -348,7 +348,7 @@ static void dl__budget_eval(const struct dl_sim *s, struct dl__budget *b, const 
     b->damp += dl_law_damping_rate(fn, k, delta, ddelta);
     if (energies) b->un += dl_law_normal_energy(k, delta);
     if (fric) {
-      const double kte = dl_law_tangential_stiffness(kt, kt2R, dl_law_pair_reff(r0eff, sf), ktr);
+      const double kte = dl__kt_pair(s, p);
       const double ft = dl_law_tangential_force(kte, s->derived.mu, fn, g->zeta[p]);
       const double vt = dl_law_pair_tangential_velocity(dvx, dvy, nx, ny, g->w[i], r[i], g->w[j], r[j]);
       b->tpair += ft * vt;
@@ -376,7 +376,7 @@ static void dl__budget_eval(const struct dl_sim *s, struct dl__budget *b, const 
       b->damp += dl_law_damping_rate(fn, k, del, dl_law_wall_normal_rate(c, g->vx[q], g->vy[q], gdot));
       if (energies) b->un += dl_law_normal_energy(k, del);
       if (wf) {
-        const double kte = dl_law_tangential_stiffness(kt, kt2R, rq, ktr);
+        const double kte = dl__kt_wall(s, q);
         const double ft = dl_law_tangential_force(kte, s->derived.muw, fn, g->zw[3 * q + c]);
         b->twall += ft * dl_law_wall_tangential_velocity(c, g->vx[q], g->vy[q], g->w[q], rq);
         if (ktr) {
