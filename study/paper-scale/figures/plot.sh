@@ -320,7 +320,7 @@ cmax=$(for r in $F5; do awk -F'\t' 'NR > 1 { print $14 }' "$a/hotspots_$r.tsv"; 
   echo "set xlabel 'x [d]'; set ylabel 'h [d]'"
   n5=$(echo $F5 | wc -w)
   # fixed margins: the colour bar gets its own strip right of the last panel
-  echo "set multiplot layout 1,$n5 margins screen 0.07, screen 0.86, screen 0.16, screen 0.9 spacing screen 0.05 title 'Fig. 5 — hot grains: displacement over 5 cycles > 5 × mean, $(win "$(echo $F5 | cut -d' ' -f1)") ($scale)'"
+  echo "set multiplot layout 1,$n5 margins screen 0.1, screen 0.86, screen 0.16, screen 0.88 spacing screen 0.05 title 'Fig. 5 — hot grains: displacement over 5 cycles > 5 × mean, $(win "$(echo $F5 | cut -d' ' -f1)") ($scale)'"
   i=0
   for r in $F5; do
     i=$((i + 1)); t="($(echo abcdef | cut -c$i)) $(xdc "$r") ΔT_c"
@@ -328,7 +328,8 @@ cmax=$(for r in $F5; do awk -F'\t' 'NR > 1 { print $14 }' "$a/hotspots_$r.tsv"; 
     nr=$(awk -F'\t' 'NR > 1 && $7 == "rattler" { n++ } END { print n + 0 }' "$a/hot_$r.tsv")
     nw=$(awk -F'\t' 'NR > 1 && $4 > 0 { n++ } END { print n + 0 }' "$a/hotspots_$r.tsv")
     nwin=$(awk -F'\t' 'NR > 1 { n++ } END { print n + 0 }' "$a/hotspots_$r.tsv")
-    printf 'set title "%s\\n%s"\n' "$t, $(lab "$r")" "$nh hot grains in $nw of $nwin windows"
+    # three short lines: a panel is a narrow column, and a long line ran off the picture
+    printf 'set title "%s\\n%s\\n%s"\n' "$t, $(lab "$r")" "$nh hot grains" "in $nw of $nwin windows"
     [ $i = "$n5" ] && echo "set colorbox vertical user origin screen 0.9, screen 0.3 size screen 0.02, screen 0.45; set cbtics font ',8'"
     Hr=$(awk -F'\t' -v r="$r" '$1 == r { print int($5 + 2) }' "$ps")
     echo "plot [0:$L][0:$Hr] '$a/all/frame_$r.tsv' using 4:5:(0.5) with circles lc rgb 'grey85' fs solid 0.5 noborder notitle, '$a/hot_$r.tsv' using (strcol(7) ne 'rattler' ? \$3 : NaN):4:(0.5):6 with circles lc palette fs solid 0.9 noborder title 'hot (colour: cycle)', '' using (strcol(7) eq 'rattler' ? \$3 : NaN):4:(0.5) with circles lc rgb 'black' lw 1.5 title 'rattlers as mobile: $nr'"
