@@ -9,8 +9,10 @@
 #    φ-per-cycle tables (compaction_RUN.tsv, fed in the row order of the committed
 #    summary, so that the family numbers stay);
 # 2. the profile and MSD summaries and the profile tables that were kept are gathered
-#    in OUT/analysis: the L = 30 runs of the first campaign have summaries only, 53 ΔT_c
-#    (dT1e-2) and the widths runs have their profile tables too, so Fig. 2(a, b) draws
+#    in OUT/analysis: the L = 30 runs of the first campaign have summaries only; the runs
+#    analysed again from their regenerated series (results/paper-scale/dT*/: 53 ΔT_c,
+#    27 ΔT_c, and those regenerated since) and the widths runs have their profile tables
+#    too, and their own summary rows replace the first campaign's, so Fig. 2(a, b) draws
 #    those and names the runs it has no table for;
 # 3. plot.sh draws, with the packing scatter of results/paper-scale/packing_scatter.tsv
 #    in Fig. 1c and the widths summaries in Fig. 2c/d.
@@ -32,10 +34,17 @@ for v in main narrow; do
     { cat "$o/analysis/compaction.out" >&2; exit 1; }
 done
 a="$out/analysis"
-{ cat "$R/paper-scale/profile_summary.tsv"; tail -n +2 "$R/paper-scale/dT1e-2/profile_summary.tsv"; } > "$a/profile_summary.tsv"
-{ cat "$R/paper-scale/msd_fits.tsv"; tail -n +2 "$R/paper-scale/dT1e-2/msd_fits.tsv"; } > "$a/msd_fits.tsv"
-cp "$R/paper-scale/dT1e-2/profile_dr_dT1e-2.tsv" "$R/paper-scale/dT1e-2/profile_sigma_dT1e-2.tsv" \
-   "$R"/paper-scale/widths/profile_dr_L*.tsv "$a/"
+# the summaries: the first campaign's rows, each replaced by the row of its run's own folder
+# (results/paper-scale/RUN/, a run analysed again from its regenerated series) where there is one
+merge() { # TABLE: the top-level table, its runs that have a folder with this table replaced
+  runs=$(for f in "$R"/paper-scale/dT*/"$1"; do [ -f "$f" ] && basename "$(dirname "$f")"; done | tr '\n' ' ')
+  { awk -F'\t' -v runs=" $runs" 'NR == 1 || index(runs, " " $1 " ") == 0' "$R/paper-scale/$1"
+    for f in "$R"/paper-scale/dT*/"$1"; do [ -f "$f" ] && tail -n +2 "$f"; done; } > "$a/$1"
+}
+merge profile_summary.tsv
+merge msd_fits.tsv
+for f in "$R"/paper-scale/dT*/profile_dr_*.tsv "$R"/paper-scale/dT*/profile_sigma_*.tsv; do [ -f "$f" ] && cp "$f" "$a/"; done
+cp "$R"/paper-scale/widths/profile_dr_L*.tsv "$a/"
 cp "$a/dilato.gp" "$out/narrow/analysis/dilato.gp"
 SKIP=20 FIGS="1 2 4" PACKINGS="$R/paper-scale/packing_scatter.tsv" PACKINGS_COLUMN=L30 FIG2B=dT1e-2 \
   WIDTHS_SUMMARY="$R/paper-scale/widths/profile_summary.tsv $R/targeted/widths-all.tsv" \
