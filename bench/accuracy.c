@@ -4,7 +4,7 @@
  * (a) Time step, dt = t_c/10, /20, /50, /100, /200 (t_c = π/ω of two mean disks):
  *     * restitution e and contact duration of a head-on collision of two mean disks
  *       (normal_damping only, no gravity) against the analytic reference of the unclamped
- *       law, e = exp(−πγ/ω), t_c = π/ω (DESIGN.md §1), averaged over NPHASE contact start
+ *       law, e = exp(−πγ/ω), t_c = π/ω (docs/model.md §2, §4), averaged over NPHASE contact start
  *       phases — the method of tests/test_collision.c: the velocity-Verlet e of one
  *       collision depends on where contact start and end fall inside a step, so the
  *       initial gap is shifted by fractions of u·dt; the single-phase spread is printed;

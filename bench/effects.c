@@ -1,7 +1,7 @@
 /* effects.c — what each effect of the paper scene costs: throughput of the same settled
  * packing with effects switched off one by one, against the full set.
  *
- * DESIGN.md §2: the step is composed from the effects a scene names, once, at set-up, so
+ * docs/architecture.md: the step is composed from the effects a scene names, once, at set-up, so
  * an effect that is absent costs nothing in the hot loop (no per-contact branch, no
  * history arrays for a frictionless scene). This benchmark shows the saving: the scene is
  * SCENE.cfg (the paper scene) with explicit grains from PACKING.csv (bench/make_packing),

@@ -7,7 +7,7 @@
  * that table and nothing else, so a field added to the table is saved, restored,
  * verified and compared at once (STYLE.md convention 8). This file maps the table's
  * element types to HDF5's and decides which rows a file of each schema version holds.
- * Per-grain arrays are stored in grain-id order (DESIGN.md §3 rule 4), and the memory
+ * Per-grain arrays are stored in grain-id order (docs/model.md §7 rule 4), and the memory
  * order (`id` in memory order) is stored too, so a load puts every grain back into the
  * very slot it had and the force sums run in the same order. Pair ends are stored as
  * grain ids in list order. Layout and rules: restart/SCHEMA.md.

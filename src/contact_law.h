@@ -1,4 +1,4 @@
-/* contact_law.h — the contact law as pure inline kernels (DESIGN.md §1), the one place it
+/* contact_law.h — the contact law as pure inline kernels (docs/model.md §2), the one place it
  * is written: the coefficients the scene gives it, the geometry of a contact (overlap,
  * normal, r_eff, contact point, the relative velocity there), the normal and tangential
  * forces, the force and torque on the bodies, the energies and powers, the binary

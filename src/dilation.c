@@ -1,6 +1,6 @@
 /* dilation.c — the thermal-cycling factor s(θ) and its rate, computed deterministically.
  *
- * DESIGN.md §1: r_i(t) = r_i0 · s,  s = 1 + ΔT (1 − cos 2πθ) / 2,  θ = (k mod S) / S.
+ * docs/model.md §3: r_i(t) = r_i0 · s,  s = 1 + ΔT (1 − cos 2πθ) / 2,  θ = (k mod S) / S.
  * The cosine is evaluated here with exact integer octant reduction and fixed Taylor
  * polynomials (only + and ×, evaluated in a fixed order under -ffp-contract=off), so the
  * radii are the same bits on every machine and libm version: libm's cos may differ in

@@ -1,4 +1,4 @@
-/* integrator.c — the time step: velocity Verlet in kick–drift–kick form (DESIGN.md §1)
+/* integrator.c — the time step: velocity Verlet in kick–drift–kick form (docs/model.md §4)
  *   v ← v + (dt/2) F/m,  ω ← ω + (dt/2) τ/I,  x ← x + dt v          (first half)
  *   step ← step + 1; radii ← r0 · s(step); neighbour list rebuilt if stale
  *   F, τ ← forces at the new positions with the half-step velocities

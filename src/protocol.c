@@ -1,6 +1,6 @@
 /* protocol.c — the protocol: deposition (grains rained in by batches just above the free
  * surface, with drag, until they settle), relaxation, and the thermal cycles with their
- * dilation schedule (DESIGN.md §1). It is a small state machine advanced between steps;
+ * dilation schedule (docs/model.md §3). It is a small state machine advanced between steps;
  * its decisions depend only on saved state (step, stage, stage_step, cycle_step0,
  * inserted, the generator), so a resumed run takes the same decisions at the same steps.
  * dl_sim_advance alternates protocol events with batches of steps (integrator.c) that

@@ -9,7 +9,7 @@
  * grains CSV is read (its own "CSV:LINE: column = value: problem" messages), and the
  * cross-field checks run. docs/scene.md is the user-facing copy of the table.
  *
- * Formulas (DESIGN.md §1), written in contact_law.h: t_c = π/ω for two mean disks
+ * Formulas (docs/model.md §2, §4), written in contact_law.h: t_c = π/ω for two mean disks
  * (Schäfer et al. 1996 law), the velocity-Verlet limit dt < 2/ω_max (e.g. Allen &
  * Tildesley, 2nd ed., §3.2.2) and ΔT_c = (m g/R)·sqrt(μ/(k_n k_t)) (the paper, eq. for
  * ΔT_c). */

@@ -1,6 +1,6 @@
 /* sim.h — internal layout of struct dl_sim: the complete simulation state.
  *
- * Everything the next step reads lives here (DESIGN.md §3 rule 1), so a checkpoint
+ * Everything the next step reads lives here (docs/model.md §7 rule 1), so a checkpoint
  * that saves every field of the state group below resumes bit-identically. Arrays are SoA
  * in *memory order* (grains sorted by cell at each neighbour rebuild); `id[k]` maps a
  * memory slot to the stable grain id, `slot[id]` the reverse. Checkpoints and series

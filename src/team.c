@@ -1,7 +1,7 @@
 /* team.c — the thread team that runs a batch of steps: how many threads (the set
  * count, fewer for a small system), and which of the fixed force blocks each of them runs
  * (the load balance). None of it changes a bit: the blocks are fixed and each one sums
- * its forces in the same order whichever thread runs it (DESIGN.md §3 rule 2), so the
+ * its forces in the same order whichever thread runs it (docs/model.md §7 rule 2), so the
  * balance is free to follow the measured speed of the cores. The barrier's fast path is
  * inline, in team.h; its sleep (a Linux futex, else a condition variable) is here, with
  * the count of CPUs this process may use (affinity mask, cgroup CPU quota). */

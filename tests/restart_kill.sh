@@ -1,5 +1,5 @@
 #!/bin/sh
-# restart_kill.sh — process-level resume of `dilato run` (DESIGN.md §3 rule 5, §4).
+# restart_kill.sh — process-level resume of `dilato run` (docs/model.md §7 rule 5, §8).
 # A straight run A; run B stopped by SIGTERM (exit 75, checkpoint written) and rerun;
 # run C killed with kill -9 at pseudo-random moments (some in the middle of writing a
 # checkpoint: they are written every 0.18 s of wall time) and rerun until done, alternating 1 and 2

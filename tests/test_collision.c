@@ -1,7 +1,7 @@
 /* test_collision.c — binary head-on collision of two disks (no gravity, effect
  * normal_damping only) against independent references:
  *   * two mean disks, unclamped law: e = exp(−πγ/ω), t_c = π/ω (γ = η/(2 m_red),
- *     ω² = k/m_red − γ², k = k_n) — DESIGN.md §1, e = 0.4864;
+ *     ω² = k/m_red − γ², k = k_n) — docs/model.md §2, §4, e = 0.4864;
  *   * unequal radii (0.4, 0.6) and the clamped law (F_n ≥ 0, e ≈ 0.539 for mean disks):
  *     a gsl_odeiv2 (rk8pd, tolerance 1e-13) solution of the same contact ODE
  *     m_red δ'' = −F_n(δ, δ'), F_n = 2k_n (r_eff/R) δ + η (R/(2r_eff)) δ', ended by the
@@ -9,7 +9,7 @@
  * The velocity-Verlet e of one collision depends on where contact start and end fall in
  * a step (the unclamped force jumps there), so e and t_c are averaged over NPHASE start
  * phases (the initial gap shifted by fractions of u·dt); the mean-disk e is compared at
- * dt = t_c/50 within 0.7 % (DESIGN.md §1), the ODE cases at dt = t_c/200 within 0.25 %,
+ * dt = t_c/50 within 0.7 % (docs/model.md §2, §4), the ODE cases at dt = t_c/200 within 0.25 %,
  * and every error must roughly halve when dt halves (first order, from the jump). */
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
@@ -161,8 +161,8 @@ static void dem_mean(double r1, double r2, int clamp, double dtfrac, double *e, 
 }
 
 /* e and t_c at dt = t_c/50, /100, /200 against (eref, tref). Checks: every single-phase
- * e within 3 % at t_c/50 (DESIGN.md §1's measured spread); the phase-averaged e within
- * tol50 at t_c/50 (mean disks: 0.7 %, DESIGN.md) or, for the ODE cases, within tol200 at
+ * e within 3 % at t_c/50 (docs/model.md §2, §4's measured spread); the phase-averaged e within
+ * tol50 at t_c/50 (mean disks: 0.7 %, docs/model.md §4) or, for the ODE cases, within tol200 at
  * t_c/200; the phase-averaged t_c within 0.3 % at t_c/200; and both errors shrinking by
  * 1.5..3 per halving of dt (first order: 2). */
 static void convergence(const char *name, double r1, double r2, int clamp, double eref,
@@ -207,7 +207,7 @@ int main(void) {
   double w = sqrt(k / mred - gam * gam);
   double e_an = exp(-M_PI * gam / w), tc_an = M_PI / w;
   printf("analytic mean disks: e = %.6f, t_c = %.6e\n", e_an, tc_an);
-  DL_CHECK_NEAR(e_an, 0.4864, 5e-5); /* DESIGN.md's number */
+  DL_CHECK_NEAR(e_an, 0.4864, 5e-5); /* docs/model.md §2's number */
 
   /* the ODE reference reproduces the analytic answer (checks the reference itself) */
   double e_ode, tc_ode;

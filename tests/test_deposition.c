@@ -1,7 +1,7 @@
 /* test_deposition.c — the rain-in protocol on the quick scene (examples/quick/quick.cfg,
  * found through DILATO_SOURCE_DIR) must deposit to a bulk packing fraction
  * φ0 = dl_sim_bulk_phi (band 5 d ≤ y ≤ H − 5 d, dilato.h) in [0.79, 0.83], the range the
- * paper reports after settling (DESIGN.md §1). The run stops as soon as the stage leaves
+ * paper reports after settling (docs/model.md §5). The run stops as soon as the stage leaves
  * deposition (dl_sim_stage ≥ 1); a cap of 2e6 steps (the scene's max_steps) bounds it. */
 #include "physics_util.h"
 

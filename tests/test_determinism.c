@@ -1,4 +1,4 @@
-/* test_determinism.c — DESIGN.md §3 rules 2 and 3.
+/* test_determinism.c — docs/model.md §7 rules 2 and 3.
  *   * The same scene and seed give bit-identical state at 1 and at 2 threads, and from
  *     run to run, and at 3 and 4 threads (more threads than this machine's cores: the
  *     barriers must yield) with the force blocks split between the threads at random
@@ -15,7 +15,7 @@
 #include "physics_util.h"
 
 #ifdef __FAST_MATH__
-#error "built with -ffast-math: DESIGN.md §3 rule 3 forbids it"
+#error "built with -ffast-math: docs/model.md §7 rule 3 forbids it"
 #endif
 
 static const char *SCENE =

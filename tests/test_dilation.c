@@ -1,4 +1,4 @@
-/* test_dilation.c — thermal cycling of the radii (DESIGN.md §1):
+/* test_dilation.c — thermal cycling of the radii (docs/model.md §3):
  *   r_i = r_i0 · (1 + ΔT (1 − cos 2πθ)/2),  θ = (step mod S)/S.
  * Every step of a run with dilation on, every radius (dl_sim_get_radii) is compared with
  * the formula evaluated with libm's cosl (long double) within 4 ulp relative, and equals

@@ -1,6 +1,6 @@
 /* test_law.c — the pure contact-law kernels of src/contact_law.h (the only place the
  * force pass, the walls and the observables take the law from) against the formulas of
- * DESIGN.md §1, written out independently here:
+ * docs/model.md §2, written out independently here:
  *   F_n = 2 k_n (r_eff/R) δ + η (R/(2 r_eff)) dδ/dt   (optionally clamped at 0)
  *   ζ ← ζ + v_t dt,  F_t = −sgn(ζ) min(k_t|ζ|, μ max(F_n, 0)),  ζ cut to μF_n/k_t at the cap
  * (slip rule "cut"), or never cut (slip rule "never"), with k_t constant or k_t,eff =
@@ -57,7 +57,7 @@ static void test_normal(void) {
     }
     DL_CHECK(differ);
   }
-  /* two mean disks: r_eff = R/2, so F_n = k_n δ + η dδ/dt exactly as in DESIGN.md */
+  /* two mean disks: r_eff = R/2, so F_n = k_n δ + η dδ/dt exactly as in docs/model.md §2 */
   DL_CHECK_NEAR(dl_law_normal(kn2R, etaR2, 0.25, 1e-3, 0.5, 1, 0), 1e5 * 1e-3 + 100 * 0.5, 1e-12);
   /* wall (r_eff = r = R): F_n = 2 k_n δ + (η/2) dδ/dt */
   DL_CHECK_NEAR(dl_law_normal(kn2R, etaR2, 0.5, 1e-3, 0.5, 1, 0), 2e5 * 1e-3 + 50 * 0.5, 1e-12);

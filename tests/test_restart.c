@@ -2,7 +2,7 @@
  * the checkpoint folder (latest, prune), the fault-injection kill and the v1 fixture.
  *
  * Run as `test_restart GROUP`; tests/restart.cmake registers one ctest entry per group.
- * Resume tests demand exact equality (DESIGN.md §3 rule 5): a straight run to step n and
+ * Resume tests demand exact equality (docs/model.md §7 rule 5): a straight run to step n and
  * a run checkpointed at k, freed, loaded and continued to n must give the same state
  * hash, the same id-ordered arrays (memcmp) and checkpoint files whose every state
  * dataset is bit-identical (dl_checkpoint_diff, which also covers the pair list, the

@@ -117,7 +117,7 @@ static void t_derived(void) {
   double tc = dl_scene_collision_time(&sc);
   DL_CHECK_REL(tc, M_PI / w, 1e-14);
   DL_CHECK_NEAR(tc, 7.2e-3, 0.05e-3);
-  /* restitution of that collision: e = exp(−π γ / ω) = 0.4864 (DESIGN.md §1) */
+  /* restitution of that collision: e = exp(−π γ / ω) = 0.4864 (docs/model.md §2) */
   DL_CHECK_NEAR(exp(-100.0 * tc), 0.4864, 1e-4);
   /* ΔT_c = (m g / R) sqrt(μ / (k_n k_t)) = 2 · 9.81 · sqrt(0.3 / 3.3e9) */
   double dtc = dl_scene_critical_amplitude(&sc);

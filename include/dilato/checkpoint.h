@@ -1,5 +1,5 @@
 /* dilato/checkpoint.h — restart files: versioned HDF5 checkpoints that resume
- * bit-identically (DESIGN.md §3, §4; layout in restart/SCHEMA.md).
+ * bit-identically (docs/model.md §7, §8; layout in restart/SCHEMA.md).
  *
  * A checkpoint holds every STATE field of the simulation (grain arrays in grain-id
  * order plus the memory order, the Verlet pair list with tangential springs, counters,

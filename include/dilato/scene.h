@@ -4,7 +4,7 @@
  * unknown keys, wrong types, out-of-range values and inconsistent combinations are
  * refused with a message "FILE:LINE: field = value: problem". The struct below is the
  * single source of truth for scene fields; docs/scene.md documents each one (name,
- * meaning, units, default, range). Units are the reduced units of DESIGN.md §1
+ * meaning, units, default, range). Units are the reduced units of docs/model.md §1
  * (mean diameter 1, a mean disk has mass 1). */
 #ifndef DILATO_SCENE_H
 #define DILATO_SCENE_H
@@ -101,7 +101,7 @@ struct dl_scene {
   double width;           /* L [d]; required; > 2 * max diameter                    */
   double wall_friction;   /* μ_w; default = contact.mu; >= 0                         */
 
-  /* contact { } — DESIGN.md §1 */
+  /* contact { } — docs/model.md §2 */
   double kn;              /* normal stiffness k_n; default 1e5; > 0                  */
   double eta;             /* normal damping η; default 100; >= 0                     */
   double kt;              /* tangential stiffness k_t; default 3.3e4; > 0            */
@@ -175,7 +175,7 @@ int dl_scene_physics_diff(const struct dl_scene *a, const struct dl_scene *b, ch
 
 void dl_scene_free(struct dl_scene *sc);
 
-/* Derived quantities of the default law for two mean disks (DESIGN.md §1). */
+/* Derived quantities of the default law for two mean disks (docs/model.md §2, §4). */
 double dl_scene_collision_time(const struct dl_scene *sc);     /* t_c = π/ω            */
 double dl_scene_dt_limit(const struct dl_scene *sc);           /* Verlet limit, stiffest contact */
 double dl_scene_critical_amplitude(const struct dl_scene *sc); /* ΔT_c = (m g/R)√(μ/(k_n k_t)) */

@@ -202,7 +202,7 @@ int dl_cli_export(int argc, char **argv) {
       fprintf(stderr, "dilato export: %s\n", err.msg);
       goto done;
     }
-    /* the dilation factor of the frame (DESIGN.md §1; libm's cos: a display value) */
+    /* the dilation factor of the frame (docs/model.md §3; libm's cos: a display value) */
     const double sf = 1.0 + p->amplitude * 0.5 * (1.0 - cos(2.0 * pi * phase[k]));
     const long step = dl_series_frame_step(s, k);
     const double time = dl_series_frame_time(s, k);

@@ -632,7 +632,7 @@ int dl_cli_movie(int argc, char **argv) {
       fprintf(stderr, "dilato movie: %s\n", err.msg);
       goto done;
     }
-    /* the current radius: the rest radius times the frame's dilation factor (DESIGN.md §1) */
+    /* the current radius: the rest radius times the frame's dilation factor (docs/model.md §3) */
     const double sf = 1.0 + prm->amplitude * 0.5 * (1.0 - cos(2.0 * pi * phase[k]));
     for (long i = 0; i < n; i++) rad[i] = r0[i] * sf;
     char counter[160], extra[64] = "";

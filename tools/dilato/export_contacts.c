@@ -175,7 +175,7 @@ enum dl_status dl__export_network(const char *prefix, enum dl__net_format fmt, c
     long m = 0;
     if ((st = dl_series_read_positions(s, k, pos, err))) goto done;
     if (*with_contacts && (st = dl_series_read_contacts(s, k, &c, &m, err))) goto done;
-    /* the dilation factor of the frame (DESIGN.md §1; libm's cos: a display value) */
+    /* the dilation factor of the frame (docs/model.md §3; libm's cos: a display value) */
     const double sf = 1.0 + p->amplitude * 0.5 * (1.0 - cos(2.0 * pi * phase[k]));
     for (long i = 0; i < n; i++) rad[i] = r0[i] * sf;
     char name[4096];

@@ -242,7 +242,7 @@ enum dl_status dl__export_h5md(const char *out, const struct dl_series *s, long 
       }
       X_CHK(dl__x_elem_append(&vel_e, f, step, time, xyz), "/particles/trajectory/velocity");
     }
-    /* the current radius (DESIGN.md §1; libm's cos: a display value, as the text exports) */
+    /* the current radius (docs/model.md §3; libm's cos: a display value, as the text exports) */
     const double sf = 1.0 + p->amplitude * 0.5 * (1.0 - cos(2.0 * pi * phase[k]));
     for (long i = 0; i < n; i++) rad[i] = r0[i] * sf;
     X_CHK(dl__x_elem_append(&rad_e, f, step, time, rad), "/particles/trajectory/radius");
