@@ -13,7 +13,9 @@ compaction_<point>.tsv, observables_summary.tsv, msd_<point>.tsv) and writes
   RESULTS/readings.tsv     the other readings (readings-cut.sweep), one run each, against
                            the reference run, with the verdict rule of README.md "The
                            other readings";
-  RESULTS/families.tsv     the families at 3 Delta T_c (families.sweep) under both rules.
+  RESULTS/families.tsv     the families at 3 Delta T_c (families.sweep): a row per run;
+  RESULTS/families_verdicts.tsv  per family and rule, mean +- standard error over the
+                           packings and the decisive set's verdict rule.
 Only numpy (Debian's python3-numpy) is used."""
 import math
 import os
@@ -49,7 +51,10 @@ def point_row(sweep, d):
     S = int(scene_value(text, "cycling.steps_per_cycle"))
     eta = float(scene_value(text, "contact.eta") or 100.0)
     src = scene_value(text, "grains.from") or ""
-    seed = {"p000": 1, "p001": 2, "p002": 3}.get(os.path.basename(src.rstrip("/")), -1)
+    # the packing's seed from its deposition point: deposit.sweep p000-p002 are seeds 1-3,
+    # families-deposit.sweep p000, p002, p003 are seeds 1, 2, 3 (p001 is k_n 1e4)
+    seeds = {"p000": 1, "p002": 2, "p003": 3} if "/fdeposit/" in src else {"p000": 1, "p001": 2, "p002": 3}
+    seed = seeds.get(os.path.basename(src.rstrip("/")), -1)
     h, rows = read_tsv(os.path.join(d, "compaction_%s.tsv" % name))
     cyc = np.array([float(r[h.index("cycle")]) for r in rows])
     phi = np.array([float(r[h.index("phi")]) for r in rows])
@@ -270,29 +275,57 @@ def main():
                                    (ktlabels if kt else labels).get(r["point"], "?"), fmt(r["gravity"]), fmt(r["amplitude"]),
                                    str(r["S"]), str(r["cycles"]), r["window"], "%.6f" % r["phi0"], fmt(r["dphi_end"]),
                                    fmt(late), fmt(r["ke_median"]), fmt(msd)] + [fmt(x) for x in hs] + [v]) + "\n")
-    # the families at 3 Delta T_c: per family both rules, and never / cut of the kinetic energy
+    # the families at 3 Delta T_c: a row per run (family, rule, packing), then per family and
+    # rule the mean and standard error over its packings with the decisive set's verdict rule
+    # (README.md, "The family at three packings"), and never / cut of the kinetic energy
     fa = [r for r in rows if r["sweep"] == "families"]
     if fa:
+        fams = []
+        for r in fa:
+            k = (r["kn"], r["kt"], r["mu"])
+            if k not in fams:
+                fams.append(k)
         with open(os.path.join(res, "families.tsv"), "w") as f:
-            f.write("family\trule\tamplitude\tS\tcycles\twindow\tphi0\tdphi_end\tlate_q\tke_median\tmsd1_bulk\t"
-                    "ke_never_over_cut\n")
-            fams = []
-            for r in fa:
-                k = (r["kn"], r["kt"], r["mu"])
-                if k not in fams:
-                    fams.append(k)
+            f.write("family\trule\tpoint\tseed\tamplitude\tS\tcycles\twindow\tphi0\tdphi_end\tlate_q\tke_median\t"
+                    "msd1_bulk\tke_never_over_cut\n")
             for k in fams:
-                g = {r["rule"]: r for r in fa if (r["kn"], r["kt"], r["mu"]) == k}
                 name = "kn %g kt %g mu %g" % k
                 for rule in ("cut", "never"):
-                    if rule not in g:
+                    for r in [x for x in fa if (x["kn"], x["kt"], x["mu"]) == k and x["rule"] == rule]:
+                        c = [x for x in fa if (x["kn"], x["kt"], x["mu"]) == k and x["rule"] == "cut"
+                             and x["seed"] == r["seed"]]
+                        ratio = (r["ke_median"] / c[0]["ke_median"]
+                                 if rule == "never" and c and c[0]["ke_median"] > 0 else float("nan"))
+                        f.write("\t".join([name, rule, r["point"], str(r["seed"]), fmt(r["amplitude"]), str(r["S"]),
+                                           str(r["cycles"]), r["window"], "%.6f" % r["phi0"], fmt(r["dphi_end"]),
+                                           fmt(r["late_q"]), fmt(r["ke_median"]), fmt(r["msd1_bulk"]),
+                                           fmt(ratio)]) + "\n")
+        with open(os.path.join(res, "families_verdicts.tsv"), "w") as f:
+            f.write("family\trule\tpackings\tcycles\twindow\tdphi_end_mean\tdphi_end_se\tlate_dphi_mean\t"
+                    "late_dphi_se\tmsd1_bulk_mean\tke_median_mean\tke_median_se\tverdict\n")
+            for k in fams:
+                name = "kn %g kt %g mu %g" % k
+                for rule in ("cut", "never"):
+                    g = [x for x in fa if (x["kn"], x["kt"], x["mu"]) == k and x["rule"] == rule]
+                    if not g:
                         continue
-                    r = g[rule]
-                    ratio = (g["never"]["ke_median"] / g["cut"]["ke_median"]
-                             if rule == "never" and "cut" in g and g["cut"]["ke_median"] > 0 else float("nan"))
-                    f.write("\t".join([name, rule, fmt(r["amplitude"]), str(r["S"]), str(r["cycles"]), r["window"],
-                                       "%.6f" % r["phi0"], fmt(r["dphi_end"]), fmt(r["late_q"]), fmt(r["ke_median"]),
-                                       fmt(r["msd1_bulk"]), fmt(ratio)]) + "\n")
+                    N = min(x["cycles"] for x in g)
+                    level = all(x["cycles"] == N for x in g)
+                    late = [x["late_q"] for x in g]
+                    mu, se, n = mean_se(late)
+                    dmu, dse, _ = mean_se([x["dphi_end"] for x in g])
+                    msd, _, _ = mean_se([x["msd1_bulk"] for x in g])
+                    ke, kse, _ = mean_se([x["ke_median"] for x in g])
+                    if n < 2 or not level:
+                        v = "no verdict (%s)" % ("one packing" if n < 2 else "packings at different lengths")
+                    elif abs(mu) < 2 * se and (math.isnan(msd) or msd < 1e-6):
+                        v = "arrests"
+                    elif all(x > 2 * se for x in late):
+                        v = "flows"
+                    else:
+                        v = "cannot tell"
+                    f.write("\t".join([name, rule, str(n), str(N), "%d-%d" % (N * 3 // 4, N), fmt(dmu), fmt(dse),
+                                       fmt(mu), fmt(se), fmt(msd), fmt(ke), fmt(kse), v]) + "\n")
     print("stats.py: %d points (%d accuracy, %d decisive); tables in %s" % (len(rows), len(acc), len(dec), res))
 
 
