@@ -104,6 +104,17 @@ def mean_se(v):
     return float(np.mean(v)), se, len(v)
 
 
+def packing_verdict(late, msd):
+    """The decisive set's verdict rule (README.md) on the late compactions of the packings
+    and the mean bulk MSD: "arrests", "flows" or "cannot tell"."""
+    mu, se, _ = mean_se(late)
+    if abs(mu) < 2 * se and (math.isnan(msd) or msd < 1e-6):
+        return "arrests"
+    if all(x > 2 * se for x in late):
+        return "flows"
+    return "cannot tell"
+
+
 def fmt(x):
     return "nan" if isinstance(x, float) and math.isnan(x) else ("%.4g" % x if isinstance(x, float) else str(x))
 
@@ -201,12 +212,7 @@ def main():
                 mu, se, n = mean_se(late)
                 msd, _, _ = mean_se([r["msd1_bulk"] for r in g])
                 ke, _, _ = mean_se([r["ke_median"] for r in g])
-                if abs(mu) < 2 * se and (math.isnan(msd) or msd < 1e-6):
-                    v = "arrests"
-                elif all(x > 2 * se for x in late):
-                    v = "flows"
-                else:
-                    v = "cannot tell"
+                v = packing_verdict(late, msd)
                 f.write("\t".join([fmt(a), rule, str(n), str(N), "%d-%d" % (N * 3 // 4, N), fmt(mu), fmt(se),
                                     fmt(msd), fmt(ke), v]) + "\n")
     # the energy windows: per cycle means over the window of each point
@@ -285,15 +291,15 @@ def main():
             k = (r["kn"], r["kt"], r["mu"])
             if k not in fams:
                 fams.append(k)
+        runs_of = lambda k, rule: [x for x in fa if (x["kn"], x["kt"], x["mu"]) == k and x["rule"] == rule]
         with open(os.path.join(res, "families.tsv"), "w") as f:
             f.write("family\trule\tpoint\tseed\tamplitude\tS\tcycles\twindow\tphi0\tdphi_end\tlate_q\tke_median\t"
                     "msd1_bulk\tke_never_over_cut\n")
             for k in fams:
                 name = "kn %g kt %g mu %g" % k
                 for rule in ("cut", "never"):
-                    for r in [x for x in fa if (x["kn"], x["kt"], x["mu"]) == k and x["rule"] == rule]:
-                        c = [x for x in fa if (x["kn"], x["kt"], x["mu"]) == k and x["rule"] == "cut"
-                             and x["seed"] == r["seed"]]
+                    for r in runs_of(k, rule):
+                        c = [x for x in runs_of(k, "cut") if x["seed"] == r["seed"]]
                         ratio = (r["ke_median"] / c[0]["ke_median"]
                                  if rule == "never" and c and c[0]["ke_median"] > 0 else float("nan"))
                         f.write("\t".join([name, rule, r["point"], str(r["seed"]), fmt(r["amplitude"]), str(r["S"]),
@@ -306,7 +312,7 @@ def main():
             for k in fams:
                 name = "kn %g kt %g mu %g" % k
                 for rule in ("cut", "never"):
-                    g = [x for x in fa if (x["kn"], x["kt"], x["mu"]) == k and x["rule"] == rule]
+                    g = runs_of(k, rule)
                     if not g:
                         continue
                     N = min(x["cycles"] for x in g)
@@ -318,12 +324,8 @@ def main():
                     ke, kse, _ = mean_se([x["ke_median"] for x in g])
                     if n < 2 or not level:
                         v = "no verdict (%s)" % ("one packing" if n < 2 else "packings at different lengths")
-                    elif abs(mu) < 2 * se and (math.isnan(msd) or msd < 1e-6):
-                        v = "arrests"
-                    elif all(x > 2 * se for x in late):
-                        v = "flows"
                     else:
-                        v = "cannot tell"
+                        v = packing_verdict(late, msd)
                     f.write("\t".join([name, rule, str(n), str(N), "%d-%d" % (N * 3 // 4, N), fmt(dmu), fmt(dse),
                                        fmt(mu), fmt(se), fmt(msd), fmt(ke), fmt(kse), v]) + "\n")
     print("stats.py: %d points (%d accuracy, %d decisive); tables in %s" % (len(rows), len(acc), len(dec), res))
