@@ -10,9 +10,9 @@
  *     the fused result differs from the two-rounding one must give the two-rounding one,
  *     and __FAST_MATH__ must not be defined. */
 #include <stdint.h>
-#include <time.h>
 
 #include "physics_util.h"
+#include "timing.h"
 
 #ifdef __FAST_MATH__
 #error "built with -ffast-math: docs/model.md §7 rule 3 forbids it"
@@ -59,8 +59,7 @@ static void run(int threads, enum dl_balance bal, struct snap *early, struct sna
     fprintf(stderr, "%s\n", err.msg);
     exit(99);
   }
-  struct timespec t0, t1;
-  clock_gettime(CLOCK_MONOTONIC, &t0);
+  const double t0 = dl__clock();
   struct dl_sim *s = pu_create(&sc);
   dl_sim_set_threads(s, threads);
   dl_sim_set_balance(s, bal);
@@ -78,10 +77,9 @@ static void run(int threads, enum dl_balance bal, struct snap *early, struct sna
   DL_CHECK(pu_outside(s, PU_WALL_TOL) == 0);
   dl_sim_free(s);
   dl_scene_free(&sc);
-  clock_gettime(CLOCK_MONOTONIC, &t1);
   printf("%d thread%s (%s): %lld steps in %.3f s\n", threads, threads > 1 ? "s" : "",
          bal == DL_BALANCE_SHUFFLE ? "shuffled splits" : "measured balance", (long long)end->step,
-         (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec));
+         dl__clock() - t0);
 }
 
 static void same(const char *what, const struct snap *a, const struct snap *b) {
